@@ -1,0 +1,12 @@
+# Command-line tools: argument parsing and file I/O only; the work is in the codec library.
+add_subdirectory(meshio)
+
+add_library(ltmc_app_common STATIC app_common.cpp error_measures.cpp)
+target_include_directories(ltmc_app_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(ltmc_app_common PUBLIC ltmc_codec ltmc_meshio)
+
+foreach(tool ltmc-enc ltmc-dec ltmc-eval)
+  string(REPLACE "-" "_" source ${tool})
+  add_executable(${tool} ${source}.cpp)
+  target_link_libraries(${tool} PRIVATE ltmc_app_common CLI11::CLI11)
+endforeach()

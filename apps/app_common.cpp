@@ -1,0 +1,92 @@
+#include "app_common.h"
+
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <stdexcept>
+
+#include "frame_list.h"
+#include "mesh_file.h"
+
+namespace fs = std::filesystem;
+
+namespace ltmc::app {
+
+MeshSequence open_mesh_sequence(const std::string& input) {
+  MeshSequence sequence;
+  sequence.files = meshio::list_frames(input);
+  meshio::MeshData first = meshio::read_mesh(sequence.files[0]);
+  if (first.face_count() == 0) throw std::runtime_error(sequence.files[0] + ": the mesh has no faces");
+  sequence.faces = first.faces;
+  sequence.vertex_count = uint32_t(first.vertex_count());
+  return sequence;
+}
+
+FrameSource mesh_frame_source(const MeshSequence& sequence) {
+  return [&sequence](uint32_t index, std::vector<double>& positions, std::string& error) {
+    const std::string& file = sequence.files.at(index);
+    try {
+      meshio::MeshData mesh = meshio::read_mesh(file);
+      if (mesh.vertex_count() != sequence.vertex_count) {
+        error = file + ": " + std::to_string(mesh.vertex_count()) + " vertices where the first frame has " +
+                std::to_string(sequence.vertex_count);
+        return false;
+      }
+      if (mesh.faces != sequence.faces) {
+        error = file + ": its faces differ from the first frame's";
+        return false;
+      }
+      positions = std::move(mesh.positions);
+      return true;
+    } catch (const std::exception& e) {
+      error = e.what();
+      return false;
+    }
+  };
+}
+
+std::vector<uint8_t> read_whole_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error(path + ": cannot open for reading");
+  std::vector<uint8_t> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (in.bad()) throw std::runtime_error(path + ": read error");
+  return bytes;
+}
+
+PendingOutput::PendingOutput(std::string final_path) : final_(std::move(final_path)) {
+  fs::path p(final_);
+  temporary_ = (p.parent_path() / ("." + p.filename().string() + ".partial-" + std::to_string(getpid()))).string();
+}
+
+PendingOutput::~PendingOutput() {
+  if (!committed_) {
+    std::error_code ignored;
+    fs::remove_all(temporary_, ignored);
+  }
+}
+
+void PendingOutput::commit(bool replace_existing) {
+  std::error_code ec;
+  if (fs::exists(final_)) {
+    if (!replace_existing) throw std::runtime_error(final_ + ": exists (use -y to overwrite)");
+    if (fs::is_directory(final_) && fs::is_directory(temporary_)) fs::remove_all(final_, ec);
+  }
+  fs::rename(temporary_, final_, ec);
+  if (ec) throw std::runtime_error(final_ + ": cannot move the output into place: " + ec.message());
+  committed_ = true;
+}
+
+void write_file_atomically(const std::string& path, const std::vector<uint8_t>& bytes) {
+  PendingOutput pending(path);
+  {
+    std::ofstream out(pending.temporary_path(), std::ios::binary);
+    if (!out) throw std::runtime_error(path + ": cannot open for writing");
+    out.write(reinterpret_cast<const char*>(bytes.data()), std::streamsize(bytes.size()));
+    out.close();
+    if (!out) throw std::runtime_error(path + ": write error");
+  }
+  pending.commit(true);
+}
+
+}  // namespace ltmc::app

@@ -1,0 +1,42 @@
+#pragma once
+// What the tools share: reading a sequence of mesh files, writing outputs so that a failed run
+// leaves nothing behind, and the one-line error convention.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "codec/encoder.h"
+
+namespace ltmc::app {
+
+// A mesh sequence on disk: the frame files, and the first frame's connectivity.
+struct MeshSequence {
+  std::vector<std::string> files;
+  std::vector<uint32_t> faces;
+  uint32_t vertex_count = 0;
+};
+
+// Lists the frames (folder or printf pattern) and reads the first. Throws std::runtime_error.
+MeshSequence open_mesh_sequence(const std::string& input);
+// A FrameSource over the files that checks each frame against the first one's connectivity.
+FrameSource mesh_frame_source(const MeshSequence& sequence);
+
+// Writes `bytes` to `path` through a temporary file in the same folder, renamed into place at the
+// end, so a reader never sees half a file. Throws std::runtime_error.
+void write_file_atomically(const std::string& path, const std::vector<uint8_t>& bytes);
+std::vector<uint8_t> read_whole_file(const std::string& path);
+
+// Keeps a temporary file or folder and removes it unless commit() is called (failed runs leave nothing).
+class PendingOutput {
+ public:
+  explicit PendingOutput(std::string final_path);
+  ~PendingOutput();
+  const std::string& temporary_path() const { return temporary_; }
+  void commit(bool replace_existing);  // rename into place; throws std::runtime_error
+
+ private:
+  std::string final_, temporary_;
+  bool committed_ = false;
+};
+
+}  // namespace ltmc::app

@@ -1,0 +1,36 @@
+#pragma once
+// The error measures of ../NOTES.md §2, used by ltmc-eval and the tests: KG error (per-frame
+// centroid), the paper's Eq. 12, the largest vertex error, and the area-weighted normal error.
+#include <cstdint>
+#include <vector>
+
+namespace ltmc::app {
+
+struct ErrorSummary {
+  uint32_t frames = 0;
+  double kg_percent = 0;
+  double eq12_mean = 0, eq12_max = 0;  // per frame, in mean edge lengths
+  double max_vertex_error = 0;         // in mean edge lengths
+  double normal_error_deg = 0;         // area-weighted mean angle between face normals
+  bool finite = true;                  // false if any decoded coordinate was NaN or Inf
+  std::vector<double> eq12_per_frame;
+};
+
+class ErrorAccumulator {
+ public:
+  explicit ErrorAccumulator(const std::vector<uint32_t>& faces);
+  // Both 3 values per vertex, the input's vertex order.
+  void add_frame(const std::vector<double>& original, const std::vector<double>& decoded);
+  ErrorSummary summary() const;
+
+ private:
+  std::vector<uint32_t> faces_;
+  std::vector<std::pair<uint32_t, uint32_t>> edges_;
+  double error2_ = 0, spread2_ = 0, edge_sum_ = 0, max_error_ = 0;
+  double normal_angle_area_ = 0, normal_area_ = 0;
+  uint64_t edge_count_ = 0, vertex_count_ = 0;
+  bool finite_ = true;
+  std::vector<double> frame_error2_;
+};
+
+}  // namespace ltmc::app

@@ -1,0 +1,81 @@
+// ltmc-eval ORIG DECODED [--json]: error of a decoded sequence against the original.
+// DECODED is a mesh sequence (folder or pattern) or an .ltmc file, decoded in memory.
+#include <CLI/CLI.hpp>
+#include <cstdio>
+
+#include "app_common.h"
+#include "bitstream/byte_source.h"
+#include "codec/decoder.h"
+#include "error_measures.h"
+#include "mesh_file.h"
+
+namespace {
+
+bool ends_with(const std::string& s, const std::string& suffix) {
+  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App cli{"Measure the error of a decoded mesh sequence against its original."};
+  std::string original_input, decoded_input;
+  bool json = false;
+  cli.add_option("ORIG", original_input, "original frames: folder or printf pattern")->required();
+  cli.add_option("DECODED", decoded_input, "decoded frames: folder, printf pattern, or an .ltmc file")->required();
+  cli.add_flag("--json", json, "print one JSON object");
+  CLI11_PARSE(cli, argc, argv);
+
+  try {
+    ltmc::app::MeshSequence original = ltmc::app::open_mesh_sequence(original_input);
+    ltmc::FrameSource original_frames = ltmc::app::mesh_frame_source(original);
+    ltmc::app::ErrorAccumulator errors(original.faces);
+    std::vector<double> a, b;
+    std::string error;
+    const uint32_t frames = uint32_t(original.files.size());
+
+    if (ends_with(decoded_input, ".ltmc")) {
+      std::vector<uint8_t> bytes = ltmc::app::read_whole_file(decoded_input);
+      ltmc::MemorySource source(bytes.data(), bytes.size());
+      ltmc::SequenceDecoder decoder(source);
+      if (!decoder.open()) throw std::runtime_error(decoded_input + ": " + decoder.error());
+      if (decoder.header().vertex_count != original.vertex_count || decoder.header().frame_count != frames)
+        throw std::runtime_error(decoded_input + ": vertex or frame count differs from " + original_input);
+      std::vector<float> xyz;
+      for (uint32_t t = 0; t < frames; ++t) {
+        if (decoder.next_frame(xyz) != ltmc::SequenceDecoder::Status::kFrame)
+          throw std::runtime_error(decoded_input + ": " + decoder.error());
+        if (!original_frames(t, a, error)) throw std::runtime_error(error);
+        b.assign(xyz.begin(), xyz.end());
+        errors.add_frame(a, b);
+      }
+    } else {
+      ltmc::app::MeshSequence decoded = ltmc::app::open_mesh_sequence(decoded_input);
+      if (decoded.files.size() != frames || decoded.vertex_count != original.vertex_count)
+        throw std::runtime_error(decoded_input + ": frame or vertex count differs from " + original_input);
+      for (uint32_t t = 0; t < frames; ++t) {
+        if (!original_frames(t, a, error)) throw std::runtime_error(error);
+        b = ltmc::meshio::read_mesh(decoded.files[t]).positions;
+        if (b.size() != a.size()) throw std::runtime_error(decoded.files[t] + ": vertex count differs");
+        errors.add_frame(a, b);
+      }
+    }
+    ltmc::app::ErrorSummary s = errors.summary();
+    if (json)
+      std::printf(
+          "{\"frames\": %u, \"kg_percent\": %.6g, \"eq12_mean\": %.6g, \"eq12_max\": %.6g, \"max_vertex_error\": %.6g, "
+          "\"normal_error_deg\": %.6g, \"finite\": %s}\n",
+          s.frames, s.kg_percent, s.eq12_mean, s.eq12_max, s.max_vertex_error, s.normal_error_deg,
+          s.finite ? "true" : "false");
+    else
+      std::printf(
+          "frames %u\nKG error %.4f %%\nEq. 12 mean %.4f, max %.4f\nlargest vertex error %.4f mean edges\n"
+          "normal error %.3f deg\n%s",
+          s.frames, s.kg_percent, s.eq12_mean, s.eq12_max, s.max_vertex_error, s.normal_error_deg,
+          s.finite ? "" : "NON-FINITE coordinates in the decoded frames\n");
+    return s.finite ? 0 : 1;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "ltmc-eval: %s\n", e.what());
+    return 1;
+  }
+}

@@ -1,0 +1,9 @@
+add_library(ltmc_meshio STATIC
+  mesh_file.cpp
+  mesh_file.h
+  frame_list.cpp
+  frame_list.h
+)
+target_include_directories(ltmc_meshio PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_features(ltmc_meshio PUBLIC cxx_std_17)
+set_target_properties(ltmc_meshio PROPERTIES CXX_EXTENSIONS OFF)

@@ -1,0 +1,53 @@
+// Triangle mesh files: reading OBJ / PLY frames and writing decoded frames.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace ltmc::meshio {
+
+// Thrown for every read/write failure. what() is one line that starts with the file path,
+// e.g. "frames/3.obj: line 17: face index 9000 is past the 2904 vertices".
+struct MeshFileError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+struct MeshData {
+  std::vector<double> positions;  // 3 per vertex, x y z
+  std::vector<uint32_t> faces;    // 3 per triangle, 0-based vertex indices
+  size_t vertex_count() const { return positions.size() / 3; }
+  size_t face_count() const { return faces.size() / 3; }
+};
+
+// Reads an .obj or .ply file (format chosen by the extension, case-insensitive).
+// Safe on arbitrary bytes; throws MeshFileError for an unreadable file, malformed numbers,
+// NaN/Inf coordinates, face indices out of range (or 0 in OBJ), faces with fewer than 3 corners,
+// an unknown extension or a mesh without vertices.
+//
+// Polygons with n > 3 corners are triangulated as a fan: (v0,v1,v2), (v0,v2,v3), ... (v0,v[n-2],v[n-1]).
+// Degenerate triangles (repeated indices) are kept as they are.
+//
+// OBJ: only `v` and `f` lines are used. `v` uses the first three numbers (w / colours ignored);
+// `f` corners may be a, a/b, a//c or a/b/c, negative indices count back from the last vertex read.
+// Positive indices may refer to vertices defined later in the file. All other lines are ignored.
+// PLY: ascii, binary_little_endian, binary_big_endian. Element `vertex` needs scalar x, y, z
+// (any scalar type); element `face` (optional) needs an integer list `vertex_indices` or
+// `vertex_index`. Other properties and elements are skipped. Element counts are checked against
+// the file size before anything is allocated.
+MeshData read_mesh(const std::string& path);
+
+// Write one frame: `xyz` holds 3 floats per vertex, `faces` 3 0-based indices per triangle.
+// OBJ: "v x y z" (%.9g, so float values round-trip exactly), then "f a b c" 1-based.
+// PLY: binary_little_endian, float x y z, face list uchar/int vertex_indices.
+// Writes `path` directly (no temporary file). Throws MeshFileError on any I/O failure, on a face
+// list whose length is not a multiple of 3 or whose indices are out of range, and on NaN/Inf
+// coordinates (read_mesh would reject the file).
+void write_obj(const std::string& path, const float* xyz, size_t vertex_count,
+               const std::vector<uint32_t>& faces);
+void write_ply(const std::string& path, const float* xyz, size_t vertex_count,
+               const std::vector<uint32_t>& faces);
+
+}  // namespace ltmc::meshio

@@ -1,0 +1,186 @@
+#include "codec/decoder.h"
+
+#include <Eigen/Dense>
+#include <cmath>
+
+#include "codec/frame_prediction.h"
+#include "codec/key_frame_coding.h"
+#include "codec/local_frame.h"
+#include "codec/reconstruction.h"
+#include "format/chunk_reader.h"
+#include "format/connectivity_chunk.h"
+#include "format/container.h"
+#include "format/intermediate_frame_chunk.h"
+#include "format/key_frame_chunk.h"
+
+namespace ltmc {
+
+struct SequenceDecoder::State {
+  State(ByteSource& source, const format::DecodeLimits& l) : limits(l), reader(source, l.max_chunk_size) {}
+
+  format::DecodeLimits limits;
+  format::ChunkReader reader;
+  format::SequenceHeader header;
+  std::vector<uint32_t> faces;
+  std::string error;
+  uint32_t next_index = 0;
+  bool opened = false, finished = false, failed = false;
+
+  // The current GOP.
+  bool have_key_frame = false;
+  std::vector<uint32_t> vertex_map;
+  std::vector<uint32_t> anchors;
+  ReconstructionSystem system;
+  std::vector<uint32_t> labels;
+  std::vector<int64_t> matrices;  // quantised, 9 per cluster
+  AnchorTrack track;
+
+  bool fail(const std::string& message) {
+    if (error.empty()) error = message;
+    failed = true;
+    return false;
+  }
+  std::string where(const format::Chunk& chunk) const {
+    return "frame " + std::to_string(next_index) + " (" + format::chunk_name(chunk.type) + " chunk at byte " +
+           std::to_string(chunk.offset) + "): ";
+  }
+
+  bool decode_key_frame_chunk(const format::Chunk& chunk, std::vector<float>& xyz);
+  bool decode_intermediate_chunk(const format::Chunk& chunk, std::vector<float>& xyz);
+};
+
+SequenceDecoder::SequenceDecoder(ByteSource& source, const format::DecodeLimits& limits)
+    : state_(std::make_unique<State>(source, limits)) {}
+SequenceDecoder::~SequenceDecoder() = default;
+
+const format::SequenceHeader& SequenceDecoder::header() const { return state_->header; }
+const std::vector<uint32_t>& SequenceDecoder::faces() const { return state_->faces; }
+uint32_t SequenceDecoder::frames_decoded() const { return state_->next_index; }
+const std::string& SequenceDecoder::error() const { return state_->error; }
+
+bool SequenceDecoder::open() {
+  State& s = *state_;
+  if (!s.reader.read_file_header()) return s.fail(s.reader.error());
+  format::Chunk chunk;
+  if (!s.reader.next(chunk)) return s.fail(s.reader.error().empty() ? "no sequence header" : s.reader.error());
+  if (chunk.type != format::kSequenceHeaderChunk) return s.fail("the first chunk is not the sequence header");
+  std::string error;
+  if (!format::parse(chunk.payload, s.limits, s.header, error)) return s.fail(error);
+  if (!s.reader.next(chunk)) return s.fail(s.reader.error().empty() ? "no connectivity chunk" : s.reader.error());
+  if (chunk.type != format::kConnectivityChunk) return s.fail("the second chunk is not the connectivity");
+  if (!format::parse_connectivity(chunk.payload, s.header.vertex_count, s.header.face_count, s.faces, error))
+    return s.fail(error);
+  s.opened = true;
+  return true;
+}
+
+static void to_float(const std::vector<double>& positions, std::vector<float>& xyz) {
+  xyz.resize(positions.size());
+  for (size_t i = 0; i < positions.size(); ++i) xyz[i] = float(positions[i]);
+}
+
+bool SequenceDecoder::State::decode_key_frame_chunk(const format::Chunk& chunk, std::vector<float>& xyz) {
+  format::KeyFrameChunk key;
+  std::string message;
+  if (!format::parse(chunk.payload, header, limits, key, message)) return fail(where(chunk) + message);
+  if (key.frame_index != next_index) return fail(where(chunk) + "frame index out of order");
+  if (key.has_vertex_map)
+    vertex_map = std::move(key.vertex_map);
+  else if (vertex_map.empty())
+    return fail(where(chunk) + "the first key frame has no vertex map");
+  std::vector<double> positions;
+  if (!decode_key_frame(key.draco_mesh.data(), key.draco_mesh.size(), vertex_map, key.loose_positions, positions,
+                        message))
+    return fail(where(chunk) + message);
+  std::vector<uint8_t> face_used(header.face_count, 1);
+  for (uint32_t j : key.skipped_faces) face_used[j] = 0;
+  anchors = std::move(key.anchors);
+  if (!system.build(positions, faces, face_used, anchors)) return fail(where(chunk) + system.error());
+  labels.assign(header.face_count, 0);
+  matrices.clear();
+  std::vector<int64_t> anchor_q;
+  for (uint32_t a : anchors)
+    for (int k = 0; k < 3; ++k) anchor_q.push_back(std::llround(positions[3 * a + k] / header.anchor_step));
+  track.start(std::move(anchor_q));
+  have_key_frame = true;
+  to_float(positions, xyz);
+  return true;
+}
+
+bool SequenceDecoder::State::decode_intermediate_chunk(const format::Chunk& chunk, std::vector<float>& xyz) {
+  if (!have_key_frame) return fail(where(chunk) + "intermediate frame before any key frame");
+  format::IntermediateFrameChunk frame;
+  std::string message;
+  if (!format::parse(chunk.payload, header, uint32_t(anchors.size()), frame, message))
+    return fail(where(chunk) + message);
+  if (frame.frame_index != next_index) return fail(where(chunk) + "frame index out of order");
+  const uint32_t k = frame.cluster_count;
+  for (size_t i = 0; i < frame.changed_faces.size(); ++i) labels[frame.changed_faces[i]] = frame.new_labels[i];
+  for (uint32_t label : labels)
+    if (label >= k) return fail(where(chunk) + "a face keeps a label past this frame's cluster count");
+  if (matrices.size() != size_t(k) * 9) matrices = quantised_identity(k, header.matrix_step_log2);
+  std::vector<Eigen::Matrix3d> clusters(k);
+  for (uint32_t c = 0; c < k; ++c) {
+    for (int i = 0; i < 9; ++i) matrices[9 * c + i] += frame.matrix_residuals[9 * c + i];
+    clusters[c] = dequantise_matrix(&matrices[9 * c], header.matrix_step_log2);
+  }
+  std::vector<int64_t> anchor_q(frame.anchor_residuals.size());
+  std::vector<double> anchor_positions(anchor_q.size());
+  for (size_t i = 0; i < anchor_q.size(); ++i) {
+    anchor_q[i] = track.predict(i) + frame.anchor_residuals[i];
+    anchor_positions[i] = double(anchor_q[i]) * header.anchor_step;
+  }
+  track.push(std::move(anchor_q));
+  std::vector<double> positions;
+  if (!system.solve(labels, clusters, anchor_positions, positions)) return fail(where(chunk) + system.error());
+  to_float(positions, xyz);
+  return true;
+}
+
+SequenceDecoder::Status SequenceDecoder::next_frame(std::vector<float>& xyz) {
+  State& s = *state_;
+  if (s.failed) return Status::kError;
+  if (s.finished) return Status::kEnd;
+  if (!s.opened && !open()) return Status::kError;
+  format::Chunk chunk;
+  while (true) {
+    if (!s.reader.next(chunk)) {
+      if (s.reader.error().empty())
+        s.fail("the stream ends after frame " + std::to_string(s.next_index) + " without its final chunk");
+      else
+        s.fail(s.reader.error());
+      return Status::kError;
+    }
+    if (chunk.type == format::kKeyFrameChunk) {
+      if (!s.decode_key_frame_chunk(chunk, xyz)) return Status::kError;
+      ++s.next_index;
+      return Status::kFrame;
+    }
+    if (chunk.type == format::kIntermediateFrameChunk) {
+      if (!s.decode_intermediate_chunk(chunk, xyz)) return Status::kError;
+      ++s.next_index;
+      return Status::kFrame;
+    }
+    if (chunk.type == format::kFinalChunk) {
+      uint32_t count = 0;
+      if (!format::parse_final(chunk.payload, count) || count != s.header.frame_count ||
+          s.next_index != s.header.frame_count) {
+        s.fail(s.where(chunk) + "the final chunk's frame count does not match the frames in the file");
+        return Status::kError;
+      }
+      if (!s.reader.at_end()) {
+        s.fail("bytes after the final chunk");
+        return Status::kError;
+      }
+      s.finished = true;
+      return Status::kEnd;
+    }
+    if (format::is_critical(chunk.type)) {
+      s.fail("unknown critical chunk " + format::chunk_name(chunk.type) + " at byte " + std::to_string(chunk.offset));
+      return Status::kError;
+    }
+    // An unknown ancillary chunk: skip it.
+  }
+}
+
+}  // namespace ltmc

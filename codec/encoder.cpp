@@ -1,0 +1,253 @@
+#include "codec/encoder.h"
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+
+#include "bitstream/byte_writer.h"
+#include "codec/anchors.h"
+#include "codec/frame_prediction.h"
+#include "codec/key_frame_coding.h"
+#include "codec/kmeans.h"
+#include "codec/local_frame.h"
+#include "codec/reconstruction.h"
+#include "format/connectivity_chunk.h"
+#include "format/container.h"
+#include "format/intermediate_frame_chunk.h"
+#include "format/key_frame_chunk.h"
+#include "format/sequence_header.h"
+
+namespace ltmc {
+namespace {
+
+constexpr uint64_t kKMeansSeed = 0x4C544D43u;  // "LTMC"
+
+double bounding_box_diagonal(const std::vector<double>& p) {
+  double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
+  for (size_t i = 0; i + 2 < p.size(); i += 3)
+    for (int k = 0; k < 3; ++k) lo[k] = std::min(lo[k], p[i + k]), hi[k] = std::max(hi[k], p[i + k]);
+  double d = 0;
+  for (int k = 0; k < 3; ++k) d += (hi[k] - lo[k]) * (hi[k] - lo[k]);
+  return std::sqrt(d);
+}
+
+std::vector<int64_t> quantise_anchors(const std::vector<double>& positions, const std::vector<uint32_t>& anchors,
+                                      double step) {
+  std::vector<int64_t> q;
+  q.reserve(anchors.size() * 3);
+  for (uint32_t a : anchors)
+    for (int k = 0; k < 3; ++k) q.push_back(std::llround(positions[3 * a + k] / step));
+  return q;
+}
+
+bool fits_int32(int64_t v) { return v >= INT32_MIN && v <= INT32_MAX; }
+
+// Everything the encoder keeps about the GOP's key frame.
+struct KeyFrameState {
+  std::vector<double> decoded;
+  std::vector<uint8_t> face_used;
+  std::vector<Eigen::Matrix3d> frame_inverse;  // V⁻¹ per used face
+  std::vector<uint32_t> anchors;
+};
+
+}  // namespace
+
+bool encode_sequence(const EncoderOptions& options, const std::vector<uint32_t>& faces, uint32_t vertex_count,
+                     uint32_t frame_count, const FrameSource& source, std::vector<uint8_t>& out, PartSizes& sizes,
+                     std::string& error, const ProgressCallback& progress) {
+  sizes = PartSizes{};
+  const uint32_t face_count = uint32_t(faces.size() / 3);
+  if (frame_count == 0 || vertex_count == 0 || face_count == 0) return error = "nothing to encode", false;
+  if (options.gop_length == 0 || options.clusters == 0) return error = "GOP length and clusters must be positive", false;
+  if (options.key_frame_qp < 1 || options.key_frame_qp > 30) return error = "key-frame qp must be in 1..30", false;
+
+  std::vector<double> frame;
+  auto read_frame = [&](uint32_t index) {
+    if (!source(index, frame, error)) return false;
+    if (frame.size() != size_t(vertex_count) * 3) {
+      error = "frame " + std::to_string(index) + " has " + std::to_string(frame.size() / 3) + " vertices, not " +
+              std::to_string(vertex_count);
+      return false;
+    }
+    for (double v : frame)
+      if (!std::isfinite(v)) return error = "frame " + std::to_string(index) + " has a coordinate that is not finite", false;
+    return true;
+  };
+  if (!read_frame(0)) return false;
+
+  format::SequenceHeader header;
+  header.vertex_count = vertex_count;
+  header.face_count = face_count;
+  header.frame_count = frame_count;
+  header.frames_per_second = options.frames_per_second;
+  header.gop_length = options.gop_length;
+  header.max_clusters = options.clusters;
+  header.key_frame_qp = uint8_t(options.key_frame_qp);
+  header.matrix_step_log2 = uint8_t(options.matrix_step_log2);
+  header.anchor_step = std::ldexp(std::max(bounding_box_diagonal(frame), 1e-9), -options.anchor_step_log2);
+
+  ByteWriter file;
+  format::write_file_header(file);
+  auto add_chunk = [&](uint32_t type, const std::vector<uint8_t>& payload) {
+    format::write_chunk(file, type, payload);
+    sizes.container += format::kChunkOverhead;
+  };
+  sizes.container += format::kFileHeaderSize;
+  std::vector<uint8_t> payload = format::serialize(header);
+  sizes.container += payload.size();
+  add_chunk(format::kSequenceHeaderChunk, payload);
+  payload = format::serialize_connectivity(faces);
+  sizes.connectivity += payload.size();
+  add_chunk(format::kConnectivityChunk, payload);
+
+  std::vector<uint32_t> previous_map;
+  const double step = header.anchor_step;
+  const int matrix_bits = options.matrix_step_log2;
+  for (uint32_t key = 0; key < frame_count; key += options.gop_length) {
+    if (key > 0 && !read_frame(key)) return false;
+    // Key frame: Draco, then everything the solver needs from what the decoder will see.
+    CodedKeyFrame coded;
+    if (!encode_key_frame(frame, faces, options.key_frame_qp, coded, error))
+      return error = "frame " + std::to_string(key) + ": " + error, false;
+    KeyFrameState state;
+    state.decoded = std::move(coded.decoded);
+    state.face_used.assign(face_count, 0);
+    format::KeyFrameChunk chunk;
+    chunk.frame_index = key;
+    for (uint32_t j = 0; j < face_count; ++j) {
+      const uint32_t* f = &faces[3 * j];
+      const double* p = state.decoded.data();
+      if (frame_is_usable(p + 3 * f[0], p + 3 * f[1], p + 3 * f[2])) {
+        state.face_used[j] = 1;
+      } else {
+        chunk.skipped_faces.push_back(j);
+      }
+    }
+    state.anchors = choose_anchors(state.decoded, faces, state.face_used, options.extra_anchors);
+    for (uint32_t j = 0; j < face_count; ++j) {
+      const uint32_t* f = &faces[3 * j];
+      const double* p = state.decoded.data();
+      Eigen::Matrix3d inverse = Eigen::Matrix3d::Identity();
+      if (state.face_used[j]) inverse = local_frame(p + 3 * f[0], p + 3 * f[1], p + 3 * f[2]).inverse();
+      state.frame_inverse.push_back(inverse);
+    }
+    // The decoder must be able to build its system from this key frame; check it here.
+    ReconstructionSystem system;
+    if (!system.build(state.decoded, faces, state.face_used, state.anchors))
+      return error = "frame " + std::to_string(key) + ": " + system.error(), false;
+
+    chunk.draco_mesh = std::move(coded.draco_mesh);
+    chunk.has_vertex_map = coded.vertex_map != previous_map;
+    if (chunk.has_vertex_map) chunk.vertex_map = coded.vertex_map;
+    previous_map = coded.vertex_map;
+    chunk.loose_positions = std::move(coded.loose_positions);
+    chunk.anchors = state.anchors;
+    format::KeyFrameLayout key_layout;
+    payload = format::serialize(chunk, &key_layout);
+    sizes.key_frames += key_layout.geometry_bytes;
+    sizes.anchors += key_layout.anchor_bytes;
+    sizes.container += key_layout.header_bytes;
+    add_chunk(format::kKeyFrameChunk, payload);
+    if (progress) progress(key + 1);
+
+    // Intermediate frames of this GOP.
+    std::vector<uint32_t> labels(face_count, 0);
+    std::vector<Point9> centroids;
+    std::vector<int64_t> previous_matrices;
+    AnchorTrack track;
+    track.start(quantise_anchors(state.decoded, state.anchors, step));
+    const uint32_t gop_end = uint32_t(std::min<uint64_t>(uint64_t(key) + options.gop_length, frame_count));
+    std::vector<uint32_t> used;
+    for (uint32_t j = 0; j < face_count; ++j)
+      if (state.face_used[j]) used.push_back(j);
+
+    for (uint32_t t = key + 1; t < gop_end; ++t) {
+      if (!read_frame(t)) return false;
+      // Each used face's transform from the decoded key frame to this frame (Eq. 4).
+      std::vector<Point9> points(used.size());
+      std::vector<Eigen::Matrix3d> target_frames(used.size());
+      for (size_t u = 0; u < used.size(); ++u) {
+        const uint32_t* f = &faces[3 * used[u]];
+        target_frames[u] = local_frame(&frame[3 * f[0]], &frame[3 * f[1]], &frame[3 * f[2]]);
+        Eigen::Matrix3d q = target_frames[u] * state.frame_inverse[used[u]];
+        for (int r = 0; r < 3; ++r)
+          for (int c = 0; c < 3; ++c) points[u][3 * r + c] = q(r, c);
+      }
+      KMeansResult clusters = kmeans(points, options.clusters, centroids.empty() ? nullptr : &centroids,
+                                     options.kmeans_iterations, kKMeansSeed + t);
+      const uint32_t k = uint32_t(std::max<size_t>(clusters.centroids.size(), 1));
+      centroids = clusters.centroids;
+      if (previous_matrices.size() != size_t(k) * 9) previous_matrices = quantised_identity(k, matrix_bits);
+
+      // One matrix per cluster, the least-squares fit over its faces (Eq. 10).
+      std::vector<Eigen::Matrix3d> cross(k, Eigen::Matrix3d::Zero()), gram(k, Eigen::Matrix3d::Zero());
+      for (size_t u = 0; u < used.size(); ++u) {
+        uint32_t c = clusters.labels[u];
+        Eigen::Matrix3d v = state.frame_inverse[used[u]].inverse();
+        cross[c] += target_frames[u] * v.transpose();
+        gram[c] += v * v.transpose();
+      }
+      format::IntermediateFrameChunk intermediate;
+      intermediate.frame_index = t;
+      intermediate.cluster_count = k;
+      std::vector<int64_t> quantised(size_t(k) * 9);
+      for (uint32_t c = 0; c < k; ++c) {
+        Eigen::Matrix3d m;
+        Eigen::FullPivLU<Eigen::Matrix3d> lu(gram[c]);
+        if (lu.isInvertible() && c < clusters.centroids.size()) {
+          m = cross[c] * lu.inverse();
+        } else {
+          m = Eigen::Matrix3d::Identity();
+          if (c < clusters.centroids.size())
+            for (int i = 0; i < 9; ++i) m(i / 3, i % 3) = clusters.centroids[c][i];
+        }
+        for (int i = 0; i < 9; ++i) {
+          double scaled = std::ldexp(m(i / 3, i % 3), matrix_bits);
+          if (!std::isfinite(scaled) || std::fabs(scaled) > 1e9)
+            return error = "frame " + std::to_string(t) + ": a cluster matrix is out of range", false;
+          quantised[9 * c + i] = std::llround(scaled);
+          intermediate.matrix_residuals.push_back(int32_t(quantised[9 * c + i] - previous_matrices[9 * c + i]));
+        }
+      }
+      previous_matrices = quantised;
+      if (getenv("LTMC_DEBUG")) { double sa=0; for (int32_t v: intermediate.matrix_residuals) sa+=std::abs(v); fprintf(stderr, "t=%u mean|res|=%.1f changed=%zu\n", t, sa/intermediate.matrix_residuals.size(), intermediate.changed_faces.size()); }
+
+      for (size_t u = 0; u < used.size(); ++u) {
+        uint32_t j = used[u];
+        if (clusters.labels[u] != labels[j]) {
+          intermediate.changed_faces.push_back(j);
+          intermediate.new_labels.push_back(clusters.labels[u]);
+          labels[j] = clusters.labels[u];
+        }
+      }
+      intermediate.has_label_changes = !intermediate.changed_faces.empty();
+
+      std::vector<int64_t> anchor_q = quantise_anchors(frame, state.anchors, step);
+      for (size_t i = 0; i < anchor_q.size(); ++i) {
+        int64_t residual = anchor_q[i] - track.predict(i);
+        if (!fits_int32(residual))
+          return error = "frame " + std::to_string(t) + ": an anchor moved too far to code", false;
+        intermediate.anchor_residuals.push_back(int32_t(residual));
+      }
+      track.push(std::move(anchor_q));
+
+      format::IntermediateFrameLayout layout;
+      payload = format::serialize(intermediate, face_count, &layout);
+      sizes.labels += layout.label_bytes;
+      sizes.matrices += layout.matrix_bytes;
+      sizes.anchors += layout.anchor_bytes;
+      sizes.container += layout.header_bytes;
+      add_chunk(format::kIntermediateFrameChunk, payload);
+      if (progress) progress(t + 1);
+    }
+  }
+  payload = format::serialize_final(frame_count);
+  sizes.container += payload.size();
+  add_chunk(format::kFinalChunk, payload);
+  out = file.take();
+  return true;
+}
+
+}  // namespace ltmc

@@ -1,0 +1,42 @@
+#pragma once
+// The LTMC encoder: a sequence of frames with one connectivity in, one .ltmc byte stream out.
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace ltmc {
+
+struct EncoderOptions {
+  uint32_t gop_length = 60;      // a key frame every gop_length frames, the first frame being one
+  uint32_t clusters = 256;       // k-means clusters per intermediate frame
+  int key_frame_qp = 14;         // Draco position quantisation bits for key frames
+  uint32_t extra_anchors = 16;   // anchors spread by farthest-point sampling beyond the required ones
+  int matrix_step_log2 = 10;     // cluster matrices are quantised to steps of 2^-10
+  int anchor_step_log2 = 16;     // anchors to steps of (first frame's bounding-box diagonal) · 2^-16
+  int kmeans_iterations = 20;
+  float frames_per_second = 30;
+};
+
+// Bytes of the file taken by each part. Their sum is the file size.
+struct PartSizes {
+  uint64_t key_frames = 0;    // Draco meshes, vertex maps, skipped-face lists
+  uint64_t connectivity = 0;  // the input's face list, once
+  uint64_t labels = 0;
+  uint64_t matrices = 0;
+  uint64_t anchors = 0;       // anchor indices in key frames, anchor positions in intermediate frames
+  uint64_t container = 0;     // file header, chunk headers and CRCs, sequence header, frame fields, final chunk
+  uint64_t total() const { return key_frames + connectivity + labels + matrices + anchors + container; }
+};
+
+// Fills `positions` (3 per vertex, input order) with frame `index`; false with `error` on failure.
+using FrameSource = std::function<bool(uint32_t index, std::vector<double>& positions, std::string& error)>;
+using ProgressCallback = std::function<void(uint32_t frames_done)>;
+
+// Encodes frames 0..frame_count-1 read from `source`, one at a time. Deterministic: the same frames
+// and options give the same bytes. False with `error` naming the frame at fault.
+bool encode_sequence(const EncoderOptions& options, const std::vector<uint32_t>& faces, uint32_t vertex_count,
+                     uint32_t frame_count, const FrameSource& source, std::vector<uint8_t>& out, PartSizes& sizes,
+                     std::string& error, const ProgressCallback& progress = {});
+
+}  // namespace ltmc

@@ -1,0 +1,40 @@
+#pragma once
+// Integer prediction shared by encoder and decoder, so both sides form exactly the same values:
+// cluster matrices against the previous frame's (identity at a GOP's start), anchors by constant
+// velocity from the two previous frames.
+#include <Eigen/Dense>
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
+namespace ltmc {
+
+inline std::vector<int64_t> quantised_identity(uint32_t clusters, int step_log2) {
+  std::vector<int64_t> q(size_t(clusters) * 9, 0);
+  for (uint32_t k = 0; k < clusters; ++k) q[9 * k] = q[9 * k + 4] = q[9 * k + 8] = int64_t(1) << step_log2;
+  return q;
+}
+
+inline Eigen::Matrix3d dequantise_matrix(const int64_t* q, int step_log2) {
+  Eigen::Matrix3d m;
+  double step = std::ldexp(1.0, -step_log2);
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) m(r, c) = double(q[3 * r + c]) * step;
+  return m;
+}
+
+// Anchor history: the two previous frames' quantised anchor coordinates.
+struct AnchorTrack {
+  std::vector<int64_t> previous, before_previous;
+  void start(std::vector<int64_t> key) {
+    previous = key;
+    before_previous = std::move(key);
+  }
+  int64_t predict(size_t i) const { return 2 * previous[i] - before_previous[i]; }
+  void push(std::vector<int64_t> current) {
+    before_previous = std::move(previous);
+    previous = std::move(current);
+  }
+};
+
+}  // namespace ltmc

@@ -1,0 +1,139 @@
+#include "codec/reconstruction.h"
+
+#include <numeric>
+
+#include "codec/local_frame.h"
+
+namespace ltmc {
+namespace {
+
+// Tⱼ = Xⱼ C Vⱼ⁻¹ where Xⱼ = [x1 x2 x3 x4]: C turns corners into the edge vectors of the frame.
+Eigen::Matrix<double, 4, 3> corner_to_edge() {
+  Eigen::Matrix<double, 4, 3> c;
+  c << -1, -1, -1, 1, 0, 0, 0, 1, 0, 0, 0, 1;
+  return c;
+}
+
+uint32_t find_root(std::vector<uint32_t>& parent, uint32_t v) {
+  while (parent[v] != v) v = parent[v] = parent[parent[v]];
+  return v;
+}
+
+}  // namespace
+
+bool ReconstructionSystem::build(const std::vector<double>& key, const std::vector<uint32_t>& faces,
+                                 const std::vector<uint8_t>& face_used, const std::vector<uint32_t>& anchors) {
+  vertex_count_ = uint32_t(key.size() / 3);
+  faces_ = faces;
+  anchors_ = anchors;
+  used_faces_.clear();
+  rhs_maps_.clear();
+  const size_t face_count = faces.size() / 3;
+
+  free_index_.assign(vertex_count_, 0);
+  for (uint32_t a : anchors) free_index_[a] = -1;
+  free_count_ = 0;
+  for (auto& index : free_index_)
+    if (index == 0) index = int32_t(free_count_++);
+
+  // Coverage and components, to fail clearly instead of handing CHOLMOD a singular matrix.
+  std::vector<uint8_t> covered(vertex_count_, 0);
+  std::vector<uint32_t> parent(vertex_count_);
+  std::iota(parent.begin(), parent.end(), 0u);
+
+  const Eigen::Matrix<double, 4, 3> c = corner_to_edge();
+  std::vector<MatrixEntry> lower, coupling;
+  lower.reserve(face_count * 6);
+  for (size_t j = 0; j < face_count; ++j) {
+    if (!face_used[j]) continue;
+    const uint32_t* f = &faces[3 * j];
+    Eigen::Matrix3d v = local_frame(&key[3 * f[0]], &key[3 * f[1]], &key[3 * f[2]]);
+    Eigen::Matrix<double, 4, 3> d = c * v.inverse();
+    Eigen::Matrix4d m = d * d.transpose();
+    double pivot = m(3, 3);
+    if (!d.allFinite() || !(pivot > 0)) return fail("face " + std::to_string(j) + " is degenerate in the key frame");
+    Eigen::Vector3d b = m.block<3, 1>(0, 3);
+    Eigen::Matrix3d schur = m.block<3, 3>(0, 0) - b * b.transpose() / pivot;
+    rhs_maps_.push_back(d.topRows<3>() - b * d.row(3) / pivot);
+    used_faces_.push_back(uint32_t(j));
+    for (int r = 0; r < 3; ++r) {
+      covered[f[r]] = 1;
+      parent[find_root(parent, f[r])] = find_root(parent, f[0]);
+      int32_t row = free_index_[f[r]];
+      if (row < 0) continue;
+      for (int s = 0; s < 3; ++s) {
+        int32_t col = free_index_[f[s]];
+        if (col >= 0 && col <= row) lower.push_back({uint32_t(row), uint32_t(col), schur(r, s)});
+        if (col < 0) coupling.push_back({uint32_t(row), f[s], schur(r, s)});
+      }
+    }
+  }
+  std::vector<uint8_t> anchored(vertex_count_, 0);
+  for (uint32_t a : anchors) {
+    anchored[find_root(parent, a)] = 1;
+  }
+  for (uint32_t v = 0; v < vertex_count_; ++v) {
+    if (!covered[v] && free_index_[v] >= 0)
+      return fail("vertex " + std::to_string(v) + " is in no usable face and is not an anchor");
+    if (!anchored[find_root(parent, v)])
+      return fail("the part holding vertex " + std::to_string(v) + " has no anchor");
+  }
+  // Anchor couplings refer to anchors by slot so the solve can index anchor_positions directly.
+  std::vector<uint32_t> slot(vertex_count_, 0);
+  for (size_t k = 0; k < anchors.size(); ++k) slot[anchors[k]] = uint32_t(k);
+  for (auto& e : coupling) e.col = slot[e.col];
+  anchor_coupling_ = std::move(coupling);
+
+  solver_ = make_sparse_cholesky();
+  if (free_count_ > 0 && !solver_->factor(free_count_, lower)) return fail(solver_->error());
+  return true;
+}
+
+bool ReconstructionSystem::solve(const std::vector<uint32_t>& labels, const std::vector<Eigen::Matrix3d>& clusters,
+                                 const std::vector<double>& anchor_positions, std::vector<double>& positions) {
+  std::vector<const Eigen::Matrix3d*> targets(faces_.size() / 3, nullptr);
+  for (uint32_t j : used_faces_) {
+    if (labels[j] >= clusters.size()) return fail("label past the cluster count");
+    targets[j] = &clusters[labels[j]];
+  }
+  return solve_with(targets, anchor_positions, positions);
+}
+
+bool ReconstructionSystem::solve_per_face(const std::vector<Eigen::Matrix3d>& face_matrices,
+                                          const std::vector<double>& anchor_positions, std::vector<double>& positions) {
+  std::vector<const Eigen::Matrix3d*> targets(face_matrices.size());
+  for (size_t j = 0; j < face_matrices.size(); ++j) targets[j] = &face_matrices[j];
+  return solve_with(targets, anchor_positions, positions);
+}
+
+bool ReconstructionSystem::solve_with(const std::vector<const Eigen::Matrix3d*>& targets,
+                                      const std::vector<double>& anchor_positions, std::vector<double>& positions) {
+  const size_t n = free_count_;
+  std::vector<double> rhs(n * 3, 0.0);  // column-major: all x, then all y, then all z
+  for (size_t u = 0; u < used_faces_.size(); ++u) {
+    uint32_t j = used_faces_[u];
+    Eigen::Matrix3d local = rhs_maps_[u] * targets[j]->transpose();  // row: corner, column: coordinate
+    for (int r = 0; r < 3; ++r) {
+      int32_t row = free_index_[faces_[3 * j + r]];
+      if (row < 0) continue;
+      for (int k = 0; k < 3; ++k) rhs[k * n + row] += local(r, k);
+    }
+  }
+  for (const auto& e : anchor_coupling_)
+    for (int k = 0; k < 3; ++k) rhs[k * n + e.row] -= e.value * anchor_positions[3 * e.col + k];
+  if (n > 0 && !solver_->solve(rhs, 3)) return fail(solver_->error());
+
+  positions.assign(size_t(vertex_count_) * 3, 0.0);
+  for (uint32_t v = 0; v < vertex_count_; ++v) {
+    int32_t row = free_index_[v];
+    if (row < 0) continue;
+    for (int k = 0; k < 3; ++k) positions[3 * v + k] = rhs[k * n + row];
+  }
+  for (size_t a = 0; a < anchors_.size(); ++a)
+    for (int k = 0; k < 3; ++k) positions[3 * anchors_[a] + k] = anchor_positions[3 * a + k];
+  for (double p : positions)
+    if (!std::isfinite(p)) return fail("the reconstruction is not finite");
+  return true;
+}
+
+}  // namespace ltmc

@@ -1,0 +1,10 @@
+# The .ltmc container: file header, typed chunks and their fields. No geometry maths.
+add_library(ltmc_format STATIC
+  container.cpp
+  chunk_reader.cpp
+  sequence_header.cpp
+  connectivity_chunk.cpp
+  key_frame_chunk.cpp
+  intermediate_frame_chunk.cpp)
+target_include_directories(ltmc_format PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
+target_link_libraries(ltmc_format PUBLIC ltmc_bitstream)

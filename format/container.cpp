@@ -1,0 +1,57 @@
+#include "format/container.h"
+
+#include <cstdio>
+
+#include "bitstream/crc32c.h"
+
+namespace ltmc::format {
+
+std::string chunk_name(uint32_t type) {
+  std::string name;
+  for (int i = 0; i < 4; ++i) {
+    char c = static_cast<char>((type >> (8 * i)) & 0xFF);
+    if (c < 0x20 || c > 0x7E) {
+      char hex[16];
+      std::snprintf(hex, sizeof hex, "0x%08X", type);
+      return hex;
+    }
+    name += c;
+  }
+  return name;
+}
+
+void write_file_header(ByteWriter& out) {
+  out.bytes(kMagic, sizeof kMagic);
+  out.u16(kVersionMajor);
+  out.u16(kVersionMinor);
+}
+
+void write_chunk(ByteWriter& out, uint32_t type, const std::vector<uint8_t>& payload) {
+  ByteWriter head;
+  head.u32(type);
+  head.u32(static_cast<uint32_t>(payload.size()));
+  uint32_t crc = crc32c(0, head.data().data(), head.size());
+  crc = crc32c(crc, payload.data(), payload.size());
+  out.bytes(head.data());
+  out.bytes(payload);
+  out.u32(crc);
+}
+
+}  // namespace ltmc::format
+
+namespace ltmc::format {
+
+std::vector<uint8_t> serialize_final(uint32_t frame_count) {
+  ByteWriter w;
+  w.u32(frame_count);
+  return w.take();
+}
+
+bool parse_final(const std::vector<uint8_t>& payload, uint32_t& frame_count) {
+  if (payload.size() != 4) return false;
+  frame_count = uint32_t(payload[0]) | uint32_t(payload[1]) << 8 | uint32_t(payload[2]) << 16 |
+                uint32_t(payload[3]) << 24;
+  return true;
+}
+
+}  // namespace ltmc::format

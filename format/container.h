@@ -1,0 +1,46 @@
+#pragma once
+// The outer layer of an .ltmc file (spec/ltmc-format.md §2–3): a 12-byte file header, then chunks
+// of the form  type:u32  length:u32  payload[length]  crc32c:u32  until the final chunk.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "bitstream/byte_writer.h"
+
+namespace ltmc::format {
+
+constexpr uint8_t kMagic[8] = {0x89, 'L', 'T', 'M', 'C', '\r', '\n', 0x1A};
+constexpr uint16_t kVersionMajor = 1;
+constexpr uint16_t kVersionMinor = 0;
+constexpr size_t kFileHeaderSize = 12;
+constexpr size_t kChunkOverhead = 12;  // type, length, CRC
+
+// Four-character chunk types, stored as the little-endian u32 of their ASCII bytes. An upper-case
+// first letter marks a chunk a decoder must understand (critical); lower-case ones may be skipped.
+constexpr uint32_t fourcc(char a, char b, char c, char d) {
+  return static_cast<uint32_t>(static_cast<uint8_t>(a)) | static_cast<uint32_t>(static_cast<uint8_t>(b)) << 8 |
+         static_cast<uint32_t>(static_cast<uint8_t>(c)) << 16 | static_cast<uint32_t>(static_cast<uint8_t>(d)) << 24;
+}
+constexpr uint32_t kSequenceHeaderChunk = fourcc('S', 'E', 'Q', 'H');
+constexpr uint32_t kConnectivityChunk = fourcc('C', 'O', 'N', 'N');
+constexpr uint32_t kKeyFrameChunk = fourcc('K', 'E', 'Y', 'F');
+constexpr uint32_t kIntermediateFrameChunk = fourcc('I', 'N', 'T', 'F');
+constexpr uint32_t kFinalChunk = fourcc('F', 'E', 'N', 'D');
+
+inline bool is_critical(uint32_t type) {
+  char first = static_cast<char>(type & 0xFF);
+  return first >= 'A' && first <= 'Z';
+}
+std::string chunk_name(uint32_t type);  // "KEYF", or hex for unprintable bytes
+
+void write_file_header(ByteWriter& out);
+void write_chunk(ByteWriter& out, uint32_t type, const std::vector<uint8_t>& payload);
+
+}  // namespace ltmc::format
+
+namespace ltmc::format {
+// FEND: the last chunk. Its payload is the number of frames the file holds (u32), which must
+// equal the sequence header's frame count; nothing may follow it.
+std::vector<uint8_t> serialize_final(uint32_t frame_count);
+bool parse_final(const std::vector<uint8_t>& payload, uint32_t& frame_count);
+}  // namespace ltmc::format

@@ -1,0 +1,119 @@
+#include "format/key_frame_chunk.h"
+
+#include <cmath>
+
+#include "bitstream/byte_reader.h"
+#include "bitstream/byte_writer.h"
+#include "bitstream/zstd_block.h"
+
+namespace ltmc::format {
+namespace {
+
+// Ascending indices as gaps: first value, then differences minus one.
+void write_ascending(ByteWriter& w, const std::vector<uint32_t>& values) {
+  w.varint(values.size());
+  uint64_t previous = 0;
+  for (size_t i = 0; i < values.size(); ++i) {
+    w.varint(i == 0 ? values[i] : values[i] - previous - 1);
+    previous = values[i];
+  }
+}
+
+bool read_ascending(ByteReader& r, uint64_t max_count, uint64_t bound, std::vector<uint32_t>& values,
+                    const char* what, std::string& error) {
+  uint64_t count = r.varint();
+  if (!r.ok() || count > max_count || count > r.remaining()) {
+    error = std::string("key frame: ") + what + " count is out of range";
+    return false;
+  }
+  values.resize(count);
+  uint64_t previous = 0;
+  for (uint64_t i = 0; i < count; ++i) {
+    uint64_t gap = r.varint();
+    uint64_t value = (i == 0) ? gap : previous + 1 + gap;
+    if (!r.ok() || gap >= bound || value >= bound) {
+      error = std::string("key frame: ") + what + " index out of range";
+      return false;
+    }
+    values[i] = static_cast<uint32_t>(value);
+    previous = value;
+  }
+  return true;
+}
+
+}  // namespace
+
+std::vector<uint8_t> serialize(const KeyFrameChunk& c, KeyFrameLayout* layout) {
+  ByteWriter w;
+  w.u32(c.frame_index);
+  w.u8(c.has_vertex_map ? 1 : 0);
+  size_t header_end = w.size();
+  w.varint(c.draco_mesh.size());
+  w.bytes(c.draco_mesh);
+  if (c.has_vertex_map) {
+    ByteWriter map;
+    for (uint32_t v : c.vertex_map) map.varint(v);
+    std::vector<uint8_t> block = zstd_compress_block(map.data(), 19);
+    w.varint(block.size());
+    w.bytes(block);
+  }
+  w.varint(c.loose_positions.size() / 3);
+  for (float p : c.loose_positions) w.f32(p);
+  write_ascending(w, c.skipped_faces);
+  size_t geometry_end = w.size();
+  write_ascending(w, c.anchors);
+  if (layout) {
+    layout->header_bytes = header_end;
+    layout->geometry_bytes = geometry_end - header_end;
+    layout->anchor_bytes = w.size() - geometry_end;
+  }
+  return w.take();
+}
+
+bool parse(const std::vector<uint8_t>& payload, const SequenceHeader& h, const DecodeLimits& limits, KeyFrameChunk& c,
+           std::string& error) {
+  ByteReader r(payload.data(), payload.size());
+  c.frame_index = r.u32();
+  uint8_t flags = r.u8();
+  if (!r.ok()) return error = "key frame chunk is cut short", false;
+  if (flags > 1) return error = "key frame: unknown flags", false;
+  if (c.frame_index >= h.frame_count) return error = "key frame: frame index past the frame count", false;
+  c.has_vertex_map = flags == 1;
+  uint64_t draco_size = r.varint();
+  if (!r.ok() || draco_size > r.remaining()) return error = "key frame: Draco mesh size past the chunk", false;
+  const uint8_t* draco = r.bytes(draco_size);
+  c.draco_mesh.assign(draco, draco + draco_size);
+  c.vertex_map.clear();
+  if (c.has_vertex_map) {
+    uint64_t block_size = r.varint();
+    if (!r.ok() || block_size > r.remaining()) return error = "key frame: vertex map size past the chunk", false;
+    const uint8_t* block = r.bytes(block_size);
+    std::vector<uint8_t> raw;
+    if (!zstd_decompress_block(block, block_size, size_t(h.vertex_count) * 5, raw, error))
+      return error = "key frame: vertex map: " + error, false;
+    ByteReader m(raw.data(), raw.size());
+    c.vertex_map.resize(h.vertex_count);
+    for (auto& v : c.vertex_map) {
+      uint64_t value = m.varint();
+      if (value > limits.max_vertices) return error = "key frame: vertex map entry out of range", false;
+      v = static_cast<uint32_t>(value);
+    }
+    if (!m.ok() || !m.at_end()) return error = "key frame: vertex map has the wrong length", false;
+  }
+  uint64_t loose = r.varint();
+  if (!r.ok() || loose > h.vertex_count || loose * 12 > r.remaining())
+    return error = "key frame: loose vertex count out of range", false;
+  c.loose_positions.resize(loose * 3);
+  for (float& p : c.loose_positions) {
+    p = r.f32();
+    if (!std::isfinite(p)) return error = "key frame: loose vertex position is not finite", false;
+  }
+  if (!read_ascending(r, h.face_count, h.face_count, c.skipped_faces, "skipped face", error)) return false;
+  if (!read_ascending(r, std::min(h.vertex_count, limits.max_anchors), h.vertex_count, c.anchors, "anchor", error))
+    return false;
+  if (!r.ok()) return error = "key frame chunk is cut short", false;
+  if (!r.at_end()) return error = "key frame chunk has bytes after its last field", false;
+  return true;
+}
+
+}  // namespace ltmc::format

@@ -1,0 +1,38 @@
+#pragma once
+// KEYF: a key frame. Its positions as a Draco mesh, the map from the input's vertex order to
+// Draco's point order, and what the decoder's solver needs that depends only on this frame:
+// the faces it must leave out and the anchor vertices.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "format/sequence_header.h"
+
+namespace ltmc::format {
+
+struct KeyFrameChunk {
+  uint32_t frame_index = 0;
+  std::vector<uint8_t> draco_mesh;
+  // False: the map is the previous key frame's (Draco's point order depends only on connectivity,
+  // so it rarely changes). The first key frame must carry one.
+  bool has_vertex_map = true;
+  std::vector<uint32_t> vertex_map;     // per input vertex: Draco point index + 1, or 0 if Draco dropped it
+  std::vector<float> loose_positions;   // x y z of each vertex mapped to 0, in vertex order
+  std::vector<uint32_t> skipped_faces;  // faces degenerate in this key frame, ascending
+  std::vector<uint32_t> anchors;        // anchor vertices, ascending
+};
+
+// Bytes of the payload taken by each part, for the encoder's breakdown.
+struct KeyFrameLayout {
+  size_t geometry_bytes = 0;  // Draco mesh, vertex map, loose positions, skipped faces
+  size_t anchor_bytes = 0;
+  size_t header_bytes = 0;    // frame index and flags
+};
+
+std::vector<uint8_t> serialize(const KeyFrameChunk& chunk, KeyFrameLayout* layout = nullptr);
+// Checks every count against the header and limits, every index against the vertex/face counts,
+// ascending order, and that positions are finite. Does not decode the Draco mesh.
+bool parse(const std::vector<uint8_t>& payload, const SequenceHeader& header, const DecodeLimits& limits,
+           KeyFrameChunk& chunk, std::string& error);
+
+}  // namespace ltmc::format

@@ -1,0 +1,35 @@
+#pragma once
+// SEQH: the first chunk. Counts and coding parameters that every later chunk is read against.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace ltmc::format {
+
+// Upper bounds a decoder enforces before allocating (spec §4, "Limits").
+struct DecodeLimits {
+  uint32_t max_vertices = 1u << 24;
+  uint32_t max_faces = 1u << 25;
+  uint32_t max_frames = 1u << 24;
+  uint32_t max_clusters = 1u << 16;
+  uint32_t max_anchors = 1u << 20;
+  uint32_t max_chunk_size = 1u << 30;
+};
+
+struct SequenceHeader {
+  uint32_t vertex_count = 0;
+  uint32_t face_count = 0;
+  uint32_t frame_count = 0;
+  float frames_per_second = 30.0f;
+  uint32_t gop_length = 0;        // key frame every gop_length frames (informative)
+  uint32_t max_clusters = 0;      // no intermediate frame uses more clusters than this
+  uint8_t key_frame_qp = 0;       // Draco position quantisation bits (informative)
+  uint8_t matrix_step_log2 = 0;   // matrix entries are integers times 2^-matrix_step_log2
+  double anchor_step = 0;         // anchor coordinates are integers times anchor_step
+};
+
+std::vector<uint8_t> serialize(const SequenceHeader& header);
+// False with `error` set if the payload is malformed or a count breaks a limit.
+bool parse(const std::vector<uint8_t>& payload, const DecodeLimits& limits, SequenceHeader& header, std::string& error);
+
+}  // namespace ltmc::format

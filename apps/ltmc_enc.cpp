@@ -28,11 +28,19 @@ int main(int argc, char** argv) {
   cli.add_option("--anchors", options.extra_anchors, "anchors spread over the mesh beyond the required ones")
       ->check(CLI::Range(0u, 4096u))
       ->capture_default_str();
+  cli.add_option("--matrix-bits", options.matrix_step_log2, "cluster matrices are quantised to steps of 2^-B")
+      ->check(CLI::Range(0, 24))
+      ->capture_default_str();
   cli.add_option("--fps", options.frames_per_second, "frame rate recorded in the file")
       ->check(CLI::Range(0.001, 1e6))
       ->capture_default_str();
+  std::string labels = "gop";
+  cli.add_option("--labels", labels, "gop: one clustering per GOP on each face's trajectory; frame: the paper's, every frame")
+      ->check(CLI::IsMember({"gop", "frame"}))
+      ->capture_default_str();
   cli.add_flag("-y,--overwrite", overwrite, "replace OUT if it exists");
   CLI11_PARSE(cli, argc, argv);
+  options.labels_per_gop = labels == "gop";
 
   try {
     if (!overwrite && std::filesystem::exists(output))

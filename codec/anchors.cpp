@@ -107,10 +107,10 @@ std::vector<uint32_t> choose_anchors(const std::vector<double>& positions, const
     add_anchor(best);
   }
   for (uint32_t e = 0; e < extra; ++e) {
-    uint32_t best = 0;
-    for (uint32_t v = 1; v < n; ++v)
-      if (gap[v] > gap[best]) best = v;
-    if (!(gap[best] > 0)) break;
+    uint32_t best = n;
+    for (uint32_t v = 0; v < n; ++v)
+      if (covered[v] && !is_anchor[v] && (best == n || gap[v] > gap[best])) best = v;
+    if (best == n || !(gap[best] > 0)) break;
     add_anchor(best);
   }
   std::vector<uint32_t> anchors;

@@ -32,8 +32,8 @@ struct SequenceDecoder::State {
   std::vector<uint32_t> anchors;
   ReconstructionSystem system;
   std::vector<uint32_t> labels;
-  std::vector<int64_t> matrices;  // quantised, 9 per cluster
-  AnchorTrack track;
+  ConstantVelocityTrack matrix_track;  // quantised cluster matrices, 9 per cluster
+  ConstantVelocityTrack track;
 
   bool fail(const std::string& message) {
     if (error.empty()) error = message;
@@ -97,7 +97,7 @@ bool SequenceDecoder::State::decode_key_frame_chunk(const format::Chunk& chunk, 
   anchors = std::move(key.anchors);
   if (!system.build(positions, faces, face_used, anchors)) return fail(where(chunk) + system.error());
   labels.assign(header.face_count, 0);
-  matrices.clear();
+  matrix_track = {};
   std::vector<int64_t> anchor_q;
   for (uint32_t a : anchors)
     for (int k = 0; k < 3; ++k) anchor_q.push_back(std::llround(positions[3 * a + k] / header.anchor_step));
@@ -118,12 +118,14 @@ bool SequenceDecoder::State::decode_intermediate_chunk(const format::Chunk& chun
   for (size_t i = 0; i < frame.changed_faces.size(); ++i) labels[frame.changed_faces[i]] = frame.new_labels[i];
   for (uint32_t label : labels)
     if (label >= k) return fail(where(chunk) + "a face keeps a label past this frame's cluster count");
-  if (matrices.size() != size_t(k) * 9) matrices = quantised_identity(k, header.matrix_step_log2);
+  if (matrix_track.previous.size() != size_t(k) * 9) matrix_track.start(quantised_identity(k, header.matrix_step_log2));
+  std::vector<int64_t> matrices(size_t(k) * 9);
   std::vector<Eigen::Matrix3d> clusters(k);
   for (uint32_t c = 0; c < k; ++c) {
-    for (int i = 0; i < 9; ++i) matrices[9 * c + i] += frame.matrix_residuals[9 * c + i];
+    for (int i = 0; i < 9; ++i) matrices[9 * c + i] = matrix_track.predict(9 * c + i) + frame.matrix_residuals[9 * c + i];
     clusters[c] = dequantise_matrix(&matrices[9 * c], header.matrix_step_log2);
   }
+  matrix_track.push(std::move(matrices));
   std::vector<int64_t> anchor_q(frame.anchor_residuals.size());
   std::vector<double> anchor_positions(anchor_q.size());
   for (size_t i = 0; i < anchor_q.size(); ++i) {

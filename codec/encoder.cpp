@@ -3,8 +3,6 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 
 #include "bitstream/byte_writer.h"
 #include "codec/anchors.h"
@@ -152,41 +150,72 @@ bool encode_sequence(const EncoderOptions& options, const std::vector<uint32_t>&
     add_chunk(format::kKeyFrameChunk, payload);
     if (progress) progress(key + 1);
 
-    // Intermediate frames of this GOP.
-    std::vector<uint32_t> labels(face_count, 0);
-    std::vector<Point9> centroids;
-    std::vector<int64_t> previous_matrices;
-    AnchorTrack track;
-    track.start(quantise_anchors(state.decoded, state.anchors, step));
+    // Intermediate frames of this GOP: each used face's transform from the decoded key frame to
+    // every frame (Eq. 4), then labels (per GOP or per frame) and one matrix per cluster.
     const uint32_t gop_end = uint32_t(std::min<uint64_t>(uint64_t(key) + options.gop_length, frame_count));
+    const uint32_t intermediate_count = gop_end - key - 1;
     std::vector<uint32_t> used;
     for (uint32_t j = 0; j < face_count; ++j)
       if (state.face_used[j]) used.push_back(j);
-
-    for (uint32_t t = key + 1; t < gop_end; ++t) {
-      if (!read_frame(t)) return false;
-      // Each used face's transform from the decoded key frame to this frame (Eq. 4).
-      std::vector<Point9> points(used.size());
-      std::vector<Eigen::Matrix3d> target_frames(used.size());
+    std::vector<std::vector<double>> targets(intermediate_count);
+    // transforms[m]: 9 floats per used face for intermediate frame m.
+    std::vector<std::vector<float>> transforms(intermediate_count);
+    for (uint32_t m = 0; m < intermediate_count; ++m) {
+      if (!read_frame(key + 1 + m)) return false;
+      targets[m] = frame;
+      transforms[m].resize(used.size() * 9);
       for (size_t u = 0; u < used.size(); ++u) {
         const uint32_t* f = &faces[3 * used[u]];
-        target_frames[u] = local_frame(&frame[3 * f[0]], &frame[3 * f[1]], &frame[3 * f[2]]);
-        Eigen::Matrix3d q = target_frames[u] * state.frame_inverse[used[u]];
-        for (int r = 0; r < 3; ++r)
-          for (int c = 0; c < 3; ++c) points[u][3 * r + c] = q(r, c);
+        Eigen::Matrix3d q = local_frame(&frame[3 * f[0]], &frame[3 * f[1]], &frame[3 * f[2]]) *
+                            state.frame_inverse[used[u]];
+        for (int i = 0; i < 9; ++i) transforms[m][9 * u + i] = float(q(i / 3, i % 3));
       }
-      KMeansResult clusters = kmeans(points, options.clusters, centroids.empty() ? nullptr : &centroids,
-                                     options.kmeans_iterations, kKMeansSeed + t);
-      const uint32_t k = uint32_t(std::max<size_t>(clusters.centroids.size(), 1));
-      centroids = clusters.centroids;
-      if (previous_matrices.size() != size_t(k) * 9) previous_matrices = quantised_identity(k, matrix_bits);
+    }
+    std::vector<uint32_t> gop_labels;  // per used face, when labels are fixed for the GOP
+    uint32_t gop_k = 0;
+    if (options.labels_per_gop && intermediate_count > 0) {
+      // A face's whole trajectory of transforms is one point: faces that move alike share a label.
+      const size_t dim = size_t(9) * intermediate_count;
+      std::vector<float> trajectories(used.size() * dim);
+      for (size_t u = 0; u < used.size(); ++u)
+        for (uint32_t m = 0; m < intermediate_count; ++m)
+          std::copy_n(&transforms[m][9 * u], 9, &trajectories[u * dim + 9 * m]);
+      KMeansResult clusters = kmeans(trajectories, dim, options.clusters, nullptr, options.kmeans_iterations,
+                                     kKMeansSeed + key);
+      gop_labels = std::move(clusters.labels);
+      gop_k = clusters.k;
+    }
+
+    std::vector<uint32_t> labels(face_count, 0);
+    std::vector<float> centroids;
+    ConstantVelocityTrack matrix_track;
+    ConstantVelocityTrack track;
+    track.start(quantise_anchors(state.decoded, state.anchors, step));
+    for (uint32_t m = 0; m < intermediate_count; ++m) {
+      const uint32_t t = key + 1 + m;
+      const std::vector<double>& target = targets[m];
+      std::vector<uint32_t> frame_labels;
+      uint32_t k;
+      if (options.labels_per_gop) {
+        frame_labels = gop_labels;
+        k = gop_k;
+      } else {
+        KMeansResult clusters = kmeans(transforms[m], 9, options.clusters, centroids.empty() ? nullptr : &centroids,
+                                       options.kmeans_iterations, kKMeansSeed + t);
+        centroids = clusters.centroids;
+        frame_labels = std::move(clusters.labels);
+        k = clusters.k;
+      }
+      k = std::max<uint32_t>(k, 1);
+      if (matrix_track.previous.size() != size_t(k) * 9) matrix_track.start(quantised_identity(k, matrix_bits));
 
       // One matrix per cluster, the least-squares fit over its faces (Eq. 10).
       std::vector<Eigen::Matrix3d> cross(k, Eigen::Matrix3d::Zero()), gram(k, Eigen::Matrix3d::Zero());
       for (size_t u = 0; u < used.size(); ++u) {
-        uint32_t c = clusters.labels[u];
-        Eigen::Matrix3d v = state.frame_inverse[used[u]].inverse();
-        cross[c] += target_frames[u] * v.transpose();
+        uint32_t c = frame_labels[u];
+        const uint32_t* f = &faces[3 * used[u]];
+        Eigen::Matrix3d v = local_frame(&state.decoded[3 * f[0]], &state.decoded[3 * f[1]], &state.decoded[3 * f[2]]);
+        cross[c] += local_frame(&target[3 * f[0]], &target[3 * f[1]], &target[3 * f[2]]) * v.transpose();
         gram[c] += v * v.transpose();
       }
       format::IntermediateFrameChunk intermediate;
@@ -194,37 +223,33 @@ bool encode_sequence(const EncoderOptions& options, const std::vector<uint32_t>&
       intermediate.cluster_count = k;
       std::vector<int64_t> quantised(size_t(k) * 9);
       for (uint32_t c = 0; c < k; ++c) {
-        Eigen::Matrix3d m;
+        Eigen::Matrix3d matrix = Eigen::Matrix3d::Identity();
         Eigen::FullPivLU<Eigen::Matrix3d> lu(gram[c]);
-        if (lu.isInvertible() && c < clusters.centroids.size()) {
-          m = cross[c] * lu.inverse();
-        } else {
-          m = Eigen::Matrix3d::Identity();
-          if (c < clusters.centroids.size())
-            for (int i = 0; i < 9; ++i) m(i / 3, i % 3) = clusters.centroids[c][i];
-        }
+        if (lu.isInvertible()) matrix = cross[c] * lu.inverse();
         for (int i = 0; i < 9; ++i) {
-          double scaled = std::ldexp(m(i / 3, i % 3), matrix_bits);
+          double scaled = std::ldexp(matrix(i / 3, i % 3), matrix_bits);
           if (!std::isfinite(scaled) || std::fabs(scaled) > 1e9)
             return error = "frame " + std::to_string(t) + ": a cluster matrix is out of range", false;
           quantised[9 * c + i] = std::llround(scaled);
-          intermediate.matrix_residuals.push_back(int32_t(quantised[9 * c + i] - previous_matrices[9 * c + i]));
+          int64_t residual = quantised[9 * c + i] - matrix_track.predict(9 * c + i);
+          if (!fits_int32(residual))
+            return error = "frame " + std::to_string(t) + ": a cluster matrix changed too fast to code", false;
+          intermediate.matrix_residuals.push_back(int32_t(residual));
         }
       }
-      previous_matrices = quantised;
-      if (getenv("LTMC_DEBUG")) { double sa=0; for (int32_t v: intermediate.matrix_residuals) sa+=std::abs(v); fprintf(stderr, "t=%u mean|res|=%.1f changed=%zu\n", t, sa/intermediate.matrix_residuals.size(), intermediate.changed_faces.size()); }
+      matrix_track.push(std::move(quantised));
 
       for (size_t u = 0; u < used.size(); ++u) {
         uint32_t j = used[u];
-        if (clusters.labels[u] != labels[j]) {
+        if (frame_labels[u] != labels[j]) {
           intermediate.changed_faces.push_back(j);
-          intermediate.new_labels.push_back(clusters.labels[u]);
-          labels[j] = clusters.labels[u];
+          intermediate.new_labels.push_back(frame_labels[u]);
+          labels[j] = frame_labels[u];
         }
       }
       intermediate.has_label_changes = !intermediate.changed_faces.empty();
 
-      std::vector<int64_t> anchor_q = quantise_anchors(frame, state.anchors, step);
+      std::vector<int64_t> anchor_q = quantise_anchors(target, state.anchors, step);
       for (size_t i = 0; i < anchor_q.size(); ++i) {
         int64_t residual = anchor_q[i] - track.predict(i);
         if (!fits_int32(residual))

@@ -12,9 +12,12 @@ struct EncoderOptions {
   uint32_t clusters = 256;       // k-means clusters per intermediate frame
   int key_frame_qp = 14;         // Draco position quantisation bits for key frames
   uint32_t extra_anchors = 16;   // anchors spread by farthest-point sampling beyond the required ones
-  int matrix_step_log2 = 10;     // cluster matrices are quantised to steps of 2^-10
+  int matrix_step_log2 = 8;      // cluster matrices are quantised to steps of 2^-8
   int anchor_step_log2 = 16;     // anchors to steps of (first frame's bounding-box diagonal) · 2^-16
   int kmeans_iterations = 20;
+  // True: labels come from clustering each face's transforms over the whole GOP and are sent once
+  // per GOP. False: the paper's setting, a new clustering every frame (labels sent as changes).
+  bool labels_per_gop = true;
   float frames_per_second = 30;
 };
 

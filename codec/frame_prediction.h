@@ -23,8 +23,9 @@ inline Eigen::Matrix3d dequantise_matrix(const int64_t* q, int step_log2) {
   return m;
 }
 
-// Anchor history: the two previous frames' quantised anchor coordinates.
-struct AnchorTrack {
+// The two previous frames' quantised values (anchor coordinates, matrix entries), predicting the
+// next by constant velocity. At a GOP's start both are the key frame's values.
+struct ConstantVelocityTrack {
   std::vector<int64_t> previous, before_previous;
   void start(std::vector<int64_t> key) {
     previous = key;

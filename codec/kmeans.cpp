@@ -18,10 +18,10 @@ struct Random {
   double uniform() { return double(next() >> 11) * (1.0 / 9007199254740992.0); }  // [0, 1)
 };
 
-double distance2(const Point9& a, const Point9& b) {
-  double s = 0;
-  for (int i = 0; i < 9; ++i) {
-    double d = a[i] - b[i];
+float distance2(const float* a, const float* b, size_t dim) {
+  float s = 0;
+  for (size_t i = 0; i < dim; ++i) {
+    float d = a[i] - b[i];
     s += d * d;
   }
   return s;
@@ -29,78 +29,84 @@ double distance2(const Point9& a, const Point9& b) {
 
 }  // namespace
 
-std::vector<Point9> kmeans_plus_plus_seeds(const std::vector<Point9>& points, uint32_t k, uint64_t seed) {
-  std::vector<Point9> seeds;
-  if (points.empty() || k == 0) return seeds;
+std::vector<float> kmeans_plus_plus_seeds(const std::vector<float>& points, size_t dim, uint32_t k, uint64_t seed) {
+  const size_t n = dim ? points.size() / dim : 0;
+  std::vector<float> seeds;
+  if (n == 0 || k == 0) return seeds;
   Random random{seed};
-  seeds.push_back(points[random.next() % points.size()]);
-  std::vector<double> nearest(points.size());
-  for (size_t i = 0; i < points.size(); ++i) nearest[i] = distance2(points[i], seeds[0]);
-  while (seeds.size() < k) {
+  auto add_seed = [&](size_t i) { seeds.insert(seeds.end(), points.begin() + i * dim, points.begin() + (i + 1) * dim); };
+  add_seed(random.next() % n);
+  std::vector<double> nearest(n);
+  for (size_t i = 0; i < n; ++i) nearest[i] = distance2(&points[i * dim], seeds.data(), dim);
+  for (uint32_t s = 1; s < k; ++s) {
     double total = 0;
     for (double d : nearest) total += d;
-    size_t chosen = 0;
+    size_t chosen = s % n;  // all points coincide with a seed: any will do
     if (total > 0) {
-      double target = random.uniform() * total;
-      double running = 0;
-      chosen = points.size() - 1;
-      for (size_t i = 0; i < points.size(); ++i) {
+      double target = random.uniform() * total, running = 0;
+      chosen = n - 1;
+      for (size_t i = 0; i < n; ++i) {
         running += nearest[i];
         if (running > target) {
           chosen = i;
           break;
         }
       }
-    } else {
-      chosen = seeds.size() % points.size();  // all points coincide with a seed
     }
-    seeds.push_back(points[chosen]);
-    for (size_t i = 0; i < points.size(); ++i) nearest[i] = std::min(nearest[i], distance2(points[i], seeds.back()));
+    add_seed(chosen);
+    const float* latest = &seeds[s * dim];
+    for (size_t i = 0; i < n; ++i) nearest[i] = std::min<double>(nearest[i], distance2(&points[i * dim], latest, dim));
   }
   return seeds;
 }
 
-KMeansResult kmeans(const std::vector<Point9>& points, uint32_t k, const std::vector<Point9>* warm_start,
+KMeansResult kmeans(const std::vector<float>& points, size_t dim, uint32_t k, const std::vector<float>* warm_start,
                     int max_iterations, uint64_t seed) {
   KMeansResult result;
-  k = uint32_t(std::min<size_t>(k, points.size()));
+  const size_t n = dim ? points.size() / dim : 0;
+  k = uint32_t(std::min<size_t>(k, n));
+  result.k = k;
   if (k == 0) return result;
-  if (warm_start && warm_start->size() == k)
+  if (warm_start && warm_start->size() == size_t(k) * dim)
     result.centroids = *warm_start;
   else
-    result.centroids = kmeans_plus_plus_seeds(points, k, seed);
-  result.labels.assign(points.size(), 0);
-  std::vector<double> best_distance(points.size());
+    result.centroids = kmeans_plus_plus_seeds(points, dim, k, seed);
+  result.labels.assign(n, 0);
+  std::vector<float> best_distance(n);
+  std::vector<double> sums(size_t(k) * dim);
+  std::vector<uint32_t> counts(k);
   for (int iteration = 0; iteration < max_iterations; ++iteration) {
     bool changed = false;
-    for (size_t i = 0; i < points.size(); ++i) {
-      double best = std::numeric_limits<double>::infinity();
+    for (size_t i = 0; i < n; ++i) {
+      const float* p = &points[i * dim];
+      float best = std::numeric_limits<float>::infinity();
       uint32_t label = 0;
       for (uint32_t c = 0; c < k; ++c) {
-        double d = distance2(points[i], result.centroids[c]);
+        float d = distance2(p, &result.centroids[c * dim], dim);
         if (d < best) best = d, label = c;
       }
       best_distance[i] = best;
       if (iteration == 0 || label != result.labels[i]) changed = true;
       result.labels[i] = label;
     }
-    if (!changed) break;
-    std::vector<Point9> sums(k, Point9{});
-    std::vector<uint32_t> counts(k, 0);
-    for (size_t i = 0; i < points.size(); ++i) {
+    if (!changed || iteration + 1 == max_iterations) break;  // labels always match the centroids returned
+    std::fill(sums.begin(), sums.end(), 0.0);
+    std::fill(counts.begin(), counts.end(), 0u);
+    for (size_t i = 0; i < n; ++i) {
       uint32_t c = result.labels[i];
       ++counts[c];
-      for (int d = 0; d < 9; ++d) sums[c][d] += points[i][d];
+      for (size_t d = 0; d < dim; ++d) sums[c * dim + d] += points[i * dim + d];
     }
     for (uint32_t c = 0; c < k; ++c) {
+      float* centroid = &result.centroids[c * dim];
       if (counts[c] == 0) {
         // Re-seed at the worst-served point so that all k clusters stay in use.
         size_t worst = size_t(std::max_element(best_distance.begin(), best_distance.end()) - best_distance.begin());
-        result.centroids[c] = points[worst];
+        std::copy(points.begin() + worst * dim, points.begin() + (worst + 1) * dim, centroid);
         best_distance[worst] = 0;
         continue;
       }
-      for (int d = 0; d < 9; ++d) result.centroids[c][d] = sums[c][d] / counts[c];
+      for (size_t d = 0; d < dim; ++d) centroid[d] = float(sums[c * dim + d] / counts[c]);
     }
   }
   return result;

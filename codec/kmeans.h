@@ -1,26 +1,26 @@
 #pragma once
-// k-means on the faces' transforms (9 numbers each), seeded by k-means++ with a fixed seed or
-// warm-started from the previous frame's centroids. Deterministic: the random numbers come from
-// our own generator, and ties always go to the lowest index.
-#include <array>
+// k-means on the faces' transforms, seeded by k-means++ with a fixed seed or warm-started from
+// given centroids. Points are rows of `dim` floats: 9 for one frame's transform, 9 per frame for
+// a face's trajectory over a GOP. Deterministic: the random numbers come from our own generator,
+// and ties always go to the lowest index.
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 
 namespace ltmc {
 
-using Point9 = std::array<double, 9>;
-
 struct KMeansResult {
-  std::vector<uint32_t> labels;     // per point
-  std::vector<Point9> centroids;    // k of them
+  std::vector<uint32_t> labels;  // per point
+  std::vector<float> centroids;  // k rows of dim
+  uint32_t k = 0;
 };
 
-// k is capped at the number of points. With warm_start (k centroids) no seeding is done; clusters
-// that end up empty are re-seeded at the point farthest from its centroid.
-KMeansResult kmeans(const std::vector<Point9>& points, uint32_t k, const std::vector<Point9>* warm_start,
+// k is capped at the number of points. With warm_start (k rows) no seeding is done. A cluster that
+// ends up empty is re-seeded at the point farthest from its centroid.
+KMeansResult kmeans(const std::vector<float>& points, size_t dim, uint32_t k, const std::vector<float>* warm_start,
                     int max_iterations, uint64_t seed);
 
-// k-means++ seeding alone (exposed for tests).
-std::vector<Point9> kmeans_plus_plus_seeds(const std::vector<Point9>& points, uint32_t k, uint64_t seed);
+// k-means++ seeding alone (exposed for tests): k rows of dim.
+std::vector<float> kmeans_plus_plus_seeds(const std::vector<float>& points, size_t dim, uint32_t k, uint64_t seed);
 
 }  // namespace ltmc

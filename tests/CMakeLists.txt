@@ -1,7 +1,25 @@
 find_package(Catch2 CONFIG REQUIRED)
 include(Catch)
+
+# The bundled sample: frames 1–40 of pcow (Briceño et al. 2003), exactly as published.
+set(LTMC_SAMPLE_ROOT ${CMAKE_BINARY_DIR}/sample)
+if(NOT EXISTS ${LTMC_SAMPLE_ROOT}/pcow-excerpt/40.obj)
+  file(ARCHIVE_EXTRACT INPUT ${CMAKE_CURRENT_SOURCE_DIR}/data/pcow-excerpt.tar.xz DESTINATION ${LTMC_SAMPLE_ROOT})
+endif()
+
 add_executable(ltmc_tests
   test_main.cpp
-  test_bitstream.cpp)
+  test_bitstream.cpp
+  test_format.cpp
+  test_meshio.cpp
+  test_kmeans.cpp
+  test_reconstruction.cpp
+  test_codec.cpp)
 target_link_libraries(ltmc_tests PRIVATE ltmc_app_common Catch2::Catch2)
+target_compile_definitions(ltmc_tests PRIVATE LTMC_SAMPLE_DIR="${LTMC_SAMPLE_ROOT}/pcow-excerpt")
 catch_discover_tests(ltmc_tests)
+
+# The command-line contract, end to end through the installed tools.
+add_test(NAME cli_contract
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_contract.sh $<TARGET_FILE_DIR:ltmc-enc>
+                 ${LTMC_SAMPLE_ROOT}/pcow-excerpt)

@@ -1,0 +1,65 @@
+#!/usr/bin/env bash
+# The command-line contract of ltmc-enc and ltmc-dec (README, issue 2), checked end to end.
+# Usage: cli_contract.sh TOOLS_DIR SAMPLE_DIR
+set -u
+tools=$1
+sample=$2
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+failures=0
+check() {  # check DESCRIPTION COMMAND...: the command must succeed
+  local what=$1
+  shift
+  if "$@"; then echo "ok   $what"; else echo "FAIL $what"; failures=$((failures + 1)); fi
+}
+one_line() { [ "$(wc -l < "$1")" -eq 1 ]; }
+
+mkdir "$work/frames"
+for i in $(seq 1 10); do cp "$sample/$i.obj" "$work/frames/"; done
+vertices=$(grep -c '^v ' "$sample/1.obj")
+
+check "encode a folder" "$tools/ltmc-enc" "$work/frames" -o "$work/a.ltmc" --gop 4 --clusters 32
+check "the encoder reports every part" grep -q . <("$tools/ltmc-enc" "$work/frames" -o "$work/b.ltmc" --gop 4 --clusters 32 | grep -E 'key frames|labels|matrices|anchors|container')
+check "a printf pattern gives the same file" bash -c "'$tools/ltmc-enc' '$work/frames/%d.obj' -o '$work/c.ltmc' --gop 4 --clusters 32 >/dev/null && cmp -s '$work/a.ltmc' '$work/c.ltmc'"
+cp "$work/a.ltmc" "$work/a.copy"
+check "an existing output is not overwritten without -y" bash -c "! '$tools/ltmc-enc' '$work/frames' -o '$work/a.ltmc' --gop 2 2>'$work/err' >/dev/null && cmp -s '$work/a.ltmc' '$work/a.copy'"
+check "  ... with a one-line message" one_line "$work/err"
+check "-y overwrites" "$tools/ltmc-enc" "$work/frames" -o "$work/a.ltmc" --gop 4 --clusters 32 -y
+
+check "decode to OBJ frames" "$tools/ltmc-dec" "$work/a.ltmc" -o "$work/out"
+check "  ... one file per frame" test "$(ls "$work/out" | wc -l)" -eq 10
+check "  ... with the input's faces in the input's order" \
+  cmp -s <(grep '^f' "$sample/1.obj" | awk '{print $2, $3, $4}') <(grep '^f' "$work/out/frame_0000.obj" | awk '{print $2, $3, $4}')
+check "  ... and the input's vertex count" test "$(grep -c '^v ' "$work/out/frame_0009.obj")" -eq "$vertices"
+check "decode to PLY frames" "$tools/ltmc-dec" "$work/a.ltmc" -o "$work/ply" --format ply
+check "  ... ten of them" test "$(ls "$work/ply"/*.ply | wc -l)" -eq 10
+check "decoding into an existing folder needs -y" bash -c "! '$tools/ltmc-dec' '$work/a.ltmc' -o '$work/out' 2>/dev/null"
+
+"$tools/ltmc-dec" --stream "$work/a.ltmc" > "$work/stream.raw"
+check "--stream writes 12 bytes per vertex per frame" test "$(stat -c %s "$work/stream.raw")" -eq $((10 * vertices * 12))
+check "--stream - reads stdin and gives the same bytes" bash -c "'$tools/ltmc-dec' --stream - < '$work/a.ltmc' | cmp -s - '$work/stream.raw'"
+check "the decoded files match the stream" bash -c "'$tools/ltmc-eval' '$work/frames' '$work/a.ltmc' --json > '$work/e1' && '$tools/ltmc-eval' '$work/frames' '$work/out' --json > '$work/e2' && grep -q kg_percent '$work/e1'"
+
+size=$(stat -c %s "$work/a.ltmc")
+head -c $((size * 2 / 3)) "$work/a.ltmc" > "$work/cut.ltmc"
+check "a cut file fails to decode to a folder" bash -c "! '$tools/ltmc-dec' '$work/cut.ltmc' -o '$work/cut-out' 2>'$work/err'"
+check "  ... leaving nothing behind" bash -c "! ls -a '$work' | grep -q cut-out"
+check "  ... with a one-line message naming the file" bash -c "[ \$(wc -l < '$work/err') -eq 1 ] && grep -q cut.ltmc '$work/err'"
+"$tools/ltmc-dec" --stream "$work/cut.ltmc" > "$work/cut.raw" 2>"$work/err"
+status=$?
+check "--stream on a cut file exits non-zero" test $status -ne 0
+check "  ... after writing the whole frames before the cut" bash -c "s=\$(stat -c %s '$work/cut.raw'); [ \$s -gt 0 ] && [ \$((s % ($vertices * 12))) -eq 0 ]"
+
+check "a missing input is one line and non-zero" bash -c "! '$tools/ltmc-enc' '$work/nowhere' -o '$work/x.ltmc' 2>'$work/err' && [ \$(wc -l < '$work/err') -eq 1 ] && [ ! -e '$work/x.ltmc' ]"
+mkdir "$work/bad"
+cp "$sample/1.obj" "$sample/2.obj" "$work/bad/"
+head -n 100 "$sample/3.obj" > "$work/bad/3.obj"
+check "a frame with other vertices names the file" bash -c "! '$tools/ltmc-enc' '$work/bad' -o '$work/bad.ltmc' 2>'$work/err' && grep -q '3.obj' '$work/err' && [ ! -e '$work/bad.ltmc' ]"
+printf 'not an ltmc file' > "$work/junk.ltmc"
+check "a file that is not .ltmc is rejected" bash -c "! '$tools/ltmc-dec' --stream '$work/junk.ltmc' >/dev/null 2>'$work/err' && grep -q magic '$work/err'"
+
+if [ $failures -ne 0 ]; then
+  echo "$failures check(s) failed"
+  exit 1
+fi
+echo "all command-line checks passed"

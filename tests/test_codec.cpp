@@ -1,0 +1,151 @@
+#include <catch2/catch.hpp>
+#include <cmath>
+
+#include "app_common.h"
+#include "bitstream/byte_source.h"
+#include "codec/decoder.h"
+#include "codec/encoder.h"
+#include "error_measures.h"
+#include "mesh_file.h"
+
+using namespace ltmc;
+
+namespace {
+
+struct Encoded {
+  app::MeshSequence sequence;
+  std::vector<uint8_t> bytes;
+  PartSizes sizes;
+};
+
+Encoded encode_sample(const EncoderOptions& options, uint32_t frames) {
+  Encoded e;
+  e.sequence = app::open_mesh_sequence(LTMC_SAMPLE_DIR);
+  e.sequence.files.resize(std::min<size_t>(frames, e.sequence.files.size()));
+  std::string error;
+  bool ok = encode_sequence(options, e.sequence.faces, e.sequence.vertex_count, uint32_t(e.sequence.files.size()),
+                            app::mesh_frame_source(e.sequence), e.bytes, e.sizes, error);
+  INFO(error);
+  REQUIRE(ok);
+  return e;
+}
+
+}  // namespace
+
+TEST_CASE("round trip on the bundled sample keeps frame count, vertex order and a KG bound", "[codec]") {
+  EncoderOptions options;
+  options.gop_length = 20;
+  Encoded e = encode_sample(options, 40);
+  REQUIRE(e.sizes.total() == e.bytes.size());
+
+  MemorySource source(e.bytes.data(), e.bytes.size());
+  SequenceDecoder decoder(source);
+  REQUIRE(decoder.open());
+  REQUIRE(decoder.header().frame_count == 40);
+  REQUIRE(decoder.faces() == e.sequence.faces);
+
+  app::ErrorAccumulator errors(e.sequence.faces);
+  FrameSource original = app::mesh_frame_source(e.sequence);
+  std::vector<float> xyz;
+  std::vector<double> a, b;
+  std::string error;
+  uint32_t frames = 0;
+  SequenceDecoder::Status status;
+  while ((status = decoder.next_frame(xyz)) == SequenceDecoder::Status::kFrame) {
+    REQUIRE(original(frames, a, error));
+    b.assign(xyz.begin(), xyz.end());
+    if (frames % 20 == 0) {
+      // Key frames are Draco at 14 bits: each vertex sits where the input's vertex of the same
+      // index is, to a fraction of a quantisation step. A wrong order would be off by whole edges.
+      double worst = 0;
+      for (size_t i = 0; i < a.size(); ++i) worst = std::max(worst, std::fabs(a[i] - b[i]));
+      REQUIRE(worst < 1e-3);
+    }
+    errors.add_frame(a, b);
+    ++frames;
+  }
+  INFO(decoder.error());
+  REQUIRE(status == SequenceDecoder::Status::kEnd);
+  REQUIRE(frames == 40);
+  app::ErrorSummary s = errors.summary();
+  REQUIRE(s.finite);
+  REQUIRE(s.kg_percent < 3.0);
+  REQUIRE(s.eq12_max < 1.0);
+}
+
+TEST_CASE("encoding the same input twice gives identical bytes", "[codec]") {
+  EncoderOptions options;
+  options.gop_length = 6;
+  options.clusters = 32;
+  Encoded first = encode_sample(options, 12);
+  Encoded second = encode_sample(options, 12);
+  REQUIRE(first.bytes == second.bytes);
+  options.labels_per_gop = false;
+  REQUIRE(encode_sample(options, 12).bytes == encode_sample(options, 12).bytes);
+}
+
+TEST_CASE("the paper's per-frame labels decode as well", "[codec]") {
+  EncoderOptions options;
+  options.gop_length = 10;
+  options.labels_per_gop = false;
+  Encoded e = encode_sample(options, 10);
+  MemorySource source(e.bytes.data(), e.bytes.size());
+  SequenceDecoder decoder(source);
+  std::vector<float> xyz;
+  uint32_t frames = 0;
+  while (decoder.next_frame(xyz) == SequenceDecoder::Status::kFrame) ++frames;
+  INFO(decoder.error());
+  REQUIRE(decoder.error().empty());
+  REQUIRE(frames == 10);
+}
+
+TEST_CASE("every truncated prefix of a file fails cleanly after the frames it holds", "[codec]") {
+  EncoderOptions options;
+  options.gop_length = 3;
+  options.clusters = 16;
+  Encoded e = encode_sample(options, 5);
+  const size_t size = e.bytes.size();
+  for (size_t cut = 0; cut < size; cut += 1 + size / 150) {
+    MemorySource source(e.bytes.data(), cut);
+    SequenceDecoder decoder(source);
+    std::vector<float> xyz;
+    SequenceDecoder::Status status;
+    uint32_t frames = 0;
+    while ((status = decoder.next_frame(xyz)) == SequenceDecoder::Status::kFrame) ++frames;
+    REQUIRE(status == SequenceDecoder::Status::kError);
+    REQUIRE_FALSE(decoder.error().empty());
+    REQUIRE(frames < 5);
+  }
+}
+
+TEST_CASE("a changed byte is caught by the CRC of its chunk", "[codec]") {
+  EncoderOptions options;
+  options.gop_length = 3;
+  options.clusters = 16;
+  Encoded e = encode_sample(options, 4);
+  std::vector<uint8_t> damaged = e.bytes;
+  damaged[damaged.size() / 2] ^= 0x01;
+  MemorySource source(damaged.data(), damaged.size());
+  SequenceDecoder decoder(source);
+  std::vector<float> xyz;
+  while (decoder.next_frame(xyz) == SequenceDecoder::Status::kFrame) {
+  }
+  REQUIRE(decoder.error().find("CRC") != std::string::npos);
+  REQUIRE(decoder.error().find("byte") != std::string::npos);
+}
+
+TEST_CASE("bytes after the final chunk are rejected", "[codec]") {
+  EncoderOptions options;
+  options.gop_length = 2;
+  options.clusters = 8;
+  Encoded e = encode_sample(options, 2);
+  e.bytes.push_back(0);
+  MemorySource source(e.bytes.data(), e.bytes.size());
+  SequenceDecoder decoder(source);
+  std::vector<float> xyz;
+  SequenceDecoder::Status status;
+  while ((status = decoder.next_frame(xyz)) == SequenceDecoder::Status::kFrame) {
+  }
+  REQUIRE(status == SequenceDecoder::Status::kError);
+  REQUIRE(decoder.error().find("after the final chunk") != std::string::npos);
+}

@@ -1,0 +1,160 @@
+#include <catch2/catch.hpp>
+
+#include "bitstream/byte_source.h"
+#include "bitstream/byte_writer.h"
+#include "format/chunk_reader.h"
+#include "format/connectivity_chunk.h"
+#include "format/container.h"
+#include "format/intermediate_frame_chunk.h"
+#include "format/key_frame_chunk.h"
+#include "format/sequence_header.h"
+
+using namespace ltmc;
+using namespace ltmc::format;
+
+namespace {
+
+SequenceHeader small_header() {
+  SequenceHeader h;
+  h.vertex_count = 5;
+  h.face_count = 3;
+  h.frame_count = 4;
+  h.gop_length = 2;
+  h.max_clusters = 300;
+  h.key_frame_qp = 14;
+  h.matrix_step_log2 = 8;
+  h.anchor_step = 1e-4;
+  return h;
+}
+
+}  // namespace
+
+TEST_CASE("sequence header round trips and rejects counts over the limits", "[format]") {
+  SequenceHeader h = small_header(), back;
+  std::string error;
+  REQUIRE(parse(serialize(h), DecodeLimits{}, back, error));
+  REQUIRE(back.vertex_count == 5);
+  REQUIRE(back.max_clusters == 300);
+  REQUIRE(back.anchor_step == 1e-4);
+  DecodeLimits tight;
+  tight.max_vertices = 4;
+  REQUIRE_FALSE(parse(serialize(h), tight, back, error));
+  std::vector<uint8_t> cut = serialize(h);
+  cut.pop_back();
+  REQUIRE_FALSE(parse(cut, DecodeLimits{}, back, error));
+}
+
+TEST_CASE("connectivity round trips and rejects indices past the vertices", "[format]") {
+  std::vector<uint32_t> faces = {0, 1, 2, 2, 1, 3, 4, 3, 1}, back;
+  std::string error;
+  REQUIRE(parse_connectivity(serialize_connectivity(faces), 5, 3, back, error));
+  REQUIRE(back == faces);
+  REQUIRE_FALSE(parse_connectivity(serialize_connectivity(faces), 4, 3, back, error));
+  REQUIRE_FALSE(parse_connectivity(serialize_connectivity(faces), 5, 2, back, error));
+}
+
+TEST_CASE("key frame chunk round trips its fields", "[format]") {
+  KeyFrameChunk key, back;
+  key.frame_index = 2;
+  key.draco_mesh = {1, 2, 3, 4};
+  key.vertex_map = {1, 2, 0, 3, 4};
+  key.loose_positions = {0.5f, 1.5f, 2.5f};
+  key.skipped_faces = {1};
+  key.anchors = {0, 3, 4};
+  std::string error;
+  REQUIRE(parse(serialize(key), small_header(), DecodeLimits{}, back, error));
+  REQUIRE(back.frame_index == 2);
+  REQUIRE(back.draco_mesh == key.draco_mesh);
+  REQUIRE(back.vertex_map == key.vertex_map);
+  REQUIRE(back.loose_positions == key.loose_positions);
+  REQUIRE(back.skipped_faces == key.skipped_faces);
+  REQUIRE(back.anchors == key.anchors);
+}
+
+TEST_CASE("key frame chunk rejects an anchor past the vertices and trailing bytes", "[format]") {
+  KeyFrameChunk key, back;
+  key.vertex_map = {1, 2, 3, 4, 5};
+  key.anchors = {0, 5};
+  std::string error;
+  REQUIRE_FALSE(parse(serialize(key), small_header(), DecodeLimits{}, back, error));
+  key.anchors = {0};
+  std::vector<uint8_t> bytes = serialize(key);
+  bytes.push_back(0);
+  REQUIRE_FALSE(parse(bytes, small_header(), DecodeLimits{}, back, error));
+}
+
+TEST_CASE("intermediate frame chunk round trips labels with two-byte values", "[format]") {
+  IntermediateFrameChunk frame, back;
+  frame.frame_index = 1;
+  frame.has_label_changes = true;
+  frame.changed_faces = {0, 2};
+  frame.new_labels = {299, 7};
+  frame.cluster_count = 300;
+  frame.matrix_residuals.assign(300 * 9, -3);
+  frame.anchor_residuals = {1, -2, 3, 4, -5, 6};
+  std::string error;
+  REQUIRE(parse(serialize(frame, 3), small_header(), 2, back, error));
+  REQUIRE(back.changed_faces == frame.changed_faces);
+  REQUIRE(back.new_labels == frame.new_labels);
+  REQUIRE(back.matrix_residuals == frame.matrix_residuals);
+  REQUIRE(back.anchor_residuals == frame.anchor_residuals);
+  // The anchor count comes from the key frame: a different one cannot parse.
+  REQUIRE_FALSE(parse(serialize(frame, 3), small_header(), 3, back, error));
+}
+
+TEST_CASE("chunk reader verifies the CRC and names the damaged chunk", "[format]") {
+  ByteWriter w;
+  write_file_header(w);
+  write_chunk(w, kSequenceHeaderChunk, serialize(small_header()));
+  std::vector<uint8_t> bytes = w.take();
+  {
+    MemorySource source(bytes.data(), bytes.size());
+    ChunkReader reader(source, 1 << 20);
+    Chunk chunk;
+    REQUIRE(reader.read_file_header());
+    REQUIRE(reader.next(chunk));
+    REQUIRE(chunk.type == kSequenceHeaderChunk);
+    REQUIRE_FALSE(reader.next(chunk));  // clean end
+    REQUIRE(reader.error().empty());
+  }
+  bytes[kFileHeaderSize + 10] ^= 0x40;
+  MemorySource source(bytes.data(), bytes.size());
+  ChunkReader reader(source, 1 << 20);
+  Chunk chunk;
+  REQUIRE(reader.read_file_header());
+  REQUIRE_FALSE(reader.next(chunk));
+  REQUIRE(reader.error().find("SEQH") != std::string::npos);
+  REQUIRE(reader.error().find("CRC") != std::string::npos);
+}
+
+TEST_CASE("chunk reader rejects a wrong magic, a newer major version and an oversized length", "[format]") {
+  ByteWriter w;
+  write_file_header(w);
+  std::vector<uint8_t> header = w.take();
+  {
+    std::vector<uint8_t> bad = header;
+    bad[1] = 'X';
+    MemorySource source(bad.data(), bad.size());
+    ChunkReader reader(source, 1 << 20);
+    REQUIRE_FALSE(reader.read_file_header());
+  }
+  {
+    std::vector<uint8_t> newer = header;
+    newer[8] = 2;
+    MemorySource source(newer.data(), newer.size());
+    ChunkReader reader(source, 1 << 20);
+    REQUIRE_FALSE(reader.read_file_header());
+    REQUIRE(reader.error().find("version 2") != std::string::npos);
+  }
+  ByteWriter big;
+  big.bytes(header);
+  big.u32(kKeyFrameChunk);
+  big.u32(0xFFFFFFF0u);
+  std::vector<uint8_t> bytes = big.take();
+  MemorySource source(bytes.data(), bytes.size());
+  ChunkReader reader(source, 1 << 20);
+  Chunk chunk;
+  REQUIRE(reader.read_file_header());
+  REQUIRE_FALSE(reader.next(chunk));
+  REQUIRE(reader.error().find("limit") != std::string::npos);
+}

@@ -1,0 +1,93 @@
+#include <catch2/catch.hpp>
+#include <cmath>
+
+#include "app_common.h"
+#include "codec/anchors.h"
+#include "codec/local_frame.h"
+#include "codec/reconstruction.h"
+#include "mesh_file.h"
+
+using namespace ltmc;
+
+namespace {
+
+double mean_edge_length(const std::vector<double>& p, const std::vector<uint32_t>& faces) {
+  double sum = 0;
+  for (size_t j = 0; j < faces.size(); j += 3)
+    for (int r = 0; r < 3; ++r) {
+      uint32_t a = faces[j + r], b = faces[j + (r + 1) % 3];
+      double d = 0;
+      for (int k = 0; k < 3; ++k) d += (p[3 * a + k] - p[3 * b + k]) * (p[3 * a + k] - p[3 * b + k]);
+      sum += std::sqrt(d);
+    }
+  return sum / double(faces.size());
+}
+
+// Exact per-face transforms from key to target (Eq. 4), with no clustering.
+std::vector<Eigen::Matrix3d> exact_transforms(const std::vector<double>& key, const std::vector<double>& target,
+                                              const std::vector<uint32_t>& faces) {
+  std::vector<Eigen::Matrix3d> q;
+  for (size_t j = 0; j < faces.size(); j += 3) {
+    const uint32_t* f = &faces[j];
+    q.push_back(local_frame(&target[3 * f[0]], &target[3 * f[1]], &target[3 * f[2]]) *
+                local_frame(&key[3 * f[0]], &key[3 * f[1]], &key[3 * f[2]]).inverse());
+  }
+  return q;
+}
+
+}  // namespace
+
+TEST_CASE("with exact per-face transforms the reconstruction reproduces the target frame", "[codec]") {
+  app::MeshSequence sample = app::open_mesh_sequence(LTMC_SAMPLE_DIR);
+  std::vector<double> key = meshio::read_mesh(sample.files[0]).positions;
+  std::vector<double> target = meshio::read_mesh(sample.files[30]).positions;
+  const auto& faces = sample.faces;
+  std::vector<uint8_t> used(faces.size() / 3, 1);
+  std::vector<uint32_t> anchors = choose_anchors(key, faces, used, 0);
+  REQUIRE(anchors.size() == 1);  // pcow is one closed part
+
+  ReconstructionSystem system;
+  REQUIRE(system.build(key, faces, used, anchors));
+  std::vector<double> anchor_positions;
+  for (uint32_t a : anchors)
+    for (int k = 0; k < 3; ++k) anchor_positions.push_back(target[3 * a + k]);
+  std::vector<double> result;
+  REQUIRE(system.solve_per_face(exact_transforms(key, target, faces), anchor_positions, result));
+
+  double worst = 0;
+  for (size_t i = 0; i < result.size(); ++i) worst = std::max(worst, std::fabs(result[i] - target[i]));
+  REQUIRE(worst < 1e-6 * mean_edge_length(target, faces));
+}
+
+TEST_CASE("building the system fails clearly when a part has no anchor", "[codec]") {
+  // Two separate triangles, one anchor: the second triangle could float anywhere.
+  std::vector<double> p = {0, 0, 0, 1, 0, 0, 0, 1, 0, 5, 0, 0, 6, 0, 0, 5, 1, 0};
+  std::vector<uint32_t> faces = {0, 1, 2, 3, 4, 5};
+  std::vector<uint8_t> used = {1, 1};
+  ReconstructionSystem system;
+  REQUIRE_FALSE(system.build(p, faces, used, {0}));
+  REQUIRE(system.error().find("no anchor") != std::string::npos);
+  REQUIRE(system.build(p, faces, used, {0, 3}));
+}
+
+TEST_CASE("anchors cover every part, every isolated vertex and the requested extra ones", "[codec]") {
+  std::vector<double> p = {0, 0, 0, 1, 0, 0, 0, 1, 0, 5, 0, 0, 6, 0, 0, 5, 1, 0, 9, 9, 9};
+  std::vector<uint32_t> faces = {0, 1, 2, 3, 4, 5};
+  std::vector<uint8_t> used = {1, 1};
+  std::vector<uint32_t> anchors = choose_anchors(p, faces, used, 0);
+  // Two parts plus vertex 6, which no face uses.
+  REQUIRE(anchors.size() == 3);
+  REQUIRE(std::is_sorted(anchors.begin(), anchors.end()));
+  REQUIRE(anchors.back() == 6);
+  REQUIRE(choose_anchors(p, faces, used, 2).size() == 5);
+  ReconstructionSystem system;
+  REQUIRE(system.build(p, faces, used, anchors));
+}
+
+TEST_CASE("degenerate key-frame triangles are recognised", "[codec]") {
+  double a[3] = {0, 0, 0}, b[3] = {1, 0, 0}, c[3] = {0, 1, 0}, on_line[3] = {2, 0, 0}, nan[3] = {NAN, 0, 0};
+  REQUIRE(frame_is_usable(a, b, c));
+  REQUIRE_FALSE(frame_is_usable(a, b, on_line));
+  REQUIRE_FALSE(frame_is_usable(a, a, c));
+  REQUIRE_FALSE(frame_is_usable(a, b, nan));
+}

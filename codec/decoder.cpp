@@ -177,6 +177,10 @@ SequenceDecoder::Status SequenceDecoder::next_frame(std::vector<float>& xyz) {
       s.finished = true;
       return Status::kEnd;
     }
+    if (chunk.type == format::kSequenceHeaderChunk || chunk.type == format::kConnectivityChunk) {
+      s.fail(s.where(chunk) + "the chunk appears a second time");
+      return Status::kError;
+    }
     if (format::is_critical(chunk.type)) {
       s.fail("unknown critical chunk " + format::chunk_name(chunk.type) + " at byte " + std::to_string(chunk.offset));
       return Status::kError;

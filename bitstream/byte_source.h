@@ -1,6 +1,7 @@
 #pragma once
-// Where a streaming decoder pulls its bytes from: a file, stdin or memory. read() returns fewer bytes
-// than asked only at the end of the data (or on a read error, which error() then describes).
+// Where a streaming decoder pulls its bytes from: a file, stdin or memory. read() may return fewer
+// bytes than asked; it returns 0 only at the end of the data (or on a read error, which error()
+// then describes).
 #include <cstddef>
 #include <cstdint>
 #include <cstdio>

@@ -14,7 +14,13 @@ bool ChunkReader::fail(const std::string& message) {
 }
 
 bool ChunkReader::read_exact(uint8_t* dst, size_t size, bool& clean_end) {
-  size_t n = source_.read(dst, size);
+  // A source may deliver fewer bytes than asked (a pipe, a network); only 0 means the end.
+  size_t n = 0;
+  while (n < size) {
+    size_t got = source_.read(dst + n, size - n);
+    if (got == 0) break;
+    n += got;
+  }
   offset_ += n;
   clean_end = (n == 0);
   if (n == size) return true;

@@ -9,6 +9,7 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
 endif()
 
 option(LTMC_BUILD_TESTS "Build the Catch2 test suite" ON)
+option(LTMC_FUZZ_LIBFUZZER "Build the fuzz targets with clang's libFuzzer (otherwise as corpus replayers)" OFF)
 option(LTMC_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 
 if(LTMC_SANITIZE)
@@ -33,4 +34,5 @@ add_subdirectory(apps)
 if(LTMC_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+  add_subdirectory(fuzz)
 endif()

@@ -1,0 +1,1 @@
+# Fuzz targets (issue 3): placeholder until the targets land.

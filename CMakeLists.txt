@@ -14,6 +14,7 @@ option(LTMC_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer
 
 if(LTMC_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_compile_options($<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>)  # false alarms under ASan at -O2
   add_link_options(-fsanitize=address,undefined)
 endif()
 add_compile_options(-Wall -Wextra)

@@ -5,7 +5,7 @@ add_library(ltmc_app_common STATIC app_common.cpp error_measures.cpp)
 target_include_directories(ltmc_app_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(ltmc_app_common PUBLIC ltmc_codec ltmc_meshio)
 
-foreach(tool ltmc-enc ltmc-dec ltmc-eval)
+foreach(tool ltmc-enc ltmc-dec ltmc-eval ltmc-info)
   string(REPLACE "-" "_" source ${tool})
   add_executable(${tool} ${source}.cpp)
   target_link_libraries(${tool} PRIVATE ltmc_app_common CLI11::CLI11)

@@ -15,6 +15,7 @@
 #include "format/container.h"
 #include "format/intermediate_frame_chunk.h"
 #include "format/key_frame_chunk.h"
+#include "format/seek_index_chunk.h"
 #include "format/sequence_header.h"
 
 namespace ltmc {
@@ -101,6 +102,7 @@ bool encode_sequence(const EncoderOptions& options, const std::vector<uint32_t>&
   add_chunk(format::kConnectivityChunk, payload);
 
   std::vector<uint32_t> previous_map;
+  std::vector<format::SeekEntry> seek_index;
   const double step = header.anchor_step;
   const int matrix_bits = options.matrix_step_log2;
   for (uint32_t key = 0; key < frame_count; key += options.gop_length) {
@@ -147,6 +149,7 @@ bool encode_sequence(const EncoderOptions& options, const std::vector<uint32_t>&
     sizes.key_frames += key_layout.geometry_bytes;
     sizes.anchors += key_layout.anchor_bytes;
     sizes.container += key_layout.header_bytes;
+    seek_index.push_back({key, file.size()});
     add_chunk(format::kKeyFrameChunk, payload);
     if (progress) progress(key + 1);
 
@@ -268,6 +271,9 @@ bool encode_sequence(const EncoderOptions& options, const std::vector<uint32_t>&
       if (progress) progress(t + 1);
     }
   }
+  payload = format::serialize_seek_index(seek_index);
+  sizes.container += payload.size();
+  add_chunk(format::kSeekIndexChunk, payload);
   payload = format::serialize_final(frame_count);
   sizes.container += payload.size();
   add_chunk(format::kFinalChunk, payload);

@@ -28,7 +28,7 @@ struct PartSizes {
   uint64_t labels = 0;
   uint64_t matrices = 0;
   uint64_t anchors = 0;       // anchor indices in key frames, anchor positions in intermediate frames
-  uint64_t container = 0;     // file header, chunk headers and CRCs, sequence header, frame fields, final chunk
+  uint64_t container = 0;     // file header, chunk headers and CRCs, sequence header, frame fields, seek index, final chunk
   uint64_t total() const { return key_frames + connectivity + labels + matrices + anchors + container; }
 };
 

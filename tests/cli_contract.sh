@@ -40,6 +40,9 @@ check "--stream writes 12 bytes per vertex per frame" test "$(stat -c %s "$work/
 check "--stream - reads stdin and gives the same bytes" bash -c "'$tools/ltmc-dec' --stream - < '$work/a.ltmc' | cmp -s - '$work/stream.raw'"
 check "the decoded files match the stream" bash -c "'$tools/ltmc-eval' '$work/frames' '$work/a.ltmc' --json > '$work/e1' && '$tools/ltmc-eval' '$work/frames' '$work/out' --json > '$work/e2' && grep -q kg_percent '$work/e1'"
 
+check "ltmc-info describes the file" bash -c "'$tools/ltmc-info' '$work/a.ltmc' | grep -q 'key frames at: 0 4 8'"
+check "ltmc-info --json counts the bytes of the file" bash -c "'$tools/ltmc-info' '$work/a.ltmc' --json | grep -q \"\\\"bytes\\\": \$(stat -c %s '$work/a.ltmc')\""
+
 size=$(stat -c %s "$work/a.ltmc")
 head -c $((size * 2 / 3)) "$work/a.ltmc" > "$work/cut.ltmc"
 check "a cut file fails to decode to a folder" bash -c "! '$tools/ltmc-dec' '$work/cut.ltmc' -o '$work/cut-out' 2>'$work/err'"

@@ -2,10 +2,13 @@
 #include <cmath>
 
 #include "app_common.h"
+#include "bitstream/byte_reader.h"
 #include "bitstream/byte_source.h"
 #include "codec/decoder.h"
 #include "codec/encoder.h"
 #include "error_measures.h"
+#include "format/chunk_reader.h"
+#include "format/seek_index_chunk.h"
 #include "mesh_file.h"
 
 using namespace ltmc;
@@ -148,4 +151,29 @@ TEST_CASE("bytes after the final chunk are rejected", "[codec]") {
   }
   REQUIRE(status == SequenceDecoder::Status::kError);
   REQUIRE(decoder.error().find("after the final chunk") != std::string::npos);
+}
+
+TEST_CASE("the seek index points at every key frame chunk", "[codec]") {
+  EncoderOptions options;
+  options.gop_length = 4;
+  options.clusters = 16;
+  Encoded e = encode_sample(options, 10);
+  MemorySource source(e.bytes.data(), e.bytes.size());
+  format::ChunkReader reader(source, 1u << 30);
+  REQUIRE(reader.read_file_header());
+  format::Chunk chunk;
+  std::vector<format::SeekEntry> key_frames, index;
+  std::string error;
+  while (reader.next(chunk)) {
+    if (chunk.type == format::kKeyFrameChunk)
+      key_frames.push_back({ByteReader(chunk.payload.data(), 4).u32(), chunk.offset});
+    if (chunk.type == format::kSeekIndexChunk) REQUIRE(format::parse_seek_index(chunk.payload, 10, index, error));
+  }
+  REQUIRE(reader.error().empty());
+  REQUIRE(key_frames.size() == 3);  // frames 0, 4, 8
+  REQUIRE(index.size() == key_frames.size());
+  for (size_t i = 0; i < index.size(); ++i) {
+    REQUIRE(index[i].frame_index == key_frames[i].frame_index);
+    REQUIRE(index[i].offset == key_frames[i].offset);
+  }
 }

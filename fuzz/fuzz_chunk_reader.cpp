@@ -1,0 +1,167 @@
+// Fuzz target: the container layer. Reads the file header and every chunk with ChunkReader, and
+// parses each known payload with its format parser, checking what the parsers promise about what
+// they accept (indices in range, ascending lists, finite floats, sizes matching counts).
+// Input: raw .ltmc bytes.
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "bitstream/byte_source.h"
+#include "format/chunk_reader.h"
+#include "format/connectivity_chunk.h"
+#include "format/container.h"
+#include "format/intermediate_frame_chunk.h"
+#include "format/key_frame_chunk.h"
+#include "format/sequence_header.h"
+
+namespace {
+
+using namespace ltmc;
+
+// Any broken promise is a bug the fuzzer must report.
+void check(bool condition) {
+  if (!condition) __builtin_trap();
+}
+
+bool ascending_below(const std::vector<uint32_t>& values, uint64_t bound) {
+  for (size_t i = 0; i < values.size(); ++i) {
+    if (values[i] >= bound) return false;
+    if (i > 0 && values[i] <= values[i - 1]) return false;
+  }
+  return true;
+}
+
+// Small enough that no header can make the parsers allocate much.
+format::DecodeLimits fuzz_limits() {
+  format::DecodeLimits limits;
+  limits.max_vertices = 1u << 16;
+  limits.max_faces = 1u << 17;
+  limits.max_clusters = 1024;
+  limits.max_anchors = 1u << 16;
+  limits.max_chunk_size = 1u << 20;
+  return limits;
+}
+
+void check_header(const format::SequenceHeader& h, const format::DecodeLimits& limits) {
+  check(h.vertex_count > 0 && h.vertex_count <= limits.max_vertices);
+  check(h.face_count > 0 && h.face_count <= limits.max_faces);
+  check(h.frame_count > 0 && h.frame_count <= limits.max_frames);
+  check(h.max_clusters > 0 && h.max_clusters <= limits.max_clusters);
+  check(std::isfinite(h.frames_per_second) && h.frames_per_second > 0);
+  check(std::isfinite(h.anchor_step) && h.anchor_step > 0);
+  check(h.matrix_step_log2 <= 30);
+}
+
+void check_key_frame(const format::KeyFrameChunk& key, const format::SequenceHeader& h,
+                     const format::DecodeLimits& limits) {
+  check(key.frame_index < h.frame_count);
+  if (key.has_vertex_map) {
+    check(key.vertex_map.size() == h.vertex_count);
+    for (uint32_t v : key.vertex_map) check(v <= limits.max_vertices);
+  } else {
+    check(key.vertex_map.empty());
+  }
+  check(key.loose_positions.size() % 3 == 0 && key.loose_positions.size() / 3 <= h.vertex_count);
+  for (float p : key.loose_positions) check(std::isfinite(p));
+  check(key.skipped_faces.size() <= h.face_count && ascending_below(key.skipped_faces, h.face_count));
+  check(key.anchors.size() <= limits.max_anchors && ascending_below(key.anchors, h.vertex_count));
+}
+
+void check_intermediate(const format::IntermediateFrameChunk& frame, const format::SequenceHeader& h,
+                        uint32_t anchor_count) {
+  check(frame.frame_index < h.frame_count);
+  check(frame.cluster_count > 0 && frame.cluster_count <= h.max_clusters);
+  check(frame.changed_faces.size() == frame.new_labels.size());
+  if (!frame.has_label_changes) check(frame.changed_faces.empty());
+  check(ascending_below(frame.changed_faces, h.face_count));
+  for (uint32_t label : frame.new_labels) check(label < frame.cluster_count);
+  check(frame.matrix_residuals.size() == size_t(frame.cluster_count) * 9);
+  check(frame.anchor_residuals.size() == size_t(anchor_count) * 3);
+}
+
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  const format::DecodeLimits limits = fuzz_limits();
+  MemorySource source(data, size);
+  format::ChunkReader reader(source, limits.max_chunk_size);
+  if (!reader.read_file_header()) {
+    check(!reader.error().empty());
+    return 0;
+  }
+  check(reader.offset() == format::kFileHeaderSize);
+
+  bool have_header = false;
+  format::SequenceHeader header;
+  uint32_t anchor_count = 0;  // from the last key frame that parsed
+  format::Chunk chunk;
+  uint64_t previous_end = reader.offset();
+  while (reader.next(chunk)) {
+    check(chunk.offset == previous_end);
+    check(chunk.payload.size() <= limits.max_chunk_size);
+    check(reader.offset() == chunk.offset + format::kChunkOverhead + chunk.payload.size());
+    previous_end = reader.offset();
+    check(!format::chunk_name(chunk.type).empty());
+    std::string error;
+    switch (chunk.type) {
+      case format::kSequenceHeaderChunk: {
+        format::SequenceHeader parsed;
+        if (format::parse(chunk.payload, limits, parsed, error)) {
+          check_header(parsed, limits);
+          check(format::serialize(parsed) == chunk.payload);  // the header has one encoding
+          header = parsed;
+          have_header = true;
+        } else {
+          check(!error.empty());
+        }
+        break;
+      }
+      case format::kConnectivityChunk: {
+        if (!have_header) break;
+        std::vector<uint32_t> faces;
+        if (format::parse_connectivity(chunk.payload, header.vertex_count, header.face_count, faces, error)) {
+          check(faces.size() == size_t(header.face_count) * 3);
+          for (uint32_t v : faces) check(v < header.vertex_count);
+        } else {
+          check(!error.empty());
+        }
+        break;
+      }
+      case format::kKeyFrameChunk: {
+        if (!have_header) break;
+        format::KeyFrameChunk key;
+        if (format::parse(chunk.payload, header, limits, key, error)) {
+          check_key_frame(key, header, limits);
+          anchor_count = uint32_t(key.anchors.size());
+        } else {
+          check(!error.empty());
+        }
+        break;
+      }
+      case format::kIntermediateFrameChunk: {
+        if (!have_header) break;
+        format::IntermediateFrameChunk frame;
+        if (format::parse(chunk.payload, header, anchor_count, frame, error)) {
+          check_intermediate(frame, header, anchor_count);
+        } else {
+          check(!error.empty());
+        }
+        break;
+      }
+      case format::kFinalChunk: {
+        uint32_t frame_count = 0;
+        bool parsed = format::parse_final(chunk.payload, frame_count);
+        check(parsed == (chunk.payload.size() == 4));
+        if (parsed) check(format::serialize_final(frame_count) == chunk.payload);
+        break;
+      }
+      default:
+        break;
+    }
+  }
+  // A stop is either a clean end (the reader consumed everything) or damage with a message.
+  if (reader.error().empty()) check(reader.offset() == size && reader.at_end());
+  return 0;
+}

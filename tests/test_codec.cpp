@@ -177,3 +177,73 @@ TEST_CASE("the seek index points at every key frame chunk", "[codec]") {
     REQUIRE(index[i].offset == key_frames[i].offset);
   }
 }
+
+TEST_CASE("awkward meshes encode and decode without NaN", "[codec]") {
+  // A fan of triangles with: a zero-area face (collinear corners), a face repeating a corner, two
+  // vertices at the same position, a vertex no face uses, and an edge shared by three faces.
+  std::vector<double> base = {0, 0, 0,  1, 0, 0,  1, 1, 0,  0, 1, 0,  2, 0, 0,   // 0-4
+                              0.5, 0.5, 1,  0.5, 0.5, 1,                       // 5, 6: same position
+                              7, 7, 7,                                          // 7: used by no face
+                              0.5, -1, 0.3};                                    // 8: third face on edge 0-1
+  std::vector<uint32_t> faces = {0, 1, 2,  0, 2, 3,  0, 1, 4,  /* collinear */
+                                 2, 3, 5,  1, 2, 6,  0, 1, 8,  /* edge 0-1 has three faces */
+                                 3, 3, 5 /* repeated corner */};
+  const uint32_t frames = 6, vertices = uint32_t(base.size() / 3);
+  FrameSource source = [&](uint32_t t, std::vector<double>& p, std::string&) {
+    p = base;
+    for (uint32_t i = 0; i < vertices; ++i) {
+      p[3 * i] += 0.1 * t * p[3 * i + 1];  // shear
+      p[3 * i + 2] += 0.05 * t;
+    }
+    p[3 * 4 + 1] = 0;  // keep face 2 collinear
+    return true;
+  };
+  for (bool per_gop : {true, false}) {
+    EncoderOptions options;
+    options.gop_length = 3;
+    options.clusters = 4;
+    options.labels_per_gop = per_gop;
+    std::vector<uint8_t> bytes;
+    PartSizes sizes;
+    std::string error;
+    REQUIRE(encode_sequence(options, faces, vertices, frames, source, bytes, sizes, error));
+    MemorySource input(bytes.data(), bytes.size());
+    SequenceDecoder decoder(input);
+    std::vector<float> xyz;
+    std::vector<double> original;
+    uint32_t decoded = 0;
+    while (decoder.next_frame(xyz) == SequenceDecoder::Status::kFrame) {
+      REQUIRE(source(decoded, original, error));
+      for (float v : xyz) REQUIRE(std::isfinite(v));
+      // The vertex no face uses is stored as it is.
+      REQUIRE(std::fabs(xyz[3 * 7] - original[3 * 7]) < 1e-3);
+      ++decoded;
+    }
+    INFO(decoder.error());
+    REQUIRE(decoder.error().empty());
+    REQUIRE(decoded == frames);
+  }
+}
+
+TEST_CASE("the encoder rejects frames that do not fit the first", "[codec]") {
+  std::vector<uint32_t> faces = {0, 1, 2};
+  std::vector<double> triangle = {0, 0, 0, 1, 0, 0, 0, 1, 0};
+  std::vector<uint8_t> bytes;
+  PartSizes sizes;
+  std::string error;
+  EncoderOptions options;
+  FrameSource wrong_count = [&](uint32_t t, std::vector<double>& p, std::string&) {
+    p = triangle;
+    if (t == 1) p.resize(6);
+    return true;
+  };
+  REQUIRE_FALSE(encode_sequence(options, faces, 3, 2, wrong_count, bytes, sizes, error));
+  REQUIRE(error.find("frame 1") != std::string::npos);
+  FrameSource not_finite = [&](uint32_t t, std::vector<double>& p, std::string&) {
+    p = triangle;
+    if (t == 1) p[4] = NAN;
+    return true;
+  };
+  REQUIRE_FALSE(encode_sequence(options, faces, 3, 2, not_finite, bytes, sizes, error));
+  REQUIRE(error.find("not finite") != std::string::npos);
+}

@@ -42,6 +42,11 @@ int main(int argc, char** argv) {
   auto* stream_flag = cli.add_flag("--stream", stream, "write raw float32 frames to stdout as they are decoded");
   cli.add_flag("-y,--overwrite", overwrite, "replace OUTDIR if it exists");
   stream_flag->excludes(out_option);
+  ltmc::format::DecodeLimits limits;
+  uint64_t max_memory_mib = limits.max_memory_bytes >> 20;
+  cli.add_option("--max-memory", max_memory_mib, "refuse files whose decoding needs more MiB than this")
+      ->check(CLI::Range(uint64_t(1), uint64_t(1) << 40))
+      ->capture_default_str();
   CLI11_PARSE(cli, argc, argv);
   if (!stream && output_dir.empty()) {
     std::fprintf(stderr, "ltmc-dec: give -o OUTDIR or --stream\n");
@@ -58,7 +63,8 @@ int main(int argc, char** argv) {
       if (!file) throw std::runtime_error(input + ": cannot open for reading");
     }
     ltmc::StdioSource source(file);
-    ltmc::SequenceDecoder decoder(source);
+    limits.max_memory_bytes = max_memory_mib << 20;
+    ltmc::SequenceDecoder decoder(source, limits);
     const std::string name = input == "-" ? "stdin" : input;
     if (!decoder.open()) throw std::runtime_error(name + ": " + decoder.error());
     const uint32_t count = decoder.header().frame_count;

@@ -22,6 +22,12 @@ std::vector<uint8_t> serialize(const SequenceHeader& h) {
   return w.take();
 }
 
+uint64_t estimated_decoder_memory(uint32_t vertex_count, uint32_t face_count, uint32_t clusters) {
+  // Per vertex: positions, the solver's factor with its fill, right-hand sides. Per face: its
+  // connectivity, label, and the 3×3 map from target matrices to the right-hand side.
+  return 1024 * uint64_t(vertex_count) + 256 * uint64_t(face_count) + 256 * uint64_t(clusters);
+}
+
 bool parse(const std::vector<uint8_t>& payload, const DecodeLimits& limits, SequenceHeader& h, std::string& error) {
   ByteReader r(payload.data(), payload.size());
   h.vertex_count = r.u32();
@@ -49,6 +55,11 @@ bool parse(const std::vector<uint8_t>& payload, const DecodeLimits& limits, Sequ
   if (h.matrix_step_log2 > 30) return error = "sequence header: matrix step out of range", false;
   if (!(std::isfinite(h.anchor_step) && h.anchor_step > 0))
     return error = "sequence header: anchor step is not a positive number", false;
+  uint64_t memory = estimated_decoder_memory(h.vertex_count, h.face_count, h.max_clusters);
+  if (memory > limits.max_memory_bytes)
+    return error = "sequence header: decoding needs about " + std::to_string(memory >> 20) +
+                   " MiB, more than the limit of " + std::to_string(limits.max_memory_bytes >> 20) + " MiB",
+           false;
   return true;
 }
 

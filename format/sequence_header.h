@@ -14,7 +14,13 @@ struct DecodeLimits {
   uint32_t max_clusters = 1u << 16;
   uint32_t max_anchors = 1u << 20;
   uint32_t max_chunk_size = 1u << 30;
+  // A file whose counts would make the decoder's state (one key frame, its factorisation and the
+  // prediction state) larger than this is refused right after its sequence header.
+  uint64_t max_memory_bytes = uint64_t(1) << 30;
 };
+
+// The decoder's memory for these counts, an upper estimate (spec §5).
+uint64_t estimated_decoder_memory(uint32_t vertex_count, uint32_t face_count, uint32_t clusters);
 
 struct SequenceHeader {
   uint32_t vertex_count = 0;

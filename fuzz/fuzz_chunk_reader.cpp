@@ -1,7 +1,8 @@
 // Fuzz target: the container layer. Reads the file header and every chunk with ChunkReader, and
 // parses each known payload with its format parser, checking what the parsers promise about what
 // they accept (indices in range, ascending lists, finite floats, sizes matching counts).
-// Input: raw .ltmc bytes.
+// Input: raw .ltmc bytes. Each input runs as it is and, if that changes it, once more with every
+// chunk's CRC recomputed (chunk_crc_repair.h), so that mutated payloads reach their parsers.
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -9,6 +10,7 @@
 #include <vector>
 
 #include "bitstream/byte_source.h"
+#include "fuzz/chunk_crc_repair.h"
 #include "format/chunk_reader.h"
 #include "format/connectivity_chunk.h"
 #include "format/container.h"
@@ -81,15 +83,13 @@ void check_intermediate(const format::IntermediateFrameChunk& frame, const forma
   check(frame.anchor_residuals.size() == size_t(anchor_count) * 3);
 }
 
-}  // namespace
-
-extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+void read_all(const uint8_t* data, size_t size) {
   const format::DecodeLimits limits = fuzz_limits();
   MemorySource source(data, size);
   format::ChunkReader reader(source, limits.max_chunk_size);
   if (!reader.read_file_header()) {
     check(!reader.error().empty());
-    return 0;
+    return;
   }
   check(reader.offset() == format::kFileHeaderSize);
 
@@ -163,5 +163,13 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   }
   // A stop is either a clean end (the reader consumed everything) or damage with a message.
   if (reader.error().empty()) check(reader.offset() == size && reader.at_end());
+}
+
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  read_all(data, size);
+  std::vector<uint8_t> repaired(data, data + size);
+  if (fuzz::repair_chunk_crcs(repaired)) read_all(repaired.data(), repaired.size());
   return 0;
 }

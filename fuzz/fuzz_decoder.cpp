@@ -1,8 +1,13 @@
 // Fuzz target: the whole SequenceDecoder, fed the way a pipe or a socket would feed it.
 // Input: 8 bytes seeding the piece sizes (fewer if the input is shorter; then the stream is
 // empty), then the .ltmc stream. Every read of the source returns a pseudo-random 1..4096 bytes
-// (never more than asked or left), so chunks arrive split at arbitrary points.
+// (never more than asked or left), so chunks arrive split at arbitrary points. The stream runs as
+// it is and, if that changes it, once more with every chunk's CRC recomputed (chunk_crc_repair.h),
+// so that mutated payloads get past the CRC check.
+// Checks: errors come with a message, frames have 3 finite floats per vertex, kEnd comes after
+// exactly frame_count frames, and the decoder stays finished or failed.
 #include <algorithm>
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
@@ -11,6 +16,7 @@
 
 #include "bitstream/byte_source.h"
 #include "codec/decoder.h"
+#include "fuzz/chunk_crc_repair.h"
 #include "format/sequence_header.h"
 
 namespace {
@@ -62,20 +68,15 @@ format::DecodeLimits fuzz_limits() {
   return limits;
 }
 
-}  // namespace
-
-extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
-  const size_t seed_size = std::min<size_t>(size, 8);
-  uint64_t seed = 0;
-  for (size_t i = 0; i < seed_size; ++i) seed |= uint64_t(data[i]) << (8 * i);
-  PieceSource source(data + seed_size, size - seed_size, seed);
+void decode_all(const uint8_t* data, size_t size, uint64_t seed) {
+  PieceSource source(data, size, seed);
 
   SequenceDecoder decoder(source, fuzz_limits());
   if (!decoder.open()) {
     check(!decoder.error().empty());
     std::vector<float> xyz;
     check(decoder.next_frame(xyz) == SequenceDecoder::Status::kError);
-    return 0;
+    return;
   }
   const format::SequenceHeader& header = decoder.header();
   check(decoder.faces().size() == size_t(header.face_count) * 3);
@@ -89,6 +90,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     check(frames <= header.frame_count);
     check(decoder.frames_decoded() == frames);
     check(xyz.size() == size_t(header.vertex_count) * 3);
+    for (float v : xyz) check(std::isfinite(v));  // spec R14: a non-finite reconstruction is rejected
   }
   if (status == SequenceDecoder::Status::kEnd) {
     check(frames == header.frame_count);
@@ -98,5 +100,16 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   }
   // Once finished or failed, the decoder stays so.
   check(decoder.next_frame(xyz) == status);
+}
+
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  const size_t seed_size = std::min<size_t>(size, 8);
+  uint64_t seed = 0;
+  for (size_t i = 0; i < seed_size; ++i) seed |= uint64_t(data[i]) << (8 * i);
+  decode_all(data + seed_size, size - seed_size, seed);
+  std::vector<uint8_t> repaired(data + seed_size, data + size);
+  if (fuzz::repair_chunk_crcs(repaired)) decode_all(repaired.data(), repaired.size(), seed);
   return 0;
 }

@@ -14,9 +14,12 @@ add_executable(ltmc_tests
   test_meshio.cpp
   test_kmeans.cpp
   test_reconstruction.cpp
-  test_codec.cpp)
+  test_codec.cpp
+  test_vectors.cpp
+  test_bad_input.cpp)
 target_link_libraries(ltmc_tests PRIVATE ltmc_app_common Catch2::Catch2)
-target_compile_definitions(ltmc_tests PRIVATE LTMC_SAMPLE_DIR="${LTMC_SAMPLE_ROOT}/pcow-excerpt")
+target_compile_definitions(ltmc_tests PRIVATE LTMC_SAMPLE_DIR="${LTMC_SAMPLE_ROOT}/pcow-excerpt"
+                                              LTMC_VECTORS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/vectors")
 catch_discover_tests(ltmc_tests)
 
 # The command-line contract, end to end through the installed tools.

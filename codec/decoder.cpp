@@ -7,6 +7,7 @@
 #include "codec/key_frame_coding.h"
 #include "codec/local_frame.h"
 #include "codec/reconstruction.h"
+#include "format/chunk_assembler.h"
 #include "format/chunk_reader.h"
 #include "format/connectivity_chunk.h"
 #include "format/container.h"
@@ -16,15 +17,20 @@
 namespace ltmc {
 
 struct SequenceDecoder::State {
-  State(ByteSource& source, const format::DecodeLimits& l) : limits(l), reader(source, l.max_chunk_size) {}
+  State(ByteSource* source, const format::DecodeLimits& l)
+      : limits(l), assembler(l.max_chunk_size) {
+    if (source) reader = std::make_unique<format::ChunkReader>(*source, l.max_chunk_size);
+  }
 
   format::DecodeLimits limits;
-  format::ChunkReader reader;
+  std::unique_ptr<format::ChunkReader> reader;  // pull mode
+  format::ChunkAssembler assembler;              // push mode
+  bool file_header_read = false;
   format::SequenceHeader header;
   std::vector<uint32_t> faces;
   std::string error;
   uint32_t next_index = 0;
-  bool opened = false, finished = false, failed = false;
+  bool has_sequence_header = false, opened = false, finished = false, failed = false;
 
   // The current GOP.
   bool have_key_frame = false;
@@ -33,7 +39,7 @@ struct SequenceDecoder::State {
   ReconstructionSystem system;
   std::vector<uint32_t> labels;
   ConstantVelocityTrack matrix_track;  // quantised cluster matrices, 9 per cluster
-  ConstantVelocityTrack track;
+  ConstantVelocityTrack anchor_track;
 
   bool fail(const std::string& message) {
     if (error.empty()) error = message;
@@ -45,12 +51,19 @@ struct SequenceDecoder::State {
            std::to_string(chunk.offset) + "): ";
   }
 
+  enum class Next { kChunk, kNeedData, kEnd, kError };
+  Next next_chunk(format::Chunk& chunk);
+  // kFrame: xyz holds a frame; kNeedData: the chunk held no frame, go on; kEnd, kError.
+  Status handle_chunk(const format::Chunk& chunk, std::vector<float>& xyz);
+  bool no_bytes_after_final_chunk();
   bool decode_key_frame_chunk(const format::Chunk& chunk, std::vector<float>& xyz);
   bool decode_intermediate_chunk(const format::Chunk& chunk, std::vector<float>& xyz);
 };
 
 SequenceDecoder::SequenceDecoder(ByteSource& source, const format::DecodeLimits& limits)
-    : state_(std::make_unique<State>(source, limits)) {}
+    : state_(std::make_unique<State>(&source, limits)) {}
+SequenceDecoder::SequenceDecoder(const format::DecodeLimits& limits)
+    : state_(std::make_unique<State>(nullptr, limits)) {}
 SequenceDecoder::~SequenceDecoder() = default;
 
 const format::SequenceHeader& SequenceDecoder::header() const { return state_->header; }
@@ -58,20 +71,129 @@ const std::vector<uint32_t>& SequenceDecoder::faces() const { return state_->fac
 uint32_t SequenceDecoder::frames_decoded() const { return state_->next_index; }
 const std::string& SequenceDecoder::error() const { return state_->error; }
 
+SequenceDecoder::State::Next SequenceDecoder::State::next_chunk(format::Chunk& chunk) {
+  if (reader) {
+    if (!file_header_read) {
+      if (!reader->read_file_header()) return fail(reader->error()), Next::kError;
+      file_header_read = true;
+    }
+    if (reader->next(chunk)) return Next::kChunk;
+    if (!reader->error().empty()) return fail(reader->error()), Next::kError;
+    return Next::kEnd;
+  }
+  switch (assembler.next(chunk)) {
+    case format::ChunkAssembler::Result::kChunk:
+      return Next::kChunk;
+    case format::ChunkAssembler::Result::kNeedMore:
+      return Next::kNeedData;
+    case format::ChunkAssembler::Result::kEnd:
+      return Next::kEnd;
+    case format::ChunkAssembler::Result::kError:
+      break;
+  }
+  fail(assembler.error());
+  return Next::kError;
+}
+
+bool SequenceDecoder::State::no_bytes_after_final_chunk() {
+  if (reader) return reader->at_end();
+  return !assembler.has_pending_bytes();
+}
+
+SequenceDecoder::Status SequenceDecoder::State::handle_chunk(const format::Chunk& chunk, std::vector<float>& xyz) {
+  std::string message;
+  if (!has_sequence_header) {
+    if (chunk.type != format::kSequenceHeaderChunk) return fail("the first chunk is not the sequence header"), Status::kError;
+    if (!format::parse(chunk.payload, limits, header, message)) return fail(message), Status::kError;
+    has_sequence_header = true;
+    return Status::kNeedData;
+  }
+  if (!opened) {
+    if (chunk.type != format::kConnectivityChunk) return fail("the second chunk is not the connectivity"), Status::kError;
+    if (!format::parse_connectivity(chunk.payload, header.vertex_count, header.face_count, faces, message))
+      return fail(message), Status::kError;
+    opened = true;
+    return Status::kNeedData;
+  }
+  if (chunk.type == format::kKeyFrameChunk || chunk.type == format::kIntermediateFrameChunk) {
+    bool ok = chunk.type == format::kKeyFrameChunk ? decode_key_frame_chunk(chunk, xyz)
+                                                   : decode_intermediate_chunk(chunk, xyz);
+    if (!ok) return Status::kError;
+    ++next_index;
+    return Status::kFrame;
+  }
+  if (chunk.type == format::kFinalChunk) {
+    uint32_t count = 0;
+    if (!format::parse_final(chunk.payload, count) || count != header.frame_count || next_index != header.frame_count)
+      return fail(where(chunk) + "the final chunk's frame count does not match the frames in the file"), Status::kError;
+    if (!no_bytes_after_final_chunk()) return fail("bytes after the final chunk"), Status::kError;
+    finished = true;
+    return Status::kEnd;
+  }
+  if (chunk.type == format::kSequenceHeaderChunk || chunk.type == format::kConnectivityChunk)
+    return fail(where(chunk) + "the chunk appears a second time"), Status::kError;
+  if (format::is_critical(chunk.type))
+    return fail("unknown critical chunk " + format::chunk_name(chunk.type) + " at byte " + std::to_string(chunk.offset)),
+           Status::kError;
+  return Status::kNeedData;  // an unknown ancillary chunk: skipped
+}
+
 bool SequenceDecoder::open() {
   State& s = *state_;
-  if (!s.reader.read_file_header()) return s.fail(s.reader.error());
+  std::vector<float> unused;
   format::Chunk chunk;
-  if (!s.reader.next(chunk)) return s.fail(s.reader.error().empty() ? "no sequence header" : s.reader.error());
-  if (chunk.type != format::kSequenceHeaderChunk) return s.fail("the first chunk is not the sequence header");
-  std::string error;
-  if (!format::parse(chunk.payload, s.limits, s.header, error)) return s.fail(error);
-  if (!s.reader.next(chunk)) return s.fail(s.reader.error().empty() ? "no connectivity chunk" : s.reader.error());
-  if (chunk.type != format::kConnectivityChunk) return s.fail("the second chunk is not the connectivity");
-  if (!format::parse_connectivity(chunk.payload, s.header.vertex_count, s.header.face_count, s.faces, error))
-    return s.fail(error);
-  s.opened = true;
+  while (!s.opened) {
+    if (s.failed) return false;
+    switch (s.next_chunk(chunk)) {
+      case State::Next::kChunk:
+        if (s.handle_chunk(chunk, unused) == Status::kError) return false;
+        break;
+      case State::Next::kNeedData:
+        return false;  // push mode: not enough bytes yet (error() stays empty)
+      case State::Next::kEnd:
+        return s.fail(s.has_sequence_header ? "no connectivity chunk" : "no sequence header");
+      case State::Next::kError:
+        return false;
+    }
+  }
   return true;
+}
+
+void SequenceDecoder::push(const uint8_t* data, size_t size) {
+  State& s = *state_;
+  if (s.finished && size > 0 && !s.failed) {
+    s.fail("bytes after the final chunk");
+    return;
+  }
+  s.assembler.push(data, size);
+}
+
+void SequenceDecoder::finish_input() { state_->assembler.finish(); }
+
+bool SequenceDecoder::header_ready() const { return state_->opened; }
+
+SequenceDecoder::Status SequenceDecoder::next_frame(std::vector<float>& xyz) {
+  State& s = *state_;
+  if (s.failed) return Status::kError;
+  if (s.finished) return Status::kEnd;
+  format::Chunk chunk;
+  while (true) {
+    switch (s.next_chunk(chunk)) {
+      case State::Next::kChunk: {
+        Status status = s.handle_chunk(chunk, xyz);
+        if (status != Status::kNeedData) return status;
+        break;
+      }
+      case State::Next::kNeedData:
+        return Status::kNeedData;
+      case State::Next::kEnd:
+        s.fail("the stream ends at byte " + std::to_string(s.reader ? s.reader->offset() : s.assembler.offset()) +
+               ", after " + std::to_string(s.next_index) + " frames, without its final chunk");
+        return Status::kError;
+      case State::Next::kError:
+        return Status::kError;
+    }
+  }
 }
 
 static void to_float(const std::vector<double>& positions, std::vector<float>& xyz) {
@@ -101,7 +223,7 @@ bool SequenceDecoder::State::decode_key_frame_chunk(const format::Chunk& chunk, 
   std::vector<int64_t> anchor_q;
   for (uint32_t a : anchors)
     for (int k = 0; k < 3; ++k) anchor_q.push_back(std::llround(positions[3 * a + k] / header.anchor_step));
-  track.start(std::move(anchor_q));
+  anchor_track.start(std::move(anchor_q));
   have_key_frame = true;
   to_float(positions, xyz);
   return true;
@@ -129,64 +251,14 @@ bool SequenceDecoder::State::decode_intermediate_chunk(const format::Chunk& chun
   std::vector<int64_t> anchor_q(frame.anchor_residuals.size());
   std::vector<double> anchor_positions(anchor_q.size());
   for (size_t i = 0; i < anchor_q.size(); ++i) {
-    anchor_q[i] = track.predict(i) + frame.anchor_residuals[i];
+    anchor_q[i] = anchor_track.predict(i) + frame.anchor_residuals[i];
     anchor_positions[i] = double(anchor_q[i]) * header.anchor_step;
   }
-  track.push(std::move(anchor_q));
+  anchor_track.push(std::move(anchor_q));
   std::vector<double> positions;
   if (!system.solve(labels, clusters, anchor_positions, positions)) return fail(where(chunk) + system.error());
   to_float(positions, xyz);
   return true;
-}
-
-SequenceDecoder::Status SequenceDecoder::next_frame(std::vector<float>& xyz) {
-  State& s = *state_;
-  if (s.failed) return Status::kError;
-  if (s.finished) return Status::kEnd;
-  if (!s.opened && !open()) return Status::kError;
-  format::Chunk chunk;
-  while (true) {
-    if (!s.reader.next(chunk)) {
-      if (s.reader.error().empty())
-        s.fail("the stream ends after frame " + std::to_string(s.next_index) + " without its final chunk");
-      else
-        s.fail(s.reader.error());
-      return Status::kError;
-    }
-    if (chunk.type == format::kKeyFrameChunk) {
-      if (!s.decode_key_frame_chunk(chunk, xyz)) return Status::kError;
-      ++s.next_index;
-      return Status::kFrame;
-    }
-    if (chunk.type == format::kIntermediateFrameChunk) {
-      if (!s.decode_intermediate_chunk(chunk, xyz)) return Status::kError;
-      ++s.next_index;
-      return Status::kFrame;
-    }
-    if (chunk.type == format::kFinalChunk) {
-      uint32_t count = 0;
-      if (!format::parse_final(chunk.payload, count) || count != s.header.frame_count ||
-          s.next_index != s.header.frame_count) {
-        s.fail(s.where(chunk) + "the final chunk's frame count does not match the frames in the file");
-        return Status::kError;
-      }
-      if (!s.reader.at_end()) {
-        s.fail("bytes after the final chunk");
-        return Status::kError;
-      }
-      s.finished = true;
-      return Status::kEnd;
-    }
-    if (chunk.type == format::kSequenceHeaderChunk || chunk.type == format::kConnectivityChunk) {
-      s.fail(s.where(chunk) + "the chunk appears a second time");
-      return Status::kError;
-    }
-    if (format::is_critical(chunk.type)) {
-      s.fail("unknown critical chunk " + format::chunk_name(chunk.type) + " at byte " + std::to_string(chunk.offset));
-      return Status::kError;
-    }
-    // An unknown ancillary chunk: skip it.
-  }
 }
 
 }  // namespace ltmc

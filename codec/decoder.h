@@ -14,18 +14,29 @@ namespace ltmc {
 
 class SequenceDecoder {
  public:
-  enum class Status { kFrame, kEnd, kError };
+  // kNeedData only in push mode: no complete chunk is buffered yet. It is not an error.
+  enum class Status { kFrame, kEnd, kError, kNeedData };
 
+  // Pull mode: the decoder reads from `source` as it needs bytes.
   explicit SequenceDecoder(ByteSource& source, const format::DecodeLimits& limits = {});
+  // Push mode: the caller hands over bytes with push() as they arrive, in pieces of any size.
+  explicit SequenceDecoder(const format::DecodeLimits& limits = {});
   ~SequenceDecoder();
 
-  // Reads the file header, the sequence header and the connectivity. False with error() on failure.
+  // Reads the file header, the sequence header and the connectivity. False with error() on failure;
+  // in push mode also false, with error() empty, while those bytes have not all arrived.
   bool open();
+  bool header_ready() const;
+
+  // Push mode: more bytes of the stream, and the end of the stream.
+  void push(const uint8_t* data, size_t size);
+  void finish_input();
   const format::SequenceHeader& header() const;
   const std::vector<uint32_t>& faces() const;  // 3 per triangle, the input's order
 
   // Decodes the next frame into xyz (3 floats per vertex). kEnd after the final chunk (and only if
-  // no bytes follow it); kError with error() set on any damage.
+  // no bytes follow it); kError with error() set on any damage; kNeedData in push mode when the
+  // next frame's bytes have not all arrived. The header is read first if open() was not called.
   Status next_frame(std::vector<float>& xyz);
   uint32_t frames_decoded() const;
   const std::string& error() const;

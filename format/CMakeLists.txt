@@ -6,6 +6,7 @@ add_library(ltmc_format STATIC
   connectivity_chunk.cpp
   key_frame_chunk.cpp
   intermediate_frame_chunk.cpp
-  seek_index_chunk.cpp)
+  seek_index_chunk.cpp
+  chunk_assembler.cpp)
 target_include_directories(ltmc_format PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(ltmc_format PUBLIC ltmc_bitstream)

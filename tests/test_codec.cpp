@@ -247,3 +247,64 @@ TEST_CASE("the encoder rejects frames that do not fit the first", "[codec]") {
   REQUIRE_FALSE(encode_sequence(options, faces, 3, 2, not_finite, bytes, sizes, error));
   REQUIRE(error.find("not finite") != std::string::npos);
 }
+
+TEST_CASE("push mode in pieces of any size gives the same frames as pull mode", "[codec]") {
+  std::vector<uint8_t> bytes = app::read_whole_file(std::string(LTMC_VECTORS_DIR) + "/pcow-5frames-gop2-k8.ltmc");
+  std::vector<std::vector<float>> pulled;
+  {
+    MemorySource source(bytes.data(), bytes.size());
+    SequenceDecoder decoder(source);
+    std::vector<float> xyz;
+    while (decoder.next_frame(xyz) == SequenceDecoder::Status::kFrame) pulled.push_back(xyz);
+    REQUIRE(pulled.size() == 5);
+  }
+  for (size_t piece : {size_t(1), size_t(7), size_t(1000), size_t(1) << 20}) {
+    SequenceDecoder decoder;
+    std::vector<float> xyz;
+    std::vector<std::vector<float>> pushed;
+    size_t offset = 0, need_data = 0;
+    bool ended = false;
+    while (!ended) {
+      auto status = decoder.next_frame(xyz);
+      if (status == SequenceDecoder::Status::kFrame) {
+        pushed.push_back(xyz);
+      } else if (status == SequenceDecoder::Status::kNeedData) {
+        ++need_data;
+        REQUIRE(decoder.error().empty());  // waiting for bytes is not an error
+        size_t n = std::min(piece, bytes.size() - offset);
+        decoder.push(bytes.data() + offset, n);
+        offset += n;
+        if (offset == bytes.size()) decoder.finish_input();
+      } else {
+        INFO(decoder.error());
+        REQUIRE(status == SequenceDecoder::Status::kEnd);
+        ended = true;
+      }
+    }
+    REQUIRE(pushed == pulled);
+    REQUIRE(need_data >= 1);
+  }
+}
+
+TEST_CASE("push mode reports a damaged stream and bytes after the end", "[codec]") {
+  std::vector<uint8_t> bytes = app::read_whole_file(std::string(LTMC_VECTORS_DIR) + "/awkward-6frames-gop3-k4.ltmc");
+  SequenceDecoder decoder;
+  decoder.push(bytes.data(), bytes.size());
+  std::vector<float> xyz;
+  uint32_t frames = 0;
+  SequenceDecoder::Status status;
+  while ((status = decoder.next_frame(xyz)) == SequenceDecoder::Status::kFrame) ++frames;
+  REQUIRE(status == SequenceDecoder::Status::kEnd);
+  REQUIRE(frames == 6);
+  uint8_t extra = 0;
+  decoder.push(&extra, 1);
+  REQUIRE(decoder.next_frame(xyz) == SequenceDecoder::Status::kError);
+
+  SequenceDecoder cut;
+  cut.push(bytes.data(), bytes.size() / 2);
+  cut.finish_input();
+  while ((status = cut.next_frame(xyz)) == SequenceDecoder::Status::kFrame) {
+  }
+  REQUIRE(status == SequenceDecoder::Status::kError);
+  REQUIRE(cut.error().find("cut short") != std::string::npos);
+}

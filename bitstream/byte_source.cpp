@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <climits>
 #include <cstring>
 
 namespace ltmc {
@@ -19,6 +20,16 @@ size_t StdioSource::read(uint8_t* dst, size_t size) {
 std::string StdioSource::error() const {
   if (std::ferror(file_)) return std::string("read error: ") + std::strerror(errno);
   return {};
+}
+
+bool StdioSource::seek(uint64_t offset) {
+  return offset <= uint64_t(LONG_MAX) && std::fseek(file_, long(offset), SEEK_SET) == 0;
+}
+
+bool MemorySource::seek(uint64_t offset) {
+  if (offset > size_) return false;
+  pos_ = size_t(offset);
+  return true;
 }
 
 size_t MemorySource::read(uint8_t* dst, size_t size) {

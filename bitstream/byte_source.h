@@ -14,6 +14,8 @@ class ByteSource {
   virtual ~ByteSource() = default;
   virtual size_t read(uint8_t* dst, size_t size) = 0;
   virtual std::string error() const { return {}; }
+  // Moves to an absolute byte offset for random access; false if the source cannot (a pipe).
+  virtual bool seek(uint64_t /*offset*/) { return false; }
 };
 
 // Reads from a C stdio stream it does not own (stdin, or a file opened by the caller).
@@ -22,6 +24,7 @@ class StdioSource : public ByteSource {
   explicit StdioSource(std::FILE* file) : file_(file) {}
   size_t read(uint8_t* dst, size_t size) override;
   std::string error() const override;
+  bool seek(uint64_t offset) override;
 
  private:
   std::FILE* file_;
@@ -32,6 +35,7 @@ class MemorySource : public ByteSource {
  public:
   MemorySource(const uint8_t* data, size_t size) : data_(data), size_(size) {}
   size_t read(uint8_t* dst, size_t size) override;
+  bool seek(uint64_t offset) override;
 
  private:
   const uint8_t* data_;

@@ -31,6 +31,14 @@ struct SequenceDecoder::State {
   std::string error;
   uint32_t next_index = 0;
   bool has_sequence_header = false, opened = false, finished = false, failed = false;
+  uint64_t frames_start = 0;  // offset of the first chunk after CONN
+  struct KeyFrameEntry {
+    uint32_t frame;
+    uint64_t offset;
+    bool has_vertex_map;
+  };
+  std::vector<KeyFrameEntry> key_frame_index;  // built on the first seek
+  bool build_key_frame_index();
 
   // The current GOP.
   bool have_key_frame = false;
@@ -41,8 +49,10 @@ struct SequenceDecoder::State {
   ConstantVelocityTrack matrix_track;  // quantised cluster matrices, 9 per cluster
   ConstantVelocityTrack anchor_track;
 
-  bool fail(const std::string& message) {
-    if (error.empty()) error = message;
+  format::DecodeErrorKind error_kind = format::DecodeErrorKind::kNone;
+
+  bool fail(const std::string& message, format::DecodeErrorKind kind = format::DecodeErrorKind::kMalformed) {
+    if (error.empty()) error = message, error_kind = kind;
     failed = true;
     return false;
   }
@@ -70,15 +80,16 @@ const format::SequenceHeader& SequenceDecoder::header() const { return state_->h
 const std::vector<uint32_t>& SequenceDecoder::faces() const { return state_->faces; }
 uint32_t SequenceDecoder::frames_decoded() const { return state_->next_index; }
 const std::string& SequenceDecoder::error() const { return state_->error; }
+format::DecodeErrorKind SequenceDecoder::error_kind() const { return state_->error_kind; }
 
 SequenceDecoder::State::Next SequenceDecoder::State::next_chunk(format::Chunk& chunk) {
   if (reader) {
     if (!file_header_read) {
-      if (!reader->read_file_header()) return fail(reader->error()), Next::kError;
+      if (!reader->read_file_header()) return fail(reader->error(), reader->error_kind()), Next::kError;
       file_header_read = true;
     }
     if (reader->next(chunk)) return Next::kChunk;
-    if (!reader->error().empty()) return fail(reader->error()), Next::kError;
+    if (!reader->error().empty()) return fail(reader->error(), reader->error_kind()), Next::kError;
     return Next::kEnd;
   }
   switch (assembler.next(chunk)) {
@@ -91,7 +102,7 @@ SequenceDecoder::State::Next SequenceDecoder::State::next_chunk(format::Chunk& c
     case format::ChunkAssembler::Result::kError:
       break;
   }
-  fail(assembler.error());
+  fail(assembler.error(), assembler.error_kind());
   return Next::kError;
 }
 
@@ -104,7 +115,10 @@ SequenceDecoder::Status SequenceDecoder::State::handle_chunk(const format::Chunk
   std::string message;
   if (!has_sequence_header) {
     if (chunk.type != format::kSequenceHeaderChunk) return fail("the first chunk is not the sequence header"), Status::kError;
-    if (!format::parse(chunk.payload, limits, header, message)) return fail(message), Status::kError;
+    if (!format::parse(chunk.payload, limits, header, message))
+      return fail(message, message.find("limit") != std::string::npos ? format::DecodeErrorKind::kLimit
+                                                                       : format::DecodeErrorKind::kMalformed),
+             Status::kError;
     has_sequence_header = true;
     return Status::kNeedData;
   }
@@ -113,6 +127,7 @@ SequenceDecoder::Status SequenceDecoder::State::handle_chunk(const format::Chunk
     if (!format::parse_connectivity(chunk.payload, header.vertex_count, header.face_count, faces, message))
       return fail(message), Status::kError;
     opened = true;
+    frames_start = chunk.offset + format::kChunkOverhead + chunk.payload.size();
     return Status::kNeedData;
   }
   if (chunk.type == format::kKeyFrameChunk || chunk.type == format::kIntermediateFrameChunk) {
@@ -138,6 +153,57 @@ SequenceDecoder::Status SequenceDecoder::State::handle_chunk(const format::Chunk
   return Status::kNeedData;  // an unknown ancillary chunk: skipped
 }
 
+// Walks the chunks after CONN once, noting each key frame's offset. It needs no seek index, so
+// it also works on files written without one.
+bool SequenceDecoder::State::build_key_frame_index() {
+  if (!key_frame_index.empty()) return true;
+  if (!reader->seek(frames_start)) return fail("the input cannot seek", format::DecodeErrorKind::kIo);
+  format::Chunk chunk;
+  while (reader->next(chunk)) {
+    if (chunk.type == format::kFinalChunk) break;
+    if (chunk.type != format::kKeyFrameChunk) continue;
+    if (chunk.payload.size() < 5) return fail("key frame chunk at byte " + std::to_string(chunk.offset) + " is too short");
+    uint32_t frame = uint32_t(chunk.payload[0]) | uint32_t(chunk.payload[1]) << 8 | uint32_t(chunk.payload[2]) << 16 |
+                     uint32_t(chunk.payload[3]) << 24;
+    if (!key_frame_index.empty() && frame <= key_frame_index.back().frame)
+      return fail("key frames out of order at byte " + std::to_string(chunk.offset));
+    key_frame_index.push_back({frame, chunk.offset, (chunk.payload[4] & 1) != 0});
+  }
+  if (!reader->error().empty()) return fail(reader->error(), reader->error_kind());
+  if (key_frame_index.empty() || key_frame_index[0].frame != 0 || !key_frame_index[0].has_vertex_map)
+    return fail("the file has no usable first key frame");
+  return true;
+}
+
+bool SequenceDecoder::seek(uint32_t frame) {
+  State& s = *state_;
+  if (!s.reader) return s.fail("seeking needs a file or memory input", format::DecodeErrorKind::kIo);
+  if (s.failed || (!s.opened && !open())) return false;
+  if (frame >= s.header.frame_count) return s.fail("seek past the last frame", format::DecodeErrorKind::kLimit);
+  if (!s.build_key_frame_index()) return false;
+  size_t k = 0;
+  while (k + 1 < s.key_frame_index.size() && s.key_frame_index[k + 1].frame <= frame) ++k;
+  // The vertex map in force at key frame k comes from the latest key frame up to k that has one.
+  size_t with_map = k;
+  while (!s.key_frame_index[with_map].has_vertex_map) --with_map;
+  format::Chunk chunk;
+  std::string message;
+  if (!s.reader->seek(s.key_frame_index[with_map].offset) || !s.reader->next(chunk))
+    return s.fail("cannot read the key frame at byte " + std::to_string(s.key_frame_index[with_map].offset),
+                  format::DecodeErrorKind::kIo);
+  format::KeyFrameChunk key;
+  if (!format::parse(chunk.payload, s.header, s.limits, key, message)) return s.fail(message);
+  s.vertex_map = std::move(key.vertex_map);
+  if (!s.reader->seek(s.key_frame_index[k].offset)) return s.fail("the input cannot seek", format::DecodeErrorKind::kIo);
+  s.next_index = s.key_frame_index[k].frame;
+  s.have_key_frame = false;
+  s.finished = false;
+  std::vector<float> skipped;
+  while (s.next_index < frame)
+    if (next_frame(skipped) != Status::kFrame) return s.fail(s.error.empty() ? "seek: the GOP ends early" : s.error);
+  return true;
+}
+
 bool SequenceDecoder::open() {
   State& s = *state_;
   std::vector<float> unused;
@@ -151,7 +217,8 @@ bool SequenceDecoder::open() {
       case State::Next::kNeedData:
         return false;  // push mode: not enough bytes yet (error() stays empty)
       case State::Next::kEnd:
-        return s.fail(s.has_sequence_header ? "no connectivity chunk" : "no sequence header");
+        return s.fail(s.has_sequence_header ? "no connectivity chunk" : "no sequence header",
+                      format::DecodeErrorKind::kTruncated);
       case State::Next::kError:
         return false;
     }
@@ -188,7 +255,8 @@ SequenceDecoder::Status SequenceDecoder::next_frame(std::vector<float>& xyz) {
         return Status::kNeedData;
       case State::Next::kEnd:
         s.fail("the stream ends at byte " + std::to_string(s.reader ? s.reader->offset() : s.assembler.offset()) +
-               ", after " + std::to_string(s.next_index) + " frames, without its final chunk");
+                   ", after " + std::to_string(s.next_index) + " frames, without its final chunk",
+               format::DecodeErrorKind::kTruncated);
         return Status::kError;
       case State::Next::kError:
         return Status::kError;

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "bitstream/byte_source.h"
+#include "format/decode_error.h"
 #include "format/sequence_header.h"
 
 namespace ltmc {
@@ -38,8 +39,13 @@ class SequenceDecoder {
   // no bytes follow it); kError with error() set on any damage; kNeedData in push mode when the
   // next frame's bytes have not all arrived. The header is read first if open() was not called.
   Status next_frame(std::vector<float>& xyz);
+  // Random access (pull mode over a seekable source): the next next_frame() returns `frame`,
+  // bit-identical to a sequential decode. It decodes from the key frame of frame's GOP.
+  bool seek(uint32_t frame);
+
   uint32_t frames_decoded() const;
   const std::string& error() const;
+  format::DecodeErrorKind error_kind() const;
 
  private:
   struct State;

@@ -18,8 +18,8 @@ void ChunkAssembler::push(const uint8_t* data, size_t size) {
   buffer_.insert(buffer_.end(), data, data + size);
 }
 
-ChunkAssembler::Result ChunkAssembler::fail(const std::string& message) {
-  if (error_.empty()) error_ = message;
+ChunkAssembler::Result ChunkAssembler::fail(DecodeErrorKind kind, const std::string& message) {
+  if (error_.empty()) error_ = message, error_kind_ = kind;
   return Result::kError;
 }
 
@@ -30,17 +30,17 @@ ChunkAssembler::Result ChunkAssembler::next(Chunk& chunk) {
   if (!header_done_) {
     // Reject a wrong magic as soon as its first differing byte arrives.
     size_t magic_bytes = std::min(available, sizeof kMagic);
-    if (std::memcmp(p, kMagic, magic_bytes) != 0) return fail("not an .ltmc file (wrong magic number)");
+    if (std::memcmp(p, kMagic, magic_bytes) != 0) return fail(DecodeErrorKind::kNotLtmc, "not an .ltmc file (wrong magic number)");
     if (available < kFileHeaderSize) {
       if (!finished_) return Result::kNeedMore;
-      return fail(available == 0 && consumed_ == 0 ? "empty input, not an .ltmc file"
+      return fail(DecodeErrorKind::kNotLtmc, available == 0 && consumed_ == 0 ? "empty input, not an .ltmc file"
                                                    : "file shorter than the .ltmc file header");
     }
     ByteReader r(p + 8, 4);
     uint16_t major = r.u16();
     minor_version_ = r.u16();
     if (major != kVersionMajor)
-      return fail("format version " + std::to_string(major) + "." + std::to_string(minor_version_) +
+      return fail(DecodeErrorKind::kUnsupportedVersion, "format version " + std::to_string(major) + "." + std::to_string(minor_version_) +
                   " is not supported (this decoder reads version " + std::to_string(kVersionMajor) + ")");
     header_done_ = true;
     pos_ += kFileHeaderSize;
@@ -50,23 +50,23 @@ ChunkAssembler::Result ChunkAssembler::next(Chunk& chunk) {
   if (available == 0) return finished_ ? Result::kEnd : Result::kNeedMore;
   if (available < 8) {
     if (!finished_) return Result::kNeedMore;
-    return fail("chunk header cut short at byte " + std::to_string(consumed_));
+    return fail(DecodeErrorKind::kTruncated, "chunk header cut short at byte " + std::to_string(consumed_));
   }
   ByteReader r(p, 8);
   uint32_t type = r.u32();
   uint32_t length = r.u32();
   std::string name = chunk_name(type);
   if (length > max_chunk_size_)
-    return fail(name + " chunk at byte " + std::to_string(consumed_) + " claims " + std::to_string(length) +
+    return fail(DecodeErrorKind::kLimit, name + " chunk at byte " + std::to_string(consumed_) + " claims " + std::to_string(length) +
                 " bytes, more than the limit of " + std::to_string(max_chunk_size_));
   const size_t total = size_t(length) + kChunkOverhead;
   if (available < total) {
     if (!finished_) return Result::kNeedMore;
-    return fail(name + " chunk at byte " + std::to_string(consumed_) + " is cut short");
+    return fail(DecodeErrorKind::kTruncated, name + " chunk at byte " + std::to_string(consumed_) + " is cut short");
   }
   uint32_t stored = ByteReader(p + 8 + length, 4).u32();
   if (crc32c(0, p, 8 + size_t(length)) != stored)
-    return fail(name + " chunk at byte " + std::to_string(consumed_) + " is damaged (CRC mismatch)");
+    return fail(DecodeErrorKind::kDamaged, name + " chunk at byte " + std::to_string(consumed_) + " is damaged (CRC mismatch)");
   chunk.type = type;
   chunk.offset = consumed_;
   chunk.payload.assign(p + 8, p + 8 + length);

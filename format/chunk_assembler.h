@@ -24,11 +24,12 @@ class ChunkAssembler {
   bool has_pending_bytes() const { return pos_ < buffer_.size(); }
 
   const std::string& error() const { return error_; }
+  DecodeErrorKind error_kind() const { return error_kind_; }
   uint64_t offset() const { return consumed_; }  // bytes of the stream consumed so far
   uint16_t minor_version() const { return minor_version_; }
 
  private:
-  Result fail(const std::string& message);
+  Result fail(DecodeErrorKind kind, const std::string& message);
 
   uint32_t max_chunk_size_;
   std::vector<uint8_t> buffer_;
@@ -37,6 +38,7 @@ class ChunkAssembler {
   bool header_done_ = false, finished_ = false;
   uint16_t minor_version_ = 0;
   std::string error_;
+  DecodeErrorKind error_kind_ = DecodeErrorKind::kNone;
 };
 
 }  // namespace ltmc::format

@@ -8,8 +8,8 @@
 
 namespace ltmc::format {
 
-bool ChunkReader::fail(const std::string& message) {
-  if (error_.empty()) error_ = message;
+bool ChunkReader::fail(DecodeErrorKind kind, const std::string& message) {
+  if (error_.empty()) error_ = message, error_kind_ = kind;
   return false;
 }
 
@@ -25,7 +25,7 @@ bool ChunkReader::read_exact(uint8_t* dst, size_t size, bool& clean_end) {
   clean_end = (n == 0);
   if (n == size) return true;
   std::string source_error = source_.error();
-  if (!source_error.empty()) fail(source_error);
+  if (!source_error.empty()) fail(DecodeErrorKind::kIo, source_error);
   return false;
 }
 
@@ -33,15 +33,15 @@ bool ChunkReader::read_file_header() {
   uint8_t header[kFileHeaderSize];
   bool clean_end = false;
   if (!read_exact(header, sizeof header, clean_end)) {
-    if (offset_ == 0) return fail("empty input, not an .ltmc file");
-    return fail("file shorter than the .ltmc file header");
+    if (offset_ == 0) return fail(DecodeErrorKind::kNotLtmc, "empty input, not an .ltmc file");
+    return fail(DecodeErrorKind::kNotLtmc, "file shorter than the .ltmc file header");
   }
-  if (std::memcmp(header, kMagic, sizeof kMagic) != 0) return fail("not an .ltmc file (wrong magic number)");
+  if (std::memcmp(header, kMagic, sizeof kMagic) != 0) return fail(DecodeErrorKind::kNotLtmc, "not an .ltmc file (wrong magic number)");
   ByteReader r(header + 8, 4);
   uint16_t major = r.u16();
   minor_version_ = r.u16();
   if (major != kVersionMajor)
-    return fail("format version " + std::to_string(major) + "." + std::to_string(minor_version_) +
+    return fail(DecodeErrorKind::kUnsupportedVersion, "format version " + std::to_string(major) + "." + std::to_string(minor_version_) +
                 " is not supported (this decoder reads version " + std::to_string(kVersionMajor) + ")");
   return true;
 }
@@ -52,7 +52,7 @@ bool ChunkReader::next(Chunk& chunk) {
   bool clean_end = false;
   if (!read_exact(head, sizeof head, clean_end)) {
     if (clean_end && error_.empty()) return false;
-    return fail("chunk header cut short at byte " + std::to_string(start));
+    return fail(DecodeErrorKind::kTruncated, "chunk header cut short at byte " + std::to_string(start));
   }
   ByteReader r(head, sizeof head);
   chunk.type = r.u32();
@@ -60,15 +60,23 @@ bool ChunkReader::next(Chunk& chunk) {
   chunk.offset = start;
   std::string name = chunk_name(chunk.type);
   if (length > max_chunk_size_)
-    return fail(name + " chunk at byte " + std::to_string(start) + " claims " + std::to_string(length) +
+    return fail(DecodeErrorKind::kLimit, name + " chunk at byte " + std::to_string(start) + " claims " + std::to_string(length) +
                 " bytes, more than the limit of " + std::to_string(max_chunk_size_));
   chunk.payload.resize(length);
   uint8_t crc_bytes[4];
   if (!read_exact(chunk.payload.data(), length, clean_end) || !read_exact(crc_bytes, 4, clean_end))
-    return fail(name + " chunk at byte " + std::to_string(start) + " is cut short");
+    return fail(DecodeErrorKind::kTruncated, name + " chunk at byte " + std::to_string(start) + " is cut short");
   uint32_t stored = ByteReader(crc_bytes, 4).u32();
   uint32_t crc = crc32c(crc32c(0, head, sizeof head), chunk.payload.data(), length);
-  if (crc != stored) return fail(name + " chunk at byte " + std::to_string(start) + " is damaged (CRC mismatch)");
+  if (crc != stored) return fail(DecodeErrorKind::kDamaged, name + " chunk at byte " + std::to_string(start) + " is damaged (CRC mismatch)");
+  return true;
+}
+
+bool ChunkReader::seek(uint64_t offset) {
+  if (!source_.seek(offset)) return false;
+  offset_ = offset;
+  error_.clear();
+  error_kind_ = DecodeErrorKind::kNone;
   return true;
 }
 

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "bitstream/byte_source.h"
+#include "format/decode_error.h"
 
 namespace ltmc::format {
 
@@ -26,20 +27,24 @@ class ChunkReader {
   bool next(Chunk& chunk);
   // True when the source holds no more bytes (used to reject trailing data after the final chunk).
   bool at_end();
+  // Continues reading at `offset` (a chunk boundary) if the source can seek.
+  bool seek(uint64_t offset);
 
   const std::string& error() const { return error_; }
+  DecodeErrorKind error_kind() const { return error_kind_; }
   uint64_t offset() const { return offset_; }
   uint16_t minor_version() const { return minor_version_; }
 
  private:
   bool read_exact(uint8_t* dst, size_t size, bool& clean_end);
-  bool fail(const std::string& message);
+  bool fail(DecodeErrorKind kind, const std::string& message);
 
   ByteSource& source_;
   uint32_t max_chunk_size_;
   uint64_t offset_ = 0;
   uint16_t minor_version_ = 0;
   std::string error_;
+  DecodeErrorKind error_kind_ = DecodeErrorKind::kNone;
 };
 
 }  // namespace ltmc::format

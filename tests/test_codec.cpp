@@ -308,3 +308,27 @@ TEST_CASE("push mode reports a damaged stream and bytes after the end", "[codec]
   REQUIRE(status == SequenceDecoder::Status::kError);
   REQUIRE(cut.error().find("cut short") != std::string::npos);
 }
+
+TEST_CASE("after seek(N) the frames are bit-identical to a sequential decode", "[codec]") {
+  std::vector<uint8_t> bytes = app::read_whole_file(std::string(LTMC_VECTORS_DIR) + "/pcow-5frames-gop2-k8.ltmc");
+  std::vector<std::vector<float>> sequential;
+  {
+    MemorySource source(bytes.data(), bytes.size());
+    SequenceDecoder decoder(source);
+    std::vector<float> xyz;
+    while (decoder.next_frame(xyz) == SequenceDecoder::Status::kFrame) sequential.push_back(xyz);
+  }
+  MemorySource source(bytes.data(), bytes.size());
+  SequenceDecoder decoder(source);
+  std::vector<float> xyz;
+  for (uint32_t target : {3u, 0u, 4u, 1u, 2u, 2u}) {
+    INFO("seek to " << target);
+    REQUIRE(decoder.seek(target));
+    for (uint32_t t = target; t < sequential.size(); ++t) {
+      REQUIRE(decoder.next_frame(xyz) == SequenceDecoder::Status::kFrame);
+      REQUIRE(xyz == sequential[t]);
+    }
+    REQUIRE(decoder.next_frame(xyz) == SequenceDecoder::Status::kEnd);
+  }
+  REQUIRE_FALSE(decoder.seek(5));
+}

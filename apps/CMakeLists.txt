@@ -10,3 +10,10 @@ foreach(tool ltmc-enc ltmc-dec ltmc-eval ltmc-info)
   add_executable(${tool} ${source}.cpp)
   target_link_libraries(${tool} PRIVATE ltmc_app_common CLI11::CLI11)
 endforeach()
+
+# The example player: C, and only the public C API of the decoder library.
+add_executable(ltmc-play ltmc_play.c)
+target_link_libraries(ltmc-play PRIVATE ltmc)
+
+include(GNUInstallDirs)
+install(TARGETS ltmc-enc ltmc-dec ltmc-eval ltmc-info ltmc-play RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -10,3 +10,43 @@ add_library(ltmc_codec STATIC
   decoder.cpp)
 target_include_directories(ltmc_codec PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/.. PRIVATE ${CHOLMOD_INCLUDE_DIR})
 target_link_libraries(ltmc_codec PUBLIC ltmc_format Eigen3::Eigen PRIVATE draco::draco ${CHOLMOD_LIBRARY})
+
+# The embeddable decoder: one library holding the C API (include/ltmc/ltmc.h) and the layers
+# under it, shared (libltmc.so, exporting only ltmc_* symbols) and static (libltmc.a).
+set(LTMC_LIBRARY_SOURCES ltmc_c_api.cpp $<TARGET_OBJECTS:ltmc_bitstream> $<TARGET_OBJECTS:ltmc_format>
+                         $<TARGET_OBJECTS:ltmc_codec>)
+foreach(kind SHARED STATIC)
+  if(kind STREQUAL SHARED)
+    set(target ltmc)
+  else()
+    set(target ltmc_static)
+  endif()
+  add_library(${target} ${kind} ${LTMC_LIBRARY_SOURCES})
+  target_include_directories(${target}
+    PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>
+    PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
+  target_link_libraries(${target} PRIVATE draco::draco zstd::libzstd_shared ${CHOLMOD_LIBRARY})
+  set_target_properties(${target} PROPERTIES OUTPUT_NAME ltmc)
+endforeach()
+set_target_properties(ltmc PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
+target_link_options(ltmc PRIVATE -Wl,--version-script=${CMAKE_CURRENT_SOURCE_DIR}/ltmc.map)
+set_target_properties(ltmc PROPERTIES LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/ltmc.map)
+
+# Installation: header, both libraries, a CMake package (find_package(ltmc) -> ltmc::ltmc and
+# ltmc::ltmc_static) and pkg-config's ltmc.pc.
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+install(TARGETS ltmc ltmc_static EXPORT ltmcTargets
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(FILES include/ltmc/ltmc.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/ltmc)
+install(EXPORT ltmcTargets NAMESPACE ltmc:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/ltmc)
+configure_package_config_file(ltmcConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/ltmcConfig.cmake
+                              INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/ltmc)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/ltmcConfigVersion.cmake
+                                 COMPATIBILITY SameMajorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/ltmcConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/ltmcConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/ltmc)
+configure_file(ltmc.pc.in ${CMAKE_CURRENT_BINARY_DIR}/ltmc.pc @ONLY)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/ltmc.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)

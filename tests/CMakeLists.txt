@@ -16,8 +16,9 @@ add_executable(ltmc_tests
   test_reconstruction.cpp
   test_codec.cpp
   test_vectors.cpp
-  test_bad_input.cpp)
-target_link_libraries(ltmc_tests PRIVATE ltmc_app_common Catch2::Catch2)
+  test_bad_input.cpp
+  test_c_api.cpp)
+target_link_libraries(ltmc_tests PRIVATE ltmc_app_common ltmc Catch2::Catch2)
 target_compile_definitions(ltmc_tests PRIVATE LTMC_SAMPLE_DIR="${LTMC_SAMPLE_ROOT}/pcow-excerpt"
                                               LTMC_VECTORS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/vectors")
 catch_discover_tests(ltmc_tests)
@@ -26,3 +27,7 @@ catch_discover_tests(ltmc_tests)
 add_test(NAME cli_contract
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_contract.sh $<TARGET_FILE_DIR:ltmc-enc>
                  ${LTMC_SAMPLE_ROOT}/pcow-excerpt)
+
+# The installed package, used from outside as a player would.
+add_test(NAME install_package COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${CMAKE_BINARY_DIR}
+                                      ${CMAKE_SOURCE_DIR})

@@ -1,0 +1,75 @@
+/* ltmc-play FILE [--raw] [--loops N]: the example player. It uses only the installed C API
+ * (<ltmc/ltmc.h>): decodes every frame, optionally writes them to stdout as float32 x y z (the
+ * same bytes as `ltmc-dec --stream`), and reports the decoding rate on stderr. */
+#define _POSIX_C_SOURCE 199309L /* clock_gettime under -std=c99 */
+#include <ltmc/ltmc.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+static double seconds_now(void) {
+  struct timespec t;
+  clock_gettime(CLOCK_MONOTONIC, &t);
+  return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
+
+int main(int argc, char **argv) {
+  const char *path = NULL;
+  int raw = 0;
+  long loops = 1;
+  for (int i = 1; i < argc; ++i) {
+    if (strcmp(argv[i], "--raw") == 0) {
+      raw = 1;
+    } else if (strcmp(argv[i], "--loops") == 0 && i + 1 < argc) {
+      loops = strtol(argv[++i], NULL, 10);
+    } else if (!path && argv[i][0] != '-') {
+      path = argv[i];
+    } else {
+      fprintf(stderr, "usage: ltmc-play FILE [--raw] [--loops N]\n");
+      return 2;
+    }
+  }
+  if (!path || loops < 1) {
+    fprintf(stderr, "usage: ltmc-play FILE [--raw] [--loops N]\n");
+    return 2;
+  }
+  ltmc_decoder *decoder = NULL;
+  int status = ltmc_decoder_open_file(path, &decoder);
+  if (status != LTMC_OK) {
+    fprintf(stderr, "ltmc-play: %s: %s\n", path, ltmc_status_string(status));
+    return 1;
+  }
+  ltmc_info info;
+  ltmc_decoder_get_info(decoder, &info);
+  float *xyz = malloc(sizeof(float) * 3 * (size_t)info.vertex_count);
+  if (!xyz) {
+    fprintf(stderr, "ltmc-play: out of memory\n");
+    ltmc_decoder_close(decoder);
+    return 1;
+  }
+  unsigned long frames = 0;
+  double start = seconds_now();
+  for (long loop = 0; loop < loops && status >= 0; ++loop) {
+    if (loop > 0) status = ltmc_decoder_seek(decoder, 0);
+    while (status >= 0 && (status = ltmc_decoder_next_frame(decoder, xyz)) == LTMC_OK) {
+      ++frames;
+      /* float32 little-endian on the hosts LTMC supports (x86-64, arm64). */
+      if (raw && fwrite(xyz, sizeof(float) * 3, info.vertex_count, stdout) != info.vertex_count) {
+        fprintf(stderr, "ltmc-play: stdout: write error\n");
+        status = LTMC_ERROR_IO;
+      }
+    }
+    if (status == LTMC_END) status = LTMC_OK;
+  }
+  double elapsed = seconds_now() - start;
+  if (status < 0) {
+    fprintf(stderr, "ltmc-play: %s: %s: %s\n", path, ltmc_status_string(status), ltmc_decoder_error_message(decoder));
+  } else {
+    fprintf(stderr, "%lu frames of %u vertices in %.3f s: %.1f frames per second (the file plays at %g)\n", frames,
+            info.vertex_count, elapsed, elapsed > 0 ? (double)frames / elapsed : 0.0, info.fps);
+  }
+  free(xyz);
+  ltmc_decoder_close(decoder);
+  return status < 0 ? 1 : 0;
+}

@@ -1,0 +1,173 @@
+// The C API (ltmc/ltmc.h), through the shared library as a player links it.
+#include <catch2/catch.hpp>
+#include <thread>
+
+#include "app_common.h"
+#include "ltmc/ltmc.h"
+
+namespace {
+
+std::vector<uint8_t> vector_file(const char* name) {
+  return ltmc::app::read_whole_file(std::string(LTMC_VECTORS_DIR) + "/" + name);
+}
+
+std::vector<std::vector<float>> decode_all(ltmc_decoder* d) {
+  ltmc_info info;
+  REQUIRE(ltmc_decoder_get_info(d, &info) == LTMC_OK);
+  std::vector<std::vector<float>> frames;
+  std::vector<float> xyz(size_t(info.vertex_count) * 3);
+  int status;
+  while ((status = ltmc_decoder_next_frame(d, xyz.data())) == LTMC_OK) frames.push_back(xyz);
+  REQUIRE(status == LTMC_END);
+  return frames;
+}
+
+}  // namespace
+
+TEST_CASE("C API: memory and file decoders give the same frames and the input's faces", "[c-api]") {
+  std::vector<uint8_t> bytes = vector_file("pcow-5frames-gop2-k8.ltmc");
+  ltmc_decoder* from_memory = nullptr;
+  REQUIRE(ltmc_decoder_open_memory(bytes.data(), bytes.size(), &from_memory) == LTMC_OK);
+  ltmc_info info;
+  REQUIRE(ltmc_decoder_get_info(from_memory, &info) == LTMC_OK);
+  REQUIRE(info.vertex_count == 2904);
+  REQUIRE(info.face_count == 5804);
+  REQUIRE(info.frame_count == 5);
+  REQUIRE(info.version_major == 1);
+  std::vector<uint32_t> faces(size_t(info.face_count) * 3);
+  REQUIRE(ltmc_decoder_get_faces(from_memory, faces.data()) == LTMC_OK);
+  ltmc::app::MeshSequence original = ltmc::app::open_mesh_sequence(LTMC_SAMPLE_DIR);
+  REQUIRE(faces == original.faces);
+  auto frames = decode_all(from_memory);
+  REQUIRE(frames.size() == 5);
+  ltmc_decoder_close(from_memory);
+
+  ltmc_decoder* from_file = nullptr;
+  REQUIRE(ltmc_decoder_open_file((std::string(LTMC_VECTORS_DIR) + "/pcow-5frames-gop2-k8.ltmc").c_str(), &from_file) ==
+          LTMC_OK);
+  REQUIRE(decode_all(from_file) == frames);
+  ltmc_decoder_close(from_file);
+}
+
+TEST_CASE("C API: seek gives the frames of a sequential decode", "[c-api]") {
+  std::vector<uint8_t> bytes = vector_file("pcow-5frames-gop2-k8.ltmc");
+  ltmc_decoder* d = nullptr;
+  REQUIRE(ltmc_decoder_open_memory(bytes.data(), bytes.size(), &d) == LTMC_OK);
+  auto frames = decode_all(d);
+  std::vector<float> xyz(frames[0].size());
+  for (uint32_t target : {4u, 1u, 3u, 0u}) {
+    REQUIRE(ltmc_decoder_seek(d, target) == LTMC_OK);
+    REQUIRE(ltmc_decoder_next_frame(d, xyz.data()) == LTMC_OK);
+    REQUIRE(xyz == frames[target]);
+  }
+  REQUIRE(ltmc_decoder_seek(d, 5) == LTMC_ERROR_INVALID_ARGUMENT);
+  REQUIRE(ltmc_decoder_seek(d, 2) == LTMC_OK);  // still usable
+  ltmc_decoder_close(d);
+}
+
+TEST_CASE("C API: push mode takes pieces and says when it needs more", "[c-api]") {
+  std::vector<uint8_t> bytes = vector_file("pcow-5frames-gop2-k8.ltmc");
+  ltmc_decoder* reference = nullptr;
+  REQUIRE(ltmc_decoder_open_memory(bytes.data(), bytes.size(), &reference) == LTMC_OK);
+  auto expected = decode_all(reference);
+  ltmc_decoder_close(reference);
+
+  ltmc_decoder* d = nullptr;
+  REQUIRE(ltmc_decoder_open_push(nullptr, &d) == LTMC_OK);
+  ltmc_info info;
+  REQUIRE(ltmc_decoder_get_info(d, &info) == LTMC_NEED_DATA);
+  std::vector<float> xyz(expected[0].size());
+  std::vector<std::vector<float>> frames;
+  size_t offset = 0;
+  int status;
+  while (true) {
+    status = ltmc_decoder_next_frame(d, xyz.data());
+    if (status == LTMC_OK) {
+      frames.push_back(xyz);
+    } else if (status == LTMC_NEED_DATA) {
+      size_t n = std::min<size_t>(333, bytes.size() - offset);
+      REQUIRE(ltmc_decoder_push(d, bytes.data() + offset, n) == LTMC_OK);
+      offset += n;
+      if (offset == bytes.size()) REQUIRE(ltmc_decoder_push_end(d) == LTMC_OK);
+    } else {
+      break;
+    }
+  }
+  REQUIRE(status == LTMC_END);
+  REQUIRE(frames == expected);
+  REQUIRE(ltmc_decoder_seek(d, 0) == LTMC_ERROR_STATE);
+  ltmc_decoder_close(d);
+}
+
+TEST_CASE("C API: bad input gives the documented negative statuses", "[c-api]") {
+  std::vector<uint8_t> bytes = vector_file("awkward-6frames-gop3-k4.ltmc");
+  ltmc_decoder* d = nullptr;
+  REQUIRE(ltmc_decoder_open_memory(bytes.data(), 0, &d) == LTMC_ERROR_NOT_LTMC);
+  REQUIRE(d == nullptr);
+  std::vector<uint8_t> other = bytes;
+  other[0] = 0;
+  REQUIRE(ltmc_decoder_open_memory(other.data(), other.size(), &d) == LTMC_ERROR_NOT_LTMC);
+  other = bytes;
+  other[8] = 9;
+  REQUIRE(ltmc_decoder_open_memory(other.data(), other.size(), &d) == LTMC_ERROR_VERSION);
+  REQUIRE(ltmc_decoder_open_file("/nonexistent/file.ltmc", &d) == LTMC_ERROR_IO);
+  REQUIRE(ltmc_decoder_open_memory(bytes.data(), bytes.size(), nullptr) == LTMC_ERROR_INVALID_ARGUMENT);
+
+  ltmc_settings settings;
+  ltmc_default_settings(&settings);
+  settings.max_memory_bytes = 1000;
+  REQUIRE(ltmc_decoder_open_memory_with(bytes.data(), bytes.size(), &settings, &d) == LTMC_ERROR_LIMIT);
+
+  // Damage in a frame chunk: the frames before it decode, then a sticky error with a message.
+  other = bytes;
+  other[other.size() - 100] ^= 0x10;
+  REQUIRE(ltmc_decoder_open_memory(other.data(), other.size(), &d) == LTMC_OK);
+  std::vector<float> xyz(9 * 3);
+  int status;
+  int frames = 0;
+  while ((status = ltmc_decoder_next_frame(d, xyz.data())) == LTMC_OK) ++frames;
+  REQUIRE(status == LTMC_ERROR_DAMAGED);
+  REQUIRE(frames < 6);
+  REQUIRE(std::string(ltmc_decoder_error_message(d)).find("CRC") != std::string::npos);
+  REQUIRE(ltmc_decoder_next_frame(d, xyz.data()) == LTMC_ERROR_DAMAGED);
+  ltmc_decoder_close(d);
+
+  other.assign(bytes.begin(), bytes.end() - 30);
+  REQUIRE(ltmc_decoder_open_memory(other.data(), other.size(), &d) == LTMC_OK);
+  while ((status = ltmc_decoder_next_frame(d, xyz.data())) == LTMC_OK) {
+  }
+  REQUIRE(status == LTMC_ERROR_TRUNCATED);
+  ltmc_decoder_close(d);
+
+  for (int s : {LTMC_OK, LTMC_END, LTMC_NEED_DATA, LTMC_ERROR_INVALID_ARGUMENT, LTMC_ERROR_IO, LTMC_ERROR_NOT_LTMC,
+                LTMC_ERROR_VERSION, LTMC_ERROR_TRUNCATED, LTMC_ERROR_DAMAGED, LTMC_ERROR_LIMIT, LTMC_ERROR_MALFORMED,
+                LTMC_ERROR_OUT_OF_MEMORY, LTMC_ERROR_STATE})
+    REQUIRE(std::string(ltmc_status_string(s)) != "unknown status");
+}
+
+TEST_CASE("C API: separate decoders work in separate threads at the same time", "[c-api]") {
+  std::vector<uint8_t> bytes = vector_file("pcow-5frames-gop2-k8.ltmc");
+  ltmc_decoder* reference = nullptr;
+  REQUIRE(ltmc_decoder_open_memory(bytes.data(), bytes.size(), &reference) == LTMC_OK);
+  auto expected = decode_all(reference);
+  ltmc_decoder_close(reference);
+  std::vector<int> same(4, 0);
+  std::vector<std::thread> threads;
+  for (int t = 0; t < 4; ++t)
+    threads.emplace_back([&, t] {
+      for (int pass = 0; pass < 3; ++pass) {
+        ltmc_decoder* d = nullptr;
+        if (ltmc_decoder_open_memory(bytes.data(), bytes.size(), &d) != LTMC_OK) return;
+        std::vector<float> xyz(expected[0].size());
+        size_t f = 0;
+        bool ok = true;
+        int status;
+        while ((status = ltmc_decoder_next_frame(d, xyz.data())) == LTMC_OK) ok = ok && f < expected.size() && xyz == expected[f++];
+        ltmc_decoder_close(d);
+        if (!ok || status != LTMC_END || f != expected.size()) return;
+      }
+      same[t] = 1;
+    });
+  for (auto& thread : threads) thread.join();
+  REQUIRE(same == std::vector<int>(4, 1));
+}

@@ -3,13 +3,22 @@ add_library(ltmc_codec STATIC
   local_frame.cpp
   kmeans.cpp
   anchors.cpp
-  sparse_cholesky_cholmod.cpp
+  sparse_cholesky.cpp
+  sparse_cholesky_eigen.cpp
   reconstruction.cpp
   key_frame_coding.cpp
   encoder.cpp
   decoder.cpp)
-target_include_directories(ltmc_codec PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/.. PRIVATE ${CHOLMOD_INCLUDE_DIR})
-target_link_libraries(ltmc_codec PUBLIC ltmc_format Eigen3::Eigen PRIVATE draco::draco ${CHOLMOD_LIBRARY})
+target_include_directories(ltmc_codec PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
+target_link_libraries(ltmc_codec PUBLIC ltmc_format Eigen3::Eigen PRIVATE draco::draco)
+if(LTMC_SOLVER STREQUAL "cholmod")
+  target_sources(ltmc_codec PRIVATE sparse_cholesky_cholmod.cpp)
+  target_include_directories(ltmc_codec PRIVATE ${CHOLMOD_INCLUDE_DIR})
+  target_link_libraries(ltmc_codec PRIVATE ${CHOLMOD_LIBRARY})
+  target_compile_definitions(ltmc_codec PRIVATE LTMC_USE_CHOLMOD=1)
+else()
+  target_compile_definitions(ltmc_codec PRIVATE LTMC_USE_CHOLMOD=0)
+endif()
 
 # The embeddable decoder: one library holding the C API (include/ltmc/ltmc.h) and the layers
 # under it, shared (libltmc.so, exporting only ltmc_* symbols) and static (libltmc.a).
@@ -25,7 +34,7 @@ foreach(kind SHARED STATIC)
   target_include_directories(${target}
     PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>
     PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
-  target_link_libraries(${target} PRIVATE draco::draco zstd::libzstd_shared ${CHOLMOD_LIBRARY})
+  target_link_libraries(${target} PRIVATE draco::draco zstd::libzstd_shared ${LTMC_SOLVER_LIBRARIES})
   set_target_properties(${target} PROPERTIES OUTPUT_NAME ltmc)
 endforeach()
 set_target_properties(ltmc PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
@@ -48,5 +57,8 @@ write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/ltmcConfigVersion.c
                                  COMPATIBILITY SameMajorVersion)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/ltmcConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/ltmcConfigVersion.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/ltmc)
+if(LTMC_SOLVER STREQUAL "cholmod")
+  set(LTMC_PC_SOLVER_LIBS -lcholmod)
+endif()
 configure_file(ltmc.pc.in ${CMAKE_CURRENT_BINARY_DIR}/ltmc.pc @ONLY)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/ltmc.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)

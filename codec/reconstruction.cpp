@@ -84,7 +84,8 @@ bool ReconstructionSystem::build(const std::vector<double>& key, const std::vect
   for (auto& e : coupling) e.col = slot[e.col];
   anchor_coupling_ = std::move(coupling);
 
-  solver_ = make_sparse_cholesky();
+  solver_ = make_sparse_cholesky(backend_);
+  if (!solver_) return fail("this build has no such solver backend");
   if (free_count_ > 0 && !solver_->factor(free_count_, lower)) return fail(solver_->error());
   return true;
 }

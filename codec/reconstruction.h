@@ -19,6 +19,8 @@ namespace ltmc {
 
 class ReconstructionSystem {
  public:
+  explicit ReconstructionSystem(SolverBackend backend = SolverBackend::kDefault) : backend_(backend) {}
+
   // key_positions: 3 per vertex. face_used[j] == 0 leaves face j out (degenerate in the key frame).
   // anchors: ascending vertex indices. Every vertex that no used face touches must be an anchor, and
   // every connected component of the used faces must hold one; otherwise this fails.
@@ -51,6 +53,7 @@ class ReconstructionSystem {
   std::vector<uint32_t> anchors_;
   std::vector<MatrixEntry> anchor_coupling_;  // (free row, anchor slot, value): moves anchors to the rhs
   std::unique_ptr<SparseCholesky> solver_;
+  SolverBackend backend_;
   uint32_t free_count_ = 0;
   std::string error_;
 };

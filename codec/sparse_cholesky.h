@@ -25,6 +25,11 @@ class SparseCholesky {
   virtual const std::string& error() const = 0;
 };
 
-std::unique_ptr<SparseCholesky> make_sparse_cholesky();
+enum class SolverBackend { kDefault, kCholmod, kEigen };
+
+// kDefault is the build's choice (LTMC_SOLVER). Returns nullptr for kCholmod in a build without CHOLMOD.
+std::unique_ptr<SparseCholesky> make_sparse_cholesky(SolverBackend backend = SolverBackend::kDefault);
+std::unique_ptr<SparseCholesky> make_cholmod_cholesky();  // defined only in CHOLMOD builds
+std::unique_ptr<SparseCholesky> make_eigen_cholesky();
 
 }  // namespace ltmc

@@ -74,6 +74,6 @@ class CholmodCholesky : public SparseCholesky {
 
 }  // namespace
 
-std::unique_ptr<SparseCholesky> make_sparse_cholesky() { return std::make_unique<CholmodCholesky>(); }
+std::unique_ptr<SparseCholesky> make_cholmod_cholesky() { return std::make_unique<CholmodCholesky>(); }
 
 }  // namespace ltmc

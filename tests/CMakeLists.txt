@@ -20,7 +20,8 @@ add_executable(ltmc_tests
   test_c_api.cpp)
 target_link_libraries(ltmc_tests PRIVATE ltmc_app_common ltmc Catch2::Catch2)
 target_compile_definitions(ltmc_tests PRIVATE LTMC_SAMPLE_DIR="${LTMC_SAMPLE_ROOT}/pcow-excerpt"
-                                              LTMC_VECTORS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/vectors")
+                                              LTMC_VECTORS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/vectors"
+                                              LTMC_SOLVER_IS_CHOLMOD=$<STREQUAL:${LTMC_SOLVER},cholmod>)
 catch_discover_tests(ltmc_tests)
 
 # The command-line contract, end to end through the installed tools.

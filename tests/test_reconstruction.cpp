@@ -91,3 +91,28 @@ TEST_CASE("degenerate key-frame triangles are recognised", "[codec]") {
   REQUIRE_FALSE(frame_is_usable(a, a, c));
   REQUIRE_FALSE(frame_is_usable(a, b, nan));
 }
+
+TEST_CASE("the Eigen and CHOLMOD backends reconstruct the same frames within 1e-5 of the mean edge", "[codec]") {
+  app::MeshSequence sample = app::open_mesh_sequence(LTMC_SAMPLE_DIR);
+  std::vector<double> key = meshio::read_mesh(sample.files[0]).positions;
+  std::vector<double> target = meshio::read_mesh(sample.files[25]).positions;
+  const auto& faces = sample.faces;
+  std::vector<uint8_t> used(faces.size() / 3, 1);
+  std::vector<uint32_t> anchors = choose_anchors(key, faces, used, 8);
+  std::vector<double> anchor_positions;
+  for (uint32_t a : anchors)
+    for (int k = 0; k < 3; ++k) anchor_positions.push_back(target[3 * a + k]);
+  // Clustered-like targets: the exact transforms rounded coarsely, so the solve is a real fit.
+  std::vector<Eigen::Matrix3d> q = exact_transforms(key, target, faces);
+  for (auto& m : q) m = (m * 8).array().round().matrix() / 8;
+  std::vector<double> results[2];
+  SolverBackend backends[2] = {SolverBackend::kEigen, SolverBackend::kDefault};
+  for (int b = 0; b < 2; ++b) {
+    ReconstructionSystem system(backends[b]);
+    REQUIRE(system.build(key, faces, used, anchors));
+    REQUIRE(system.solve_per_face(q, anchor_positions, results[b]));
+  }
+  double worst = 0;
+  for (size_t i = 0; i < results[0].size(); ++i) worst = std::max(worst, std::fabs(results[0][i] - results[1][i]));
+  REQUIRE(worst < 1e-5 * mean_edge_length(target, faces));
+}

@@ -1,5 +1,7 @@
 // Conformance vectors (tests/vectors/MANIFEST): files written by format 1.0 that must keep
-// decoding to the same frames. The hash is FNV-1a-64 over the decoded float32 little-endian stream.
+// decoding to the same frames. The hash is FNV-1a-64 over the decoded float32 little-endian stream
+// of the reference (CHOLMOD) decoder; tests/vectors/reference holds that stream, so that a build
+// with another solver backend is checked to within 1e-5 of the mean edge length instead.
 #include <catch2/catch.hpp>
 #include <cstring>
 #include <fstream>
@@ -7,7 +9,9 @@
 
 #include "app_common.h"
 #include "bitstream/byte_source.h"
+#include "bitstream/zstd_block.h"
 #include "codec/decoder.h"
+#include <cmath>
 
 using namespace ltmc;
 
@@ -26,10 +30,30 @@ TEST_CASE("conformance vectors decode to their recorded frames", "[vectors]") {
     std::vector<uint8_t> bytes = app::read_whole_file(std::string(LTMC_VECTORS_DIR) + "/" + name);
     MemorySource source(bytes.data(), bytes.size());
     SequenceDecoder decoder(source);
+    std::vector<uint8_t> packed = app::read_whole_file(std::string(LTMC_VECTORS_DIR) + "/reference/" +
+                                                       name.substr(0, name.size() - 5) + ".raw.zst");
+    std::vector<uint8_t> reference_bytes;
+    std::string error;
+    REQUIRE(zstd_decompress_block(packed.data(), packed.size(), size_t(1) << 30, reference_bytes, error));
+    std::vector<float> reference(reference_bytes.size() / 4);
+    std::memcpy(reference.data(), reference_bytes.data(), reference.size() * 4);  // little-endian hosts
     std::vector<float> xyz;
     uint64_t hash = 0xcbf29ce484222325ull;
     uint32_t decoded = 0;
+    double worst = 0, edge_sum = 0;
+    size_t edges = 0;
     while (decoder.next_frame(xyz) == SequenceDecoder::Status::kFrame) {
+      REQUIRE(reference.size() >= (decoded + 1) * xyz.size());
+      const float* expected = &reference[decoded * xyz.size()];
+      for (size_t i = 0; i < xyz.size(); ++i) worst = std::max(worst, double(std::fabs(xyz[i] - expected[i])));
+      const auto& faces = decoder.faces();
+      for (size_t f = 0; f < faces.size(); ++f) {
+        uint32_t a = faces[f], b = faces[f - f % 3 + (f + 1) % 3];
+        double d = 0;
+        for (int k = 0; k < 3; ++k) d += double(expected[3 * a + k] - expected[3 * b + k]) * (expected[3 * a + k] - expected[3 * b + k]);
+        edge_sum += std::sqrt(d);
+        ++edges;
+      }
       for (float v : xyz) {
         uint32_t bits;
         std::memcpy(&bits, &v, 4);
@@ -40,7 +64,9 @@ TEST_CASE("conformance vectors decode to their recorded frames", "[vectors]") {
     INFO(decoder.error());
     REQUIRE(decoder.error().empty());
     REQUIRE(decoded == frames);
-    REQUIRE(hash == std::stoull(hash_text, nullptr, 16));
+    REQUIRE(reference.size() == decoded * xyz.size());
+    REQUIRE(worst <= 1e-5 * edge_sum / double(edges));
+    if (LTMC_SOLVER_IS_CHOLMOD) REQUIRE(hash == std::stoull(hash_text, nullptr, 16));
     ++checked;
   }
   REQUIRE(checked >= 3);

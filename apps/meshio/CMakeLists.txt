@@ -3,6 +3,8 @@ add_library(ltmc_meshio STATIC
   mesh_file.h
   frame_list.cpp
   frame_list.h
+  point_cache.cpp
+  point_cache.h
 )
 target_include_directories(ltmc_meshio PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_features(ltmc_meshio PUBLIC cxx_std_17)

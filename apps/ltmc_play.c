@@ -1,11 +1,12 @@
 /* ltmc-play FILE [--raw] [--loops N]: the example player. It uses only the installed C API
  * (<ltmc/ltmc.h>): decodes every frame, optionally writes them to stdout as float32 x y z (the
  * same bytes as `ltmc-dec --stream`), and reports the decoding rate on stderr. */
-#define _POSIX_C_SOURCE 199309L /* clock_gettime under -std=c99 */
+#define _POSIX_C_SOURCE 200112L /* clock_gettime and getrusage under -std=c99 */
 #include <ltmc/ltmc.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/resource.h>
 #include <time.h>
 
 static double seconds_now(void) {
@@ -66,8 +67,12 @@ int main(int argc, char **argv) {
   if (status < 0) {
     fprintf(stderr, "ltmc-play: %s: %s: %s\n", path, ltmc_status_string(status), ltmc_decoder_error_message(decoder));
   } else {
-    fprintf(stderr, "%lu frames of %u vertices in %.3f s: %.1f frames per second (the file plays at %g)\n", frames,
-            info.vertex_count, elapsed, elapsed > 0 ? (double)frames / elapsed : 0.0, info.fps);
+    struct rusage usage;
+    getrusage(RUSAGE_SELF, &usage); /* ru_maxrss: peak resident set, in KiB on Linux */
+    fprintf(stderr,
+            "%lu frames of %u vertices in %.3f s: %.1f frames per second (the file plays at %g); peak memory %.1f MiB\n",
+            frames, info.vertex_count, elapsed, elapsed > 0 ? (double)frames / elapsed : 0.0, info.fps,
+            (double)usage.ru_maxrss / 1024.0);
   }
   free(xyz);
   ltmc_decoder_close(decoder);

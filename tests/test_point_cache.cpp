@@ -287,7 +287,10 @@ TEST_CASE("point cache: writer checks the frame count, coordinates and arguments
     CHECK(starts_with(cache_error_of([&] { PointCacheWriter(pc2, 0, 1, 24); }), pc2 + ": "));
     CHECK(starts_with(cache_error_of([&] { PointCacheWriter(pc2, 2, 0, 24); }), pc2 + ": "));
     CHECK(starts_with(cache_error_of([&] { PointCacheWriter(pc2, 1u << 31, 1, 24); }), pc2 + ": "));
-    PointCacheWriter(pc2, 2, 1, 0.0f).finish();  // PC2 does not use the rate
+    PointCacheWriter w(pc2, 2, 1, 0.0f);  // PC2 does not use the rate
+    w.write_frame(f.data());
+    w.finish();
+    CHECK(PointCacheReader(pc2).info().sampling == 1.0f);
   }
 }
 

@@ -1,0 +1,25 @@
+#!/usr/bin/env bash
+# Decoder memory does not grow with the number of frames: the example player's peak memory on a
+# sequence and on the same sequence four times over (four times the frames, same GOPs) must stay
+# within 10 % plus 2 MiB. Usage: memory_test.sh TOOLS_DIR SAMPLE_DIR
+set -euo pipefail
+tools=$1
+sample=$(cd "$2" && pwd)
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+mkdir "$work/once" "$work/four"
+n=0
+for r in 1 2 3 4; do
+  for i in $(seq 1 20); do
+    [ "$r" -eq 1 ] && ln -s "$sample/$i.obj" "$work/once/$i.obj"
+    n=$((n + 1))
+    ln -s "$sample/$i.obj" "$work/four/$n.obj"
+  done
+done
+"$tools/ltmc-enc" "$work/once" -o "$work/once.ltmc" --gop 10 --clusters 16 > /dev/null
+"$tools/ltmc-enc" "$work/four" -o "$work/four.ltmc" --gop 10 --clusters 16 > /dev/null
+peak() { "$tools/ltmc-play" "$1" 2>&1 >/dev/null | sed -n 's/.*peak memory \([0-9.]*\) MiB.*/\1/p'; }
+a=$(peak "$work/once.ltmc")
+b=$(peak "$work/four.ltmc")
+echo "peak memory: 20 frames $a MiB, 80 frames $b MiB"
+awk -v a="$a" -v b="$b" 'BEGIN { exit !(b <= 1.1 * a + 2) }'

@@ -43,18 +43,23 @@ bool decode_draco_points(const uint8_t* data, size_t size, std::vector<float>& p
 std::vector<uint32_t> match_points(const std::vector<double>& positions, const std::vector<float>& points,
                                    double radius) {
   const size_t n = positions.size() / 3, m = points.size() / 3;
-  double lo[3] = {std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity(),
-                  std::numeric_limits<double>::infinity()};
+  double lo[3], hi[3];
+  for (int k = 0; k < 3; ++k) lo[k] = std::numeric_limits<double>::infinity(), hi[k] = -lo[k];
   for (size_t i = 0; i < n; ++i)
-    for (int k = 0; k < 3; ++k) lo[k] = std::min(lo[k], positions[3 * i + k]);
-  for (int k = 0; k < 3; ++k) lo[k] -= 2 * radius;
+    for (int k = 0; k < 3; ++k) lo[k] = std::min(lo[k], positions[3 * i + k]), hi[k] = std::max(hi[k], positions[3 * i + k]);
+  // Cells no smaller than the radius (so neighbours cover it) and few enough per axis that the
+  // cell coordinates fit the key's 21 bits, whatever the extent of the points.
+  double extent = std::max({hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2], 0.0});
+  const double cell = std::max({radius, extent / 1e6, std::numeric_limits<double>::min()});
+  for (int k = 0; k < 3; ++k) lo[k] -= 2 * cell;
   auto cell_of = [&](double x, double y, double z) {
-    auto c = [&](double v, int k) { return int64_t(std::floor((v - lo[k]) / radius)); };
+    auto c = [&](double v, int k) {
+      double index = std::floor((v - lo[k]) / cell);
+      return int64_t(std::clamp(std::isfinite(index) ? index : 0.0, 1.0, double((1 << 21) - 2)));
+    };
     return std::array<int64_t, 3>{c(x, 0), c(y, 1), c(z, 2)};
   };
-  auto key = [](int64_t a, int64_t b, int64_t c) {
-    return (uint64_t(a) & 0x1FFFFF) << 42 | (uint64_t(b) & 0x1FFFFF) << 21 | (uint64_t(c) & 0x1FFFFF);
-  };
+  auto key = [](int64_t a, int64_t b, int64_t c) { return uint64_t(a) << 42 | uint64_t(b) << 21 | uint64_t(c); };
   std::vector<std::pair<uint64_t, uint32_t>> cells(m);
   for (size_t p = 0; p < m; ++p) {
     auto c = cell_of(points[3 * p], points[3 * p + 1], points[3 * p + 2]);

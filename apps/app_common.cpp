@@ -8,14 +8,32 @@
 
 #include "frame_list.h"
 #include "mesh_file.h"
+#include "point_cache.h"
 
 namespace fs = std::filesystem;
 
 namespace ltmc::app {
 
-MeshSequence open_mesh_sequence(const std::string& input) {
+MeshSequence open_mesh_sequence(const std::string& input, const std::string& rest_mesh) {
   MeshSequence sequence;
+  if (meshio::is_point_cache_path(input)) {
+    if (rest_mesh.empty()) throw std::runtime_error(input + ": a point cache has no faces; give them with --rest MESH.obj");
+    sequence.cache = std::make_shared<meshio::PointCacheReader>(input);
+    meshio::MeshData rest = meshio::read_mesh(rest_mesh);
+    if (rest.face_count() == 0) throw std::runtime_error(rest_mesh + ": the mesh has no faces");
+    if (rest.vertex_count() != sequence.cache->info().vertex_count)
+      throw std::runtime_error(input + ": " + std::to_string(sequence.cache->info().vertex_count) +
+                               " vertices where the rest mesh " + rest_mesh + " has " +
+                               std::to_string(rest.vertex_count()));
+    sequence.files = {input};
+    sequence.faces = std::move(rest.faces);
+    sequence.vertex_count = sequence.cache->info().vertex_count;
+    sequence.frame_count = sequence.cache->info().frame_count;
+    sequence.frames_per_second = sequence.cache->info().frames_per_second;
+    return sequence;
+  }
   sequence.files = meshio::list_frames(input);
+  sequence.frame_count = uint32_t(sequence.files.size());
   meshio::MeshData first = meshio::read_mesh(sequence.files[0]);
   if (first.face_count() == 0) throw std::runtime_error(sequence.files[0] + ": the mesh has no faces");
   sequence.faces = first.faces;
@@ -25,6 +43,15 @@ MeshSequence open_mesh_sequence(const std::string& input) {
 
 FrameSource mesh_frame_source(const MeshSequence& sequence) {
   return [&sequence](uint32_t index, std::vector<double>& positions, std::string& error) {
+    if (sequence.cache) {
+      try {
+        sequence.cache->read_frame(index, positions);
+        return true;
+      } catch (const std::exception& e) {
+        error = std::string(e.what()) + " (frame " + std::to_string(index) + ")";
+        return false;
+      }
+    }
     const std::string& file = sequence.files.at(index);
     try {
       meshio::MeshData mesh = meshio::read_mesh(file);
@@ -56,7 +83,10 @@ std::vector<uint8_t> read_whole_file(const std::string& path) {
 
 PendingOutput::PendingOutput(std::string final_path) : final_(std::move(final_path)) {
   fs::path p(final_);
-  temporary_ = (p.parent_path() / ("." + p.filename().string() + ".partial-" + std::to_string(getpid()))).string();
+  // Same folder (so the final rename is atomic) and same extension (writers choose a format by it).
+  temporary_ = (p.parent_path() / ("." + p.stem().string() + ".partial-" + std::to_string(getpid()) +
+                                   p.extension().string()))
+                   .string();
 }
 
 PendingOutput::~PendingOutput() {

@@ -2,22 +2,32 @@
 // What the tools share: reading a sequence of mesh files, writing outputs so that a failed run
 // leaves nothing behind, and the one-line error convention.
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "codec/encoder.h"
 
+namespace ltmc::meshio {
+class PointCacheReader;
+}
+
 namespace ltmc::app {
 
-// A mesh sequence on disk: the frame files, and the first frame's connectivity.
+// A mesh sequence on disk: one file per frame (OBJ/PLY), or a point cache (PC2/MDD) whose faces
+// come from a rest mesh; and the connectivity.
 struct MeshSequence {
-  std::vector<std::string> files;
+  std::vector<std::string> files;                   // per frame; for a point cache, the cache once
+  std::shared_ptr<meshio::PointCacheReader> cache;  // set for PC2/MDD input
   std::vector<uint32_t> faces;
   uint32_t vertex_count = 0;
+  uint32_t frame_count = 0;
+  float frames_per_second = 0;  // from an MDD's frame times, else 0 (unknown)
 };
 
-// Lists the frames (folder or printf pattern) and reads the first. Throws std::runtime_error.
-MeshSequence open_mesh_sequence(const std::string& input);
+// Lists the frames (folder or printf pattern) and reads the first, or opens a .pc2/.mdd with the
+// faces of `rest_mesh` (required for point caches, which store none). Throws std::runtime_error.
+MeshSequence open_mesh_sequence(const std::string& input, const std::string& rest_mesh = {});
 // A FrameSource over the files that checks each frame against the first one's connectivity.
 FrameSource mesh_frame_source(const MeshSequence& sequence);
 

@@ -10,6 +10,7 @@
 #include "bitstream/byte_source.h"
 #include "codec/decoder.h"
 #include "mesh_file.h"
+#include "point_cache.h"
 
 namespace {
 
@@ -21,6 +22,24 @@ void write_little_endian(const std::vector<float>& xyz, std::vector<uint8_t>& bu
     std::memcpy(&bits, &xyz[i], 4);
     for (int b = 0; b < 4; ++b) buffer[4 * i + b] = uint8_t(bits >> (8 * b));
   }
+}
+
+// PC2's 32-byte header (NOTES §6), for --stream --format pc2: the frames that follow are the raw stream.
+std::vector<uint8_t> pc2_header(uint32_t vertex_count, uint32_t frame_count) {
+  std::vector<uint8_t> h(32, 0);
+  std::memcpy(h.data(), "POINTCACHE2", 12);
+  auto put = [&](size_t at, uint32_t v) {
+    for (int b = 0; b < 4; ++b) h[at + b] = uint8_t(v >> (8 * b));
+  };
+  const float one = 1.0f;
+  uint32_t one_bits;
+  std::memcpy(&one_bits, &one, 4);
+  put(12, 1);             // version
+  put(16, vertex_count);
+  put(20, 0);             // start frame 0.0f
+  put(24, one_bits);      // sampling 1.0f
+  put(28, frame_count);
+  return h;
 }
 
 std::string frame_name(uint32_t index, uint32_t count, const std::string& extension) {
@@ -37,8 +56,10 @@ int main(int argc, char** argv) {
   std::string input, output_dir, file_format = "obj";
   bool stream = false, overwrite = false;
   cli.add_option("IN", input, "the .ltmc file, or - for stdin with --stream")->required();
-  auto* out_option = cli.add_option("-o,--output", output_dir, "folder to write one file per frame into");
-  cli.add_option("--format", file_format, "frame file format")->check(CLI::IsMember({"obj", "ply"}))->capture_default_str();
+  auto* out_option = cli.add_option("-o,--output", output_dir,
+                                    "a folder to write one file per frame into, or one .pc2 or .mdd point cache");
+  auto* format_option = cli.add_option("--format", file_format, "frame files (obj, ply) with -o; raw or pc2 with --stream")
+                            ->check(CLI::IsMember({"obj", "ply", "raw", "pc2"}));
   auto* stream_flag = cli.add_flag("--stream", stream, "write raw float32 frames to stdout as they are decoded");
   cli.add_flag("-y,--overwrite", overwrite, "replace OUTDIR if it exists");
   stream_flag->excludes(out_option);
@@ -65,6 +86,11 @@ int main(int argc, char** argv) {
     ltmc::StdioSource source(file);
     limits.max_memory_bytes = max_memory_mib << 20;
     ltmc::SequenceDecoder decoder(source, limits);
+    if (stream && format_option->count() == 0) file_format = "raw";
+    if (stream && file_format != "raw" && file_format != "pc2")
+      throw std::runtime_error("--stream writes --format raw or pc2, not " + file_format);
+    if (!stream && (file_format == "raw" || file_format == "pc2"))
+      throw std::runtime_error("-o writes obj or ply frames, or a point cache named .pc2 or .mdd");
     const std::string name = input == "-" ? "stdin" : input;
     if (!decoder.open()) throw std::runtime_error(name + ": " + decoder.error());
     const uint32_t count = decoder.header().frame_count;
@@ -72,6 +98,11 @@ int main(int argc, char** argv) {
 
     if (stream) {
       std::vector<uint8_t> buffer;
+      if (file_format == "pc2") {
+        buffer = pc2_header(decoder.header().vertex_count, count);
+        if (std::fwrite(buffer.data(), 1, buffer.size(), stdout) != buffer.size())
+          throw std::runtime_error("stdout: write error");
+      }
       while (true) {
         auto status = decoder.next_frame(xyz);
         if (status == ltmc::SequenceDecoder::Status::kEnd) break;
@@ -84,6 +115,21 @@ int main(int argc, char** argv) {
       if (!overwrite && std::filesystem::exists(output_dir))
         throw std::runtime_error(output_dir + ": exists (use -y to overwrite)");
       ltmc::app::PendingOutput pending(output_dir);
+      if (ltmc::meshio::is_point_cache_path(output_dir)) {
+        // One point-cache file, through a temporary name so a failure leaves nothing behind.
+        ltmc::meshio::PointCacheWriter writer(pending.temporary_path(), decoder.header().vertex_count, count,
+                                              decoder.header().frames_per_second);
+        while (true) {
+          auto status = decoder.next_frame(xyz);
+          if (status == ltmc::SequenceDecoder::Status::kEnd) break;
+          if (status == ltmc::SequenceDecoder::Status::kError) throw std::runtime_error(name + ": " + decoder.error());
+          writer.write_frame(xyz.data());
+        }
+        writer.finish();
+        pending.commit(overwrite);
+        if (file && file != stdin) std::fclose(file);
+        return 0;
+      }
       std::filesystem::create_directories(pending.temporary_path());
       while (true) {
         auto status = decoder.next_frame(xyz);

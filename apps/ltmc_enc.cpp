@@ -13,8 +13,12 @@ int main(int argc, char** argv) {
   std::string input, output;
   bool overwrite = false;
   ltmc::EncoderOptions options;
-  cli.add_option("INPUT", input, "folder of .obj or .ply frames (natural order), or a printf pattern like f_%04d.obj")
+  std::string rest;
+  cli.add_option("INPUT", input,
+                 "folder of .obj or .ply frames (natural order), a printf pattern like f_%04d.obj, or a .pc2/.mdd "
+                 "point cache")
       ->required();
+  cli.add_option("--rest", rest, "for a point cache: the mesh (.obj/.ply) giving the faces, same vertex order");
   cli.add_option("-o,--output", output, "the .ltmc file to write")->required();
   cli.add_option("--gop", options.gop_length, "frames per group: a key frame every N frames")
       ->check(CLI::Range(1u, 1u << 20))
@@ -31,7 +35,7 @@ int main(int argc, char** argv) {
   cli.add_option("--matrix-bits", options.matrix_step_log2, "cluster matrices are quantised to steps of 2^-B")
       ->check(CLI::Range(0, 24))
       ->capture_default_str();
-  cli.add_option("--fps", options.frames_per_second, "frame rate recorded in the file")
+  auto* fps_option = cli.add_option("--fps", options.frames_per_second, "frame rate recorded in the file (an MDD's own by default)")
       ->check(CLI::Range(0.001, 1e6))
       ->capture_default_str();
   std::string labels = "gop";
@@ -45,8 +49,9 @@ int main(int argc, char** argv) {
   try {
     if (!overwrite && std::filesystem::exists(output))
       throw std::runtime_error(output + ": exists (use -y to overwrite)");
-    ltmc::app::MeshSequence sequence = ltmc::app::open_mesh_sequence(input);
-    const uint32_t frames = uint32_t(sequence.files.size());
+    ltmc::app::MeshSequence sequence = ltmc::app::open_mesh_sequence(input, rest);
+    const uint32_t frames = sequence.frame_count;
+    if (fps_option->count() == 0 && sequence.frames_per_second > 0) options.frames_per_second = sequence.frames_per_second;
     const bool show_progress = isatty(2);
     ltmc::ProgressCallback progress = [&](uint32_t done) {
       if (show_progress) std::fprintf(stderr, "\rencoding frame %u/%u", done, frames);

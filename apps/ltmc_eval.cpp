@@ -24,15 +24,17 @@ int main(int argc, char** argv) {
   cli.add_option("ORIG", original_input, "original frames: folder or printf pattern")->required();
   cli.add_option("DECODED", decoded_input, "decoded frames: folder, printf pattern, or an .ltmc file")->required();
   cli.add_flag("--json", json, "print one JSON object");
+  std::string rest;
+  cli.add_option("--rest", rest, "the faces for point-cache (.pc2/.mdd) inputs");
   CLI11_PARSE(cli, argc, argv);
 
   try {
-    ltmc::app::MeshSequence original = ltmc::app::open_mesh_sequence(original_input);
+    ltmc::app::MeshSequence original = ltmc::app::open_mesh_sequence(original_input, rest);
     ltmc::FrameSource original_frames = ltmc::app::mesh_frame_source(original);
     ltmc::app::ErrorAccumulator errors(original.faces);
     std::vector<double> a, b;
     std::string error;
-    const uint32_t frames = uint32_t(original.files.size());
+    const uint32_t frames = original.frame_count;
 
     if (ends_with(decoded_input, ".ltmc")) {
       std::vector<uint8_t> bytes = ltmc::app::read_whole_file(decoded_input);
@@ -50,13 +52,20 @@ int main(int argc, char** argv) {
         errors.add_frame(a, b);
       }
     } else {
-      ltmc::app::MeshSequence decoded = ltmc::app::open_mesh_sequence(decoded_input);
-      if (decoded.files.size() != frames || decoded.vertex_count != original.vertex_count)
+      ltmc::app::MeshSequence decoded = ltmc::app::open_mesh_sequence(
+          decoded_input, !rest.empty() || original.cache ? rest : original.files[0]);
+      if (decoded.frame_count != frames || decoded.vertex_count != original.vertex_count)
         throw std::runtime_error(decoded_input + ": frame or vertex count differs from " + original_input);
+      ltmc::FrameSource decoded_frames = ltmc::app::mesh_frame_source(decoded);
       for (uint32_t t = 0; t < frames; ++t) {
         if (!original_frames(t, a, error)) throw std::runtime_error(error);
-        b = ltmc::meshio::read_mesh(decoded.files[t]).positions;
-        if (b.size() != a.size()) throw std::runtime_error(decoded.files[t] + ": vertex count differs");
+        // Decoded frames need not repeat the original's faces exactly (a decoder may write its own).
+        if (decoded.cache) {
+          if (!decoded_frames(t, b, error)) throw std::runtime_error(error);
+        } else {
+          b = ltmc::meshio::read_mesh(decoded.files[t]).positions;
+        }
+        if (b.size() != a.size()) throw std::runtime_error(decoded_input + ": vertex count differs at frame " + std::to_string(t));
         errors.add_frame(a, b);
       }
     }

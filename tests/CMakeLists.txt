@@ -17,7 +17,8 @@ add_executable(ltmc_tests
   test_codec.cpp
   test_vectors.cpp
   test_bad_input.cpp
-  test_c_api.cpp)
+  test_c_api.cpp
+  test_point_cache.cpp)
 target_link_libraries(ltmc_tests PRIVATE ltmc_app_common ltmc Catch2::Catch2)
 target_compile_definitions(ltmc_tests PRIVATE LTMC_SAMPLE_DIR="${LTMC_SAMPLE_ROOT}/pcow-excerpt"
                                               LTMC_VECTORS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/vectors"

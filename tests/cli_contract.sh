@@ -43,6 +43,14 @@ check "the decoded files match the stream" bash -c "'$tools/ltmc-eval' '$work/fr
 check "ltmc-info describes the file" bash -c "'$tools/ltmc-info' '$work/a.ltmc' | grep -q 'key frames at: 0 4 8'"
 check "ltmc-info --json counts the bytes of the file" bash -c "'$tools/ltmc-info' '$work/a.ltmc' --json | grep -q \"\\\"bytes\\\": \$(stat -c %s '$work/a.ltmc')\""
 
+check "decode to one .pc2 point cache" "$tools/ltmc-dec" "$work/a.ltmc" -o "$work/a.pc2"
+check "  ... 32 + 12 bytes per vertex per frame" test "$(stat -c %s "$work/a.pc2")" -eq $((32 + 10 * vertices * 12))
+check "  ... the same bytes as --stream --format pc2" bash -c "'$tools/ltmc-dec' --stream --format pc2 '$work/a.ltmc' | cmp -s - '$work/a.pc2'"
+check "decode to one .mdd point cache" "$tools/ltmc-dec" "$work/a.ltmc" -o "$work/a.mdd"
+check "encode a point cache with --rest" "$tools/ltmc-enc" "$work/a.mdd" --rest "$sample/1.obj" -o "$work/from-mdd.ltmc" --gop 4 --clusters 32
+check "  ... the .pc2 and .mdd hold the same frames" bash -c "'$tools/ltmc-eval' '$work/a.pc2' '$work/a.mdd' --rest '$sample/1.obj' --json | grep -q '\"kg_percent\": 0,'"
+check "a point cache without --rest is one line and non-zero" bash -c "! '$tools/ltmc-enc' '$work/a.pc2' -o '$work/x.ltmc' 2>'$work/err' && [ \$(wc -l < '$work/err') -eq 1 ] && grep -q rest '$work/err'"
+
 size=$(stat -c %s "$work/a.ltmc")
 head -c $((size * 2 / 3)) "$work/a.ltmc" > "$work/cut.ltmc"
 check "a cut file fails to decode to a folder" bash -c "! '$tools/ltmc-dec' '$work/cut.ltmc' -o '$work/cut-out' 2>'$work/err'"

@@ -95,17 +95,25 @@ bool seek_to(std::FILE* f, uint64_t offset) {
 #endif
 }
 
-// Reads exactly n bytes at `offset`; `what` names the part for the error message.
-void read_at(const std::string& path, std::FILE* f, uint64_t offset, unsigned char* dst, size_t n,
-             const std::string& what) {
+void seek_or_fail(const std::string& path, std::FILE* f, uint64_t offset, const std::string& what) {
   errno = 0;
   if (!seek_to(f, offset))
     fail(path, "cannot seek to byte " + std::to_string(offset) + " (" + what + ")" +
                    (errno ? std::string(": ") + std::strerror(errno) : std::string()));
+}
+
+// Reads exactly n bytes at the current position; `what` names the part for the error message.
+void read_exact(const std::string& path, std::FILE* f, unsigned char* dst, size_t n, const std::string& what) {
   const size_t got = std::fread(dst, 1, n, f);
   if (got == n) return;
   if (std::ferror(f)) fail(path, "read error in " + what + ": " + std::strerror(errno));
   fail(path, "file ended early in " + what + " (was it changed after it was opened?)");
+}
+
+void read_at(const std::string& path, std::FILE* f, uint64_t offset, unsigned char* dst, size_t n,
+             const std::string& what) {
+  seek_or_fail(path, f, offset, what);
+  read_exact(path, f, dst, n, what);
 }
 
 std::string count_str(uint64_t n, const char* one, const char* many) {
@@ -188,21 +196,23 @@ PointCacheReader::PointCacheReader(const std::string& path) : path_(path) {
 
   // Count the frames the size allows; nothing here can overflow (12·V < 2^35, F < 2^31).
   const uint64_t frame_bytes = 12 * V;
-  const std::string layout = std::to_string(data_offset_) + " header bytes + frames of " +
-                             count_str(V, "vertex", "vertices") + " (" + std::to_string(frame_bytes) +
-                             " bytes each)";
   if (data_bytes % frame_bytes != 0)
-    fail(path_, "file size " + std::to_string(size) + " fits no frame count: " + layout +
-                    " cannot make it");
+    fail(path_, "file size " + std::to_string(size) + " fits no frame count: " +
+                    std::to_string(data_offset_) + " header bytes + frames of " +
+                    count_str(V, "vertex", "vertices") + " (" + std::to_string(frame_bytes) +
+                    " bytes each) cannot make it");
   const uint64_t held = data_bytes / frame_bytes;
   if (kind == Kind::mdd && held == F + 1) {
     info_.had_rest_frame = true;
     data_offset_ += frame_bytes;
   } else if (held != F) {
-    fail(path_, "file is truncated or its header is wrong: the header says " +
-                    count_str(F, "frame", "frames") + (kind == Kind::mdd ? " (or F+1 with a rest frame)" : "") +
-                    " but the file size " + std::to_string(size) + " is " + layout + " for " +
-                    std::to_string(held));
+    fail(path_, std::string(held < F ? "file is truncated or its header is wrong: " : "") +
+                    "the header says " + count_str(F, "frame", "frames") + " of " +
+                    count_str(V, "vertex", "vertices") +
+                    (kind == Kind::mdd ? " (or F+1 with a rest frame)" : "") + " but the file size " +
+                    std::to_string(size) + " holds " + (held < F ? "only " : "") +
+                    std::to_string(held) + " (" + std::to_string(data_offset_) + " header bytes + " +
+                    std::to_string(frame_bytes) + " bytes per frame)");
   }
 
   if (kind == Kind::mdd && F >= 2) {
@@ -211,9 +221,10 @@ PointCacheReader::PointCacheReader(const std::string& path) : path_(path) {
     std::vector<unsigned char> tb(4 * std::min<uint64_t>(F, 1 << 14));
     float first = 0, prev = 0;
     bool increasing = true;
+    seek_or_fail(path_, f, times_offset, "the MDD frame times");
     for (uint64_t i = 0; i < F && increasing;) {
       const uint64_t n = std::min<uint64_t>(F - i, tb.size() / 4);
-      read_at(path_, f, times_offset + 4 * i, tb.data(), static_cast<size_t>(4 * n), "the MDD frame times");
+      read_exact(path_, f, tb.data(), static_cast<size_t>(4 * n), "the MDD frame times");
       for (uint64_t k = 0; k < n; ++k, ++i) {
         const float t = bits_to_float(load32(tb.data() + 4 * k, true));
         if (!std::isfinite(t) || (i > 0 && !(t > prev))) {
@@ -248,9 +259,10 @@ void PointCacheReader::read_frame(uint32_t index, std::vector<double>& out) {
   const uint64_t frame_offset = data_offset_ + 12 * uint64_t(V) * index;
   const std::string what = "frame " + std::to_string(index);
   buf_.resize(12 * std::min(V, kChunkVertices));
+  seek_or_fail(path_, file_.get(), frame_offset, what);
   for (size_t v = 0; v < V;) {
     const size_t n = std::min(V - v, kChunkVertices);
-    read_at(path_, file_.get(), frame_offset + 12 * uint64_t(v), buf_.data(), 12 * n, what);
+    read_exact(path_, file_.get(), buf_.data(), 12 * n, what);
     for (size_t k = 0; k < 3 * n; ++k) {
       const float x = bits_to_float(load32(buf_.data() + 4 * k, big_endian_));
       if (!std::isfinite(x))

@@ -1,13 +1,13 @@
 // Fuzz target: encode then decode a small random animated mesh.
 // Input: bytes that choose the mesh (4..40 vertices, 1..24 faces with indices taken modulo the
 // vertex count, so degenerate and repeated faces occur), 1..6 frames in [-10, 10], and the encoder
-// options (GOP 1..4, 1..8 clusters, per-GOP or per-frame labels, qp, steps, extra anchors). When
+// options (GOP 1..4, 1..8 clusters, per-GOP or per-frame labels, qp 6..24, steps, extra anchors). When
 // the input runs out, a generator seeded by the input's hash continues it.
 // Properties: encode_sequence either succeeds or fails with a message; on success the part sizes
 // add up to the file size, a second encode gives the same bytes, and the decoder gives back
 // exactly frame_count frames of the right size, all finite, then kEnd; key frames lie within the
 // Draco quantisation radius of the input, and anchors within half an anchor step per axis.
-// Set LTMC_FUZZ_VERBOSE=1 to print encoder errors.
+// Set LTMC_FUZZ_VERBOSE=1 to print the mesh, the options and encoder errors.
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
@@ -143,7 +143,9 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   options.gop_length = 1 + in.below(4);
   options.clusters = 1 + in.below(8);
   options.labels_per_gop = in.below(2) == 0;
-  options.key_frame_qp = 6 + int(in.below(15));       // 6..20
+  // Draco's entropy coder costs time in proportion to 2^qp, so high values are kept rare.
+  const uint32_t qp_choice = in.u8();
+  options.key_frame_qp = qp_choice < 240 ? 6 + int(qp_choice % 9) : 15 + int(qp_choice % 10);  // 6..14, rarely 15..24
   options.extra_anchors = in.below(9);                // 0..8
   options.matrix_step_log2 = 4 + int(in.below(9));    // 4..12
   options.anchor_step_log2 = 8 + int(in.below(13));   // 8..20
@@ -160,11 +162,24 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     positions = frames[index];
     return true;
   };
+  static const bool verbose = std::getenv("LTMC_FUZZ_VERBOSE") != nullptr;
+  if (verbose) {
+    std::fprintf(stderr, "%u vertices, %u frames, gop %u, clusters %u, %s labels, qp %d, extra anchors %u, matrix step 2^-%d, "
+                 "anchor step 2^-%d, %d k-means iterations\nfaces:", vertex_count, frame_count, options.gop_length,
+                 options.clusters, options.labels_per_gop ? "per-GOP" : "per-frame", options.key_frame_qp,
+                 options.extra_anchors, options.matrix_step_log2, options.anchor_step_log2, options.kmeans_iterations);
+    for (size_t i = 0; i < faces.size(); i += 3) std::fprintf(stderr, " %u,%u,%u", faces[i], faces[i + 1], faces[i + 2]);
+    std::fprintf(stderr, "\n");
+    for (uint32_t t = 0; t < frame_count; ++t) {
+      std::fprintf(stderr, "frame %u:", t);
+      for (double v : frames[t]) std::fprintf(stderr, " %.17g", v);
+      std::fprintf(stderr, "\n");
+    }
+  }
   std::vector<uint8_t> file;
   PartSizes sizes;
   std::string error;
   const bool encoded = encode_sequence(options, faces, vertex_count, frame_count, source, file, sizes, error);
-  static const bool verbose = std::getenv("LTMC_FUZZ_VERBOSE") != nullptr;
   if (!encoded) {
     if (verbose) std::fprintf(stderr, "encoder: %s\n", error.c_str());
     check(!error.empty());

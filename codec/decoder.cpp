@@ -2,6 +2,7 @@
 
 #include <Eigen/Dense>
 #include <cmath>
+#include <limits>
 
 #include "codec/frame_prediction.h"
 #include "codec/key_frame_coding.h"
@@ -264,9 +265,14 @@ SequenceDecoder::Status SequenceDecoder::next_frame(std::vector<float>& xyz) {
   }
 }
 
-static void to_float(const std::vector<double>& positions, std::vector<float>& xyz) {
+// Frames leave the decoder as float32; a finite double beyond float's range would become Inf.
+static bool to_float(const std::vector<double>& positions, std::vector<float>& xyz) {
   xyz.resize(positions.size());
-  for (size_t i = 0; i < positions.size(); ++i) xyz[i] = float(positions[i]);
+  for (size_t i = 0; i < positions.size(); ++i) {
+    if (!(std::fabs(positions[i]) <= double(std::numeric_limits<float>::max()))) return false;
+    xyz[i] = float(positions[i]);
+  }
+  return true;
 }
 
 bool SequenceDecoder::State::decode_key_frame_chunk(const format::Chunk& chunk, std::vector<float>& xyz) {
@@ -279,8 +285,8 @@ bool SequenceDecoder::State::decode_key_frame_chunk(const format::Chunk& chunk, 
   else if (vertex_map.empty())
     return fail(where(chunk) + "the first key frame has no vertex map");
   std::vector<double> positions;
-  if (!decode_key_frame(key.draco_mesh.data(), key.draco_mesh.size(), vertex_map, key.loose_positions, positions,
-                        message))
+  if (!decode_key_frame(key.draco_mesh.data(), key.draco_mesh.size(), header.face_count, vertex_map,
+                        key.loose_positions, positions, message))
     return fail(where(chunk) + message);
   std::vector<uint8_t> face_used(header.face_count, 1);
   for (uint32_t j : key.skipped_faces) face_used[j] = 0;
@@ -290,10 +296,14 @@ bool SequenceDecoder::State::decode_key_frame_chunk(const format::Chunk& chunk, 
   matrix_track = {};
   std::vector<int64_t> anchor_q;
   for (uint32_t a : anchors)
-    for (int k = 0; k < 3; ++k) anchor_q.push_back(std::llround(positions[3 * a + k] / header.anchor_step));
+    for (int k = 0; k < 3; ++k) {
+      double scaled = positions[3 * a + k] / header.anchor_step;
+      if (!quantised_in_range(scaled)) return fail(where(chunk) + "an anchor lies out of range for the anchor step");
+      anchor_q.push_back(std::llround(scaled));
+    }
   anchor_track.start(std::move(anchor_q));
   have_key_frame = true;
-  to_float(positions, xyz);
+  if (!to_float(positions, xyz)) return fail(where(chunk) + "a key-frame position leaves the float range");
   return true;
 }
 
@@ -312,20 +322,24 @@ bool SequenceDecoder::State::decode_intermediate_chunk(const format::Chunk& chun
   std::vector<int64_t> matrices(size_t(k) * 9);
   std::vector<Eigen::Matrix3d> clusters(k);
   for (uint32_t c = 0; c < k; ++c) {
-    for (int i = 0; i < 9; ++i) matrices[9 * c + i] = matrix_track.predict(9 * c + i) + frame.matrix_residuals[9 * c + i];
+    for (int i = 0; i < 9; ++i)
+      if (!matrix_track.reconstruct(9 * c + i, frame.matrix_residuals[9 * c + i], matrices[9 * c + i]))
+        return fail(where(chunk) + "a cluster matrix leaves the quantised range");
     clusters[c] = dequantise_matrix(&matrices[9 * c], header.matrix_step_log2);
   }
   matrix_track.push(std::move(matrices));
   std::vector<int64_t> anchor_q(frame.anchor_residuals.size());
   std::vector<double> anchor_positions(anchor_q.size());
   for (size_t i = 0; i < anchor_q.size(); ++i) {
-    anchor_q[i] = anchor_track.predict(i) + frame.anchor_residuals[i];
+    if (!anchor_track.reconstruct(i, frame.anchor_residuals[i], anchor_q[i]))
+      return fail(where(chunk) + "an anchor leaves the quantised range");
     anchor_positions[i] = double(anchor_q[i]) * header.anchor_step;
+    if (!std::isfinite(anchor_positions[i])) return fail(where(chunk) + "an anchor position is not finite");
   }
   anchor_track.push(std::move(anchor_q));
   std::vector<double> positions;
   if (!system.solve(labels, clusters, anchor_positions, positions)) return fail(where(chunk) + system.error());
-  to_float(positions, xyz);
+  if (!to_float(positions, xyz)) return fail(where(chunk) + "the reconstruction leaves the float range");
   return true;
 }
 

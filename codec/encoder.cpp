@@ -37,7 +37,11 @@ std::vector<int64_t> quantise_anchors(const std::vector<double>& positions, cons
   std::vector<int64_t> q;
   q.reserve(anchors.size() * 3);
   for (uint32_t a : anchors)
-    for (int k = 0; k < 3; ++k) q.push_back(std::llround(positions[3 * a + k] / step));
+    for (int k = 0; k < 3; ++k) {
+      double scaled = positions[3 * a + k] / step;
+      if (!quantised_in_range(scaled)) return {};  // the caller reports it
+      q.push_back(std::llround(scaled));
+    }
   return q;
 }
 
@@ -194,6 +198,8 @@ bool encode_sequence(const EncoderOptions& options, const std::vector<uint32_t>&
     ConstantVelocityTrack matrix_track;
     ConstantVelocityTrack track;
     track.start(quantise_anchors(state.decoded, state.anchors, step));
+    if (track.previous.size() != state.anchors.size() * 3)
+      return error = "frame " + std::to_string(key) + ": the mesh lies too far from the origin for its size", false;
     for (uint32_t m = 0; m < intermediate_count; ++m) {
       const uint32_t t = key + 1 + m;
       const std::vector<double>& target = targets[m];
@@ -231,7 +237,7 @@ bool encode_sequence(const EncoderOptions& options, const std::vector<uint32_t>&
         if (lu.isInvertible()) matrix = cross[c] * lu.inverse();
         for (int i = 0; i < 9; ++i) {
           double scaled = std::ldexp(matrix(i / 3, i % 3), matrix_bits);
-          if (!std::isfinite(scaled) || std::fabs(scaled) > 1e9)
+          if (!std::isfinite(scaled) || !quantised_in_range(scaled) || std::fabs(scaled) > 1e9)
             return error = "frame " + std::to_string(t) + ": a cluster matrix is out of range", false;
           quantised[9 * c + i] = std::llround(scaled);
           int64_t residual = quantised[9 * c + i] - matrix_track.predict(9 * c + i);
@@ -253,6 +259,8 @@ bool encode_sequence(const EncoderOptions& options, const std::vector<uint32_t>&
       intermediate.has_label_changes = !intermediate.changed_faces.empty();
 
       std::vector<int64_t> anchor_q = quantise_anchors(target, state.anchors, step);
+      if (anchor_q.size() != state.anchors.size() * 3)
+        return error = "frame " + std::to_string(t) + ": an anchor lies too far from the origin", false;
       for (size_t i = 0; i < anchor_q.size(); ++i) {
         int64_t residual = anchor_q[i] - track.predict(i);
         if (!fits_int32(residual))

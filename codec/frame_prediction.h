@@ -9,6 +9,12 @@
 
 namespace ltmc {
 
+// Every quantised value (matrix entry, anchor coordinate) stays within ±2^40, so that predictions
+// and residuals can never overflow 64 bits, whatever the bytes say (spec §3.4).
+constexpr int64_t kMaxQuantised = int64_t(1) << 40;
+
+inline bool quantised_in_range(double scaled) { return std::fabs(scaled) <= double(kMaxQuantised); }
+
 inline std::vector<int64_t> quantised_identity(uint32_t clusters, int step_log2) {
   std::vector<int64_t> q(size_t(clusters) * 9, 0);
   for (uint32_t k = 0; k < clusters; ++k) q[9 * k] = q[9 * k + 4] = q[9 * k + 8] = int64_t(1) << step_log2;
@@ -32,6 +38,11 @@ struct ConstantVelocityTrack {
     before_previous = std::move(key);
   }
   int64_t predict(size_t i) const { return 2 * previous[i] - before_previous[i]; }
+  // The decoder's step: prediction plus residual, false if it leaves ±kMaxQuantised.
+  bool reconstruct(size_t i, int64_t residual, int64_t& value) const {
+    value = predict(i) + residual;
+    return value >= -kMaxQuantised && value <= kMaxQuantised;
+  }
   void push(std::vector<int64_t> current) {
     before_previous = std::move(previous);
     previous = std::move(current);

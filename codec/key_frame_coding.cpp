@@ -5,15 +5,39 @@
 #include <draco/mesh/mesh.h>
 
 #include <algorithm>
+#include <cstring>
 #include <array>
 #include <cmath>
 #include <limits>
 
+#include "bitstream/byte_reader.h"
+
 namespace ltmc {
 namespace {
 
+// Draco allocates what its own header declares before checking it against the data, so the
+// header is read here first: it must be what encode_key_frame writes (bitstream 2.2, an
+// edgebreaker triangle mesh, no metadata) and declare no more faces than the sequence has, nor
+// more vertices than three per face.
+bool check_draco_header(const uint8_t* data, size_t size, uint32_t max_faces, std::string& error) {
+  ByteReader r(data, size);
+  const uint8_t* magic = r.bytes(5);
+  uint8_t major = r.u8(), minor = r.u8(), encoder_type = r.u8(), method = r.u8();
+  uint16_t flags = r.u16();
+  r.u8();  // traversal type
+  uint64_t vertices = r.varint(), faces = r.varint();
+  if (!r.ok() || std::memcmp(magic, "DRACO", 5) != 0) return error = "Draco mesh: bad header", false;
+  if (major != 2 || minor != 2 || encoder_type != 1 || method != 1 || flags != 0)
+    return error = "Draco mesh: not a version 2.2 edgebreaker mesh without metadata", false;
+  if (faces > max_faces || vertices > 3 * uint64_t(max_faces))
+    return error = "Draco mesh: declares more faces or vertices than the sequence has", false;
+  return true;
+}
+
 // Decoded Draco points as float x y z, in Draco's order.
-bool decode_draco_points(const uint8_t* data, size_t size, std::vector<float>& points, std::string& error) {
+bool decode_draco_points(const uint8_t* data, size_t size, uint32_t max_faces, std::vector<float>& points,
+                         std::string& error) {
+  if (!check_draco_header(data, size, max_faces, error)) return false;
   draco::DecoderBuffer buffer;
   buffer.Init(reinterpret_cast<const char*>(data), size);
   draco::Decoder decoder;
@@ -24,8 +48,8 @@ bool decode_draco_points(const uint8_t* data, size_t size, std::vector<float>& p
   }
   std::unique_ptr<draco::Mesh> mesh = std::move(decoded).value();
   const draco::PointAttribute* position = mesh->GetNamedAttribute(draco::GeometryAttribute::POSITION);
-  if (!position || position->num_components() != 3) {
-    error = "Draco mesh has no 3-component positions";
+  if (!position || position->num_components() != 3 || position->data_type() != draco::DT_FLOAT32) {
+    error = "Draco mesh has no 3-component float positions";
     return false;
   }
   points.resize(size_t(mesh->num_points()) * 3);
@@ -129,7 +153,8 @@ bool encode_key_frame(const std::vector<double>& positions, const std::vector<ui
   out.draco_mesh.assign(buffer.data(), buffer.data() + buffer.size());
 
   std::vector<float> points;
-  if (!out.draco_mesh.empty() && !decode_draco_points(out.draco_mesh.data(), out.draco_mesh.size(), points, error))
+  if (!out.draco_mesh.empty() &&
+      !decode_draco_points(out.draco_mesh.data(), out.draco_mesh.size(), uint32_t(face_count), points, error))
     return false;
   // A decoded point lies within half a quantisation step per axis of its input vertex.
   double lo[3], hi[3];
@@ -145,14 +170,14 @@ bool encode_key_frame(const std::vector<double>& positions, const std::vector<ui
   for (size_t i = 0; i < n; ++i)
     if (out.vertex_map[i] == 0)
       for (int k = 0; k < 3; ++k) out.loose_positions.push_back(float(positions[3 * i + k]));
-  return decode_key_frame(out.draco_mesh.data(), out.draco_mesh.size(), out.vertex_map, out.loose_positions,
-                          out.decoded, error);
+  return decode_key_frame(out.draco_mesh.data(), out.draco_mesh.size(), uint32_t(face_count), out.vertex_map,
+                          out.loose_positions, out.decoded, error);
 }
 
-bool decode_key_frame(const uint8_t* draco_mesh, size_t size, const std::vector<uint32_t>& vertex_map,
+bool decode_key_frame(const uint8_t* draco_mesh, size_t size, uint32_t max_faces, const std::vector<uint32_t>& vertex_map,
                       const std::vector<float>& loose_positions, std::vector<double>& positions, std::string& error) {
   std::vector<float> points;
-  if (size > 0 && !decode_draco_points(draco_mesh, size, points, error)) return false;
+  if (size > 0 && !decode_draco_points(draco_mesh, size, max_faces, points, error)) return false;
   const size_t point_count = points.size() / 3;
   size_t loose = 0;
   positions.resize(vertex_map.size() * 3);

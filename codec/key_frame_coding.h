@@ -19,9 +19,10 @@ struct CodedKeyFrame {
 bool encode_key_frame(const std::vector<double>& positions, const std::vector<uint32_t>& faces, int qp,
                       CodedKeyFrame& out, std::string& error);
 
-// Decodes the Draco mesh and applies the map. Safe on untrusted bytes: every map entry is checked
+// Decodes the Draco mesh and applies the map. Safe on untrusted bytes: the Draco header must declare
+// at most max_faces faces (the sequence's) and 3·max_faces vertices, every map entry is checked
 // against the decoded point count, and the loose positions must match the map's zeros.
-bool decode_key_frame(const uint8_t* draco_mesh, size_t size, const std::vector<uint32_t>& vertex_map,
+bool decode_key_frame(const uint8_t* draco_mesh, size_t size, uint32_t max_faces, const std::vector<uint32_t>& vertex_map,
                       const std::vector<float>& loose_positions, std::vector<double>& positions, std::string& error);
 
 }  // namespace ltmc

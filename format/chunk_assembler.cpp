@@ -30,7 +30,8 @@ ChunkAssembler::Result ChunkAssembler::next(Chunk& chunk) {
   if (!header_done_) {
     // Reject a wrong magic as soon as its first differing byte arrives.
     size_t magic_bytes = std::min(available, sizeof kMagic);
-    if (std::memcmp(p, kMagic, magic_bytes) != 0) return fail(DecodeErrorKind::kNotLtmc, "not an .ltmc file (wrong magic number)");
+    if (magic_bytes > 0 && std::memcmp(p, kMagic, magic_bytes) != 0)
+      return fail(DecodeErrorKind::kNotLtmc, "not an .ltmc file (wrong magic number)");
     if (available < kFileHeaderSize) {
       if (!finished_) return Result::kNeedMore;
       return fail(DecodeErrorKind::kNotLtmc, available == 0 && consumed_ == 0 ? "empty input, not an .ltmc file"

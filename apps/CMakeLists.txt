@@ -17,3 +17,7 @@ target_link_libraries(ltmc-play PRIVATE ltmc)
 
 include(GNUInstallDirs)
 install(TARGETS ltmc-enc ltmc-dec ltmc-eval ltmc-info ltmc-play RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+if(LTMC_SANITIZE)
+  # The sanitizer runtimes that libltmc needs are C++ ones; the C driver would leave them out.
+  set_target_properties(ltmc-play PROPERTIES LINKER_LANGUAGE CXX)
+endif()

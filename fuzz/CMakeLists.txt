@@ -1,8 +1,8 @@
 # Fuzz targets (issue 3); see README.md here.
 #
-# LTMC_FUZZ_LIBFUZZER=ON (clang only): fuzz_<name>, a libFuzzer binary per target, with the codec
-# libraries instrumented for coverage. Otherwise: fuzz_<name>_replay, the target plus a main()
-# that runs it on saved inputs, with the corpus and the regression inputs replayed by ctest.
+# LTMC_FUZZ_LIBFUZZER=ON (clang only): fuzz_<name>, a libFuzzer binary per target. Otherwise:
+# fuzz_<name>_replay, the target plus a main() that runs it on saved inputs. Either way ctest's
+# fuzz_replay_<name> runs the target on corpus/<name> and regressions/<name>.
 set(LTMC_FUZZ_TARGETS chunk_reader decoder roundtrip)
 
 if(LTMC_FUZZ_LIBFUZZER)
@@ -11,12 +11,38 @@ if(LTMC_FUZZ_LIBFUZZER)
       "LTMC_FUZZ_LIBFUZZER=ON needs clang for C and C++ (found ${CMAKE_C_COMPILER_ID} / ${CMAKE_CXX_COMPILER_ID}); "
       "configure a fresh build directory with e.g. CC=clang-14 CXX=clang++-14 (see fuzz/README.md).")
   endif()
-  # libFuzzer steers by coverage of the code under test, so the libraries get the coverage
-  # instrumentation too (no libFuzzer runtime: that is linked into the fuzz binaries only).
-  # Set from here so that the rest of the build is untouched when fuzzing is off.
-  foreach(library ltmc_bitstream ltmc_format ltmc_codec)
-    target_compile_options(${library} PRIVATE -fsanitize=fuzzer-no-link)
+  # libFuzzer steers by the coverage of the code under test, so the fuzz binaries link a private,
+  # coverage-instrumented build of the libraries (-fsanitize=fuzzer-no-link). The real libraries,
+  # and everything built from them (tools, tests, libltmc), stay uninstrumented: they need no
+  # libFuzzer runtime, and a fuzz build directory produces the same tools as any other.
+  set(ltmc_fuzz_libraries ltmc_bitstream ltmc_format ltmc_codec)
+  set(ltmc_fuzz_sources)
+  set(ltmc_fuzz_dependencies)
+  foreach(library ${ltmc_fuzz_libraries})
+    get_target_property(sources ${library} SOURCES)
+    get_target_property(source_dir ${library} SOURCE_DIR)
+    foreach(source ${sources})
+      if(NOT IS_ABSOLUTE "${source}")
+        set(source "${source_dir}/${source}")
+      endif()
+      list(APPEND ltmc_fuzz_sources "${source}")
+    endforeach()
+    get_target_property(dependencies ${library} LINK_LIBRARIES)
+    if(dependencies)
+      list(APPEND ltmc_fuzz_dependencies ${dependencies})
+    endif()
   endforeach()
+  list(REMOVE_ITEM ltmc_fuzz_dependencies ${ltmc_fuzz_libraries})
+  list(REMOVE_DUPLICATES ltmc_fuzz_dependencies)
+  add_library(ltmc_fuzz_instrumented STATIC ${ltmc_fuzz_sources})
+  foreach(library ${ltmc_fuzz_libraries})
+    # The libraries' own settings, read at generation time so later edits carry over.
+    target_include_directories(ltmc_fuzz_instrumented PUBLIC $<TARGET_PROPERTY:${library},INCLUDE_DIRECTORIES>)
+    target_compile_definitions(ltmc_fuzz_instrumented PRIVATE $<TARGET_PROPERTY:${library},COMPILE_DEFINITIONS>)
+    target_compile_options(ltmc_fuzz_instrumented PRIVATE $<TARGET_PROPERTY:${library},COMPILE_OPTIONS>)
+  endforeach()
+  target_link_libraries(ltmc_fuzz_instrumented PUBLIC ${ltmc_fuzz_dependencies})
+  target_compile_options(ltmc_fuzz_instrumented PRIVATE -fsanitize=fuzzer-no-link)
 endif()
 
 foreach(name ${LTMC_FUZZ_TARGETS})
@@ -25,14 +51,15 @@ foreach(name ${LTMC_FUZZ_TARGETS})
     add_executable(${binary} fuzz_${name}.cpp)
     target_compile_options(${binary} PRIVATE -fsanitize=fuzzer)
     target_link_options(${binary} PRIVATE -fsanitize=fuzzer)
+    target_link_libraries(${binary} PRIVATE ltmc_fuzz_instrumented)
     # -runs=0: run every saved input once, no fuzzing.
     set(replay_command $<TARGET_FILE:${binary}> -runs=0)
   else()
     set(binary fuzz_${name}_replay)
     add_executable(${binary} fuzz_${name}.cpp replay_main.cpp)
+    target_link_libraries(${binary} PRIVATE ltmc_codec)
     set(replay_command $<TARGET_FILE:${binary}>)
   endif()
-  target_link_libraries(${binary} PRIVATE ltmc_codec)
   add_test(NAME fuzz_replay_${name}
            COMMAND ${replay_command} ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${name}
                    ${CMAKE_CURRENT_SOURCE_DIR}/regressions/${name})

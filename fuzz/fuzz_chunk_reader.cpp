@@ -1,5 +1,5 @@
 // Fuzz target: the container layer. Reads the file header and every chunk with ChunkReader, and
-// parses each known payload with its format parser, checking what the parsers promise about what
+// parses each known payload (SEQH, CONN, KEYF, INTF, sidx, FEND) with its format parser, checking what the parsers promise about what
 // they accept (indices in range, ascending lists, finite floats, sizes matching counts).
 // Input: raw .ltmc bytes. Each input runs as it is and, if that changes it, once more with every
 // chunk's CRC recomputed (chunk_crc_repair.h), so that mutated payloads reach their parsers.
@@ -15,7 +15,9 @@
 #include "format/connectivity_chunk.h"
 #include "format/container.h"
 #include "format/intermediate_frame_chunk.h"
+#include "format/decode_error.h"
 #include "format/key_frame_chunk.h"
+#include "format/seek_index_chunk.h"
 #include "format/sequence_header.h"
 
 namespace {
@@ -88,7 +90,7 @@ void read_all(const uint8_t* data, size_t size) {
   MemorySource source(data, size);
   format::ChunkReader reader(source, limits.max_chunk_size);
   if (!reader.read_file_header()) {
-    check(!reader.error().empty());
+    check(!reader.error().empty() && reader.error_kind() != format::DecodeErrorKind::kNone);
     return;
   }
   check(reader.offset() == format::kFileHeaderSize);
@@ -157,12 +159,29 @@ void read_all(const uint8_t* data, size_t size) {
         if (parsed) check(format::serialize_final(frame_count) == chunk.payload);
         break;
       }
+      case format::kSeekIndexChunk: {
+        if (!have_header) break;
+        std::vector<format::SeekEntry> entries;
+        if (format::parse_seek_index(chunk.payload, header.frame_count, entries, error)) {
+          check(entries.size() <= header.frame_count);
+          for (size_t i = 0; i < entries.size(); ++i) {
+            check(entries[i].frame_index < header.frame_count);
+            if (i > 0) check(entries[i].frame_index > entries[i - 1].frame_index && entries[i].offset > entries[i - 1].offset);
+          }
+        } else {
+          check(!error.empty());
+        }
+        break;
+      }
       default:
         break;
     }
   }
   // A stop is either a clean end (the reader consumed everything) or damage with a message.
-  if (reader.error().empty()) check(reader.offset() == size && reader.at_end());
+  if (reader.error().empty())
+    check(reader.offset() == size && reader.at_end());
+  else
+    check(reader.error_kind() != format::DecodeErrorKind::kNone);
 }
 
 }  // namespace

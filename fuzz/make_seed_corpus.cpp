@@ -110,7 +110,7 @@ struct Seed {
   Deform deform;
   uint32_t frames, gop, clusters;
   bool labels_per_gop;
-  uint64_t piece_seed;  // the decoder target's first 8 bytes
+  uint64_t piece_seed;  // the decoder target's first 8 bytes; the top bit picks its push order
 };
 
 uint64_t splitmix(uint64_t& state) {
@@ -169,7 +169,7 @@ int main(int argc, char** argv) {
       ok = false;
       continue;
     }
-    ok &= write_file(root / "chunk_reader" / (std::string(seed.name) + ".ltmc"), file);
+    ok &= write_file(root / "chunk_reader" / (std::string(seed.name) + ".bin"), file);
     std::vector<uint8_t> prefixed;
     for (int i = 0; i < 8; ++i) prefixed.push_back(uint8_t(seed.piece_seed >> (8 * i)));
     prefixed.insert(prefixed.end(), file.begin(), file.end());

@@ -80,6 +80,9 @@ SequenceDecoder::~SequenceDecoder() = default;
 const format::SequenceHeader& SequenceDecoder::header() const { return state_->header; }
 const std::vector<uint32_t>& SequenceDecoder::faces() const { return state_->faces; }
 uint32_t SequenceDecoder::frames_decoded() const { return state_->next_index; }
+uint16_t SequenceDecoder::minor_version() const {
+  return state_->reader ? state_->reader->minor_version() : state_->assembler.minor_version();
+}
 const std::string& SequenceDecoder::error() const { return state_->error; }
 format::DecodeErrorKind SequenceDecoder::error_kind() const { return state_->error_kind; }
 

@@ -44,6 +44,7 @@ class SequenceDecoder {
   bool seek(uint32_t frame);
 
   uint32_t frames_decoded() const;
+  uint16_t minor_version() const;  // of the file, once its header is read
   const std::string& error() const;
   format::DecodeErrorKind error_kind() const;
 

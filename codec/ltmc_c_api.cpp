@@ -190,7 +190,7 @@ int ltmc_decoder_get_info(ltmc_decoder* d, ltmc_info* info) {
     info->fps = h.frames_per_second;
     info->gop_length = h.gop_length;
     info->version_major = ltmc::format::kVersionMajor;
-    info->version_minor = 0;
+    info->version_minor = d->decoder->minor_version();
     return LTMC_OK;
   });
 }

@@ -110,6 +110,13 @@ TEST_CASE("C API: bad input gives the documented negative statuses", "[c-api]") 
   other = bytes;
   other[8] = 9;
   REQUIRE(ltmc_decoder_open_memory(other.data(), other.size(), &d) == LTMC_ERROR_VERSION);
+  other = bytes;
+  other[10] = 3;  // a newer minor version is read, and reported
+  REQUIRE(ltmc_decoder_open_memory(other.data(), other.size(), &d) == LTMC_OK);
+  ltmc_info info;
+  REQUIRE(ltmc_decoder_get_info(d, &info) == LTMC_OK);
+  REQUIRE(info.version_minor == 3);
+  ltmc_decoder_close(d);
   REQUIRE(ltmc_decoder_open_file("/nonexistent/file.ltmc", &d) == LTMC_ERROR_IO);
   REQUIRE(ltmc_decoder_open_memory(bytes.data(), bytes.size(), nullptr) == LTMC_ERROR_INVALID_ARGUMENT);
 

@@ -18,14 +18,13 @@
 namespace ltmc {
 
 struct SequenceDecoder::State {
-  State(ByteSource* source, const format::DecodeLimits& l)
-      : limits(l), assembler(l.max_chunk_size) {
+  State(ByteSource* source, const format::DecodeLimits& l) : limits(l), assembler(l.max_chunk_size) {
     if (source) reader = std::make_unique<format::ChunkReader>(*source, l.max_chunk_size);
   }
 
   format::DecodeLimits limits;
   std::unique_ptr<format::ChunkReader> reader;  // pull mode
-  format::ChunkAssembler assembler;              // push mode
+  format::ChunkAssembler assembler;             // push mode
   bool file_header_read = false;
   format::SequenceHeader header;
   std::vector<uint32_t> faces;
@@ -118,16 +117,18 @@ bool SequenceDecoder::State::no_bytes_after_final_chunk() {
 SequenceDecoder::Status SequenceDecoder::State::handle_chunk(const format::Chunk& chunk, std::vector<float>& xyz) {
   std::string message;
   if (!has_sequence_header) {
-    if (chunk.type != format::kSequenceHeaderChunk) return fail("the first chunk is not the sequence header"), Status::kError;
+    if (chunk.type != format::kSequenceHeaderChunk)
+      return fail("the first chunk is not the sequence header"), Status::kError;
     if (!format::parse(chunk.payload, limits, header, message))
       return fail(message, message.find("limit") != std::string::npos ? format::DecodeErrorKind::kLimit
-                                                                       : format::DecodeErrorKind::kMalformed),
+                                                                      : format::DecodeErrorKind::kMalformed),
              Status::kError;
     has_sequence_header = true;
     return Status::kNeedData;
   }
   if (!opened) {
-    if (chunk.type != format::kConnectivityChunk) return fail("the second chunk is not the connectivity"), Status::kError;
+    if (chunk.type != format::kConnectivityChunk)
+      return fail("the second chunk is not the connectivity"), Status::kError;
     if (!format::parse_connectivity(chunk.payload, header.vertex_count, header.face_count, faces, message))
       return fail(message), Status::kError;
     opened = true;
@@ -152,7 +153,8 @@ SequenceDecoder::Status SequenceDecoder::State::handle_chunk(const format::Chunk
   if (chunk.type == format::kSequenceHeaderChunk || chunk.type == format::kConnectivityChunk)
     return fail(where(chunk) + "the chunk appears a second time"), Status::kError;
   if (format::is_critical(chunk.type))
-    return fail("unknown critical chunk " + format::chunk_name(chunk.type) + " at byte " + std::to_string(chunk.offset)),
+    return fail("unknown critical chunk " + format::chunk_name(chunk.type) + " at byte " +
+                std::to_string(chunk.offset)),
            Status::kError;
   return Status::kNeedData;  // an unknown ancillary chunk: skipped
 }
@@ -166,7 +168,8 @@ bool SequenceDecoder::State::build_key_frame_index() {
   while (reader->next(chunk)) {
     if (chunk.type == format::kFinalChunk) break;
     if (chunk.type != format::kKeyFrameChunk) continue;
-    if (chunk.payload.size() < 5) return fail("key frame chunk at byte " + std::to_string(chunk.offset) + " is too short");
+    if (chunk.payload.size() < 5)
+      return fail("key frame chunk at byte " + std::to_string(chunk.offset) + " is too short");
     uint32_t frame = uint32_t(chunk.payload[0]) | uint32_t(chunk.payload[1]) << 8 | uint32_t(chunk.payload[2]) << 16 |
                      uint32_t(chunk.payload[3]) << 24;
     if (!key_frame_index.empty() && frame <= key_frame_index.back().frame)
@@ -198,7 +201,8 @@ bool SequenceDecoder::seek(uint32_t frame) {
   format::KeyFrameChunk key;
   if (!format::parse(chunk.payload, s.header, s.limits, key, message)) return s.fail(message);
   s.vertex_map = std::move(key.vertex_map);
-  if (!s.reader->seek(s.key_frame_index[k].offset)) return s.fail("the input cannot seek", format::DecodeErrorKind::kIo);
+  if (!s.reader->seek(s.key_frame_index[k].offset))
+    return s.fail("the input cannot seek", format::DecodeErrorKind::kIo);
   s.next_index = s.key_frame_index[k].frame;
   s.have_key_frame = false;
   s.finished = false;

@@ -130,7 +130,9 @@ int ltmc_decoder_open_file_with(const char* path, const ltmc_settings* settings,
   });
 }
 
-int ltmc_decoder_open_file(const char* path, ltmc_decoder** out) { return ltmc_decoder_open_file_with(path, nullptr, out); }
+int ltmc_decoder_open_file(const char* path, ltmc_decoder** out) {
+  return ltmc_decoder_open_file_with(path, nullptr, out);
+}
 
 int ltmc_decoder_open_memory_with(const void* data, size_t size, const ltmc_settings* settings, ltmc_decoder** out) {
   if (!out) return LTMC_ERROR_INVALID_ARGUMENT;

@@ -34,15 +34,14 @@ ChunkAssembler::Result ChunkAssembler::next(Chunk& chunk) {
       return fail(DecodeErrorKind::kNotLtmc, "not an .ltmc file (wrong magic number)");
     if (available < kFileHeaderSize) {
       if (!finished_) return Result::kNeedMore;
-      return fail(DecodeErrorKind::kNotLtmc, available == 0 && consumed_ == 0 ? "empty input, not an .ltmc file"
-                                                   : "file shorter than the .ltmc file header");
+      return fail(DecodeErrorKind::kNotLtmc, available == 0 && consumed_ == 0
+                                                 ? "empty input, not an .ltmc file"
+                                                 : "file shorter than the .ltmc file header");
     }
-    ByteReader r(p + 8, 4);
-    uint16_t major = r.u16();
-    minor_version_ = r.u16();
-    if (major != kVersionMajor)
-      return fail(DecodeErrorKind::kUnsupportedVersion, "format version " + std::to_string(major) + "." + std::to_string(minor_version_) +
-                  " is not supported (this decoder reads version " + std::to_string(kVersionMajor) + ")");
+    std::string message;
+    bool wrong_version = false;
+    if (!check_file_header(p, minor_version_, message, wrong_version))
+      return fail(wrong_version ? DecodeErrorKind::kUnsupportedVersion : DecodeErrorKind::kNotLtmc, message);
     header_done_ = true;
     pos_ += kFileHeaderSize;
     consumed_ += kFileHeaderSize;
@@ -58,8 +57,9 @@ ChunkAssembler::Result ChunkAssembler::next(Chunk& chunk) {
   uint32_t length = r.u32();
   std::string name = chunk_name(type);
   if (length > max_chunk_size_)
-    return fail(DecodeErrorKind::kLimit, name + " chunk at byte " + std::to_string(consumed_) + " claims " + std::to_string(length) +
-                " bytes, more than the limit of " + std::to_string(max_chunk_size_));
+    return fail(DecodeErrorKind::kLimit, name + " chunk at byte " + std::to_string(consumed_) + " claims " +
+                                             std::to_string(length) + " bytes, more than the limit of " +
+                                             std::to_string(max_chunk_size_));
   const size_t total = size_t(length) + kChunkOverhead;
   if (available < total) {
     if (!finished_) return Result::kNeedMore;
@@ -67,7 +67,8 @@ ChunkAssembler::Result ChunkAssembler::next(Chunk& chunk) {
   }
   uint32_t stored = ByteReader(p + 8 + length, 4).u32();
   if (crc32c(0, p, 8 + size_t(length)) != stored)
-    return fail(DecodeErrorKind::kDamaged, name + " chunk at byte " + std::to_string(consumed_) + " is damaged (CRC mismatch)");
+    return fail(DecodeErrorKind::kDamaged,
+                name + " chunk at byte " + std::to_string(consumed_) + " is damaged (CRC mismatch)");
   chunk.type = type;
   chunk.offset = consumed_;
   chunk.payload.assign(p + 8, p + 8 + length);

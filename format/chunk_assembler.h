@@ -33,8 +33,8 @@ class ChunkAssembler {
 
   uint32_t max_chunk_size_;
   std::vector<uint8_t> buffer_;
-  size_t pos_ = 0;          // first unconsumed byte in buffer_
-  uint64_t consumed_ = 0;   // stream offset of buffer_[pos_]
+  size_t pos_ = 0;         // first unconsumed byte in buffer_
+  uint64_t consumed_ = 0;  // stream offset of buffer_[pos_]
   bool header_done_ = false, finished_ = false;
   uint16_t minor_version_ = 0;
   std::string error_;

@@ -36,13 +36,10 @@ bool ChunkReader::read_file_header() {
     if (offset_ == 0) return fail(DecodeErrorKind::kNotLtmc, "empty input, not an .ltmc file");
     return fail(DecodeErrorKind::kNotLtmc, "file shorter than the .ltmc file header");
   }
-  if (std::memcmp(header, kMagic, sizeof kMagic) != 0) return fail(DecodeErrorKind::kNotLtmc, "not an .ltmc file (wrong magic number)");
-  ByteReader r(header + 8, 4);
-  uint16_t major = r.u16();
-  minor_version_ = r.u16();
-  if (major != kVersionMajor)
-    return fail(DecodeErrorKind::kUnsupportedVersion, "format version " + std::to_string(major) + "." + std::to_string(minor_version_) +
-                " is not supported (this decoder reads version " + std::to_string(kVersionMajor) + ")");
+  std::string message;
+  bool wrong_version = false;
+  if (!check_file_header(header, minor_version_, message, wrong_version))
+    return fail(wrong_version ? DecodeErrorKind::kUnsupportedVersion : DecodeErrorKind::kNotLtmc, message);
   return true;
 }
 
@@ -60,15 +57,18 @@ bool ChunkReader::next(Chunk& chunk) {
   chunk.offset = start;
   std::string name = chunk_name(chunk.type);
   if (length > max_chunk_size_)
-    return fail(DecodeErrorKind::kLimit, name + " chunk at byte " + std::to_string(start) + " claims " + std::to_string(length) +
-                " bytes, more than the limit of " + std::to_string(max_chunk_size_));
+    return fail(DecodeErrorKind::kLimit, name + " chunk at byte " + std::to_string(start) + " claims " +
+                                             std::to_string(length) + " bytes, more than the limit of " +
+                                             std::to_string(max_chunk_size_));
   chunk.payload.resize(length);
   uint8_t crc_bytes[4];
   if (!read_exact(chunk.payload.data(), length, clean_end) || !read_exact(crc_bytes, 4, clean_end))
     return fail(DecodeErrorKind::kTruncated, name + " chunk at byte " + std::to_string(start) + " is cut short");
   uint32_t stored = ByteReader(crc_bytes, 4).u32();
   uint32_t crc = crc32c(crc32c(0, head, sizeof head), chunk.payload.data(), length);
-  if (crc != stored) return fail(DecodeErrorKind::kDamaged, name + " chunk at byte " + std::to_string(start) + " is damaged (CRC mismatch)");
+  if (crc != stored)
+    return fail(DecodeErrorKind::kDamaged,
+                name + " chunk at byte " + std::to_string(start) + " is damaged (CRC mismatch)");
   return true;
 }
 

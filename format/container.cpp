@@ -1,6 +1,7 @@
 #include "format/container.h"
 
 #include <cstdio>
+#include <cstring>
 
 #include "bitstream/crc32c.h"
 
@@ -26,6 +27,18 @@ void write_file_header(ByteWriter& out) {
   out.u16(kVersionMinor);
 }
 
+bool check_file_header(const uint8_t* header, uint16_t& minor_version, std::string& error, bool& wrong_version) {
+  wrong_version = false;
+  if (std::memcmp(header, kMagic, sizeof kMagic) != 0) return error = "not an .ltmc file (wrong magic number)", false;
+  uint16_t major = uint16_t(header[8] | header[9] << 8);
+  minor_version = uint16_t(header[10] | header[11] << 8);
+  if (major == kVersionMajor) return true;
+  wrong_version = true;
+  error = "format version " + std::to_string(major) + "." + std::to_string(minor_version) +
+          " is not supported (this decoder reads version " + std::to_string(kVersionMajor) + ")";
+  return false;
+}
+
 void write_chunk(ByteWriter& out, uint32_t type, const std::vector<uint8_t>& payload) {
   ByteWriter head;
   head.u32(type);
@@ -49,8 +62,8 @@ std::vector<uint8_t> serialize_final(uint32_t frame_count) {
 
 bool parse_final(const std::vector<uint8_t>& payload, uint32_t& frame_count) {
   if (payload.size() != 4) return false;
-  frame_count = uint32_t(payload[0]) | uint32_t(payload[1]) << 8 | uint32_t(payload[2]) << 16 |
-                uint32_t(payload[3]) << 24;
+  frame_count =
+      uint32_t(payload[0]) | uint32_t(payload[1]) << 8 | uint32_t(payload[2]) << 16 | uint32_t(payload[3]) << 24;
   return true;
 }
 

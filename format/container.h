@@ -34,6 +34,9 @@ inline bool is_critical(uint32_t type) {
 std::string chunk_name(uint32_t type);  // "KEYF", or hex for unprintable bytes
 
 void write_file_header(ByteWriter& out);
+
+// Checks a whole 12-byte file header (R4, R5). Returns the minor version, or false with `error`.
+bool check_file_header(const uint8_t* header, uint16_t& minor_version, std::string& error, bool& wrong_version);
 void write_chunk(ByteWriter& out, uint32_t type, const std::vector<uint8_t>& payload);
 
 }  // namespace ltmc::format

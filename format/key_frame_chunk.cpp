@@ -19,8 +19,8 @@ void write_ascending(ByteWriter& w, const std::vector<uint32_t>& values) {
   }
 }
 
-bool read_ascending(ByteReader& r, uint64_t max_count, uint64_t bound, std::vector<uint32_t>& values,
-                    const char* what, std::string& error) {
+bool read_ascending(ByteReader& r, uint64_t max_count, uint64_t bound, std::vector<uint32_t>& values, const char* what,
+                    std::string& error) {
   uint64_t count = r.varint();
   if (!r.ok() || count > max_count || count > r.remaining()) {
     error = std::string("key frame: ") + what + " count is out of range";

@@ -26,7 +26,7 @@ struct KeyFrameChunk {
 struct KeyFrameLayout {
   size_t geometry_bytes = 0;  // Draco mesh, vertex map, loose positions, skipped faces
   size_t anchor_bytes = 0;
-  size_t header_bytes = 0;    // frame index and flags
+  size_t header_bytes = 0;  // frame index and flags
 };
 
 std::vector<uint8_t> serialize(const KeyFrameChunk& chunk, KeyFrameLayout* layout = nullptr);

@@ -43,11 +43,13 @@ bool parse(const std::vector<uint8_t>& payload, const DecodeLimits& limits, Sequ
   if (!r.ok() || !r.at_end()) return error = "sequence header has the wrong size", false;
   if (reserved != 0) return error = "sequence header: reserved field is not zero", false;
   if (h.vertex_count == 0 || h.vertex_count > limits.max_vertices)
-    return error = "sequence header: vertex count " + std::to_string(h.vertex_count) + " is zero or over the limit", false;
+    return error = "sequence header: vertex count " + std::to_string(h.vertex_count) + " is zero or over the limit",
+           false;
   if (h.face_count == 0 || h.face_count > limits.max_faces)
     return error = "sequence header: face count " + std::to_string(h.face_count) + " is zero or over the limit", false;
   if (h.frame_count == 0 || h.frame_count > limits.max_frames)
-    return error = "sequence header: frame count " + std::to_string(h.frame_count) + " is zero or over the limit", false;
+    return error = "sequence header: frame count " + std::to_string(h.frame_count) + " is zero or over the limit",
+           false;
   if (h.max_clusters == 0 || h.max_clusters > limits.max_clusters)
     return error = "sequence header: cluster count is zero or over the limit", false;
   if (!(std::isfinite(h.frames_per_second) && h.frames_per_second > 0))

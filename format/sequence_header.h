@@ -27,11 +27,11 @@ struct SequenceHeader {
   uint32_t face_count = 0;
   uint32_t frame_count = 0;
   float frames_per_second = 30.0f;
-  uint32_t gop_length = 0;        // key frame every gop_length frames (informative)
-  uint32_t max_clusters = 0;      // no intermediate frame uses more clusters than this
-  uint8_t key_frame_qp = 0;       // Draco position quantisation bits (informative)
-  uint8_t matrix_step_log2 = 0;   // matrix entries are integers times 2^-matrix_step_log2
-  double anchor_step = 0;         // anchor coordinates are integers times anchor_step
+  uint32_t gop_length = 0;       // key frame every gop_length frames (informative)
+  uint32_t max_clusters = 0;     // no intermediate frame uses more clusters than this
+  uint8_t key_frame_qp = 0;      // Draco position quantisation bits (informative)
+  uint8_t matrix_step_log2 = 0;  // matrix entries are integers times 2^-matrix_step_log2
+  double anchor_step = 0;        // anchor coordinates are integers times anchor_step
 };
 
 std::vector<uint8_t> serialize(const SequenceHeader& header);

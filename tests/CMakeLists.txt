@@ -30,9 +30,13 @@ add_test(NAME cli_contract
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_contract.sh $<TARGET_FILE_DIR:ltmc-enc>
                  ${LTMC_SAMPLE_ROOT}/pcow-excerpt)
 
-# The installed package, used from outside as a player would.
-add_test(NAME install_package COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${CMAKE_BINARY_DIR}
-                                      ${CMAKE_SOURCE_DIR})
-add_test(NAME decoder_memory_does_not_grow_with_frames
-         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/memory_test.sh $<TARGET_FILE_DIR:ltmc-enc>
-                 ${LTMC_SAMPLE_ROOT}/pcow-excerpt)
+# Not in sanitizer builds: an instrumented libltmc.a cannot link into a plain consumer, and
+# ASan's quarantine keeps freed memory, which is what the memory test measures.
+if(NOT LTMC_SANITIZE)
+  # The installed package, used from outside as a player would.
+  add_test(NAME install_package COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${CMAKE_BINARY_DIR}
+                                        ${CMAKE_SOURCE_DIR})
+  add_test(NAME decoder_memory_does_not_grow_with_frames
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/memory_test.sh $<TARGET_FILE_DIR:ltmc-enc>
+                   ${LTMC_SAMPLE_ROOT}/pcow-excerpt)
+endif()

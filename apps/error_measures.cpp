@@ -29,7 +29,7 @@ void ErrorAccumulator::add_frame(const std::vector<double>& a, const std::vector
   double centroid[3] = {0, 0, 0};
   for (size_t i = 0; i < n; ++i)
     for (int k = 0; k < 3; ++k) centroid[k] += a[3 * i + k] / double(n);
-  double error2 = 0;
+  double error2 = 0, frame_max = 0;
   for (size_t i = 0; i < n; ++i) {
     double e = 0;
     for (int k = 0; k < 3; ++k) {
@@ -39,10 +39,13 @@ void ErrorAccumulator::add_frame(const std::vector<double>& a, const std::vector
       spread2_ += (a[3 * i + k] - centroid[k]) * (a[3 * i + k] - centroid[k]);
     }
     error2 += e;
-    max_error_ = std::max(max_error_, std::sqrt(e));
+    frame_max = std::max(frame_max, std::sqrt(e));
   }
   error2_ += error2;
   frame_error2_.push_back(error2);
+  frame_max_error_.push_back(frame_max);
+  max_error_ = std::max(max_error_, frame_max);
+  double frame_angle_area = 0, frame_area = 0;
   for (const auto& [u, v] : edges_) {
     double d = 0;
     for (int k = 0; k < 3; ++k) d += (a[3 * u + k] - a[3 * v + k]) * (a[3 * u + k] - a[3 * v + k]);
@@ -61,9 +64,12 @@ void ErrorAccumulator::add_frame(const std::vector<double>& a, const std::vector
       double c = (na[0] * nb[0] + na[1] * nb[1] + na[2] * nb[2]) / (la * lb);
       angle = std::acos(std::clamp(c, -1.0, 1.0)) * 180.0 / M_PI;
     }
-    normal_angle_area_ += angle * la;
-    normal_area_ += la;
+    frame_angle_area += angle * la;
+    frame_area += la;
   }
+  normal_angle_area_ += frame_angle_area;
+  normal_area_ += frame_area;
+  frame_normal_error_.push_back(frame_area > 0 ? frame_angle_area / frame_area : 0.0);
 }
 
 ErrorSummary ErrorAccumulator::summary() const {
@@ -83,6 +89,8 @@ ErrorSummary ErrorAccumulator::summary() const {
   }
   s.eq12_mean = sum / s.frames;
   s.max_vertex_error = max_error_ / mean_edge;
+  for (double m : frame_max_error_) s.max_vertex_error_per_frame.push_back(m / mean_edge);
+  s.normal_error_per_frame = frame_normal_error_;
   s.normal_error_deg = normal_area_ > 0 ? normal_angle_area_ / normal_area_ : 0.0;
   return s;
 }

@@ -14,6 +14,8 @@ struct ErrorSummary {
   double normal_error_deg = 0;         // area-weighted mean angle between face normals
   bool finite = true;                  // false if any decoded coordinate was NaN or Inf
   std::vector<double> eq12_per_frame;
+  std::vector<double> max_vertex_error_per_frame;  // in mean edge lengths
+  std::vector<double> normal_error_per_frame;      // degrees
 };
 
 class ErrorAccumulator {
@@ -30,7 +32,7 @@ class ErrorAccumulator {
   double normal_angle_area_ = 0, normal_area_ = 0;
   uint64_t edge_count_ = 0, vertex_count_ = 0;
   bool finite_ = true;
-  std::vector<double> frame_error2_;
+  std::vector<double> frame_error2_, frame_max_error_, frame_normal_error_;
 };
 
 }  // namespace ltmc::app

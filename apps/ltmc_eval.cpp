@@ -24,8 +24,9 @@ int main(int argc, char** argv) {
   cli.add_option("ORIG", original_input, "original frames: folder or printf pattern")->required();
   cli.add_option("DECODED", decoded_input, "decoded frames: folder, printf pattern, or an .ltmc file")->required();
   cli.add_flag("--json", json, "print one JSON object");
-  std::string rest;
+  std::string rest, csv;
   cli.add_option("--rest", rest, "the faces for point-cache (.pc2/.mdd) inputs");
+  cli.add_option("--csv", csv, "write per-frame values (Eq. 12, largest vertex error, normal error) to this file");
   CLI11_PARSE(cli, argc, argv);
 
   try {
@@ -70,6 +71,16 @@ int main(int argc, char** argv) {
       }
     }
     ltmc::app::ErrorSummary s = errors.summary();
+    if (!csv.empty()) {
+      std::string table = "frame,eq12,max_vertex_error,normal_error_deg\n";
+      char line[128];
+      for (uint32_t t = 0; t < s.frames; ++t) {
+        std::snprintf(line, sizeof line, "%u,%.6g,%.6g,%.6g\n", t, s.eq12_per_frame[t], s.max_vertex_error_per_frame[t],
+                      s.normal_error_per_frame[t]);
+        table += line;
+      }
+      ltmc::app::write_file_atomically(csv, std::vector<uint8_t>(table.begin(), table.end()));
+    }
     if (json)
       std::printf(
           "{\"frames\": %u, \"kg_percent\": %.6g, \"eq12_mean\": %.6g, \"eq12_max\": %.6g, \"max_vertex_error\": %.6g, "

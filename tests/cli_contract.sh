@@ -40,6 +40,7 @@ check "--stream writes 12 bytes per vertex per frame" test "$(stat -c %s "$work/
 check "--stream - reads stdin and gives the same bytes" bash -c "'$tools/ltmc-dec' --stream - < '$work/a.ltmc' | cmp -s - '$work/stream.raw'"
 check "the decoded files match the stream" bash -c "'$tools/ltmc-eval' '$work/frames' '$work/a.ltmc' --json > '$work/e1' && '$tools/ltmc-eval' '$work/frames' '$work/out' --json > '$work/e2' && grep -q kg_percent '$work/e1'"
 
+check "ltmc-eval --csv writes a line per frame" bash -c "'$tools/ltmc-eval' '$work/frames' '$work/a.ltmc' --csv '$work/e.csv' >/dev/null && [ \$(wc -l < '$work/e.csv') -eq 11 ] && head -1 '$work/e.csv' | grep -q '^frame,eq12,max_vertex_error,normal_error_deg$'"
 check "ltmc-info describes the file" bash -c "'$tools/ltmc-info' '$work/a.ltmc' | grep -q 'key frames at: 0 4 8'"
 check "ltmc-info --json counts the bytes of the file" bash -c "'$tools/ltmc-info' '$work/a.ltmc' --json | grep -q \"\\\"bytes\\\": \$(stat -c %s '$work/a.ltmc')\""
 

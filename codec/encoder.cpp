@@ -51,6 +51,7 @@ bool fits_int32(int64_t v) { return v >= INT32_MIN && v <= INT32_MAX; }
 struct KeyFrameState {
   std::vector<double> decoded;
   std::vector<uint8_t> face_used;
+  std::vector<Eigen::Matrix3d> frame;          // V per used face (identity for the others)
   std::vector<Eigen::Matrix3d> frame_inverse;  // V⁻¹ per used face
   std::vector<uint32_t> anchors;
 };
@@ -133,9 +134,10 @@ bool encode_sequence(const EncoderOptions& options, const std::vector<uint32_t>&
     for (uint32_t j = 0; j < face_count; ++j) {
       const uint32_t* f = &faces[3 * j];
       const double* p = state.decoded.data();
-      Eigen::Matrix3d inverse = Eigen::Matrix3d::Identity();
-      if (state.face_used[j]) inverse = local_frame(p + 3 * f[0], p + 3 * f[1], p + 3 * f[2]).inverse();
-      state.frame_inverse.push_back(inverse);
+      Eigen::Matrix3d v = Eigen::Matrix3d::Identity();
+      if (state.face_used[j]) v = local_frame(p + 3 * f[0], p + 3 * f[1], p + 3 * f[2]);
+      state.frame.push_back(v);
+      state.frame_inverse.push_back(state.face_used[j] ? Eigen::Matrix3d(v.inverse()) : v);
     }
     // The decoder must be able to build its system from this key frame; check it here.
     ReconstructionSystem system;
@@ -223,7 +225,7 @@ bool encode_sequence(const EncoderOptions& options, const std::vector<uint32_t>&
       for (size_t u = 0; u < used.size(); ++u) {
         uint32_t c = frame_labels[u];
         const uint32_t* f = &faces[3 * used[u]];
-        Eigen::Matrix3d v = local_frame(&state.decoded[3 * f[0]], &state.decoded[3 * f[1]], &state.decoded[3 * f[2]]);
+        const Eigen::Matrix3d& v = state.frame[used[u]];
         cross[c] += local_frame(&target[3 * f[0]], &target[3 * f[1]], &target[3 * f[2]]) * v.transpose();
         gram[c] += v * v.transpose();
       }

@@ -58,6 +58,10 @@ struct KeyFrameState {
 
 }  // namespace
 
+double default_anchor_step(const std::vector<double>& first_frame, int anchor_step_log2) {
+  return std::ldexp(std::max(bounding_box_diagonal(first_frame), 1e-9), -anchor_step_log2);
+}
+
 bool encode_sequence(const EncoderOptions& options, const std::vector<uint32_t>& faces, uint32_t vertex_count,
                      uint32_t frame_count, const FrameSource& source, std::vector<uint8_t>& out, PartSizes& sizes,
                      std::string& error, const ProgressCallback& progress) {
@@ -90,7 +94,7 @@ bool encode_sequence(const EncoderOptions& options, const std::vector<uint32_t>&
   header.max_clusters = options.clusters;
   header.key_frame_qp = uint8_t(options.key_frame_qp);
   header.matrix_step_log2 = uint8_t(options.matrix_step_log2);
-  header.anchor_step = std::ldexp(std::max(bounding_box_diagonal(frame), 1e-9), -options.anchor_step_log2);
+  header.anchor_step = options.anchor_step > 0 ? options.anchor_step : default_anchor_step(frame, options.anchor_step_log2);
 
   ByteWriter file;
   format::write_file_header(file);

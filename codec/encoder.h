@@ -14,6 +14,9 @@ struct EncoderOptions {
   uint32_t extra_anchors = 16;   // anchors spread by farthest-point sampling beyond the required ones
   int matrix_step_log2 = 8;      // cluster matrices are quantised to steps of 2^-8
   int anchor_step_log2 = 16;     // anchors to steps of (first frame's bounding-box diagonal) · 2^-16
+  // > 0: the anchor step itself, instead of one derived from the first frame encoded. Pieces of one
+  // sequence encoded apart (ltmc-enc --frames) pass the whole sequence's, so that they can be joined.
+  double anchor_step = 0;
   int kmeans_iterations = 20;
   // True: labels come from clustering each face's transforms over the whole GOP and are sent once
   // per GOP. False: the paper's setting, a new clustering every frame (labels sent as changes).
@@ -31,6 +34,9 @@ struct PartSizes {
   uint64_t container = 0;     // file header, chunk headers and CRCs, sequence header, frame fields, seek index, final chunk
   uint64_t total() const { return key_frames + connectivity + labels + matrices + anchors + container; }
 };
+
+// The anchor step the encoder derives from a sequence's first frame: its bounding-box diagonal · 2^-log2.
+double default_anchor_step(const std::vector<double>& first_frame, int anchor_step_log2);
 
 // Fills `positions` (3 per vertex, input order) with frame `index`; false with `error` on failure.
 using FrameSource = std::function<bool(uint32_t index, std::vector<double>& positions, std::string& error)>;

@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <mutex>
 #include <stdexcept>
 
 #include "frame_list.h"
@@ -42,8 +43,12 @@ MeshSequence open_mesh_sequence(const std::string& input, const std::string& res
 }
 
 FrameSource mesh_frame_source(const MeshSequence& sequence) {
-  return [&sequence](uint32_t index, std::vector<double>& positions, std::string& error) {
+  // Frame files are read independently, so threads may read them at once; the point cache is one
+  // open file, read one frame at a time.
+  auto cache_mutex = std::make_shared<std::mutex>();
+  return [&sequence, cache_mutex](uint32_t index, std::vector<double>& positions, std::string& error) {
     if (sequence.cache) {
+      std::lock_guard<std::mutex> lock(*cache_mutex);
       try {
         sequence.cache->read_frame(index, positions);
         return true;

@@ -1,9 +1,10 @@
-// ltmc-enc INPUT -o OUT.ltmc [--gop N] [--clusters K] [--key-qp B] [-y]
+// ltmc-enc INPUT -o OUT.ltmc [--gop N] [--clusters K] [--key-qp B] [--threads N] [-y]
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <filesystem>
+#include <thread>
 
 #include "app_common.h"
 #include "codec/encoder.h"
@@ -42,9 +43,14 @@ int main(int argc, char** argv) {
   cli.add_option("--labels", labels, "gop: one clustering per GOP on each face's trajectory; frame: the paper's, every frame")
       ->check(CLI::IsMember({"gop", "frame"}))
       ->capture_default_str();
+  uint32_t threads = 0;
+  cli.add_option("--threads", threads, "GOPs encoded at once (0: one per core); the bytes are the same for any number")
+      ->check(CLI::Range(0u, 256u))
+      ->capture_default_str();
   cli.add_flag("-y,--overwrite", overwrite, "replace OUT if it exists");
   CLI11_PARSE(cli, argc, argv);
   options.labels_per_gop = labels == "gop";
+  options.threads = threads ? threads : std::max(1u, std::thread::hardware_concurrency());
 
   try {
     if (!overwrite && std::filesystem::exists(output))

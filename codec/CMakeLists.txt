@@ -2,6 +2,7 @@
 add_library(ltmc_codec STATIC
   local_frame.cpp
   kmeans.cpp
+  principal_components.cpp
   anchors.cpp
   sparse_cholesky.cpp
   sparse_cholesky_eigen.cpp
@@ -10,7 +11,7 @@ add_library(ltmc_codec STATIC
   encoder.cpp
   decoder.cpp)
 target_include_directories(ltmc_codec PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
-target_link_libraries(ltmc_codec PUBLIC ltmc_format Eigen3::Eigen PRIVATE draco::draco)
+target_link_libraries(ltmc_codec PUBLIC ltmc_format Eigen3::Eigen Threads::Threads PRIVATE draco::draco)
 if(LTMC_SOLVER STREQUAL "cholmod")
   target_sources(ltmc_codec PRIVATE sparse_cholesky_cholmod.cpp)
   target_include_directories(ltmc_codec PRIVATE ${CHOLMOD_INCLUDE_DIR})

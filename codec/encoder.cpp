@@ -2,7 +2,10 @@
 
 #include <Eigen/Dense>
 #include <algorithm>
+#include <atomic>
 #include <cmath>
+#include <mutex>
+#include <thread>
 
 #include "bitstream/byte_writer.h"
 #include "codec/anchors.h"
@@ -10,6 +13,7 @@
 #include "codec/key_frame_coding.h"
 #include "codec/kmeans.h"
 #include "codec/local_frame.h"
+#include "codec/principal_components.h"
 #include "codec/reconstruction.h"
 #include "format/connectivity_chunk.h"
 #include "format/container.h"
@@ -56,6 +60,198 @@ struct KeyFrameState {
   std::vector<uint32_t> anchors;
 };
 
+// What is shared by every GOP of a sequence.
+struct SequenceContext {
+  const EncoderOptions& options;
+  const std::vector<uint32_t>& faces;
+  uint32_t vertex_count;
+  uint32_t face_count;
+  double anchor_step;
+};
+
+// One GOP's chunks, ready to be written in order. The key frame's vertex map is always filled in:
+// whether it is sent or is "the same as before" depends on the GOP before, and is settled when the
+// GOPs are joined.
+struct CodedGop {
+  format::KeyFrameChunk key_chunk;
+  std::vector<std::vector<uint8_t>> intermediate_payloads;
+  std::vector<FrameRecord> intermediate_records;
+  std::string error;
+};
+
+// Encodes the GOP whose key frame is frames[0]; frames[m] is frame key + m.
+bool encode_gop(const SequenceContext& sequence, uint32_t key, const std::vector<std::vector<double>>& frames,
+                CodedGop& gop) {
+  const EncoderOptions& options = sequence.options;
+  const std::vector<uint32_t>& faces = sequence.faces;
+  const uint32_t face_count = sequence.face_count;
+  std::string& error = gop.error;
+  // Key frame: Draco, then everything the solver needs from what the decoder will see.
+  CodedKeyFrame coded;
+  if (!encode_key_frame(frames[0], faces, options.key_frame_qp, coded, error))
+    return error = "frame " + std::to_string(key) + ": " + error, false;
+  KeyFrameState state;
+  state.decoded = std::move(coded.decoded);
+  state.face_used.assign(face_count, 0);
+  format::KeyFrameChunk& chunk = gop.key_chunk;
+  chunk.frame_index = key;
+  for (uint32_t j = 0; j < face_count; ++j) {
+    const uint32_t* f = &faces[3 * j];
+    const double* p = state.decoded.data();
+    if (frame_is_usable(p + 3 * f[0], p + 3 * f[1], p + 3 * f[2])) {
+      state.face_used[j] = 1;
+    } else {
+      chunk.skipped_faces.push_back(j);
+    }
+  }
+  state.anchors = choose_anchors(state.decoded, faces, state.face_used, options.extra_anchors);
+  for (uint32_t j = 0; j < face_count; ++j) {
+    const uint32_t* f = &faces[3 * j];
+    const double* p = state.decoded.data();
+    Eigen::Matrix3d v = Eigen::Matrix3d::Identity();
+    if (state.face_used[j]) v = local_frame(p + 3 * f[0], p + 3 * f[1], p + 3 * f[2]);
+    state.frame.push_back(v);
+    state.frame_inverse.push_back(state.face_used[j] ? Eigen::Matrix3d(v.inverse()) : v);
+  }
+  // The decoder must be able to build its system from this key frame; check it here.
+  ReconstructionSystem system;
+  if (!system.build(state.decoded, faces, state.face_used, state.anchors))
+    return error = "frame " + std::to_string(key) + ": " + system.error(), false;
+  chunk.draco_mesh = std::move(coded.draco_mesh);
+  chunk.has_vertex_map = true;
+  chunk.vertex_map = std::move(coded.vertex_map);
+  chunk.loose_positions = std::move(coded.loose_positions);
+  chunk.anchors = state.anchors;
+
+  // Intermediate frames: each used face's transform from the decoded key frame to every frame
+  // (Eq. 4), then labels (per GOP or per frame) and one matrix per cluster.
+  const uint32_t intermediate_count = uint32_t(frames.size() - 1);
+  std::vector<uint32_t> used;
+  for (uint32_t j = 0; j < face_count; ++j)
+    if (state.face_used[j]) used.push_back(j);
+  // transforms[m]: 9 floats per used face for intermediate frame m.
+  std::vector<std::vector<float>> transforms(intermediate_count);
+  for (uint32_t m = 0; m < intermediate_count; ++m) {
+    const std::vector<double>& frame = frames[m + 1];
+    transforms[m].resize(used.size() * 9);
+    for (size_t u = 0; u < used.size(); ++u) {
+      const uint32_t* f = &faces[3 * used[u]];
+      Eigen::Matrix3d q =
+          local_frame(&frame[3 * f[0]], &frame[3 * f[1]], &frame[3 * f[2]]) * state.frame_inverse[used[u]];
+      for (int i = 0; i < 9; ++i) transforms[m][9 * u + i] = float(q(i / 3, i % 3));
+    }
+  }
+  std::vector<uint32_t> gop_labels;  // per used face, when labels are fixed for the GOP
+  uint32_t gop_k = 0;
+  if (options.labels_per_gop && intermediate_count > 0) {
+    // A face's whole trajectory of transforms is one point: faces that move alike share a label.
+    const size_t dim = size_t(9) * intermediate_count;
+    std::vector<float> trajectories(used.size() * dim);
+    for (size_t u = 0; u < used.size(); ++u)
+      for (uint32_t m = 0; m < intermediate_count; ++m)
+        std::copy_n(&transforms[m][9 * u], 9, &trajectories[u * dim + 9 * m]);
+    size_t cluster_dim = dim;
+    if (options.trajectory_components > 0 && options.trajectory_components < dim) {
+      trajectories = project_on_principal_components(trajectories, dim, options.trajectory_components);
+      cluster_dim = options.trajectory_components;
+    }
+    KMeansResult clusters = kmeans(trajectories, cluster_dim, options.clusters, nullptr, options.kmeans_iterations,
+                                   kKMeansSeed + key);
+    gop_labels = std::move(clusters.labels);
+    gop_k = clusters.k;
+  }
+
+  const int matrix_bits = options.matrix_step_log2;
+  const double step = sequence.anchor_step;
+  std::vector<uint32_t> labels(face_count, 0);
+  std::vector<float> centroids;
+  ConstantVelocityTrack matrix_track;
+  ConstantVelocityTrack track;
+  track.start(quantise_anchors(state.decoded, state.anchors, step));
+  if (track.previous.size() != state.anchors.size() * 3)
+    return error = "frame " + std::to_string(key) + ": the mesh lies too far from the origin for its size", false;
+  for (uint32_t m = 0; m < intermediate_count; ++m) {
+    const uint32_t t = key + 1 + m;
+    const std::vector<double>& target = frames[m + 1];
+    std::vector<uint32_t> frame_labels;
+    uint32_t k;
+    if (options.labels_per_gop) {
+      frame_labels = gop_labels;
+      k = gop_k;
+    } else {
+      KMeansResult clusters = kmeans(transforms[m], 9, options.clusters, centroids.empty() ? nullptr : &centroids,
+                                     options.kmeans_iterations, kKMeansSeed + t);
+      centroids = clusters.centroids;
+      frame_labels = std::move(clusters.labels);
+      k = clusters.k;
+    }
+    k = std::max<uint32_t>(k, 1);
+    if (matrix_track.previous.size() != size_t(k) * 9) matrix_track.start(quantised_identity(k, matrix_bits));
+
+    // One matrix per cluster, the least-squares fit over its faces (Eq. 10).
+    std::vector<Eigen::Matrix3d> cross(k, Eigen::Matrix3d::Zero()), gram(k, Eigen::Matrix3d::Zero());
+    for (size_t u = 0; u < used.size(); ++u) {
+      uint32_t c = frame_labels[u];
+      const uint32_t* f = &faces[3 * used[u]];
+      const Eigen::Matrix3d& v = state.frame[used[u]];
+      cross[c] += local_frame(&target[3 * f[0]], &target[3 * f[1]], &target[3 * f[2]]) * v.transpose();
+      gram[c] += v * v.transpose();
+    }
+    format::IntermediateFrameChunk intermediate;
+    intermediate.frame_index = t;
+    intermediate.cluster_count = k;
+    std::vector<int64_t> quantised(size_t(k) * 9);
+    for (uint32_t c = 0; c < k; ++c) {
+      Eigen::Matrix3d matrix = Eigen::Matrix3d::Identity();
+      Eigen::FullPivLU<Eigen::Matrix3d> lu(gram[c]);
+      if (lu.isInvertible()) matrix = cross[c] * lu.inverse();
+      for (int i = 0; i < 9; ++i) {
+        double scaled = std::ldexp(matrix(i / 3, i % 3), matrix_bits);
+        if (!std::isfinite(scaled) || !quantised_in_range(scaled) || std::fabs(scaled) > 1e9)
+          return error = "frame " + std::to_string(t) + ": a cluster matrix is out of range", false;
+        quantised[9 * c + i] = std::llround(scaled);
+        int64_t residual = quantised[9 * c + i] - matrix_track.predict(9 * c + i);
+        if (!fits_int32(residual))
+          return error = "frame " + std::to_string(t) + ": a cluster matrix changed too fast to code", false;
+        intermediate.matrix_residuals.push_back(int32_t(residual));
+      }
+    }
+    matrix_track.push(std::move(quantised));
+
+    for (size_t u = 0; u < used.size(); ++u) {
+      uint32_t j = used[u];
+      if (frame_labels[u] != labels[j]) {
+        intermediate.changed_faces.push_back(j);
+        intermediate.new_labels.push_back(frame_labels[u]);
+        labels[j] = frame_labels[u];
+      }
+    }
+    intermediate.has_label_changes = !intermediate.changed_faces.empty();
+
+    std::vector<int64_t> anchor_q = quantise_anchors(target, state.anchors, step);
+    if (anchor_q.size() != state.anchors.size() * 3)
+      return error = "frame " + std::to_string(t) + ": an anchor lies too far from the origin", false;
+    for (size_t i = 0; i < anchor_q.size(); ++i) {
+      int64_t residual = anchor_q[i] - track.predict(i);
+      if (!fits_int32(residual)) return error = "frame " + std::to_string(t) + ": an anchor moved too far to code", false;
+      intermediate.anchor_residuals.push_back(int32_t(residual));
+    }
+    track.push(std::move(anchor_q));
+
+    format::IntermediateFrameLayout layout;
+    gop.intermediate_payloads.push_back(format::serialize(intermediate, face_count, &layout));
+    FrameRecord record;
+    record.frame = t;
+    record.clusters = k;
+    record.bytes.labels = layout.label_bytes;
+    record.bytes.matrices = layout.matrix_bytes;
+    record.bytes.anchors = layout.anchor_bytes;
+    record.bytes.container = layout.header_bytes + format::kChunkOverhead;
+    gop.intermediate_records.push_back(record);
+  }
+  return true;
+}
+
 }  // namespace
 
 double default_anchor_step(const std::vector<double>& first_frame, int anchor_step_log2) {
@@ -64,27 +260,38 @@ double default_anchor_step(const std::vector<double>& first_frame, int anchor_st
 
 bool encode_sequence(const EncoderOptions& options, const std::vector<uint32_t>& faces, uint32_t vertex_count,
                      uint32_t frame_count, const FrameSource& source, std::vector<uint8_t>& out, PartSizes& sizes,
-                     std::string& error, const ProgressCallback& progress) {
+                     std::string& error, const ProgressCallback& progress, std::vector<FrameRecord>* frame_records) {
   sizes = PartSizes{};
+  if (frame_records) frame_records->clear();
   const uint32_t face_count = uint32_t(faces.size() / 3);
   if (frame_count == 0 || vertex_count == 0 || face_count == 0) return error = "nothing to encode", false;
   if (options.gop_length == 0 || options.clusters == 0) return error = "GOP length and clusters must be positive", false;
   if (options.key_frame_qp < 1 || options.key_frame_qp > 30) return error = "key-frame qp must be in 1..30", false;
 
-  std::vector<double> frame;
-  auto read_frame = [&](uint32_t index) {
-    if (!source(index, frame, error)) return false;
+  // Threads read their frames themselves (parsing them is a good part of the work); progress is
+  // reported one call at a time.
+  std::mutex progress_mutex;
+  uint32_t frames_done = 0;
+  auto read_frame = [&](uint32_t index, std::vector<double>& frame, std::string& frame_error) {
+    if (!source(index, frame, frame_error)) return false;
     if (frame.size() != size_t(vertex_count) * 3) {
-      error = "frame " + std::to_string(index) + " has " + std::to_string(frame.size() / 3) + " vertices, not " +
-              std::to_string(vertex_count);
+      frame_error = "frame " + std::to_string(index) + " has " + std::to_string(frame.size() / 3) +
+                    " vertices, not " + std::to_string(vertex_count);
       return false;
     }
     for (double v : frame)
-      if (!std::isfinite(v)) return error = "frame " + std::to_string(index) + " has a coordinate that is not finite", false;
+      if (!std::isfinite(v))
+        return frame_error = "frame " + std::to_string(index) + " has a coordinate that is not finite", false;
     return true;
   };
-  if (!read_frame(0)) return false;
+  auto frames_finished = [&](uint32_t count) {
+    std::lock_guard<std::mutex> lock(progress_mutex);
+    frames_done += count;
+    if (progress) progress(frames_done);
+  };
 
+  std::vector<double> first_frame;
+  if (!read_frame(0, first_frame, error)) return false;
   format::SequenceHeader header;
   header.vertex_count = vertex_count;
   header.face_count = face_count;
@@ -94,7 +301,45 @@ bool encode_sequence(const EncoderOptions& options, const std::vector<uint32_t>&
   header.max_clusters = options.clusters;
   header.key_frame_qp = uint8_t(options.key_frame_qp);
   header.matrix_step_log2 = uint8_t(options.matrix_step_log2);
-  header.anchor_step = options.anchor_step > 0 ? options.anchor_step : default_anchor_step(frame, options.anchor_step_log2);
+  header.anchor_step =
+      options.anchor_step > 0 ? options.anchor_step : default_anchor_step(first_frame, options.anchor_step_log2);
+  first_frame = {};
+
+  // GOPs are handed out in order to the threads; each one's result waits in its slot. A failure
+  // stops further GOPs from starting, and every GOP before it still finishes, so the error
+  // reported is always the earliest GOP's, as with one thread.
+  const uint32_t gop_count = uint32_t((uint64_t(frame_count) + options.gop_length - 1) / options.gop_length);
+  const SequenceContext context{options, faces, vertex_count, face_count, header.anchor_step};
+  std::vector<CodedGop> gops(gop_count);
+  std::vector<uint8_t> gop_ok(gop_count, 0);
+  std::atomic<uint32_t> next_gop{0};
+  std::atomic<bool> failed{false};
+  auto worker = [&]() {
+    for (;;) {
+      if (failed.load()) return;
+      const uint32_t g = next_gop.fetch_add(1);
+      if (g >= gop_count) return;
+      const uint32_t key = g * options.gop_length;
+      const uint32_t end = uint32_t(std::min<uint64_t>(uint64_t(key) + options.gop_length, frame_count));
+      std::vector<std::vector<double>> frames(end - key);
+      bool ok = true;
+      for (uint32_t t = key; t < end && ok; ++t) ok = read_frame(t, frames[t - key], gops[g].error);
+      ok = ok && encode_gop(context, key, frames, gops[g]);
+      gop_ok[g] = ok;
+      if (!ok) {
+        failed = true;
+        return;
+      }
+      frames_finished(end - key);
+    }
+  };
+  const uint32_t thread_count = std::max<uint32_t>(1, std::min(options.threads, gop_count));
+  std::vector<std::thread> threads;
+  for (uint32_t i = 1; i < thread_count; ++i) threads.emplace_back(worker);
+  worker();
+  for (std::thread& thread : threads) thread.join();
+  for (uint32_t g = 0; g < gop_count; ++g)
+    if (!gop_ok[g]) return error = gops[g].error.empty() ? "encoding stopped" : gops[g].error, false;
 
   ByteWriter file;
   format::write_file_header(file);
@@ -112,178 +357,36 @@ bool encode_sequence(const EncoderOptions& options, const std::vector<uint32_t>&
 
   std::vector<uint32_t> previous_map;
   std::vector<format::SeekEntry> seek_index;
-  const double step = header.anchor_step;
-  const int matrix_bits = options.matrix_step_log2;
-  for (uint32_t key = 0; key < frame_count; key += options.gop_length) {
-    if (key > 0 && !read_frame(key)) return false;
-    // Key frame: Draco, then everything the solver needs from what the decoder will see.
-    CodedKeyFrame coded;
-    if (!encode_key_frame(frame, faces, options.key_frame_qp, coded, error))
-      return error = "frame " + std::to_string(key) + ": " + error, false;
-    KeyFrameState state;
-    state.decoded = std::move(coded.decoded);
-    state.face_used.assign(face_count, 0);
-    format::KeyFrameChunk chunk;
-    chunk.frame_index = key;
-    for (uint32_t j = 0; j < face_count; ++j) {
-      const uint32_t* f = &faces[3 * j];
-      const double* p = state.decoded.data();
-      if (frame_is_usable(p + 3 * f[0], p + 3 * f[1], p + 3 * f[2])) {
-        state.face_used[j] = 1;
-      } else {
-        chunk.skipped_faces.push_back(j);
-      }
-    }
-    state.anchors = choose_anchors(state.decoded, faces, state.face_used, options.extra_anchors);
-    for (uint32_t j = 0; j < face_count; ++j) {
-      const uint32_t* f = &faces[3 * j];
-      const double* p = state.decoded.data();
-      Eigen::Matrix3d v = Eigen::Matrix3d::Identity();
-      if (state.face_used[j]) v = local_frame(p + 3 * f[0], p + 3 * f[1], p + 3 * f[2]);
-      state.frame.push_back(v);
-      state.frame_inverse.push_back(state.face_used[j] ? Eigen::Matrix3d(v.inverse()) : v);
-    }
-    // The decoder must be able to build its system from this key frame; check it here.
-    ReconstructionSystem system;
-    if (!system.build(state.decoded, faces, state.face_used, state.anchors))
-      return error = "frame " + std::to_string(key) + ": " + system.error(), false;
-
-    chunk.draco_mesh = std::move(coded.draco_mesh);
-    chunk.has_vertex_map = coded.vertex_map != previous_map;
-    if (chunk.has_vertex_map) chunk.vertex_map = coded.vertex_map;
-    previous_map = coded.vertex_map;
-    chunk.loose_positions = std::move(coded.loose_positions);
-    chunk.anchors = state.anchors;
+  for (CodedGop& gop : gops) {
+    format::KeyFrameChunk& chunk = gop.key_chunk;
+    std::vector<uint32_t> map = std::move(chunk.vertex_map);
+    chunk.has_vertex_map = map != previous_map;
+    if (chunk.has_vertex_map) chunk.vertex_map = map;
+    previous_map = std::move(map);
     format::KeyFrameLayout key_layout;
     payload = format::serialize(chunk, &key_layout);
+    FrameRecord key_record;
+    key_record.frame = chunk.frame_index;
+    key_record.key_frame = true;
+    key_record.bytes.key_frames = key_layout.geometry_bytes;
+    key_record.bytes.anchors = key_layout.anchor_bytes;
+    key_record.bytes.container = key_layout.header_bytes + format::kChunkOverhead;
     sizes.key_frames += key_layout.geometry_bytes;
     sizes.anchors += key_layout.anchor_bytes;
     sizes.container += key_layout.header_bytes;
-    seek_index.push_back({key, file.size()});
+    seek_index.push_back({chunk.frame_index, file.size()});
     add_chunk(format::kKeyFrameChunk, payload);
-    if (progress) progress(key + 1);
-
-    // Intermediate frames of this GOP: each used face's transform from the decoded key frame to
-    // every frame (Eq. 4), then labels (per GOP or per frame) and one matrix per cluster.
-    const uint32_t gop_end = uint32_t(std::min<uint64_t>(uint64_t(key) + options.gop_length, frame_count));
-    const uint32_t intermediate_count = gop_end - key - 1;
-    std::vector<uint32_t> used;
-    for (uint32_t j = 0; j < face_count; ++j)
-      if (state.face_used[j]) used.push_back(j);
-    std::vector<std::vector<double>> targets(intermediate_count);
-    // transforms[m]: 9 floats per used face for intermediate frame m.
-    std::vector<std::vector<float>> transforms(intermediate_count);
-    for (uint32_t m = 0; m < intermediate_count; ++m) {
-      if (!read_frame(key + 1 + m)) return false;
-      targets[m] = frame;
-      transforms[m].resize(used.size() * 9);
-      for (size_t u = 0; u < used.size(); ++u) {
-        const uint32_t* f = &faces[3 * used[u]];
-        Eigen::Matrix3d q = local_frame(&frame[3 * f[0]], &frame[3 * f[1]], &frame[3 * f[2]]) *
-                            state.frame_inverse[used[u]];
-        for (int i = 0; i < 9; ++i) transforms[m][9 * u + i] = float(q(i / 3, i % 3));
-      }
+    if (frame_records) frame_records->push_back(key_record);
+    for (size_t m = 0; m < gop.intermediate_payloads.size(); ++m) {
+      const FrameRecord& record = gop.intermediate_records[m];
+      sizes.labels += record.bytes.labels;
+      sizes.matrices += record.bytes.matrices;
+      sizes.anchors += record.bytes.anchors;
+      sizes.container += record.bytes.container - format::kChunkOverhead;
+      add_chunk(format::kIntermediateFrameChunk, gop.intermediate_payloads[m]);
+      if (frame_records) frame_records->push_back(record);
     }
-    std::vector<uint32_t> gop_labels;  // per used face, when labels are fixed for the GOP
-    uint32_t gop_k = 0;
-    if (options.labels_per_gop && intermediate_count > 0) {
-      // A face's whole trajectory of transforms is one point: faces that move alike share a label.
-      const size_t dim = size_t(9) * intermediate_count;
-      std::vector<float> trajectories(used.size() * dim);
-      for (size_t u = 0; u < used.size(); ++u)
-        for (uint32_t m = 0; m < intermediate_count; ++m)
-          std::copy_n(&transforms[m][9 * u], 9, &trajectories[u * dim + 9 * m]);
-      KMeansResult clusters = kmeans(trajectories, dim, options.clusters, nullptr, options.kmeans_iterations,
-                                     kKMeansSeed + key);
-      gop_labels = std::move(clusters.labels);
-      gop_k = clusters.k;
-    }
-
-    std::vector<uint32_t> labels(face_count, 0);
-    std::vector<float> centroids;
-    ConstantVelocityTrack matrix_track;
-    ConstantVelocityTrack track;
-    track.start(quantise_anchors(state.decoded, state.anchors, step));
-    if (track.previous.size() != state.anchors.size() * 3)
-      return error = "frame " + std::to_string(key) + ": the mesh lies too far from the origin for its size", false;
-    for (uint32_t m = 0; m < intermediate_count; ++m) {
-      const uint32_t t = key + 1 + m;
-      const std::vector<double>& target = targets[m];
-      std::vector<uint32_t> frame_labels;
-      uint32_t k;
-      if (options.labels_per_gop) {
-        frame_labels = gop_labels;
-        k = gop_k;
-      } else {
-        KMeansResult clusters = kmeans(transforms[m], 9, options.clusters, centroids.empty() ? nullptr : &centroids,
-                                       options.kmeans_iterations, kKMeansSeed + t);
-        centroids = clusters.centroids;
-        frame_labels = std::move(clusters.labels);
-        k = clusters.k;
-      }
-      k = std::max<uint32_t>(k, 1);
-      if (matrix_track.previous.size() != size_t(k) * 9) matrix_track.start(quantised_identity(k, matrix_bits));
-
-      // One matrix per cluster, the least-squares fit over its faces (Eq. 10).
-      std::vector<Eigen::Matrix3d> cross(k, Eigen::Matrix3d::Zero()), gram(k, Eigen::Matrix3d::Zero());
-      for (size_t u = 0; u < used.size(); ++u) {
-        uint32_t c = frame_labels[u];
-        const uint32_t* f = &faces[3 * used[u]];
-        const Eigen::Matrix3d& v = state.frame[used[u]];
-        cross[c] += local_frame(&target[3 * f[0]], &target[3 * f[1]], &target[3 * f[2]]) * v.transpose();
-        gram[c] += v * v.transpose();
-      }
-      format::IntermediateFrameChunk intermediate;
-      intermediate.frame_index = t;
-      intermediate.cluster_count = k;
-      std::vector<int64_t> quantised(size_t(k) * 9);
-      for (uint32_t c = 0; c < k; ++c) {
-        Eigen::Matrix3d matrix = Eigen::Matrix3d::Identity();
-        Eigen::FullPivLU<Eigen::Matrix3d> lu(gram[c]);
-        if (lu.isInvertible()) matrix = cross[c] * lu.inverse();
-        for (int i = 0; i < 9; ++i) {
-          double scaled = std::ldexp(matrix(i / 3, i % 3), matrix_bits);
-          if (!std::isfinite(scaled) || !quantised_in_range(scaled) || std::fabs(scaled) > 1e9)
-            return error = "frame " + std::to_string(t) + ": a cluster matrix is out of range", false;
-          quantised[9 * c + i] = std::llround(scaled);
-          int64_t residual = quantised[9 * c + i] - matrix_track.predict(9 * c + i);
-          if (!fits_int32(residual))
-            return error = "frame " + std::to_string(t) + ": a cluster matrix changed too fast to code", false;
-          intermediate.matrix_residuals.push_back(int32_t(residual));
-        }
-      }
-      matrix_track.push(std::move(quantised));
-
-      for (size_t u = 0; u < used.size(); ++u) {
-        uint32_t j = used[u];
-        if (frame_labels[u] != labels[j]) {
-          intermediate.changed_faces.push_back(j);
-          intermediate.new_labels.push_back(frame_labels[u]);
-          labels[j] = frame_labels[u];
-        }
-      }
-      intermediate.has_label_changes = !intermediate.changed_faces.empty();
-
-      std::vector<int64_t> anchor_q = quantise_anchors(target, state.anchors, step);
-      if (anchor_q.size() != state.anchors.size() * 3)
-        return error = "frame " + std::to_string(t) + ": an anchor lies too far from the origin", false;
-      for (size_t i = 0; i < anchor_q.size(); ++i) {
-        int64_t residual = anchor_q[i] - track.predict(i);
-        if (!fits_int32(residual))
-          return error = "frame " + std::to_string(t) + ": an anchor moved too far to code", false;
-        intermediate.anchor_residuals.push_back(int32_t(residual));
-      }
-      track.push(std::move(anchor_q));
-
-      format::IntermediateFrameLayout layout;
-      payload = format::serialize(intermediate, face_count, &layout);
-      sizes.labels += layout.label_bytes;
-      sizes.matrices += layout.matrix_bytes;
-      sizes.anchors += layout.anchor_bytes;
-      sizes.container += layout.header_bytes;
-      add_chunk(format::kIntermediateFrameChunk, payload);
-      if (progress) progress(t + 1);
-    }
+    gop = CodedGop{};
   }
   payload = format::serialize_seek_index(seek_index);
   sizes.container += payload.size();

@@ -18,10 +18,16 @@ struct EncoderOptions {
   // sequence encoded apart (ltmc-enc --frames) pass the whole sequence's, so that they can be joined.
   double anchor_step = 0;
   int kmeans_iterations = 20;
+  // GOP labels: trajectories are clustered in the space of their leading principal components
+  // (0: in the full 9-per-frame space, as slow as it is exact).
+  uint32_t trajectory_components = 32;
   // True: labels come from clustering each face's transforms over the whole GOP and are sent once
   // per GOP. False: the paper's setting, a new clustering every frame (labels sent as changes).
   bool labels_per_gop = true;
   float frames_per_second = 30;
+  // GOPs encoded at once. Every GOP depends only on its own frames, so the bytes are the same for
+  // any number of threads.
+  uint32_t threads = 1;
 };
 
 // Bytes of the file taken by each part. Their sum is the file size.
@@ -38,14 +44,28 @@ struct PartSizes {
 // The anchor step the encoder derives from a sequence's first frame: its bounding-box diagonal · 2^-log2.
 double default_anchor_step(const std::vector<double>& first_frame, int anchor_step_log2);
 
+// What one frame of the file holds, for reports: its cluster count (0 for a key frame) and bytes per
+// part. File-level bytes (file header, sequence header, connectivity, seek index, final chunk) are
+// in no frame's record.
+struct FrameRecord {
+  uint32_t frame = 0;
+  bool key_frame = false;
+  uint32_t clusters = 0;
+  PartSizes bytes;
+};
+
 // Fills `positions` (3 per vertex, input order) with frame `index`; false with `error` on failure.
+// Called from several threads at once when EncoderOptions::threads > 1.
 using FrameSource = std::function<bool(uint32_t index, std::vector<double>& positions, std::string& error)>;
 using ProgressCallback = std::function<void(uint32_t frames_done)>;
 
-// Encodes frames 0..frame_count-1 read from `source`, one at a time. Deterministic: the same frames
-// and options give the same bytes. False with `error` naming the frame at fault.
+// Encodes frames 0..frame_count-1 read from `source`, each GOP's frames in turn; with several threads
+// `source` is called from all of them, possibly at once, so it must be safe for that. Deterministic: the same frames and options give
+// the same bytes. False with `error` naming the frame at fault (the earliest GOP's, if several fail).
+// `progress` is called, one call at a time, with the number of frames done so far.
 bool encode_sequence(const EncoderOptions& options, const std::vector<uint32_t>& faces, uint32_t vertex_count,
                      uint32_t frame_count, const FrameSource& source, std::vector<uint8_t>& out, PartSizes& sizes,
-                     std::string& error, const ProgressCallback& progress = {});
+                     std::string& error, const ProgressCallback& progress = {},
+                     std::vector<FrameRecord>* frame_records = nullptr);
 
 }  // namespace ltmc

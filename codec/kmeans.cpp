@@ -18,9 +18,18 @@ struct Random {
   double uniform() { return double(next() >> 11) * (1.0 / 9007199254740992.0); }  // [0, 1)
 };
 
+// Eight independent partial sums, added in a fixed order: the compiler can keep them in one SIMD
+// register, and the result does not depend on how it vectorises.
 float distance2(const float* a, const float* b, size_t dim) {
-  float s = 0;
-  for (size_t i = 0; i < dim; ++i) {
+  float lane[8] = {0, 0, 0, 0, 0, 0, 0, 0};
+  size_t i = 0;
+  for (; i + 8 <= dim; i += 8)
+    for (int l = 0; l < 8; ++l) {
+      float d = a[i + l] - b[i + l];
+      lane[l] += d * d;
+    }
+  float s = ((lane[0] + lane[4]) + (lane[1] + lane[5])) + ((lane[2] + lane[6]) + (lane[3] + lane[7]));
+  for (; i < dim; ++i) {
     float d = a[i] - b[i];
     s += d * d;
   }

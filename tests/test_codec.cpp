@@ -87,6 +87,70 @@ TEST_CASE("encoding the same input twice gives identical bytes", "[codec]") {
   REQUIRE(encode_sample(options, 12).bytes == encode_sample(options, 12).bytes);
 }
 
+TEST_CASE("any number of threads gives the bytes of one thread", "[codec]") {
+  EncoderOptions options;
+  options.gop_length = 5;
+  options.clusters = 16;
+  Encoded one = encode_sample(options, 23);  // five GOPs, the last one short
+  for (uint32_t threads : {2u, 3u, 8u}) {
+    options.threads = threads;
+    INFO(threads << " threads");
+    REQUIRE(encode_sample(options, 23).bytes == one.bytes);
+  }
+}
+
+TEST_CASE("frame records add up to the file, less the file-level chunks", "[codec]") {
+  app::MeshSequence sequence = app::open_mesh_sequence(LTMC_SAMPLE_DIR);
+  EncoderOptions options;
+  options.gop_length = 4;
+  options.clusters = 8;
+  options.threads = 2;
+  std::vector<uint8_t> bytes;
+  PartSizes sizes;
+  std::vector<FrameRecord> records;
+  std::string error;
+  REQUIRE(encode_sequence(options, sequence.faces, sequence.vertex_count, 10, app::mesh_frame_source(sequence), bytes,
+                          sizes, error, {}, &records));
+  REQUIRE(records.size() == 10);
+  PartSizes sum;
+  for (uint32_t t = 0; t < 10; ++t) {
+    REQUIRE(records[t].frame == t);
+    REQUIRE(records[t].key_frame == (t % 4 == 0));
+    REQUIRE((records[t].clusters > 0) == !records[t].key_frame);
+    sum.key_frames += records[t].bytes.key_frames;
+    sum.labels += records[t].bytes.labels;
+    sum.matrices += records[t].bytes.matrices;
+    sum.anchors += records[t].bytes.anchors;
+    sum.container += records[t].bytes.container;
+  }
+  REQUIRE(sum.key_frames == sizes.key_frames);
+  REQUIRE(sum.labels == sizes.labels);
+  REQUIRE(sum.matrices == sizes.matrices);
+  REQUIRE(sum.anchors == sizes.anchors);
+  REQUIRE(sum.container < sizes.container);  // the file header, SEQH, sidx and FEND are in no frame
+}
+
+TEST_CASE("with several threads a bad frame is reported as with one", "[codec]") {
+  app::MeshSequence sequence = app::open_mesh_sequence(LTMC_SAMPLE_DIR);
+  FrameSource good = app::mesh_frame_source(sequence);
+  FrameSource bad = [&](uint32_t index, std::vector<double>& p, std::string& error) {
+    if (!good(index, p, error)) return false;
+    if (index == 7 || index == 13) p[0] = NAN;
+    return true;
+  };
+  EncoderOptions options;
+  options.gop_length = 3;
+  options.clusters = 4;
+  for (uint32_t threads : {1u, 4u}) {
+    options.threads = threads;
+    std::vector<uint8_t> bytes;
+    PartSizes sizes;
+    std::string error;
+    REQUIRE_FALSE(encode_sequence(options, sequence.faces, sequence.vertex_count, 20, bad, bytes, sizes, error));
+    REQUIRE(error.find("frame 7 ") != std::string::npos);
+  }
+}
+
 TEST_CASE("the paper's per-frame labels decode as well", "[codec]") {
   EncoderOptions options;
   options.gop_length = 10;

@@ -1,6 +1,8 @@
 #include <catch2/catch.hpp>
+#include <cmath>
 
 #include "codec/kmeans.h"
+#include "codec/principal_components.h"
 
 using namespace ltmc;
 
@@ -44,4 +46,29 @@ TEST_CASE("k-means caps k at the number of points and keeps every cluster in use
   std::vector<int> seen(5, 0);
   for (uint32_t label : r.labels) seen[label] = 1;
   REQUIRE(std::count(seen.begin(), seen.end(), 1) == 5);
+}
+
+TEST_CASE("points in a plane of a 10-dimensional space keep their distances on two principal components", "[kmeans]") {
+  // Points p = o + a·u + b·w with orthogonal u, w: projected on two components, every distance stays.
+  const size_t dim = 10, n = 500;
+  std::vector<float> u(dim), w(dim), points(n * dim);
+  for (size_t d = 0; d < dim; ++d) {
+    u[d] = (d % 2 ? 1.0f : -1.0f) / std::sqrt(float(dim));
+    w[d] = (d < dim / 2 ? 1.0f : -1.0f) / std::sqrt(float(dim));
+  }
+  for (size_t i = 0; i < n; ++i) {
+    float a = float(i % 23) - 11, b = float(i % 17) * 0.5f;
+    for (size_t d = 0; d < dim; ++d) points[i * dim + d] = 3.0f + a * u[d] + b * w[d];
+  }
+  std::vector<float> projected = project_on_principal_components(points, dim, 2, 64);
+  REQUIRE(projected.size() == n * 2);
+  for (size_t i = 0; i < n; i += 7)
+    for (size_t j = i + 1; j < n; j += 11) {
+      double full = 0, reduced = 0;
+      for (size_t d = 0; d < dim; ++d) full += std::pow(points[i * dim + d] - points[j * dim + d], 2);
+      for (size_t d = 0; d < 2; ++d) reduced += std::pow(projected[i * 2 + d] - projected[j * 2 + d], 2);
+      REQUIRE(std::sqrt(reduced) == Approx(std::sqrt(full)).margin(1e-3));
+    }
+  // More components than dimensions: all of them, still the same distances.
+  REQUIRE(project_on_principal_components(points, dim, 50).size() == n * dim);
 }

@@ -1,0 +1,17 @@
+#pragma once
+// Projection of points onto their leading principal components. A face's transform trajectory over
+// a GOP has 9 numbers per frame (531 for 60 frames), but neighbouring frames move alike, so a few
+// dozen directions hold nearly all of its variance; k-means in that space finds the same clusters
+// at a small fraction of the cost.
+#include <cstddef>
+#include <vector>
+
+namespace ltmc {
+
+// Rows of `dim` floats in, rows of min(components, dim) floats out: each point minus the mean,
+// times the covariance's leading eigenvectors. The covariance is estimated from at most
+// `max_sample_points` points taken at an even stride. Deterministic (no threads, fixed order).
+std::vector<float> project_on_principal_components(const std::vector<float>& points, size_t dim, size_t components,
+                                                   size_t max_sample_points = 4096);
+
+}  // namespace ltmc

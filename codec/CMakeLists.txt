@@ -4,6 +4,7 @@ add_library(ltmc_codec STATIC
   kmeans.cpp
   principal_components.cpp
   anchors.cpp
+  ldlt_factor.cpp
   sparse_cholesky.cpp
   sparse_cholesky_eigen.cpp
   reconstruction.cpp

@@ -84,51 +84,100 @@ bool ReconstructionSystem::build(const std::vector<double>& key, const std::vect
   for (auto& e : coupling) e.col = slot[e.col];
   anchor_coupling_ = std::move(coupling);
 
-  solver_ = make_sparse_cholesky(backend_);
-  if (!solver_) return fail("this build has no such solver backend");
-  if (free_count_ > 0 && !solver_->factor(free_count_, lower)) return fail(solver_->error());
+  grouped_labels_.clear();
+  row_term_start_.clear();
+  label_terms_.clear();
+  factor_ = LdltFactor{};
+  std::unique_ptr<SparseCholesky> solver = make_sparse_cholesky(backend_);
+  if (!solver) return fail("this build has no such solver backend");
+  if (free_count_ > 0 && !solver->factor(free_count_, lower, factor_)) return fail(solver->error());
   return true;
+}
+
+void ReconstructionSystem::group_by_label(const std::vector<uint32_t>& labels) {
+  // Terms per row in face order, then faces of the same label merged: the sums are always formed
+  // in the same order, so a labelling gives the same bits whichever frame first used it.
+  std::vector<uint32_t> count(size_t(free_count_) + 1, 0);
+  for (uint32_t j : used_faces_)
+    for (int r = 0; r < 3; ++r)
+      if (free_index_[faces_[3 * j + r]] >= 0) ++count[size_t(free_index_[faces_[3 * j + r]]) + 1];
+  for (size_t i = 1; i < count.size(); ++i) count[i] += count[i - 1];
+  std::vector<LabelTerm> terms(count.back());
+  std::vector<uint32_t> fill(count.begin(), count.end() - 1);
+  for (size_t u = 0; u < used_faces_.size(); ++u) {
+    const uint32_t j = used_faces_[u];
+    for (int r = 0; r < 3; ++r) {
+      const int32_t row = free_index_[faces_[3 * j + r]];
+      if (row < 0) continue;
+      LabelTerm& t = terms[fill[size_t(row)]++];
+      t.label = labels[j];
+      for (int i = 0; i < 3; ++i) t.a[i] = rhs_maps_[u](r, i);
+    }
+  }
+  row_term_start_.assign(1, 0);
+  label_terms_.clear();
+  for (uint32_t row = 0; row < free_count_; ++row) {
+    const size_t first = label_terms_.size();
+    for (uint32_t k = count[row]; k < count[row + 1]; ++k) {
+      const LabelTerm& t = terms[k];
+      size_t same = first;
+      while (same < label_terms_.size() && label_terms_[same].label != t.label) ++same;
+      if (same == label_terms_.size()) {
+        label_terms_.push_back(t);
+      } else {
+        for (int i = 0; i < 3; ++i) label_terms_[same].a[i] += t.a[i];
+      }
+    }
+    row_term_start_.push_back(uint32_t(label_terms_.size()));
+  }
+  grouped_labels_ = labels;
 }
 
 bool ReconstructionSystem::solve(const std::vector<uint32_t>& labels, const std::vector<Eigen::Matrix3d>& clusters,
                                  const std::vector<double>& anchor_positions, std::vector<double>& positions) {
-  std::vector<const Eigen::Matrix3d*> targets(faces_.size() / 3, nullptr);
-  for (uint32_t j : used_faces_) {
+  for (uint32_t j : used_faces_)
     if (labels[j] >= clusters.size()) return fail("label past the cluster count");
-    targets[j] = &clusters[labels[j]];
+  if (labels != grouped_labels_) group_by_label(labels);
+  rhs_.resize(size_t(free_count_) * 3);
+  for (uint32_t row = 0; row < free_count_; ++row) {
+    double x = 0, y = 0, z = 0;
+    for (uint32_t k = row_term_start_[row]; k < row_term_start_[row + 1]; ++k) {
+      const LabelTerm& t = label_terms_[k];
+      const Eigen::Matrix3d& m = clusters[t.label];
+      x += m(0, 0) * t.a[0] + m(0, 1) * t.a[1] + m(0, 2) * t.a[2];
+      y += m(1, 0) * t.a[0] + m(1, 1) * t.a[1] + m(1, 2) * t.a[2];
+      z += m(2, 0) * t.a[0] + m(2, 1) * t.a[1] + m(2, 2) * t.a[2];
+    }
+    rhs_[3 * row] = x, rhs_[3 * row + 1] = y, rhs_[3 * row + 2] = z;
   }
-  return solve_with(targets, anchor_positions, positions);
+  return finish_solve(anchor_positions, positions);
 }
 
 bool ReconstructionSystem::solve_per_face(const std::vector<Eigen::Matrix3d>& face_matrices,
                                           const std::vector<double>& anchor_positions, std::vector<double>& positions) {
-  std::vector<const Eigen::Matrix3d*> targets(face_matrices.size());
-  for (size_t j = 0; j < face_matrices.size(); ++j) targets[j] = &face_matrices[j];
-  return solve_with(targets, anchor_positions, positions);
-}
-
-bool ReconstructionSystem::solve_with(const std::vector<const Eigen::Matrix3d*>& targets,
-                                      const std::vector<double>& anchor_positions, std::vector<double>& positions) {
-  const size_t n = free_count_;
-  std::vector<double> rhs(n * 3, 0.0);  // column-major: all x, then all y, then all z
+  rhs_.assign(size_t(free_count_) * 3, 0.0);
   for (size_t u = 0; u < used_faces_.size(); ++u) {
-    uint32_t j = used_faces_[u];
-    Eigen::Matrix3d local = rhs_maps_[u] * targets[j]->transpose();  // row: corner, column: coordinate
+    const uint32_t j = used_faces_[u];
+    Eigen::Matrix3d local = rhs_maps_[u] * face_matrices[j].transpose();  // row: corner, column: coordinate
     for (int r = 0; r < 3; ++r) {
-      int32_t row = free_index_[faces_[3 * j + r]];
+      const int32_t row = free_index_[faces_[3 * j + r]];
       if (row < 0) continue;
-      for (int k = 0; k < 3; ++k) rhs[k * n + row] += local(r, k);
+      for (int k = 0; k < 3; ++k) rhs_[3 * size_t(row) + k] += local(r, k);
     }
   }
-  for (const auto& e : anchor_coupling_)
-    for (int k = 0; k < 3; ++k) rhs[k * n + e.row] -= e.value * anchor_positions[3 * e.col + k];
-  if (n > 0 && !solver_->solve(rhs, 3)) return fail(solver_->error());
+  return finish_solve(anchor_positions, positions);
+}
 
-  positions.assign(size_t(vertex_count_) * 3, 0.0);
+bool ReconstructionSystem::finish_solve(const std::vector<double>& anchor_positions, std::vector<double>& positions) {
+  for (const auto& e : anchor_coupling_)
+    for (int k = 0; k < 3; ++k) rhs_[3 * size_t(e.row) + k] -= e.value * anchor_positions[3 * e.col + k];
+  if (free_count_ > 0) factor_.solve3(rhs_.data(), scratch_);
+
+  positions.resize(size_t(vertex_count_) * 3);
   for (uint32_t v = 0; v < vertex_count_; ++v) {
-    int32_t row = free_index_[v];
+    const int32_t row = free_index_[v];
     if (row < 0) continue;
-    for (int k = 0; k < 3; ++k) positions[3 * v + k] = rhs[k * n + row];
+    for (int k = 0; k < 3; ++k) positions[3 * v + k] = rhs_[3 * size_t(row) + k];
   }
   for (size_t a = 0; a < anchors_.size(); ++a)
     for (int k = 0; k < 3; ++k) positions[3 * anchors_[a] + k] = anchor_positions[3 * a + k];

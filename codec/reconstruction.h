@@ -36,10 +36,18 @@ class ReconstructionSystem {
                       std::vector<double>& positions);
 
   const std::string& error() const { return error_; }
+  size_t factor_bytes() const { return factor_.bytes(); }
 
  private:
-  bool solve_with(const std::vector<const Eigen::Matrix3d*>& targets, const std::vector<double>& anchor_positions,
-                  std::vector<double>& positions);
+  // Each free row's right-hand side is Σ over its faces of S_label · aᵀ, with a the face's
+  // rhs-map row for that corner. Faces of one row that share a label share S, so their a are
+  // summed once per labelling: the frame then costs one 3×3 product per (row, distinct label).
+  struct LabelTerm {
+    uint32_t label;
+    double a[3];
+  };
+  void group_by_label(const std::vector<uint32_t>& labels);
+  bool finish_solve(const std::vector<double>& anchor_positions, std::vector<double>& positions);
   bool fail(const std::string& message) {
     error_ = message;
     return false;
@@ -52,8 +60,12 @@ class ReconstructionSystem {
   std::vector<int32_t> free_index_;         // vertex -> row in the system, or -1 for an anchor
   std::vector<uint32_t> anchors_;
   std::vector<MatrixEntry> anchor_coupling_;  // (free row, anchor slot, value): moves anchors to the rhs
-  std::unique_ptr<SparseCholesky> solver_;
+  LdltFactor factor_;
   SolverBackend backend_;
+  std::vector<uint32_t> grouped_labels_;       // the labelling the terms below were summed for
+  std::vector<uint32_t> row_term_start_;       // per free row, into label_terms_
+  std::vector<LabelTerm> label_terms_;
+  std::vector<double> rhs_, scratch_;          // 3 per free row, reused from frame to frame
   uint32_t free_count_ = 0;
   std::string error_;
 };

@@ -1,11 +1,14 @@
 #pragma once
-// The one linear solver the decoder needs: factor a sparse symmetric positive definite matrix
-// once, then solve for many right-hand sides. Kept behind this interface so that the backend
-// (CHOLMOD today) can be swapped without touching the reconstruction.
+// The one factorisation the decoder needs: a sparse symmetric positive definite matrix, factored
+// once per key frame into an LdltFactor that every frame of the GOP then solves with. Kept behind
+// this interface so that the library computing it (CHOLMOD, or Eigen) can be swapped without
+// touching the reconstruction; the per-frame solve is ours (ldlt_factor.h) and the same for both.
 #include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
+
+#include "codec/ldlt_factor.h"
 
 namespace ltmc {
 
@@ -17,11 +20,9 @@ struct MatrixEntry {
 class SparseCholesky {
  public:
   virtual ~SparseCholesky() = default;
-  // Factors the n×n matrix given by its lower-triangle entries. False (with error()) if it is not
-  // numerically positive definite.
-  virtual bool factor(uint32_t n, const std::vector<MatrixEntry>& lower) = 0;
-  // Solves A X = B in place for `columns` right-hand sides stored column after column (n each).
-  virtual bool solve(std::vector<double>& rhs, int columns) = 0;
+  // Factors the n×n matrix given by its lower-triangle entries, with a fill-reducing ordering.
+  // False (with error()) if it is not numerically positive definite.
+  virtual bool factor(uint32_t n, const std::vector<MatrixEntry>& lower, LdltFactor& out) = 0;
   virtual const std::string& error() const = 0;
 };
 

@@ -1,0 +1,26 @@
+#pragma once
+// A sparse LDLᵀ factorisation, P A Pᵀ = L D Lᵀ, held in our own arrays whichever library computed
+// it, and the solve the decoder runs for every frame. The right-hand side has three values per
+// row (x, y, z of one vertex side by side), so every entry of L is read once for all three
+// coordinates: the solve is bound by reading L, and this reads it a third as often as solving for
+// x, y and z one after another.
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+namespace ltmc {
+
+struct LdltFactor {
+  uint32_t n = 0;
+  std::vector<uint32_t> permutation;   // row k of P A Pᵀ is row permutation[k] of A
+  std::vector<uint32_t> column_start;  // n + 1 offsets into row_index / value
+  std::vector<uint32_t> row_index;     // strictly below the diagonal, ascending within a column
+  std::vector<double> value;           // L's entries (its diagonal is 1 and not stored)
+  std::vector<double> diagonal;        // D
+
+  // Solves A X = B in place. b holds 3·n values, row after row. scratch is resized as needed.
+  void solve3(double* b, std::vector<double>& scratch) const;
+  size_t bytes() const;
+};
+
+}  // namespace ltmc

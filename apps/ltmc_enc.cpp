@@ -3,10 +3,13 @@
 
 #include <CLI/CLI.hpp>
 #include <cstdio>
+#include <chrono>
 #include <filesystem>
 #include <thread>
 
 #include "app_common.h"
+#include "decoded_error.h"
+#include "encode_report.h"
 #include "codec/encoder.h"
 
 int main(int argc, char** argv) {
@@ -47,6 +50,10 @@ int main(int argc, char** argv) {
   cli.add_option("--threads", threads, "GOPs encoded at once (0: one per core); the bytes are the same for any number")
       ->check(CLI::Range(0u, 256u))
       ->capture_default_str();
+  std::string report;
+  cli.add_option("--report", report,
+                 "also decode the result and write a JSON report: errors, and per frame its clusters, bytes per part "
+                 "and errors");
   cli.add_flag("-y,--overwrite", overwrite, "replace OUT if it exists");
   CLI11_PARSE(cli, argc, argv);
   options.labels_per_gop = labels == "gop";
@@ -62,14 +69,43 @@ int main(int argc, char** argv) {
     ltmc::ProgressCallback progress = [&](uint32_t done) {
       if (show_progress) std::fprintf(stderr, "\rencoding frame %u/%u", done, frames);
     };
+    if (!report.empty() && !overwrite && std::filesystem::exists(report))
+      throw std::runtime_error(report + ": exists (use -y to overwrite)");
     std::vector<uint8_t> bytes;
     ltmc::PartSizes sizes;
     std::string error;
-    bool ok = ltmc::encode_sequence(options, sequence.faces, sequence.vertex_count, frames,
-                                    ltmc::app::mesh_frame_source(sequence), bytes, sizes, error, progress);
+    std::vector<ltmc::FrameRecord> records;
+    const ltmc::FrameSource source = ltmc::app::mesh_frame_source(sequence);
+    const auto started = std::chrono::steady_clock::now();
+    bool ok = ltmc::encode_sequence(options, sequence.faces, sequence.vertex_count, frames, source, bytes, sizes, error,
+                                    progress, &records);
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
     if (show_progress) std::fprintf(stderr, "\n");
     if (!ok) throw std::runtime_error(error);
-    ltmc::app::write_file_atomically(output, bytes);
+    std::string report_json;
+    if (!report.empty()) {
+      ltmc::app::EncodeReportInput r;
+      r.input = input;
+      r.output = output;
+      r.options = options;
+      r.vertex_count = sequence.vertex_count;
+      r.face_count = uint32_t(sequence.faces.size() / 3);
+      r.frame_count = frames;
+      r.sizes = sizes;
+      r.frames = std::move(records);
+      r.encode_seconds = seconds;
+      r.errors = ltmc::app::measure_decoded_file(bytes, output, source, sequence.faces, sequence.vertex_count, frames);
+      report_json = ltmc::app::encode_report_json(r);
+    }
+    // The report is written first: if the file then fails, the run fails, and a report without
+    // its file is removed again.
+    if (!report.empty()) ltmc::app::write_file_atomically(report, std::vector<uint8_t>(report_json.begin(), report_json.end()));
+    try {
+      ltmc::app::write_file_atomically(output, bytes);
+    } catch (...) {
+      if (!report.empty()) std::filesystem::remove(report);
+      throw;
+    }
 
     const double vertex_frames = double(sequence.vertex_count) * frames;
     auto line = [&](const char* name, uint64_t bytes_of_part) {

@@ -4,6 +4,7 @@
 #include <cstdio>
 
 #include "app_common.h"
+#include "decoded_error.h"
 #include "bitstream/byte_source.h"
 #include "codec/decoder.h"
 #include "error_measures.h"
@@ -37,21 +38,10 @@ int main(int argc, char** argv) {
     std::string error;
     const uint32_t frames = original.frame_count;
 
+    ltmc::app::ErrorSummary s;
     if (ends_with(decoded_input, ".ltmc")) {
-      std::vector<uint8_t> bytes = ltmc::app::read_whole_file(decoded_input);
-      ltmc::MemorySource source(bytes.data(), bytes.size());
-      ltmc::SequenceDecoder decoder(source);
-      if (!decoder.open()) throw std::runtime_error(decoded_input + ": " + decoder.error());
-      if (decoder.header().vertex_count != original.vertex_count || decoder.header().frame_count != frames)
-        throw std::runtime_error(decoded_input + ": vertex or frame count differs from " + original_input);
-      std::vector<float> xyz;
-      for (uint32_t t = 0; t < frames; ++t) {
-        if (decoder.next_frame(xyz) != ltmc::SequenceDecoder::Status::kFrame)
-          throw std::runtime_error(decoded_input + ": " + decoder.error());
-        if (!original_frames(t, a, error)) throw std::runtime_error(error);
-        b.assign(xyz.begin(), xyz.end());
-        errors.add_frame(a, b);
-      }
+      s = ltmc::app::measure_decoded_file(ltmc::app::read_whole_file(decoded_input), decoded_input, original_frames,
+                                          original.faces, original.vertex_count, frames);
     } else {
       ltmc::app::MeshSequence decoded = ltmc::app::open_mesh_sequence(
           decoded_input, !rest.empty() || original.cache ? rest : original.files[0]);
@@ -69,8 +59,8 @@ int main(int argc, char** argv) {
         if (b.size() != a.size()) throw std::runtime_error(decoded_input + ": vertex count differs at frame " + std::to_string(t));
         errors.add_frame(a, b);
       }
+      s = errors.summary();
     }
-    ltmc::app::ErrorSummary s = errors.summary();
     if (!csv.empty()) {
       std::string table = "frame,eq12,max_vertex_error,normal_error_deg\n";
       char line[128];

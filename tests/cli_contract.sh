@@ -41,6 +41,24 @@ check "--stream - reads stdin and gives the same bytes" bash -c "'$tools/ltmc-de
 check "the decoded files match the stream" bash -c "'$tools/ltmc-eval' '$work/frames' '$work/a.ltmc' --json > '$work/e1' && '$tools/ltmc-eval' '$work/frames' '$work/out' --json > '$work/e2' && grep -q kg_percent '$work/e1'"
 
 check "ltmc-eval --csv writes a line per frame" bash -c "'$tools/ltmc-eval' '$work/frames' '$work/a.ltmc' --csv '$work/e.csv' >/dev/null && [ \$(wc -l < '$work/e.csv') -eq 11 ] && head -1 '$work/e.csv' | grep -q '^frame,eq12,max_vertex_error,normal_error_deg$'"
+check "--threads 1 and --threads 3 give the same bytes" bash -c "'$tools/ltmc-enc' '$work/frames' -o '$work/t1.ltmc' --gop 3 --clusters 16 --threads 1 >/dev/null && '$tools/ltmc-enc' '$work/frames' -o '$work/t3.ltmc' --gop 3 --clusters 16 --threads 3 >/dev/null && cmp -s '$work/t1.ltmc' '$work/t3.ltmc'"
+check "--report writes per-frame records whose bytes add up to the file" python3 - "$tools/ltmc-enc" "$work" <<'PY'
+import json, os, subprocess, sys
+enc, work = sys.argv[1], sys.argv[2]
+subprocess.run([enc, work + "/frames", "-o", work + "/r.ltmc", "--gop", "4", "--clusters", "16", "--report", work + "/r.json"],
+               check=True, stdout=subprocess.DEVNULL)
+r = json.load(open(work + "/r.json"))
+frames = r["per_frame"]
+assert [f["frame"] for f in frames] == list(range(10))
+assert [f["key_frame"] for f in frames] == [t % 4 == 0 for t in range(10)]
+assert all(f["clusters"] == (0 if f["key_frame"] else 16) for f in frames)
+assert r["bytes"]["total"] == os.path.getsize(work + "/r.ltmc")
+assert sum(f["bytes"]["total"] for f in frames) < r["bytes"]["total"]
+for key in ("kg_percent", "eq12_mean", "eq12_max", "max_vertex_error", "normal_error_deg"):
+    assert 0 <= r[key] < 10, key
+assert all(f["eq12"] <= r["eq12_max"] + 1e-9 for f in frames)
+PY
+check "an existing report is kept without -y, and no file is written" bash -c "! '$tools/ltmc-enc' '$work/frames' -o '$work/r2.ltmc' --report '$work/r.json' 2>/dev/null && [ ! -e '$work/r2.ltmc' ]"
 check "ltmc-info describes the file" bash -c "'$tools/ltmc-info' '$work/a.ltmc' | grep -q 'key frames at: 0 4 8'"
 check "ltmc-info --json counts the bytes of the file" bash -c "'$tools/ltmc-info' '$work/a.ltmc' --json | grep -q \"\\\"bytes\\\": \$(stat -c %s '$work/a.ltmc')\""
 

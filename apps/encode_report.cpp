@@ -1,0 +1,73 @@
+#include "encode_report.h"
+
+#include <cstdio>
+
+namespace ltmc::app {
+namespace {
+
+std::string json_string(const std::string& s) {
+  std::string out = "\"";
+  for (char c : s) {
+    if (c == '"' || c == '\\') {
+      out += '\\';
+      out += c;
+    } else if (static_cast<unsigned char>(c) < 0x20) {
+      char escaped[8];
+      std::snprintf(escaped, sizeof escaped, "\\u%04x", c);
+      out += escaped;
+    } else {
+      out += c;
+    }
+  }
+  return out + "\"";
+}
+
+std::string number(double v) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.6g", v);
+  return text;
+}
+
+std::string parts_json(const PartSizes& p) {
+  return "{\"key_frames\": " + std::to_string(p.key_frames) + ", \"connectivity\": " + std::to_string(p.connectivity) +
+         ", \"labels\": " + std::to_string(p.labels) + ", \"matrices\": " + std::to_string(p.matrices) +
+         ", \"anchors\": " + std::to_string(p.anchors) + ", \"container\": " + std::to_string(p.container) +
+         ", \"total\": " + std::to_string(p.total()) + "}";
+}
+
+}  // namespace
+
+std::string encode_report_json(const EncodeReportInput& r) {
+  const EncoderOptions& o = r.options;
+  const double vertex_frames = double(r.vertex_count) * r.frame_count;
+  std::string j = "{\n";
+  j += "  \"input\": " + json_string(r.input) + ",\n  \"output\": " + json_string(r.output) + ",\n";
+  j += "  \"vertices\": " + std::to_string(r.vertex_count) + ", \"faces\": " + std::to_string(r.face_count) +
+       ", \"frames\": " + std::to_string(r.frame_count) + ",\n";
+  j += "  \"options\": {\"gop\": " + std::to_string(o.gop_length) + ", \"clusters\": " + std::to_string(o.clusters) +
+       ", \"key_qp\": " + std::to_string(o.key_frame_qp) + ", \"anchors\": " + std::to_string(o.extra_anchors) +
+       ", \"matrix_bits\": " + std::to_string(o.matrix_step_log2) + ", \"labels\": " +
+       (o.labels_per_gop ? "\"gop\"" : "\"frame\"") + ", \"threads\": " + std::to_string(o.threads) + "},\n";
+  j += "  \"bytes\": " + parts_json(r.sizes) + ",\n";
+  j += "  \"bpvf\": " + number(8.0 * double(r.sizes.total()) / vertex_frames) + ",\n";
+  j += "  \"encode_seconds\": " + number(r.encode_seconds) + ",\n";
+  const ErrorSummary& e = r.errors;
+  j += "  \"kg_percent\": " + number(e.kg_percent) + ", \"eq12_mean\": " + number(e.eq12_mean) +
+       ", \"eq12_max\": " + number(e.eq12_max) + ", \"max_vertex_error\": " + number(e.max_vertex_error) +
+       ", \"normal_error_deg\": " + number(e.normal_error_deg) + ",\n";
+  j += "  \"per_frame\": [\n";
+  for (size_t i = 0; i < r.frames.size(); ++i) {
+    const FrameRecord& f = r.frames[i];
+    j += "    {\"frame\": " + std::to_string(f.frame) + ", \"key_frame\": " + (f.key_frame ? "true" : "false") +
+         ", \"clusters\": " + std::to_string(f.clusters) + ", \"bytes\": " + parts_json(f.bytes);
+    if (f.frame < e.eq12_per_frame.size())
+      j += ", \"eq12\": " + number(e.eq12_per_frame[f.frame]) +
+           ", \"max_vertex_error\": " + number(e.max_vertex_error_per_frame[f.frame]) +
+           ", \"normal_error_deg\": " + number(e.normal_error_per_frame[f.frame]);
+    j += i + 1 < r.frames.size() ? "},\n" : "}\n";
+  }
+  j += "  ]\n}\n";
+  return j;
+}
+
+}  // namespace ltmc::app

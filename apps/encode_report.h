@@ -1,0 +1,24 @@
+#pragma once
+// ltmc-enc --report: one JSON object with the settings, the bytes per part, the error measures
+// of the decoded file, and per frame its kind, cluster count, bytes per part and errors.
+#include <string>
+#include <vector>
+
+#include "codec/encoder.h"
+#include "error_measures.h"
+
+namespace ltmc::app {
+
+struct EncodeReportInput {
+  std::string input, output;
+  EncoderOptions options;
+  uint32_t vertex_count = 0, face_count = 0, frame_count = 0;
+  PartSizes sizes;
+  std::vector<FrameRecord> frames;
+  ErrorSummary errors;  // of the decoded file, with per-frame values
+  double encode_seconds = 0;
+};
+
+std::string encode_report_json(const EncodeReportInput& report);
+
+}  // namespace ltmc::app

@@ -36,6 +36,10 @@ int main(int argc, char** argv) {
   cli.add_option("--anchors", options.extra_anchors, "anchors spread over the mesh beyond the required ones")
       ->check(CLI::Range(0u, 4096u))
       ->capture_default_str();
+  cli.add_option("--anchor-bits", options.anchor_step_log2,
+                 "anchor positions are quantised to steps of (first frame's bounding-box diagonal) * 2^-B")
+      ->check(CLI::Range(4, 30))
+      ->capture_default_str();
   cli.add_option("--matrix-bits", options.matrix_step_log2, "cluster matrices are quantised to steps of 2^-B")
       ->check(CLI::Range(0, 24))
       ->capture_default_str();

@@ -11,9 +11,9 @@ struct EncoderOptions {
   uint32_t gop_length = 60;      // a key frame every gop_length frames, the first frame being one
   uint32_t clusters = 256;       // k-means clusters per intermediate frame
   int key_frame_qp = 14;         // Draco position quantisation bits for key frames
-  uint32_t extra_anchors = 16;   // anchors spread by farthest-point sampling beyond the required ones
-  int matrix_step_log2 = 8;      // cluster matrices are quantised to steps of 2^-8
-  int anchor_step_log2 = 16;     // anchors to steps of (first frame's bounding-box diagonal) · 2^-16
+  uint32_t extra_anchors = 64;   // anchors spread by farthest-point sampling beyond the required ones
+  int matrix_step_log2 = 5;      // cluster matrices are quantised to steps of 2^-5
+  int anchor_step_log2 = 10;     // anchors to steps of (first frame's bounding-box diagonal) · 2^-10
   // > 0: the anchor step itself, instead of one derived from the first frame encoded. Pieces of one
   // sequence encoded apart (ltmc-enc --frames) pass the whole sequence's, so that they can be joined.
   double anchor_step = 0;

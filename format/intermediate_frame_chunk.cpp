@@ -17,7 +17,7 @@ size_t label_width(uint32_t cluster_count) { return cluster_count <= 256 ? 1 : 2
 std::vector<uint8_t> serialize(const IntermediateFrameChunk& c, uint32_t face_count, IntermediateFrameLayout* layout) {
   ByteWriter w;
   w.u32(c.frame_index);
-  w.u8(c.has_label_changes ? 1 : 0);
+  w.u8(uint8_t((c.has_label_changes ? 1 : 0) | (c.anchors_compressed ? 2 : 0)));
   w.varint(c.cluster_count);
   size_t header_end = w.size();
   if (c.has_label_changes) {
@@ -40,7 +40,15 @@ std::vector<uint8_t> serialize(const IntermediateFrameChunk& c, uint32_t face_co
   w.varint(block.size());
   w.bytes(block);
   size_t matrices_end = w.size();
-  for (int32_t v : c.anchor_residuals) w.svarint(v);
+  if (c.anchors_compressed) {
+    ByteWriter anchors;
+    for (int32_t v : c.anchor_residuals) anchors.svarint(v);
+    std::vector<uint8_t> anchor_block = zstd_compress_block(anchors.data(), 19);
+    w.varint(anchor_block.size());
+    w.bytes(anchor_block);
+  } else {
+    for (int32_t v : c.anchor_residuals) w.svarint(v);
+  }
   if (layout) {
     layout->header_bytes = header_end;
     layout->label_bytes = labels_end - header_end;
@@ -57,12 +65,13 @@ bool parse(const std::vector<uint8_t>& payload, const SequenceHeader& h, uint32_
   uint8_t flags = r.u8();
   uint64_t clusters = r.varint();
   if (!r.ok()) return error = "intermediate frame chunk is cut short", false;
-  if (flags > 1) return error = "intermediate frame: unknown flags", false;
+  if (flags > 3) return error = "intermediate frame: unknown flags", false;
   if (c.frame_index >= h.frame_count) return error = "intermediate frame: frame index past the frame count", false;
   if (clusters == 0 || clusters > h.max_clusters)
     return error = "intermediate frame: cluster count is zero or above the header's maximum", false;
   c.cluster_count = uint32_t(clusters);
-  c.has_label_changes = flags == 1;
+  c.has_label_changes = (flags & 1) != 0;
+  c.anchors_compressed = (flags & 2) != 0;
   c.changed_faces.clear();
   c.new_labels.clear();
   if (c.has_label_changes) {
@@ -104,14 +113,30 @@ bool parse(const std::vector<uint8_t>& payload, const SequenceHeader& h, uint32_
     v = int32_t(value);
   }
   if (!m.ok() || !m.at_end()) return error = "intermediate frame: matrix block has the wrong length", false;
-  if (size_t(anchor_count) * 3 > r.remaining()) return error = "intermediate frame: anchors cut short", false;
   c.anchor_residuals.resize(size_t(anchor_count) * 3);
+  std::vector<uint8_t> anchor_raw;
+  ByteReader plain(nullptr, 0);
+  ByteReader* anchors = &r;
+  if (c.anchors_compressed) {
+    uint64_t anchor_block_size = r.varint();
+    if (!r.ok() || anchor_block_size > r.remaining())
+      return error = "intermediate frame: anchor block past the chunk", false;
+    const uint8_t* anchor_block = r.bytes(anchor_block_size);
+    if (!zstd_decompress_block(anchor_block, anchor_block_size, size_t(anchor_count) * 3 * 10, anchor_raw, error))
+      return error = "intermediate frame: anchors: " + error, false;
+    plain = ByteReader(anchor_raw.data(), anchor_raw.size());
+    anchors = &plain;
+  } else if (size_t(anchor_count) * 3 > r.remaining()) {
+    return error = "intermediate frame: anchors cut short", false;
+  }
   for (auto& v : c.anchor_residuals) {
-    int64_t value = r.svarint();
+    int64_t value = anchors->svarint();
     if (value < std::numeric_limits<int32_t>::min() || value > std::numeric_limits<int32_t>::max())
       return error = "intermediate frame: anchor residual out of range", false;
     v = int32_t(value);
   }
+  if (c.anchors_compressed && (!plain.ok() || !plain.at_end()))
+    return error = "intermediate frame: anchor block has the wrong length", false;
   if (!r.ok()) return error = "intermediate frame chunk is cut short", false;
   if (!r.at_end()) return error = "intermediate frame chunk has bytes after its last field", false;
   return true;

@@ -18,6 +18,9 @@ struct IntermediateFrameChunk {
   uint32_t cluster_count = 0;
   std::vector<int32_t> matrix_residuals;  // 9 per cluster, row-major, against the previous frame's
   std::vector<int32_t> anchor_residuals;  // x y z per anchor, against the previous frame's
+  // True (format 1.1, flag bit 1): the anchor residuals are a zstd block of their own; false (1.0):
+  // plain svarints at the end of the chunk, a byte or more each.
+  bool anchors_compressed = true;
 };
 
 struct IntermediateFrameLayout {

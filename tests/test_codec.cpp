@@ -279,8 +279,9 @@ TEST_CASE("awkward meshes encode and decode without NaN", "[codec]") {
     while (decoder.next_frame(xyz) == SequenceDecoder::Status::kFrame) {
       REQUIRE(source(decoded, original, error));
       for (float v : xyz) REQUIRE(std::isfinite(v));
-      // The vertex no face uses is stored as it is.
-      REQUIRE(std::fabs(xyz[3 * 7] - original[3 * 7]) < 1e-3);
+      // The vertex no face uses is an anchor: stored to within half an anchor step.
+      for (int k = 0; k < 3; ++k)
+        REQUIRE(std::fabs(xyz[3 * 7 + k] - original[3 * 7 + k]) <= 0.5 * decoder.header().anchor_step + 1e-6);
       ++decoded;
     }
     INFO(decoder.error());

@@ -102,6 +102,35 @@ TEST_CASE("intermediate frame chunk round trips labels with two-byte values", "[
   REQUIRE_FALSE(parse(serialize(frame, 3), small_header(), 3, back, error));
 }
 
+TEST_CASE("intermediate frame anchors round trip as 1.0 plain svarints and as a 1.1 zstd block", "[format]") {
+  IntermediateFrameChunk frame, back;
+  frame.frame_index = 1;
+  frame.cluster_count = 2;
+  frame.matrix_residuals.assign(2 * 9, 1);
+  frame.anchor_residuals = {1, -2, 300000, 4, -5, 6};
+  std::string error;
+  for (bool compressed : {false, true}) {
+    frame.anchors_compressed = compressed;
+    std::vector<uint8_t> bytes = serialize(frame, 3);
+    REQUIRE(bytes[4] == (compressed ? 2 : 0));  // the flags byte after the frame index
+    REQUIRE(parse(bytes, small_header(), 2, back, error));
+    REQUIRE(back.anchors_compressed == compressed);
+    REQUIRE(back.anchor_residuals == frame.anchor_residuals);
+  }
+  // A 1.1 block with one value too few or too many is rejected.
+  frame.anchors_compressed = true;
+  frame.anchor_residuals.pop_back();
+  REQUIRE_FALSE(parse(serialize(frame, 3), small_header(), 2, back, error));
+  frame.anchor_residuals.insert(frame.anchor_residuals.end(), {7, 8});
+  REQUIRE_FALSE(parse(serialize(frame, 3), small_header(), 2, back, error));
+  REQUIRE(error.find("anchor block") != std::string::npos);
+  // Reserved flag bits stay rejected.
+  frame.anchor_residuals.pop_back();
+  std::vector<uint8_t> bytes = serialize(frame, 3);
+  bytes[4] |= 4;
+  REQUIRE_FALSE(parse(bytes, small_header(), 2, back, error));
+}
+
 TEST_CASE("chunk reader verifies the CRC and names the damaged chunk", "[format]") {
   ByteWriter w;
   write_file_header(w);

@@ -5,7 +5,7 @@ add_library(ltmc_app_common STATIC app_common.cpp error_measures.cpp)
 target_include_directories(ltmc_app_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(ltmc_app_common PUBLIC ltmc_codec ltmc_meshio)
 
-foreach(tool ltmc-enc ltmc-dec ltmc-eval ltmc-info)
+foreach(tool ltmc-enc ltmc-dec ltmc-eval ltmc-info ltmc-cat)
   string(REPLACE "-" "_" source ${tool})
   add_executable(${tool} ${source}.cpp)
   target_link_libraries(${tool} PRIVATE ltmc_app_common CLI11::CLI11)
@@ -16,7 +16,7 @@ add_executable(ltmc-play ltmc_play.c)
 target_link_libraries(ltmc-play PRIVATE ltmc)
 
 include(GNUInstallDirs)
-install(TARGETS ltmc-enc ltmc-dec ltmc-eval ltmc-info ltmc-play RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS ltmc-enc ltmc-dec ltmc-eval ltmc-info ltmc-cat ltmc-play RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 if(LTMC_SANITIZE)
   # The sanitizer runtimes that libltmc needs are C++ ones; the C driver would leave them out.
   set_target_properties(ltmc-play PROPERTIES LINKER_LANGUAGE CXX)

@@ -73,6 +73,23 @@ FrameSource mesh_frame_source(const MeshSequence& sequence) {
   };
 }
 
+FrameRange parse_frame_range(const std::string& text, uint32_t frame_count) {
+  const std::string bad = "--frames " + text + ": ";
+  size_t colon = text.find(':');
+  auto number = [&](const std::string& digits) {
+    if (digits.empty() || digits.size() > 9 || digits.find_first_not_of("0123456789") != std::string::npos)
+      throw std::runtime_error(bad + "expected A:B, two frame numbers counted from 0");
+    return uint32_t(std::stoul(digits));
+  };
+  if (colon == std::string::npos) number("");
+  FrameRange range{number(text.substr(0, colon)), number(text.substr(colon + 1))};
+  if (range.first > range.last) throw std::runtime_error(bad + "the first frame comes after the last");
+  if (range.last >= frame_count)
+    throw std::runtime_error(bad + "the input has only " + std::to_string(frame_count) + " frames (0.." +
+                             std::to_string(frame_count - 1) + ")");
+  return range;
+}
+
 std::vector<uint8_t> read_whole_file(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw std::runtime_error(path + ": cannot open for reading");

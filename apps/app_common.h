@@ -31,6 +31,15 @@ MeshSequence open_mesh_sequence(const std::string& input, const std::string& res
 // A FrameSource over the files that checks each frame against the first one's connectivity.
 FrameSource mesh_frame_source(const MeshSequence& sequence);
 
+// Frames first..last (inclusive, 0-based) of a sequence: what ltmc-enc --frames A:B encodes.
+struct FrameRange {
+  uint32_t first = 0, last = 0;
+  uint32_t count() const { return last - first + 1; }
+};
+// Parses "A:B" (A <= B < frame_count). Throws std::runtime_error with a one-line message naming
+// the bad range.
+FrameRange parse_frame_range(const std::string& text, uint32_t frame_count);
+
 // Writes `bytes` to `path` through a temporary file in the same folder, renamed into place at the
 // end, so a reader never sees half a file. Throws std::runtime_error.
 void write_file_atomically(const std::string& path, const std::vector<uint8_t>& bytes);

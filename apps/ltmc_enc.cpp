@@ -1,4 +1,4 @@
-// ltmc-enc INPUT -o OUT.ltmc [--gop N] [--clusters K] [--key-qp B] [-y]
+// ltmc-enc INPUT -o OUT.ltmc [--gop N] [--clusters K] [--key-qp B] [--frames A:B] [-y]
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
@@ -42,6 +42,11 @@ int main(int argc, char** argv) {
   cli.add_option("--labels", labels, "gop: one clustering per GOP on each face's trajectory; frame: the paper's, every frame")
       ->check(CLI::IsMember({"gop", "frame"}))
       ->capture_default_str();
+  std::string frame_range;
+  auto* frames_option =
+      cli.add_option("--frames", frame_range,
+                     "A:B: only frames A..B (inclusive, from 0), as a file of its own that ltmc-cat can join to the "
+                     "pieces before and after it (same options, anchor step of the whole input's frame 0)");
   cli.add_flag("-y,--overwrite", overwrite, "replace OUT if it exists");
   CLI11_PARSE(cli, argc, argv);
   options.labels_per_gop = labels == "gop";
@@ -50,7 +55,20 @@ int main(int argc, char** argv) {
     if (!overwrite && std::filesystem::exists(output))
       throw std::runtime_error(output + ": exists (use -y to overwrite)");
     ltmc::app::MeshSequence sequence = ltmc::app::open_mesh_sequence(input, rest);
-    const uint32_t frames = sequence.frame_count;
+    const bool piece_only = frames_option->count() > 0;
+    const ltmc::app::FrameRange range = piece_only ? ltmc::app::parse_frame_range(frame_range, sequence.frame_count)
+                                                   : ltmc::app::FrameRange{0, sequence.frame_count - 1};
+    const uint32_t frames = range.count();
+    ltmc::FrameSource whole = ltmc::app::mesh_frame_source(sequence);
+    if (piece_only) {  // every piece quantises anchors alike, so their sequence headers match
+      std::vector<double> first_frame;
+      std::string error;
+      if (!whole(0, first_frame, error)) throw std::runtime_error(error);
+      options.anchor_step = ltmc::default_anchor_step(first_frame, options.anchor_step_log2);
+    }
+    ltmc::FrameSource piece = [&](uint32_t t, std::vector<double>& xyz, std::string& e) {
+      return whole(range.first + t, xyz, e);
+    };
     if (fps_option->count() == 0 && sequence.frames_per_second > 0) options.frames_per_second = sequence.frames_per_second;
     const bool show_progress = isatty(2);
     ltmc::ProgressCallback progress = [&](uint32_t done) {
@@ -59,8 +77,8 @@ int main(int argc, char** argv) {
     std::vector<uint8_t> bytes;
     ltmc::PartSizes sizes;
     std::string error;
-    bool ok = ltmc::encode_sequence(options, sequence.faces, sequence.vertex_count, frames,
-                                    ltmc::app::mesh_frame_source(sequence), bytes, sizes, error, progress);
+    bool ok = ltmc::encode_sequence(options, sequence.faces, sequence.vertex_count, frames, piece, bytes, sizes, error,
+                                    progress);
     if (show_progress) std::fprintf(stderr, "\n");
     if (!ok) throw std::runtime_error(error);
     ltmc::app::write_file_atomically(output, bytes);

@@ -1,0 +1,177 @@
+#include "format/sequence_join.h"
+
+#include <cstdio>
+
+#include "bitstream/byte_source.h"
+#include "bitstream/byte_writer.h"
+#include "format/chunk_reader.h"
+#include "format/connectivity_chunk.h"
+#include "format/container.h"
+#include "format/intermediate_frame_chunk.h"
+#include "format/key_frame_chunk.h"
+#include "format/seek_index_chunk.h"
+
+namespace ltmc::format {
+namespace {
+
+std::string number(double value) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.17g", value);
+  return text;
+}
+
+// The first field, other than frame_count, in which two sequence headers differ ("" if none).
+std::string header_difference(const SequenceHeader& a, const SequenceHeader& b) {
+  // "clusters 9, not 8": b's value, then a's.
+  auto differ = [](const char* field, double x, double y) {
+    return std::string(field) + " " + number(y) + ", not " + number(x);
+  };
+  if (a.vertex_count != b.vertex_count) return differ("vertex count", a.vertex_count, b.vertex_count);
+  if (a.face_count != b.face_count) return differ("face count", a.face_count, b.face_count);
+  if (a.frames_per_second != b.frames_per_second) return differ("frame rate", a.frames_per_second, b.frames_per_second);
+  if (a.gop_length != b.gop_length) return differ("GOP length", a.gop_length, b.gop_length);
+  if (a.max_clusters != b.max_clusters) return differ("clusters", a.max_clusters, b.max_clusters);
+  if (a.key_frame_qp != b.key_frame_qp) return differ("key-frame qp", a.key_frame_qp, b.key_frame_qp);
+  if (a.matrix_step_log2 != b.matrix_step_log2)
+    return differ("matrix step log2", a.matrix_step_log2, b.matrix_step_log2);
+  if (a.anchor_step != b.anchor_step)
+    return differ("anchor step", a.anchor_step, b.anchor_step) + "; encode the pieces with ltmc-enc --frames";
+  return {};
+}
+
+// KEYF and INTF payloads both start with the frame index as a u32.
+void set_frame_index(std::vector<uint8_t>& payload, uint32_t index) {
+  for (int i = 0; i < 4; ++i) payload[i] = uint8_t(index >> (8 * i));
+}
+
+// What the join carries from one piece to the next, and the joined file's frame chunks.
+struct JoinState {
+  const DecodeLimits& limits;
+  SequenceHeader first_header;
+  std::string first_name;
+  std::vector<uint32_t> faces;
+  std::vector<uint8_t> connectivity_payload;
+  std::vector<uint32_t> vertex_map;   // the one in force at the end of the chunks so far
+  ByteWriter frames;                  // the KEYF and INTF chunks, renumbered
+  std::vector<SeekEntry> seek_index;  // offsets within `frames`, moved on once the prefix is known
+  uint32_t frames_before = 0;         // frames of the pieces already joined
+  JoinSummary summary;
+};
+
+bool append_piece(const JoinPiece& piece, bool is_first, JoinState& s, std::string& error) {
+  auto fail = [&](const std::string& message) {
+    error = piece.name + ": " + message;
+    return false;
+  };
+  MemorySource source(piece.data, piece.size);
+  ChunkReader reader(source, s.limits.max_chunk_size);
+  if (!reader.read_file_header()) return fail(reader.error());
+  Chunk chunk;
+  uint32_t frame = 0;  // frame index within the piece
+  auto next = [&] {
+    if (reader.next(chunk)) return true;
+    if (!reader.error().empty()) return fail(reader.error());
+    return fail("the file ends after " + std::to_string(frame) + " frames, without its final chunk");
+  };
+
+  std::string message;
+  SequenceHeader header;
+  if (!next()) return false;
+  if (chunk.type != kSequenceHeaderChunk) return fail("the first chunk is not the sequence header");
+  if (!parse(chunk.payload, s.limits, header, message)) return fail(message);
+  if (!next()) return false;
+  if (chunk.type != kConnectivityChunk) return fail("the second chunk is not the connectivity");
+  std::vector<uint32_t> faces;
+  if (!parse_connectivity(chunk.payload, header.vertex_count, header.face_count, faces, message)) return fail(message);
+  if (is_first) {
+    s.first_header = header;
+    s.first_name = piece.name;
+    s.faces = std::move(faces);
+    s.connectivity_payload = std::move(chunk.payload);
+  } else {
+    std::string difference = header_difference(s.first_header, header);
+    if (!difference.empty()) return fail("not the same sequence as " + s.first_name + " (" + difference + ")");
+    if (faces != s.faces) return fail("not the same mesh as " + s.first_name + ": the faces differ");
+  }
+  if (uint64_t(s.frames_before) + header.frame_count > s.limits.max_frames)
+    return fail("the joined file would have more frames than the limit of " + std::to_string(s.limits.max_frames));
+
+  uint32_t anchor_count = 0;
+  bool have_key_frame = false;
+  while (true) {
+    if (!next()) return false;
+    const std::string where = "frame " + std::to_string(frame) + " (" + chunk_name(chunk.type) + " chunk at byte " +
+                              std::to_string(chunk.offset) + "): ";
+    if (chunk.type == kKeyFrameChunk) {
+      KeyFrameChunk key;
+      if (!parse(chunk.payload, header, s.limits, key, message)) return fail(where + message);
+      if (key.frame_index != frame) return fail(where + "frame index out of order");
+      if (!have_key_frame && !key.has_vertex_map) return fail(where + "the first key frame has no vertex map");
+      const uint32_t joined_index = s.frames_before + frame;
+      if (key.has_vertex_map && key.vertex_map == s.vertex_map) {
+        key.has_vertex_map = false;  // the decoder keeps the map in force; sending it again is waste
+        key.vertex_map.clear();
+        key.frame_index = joined_index;
+        chunk.payload = serialize(key);
+        ++s.summary.vertex_maps_left_out;
+      } else {
+        if (key.has_vertex_map) s.vertex_map = std::move(key.vertex_map);
+        set_frame_index(chunk.payload, joined_index);
+      }
+      anchor_count = uint32_t(key.anchors.size());
+      have_key_frame = true;
+      s.seek_index.push_back({joined_index, s.frames.size()});
+      ++s.summary.key_frames;
+    } else if (chunk.type == kIntermediateFrameChunk) {
+      if (!have_key_frame) return fail(where + "intermediate frame before any key frame");
+      IntermediateFrameChunk intermediate;
+      if (!parse(chunk.payload, header, anchor_count, intermediate, message)) return fail(where + message);
+      if (intermediate.frame_index != frame) return fail(where + "frame index out of order");
+      set_frame_index(chunk.payload, s.frames_before + frame);
+    } else if (chunk.type == kFinalChunk) {
+      uint32_t count = 0;
+      if (!parse_final(chunk.payload, count) || count != header.frame_count || frame != header.frame_count)
+        return fail(where + "the final chunk's frame count does not match the frames in the file");
+      if (!reader.at_end()) return fail("bytes after the final chunk");
+      break;
+    } else if (chunk.type == kSequenceHeaderChunk || chunk.type == kConnectivityChunk) {
+      return fail(where + "the chunk appears a second time");
+    } else if (is_critical(chunk.type)) {
+      return fail("unknown critical chunk " + chunk_name(chunk.type) + " at byte " + std::to_string(chunk.offset));
+    } else {
+      continue;  // ancillary (an old seek index, or unknown): dropped
+    }
+    write_chunk(s.frames, chunk.type, chunk.payload);
+    ++frame;
+  }
+  s.frames_before += header.frame_count;
+  return true;
+}
+
+}  // namespace
+
+bool join_sequences(const std::vector<JoinPiece>& pieces, std::vector<uint8_t>& out, JoinSummary& summary,
+                    std::string& error, const DecodeLimits& limits) {
+  if (pieces.empty()) return error = "no files to join", false;
+  JoinState state{limits, {}, {}, {}, {}, {}, {}, {}, 0, {}};
+  for (size_t i = 0; i < pieces.size(); ++i)
+    if (!append_piece(pieces[i], i == 0, state, error)) return false;
+
+  SequenceHeader header = state.first_header;
+  header.frame_count = state.frames_before;
+  ByteWriter file;
+  write_file_header(file);
+  write_chunk(file, kSequenceHeaderChunk, serialize(header));
+  write_chunk(file, kConnectivityChunk, state.connectivity_payload);
+  const uint64_t frames_start = file.size();
+  file.bytes(state.frames.data());
+  for (SeekEntry& entry : state.seek_index) entry.offset += frames_start;
+  write_chunk(file, kSeekIndexChunk, serialize_seek_index(state.seek_index));
+  write_chunk(file, kFinalChunk, serialize_final(header.frame_count));
+  out = file.take();
+  summary = state.summary;
+  summary.frame_count = header.frame_count;
+  return true;
+}
+
+}  // namespace ltmc::format

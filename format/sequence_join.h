@@ -1,0 +1,44 @@
+#pragma once
+// Joining .ltmc files of one mesh into one, chunk by chunk, without re-encoding: the pieces that
+// `ltmc-enc --frames A:B` writes become the whole sequence again (ltmc-cat).
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "format/sequence_header.h"
+
+namespace ltmc::format {
+
+// One input file: its bytes (not owned) and the name that error messages give it.
+struct JoinPiece {
+  std::string name;
+  const uint8_t* data = nullptr;
+  size_t size = 0;
+};
+
+struct JoinSummary {
+  uint32_t frame_count = 0;
+  uint32_t key_frames = 0;
+  uint32_t vertex_maps_left_out = 0;  // key-frame vertex maps equal to the one already in force
+};
+
+// Writes to `out` one .ltmc file holding the frames of `pieces`, in order, one after another.
+// Every piece must be a whole file whose sequence header equals the first piece's in all fields
+// but frame_count, and whose faces are the first piece's. The joined file keeps the first piece's
+// SEQH (with the summed frame count) and CONN; each KEYF and INTF is copied with its frame index
+// moved on by the frames before it and a new CRC; the seek index is written anew, then FEND.
+// A GOP boundary falls at every join (spec §2 allows a key frame at any frame). A piece's first
+// key frame must carry a vertex map; where it equals the map already in force, it is left out,
+// as the encoder itself does. Unknown ancillary chunks and old seek indexes are dropped, since
+// their contents cannot be renumbered.
+//
+// Decoding the result gives exactly the frames of decoding the pieces one after another: each
+// KEYF resets all decoder state but the vertex map. Safe on untrusted input: each piece's chunks
+// and fields are checked as a decoder would (CRCs, order, frame indices, counts, limits; not the
+// Draco meshes or the reconstructions). False with `error` naming the piece at fault; `out` is
+// then unspecified.
+bool join_sequences(const std::vector<JoinPiece>& pieces, std::vector<uint8_t>& out, JoinSummary& summary,
+                    std::string& error, const DecodeLimits& limits = {});
+
+}  // namespace ltmc::format

@@ -314,6 +314,38 @@ TEST_CASE("PLY: write then read round-trips exactly", "[meshio]") {
   CHECK(m.faces == faces);
 }
 
+TEST_CASE("PLY: vertex colours write then read round-trip exactly", "[meshio]") {
+  TempDir dir;
+  const std::vector<float> xyz = {0.1f, -0.2f, 1e-7f, 12345.678f, -3.5f, 1.0f / 3, 0, 1, 2, 3, 4, 5};
+  const std::vector<uint32_t> faces = {0, 1, 2, 3, 2, 1};
+  const std::vector<uint8_t> rgb = {255, 0, 0, 0, 128, 255, 1, 2, 3, 254, 253, 252};
+  const std::string p = dir.file("colours.ply");
+  write_ply(p, xyz.data(), 4, faces, rgb.data());
+  const MeshData m = read_mesh(p);
+  CHECK(m.colors == rgb);
+  REQUIRE(m.positions.size() == xyz.size());
+  for (size_t i = 0; i < xyz.size(); ++i) CHECK(m.positions[i] == static_cast<double>(xyz[i]));
+  CHECK(m.faces == faces);
+  write_ply(p, xyz.data(), 4, faces);
+  CHECK(read_mesh(p).colors.empty());  // none written, none read
+}
+
+TEST_CASE("PLY: ascii colours as floats scale from 0..1, a partial colour is ignored", "[meshio]") {
+  TempDir dir;
+  const std::string p = dir.file("c.ply");
+  write_file(p,
+             "ply\nformat ascii 1.0\nelement vertex 2\nproperty float red\nproperty float x\nproperty float y\n"
+             "property float z\nproperty float green\nproperty float blue\nend_header\n1 0 0 0 0.5 0\n"
+             "0.2 1 1 1 7 -1\n");
+  CHECK(read_mesh(p).colors == std::vector<uint8_t>{255, 128, 0, 51, 255, 0});
+  write_file(p,
+             "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\nproperty float z\n"
+             "property uchar red\nend_header\n1 2 3 200\n");
+  const MeshData m = read_mesh(p);
+  CHECK(m.colors.empty());
+  CHECK(m.positions == std::vector<double>{1, 2, 3});
+}
+
 TEST_CASE("write: bad faces and unwritable paths throw MeshFileError", "[meshio]") {
   TempDir dir;
   const std::vector<float> xyz = {0, 0, 0, 1, 0, 0, 0, 1, 0};

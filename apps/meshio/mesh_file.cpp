@@ -343,6 +343,7 @@ class PlyReader {
   std::vector<Element> elems_;
   size_t vertex_elem_ = SIZE_MAX, face_elem_ = SIZE_MAX;
   size_t px_ = 0, py_ = 0, pz_ = 0, pf_ = 0;  // property positions within their elements
+  size_t pr_ = SIZE_MAX, pg_ = SIZE_MAX, pb_ = SIZE_MAX;  // colour, if all three are present
   MeshData mesh_;
   std::vector<uint32_t> poly_;
   // Faces may come before vertices, so indices are checked at the end.
@@ -431,6 +432,13 @@ class PlyReader {
     px_ = find_scalar("x");
     py_ = find_scalar("y");
     pz_ = find_scalar("z");
+    for (size_t j = 0; j < ve.props.size(); ++j) {
+      if (ve.props[j].is_list) continue;
+      if (ve.props[j].name == "red") pr_ = j;
+      if (ve.props[j].name == "green") pg_ = j;
+      if (ve.props[j].name == "blue") pb_ = j;
+    }
+    if (pr_ == SIZE_MAX || pg_ == SIZE_MAX || pb_ == SIZE_MAX) pr_ = pg_ = pb_ = SIZE_MAX;
     if (face_elem_ != SIZE_MAX) {
       const Element& fe = elems_[face_elem_];
       size_t j = 0;
@@ -464,10 +472,11 @@ class PlyReader {
       budget -= e.count * min_size;
     }
     mesh_.positions.reserve(3 * ve.count);
+    if (pr_ != SIZE_MAX) mesh_.colors.reserve(3 * ve.count);
     if (face_elem_ != SIZE_MAX) mesh_.faces.reserve(3 * elems_[face_elem_].count);
   }
 
-  void add_vertex(const double (&c)[3], uint64_t k) {
+  void add_vertex(const double (&c)[3], const double (&rgb)[3], uint64_t k) {
     for (double v : c) {
       if (!std::isfinite(v)) {
         if (format_ == Format::ascii) fail_line(path_, line_, "vertex coordinate is not finite");
@@ -475,6 +484,24 @@ class PlyReader {
       }
       mesh_.positions.push_back(v);
     }
+    if (pr_ == SIZE_MAX) return;
+    const Element& ve = elems_[vertex_elem_];
+    const size_t slots[3] = {pr_, pg_, pb_};
+    for (int i = 0; i < 3; ++i) {
+      const double v = is_integer(ve.props[slots[i]].type) ? rgb[i] : rgb[i] * 255;
+      mesh_.colors.push_back(uint8_t(std::isfinite(v) ? std::lround(std::clamp(v, 0.0, 255.0)) : 0));
+    }
+  }
+
+  // Where vertex property j goes: 0..2 a coordinate, 3..5 a colour channel, -1 nowhere.
+  int vertex_slot(size_t j) const {
+    if (j == px_) return 0;
+    if (j == py_) return 1;
+    if (j == pz_) return 2;
+    if (j == pr_) return 3;
+    if (j == pg_) return 4;
+    if (j == pb_) return 5;
+    return -1;
   }
 
   void add_face(uint64_t k) {
@@ -548,20 +575,21 @@ class PlyReader {
   void read_ascii_vertex(const Element& e, std::string_view ln, uint64_t k) {
     const char* q = ln.data();
     const char* const end = q + ln.size();
-    double c[3] = {0, 0, 0};
+    double c[3] = {0, 0, 0}, rgb[3] = {0, 0, 0};
     for (size_t j = 0; j < e.props.size(); ++j) {
       const Property& prop = e.props[j];
       const std::string_view w = word(q, end, e);
+      const int slot = prop.is_list ? -1 : vertex_slot(j);
       if (prop.is_list) {
         for (int64_t n = ascii_count(w); n > 0; --n) word(q, end, e);
-      } else if (j == px_ || j == py_ || j == pz_) {
+      } else if (slot >= 0) {
         double v;
         const char* r = parse_real(w.data(), w.data() + w.size(), v);
         if (!r || r != w.data() + w.size()) fail_line(path_, line_, "malformed number " + excerpt(w));
-        c[j == px_ ? 0 : j == py_ ? 1 : 2] = v;
+        (slot < 3 ? c[slot] : rgb[slot - 3]) = v;
       }
     }
-    add_vertex(c, k);
+    add_vertex(c, rgb, k);
   }
 
   void read_ascii_face(const Element& e, std::string_view ln, uint64_t k) {
@@ -606,15 +634,15 @@ class PlyReader {
         continue;
       }
       for (uint64_t k = 0; k < e.count; ++k) {
-        double c[3] = {0, 0, 0};
+        double c[3] = {0, 0, 0}, rgb[3] = {0, 0, 0};
         if (is_face) poly_.clear();
         for (size_t j = 0; j < e.props.size(); ++j) {
           const Property& prop = e.props[j];
           if (!prop.is_list) {
             const size_t sz = type_size(prop.type);
             need(sz, e, k);
-            if (is_vertex && (j == px_ || j == py_ || j == pz_))
-              c[j == px_ ? 0 : j == py_ ? 1 : 2] = bits_to_double(prop.type, load_bits(p_, sz, big));
+            const int slot = is_vertex ? vertex_slot(j) : -1;
+            if (slot >= 0) (slot < 3 ? c[slot] : rgb[slot - 3]) = bits_to_double(prop.type, load_bits(p_, sz, big));
             p_ += sz;
             continue;
           }
@@ -633,7 +661,7 @@ class PlyReader {
             p_ += static_cast<uint64_t>(n) * isz;
           }
         }
-        if (is_vertex) add_vertex(c, k);
+        if (is_vertex) add_vertex(c, rgb, k);
         if (is_face) add_face(k);
       }
     }
@@ -744,20 +772,24 @@ void write_obj(const std::string& path, const float* xyz, size_t vertex_count,
 }
 
 void write_ply(const std::string& path, const float* xyz, size_t vertex_count,
-               const std::vector<uint32_t>& faces) {
+               const std::vector<uint32_t>& faces, const uint8_t* rgb) {
   check_frame(path, xyz, vertex_count, faces);
   if (vertex_count > static_cast<size_t>(std::numeric_limits<int32_t>::max()))
     fail(path, "too many vertices for int face indices");
   Writer w(path);
   std::string& out = w.buf();
   out += "ply\nformat binary_little_endian 1.0\nelement vertex " + std::to_string(vertex_count) +
-         "\nproperty float x\nproperty float y\nproperty float z\nelement face " +
+         "\nproperty float x\nproperty float y\nproperty float z\n" +
+         (rgb ? "property uchar red\nproperty uchar green\nproperty uchar blue\n" : "") + "element face " +
          std::to_string(faces.size() / 3) + "\nproperty list uchar int vertex_indices\nend_header\n";
   for (size_t i = 0; i < 3 * vertex_count; ++i) {
     uint32_t bits;
     std::memcpy(&bits, &xyz[i], sizeof bits);
     append_le32(out, bits);
-    if (i % 3 == 2) w.maybe_flush();
+    if (i % 3 == 2) {
+      if (rgb) out.append(reinterpret_cast<const char*>(rgb + i - 2), 3);
+      w.maybe_flush();
+    }
   }
   for (size_t i = 0; i < faces.size(); i += 3) {
     out += static_cast<char>(3);

@@ -18,6 +18,7 @@ struct MeshFileError : std::runtime_error {
 struct MeshData {
   std::vector<double> positions;  // 3 per vertex, x y z
   std::vector<uint32_t> faces;    // 3 per triangle, 0-based vertex indices
+  std::vector<uint8_t> colors;    // 3 per vertex, red green blue, from a PLY that has them; else empty
   size_t vertex_count() const { return positions.size() / 3; }
   size_t face_count() const { return faces.size() / 3; }
 };
@@ -35,19 +36,21 @@ struct MeshData {
 // Positive indices may refer to vertices defined later in the file. All other lines are ignored.
 // PLY: ascii, binary_little_endian, binary_big_endian. Element `vertex` needs scalar x, y, z
 // (any scalar type); element `face` (optional) needs an integer list `vertex_indices` or
-// `vertex_index`. Other properties and elements are skipped. Element counts are checked against
+// `vertex_index`. Vertex colours are read when red, green and blue are all present (integer
+// types clamped to 0..255, float types scaled from 0..1). Other properties and elements are skipped. Element counts are checked against
 // the file size before anything is allocated.
 MeshData read_mesh(const std::string& path);
 
 // Write one frame: `xyz` holds 3 floats per vertex, `faces` 3 0-based indices per triangle.
 // OBJ: "v x y z" (%.9g, so float values round-trip exactly), then "f a b c" 1-based.
-// PLY: binary_little_endian, float x y z, face list uchar/int vertex_indices.
+// PLY: binary_little_endian, float x y z, then uchar red green blue if `rgb` (3 bytes per vertex)
+// is given, face list uchar/int vertex_indices. MeshLab and Blender show the colours.
 // Writes `path` directly (no temporary file). Throws MeshFileError on any I/O failure, on a face
 // list whose length is not a multiple of 3 or whose indices are out of range, and on NaN/Inf
 // coordinates (read_mesh would reject the file).
 void write_obj(const std::string& path, const float* xyz, size_t vertex_count,
                const std::vector<uint32_t>& faces);
 void write_ply(const std::string& path, const float* xyz, size_t vertex_count,
-               const std::vector<uint32_t>& faces);
+               const std::vector<uint32_t>& faces, const uint8_t* rgb = nullptr);
 
 }  // namespace ltmc::meshio

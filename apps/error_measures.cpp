@@ -80,6 +80,7 @@ ErrorSummary ErrorAccumulator::summary() const {
   s.kg_percent = spread2_ > 0 ? 100.0 * std::sqrt(error2_ / spread2_) : 0.0;
   double mean_edge = edge_count_ ? edge_sum_ / double(edge_count_) : 1.0;
   if (!(mean_edge > 0)) mean_edge = 1.0;
+  s.mean_edge = mean_edge;
   double sum = 0;
   for (double e2 : frame_error2_) {
     double e = std::sqrt(e2 / double(vertex_count_)) / mean_edge;

@@ -11,6 +11,7 @@ struct ErrorSummary {
   double kg_percent = 0;
   double eq12_mean = 0, eq12_max = 0;  // per frame, in mean edge lengths
   double max_vertex_error = 0;         // in mean edge lengths
+  double mean_edge = 1;                // the unit: the original's mean edge length over all frames
   double normal_error_deg = 0;         // area-weighted mean angle between face normals
   bool finite = true;                  // false if any decoded coordinate was NaN or Inf
   std::vector<double> eq12_per_frame;

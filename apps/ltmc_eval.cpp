@@ -1,4 +1,4 @@
-// ltmc-eval ORIG DECODED [--json]: error of a decoded sequence against the original.
+// ltmc-eval ORIG DECODED [--json] [--heatmap F.ply]: error of a decoded sequence against the original.
 // DECODED is a mesh sequence (folder or pattern) or an .ltmc file, decoded in memory.
 #include <CLI/CLI.hpp>
 #include <cstdio>
@@ -6,6 +6,7 @@
 #include "app_common.h"
 #include "bitstream/byte_source.h"
 #include "codec/decoder.h"
+#include "error_heatmap.h"
 #include "error_measures.h"
 #include "mesh_file.h"
 
@@ -27,6 +28,15 @@ int main(int argc, char** argv) {
   std::string rest, csv;
   cli.add_option("--rest", rest, "the faces for point-cache (.pc2/.mdd) inputs");
   cli.add_option("--csv", csv, "write per-frame values (Eq. 12, largest vertex error, normal error) to this file");
+  std::string heatmap_path;
+  int64_t heatmap_frame = -1;
+  auto* heatmap_option =
+      cli.add_option("--heatmap", heatmap_path,
+                     "write one decoded frame as a PLY coloured by vertex error: blue 0, red the frame's largest");
+  cli.add_option("--heatmap-frame", heatmap_frame,
+                 "the frame for --heatmap, from 0 (default: the largest Eq. 12 error)")
+      ->check(CLI::NonNegativeNumber)
+      ->needs(heatmap_option);
   CLI11_PARSE(cli, argc, argv);
 
   try {
@@ -36,6 +46,14 @@ int main(int argc, char** argv) {
     std::vector<double> a, b;
     std::string error;
     const uint32_t frames = original.frame_count;
+    if (heatmap_frame >= int64_t(frames))
+      throw std::runtime_error("--heatmap-frame " + std::to_string(heatmap_frame) + ": the sequence has " +
+                               std::to_string(frames) + " frames (0.." + std::to_string(frames - 1) + ")");
+    ltmc::app::ErrorHeatmap heatmap(heatmap_frame);
+    auto add_frame = [&](uint32_t t) {
+      errors.add_frame(a, b);
+      if (!heatmap_path.empty()) heatmap.offer(t, a, b);
+    };
 
     if (ends_with(decoded_input, ".ltmc")) {
       std::vector<uint8_t> bytes = ltmc::app::read_whole_file(decoded_input);
@@ -50,7 +68,7 @@ int main(int argc, char** argv) {
           throw std::runtime_error(decoded_input + ": " + decoder.error());
         if (!original_frames(t, a, error)) throw std::runtime_error(error);
         b.assign(xyz.begin(), xyz.end());
-        errors.add_frame(a, b);
+        add_frame(t);
       }
     } else {
       ltmc::app::MeshSequence decoded = ltmc::app::open_mesh_sequence(
@@ -67,7 +85,7 @@ int main(int argc, char** argv) {
           b = ltmc::meshio::read_mesh(decoded.files[t]).positions;
         }
         if (b.size() != a.size()) throw std::runtime_error(decoded_input + ": vertex count differs at frame " + std::to_string(t));
-        errors.add_frame(a, b);
+        add_frame(t);
       }
     }
     ltmc::app::ErrorSummary s = errors.summary();
@@ -81,6 +99,7 @@ int main(int argc, char** argv) {
       }
       ltmc::app::write_file_atomically(csv, std::vector<uint8_t>(table.begin(), table.end()));
     }
+    const double red = heatmap_path.empty() ? 0 : heatmap.write_ply(heatmap_path, original.faces, s.mean_edge);
     if (json)
       std::printf(
           "{\"frames\": %u, \"kg_percent\": %.6g, \"eq12_mean\": %.6g, \"eq12_max\": %.6g, \"max_vertex_error\": %.6g, "
@@ -93,6 +112,9 @@ int main(int argc, char** argv) {
           "normal error %.3f deg\n%s",
           s.frames, s.kg_percent, s.eq12_mean, s.eq12_max, s.max_vertex_error, s.normal_error_deg,
           s.finite ? "" : "NON-FINITE coordinates in the decoded frames\n");
+    if (!heatmap_path.empty() && !json)
+      std::printf("heatmap %s: frame %lld, red at %.4f mean edges\n", heatmap_path.c_str(), (long long)heatmap.frame(),
+                  red);
     return s.finite ? 0 : 1;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "ltmc-eval: %s\n", e.what());

@@ -19,7 +19,8 @@ add_executable(ltmc_tests
   test_bad_input.cpp
   test_c_api.cpp
   test_point_cache.cpp
-  test_sequence_join.cpp)
+  test_sequence_join.cpp
+  test_error_heatmap.cpp)
 target_link_libraries(ltmc_tests PRIVATE ltmc_app_common ltmc Catch2::Catch2)
 target_compile_definitions(ltmc_tests PRIVATE LTMC_SAMPLE_DIR="${LTMC_SAMPLE_ROOT}/pcow-excerpt"
                                               LTMC_VECTORS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/vectors"
@@ -31,7 +32,7 @@ add_test(NAME cli_contract
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_contract.sh $<TARGET_FILE_DIR:ltmc-enc>
                  ${LTMC_SAMPLE_ROOT}/pcow-excerpt)
 
-# Pieces (ltmc-enc --frames) and joins (ltmc-cat), end to end.
+# Pieces (ltmc-enc --frames), joins (ltmc-cat) and heatmaps (ltmc-eval --heatmap), end to end.
 add_test(NAME join_contract
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/join_contract.sh $<TARGET_FILE_DIR:ltmc-enc>
                  ${LTMC_SAMPLE_ROOT}/pcow-excerpt)

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Pieces and joins (issue 5): ltmc-enc --frames A:B and ltmc-cat, end to end.
+# Pieces and joins (issue 5): ltmc-enc --frames A:B, ltmc-cat, and ltmc-eval --heatmap, end to end.
 # The joined file must decode to exactly the bytes of its pieces decoded one after another.
 # Usage: join_contract.sh TOOLS_DIR SAMPLE_DIR
 set -u
@@ -67,6 +67,16 @@ check "an existing output is kept without -y" \
   bash -c "! '$tools/ltmc-cat' '$work/b.ltmc' -o '$work/all.ltmc' 2>'$work/err' >/dev/null && cmp -s '$work/all.ltmc' '$work/all.copy' && grep -q -- '-y' '$work/err'"
 check "  ... with a one-line message" one_line "$work/err"
 check "-y replaces it" bash -c "'$tools/ltmc-cat' '$work/b.ltmc' -o '$work/all.ltmc' -y >/dev/null && cmp -s '$work/all.ltmc' '$work/b.ltmc'"
+
+# ltmc-eval --heatmap: one frame as a coloured PLY.
+check "--heatmap writes a coloured PLY of the worst frame" \
+  bash -c "'$tools/ltmc-eval' '$work/ten' '$work/w1.ltmc' --heatmap '$work/h.ply' > '$work/out' && grep -q '^heatmap .*: frame [0-9]' '$work/out' && head -c 300 '$work/h.ply' | grep -q 'property uchar red'"
+check "--heatmap-frame picks the frame" \
+  bash -c "'$tools/ltmc-eval' '$work/ten' '$work/w1.ltmc' --heatmap '$work/h3.ply' --heatmap-frame 3 | grep -q 'frame 3,'"
+check "  ... and --json stays one JSON object" \
+  bash -c "'$tools/ltmc-eval' '$work/ten' '$work/w1.ltmc' --heatmap '$work/h.ply' --json | python3 -c 'import json,sys; json.load(sys.stdin)'"
+check "--heatmap-frame past the end is refused in one line" \
+  bash -c "! '$tools/ltmc-eval' '$work/ten' '$work/w1.ltmc' --heatmap '$work/h9.ply' --heatmap-frame 10 2>'$work/err' >/dev/null && [ \$(wc -l < '$work/err') -eq 1 ] && [ ! -e '$work/h9.ply' ]"
 
 if [ $failures -ne 0 ]; then
   echo "$failures check(s) failed"

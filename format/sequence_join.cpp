@@ -1,6 +1,6 @@
 #include "format/sequence_join.h"
 
-#include <cstdio>
+#include <charconv>
 
 #include "bitstream/byte_source.h"
 #include "bitstream/byte_writer.h"
@@ -14,16 +14,17 @@
 namespace ltmc::format {
 namespace {
 
-std::string number(double value) {
+// The shortest text that reads back as `value` in its own type (a float's 29.97 stays "29.97").
+template <typename T>
+std::string number(T value) {
   char text[32];
-  std::snprintf(text, sizeof text, "%.17g", value);
-  return text;
+  return std::string(text, std::to_chars(text, text + sizeof text, value).ptr);
 }
 
 // The first field, other than frame_count, in which two sequence headers differ ("" if none).
 std::string header_difference(const SequenceHeader& a, const SequenceHeader& b) {
   // "clusters 9, not 8": b's value, then a's.
-  auto differ = [](const char* field, double x, double y) {
+  auto differ = [](const char* field, auto x, auto y) {
     return std::string(field) + " " + number(y) + ", not " + number(x);
   };
   if (a.vertex_count != b.vertex_count) return differ("vertex count", a.vertex_count, b.vertex_count);

@@ -9,7 +9,7 @@ namespace ltmc::app {
 
 ErrorSummary measure_decoded_file(const std::vector<uint8_t>& ltmc_bytes, const std::string& name,
                                   const FrameSource& original, const std::vector<uint32_t>& faces,
-                                  uint32_t vertex_count, uint32_t frame_count) {
+                                  uint32_t vertex_count, uint32_t frame_count, const FramePairCallback& each_frame) {
   MemorySource source(ltmc_bytes.data(), ltmc_bytes.size());
   SequenceDecoder decoder(source);
   if (!decoder.open()) throw std::runtime_error(name + ": " + decoder.error());
@@ -24,6 +24,7 @@ ErrorSummary measure_decoded_file(const std::vector<uint8_t>& ltmc_bytes, const 
     if (!original(t, a, error)) throw std::runtime_error(error);
     b.assign(xyz.begin(), xyz.end());
     errors.add_frame(a, b);
+    if (each_frame) each_frame(t, a, b);
   }
   return errors.summary();
 }

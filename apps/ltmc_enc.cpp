@@ -1,4 +1,4 @@
-// ltmc-enc INPUT -o OUT.ltmc [--gop N] [--clusters K] [--key-qp B] [--threads N] [-y]
+// ltmc-enc INPUT -o OUT.ltmc [--gop N] [--clusters K] [--key-qp B] [--frames A:B] [--threads N] [--report R.json] [-y]
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
@@ -58,6 +58,11 @@ int main(int argc, char** argv) {
   cli.add_option("--report", report,
                  "also decode the result and write a JSON report: errors, and per frame its clusters, bytes per part "
                  "and errors");
+  std::string frame_range;
+  auto* frames_option =
+      cli.add_option("--frames", frame_range,
+                     "A:B: only frames A..B (inclusive, from 0), as a file of its own that ltmc-cat can join to the "
+                     "pieces before and after it (same options, anchor step of the whole input's frame 0)");
   cli.add_flag("-y,--overwrite", overwrite, "replace OUT if it exists");
   CLI11_PARSE(cli, argc, argv);
   options.labels_per_gop = labels == "gop";
@@ -67,7 +72,20 @@ int main(int argc, char** argv) {
     if (!overwrite && std::filesystem::exists(output))
       throw std::runtime_error(output + ": exists (use -y to overwrite)");
     ltmc::app::MeshSequence sequence = ltmc::app::open_mesh_sequence(input, rest);
-    const uint32_t frames = sequence.frame_count;
+    const bool piece_only = frames_option->count() > 0;
+    const ltmc::app::FrameRange range = piece_only ? ltmc::app::parse_frame_range(frame_range, sequence.frame_count)
+                                                   : ltmc::app::FrameRange{0, sequence.frame_count - 1};
+    const uint32_t frames = range.count();
+    ltmc::FrameSource whole = ltmc::app::mesh_frame_source(sequence);
+    if (piece_only) {  // every piece quantises anchors alike, so their sequence headers match
+      std::vector<double> first_frame;
+      std::string error;
+      if (!whole(0, first_frame, error)) throw std::runtime_error(error);
+      options.anchor_step = ltmc::default_anchor_step(first_frame, options.anchor_step_log2);
+    }
+    ltmc::FrameSource piece = [&](uint32_t t, std::vector<double>& xyz, std::string& e) {
+      return whole(range.first + t, xyz, e);
+    };
     if (fps_option->count() == 0 && sequence.frames_per_second > 0) options.frames_per_second = sequence.frames_per_second;
     const bool show_progress = isatty(2);
     ltmc::ProgressCallback progress = [&](uint32_t done) {
@@ -79,9 +97,8 @@ int main(int argc, char** argv) {
     ltmc::PartSizes sizes;
     std::string error;
     std::vector<ltmc::FrameRecord> records;
-    const ltmc::FrameSource source = ltmc::app::mesh_frame_source(sequence);
-    const auto started = std::chrono::steady_clock::now();
-    bool ok = ltmc::encode_sequence(options, sequence.faces, sequence.vertex_count, frames, source, bytes, sizes, error,
+        const auto started = std::chrono::steady_clock::now();
+    bool ok = ltmc::encode_sequence(options, sequence.faces, sequence.vertex_count, frames, piece, bytes, sizes, error,
                                     progress, &records);
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
     if (show_progress) std::fprintf(stderr, "\n");
@@ -98,7 +115,7 @@ int main(int argc, char** argv) {
       r.sizes = sizes;
       r.frames = std::move(records);
       r.encode_seconds = seconds;
-      r.errors = ltmc::app::measure_decoded_file(bytes, output, source, sequence.faces, sequence.vertex_count, frames);
+      r.errors = ltmc::app::measure_decoded_file(bytes, output, piece, sequence.faces, sequence.vertex_count, frames);
       report_json = ltmc::app::encode_report_json(r);
     }
     // The report is written first: if the file then fails, the run fails, and a report without

@@ -40,6 +40,10 @@ int main(int argc, char** argv) {
                  "anchor positions are quantised to steps of (first frame's bounding-box diagonal) * 2^-B")
       ->check(CLI::Range(4, 30))
       ->capture_default_str();
+  cli.add_option("--matrix-dead-zone", options.matrix_dead_zone,
+                 "matrix residuals within 0.5 + Z steps of the prediction are sent as zero")
+      ->check(CLI::Range(0.0, 0.5))
+      ->capture_default_str();
   cli.add_option("--matrix-bits", options.matrix_step_log2, "cluster matrices are quantised to steps of 2^-B")
       ->check(CLI::Range(0, 24))
       ->capture_default_str();

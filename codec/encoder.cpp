@@ -209,8 +209,14 @@ bool encode_gop(const SequenceContext& sequence, uint32_t key, const std::vector
         double scaled = std::ldexp(matrix(i / 3, i % 3), matrix_bits);
         if (!std::isfinite(scaled) || !quantised_in_range(scaled) || std::fabs(scaled) > 1e9)
           return error = "frame " + std::to_string(t) + ": a cluster matrix is out of range", false;
-        quantised[9 * c + i] = std::llround(scaled);
-        int64_t residual = quantised[9 * c + i] - matrix_track.predict(9 * c + i);
+        // The residual against the prediction, rounded with a dead zone: a value within
+        // (0.5 + dead zone) steps of the prediction is sent as "as predicted", the commonest and
+        // cheapest symbol. The prediction runs on the coded values, so the error stays bounded.
+        const int64_t predicted = matrix_track.predict(9 * c + i);
+        const double offset = scaled - double(predicted);
+        const double magnitude = std::floor(std::fabs(offset) + 0.5 - options.matrix_dead_zone);
+        int64_t residual = magnitude > 0 ? int64_t(std::copysign(magnitude, offset)) : 0;
+        quantised[9 * c + i] = predicted + residual;
         if (!fits_int32(residual))
           return error = "frame " + std::to_string(t) + ": a cluster matrix changed too fast to code", false;
         intermediate.matrix_residuals.push_back(int32_t(residual));

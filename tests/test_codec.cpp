@@ -151,6 +151,36 @@ TEST_CASE("with several threads a bad frame is reported as with one", "[codec]")
   }
 }
 
+TEST_CASE("a matrix dead zone makes the matrices smaller and keeps the error bounded", "[codec]") {
+  EncoderOptions options;
+  options.gop_length = 20;
+  options.clusters = 32;
+  options.matrix_dead_zone = 0;
+  Encoded plain = encode_sample(options, 20);
+  options.matrix_dead_zone = 0.5;
+  Encoded dead_zone = encode_sample(options, 20);
+  REQUIRE(dead_zone.sizes.matrices < plain.sizes.matrices);
+  REQUIRE(dead_zone.sizes.labels == plain.sizes.labels);
+  // Each coded matrix entry stays within one step of the fitted one: the decoded frames differ
+  // little, measured against the original.
+  auto kg = [](const Encoded& e) {
+    app::ErrorAccumulator errors(e.sequence.faces);
+    MemorySource source(e.bytes.data(), e.bytes.size());
+    SequenceDecoder decoder(source);
+    FrameSource original = app::mesh_frame_source(e.sequence);
+    std::vector<float> xyz;
+    std::vector<double> a, b;
+    std::string error;
+    for (uint32_t t = 0; decoder.next_frame(xyz) == SequenceDecoder::Status::kFrame; ++t) {
+      REQUIRE(original(t, a, error));
+      b.assign(xyz.begin(), xyz.end());
+      errors.add_frame(a, b);
+    }
+    return errors.summary().kg_percent;
+  };
+  REQUIRE(kg(dead_zone) < 1.2 * kg(plain));
+}
+
 TEST_CASE("the paper's per-frame labels decode as well", "[codec]") {
   EncoderOptions options;
   options.gop_length = 10;

@@ -48,6 +48,7 @@ struct SequenceDecoder::State {
   std::vector<uint32_t> labels;
   ConstantVelocityTrack matrix_track;  // quantised cluster matrices, 9 per cluster
   ConstantVelocityTrack anchor_track;
+  std::vector<double> positions;  // the frame being decoded, kept to reuse its memory
 
   format::DecodeErrorKind error_kind = format::DecodeErrorKind::kNone;
 
@@ -344,7 +345,6 @@ bool SequenceDecoder::State::decode_intermediate_chunk(const format::Chunk& chun
     if (!std::isfinite(anchor_positions[i])) return fail(where(chunk) + "an anchor position is not finite");
   }
   anchor_track.push(std::move(anchor_q));
-  std::vector<double> positions;
   if (!system.solve(labels, clusters, anchor_positions, positions)) return fail(where(chunk) + system.error());
   if (!to_float(positions, xyz)) return fail(where(chunk) + "the reconstruction leaves the float range");
   return true;

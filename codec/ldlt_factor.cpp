@@ -5,7 +5,7 @@ namespace ltmc {
 // Rows of the work vector are padded to four doubles: a row is then two aligned SSE2 pairs, and
 // its offset is a plain shift of the row number.
 void LdltFactor::solve3(double* b, std::vector<double>& scratch) const {
-  scratch.assign(size_t(n) * 4, 0.0);
+  scratch.resize(size_t(n) * 4);
   // Plain pointers, so that the compiler knows the stores into y cannot move the factor's arrays.
   double* __restrict y = scratch.data();
   const uint32_t* __restrict start = column_start.data();
@@ -13,7 +13,7 @@ void LdltFactor::solve3(double* b, std::vector<double>& scratch) const {
   const double* __restrict values = value.data();
   for (uint32_t k = 0; k < n; ++k) {
     const double* from = b + 3 * size_t(permutation[k]);
-    y[4 * k] = from[0], y[4 * k + 1] = from[1], y[4 * k + 2] = from[2];
+    y[4 * k] = from[0], y[4 * k + 1] = from[1], y[4 * k + 2] = from[2], y[4 * k + 3] = 0;
   }
   // L z = P b, column by column: each solved row is pushed into the rows below it; then D.
   for (uint32_t j = 0; j < n; ++j) {

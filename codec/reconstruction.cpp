@@ -174,15 +174,23 @@ bool ReconstructionSystem::finish_solve(const std::vector<double>& anchor_positi
   if (free_count_ > 0) factor_.solve3(rhs_.data(), scratch_);
 
   positions.resize(size_t(vertex_count_) * 3);
+  bool finite = true;
   for (uint32_t v = 0; v < vertex_count_; ++v) {
     const int32_t row = free_index_[v];
     if (row < 0) continue;
-    for (int k = 0; k < 3; ++k) positions[3 * v + k] = rhs_[3 * size_t(row) + k];
+    for (int k = 0; k < 3; ++k) {
+      const double p = rhs_[3 * size_t(row) + k];
+      finite = finite && std::isfinite(p);
+      positions[3 * v + k] = p;
+    }
   }
   for (size_t a = 0; a < anchors_.size(); ++a)
-    for (int k = 0; k < 3; ++k) positions[3 * anchors_[a] + k] = anchor_positions[3 * a + k];
-  for (double p : positions)
-    if (!std::isfinite(p)) return fail("the reconstruction is not finite");
+    for (int k = 0; k < 3; ++k) {
+      const double p = anchor_positions[3 * a + k];
+      finite = finite && std::isfinite(p);
+      positions[3 * anchors_[a] + k] = p;
+    }
+  if (!finite) return fail("the reconstruction is not finite");
   return true;
 }
 

@@ -6,6 +6,7 @@ add_library(ltmc_codec STATIC
   sparse_cholesky.cpp
   sparse_cholesky_eigen.cpp
   reconstruction.cpp
+  point_matching.cpp
   key_frame_coding.cpp
   encoder.cpp
   decoder.cpp)

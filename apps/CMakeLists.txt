@@ -11,6 +11,21 @@ foreach(tool ltmc-enc ltmc-dec ltmc-eval ltmc-info)
   target_link_libraries(${tool} PRIVATE ltmc_app_common CLI11::CLI11)
 endforeach()
 
+# ltmc-bench: LTMC beside per-frame Draco and the paper's baselines (apps/bench, one idea per file).
+find_package(Spectra CONFIG REQUIRED)
+add_library(ltmc_bench_methods STATIC
+  bench/bench_report.cpp
+  bench/decoder_memory.cpp
+  bench/ltmc_method.cpp
+  bench/draco_method.cpp
+  bench/paper_rate.cpp
+  bench/baseline_spectral.cpp
+  bench/baseline_global.cpp)
+target_include_directories(ltmc_bench_methods PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(ltmc_bench_methods PUBLIC ltmc_app_common PRIVATE draco::draco Spectra::Spectra)
+add_executable(ltmc-bench ltmc_bench.cpp)
+target_link_libraries(ltmc-bench PRIVATE ltmc_bench_methods CLI11::CLI11)
+
 # The example player: C, and only the public C API of the decoder library.
 add_executable(ltmc-play ltmc_play.c)
 target_link_libraries(ltmc-play PRIVATE ltmc)

@@ -18,8 +18,9 @@ add_executable(ltmc_tests
   test_vectors.cpp
   test_bad_input.cpp
   test_c_api.cpp
-  test_point_cache.cpp)
-target_link_libraries(ltmc_tests PRIVATE ltmc_app_common ltmc Catch2::Catch2)
+  test_point_cache.cpp
+  test_bench.cpp)
+target_link_libraries(ltmc_tests PRIVATE ltmc_app_common ltmc_bench_methods ltmc Catch2::Catch2)
 target_compile_definitions(ltmc_tests PRIVATE LTMC_SAMPLE_DIR="${LTMC_SAMPLE_ROOT}/pcow-excerpt"
                                               LTMC_VECTORS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/vectors"
                                               LTMC_SOLVER_IS_CHOLMOD=$<STREQUAL:${LTMC_SOLVER},cholmod>)
@@ -29,6 +30,10 @@ catch_discover_tests(ltmc_tests)
 add_test(NAME cli_contract
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_contract.sh $<TARGET_FILE_DIR:ltmc-enc>
                  ${LTMC_SAMPLE_ROOT}/pcow-excerpt)
+
+# ltmc-bench end to end on a few frames of the sample: its JSON has every method and sane values.
+add_test(NAME bench_json_has_every_method_and_sane_values
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bench_json.sh $<TARGET_FILE:ltmc-bench> ${LTMC_SAMPLE_ROOT}/pcow-excerpt)
 
 # Not in sanitizer builds: an instrumented libltmc.a cannot link into a plain consumer, and
 # ASan's quarantine keeps freed memory, which is what the memory test measures.

@@ -72,6 +72,9 @@ int main(int argc, char** argv) {
   cli.add_option("--anchors", options.extra_anchors, "LTMC: anchors beyond the required ones")
       ->check(CLI::Range(0u, 4096u))
       ->capture_default_str();
+  cli.add_option("--threads", options.threads, "LTMC: GOPs encoded at once (the same bytes for any number)")
+      ->check(CLI::Range(1u, 256u))
+      ->capture_default_str();
   bool no_ltmc = false;
   cli.add_flag("--no-ltmc", no_ltmc, "leave LTMC out (Draco and baselines only)");
   cli.add_option("--draco-qp", draco_qp, "Draco position quantisations, one entry each (none: no Draco)")

@@ -51,6 +51,7 @@ MethodResult run_ltmc(const BenchSequence& sequence, const EncoderOptions& optio
   result.label =
       "LTMC K=" + std::to_string(options.clusters) + (options.labels_per_gop ? " labels/GOP" : " labels/frame");
   const uint32_t frames = sequence.frame_count();
+  // Reads only, so the encoder may call it from several threads at once.
   FrameSource source = [&sequence](uint32_t t, std::vector<double>& positions, std::string&) {
     positions = sequence.frames[t];
     return true;
@@ -102,6 +103,7 @@ MethodResult run_ltmc(const BenchSequence& sequence, const EncoderOptions& optio
       {"gop", options.gop_length},
       {"key_qp", options.key_frame_qp},
       {"labels_per_gop", options.labels_per_gop ? 1 : 0},
+      {"encoder_threads", options.threads},
       {"paper_eq11_bpvf", eq11.total()},
       {"paper_eq11_matrices_bpvf", eq11.matrices_bpvf},
       {"paper_eq11_labels_bpvf", eq11.labels_bpvf},

@@ -28,6 +28,7 @@ qps=${QPS:-6,7,8,10,12,14}
 baselines=${BASELINES:-spectral,global}
 runs=${RUNS:-5}
 threads=${THREADS:-1}
+extra=${EXTRA:-}
 unpack=${LTMC_UNPACK:-$repo/../shared/data/unpack}
 bench=$build/apps/ltmc-bench
 for tool in jq gnuplot awk; do
@@ -43,9 +44,9 @@ if [ "${REPORT_ONLY:-0}" != 1 ]; then
   for name in $sequences; do
     data=$("$unpack" "$name")
     echo "== $name ($(date +%T))" >&2
-    # shellcheck disable=SC2086  # EXTRA is a list of arguments
+    # shellcheck disable=SC2086  # extra is a list of arguments
     "$bench" "$data/$name" --clusters "${clusters// /,}" --labels "${labels// /,}" --draco-qp "$qps" --runs "$runs" \
-      --threads "$threads" "${baseline_args[@]}" --json "$out/$name.json.partial" $EXTRA > "$out/$name.txt.partial"
+      --threads "$threads" "${baseline_args[@]}" --json "$out/$name.json.partial" $extra > "$out/$name.txt.partial"
     mv "$out/$name.json.partial" "$out/$name.json"
     mv "$out/$name.txt.partial" "$out/$name.txt"
     cat "$out/$name.txt"

@@ -13,7 +13,7 @@
 #   LABELS     LTMC label modes, gop and/or frame (the paper's) [gop frame]
 #   QPS        Draco quantisations [6,7,8,10,12,14]
 #   BASELINES  spectral,global, or none [spectral,global]
-#   RUNS       timed decode runs; encoding runs once [5]
+#   RUNS       timed runs of encoding and decoding [unset: ltmc-bench's default, encode once, decode 5 times]
 #   THREADS    LTMC encoder threads [1]
 #   EXTRA      more ltmc-bench arguments, e.g. "--frames 20" for a quick look []
 #   REPORT_ONLY=1  only rebuild results.md and the plots from the JSON files already in OUT_DIR
@@ -26,7 +26,8 @@ clusters=${CLUSTERS:-16 32 64 128 256}
 labels=${LABELS:-gop frame}
 qps=${QPS:-6,7,8,10,12,14}
 baselines=${BASELINES:-spectral,global}
-runs=${RUNS:-5}
+runs_args=()
+[ -n "${RUNS:-}" ] && runs_args=(--runs "$RUNS")
 threads=${THREADS:-1}
 extra=${EXTRA:-}
 unpack=${LTMC_UNPACK:-$repo/../shared/data/unpack}
@@ -45,7 +46,7 @@ if [ "${REPORT_ONLY:-0}" != 1 ]; then
     data=$("$unpack" "$name")
     echo "== $name ($(date +%T))" >&2
     # shellcheck disable=SC2086  # extra is a list of arguments
-    "$bench" "$data/$name" --clusters "${clusters// /,}" --labels "${labels// /,}" --draco-qp "$qps" --runs "$runs" \
+    "$bench" "$data/$name" --clusters "${clusters// /,}" --labels "${labels// /,}" --draco-qp "$qps" "${runs_args[@]}" \
       --threads "$threads" "${baseline_args[@]}" --json "$out/$name.json.partial" $extra > "$out/$name.txt.partial"
     mv "$out/$name.json.partial" "$out/$name.json"
     mv "$out/$name.txt.partial" "$out/$name.txt"
@@ -62,7 +63,7 @@ md=$out/results.md
   echo
   echo "Measured $(date -u '+%Y-%m-%d %H:%M UTC') on $(hostname): $(nproc) cores, ${cpu:-unknown CPU}, $(uname -sr);"
   echo "commit $commit; \`tests/bench/run.sh\` with clusters \"$clusters\", labels \"$labels\", Draco qp $qps,"
-  echo "baselines $baselines, $runs decode runs (medians), $threads encoder thread(s)${EXTRA:+, extra arguments \`$EXTRA\`}."
+  echo "baselines $baselines, ${RUNS:-5} decode and ${RUNS:-1} encode run(s) (medians), $threads encoder thread(s)${EXTRA:+, extra arguments \`$EXTRA\`}."
   echo
   echo "bpvf counts whole files (Draco: every frame's bytes). KG %, Eq. 12 (mean, in mean edge lengths), the"
   echo "area-weighted normal error and the largest vertex error (mean edge lengths) follow ../shared/NOTES.md §2."

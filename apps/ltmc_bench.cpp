@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <sstream>
@@ -36,6 +37,15 @@ std::vector<int> parse_qp_list(const std::string& text) {
     values.push_back(qp);
   }
   return values;
+}
+
+// The list in its order, each value once: every method has one entry (and one JSON key).
+template <typename T>
+std::vector<T> without_repeats(const std::vector<T>& values) {
+  std::vector<T> once;
+  for (const T& v : values)
+    if (std::find(once.begin(), once.end(), v) == once.end()) once.push_back(v);
+  return once;
 }
 
 }  // namespace
@@ -95,7 +105,10 @@ int main(int argc, char** argv) {
   CLI11_PARSE(cli, argc, argv);
 
   try {
-    const std::vector<int> qps = parse_qp_list(draco_qp);
+    const std::vector<int> qps = without_repeats(parse_qp_list(draco_qp));
+    cluster_counts = without_repeats(cluster_counts);
+    label_modes = without_repeats(label_modes);
+    baselines = without_repeats(baselines);
     if (!json.empty()) {
       std::filesystem::path parent = std::filesystem::absolute(json).parent_path();
       if (!std::filesystem::is_directory(parent)) throw std::runtime_error(json + ": no such folder");

@@ -115,13 +115,14 @@ TEST_CASE("Draco's vertex order is undone before the error is measured", "[bench
 
 TEST_CASE("decoder memory probe reports the peak of a child that only decodes", "[bench]") {
   bench::DecoderMemoryProbe probe({touch_64_mib, refuse});
-  // The parent grows after the probe started: that must not show in the child's figure.
+  const long floor_before = probe.peak_kib(-1, {});
+  // The parent grows by 96 MiB after the probe started: that must not show in the children's figures.
   std::vector<uint8_t> ballast(size_t(96) << 20, 7);
   const long floor = probe.peak_kib(-1, {});
   const long peak = probe.peak_kib(0, std::vector<uint8_t>(1000, 1));
+  CHECK(floor < floor_before + 8 * 1024);
   CHECK(peak >= 64 * 1024);
   CHECK(peak - floor >= 60 * 1024);
-  CHECK(floor < 64 * 1024);
   CHECK_THROWS(probe.peak_kib(1, {}));
   CHECK(probe.peak_kib(-1, {}) > 0);  // still serving after a failed decode
   CHECK(ballast[12345] == 7);

@@ -18,6 +18,10 @@
 #   EXTRA      more ltmc-bench arguments, e.g. "--frames 20" for a quick look []
 #   REPORT_ONLY=1  only rebuild results.md and the plots from the JSON files already in OUT_DIR
 set -euo pipefail
+
+# All in one function, so bash has read the whole script before running any of it: editing the
+# file during a long run cannot change what the run does.
+main() {
 repo=$(cd "$(dirname "$0")/../.." && pwd)
 out=${1:-$repo/build/bench}
 build=${BUILD:-$repo/build}
@@ -49,6 +53,7 @@ if [ "${REPORT_ONLY:-0}" != 1 ]; then
     "$bench" "$data/$name" --clusters "${clusters// /,}" --labels "${labels// /,}" --draco-qp "$qps" "${runs_args[@]}" \
       --threads "$threads" "${baseline_args[@]}" --json "$out/$name.json.partial" $extra > "$out/$name.txt.partial"
     mv "$out/$name.json.partial" "$out/$name.json"
+    echo "$(date -u '+%Y-%m-%d %H:%M UTC'), commit $(git -C "$repo" rev-parse --short HEAD 2>/dev/null || echo unknown)" > "$out/$name.when"
     mv "$out/$name.txt.partial" "$out/$name.txt"
     cat "$out/$name.txt"
   done
@@ -61,8 +66,8 @@ md=$out/results.md
 {
   echo "# LTMC side by side"
   echo
-  echo "Measured $(date -u '+%Y-%m-%d %H:%M UTC') on $(hostname): $(nproc) cores, ${cpu:-unknown CPU}, $(uname -sr);"
-  echo "commit $commit; \`tests/bench/run.sh\` with clusters \"$clusters\", labels \"$labels\", Draco qp $qps,"
+  echo "Written $(date -u '+%Y-%m-%d %H:%M UTC') on $(hostname): $(nproc) cores, ${cpu:-unknown CPU}, $(uname -sr);"
+  echo "commit $commit (each sequence below says when it was measured); \`tests/bench/run.sh\` with clusters \"$clusters\", labels \"$labels\", Draco qp $qps,"
   echo "baselines $baselines, ${RUNS:-5} decode and ${RUNS:-1} encode run(s) (medians), $threads encoder thread(s)${EXTRA:+, extra arguments \`$EXTRA\`}."
   echo
   echo "bpvf counts whole files (Draco: every frame's bytes). KG %, Eq. 12 (mean, in mean edge lengths), the"
@@ -78,6 +83,7 @@ for json in "$out"/*.json; do
     echo
     jq -r '.sequence | "## \(.input | split("/") | last) (\(.frames) frames × \(.vertices) vertices, \(.faces) faces)"' "$json"
     echo
+    [ -s "$out/$name.when" ] && echo "Measured $(cat "$out/$name.when")." && echo
     echo "| method | bpvf | KG % | Eq. 12 mean | normal ° | max vertex error | encode f/s | decode f/s | decoder MiB |"
     echo "|---|---|---|---|---|---|---|---|---|"
     jq -r '.methods[] | [.label, .bpvf, (if .rate == "file" then "" else "*" end), .kg_percent, .eq12_mean,
@@ -131,11 +137,13 @@ done
 
 # The paper's Fig. 8: Eq. 12 (its Err_predict) against the number of clusters, every sequence.
 fig8=()
+colour=0
 for json in "$out"/*.json; do
   [ -e "$json" ] || continue
   name=$(basename "$json" .json)
-  [ -s "$out/$name.ltmc-frame.dat" ] && fig8+=("'$name.ltmc-frame.dat' using 1:5 with linespoints lw 2 title '$name, labels per frame'")
-  [ -s "$out/$name.ltmc-gop.dat" ] && fig8+=("'$name.ltmc-gop.dat' using 1:5 with linespoints dt 2 title '$name, labels per GOP'")
+  colour=$((colour + 1))  # one colour per sequence: solid per-frame labels, dashed GOP labels
+  [ -s "$out/$name.ltmc-frame.dat" ] && fig8+=("'$name.ltmc-frame.dat' using 1:5 with linespoints lw 2 lc $colour pt 7 title '$name, labels per frame (paper)'")
+  [ -s "$out/$name.ltmc-gop.dat" ] && fig8+=("'$name.ltmc-gop.dat' using 1:5 with linespoints dt 2 lc $colour pt 6 title '$name, labels per GOP'")
 done
 if [ ${#fig8[@]} -gt 0 ]; then
   joined=$(IFS=,; echo "${fig8[*]}")
@@ -160,3 +168,6 @@ GNUPLOT
   } >> "$md"
 fi
 echo "wrote $md" >&2
+}
+
+main "$@"

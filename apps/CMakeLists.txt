@@ -31,7 +31,7 @@ add_executable(ltmc-play ltmc_play.c)
 target_link_libraries(ltmc-play PRIVATE ltmc)
 
 include(GNUInstallDirs)
-install(TARGETS ltmc-enc ltmc-dec ltmc-eval ltmc-info ltmc-cat ltmc-play RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS ltmc-enc ltmc-dec ltmc-eval ltmc-info ltmc-cat ltmc-bench ltmc-play RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 if(LTMC_SANITIZE)
   # The sanitizer runtimes that libltmc needs are C++ ones; the C driver would leave them out.
   set_target_properties(ltmc-play PROPERTIES LINKER_LANGUAGE CXX)

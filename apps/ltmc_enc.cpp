@@ -67,9 +67,12 @@ int main(int argc, char** argv) {
       cli.add_option("--frames", frame_range,
                      "A:B: only frames A..B (inclusive, from 0), as a file of its own that ltmc-cat can join to the "
                      "pieces before and after it (same options, anchor step of the whole input's frame 0)");
+  std::string mode;
+  cli.add_option("--mode", mode, "paper: the paper's setting, a new clustering every frame (as --labels frame)")
+      ->check(CLI::IsMember({"paper"}));
   cli.add_flag("-y,--overwrite", overwrite, "replace OUT if it exists");
   CLI11_PARSE(cli, argc, argv);
-  options.labels_per_gop = labels == "gop";
+  options.labels_per_gop = labels == "gop" && mode != "paper";
   options.threads = threads ? threads : std::max(1u, std::thread::hardware_concurrency());
 
   try {

@@ -209,9 +209,10 @@ bool encode_gop(const SequenceContext& sequence, uint32_t key, const std::vector
         double scaled = std::ldexp(matrix(i / 3, i % 3), matrix_bits);
         if (!std::isfinite(scaled) || !quantised_in_range(scaled) || std::fabs(scaled) > 1e9)
           return error = "frame " + std::to_string(t) + ": a cluster matrix is out of range", false;
-        // The residual against the prediction, rounded with a dead zone: a value within
-        // (0.5 + dead zone) steps of the prediction is sent as "as predicted", the commonest and
-        // cheapest symbol. The prediction runs on the coded values, so the error stays bounded.
+        // The residual against the prediction, rounded towards zero by the dead zone: a value
+        // within (0.5 + dead zone) steps of the prediction is sent as "as predicted", the
+        // commonest and cheapest symbol, and no coded value is off by more than that. The
+        // prediction runs on the coded values, so the error does not build up.
         const int64_t predicted = matrix_track.predict(9 * c + i);
         const double offset = scaled - double(predicted);
         const double magnitude = std::floor(std::fabs(offset) + 0.5 - options.matrix_dead_zone);

@@ -13,7 +13,8 @@ struct EncoderOptions {
   int key_frame_qp = 14;         // Draco position quantisation bits for key frames
   uint32_t extra_anchors = 64;   // anchors spread by farthest-point sampling beyond the required ones
   int matrix_step_log2 = 5;      // cluster matrices are quantised to steps of 2^-5
-  // Matrix residuals within 0.5 + dead zone steps of the prediction are sent as zero (0: rounding).
+  // Matrix residuals are rounded towards zero by this many steps: those within 0.5 + dead zone
+  // steps of the prediction are sent as zero (0: plain rounding).
   double matrix_dead_zone = 0.4;
   int anchor_step_log2 = 10;     // anchors to steps of (first frame's bounding-box diagonal) · 2^-10
   // > 0: the anchor step itself, instead of one derived from the first frame encoded. Pieces of one

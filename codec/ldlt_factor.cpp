@@ -42,9 +42,4 @@ void LdltFactor::solve3(double* b, std::vector<double>& scratch) const {
   }
 }
 
-size_t LdltFactor::bytes() const {
-  return permutation.size() * 4 + column_start.size() * 4 + row_index.size() * 4 + value.size() * 8 +
-         diagonal.size() * 8;
-}
-
 }  // namespace ltmc

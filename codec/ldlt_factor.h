@@ -20,7 +20,6 @@ struct LdltFactor {
 
   // Solves A X = B in place. b holds 3·n values, row after row. scratch is resized as needed.
   void solve3(double* b, std::vector<double>& scratch) const;
-  size_t bytes() const;
 };
 
 }  // namespace ltmc

@@ -36,7 +36,6 @@ class ReconstructionSystem {
                       std::vector<double>& positions);
 
   const std::string& error() const { return error_; }
-  size_t factor_bytes() const { return factor_.bytes(); }
 
  private:
   // Each free row's right-hand side is Σ over its faces of S_label · aᵀ, with a the face's

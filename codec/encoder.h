@@ -8,9 +8,9 @@
 namespace ltmc {
 
 struct EncoderOptions {
-  // A key frame every gop_length frames, the first frame being one. 90 rather than 60: on the four
-  // test sequences it saves 8–15 % of the bits for at most 4 % more KG error (crane: less), which
-  // puts LTMC further below Draco's curve at equal error.
+  // A key frame every gop_length frames, the first frame being one. 90 rather than 60: on the test
+  // sequences longer than 60 frames it saves 8–15 % of the bits for at most 4 % more KG error
+  // (crane: less), which puts LTMC further below Draco's curve at equal error.
   uint32_t gop_length = 90;
   uint32_t clusters = 256;       // k-means clusters per intermediate frame
   int key_frame_qp = 14;         // Draco position quantisation bits for key frames

@@ -4,15 +4,7 @@
 set -u
 tools=$1
 sample=$2
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
-failures=0
-check() {  # check DESCRIPTION COMMAND...: the command must succeed
-  local what=$1
-  shift
-  if "$@"; then echo "ok   $what"; else echo "FAIL $what"; failures=$((failures + 1)); fi
-}
-one_line() { [ "$(wc -l < "$1")" -eq 1 ]; }
+source "$(dirname "$0")/contract_checks.sh"
 
 mkdir "$work/frames"
 for i in $(seq 1 10); do cp "$sample/$i.obj" "$work/frames/"; done
@@ -98,8 +90,4 @@ check "an over-tight memory limit refuses the file" bash -c "! '$tools/ltmc-dec'
 printf 'not an ltmc file' > "$work/junk.ltmc"
 check "a file that is not .ltmc is rejected" bash -c "! '$tools/ltmc-dec' --stream '$work/junk.ltmc' >/dev/null 2>'$work/err' && grep -q magic '$work/err'"
 
-if [ $failures -ne 0 ]; then
-  echo "$failures check(s) failed"
-  exit 1
-fi
-echo "all command-line checks passed"
+finish "command-line"

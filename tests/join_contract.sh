@@ -5,15 +5,7 @@
 set -u
 tools=$1
 sample=$2
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
-failures=0
-check() {  # check DESCRIPTION COMMAND...: the command must succeed
-  local what=$1
-  shift
-  if "$@"; then echo "ok   $what"; else echo "FAIL $what"; failures=$((failures + 1)); fi
-}
-one_line() { [ "$(wc -l < "$1")" -eq 1 ]; }
+source "$(dirname "$0")/contract_checks.sh"
 fast=(--gop 8 --clusters 8)
 
 # The bundled sample's 40 frames as two pieces, 0-24 and 25-39 (frame t is the file t+1.obj).
@@ -78,8 +70,4 @@ check "  ... and --json stays one JSON object" \
 check "--heatmap-frame past the end is refused in one line" \
   bash -c "! '$tools/ltmc-eval' '$work/ten' '$work/w1.ltmc' --heatmap '$work/h9.ply' --heatmap-frame 10 2>'$work/err' >/dev/null && [ \$(wc -l < '$work/err') -eq 1 ] && [ ! -e '$work/h9.ply' ]"
 
-if [ $failures -ne 0 ]; then
-  echo "$failures check(s) failed"
-  exit 1
-fi
-echo "all join checks passed"
+finish join

@@ -3,18 +3,14 @@
 #include <algorithm>
 #include <limits>
 
+#include "codec/splitmix64.h"
+
 namespace ltmc {
 namespace {
 
-// splitmix64: tiny, and its output is the same on every platform (std:: distributions are not).
 struct Random {
   uint64_t state;
-  uint64_t next() {
-    uint64_t z = (state += 0x9E3779B97F4A7C15ull);
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-    return z ^ (z >> 31);
-  }
+  uint64_t next() { return splitmix64_next(state); }
   double uniform() { return double(next() >> 11) * (1.0 / 9007199254740992.0); }  // [0, 1)
 };
 

@@ -21,6 +21,7 @@
 #include "codec/decoder.h"
 #include "format/decode_error.h"
 #include "format/sequence_header.h"
+#include "codec/splitmix64.h"
 #include "fuzz/chunk_crc_repair.h"
 
 namespace {
@@ -35,10 +36,7 @@ void check(bool condition) {
 struct SplitMix {
   uint64_t state;
   uint64_t next() {
-    uint64_t z = (state += 0x9E3779B97F4A7C15ull);
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-    return z ^ (z >> 31);
+    return splitmix64_next(state);
   }
   size_t piece() { return 1 + size_t(next() % 4096); }
 };

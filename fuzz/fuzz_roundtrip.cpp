@@ -21,6 +21,7 @@
 #include "bitstream/byte_source.h"
 #include "codec/decoder.h"
 #include "codec/encoder.h"
+#include "codec/splitmix64.h"
 #include "format/chunk_reader.h"
 #include "format/container.h"
 #include "format/key_frame_chunk.h"
@@ -44,10 +45,7 @@ class Bytes {
   }
   uint8_t u8() {
     if (pos_ < size_) return data_[pos_++];
-    uint64_t z = (state_ += 0x9E3779B97F4A7C15ull);
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-    return uint8_t(z ^ (z >> 31));
+    return uint8_t(splitmix64_next(state_));
   }
   uint32_t below(uint32_t n) { return u8() % n; }  // n <= 256
   // A coordinate in [-10, 10] with 16-bit resolution.

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "codec/encoder.h"
+#include "codec/splitmix64.h"
 
 namespace {
 
@@ -113,13 +114,6 @@ struct Seed {
   uint64_t piece_seed;  // the decoder target's first 8 bytes; the top bit picks its push order
 };
 
-uint64_t splitmix(uint64_t& state) {
-  uint64_t z = (state += 0x9E3779B97F4A7C15ull);
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-  return z ^ (z >> 31);
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -179,7 +173,7 @@ int main(int argc, char** argv) {
   uint64_t state = 0x4C544D43;
   for (size_t size : {64, 128, 256, 384, 512}) {
     std::vector<uint8_t> bytes(size);
-    for (uint8_t& b : bytes) b = uint8_t(splitmix(state));
+    for (uint8_t& b : bytes) b = uint8_t(splitmix64_next(state));
     ok &= write_file(root / "roundtrip" / ("random_" + std::to_string(size) + ".bin"), bytes);
   }
   return ok ? 0 : 1;

@@ -4,6 +4,7 @@
 
 #include "bitstream/byte_source.h"
 #include "codec/decoder.h"
+#include "decoded_error.h"
 #include "decoder_memory.h"
 #include "paper_rate.h"
 #include "run_timer.h"
@@ -11,9 +12,8 @@
 namespace ltmc::bench {
 namespace {
 
-// Decodes every frame, handing each to `use` (may be empty); throws with the decoder's message.
-template <typename UseFrame>
-void decode_all(const std::vector<uint8_t>& file, uint32_t expected_frames, UseFrame use) {
+// Decodes every frame, as a player would (timed); throws with the decoder's message.
+void decode_all(const std::vector<uint8_t>& file, uint32_t expected_frames) {
   MemorySource source(file.data(), file.size());
   SequenceDecoder decoder(source);
   if (!decoder.open()) throw std::runtime_error("LTMC decoder: " + decoder.error());
@@ -21,7 +21,6 @@ void decode_all(const std::vector<uint8_t>& file, uint32_t expected_frames, UseF
   for (uint32_t t = 0; t < expected_frames; ++t) {
     if (decoder.next_frame(xyz) != SequenceDecoder::Status::kFrame)
       throw std::runtime_error("LTMC decoder: frame " + std::to_string(t) + ": " + decoder.error());
-    use(t, xyz);
   }
   if (decoder.next_frame(xyz) != SequenceDecoder::Status::kEnd)
     throw std::runtime_error("LTMC decoder: the stream does not end after its frames");
@@ -73,18 +72,13 @@ MethodResult run_ltmc(const BenchSequence& sequence, const EncoderOptions& optio
   result.bpvf = 8.0 * double(file.size()) / sequence.vertex_frames();
   result.encode_fps = frames / median(encode_seconds);
 
-  app::ErrorAccumulator errors(sequence.faces);
-  std::vector<double> decoded;
-  decode_all(file, frames, [&](uint32_t t, const std::vector<float>& xyz) {
-    decoded.assign(xyz.begin(), xyz.end());
-    errors.add_frame(sequence.frames[t], decoded);
-  });
-  result.errors = errors.summary();
+  result.errors =
+      app::measure_decoded_file(file, "LTMC decoder", source, sequence.faces, sequence.vertex_count, frames);
 
   std::vector<double> decode_seconds;
   for (int run = 0; run < decode_runs; ++run) {
     Stopwatch watch;
-    decode_all(file, frames, [](uint32_t, const std::vector<float>&) {});
+    decode_all(file, frames);
     decode_seconds.push_back(watch.seconds());
   }
   result.decode_fps = frames / median(decode_seconds);

@@ -310,7 +310,6 @@ bool encode_sequence(const EncoderOptions& options, const std::vector<uint32_t>&
   header.matrix_step_log2 = uint8_t(options.matrix_step_log2);
   header.anchor_step =
       options.anchor_step > 0 ? options.anchor_step : default_anchor_step(first_frame, options.anchor_step_log2);
-  first_frame = {};
 
   // GOPs are handed out in order to the threads; each one's result waits in its slot. A failure
   // stops further GOPs from starting, and every GOP before it still finishes, so the error
@@ -330,7 +329,9 @@ bool encode_sequence(const EncoderOptions& options, const std::vector<uint32_t>&
       const uint32_t end = uint32_t(std::min<uint64_t>(uint64_t(key) + options.gop_length, frame_count));
       std::vector<std::vector<double>> frames(end - key);
       bool ok = true;
-      for (uint32_t t = key; t < end && ok; ++t) ok = read_frame(t, frames[t - key], gops[g].error);
+      // Frame 0 was read (and checked) for the header already; only the thread of GOP 0 takes it.
+      if (key == 0) frames[0] = std::move(first_frame);
+      for (uint32_t t = key == 0 ? 1 : key; t < end && ok; ++t) ok = read_frame(t, frames[t - key], gops[g].error);
       ok = ok && encode_gop(context, key, frames, gops[g]);
       gop_ok[g] = ok;
       if (!ok) {

@@ -12,6 +12,42 @@ namespace {
 // Labels are one byte when every cluster index fits in one, two bytes otherwise.
 size_t label_width(uint32_t cluster_count) { return cluster_count <= 256 ? 1 : 2; }
 
+// A block field: a varint byte count, then a zstd block of that many bytes.
+void write_block(ByteWriter& w, const std::vector<uint8_t>& content) {
+  std::vector<uint8_t> block = zstd_compress_block(content, 19);
+  w.varint(block.size());
+  w.bytes(block);
+}
+
+std::vector<uint8_t> svarint_bytes(const std::vector<int32_t>& values) {
+  ByteWriter w;
+  for (int32_t v : values) w.svarint(v);
+  return w.take();
+}
+
+// Reads a block field whose content holds at most `bound` bytes. Errors name the block
+// ("matrix block past the chunk") or its content ("matrices: " and zstd's message).
+bool read_block(ByteReader& r, const char* block, const char* content_name, size_t bound, std::vector<uint8_t>& content,
+                std::string& error) {
+  uint64_t size = r.varint();
+  if (!r.ok() || size > r.remaining()) return error = std::string("intermediate frame: ") + block + " block past the chunk", false;
+  const uint8_t* bytes = r.bytes(size);
+  if (!zstd_decompress_block(bytes, size, bound, content, error))
+    return error = std::string("intermediate frame: ") + content_name + ": " + error, false;
+  return true;
+}
+
+// values.size() svarints, each within the signed 32-bit range ("matrix entry out of range").
+bool read_residuals(ByteReader& r, const char* what, std::vector<int32_t>& values, std::string& error) {
+  for (auto& v : values) {
+    int64_t value = r.svarint();
+    if (value < std::numeric_limits<int32_t>::min() || value > std::numeric_limits<int32_t>::max())
+      return error = std::string("intermediate frame: ") + what + " out of range", false;
+    v = int32_t(value);
+  }
+  return true;
+}
+
 }  // namespace
 
 std::vector<uint8_t> serialize(const IntermediateFrameChunk& c, uint32_t face_count, IntermediateFrameLayout* layout) {
@@ -29,25 +65,15 @@ std::vector<uint8_t> serialize(const IntermediateFrameChunk& c, uint32_t face_co
       raw.push_back(uint8_t(label));
       if (width == 2) raw.push_back(uint8_t(label >> 8));
     }
-    std::vector<uint8_t> block = zstd_compress_block(raw, 19);
-    w.varint(block.size());
-    w.bytes(block);
+    write_block(w, raw);
   }
   size_t labels_end = w.size();
-  ByteWriter matrices;
-  for (int32_t v : c.matrix_residuals) matrices.svarint(v);
-  std::vector<uint8_t> block = zstd_compress_block(matrices.data(), 19);
-  w.varint(block.size());
-  w.bytes(block);
+  write_block(w, svarint_bytes(c.matrix_residuals));
   size_t matrices_end = w.size();
   if (c.anchors_compressed) {
-    ByteWriter anchors;
-    for (int32_t v : c.anchor_residuals) anchors.svarint(v);
-    std::vector<uint8_t> anchor_block = zstd_compress_block(anchors.data(), 19);
-    w.varint(anchor_block.size());
-    w.bytes(anchor_block);
+    write_block(w, svarint_bytes(c.anchor_residuals));
   } else {
-    for (int32_t v : c.anchor_residuals) w.svarint(v);
+    w.bytes(svarint_bytes(c.anchor_residuals));
   }
   if (layout) {
     layout->header_bytes = header_end;
@@ -75,14 +101,10 @@ bool parse(const std::vector<uint8_t>& payload, const SequenceHeader& h, uint32_
   c.changed_faces.clear();
   c.new_labels.clear();
   if (c.has_label_changes) {
-    uint64_t block_size = r.varint();
-    if (!r.ok() || block_size > r.remaining()) return error = "intermediate frame: label block past the chunk", false;
-    const uint8_t* block = r.bytes(block_size);
     size_t width = label_width(c.cluster_count);
     size_t mask_bytes = (size_t(h.face_count) + 7) / 8;
     std::vector<uint8_t> raw;
-    if (!zstd_decompress_block(block, block_size, mask_bytes + size_t(h.face_count) * width, raw, error))
-      return error = "intermediate frame: labels: " + error, false;
+    if (!read_block(r, "label", "labels", mask_bytes + size_t(h.face_count) * width, raw, error)) return false;
     if (raw.size() < mask_bytes) return error = "intermediate frame: label block too short", false;
     for (uint32_t f = 0; f < h.face_count; ++f)
       if (raw[f >> 3] >> (f & 7) & 1) c.changed_faces.push_back(f);
@@ -98,45 +120,22 @@ bool parse(const std::vector<uint8_t>& payload, const SequenceHeader& h, uint32_
       if (label >= c.cluster_count) return error = "intermediate frame: label past the cluster count", false;
     }
   }
-  uint64_t block_size = r.varint();
-  if (!r.ok() || block_size > r.remaining()) return error = "intermediate frame: matrix block past the chunk", false;
-  const uint8_t* block = r.bytes(block_size);
   std::vector<uint8_t> raw;
-  if (!zstd_decompress_block(block, block_size, size_t(c.cluster_count) * 9 * 10, raw, error))
-    return error = "intermediate frame: matrices: " + error, false;
+  if (!read_block(r, "matrix", "matrices", size_t(c.cluster_count) * 9 * 10, raw, error)) return false;
   ByteReader m(raw.data(), raw.size());
   c.matrix_residuals.resize(size_t(c.cluster_count) * 9);
-  for (auto& v : c.matrix_residuals) {
-    int64_t value = m.svarint();
-    if (value < std::numeric_limits<int32_t>::min() || value > std::numeric_limits<int32_t>::max())
-      return error = "intermediate frame: matrix entry out of range", false;
-    v = int32_t(value);
-  }
+  if (!read_residuals(m, "matrix entry", c.matrix_residuals, error)) return false;
   if (!m.ok() || !m.at_end()) return error = "intermediate frame: matrix block has the wrong length", false;
   c.anchor_residuals.resize(size_t(anchor_count) * 3);
-  std::vector<uint8_t> anchor_raw;
-  ByteReader plain(nullptr, 0);
-  ByteReader* anchors = &r;
   if (c.anchors_compressed) {
-    uint64_t anchor_block_size = r.varint();
-    if (!r.ok() || anchor_block_size > r.remaining())
-      return error = "intermediate frame: anchor block past the chunk", false;
-    const uint8_t* anchor_block = r.bytes(anchor_block_size);
-    if (!zstd_decompress_block(anchor_block, anchor_block_size, size_t(anchor_count) * 3 * 10, anchor_raw, error))
-      return error = "intermediate frame: anchors: " + error, false;
-    plain = ByteReader(anchor_raw.data(), anchor_raw.size());
-    anchors = &plain;
-  } else if (size_t(anchor_count) * 3 > r.remaining()) {
-    return error = "intermediate frame: anchors cut short", false;
+    if (!read_block(r, "anchor", "anchors", size_t(anchor_count) * 3 * 10, raw, error)) return false;
+    ByteReader a(raw.data(), raw.size());
+    if (!read_residuals(a, "anchor residual", c.anchor_residuals, error)) return false;
+    if (!a.ok() || !a.at_end()) return error = "intermediate frame: anchor block has the wrong length", false;
+  } else {
+    if (size_t(anchor_count) * 3 > r.remaining()) return error = "intermediate frame: anchors cut short", false;
+    if (!read_residuals(r, "anchor residual", c.anchor_residuals, error)) return false;
   }
-  for (auto& v : c.anchor_residuals) {
-    int64_t value = anchors->svarint();
-    if (value < std::numeric_limits<int32_t>::min() || value > std::numeric_limits<int32_t>::max())
-      return error = "intermediate frame: anchor residual out of range", false;
-    v = int32_t(value);
-  }
-  if (c.anchors_compressed && (!plain.ok() || !plain.at_end()))
-    return error = "intermediate frame: anchor block has the wrong length", false;
   if (!r.ok()) return error = "intermediate frame chunk is cut short", false;
   if (!r.at_end()) return error = "intermediate frame chunk has bytes after its last field", false;
   return true;

@@ -31,7 +31,8 @@ std::string number(double v) {
 std::string parts_json(const PartSizes& p) {
   return "{\"key_frames\": " + std::to_string(p.key_frames) + ", \"connectivity\": " + std::to_string(p.connectivity) +
          ", \"labels\": " + std::to_string(p.labels) + ", \"matrices\": " + std::to_string(p.matrices) +
-         ", \"anchors\": " + std::to_string(p.anchors) + ", \"container\": " + std::to_string(p.container) +
+         ", \"anchors\": " + std::to_string(p.anchors) + ", \"modes\": " + std::to_string(p.modes) +
+         ", \"container\": " + std::to_string(p.container) +
          ", \"total\": " + std::to_string(p.total()) + "}";
 }
 

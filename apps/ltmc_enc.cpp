@@ -47,6 +47,14 @@ int main(int argc, char** argv) {
   cli.add_option("--matrix-bits", options.matrix_step_log2, "cluster matrices are quantised to steps of 2^-B")
       ->check(CLI::Range(0, 24))
       ->capture_default_str();
+  cli.add_option("--modes", options.residual_modes,
+                 "residual modes per GOP: a low-rank correction of what the clusters miss (0: none)")
+      ->check(CLI::Range(0u, 32u))
+      ->capture_default_str();
+  cli.add_option("--mode-bits", options.mode_coefficient_step_log2,
+                 "mode coefficients are quantised to steps of (first frame's bounding-box diagonal) * 2^-B")
+      ->check(CLI::Range(1, 30))
+      ->capture_default_str();
   auto* fps_option = cli.add_option("--fps", options.frames_per_second, "frame rate recorded in the file (an MDD's own by default)")
       ->check(CLI::Range(0.001, 1e6))
       ->capture_default_str();
@@ -147,6 +155,7 @@ int main(int argc, char** argv) {
     line("labels", sizes.labels);
     line("matrices", sizes.matrices);
     line("anchors", sizes.anchors);
+    line("modes", sizes.modes);
     line("container", sizes.container);
     line("total", sizes.total());
     return 0;

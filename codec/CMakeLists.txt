@@ -8,6 +8,7 @@ add_library(ltmc_codec STATIC
   sparse_cholesky.cpp
   sparse_cholesky_eigen.cpp
   reconstruction.cpp
+  residual_modes.cpp
   point_matching.cpp
   key_frame_coding.cpp
   encoder.cpp

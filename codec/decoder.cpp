@@ -8,6 +8,7 @@
 #include "codec/key_frame_coding.h"
 #include "codec/local_frame.h"
 #include "codec/reconstruction.h"
+#include "codec/residual_modes.h"
 #include "format/chunk_assembler.h"
 #include "format/chunk_reader.h"
 #include "format/connectivity_chunk.h"
@@ -48,6 +49,13 @@ struct SequenceDecoder::State {
   std::vector<uint32_t> labels;
   ConstantVelocityTrack matrix_track;  // quantised cluster matrices, 9 per cluster
   ConstantVelocityTrack anchor_track;
+  // The GOP's residual modes (format 1.2); mode_count 0 when its KEYF has none.
+  uint32_t mode_count = 0;
+  uint32_t mode_frames_left = 0;           // intermediate frames the modes still have to cover
+  std::vector<int64_t> mode_coefficients;  // vertex by vertex, mode_count each
+  std::vector<double> scaled_mode_values;  // frame by frame, 3 per mode: value · coefficient step
+  size_t mode_frame = 0;                   // the next frame's row in scaled_mode_values
+  LowerNeighbours lower_neighbours;        // from the connectivity, built at the first KEYF with modes
   std::vector<double> positions;  // the frame being decoded, kept to reuse its memory
 
   format::DecodeErrorKind error_kind = format::DecodeErrorKind::kNone;
@@ -144,6 +152,8 @@ SequenceDecoder::Status SequenceDecoder::State::handle_chunk(const format::Chunk
     return Status::kFrame;
   }
   if (chunk.type == format::kFinalChunk) {
+    if (mode_frames_left > 0)
+      return fail(where(chunk) + "the GOP ends before the frames its residual modes cover"), Status::kError;
     uint32_t count = 0;
     if (!format::parse_final(chunk.payload, count) || count != header.frame_count || next_index != header.frame_count)
       return fail(where(chunk) + "the final chunk's frame count does not match the frames in the file"), Status::kError;
@@ -206,6 +216,7 @@ bool SequenceDecoder::seek(uint32_t frame) {
     return s.fail("the input cannot seek", format::DecodeErrorKind::kIo);
   s.next_index = s.key_frame_index[k].frame;
   s.have_key_frame = false;
+  s.mode_frames_left = 0;  // the GOP left behind need not be complete
   s.finished = false;
   std::vector<float> skipped;
   while (s.next_index < frame)
@@ -284,6 +295,7 @@ static bool to_float(const std::vector<double>& positions, std::vector<float>& x
 }
 
 bool SequenceDecoder::State::decode_key_frame_chunk(const format::Chunk& chunk, std::vector<float>& xyz) {
+  if (mode_frames_left > 0) return fail(where(chunk) + "the GOP ends before the frames its residual modes cover");
   format::KeyFrameChunk key;
   std::string message;
   if (!format::parse(chunk.payload, header, limits, key, message)) return fail(where(chunk) + message);
@@ -310,6 +322,20 @@ bool SequenceDecoder::State::decode_key_frame_chunk(const format::Chunk& chunk, 
       anchor_q.push_back(std::llround(scaled));
     }
   anchor_track.start(std::move(anchor_q));
+  mode_count = key.mode_count;
+  mode_frames_left = key.mode_frames;
+  mode_frame = 0;
+  if (mode_count > 0) {
+    if (lower_neighbours.start.empty()) lower_neighbours = LowerNeighbours::of(faces, header.vertex_count);
+    if (!reconstruct_coefficients(key.coefficient_residuals, mode_count, lower_neighbours, mode_coefficients))
+      return fail(where(chunk) + "a mode coefficient leaves the quantised range");
+    std::vector<int64_t> values;
+    if (!reconstruct_mode_values(key.mode_value_residuals, mode_count, values))
+      return fail(where(chunk) + "a mode value leaves the quantised range");
+    const double scale = std::ldexp(header.anchor_step, key.coefficient_step_shift - key.mode_step_log2);
+    scaled_mode_values.resize(values.size());
+    for (size_t i = 0; i < values.size(); ++i) scaled_mode_values[i] = double(values[i]) * scale;
+  }
   have_key_frame = true;
   if (!to_float(positions, xyz)) return fail(where(chunk) + "a key-frame position leaves the float range");
   return true;
@@ -317,6 +343,8 @@ bool SequenceDecoder::State::decode_key_frame_chunk(const format::Chunk& chunk, 
 
 bool SequenceDecoder::State::decode_intermediate_chunk(const format::Chunk& chunk, std::vector<float>& xyz) {
   if (!have_key_frame) return fail(where(chunk) + "intermediate frame before any key frame");
+  if (mode_count > 0 && mode_frames_left == 0)
+    return fail(where(chunk) + "more intermediate frames than the key frame's residual modes cover");
   format::IntermediateFrameChunk frame;
   std::string message;
   if (!format::parse(chunk.payload, header, uint32_t(anchors.size()), frame, message))
@@ -346,6 +374,11 @@ bool SequenceDecoder::State::decode_intermediate_chunk(const format::Chunk& chun
   }
   anchor_track.push(std::move(anchor_q));
   if (!system.solve(labels, clusters, anchor_positions, positions)) return fail(where(chunk) + system.error());
+  if (mode_count > 0) {
+    add_residual_modes(mode_coefficients, mode_count, &scaled_mode_values[mode_frame * mode_count * 3], positions);
+    ++mode_frame;
+    --mode_frames_left;
+  }
   if (!to_float(positions, xyz)) return fail(where(chunk) + "the reconstruction leaves the float range");
   return true;
 }

@@ -15,6 +15,7 @@
 #include "codec/local_frame.h"
 #include "codec/principal_components.h"
 #include "codec/reconstruction.h"
+#include "codec/residual_modes.h"
 #include "format/connectivity_chunk.h"
 #include "format/container.h"
 #include "format/intermediate_frame_chunk.h"
@@ -67,6 +68,8 @@ struct SequenceContext {
   uint32_t vertex_count;
   uint32_t face_count;
   double anchor_step;
+  const LowerNeighbours& lower_neighbours;  // for the residual modes' coefficients
+  int coefficient_step_shift;               // their step is anchor_step · 2^this
 };
 
 // One GOP's chunks, ready to be written in order. The key frame's vertex map is always filled in:
@@ -78,6 +81,25 @@ struct CodedGop {
   std::vector<FrameRecord> intermediate_records;
   std::string error;
 };
+
+// Fits the GOP's residual modes and codes them into its key frame. Anchors keep their sent positions.
+bool add_residual_modes(const SequenceContext& sequence, const std::vector<std::vector<double>>& residuals,
+                        format::KeyFrameChunk& key_chunk) {
+  const EncoderOptions& options = sequence.options;
+  QuantisedModes modes;
+  if (!fit_residual_modes(residuals, sequence.vertex_count, key_chunk.anchors, options.residual_modes,
+                          std::ldexp(sequence.anchor_step, sequence.coefficient_step_shift),
+                          options.mode_value_step_log2, modes))
+    return false;
+  if (modes.modes == 0) return true;  // nothing left to correct
+  key_chunk.mode_count = modes.modes;
+  key_chunk.coefficient_step_shift = sequence.coefficient_step_shift;
+  key_chunk.mode_step_log2 = options.mode_value_step_log2;
+  key_chunk.mode_frames = uint32_t(residuals.size());
+  return mode_value_residuals(modes.values, modes.modes, key_chunk.mode_value_residuals) &&
+         coefficient_residuals(modes.coefficients, modes.modes, sequence.lower_neighbours,
+                               key_chunk.coefficient_residuals);
+}
 
 // Encodes the GOP whose key frame is frames[0]; frames[m] is frame key + m.
 bool encode_gop(const SequenceContext& sequence, uint32_t key, const std::vector<std::vector<double>>& frames,
@@ -170,6 +192,10 @@ bool encode_gop(const SequenceContext& sequence, uint32_t key, const std::vector
   track.start(quantise_anchors(state.decoded, state.anchors, step));
   if (track.previous.size() != state.anchors.size() * 3)
     return error = "frame " + std::to_string(key) + ": the mesh lies too far from the origin for its size", false;
+  std::vector<format::IntermediateFrameChunk> intermediates(intermediate_count);
+  // With residual modes: what the decoder's solve misses in each frame (original minus reconstruction).
+  const bool with_modes = options.residual_modes > 0 && intermediate_count > 0;
+  std::vector<std::vector<double>> residuals(with_modes ? intermediate_count : 0);
   for (uint32_t m = 0; m < intermediate_count; ++m) {
     const uint32_t t = key + 1 + m;
     const std::vector<double>& target = frames[m + 1];
@@ -197,7 +223,7 @@ bool encode_gop(const SequenceContext& sequence, uint32_t key, const std::vector
       cross[c] += local_frame(&target[3 * f[0]], &target[3 * f[1]], &target[3 * f[2]]) * v.transpose();
       gram[c] += v * v.transpose();
     }
-    format::IntermediateFrameChunk intermediate;
+    format::IntermediateFrameChunk& intermediate = intermediates[m];
     intermediate.frame_index = t;
     intermediate.cluster_count = k;
     std::vector<int64_t> quantised(size_t(k) * 9);
@@ -223,6 +249,9 @@ bool encode_gop(const SequenceContext& sequence, uint32_t key, const std::vector
         intermediate.matrix_residuals.push_back(int32_t(residual));
       }
     }
+    std::vector<Eigen::Matrix3d> decoded_matrices;
+    if (with_modes)
+      for (uint32_t c = 0; c < k; ++c) decoded_matrices.push_back(dequantise_matrix(&quantised[9 * c], matrix_bits));
     matrix_track.push(std::move(quantised));
 
     for (size_t u = 0; u < used.size(); ++u) {
@@ -243,13 +272,26 @@ bool encode_gop(const SequenceContext& sequence, uint32_t key, const std::vector
       if (!fits_int32(residual)) return error = "frame " + std::to_string(t) + ": an anchor moved too far to code", false;
       intermediate.anchor_residuals.push_back(int32_t(residual));
     }
+    if (with_modes) {
+      // The decoder's reconstruction of this frame, exactly as it will form it.
+      std::vector<double> anchor_positions(anchor_q.size());
+      for (size_t i = 0; i < anchor_q.size(); ++i) anchor_positions[i] = double(anchor_q[i]) * step;
+      std::vector<double>& residual = residuals[m];
+      if (!system.solve(labels, decoded_matrices, anchor_positions, residual))
+        return error = "frame " + std::to_string(t) + ": " + system.error(), false;
+      for (size_t i = 0; i < residual.size(); ++i) residual[i] = target[i] - residual[i];
+    }
     track.push(std::move(anchor_q));
+  }
 
+  if (with_modes && !add_residual_modes(sequence, residuals, gop.key_chunk))
+    return error = "frame " + std::to_string(key) + ": a residual mode is out of range", false;
+  for (const format::IntermediateFrameChunk& intermediate : intermediates) {
     format::IntermediateFrameLayout layout;
     gop.intermediate_payloads.push_back(format::serialize(intermediate, face_count, &layout));
     FrameRecord record;
-    record.frame = t;
-    record.clusters = k;
+    record.frame = intermediate.frame_index;
+    record.clusters = intermediate.cluster_count;
     record.bytes.labels = layout.label_bytes;
     record.bytes.matrices = layout.matrix_bytes;
     record.bytes.anchors = layout.anchor_bytes;
@@ -274,6 +316,11 @@ bool encode_sequence(const EncoderOptions& options, const std::vector<uint32_t>&
   if (frame_count == 0 || vertex_count == 0 || face_count == 0) return error = "nothing to encode", false;
   if (options.gop_length == 0 || options.clusters == 0) return error = "GOP length and clusters must be positive", false;
   if (options.key_frame_qp < 1 || options.key_frame_qp > 30) return error = "key-frame qp must be in 1..30", false;
+  if (options.residual_modes > format::kMaxResidualModes)
+    return error = "at most " + std::to_string(format::kMaxResidualModes) + " residual modes", false;
+  if (std::abs(options.anchor_step_log2 - options.mode_coefficient_step_log2) > format::kMaxCoefficientStepShift ||
+      options.mode_value_step_log2 < 1 || options.mode_value_step_log2 > format::kMaxModeStepLog2)
+    return error = "residual mode steps out of range", false;
 
   // Threads read their frames themselves (parsing them is a good part of the work); progress is
   // reported one call at a time.
@@ -315,7 +362,10 @@ bool encode_sequence(const EncoderOptions& options, const std::vector<uint32_t>&
   // stops further GOPs from starting, and every GOP before it still finishes, so the error
   // reported is always the earliest GOP's, as with one thread.
   const uint32_t gop_count = uint32_t((uint64_t(frame_count) + options.gop_length - 1) / options.gop_length);
-  const SequenceContext context{options, faces, vertex_count, face_count, header.anchor_step};
+  const LowerNeighbours lower_neighbours =
+      options.residual_modes > 0 ? LowerNeighbours::of(faces, vertex_count) : LowerNeighbours{};
+  const SequenceContext context{options, faces, vertex_count, face_count, header.anchor_step, lower_neighbours,
+                                options.anchor_step_log2 - options.mode_coefficient_step_log2};
   std::vector<CodedGop> gops(gop_count);
   std::vector<uint8_t> gop_ok(gop_count, 0);
   std::atomic<uint32_t> next_gop{0};
@@ -378,9 +428,11 @@ bool encode_sequence(const EncoderOptions& options, const std::vector<uint32_t>&
     key_record.key_frame = true;
     key_record.bytes.key_frames = key_layout.geometry_bytes;
     key_record.bytes.anchors = key_layout.anchor_bytes;
+    key_record.bytes.modes = key_layout.mode_bytes;
     key_record.bytes.container = key_layout.header_bytes + format::kChunkOverhead;
     sizes.key_frames += key_layout.geometry_bytes;
     sizes.anchors += key_layout.anchor_bytes;
+    sizes.modes += key_layout.mode_bytes;
     sizes.container += key_layout.header_bytes;
     seek_index.push_back({chunk.frame_index, file.size()});
     add_chunk(format::kKeyFrameChunk, payload);

@@ -23,6 +23,12 @@ struct EncoderOptions {
   // > 0: the anchor step itself, instead of one derived from the first frame encoded. Pieces of one
   // sequence encoded apart (ltmc-enc --frames) pass the whole sequence's, so that they can be joined.
   double anchor_step = 0;
+  // Residual modes (format 1.2): each GOP's reconstruction errors are fitted by this many temporal
+  // modes (0: none), their per-vertex coefficients quantised to (first frame's bounding-box
+  // diagonal) · 2^-mode_coefficient_step_log2 and their per-frame values to 2^-mode_value_step_log2.
+  uint32_t residual_modes = 16;
+  int mode_coefficient_step_log2 = 9;
+  int mode_value_step_log2 = 7;
   int kmeans_iterations = 20;
   // GOP labels: trajectories are clustered in the space of their leading principal components
   // (0: in the full 9-per-frame space, as slow as it is exact).
@@ -43,8 +49,9 @@ struct PartSizes {
   uint64_t labels = 0;
   uint64_t matrices = 0;
   uint64_t anchors = 0;       // anchor indices in key frames, anchor positions in intermediate frames
+  uint64_t modes = 0;         // residual modes: coefficients in key frames, mode values in intermediate frames
   uint64_t container = 0;     // file header, chunk headers and CRCs, sequence header, frame fields, seek index, final chunk
-  uint64_t total() const { return key_frames + connectivity + labels + matrices + anchors + container; }
+  uint64_t total() const { return key_frames + connectivity + labels + matrices + anchors + modes + container; }
 };
 
 // The anchor step the encoder derives from a sequence's first frame: its bounding-box diagonal · 2^-log2.

@@ -5,6 +5,7 @@ add_library(ltmc_format STATIC
   sequence_header.cpp
   connectivity_chunk.cpp
   key_frame_chunk.cpp
+  block_field.cpp
   intermediate_frame_chunk.cpp
   seek_index_chunk.cpp
   chunk_assembler.cpp

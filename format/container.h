@@ -11,7 +11,7 @@ namespace ltmc::format {
 
 constexpr uint8_t kMagic[8] = {0x89, 'L', 'T', 'M', 'C', '\r', '\n', 0x1A};
 constexpr uint16_t kVersionMajor = 1;
-constexpr uint16_t kVersionMinor = 1;  // 1.1: INTF anchor residuals in a zstd block (spec §6)
+constexpr uint16_t kVersionMinor = 2;  // 1.2: residual modes in KEYF and INTF (spec §6)
 constexpr size_t kFileHeaderSize = 12;
 constexpr size_t kChunkOverhead = 12;  // type, length, CRC
 

@@ -1,52 +1,12 @@
 #include "format/intermediate_frame_chunk.h"
 
-#include <limits>
-
-#include "bitstream/byte_reader.h"
-#include "bitstream/byte_writer.h"
-#include "bitstream/zstd_block.h"
+#include "format/block_field.h"
 
 namespace ltmc::format {
 namespace {
 
 // Labels are one byte when every cluster index fits in one, two bytes otherwise.
 size_t label_width(uint32_t cluster_count) { return cluster_count <= 256 ? 1 : 2; }
-
-// A block field: a varint byte count, then a zstd block of that many bytes.
-void write_block(ByteWriter& w, const std::vector<uint8_t>& content) {
-  std::vector<uint8_t> block = zstd_compress_block(content, 19);
-  w.varint(block.size());
-  w.bytes(block);
-}
-
-std::vector<uint8_t> svarint_bytes(const std::vector<int32_t>& values) {
-  ByteWriter w;
-  for (int32_t v : values) w.svarint(v);
-  return w.take();
-}
-
-// Reads a block field whose content holds at most `bound` bytes. Errors name the block
-// ("matrix block past the chunk") or its content ("matrices: " and zstd's message).
-bool read_block(ByteReader& r, const char* block, const char* content_name, size_t bound, std::vector<uint8_t>& content,
-                std::string& error) {
-  uint64_t size = r.varint();
-  if (!r.ok() || size > r.remaining()) return error = std::string("intermediate frame: ") + block + " block past the chunk", false;
-  const uint8_t* bytes = r.bytes(size);
-  if (!zstd_decompress_block(bytes, size, bound, content, error))
-    return error = std::string("intermediate frame: ") + content_name + ": " + error, false;
-  return true;
-}
-
-// values.size() svarints, each within the signed 32-bit range ("matrix entry out of range").
-bool read_residuals(ByteReader& r, const char* what, std::vector<int32_t>& values, std::string& error) {
-  for (auto& v : values) {
-    int64_t value = r.svarint();
-    if (value < std::numeric_limits<int32_t>::min() || value > std::numeric_limits<int32_t>::max())
-      return error = std::string("intermediate frame: ") + what + " out of range", false;
-    v = int32_t(value);
-  }
-  return true;
-}
 
 }  // namespace
 
@@ -65,13 +25,13 @@ std::vector<uint8_t> serialize(const IntermediateFrameChunk& c, uint32_t face_co
       raw.push_back(uint8_t(label));
       if (width == 2) raw.push_back(uint8_t(label >> 8));
     }
-    write_block(w, raw);
+    write_block_field(w, raw);
   }
   size_t labels_end = w.size();
-  write_block(w, svarint_bytes(c.matrix_residuals));
+  write_block_field(w, svarint_bytes(c.matrix_residuals));
   size_t matrices_end = w.size();
   if (c.anchors_compressed) {
-    write_block(w, svarint_bytes(c.anchor_residuals));
+    write_block_field(w, svarint_bytes(c.anchor_residuals));
   } else {
     w.bytes(svarint_bytes(c.anchor_residuals));
   }
@@ -86,6 +46,7 @@ std::vector<uint8_t> serialize(const IntermediateFrameChunk& c, uint32_t face_co
 
 bool parse(const std::vector<uint8_t>& payload, const SequenceHeader& h, uint32_t anchor_count,
            IntermediateFrameChunk& c, std::string& error) {
+  constexpr const char* kChunk = "intermediate frame";
   ByteReader r(payload.data(), payload.size());
   c.frame_index = r.u32();
   uint8_t flags = r.u8();
@@ -104,7 +65,7 @@ bool parse(const std::vector<uint8_t>& payload, const SequenceHeader& h, uint32_
     size_t width = label_width(c.cluster_count);
     size_t mask_bytes = (size_t(h.face_count) + 7) / 8;
     std::vector<uint8_t> raw;
-    if (!read_block(r, "label", "labels", mask_bytes + size_t(h.face_count) * width, raw, error)) return false;
+    if (!read_block_field(r, kChunk, "label", "labels", mask_bytes + size_t(h.face_count) * width, raw, error)) return false;
     if (raw.size() < mask_bytes) return error = "intermediate frame: label block too short", false;
     for (uint32_t f = 0; f < h.face_count; ++f)
       if (raw[f >> 3] >> (f & 7) & 1) c.changed_faces.push_back(f);
@@ -120,21 +81,14 @@ bool parse(const std::vector<uint8_t>& payload, const SequenceHeader& h, uint32_
       if (label >= c.cluster_count) return error = "intermediate frame: label past the cluster count", false;
     }
   }
-  std::vector<uint8_t> raw;
-  if (!read_block(r, "matrix", "matrices", size_t(c.cluster_count) * 9 * 10, raw, error)) return false;
-  ByteReader m(raw.data(), raw.size());
   c.matrix_residuals.resize(size_t(c.cluster_count) * 9);
-  if (!read_residuals(m, "matrix entry", c.matrix_residuals, error)) return false;
-  if (!m.ok() || !m.at_end()) return error = "intermediate frame: matrix block has the wrong length", false;
+  if (!read_svarint_block(r, kChunk, "matrix", "matrices", "matrix entry", c.matrix_residuals, error)) return false;
   c.anchor_residuals.resize(size_t(anchor_count) * 3);
   if (c.anchors_compressed) {
-    if (!read_block(r, "anchor", "anchors", size_t(anchor_count) * 3 * 10, raw, error)) return false;
-    ByteReader a(raw.data(), raw.size());
-    if (!read_residuals(a, "anchor residual", c.anchor_residuals, error)) return false;
-    if (!a.ok() || !a.at_end()) return error = "intermediate frame: anchor block has the wrong length", false;
+    if (!read_svarint_block(r, kChunk, "anchor", "anchors", "anchor residual", c.anchor_residuals, error)) return false;
   } else {
     if (size_t(anchor_count) * 3 > r.remaining()) return error = "intermediate frame: anchors cut short", false;
-    if (!read_residuals(r, "anchor residual", c.anchor_residuals, error)) return false;
+    if (!read_svarints(r, kChunk, "anchor residual", c.anchor_residuals, error)) return false;
   }
   if (!r.ok()) return error = "intermediate frame chunk is cut short", false;
   if (!r.at_end()) return error = "intermediate frame chunk has bytes after its last field", false;

@@ -1,10 +1,11 @@
 #include "format/key_frame_chunk.h"
 
 #include <cmath>
+#include <cstdlib>
 
 #include "bitstream/byte_reader.h"
 #include "bitstream/byte_writer.h"
-#include "bitstream/zstd_block.h"
+#include "format/block_field.h"
 
 namespace ltmc::format {
 namespace {
@@ -46,26 +47,34 @@ bool read_ascending(ByteReader& r, uint64_t max_count, uint64_t bound, std::vect
 std::vector<uint8_t> serialize(const KeyFrameChunk& c, KeyFrameLayout* layout) {
   ByteWriter w;
   w.u32(c.frame_index);
-  w.u8(c.has_vertex_map ? 1 : 0);
+  w.u8(uint8_t((c.has_vertex_map ? 1 : 0) | (c.mode_count > 0 ? 2 : 0)));
   size_t header_end = w.size();
   w.varint(c.draco_mesh.size());
   w.bytes(c.draco_mesh);
   if (c.has_vertex_map) {
     ByteWriter map;
     for (uint32_t v : c.vertex_map) map.varint(v);
-    std::vector<uint8_t> block = zstd_compress_block(map.data(), 19);
-    w.varint(block.size());
-    w.bytes(block);
+    write_block_field(w, map.data());
   }
   w.varint(c.loose_positions.size() / 3);
   for (float p : c.loose_positions) w.f32(p);
   write_ascending(w, c.skipped_faces);
   size_t geometry_end = w.size();
   write_ascending(w, c.anchors);
+  size_t anchors_end = w.size();
+  if (c.mode_count > 0) {
+    w.u8(uint8_t(c.mode_count));
+    w.u8(uint8_t(int8_t(c.coefficient_step_shift)));
+    w.u8(uint8_t(c.mode_step_log2));
+    w.varint(c.mode_frames);
+    write_block_field(w, svarint_bytes(c.mode_value_residuals));
+    write_block_field(w, svarint_bytes(c.coefficient_residuals));
+  }
   if (layout) {
     layout->header_bytes = header_end;
     layout->geometry_bytes = geometry_end - header_end;
-    layout->anchor_bytes = w.size() - geometry_end;
+    layout->anchor_bytes = anchors_end - geometry_end;
+    layout->mode_bytes = w.size() - anchors_end;
   }
   return w.take();
 }
@@ -76,21 +85,18 @@ bool parse(const std::vector<uint8_t>& payload, const SequenceHeader& h, const D
   c.frame_index = r.u32();
   uint8_t flags = r.u8();
   if (!r.ok()) return error = "key frame chunk is cut short", false;
-  if (flags > 1) return error = "key frame: unknown flags", false;
+  if (flags > 3) return error = "key frame: unknown flags", false;
   if (c.frame_index >= h.frame_count) return error = "key frame: frame index past the frame count", false;
-  c.has_vertex_map = flags == 1;
+  c.has_vertex_map = (flags & 1) != 0;
   uint64_t draco_size = r.varint();
   if (!r.ok() || draco_size > r.remaining()) return error = "key frame: Draco mesh size past the chunk", false;
   const uint8_t* draco = r.bytes(draco_size);
   c.draco_mesh.assign(draco, draco + draco_size);
   c.vertex_map.clear();
   if (c.has_vertex_map) {
-    uint64_t block_size = r.varint();
-    if (!r.ok() || block_size > r.remaining()) return error = "key frame: vertex map size past the chunk", false;
-    const uint8_t* block = r.bytes(block_size);
     std::vector<uint8_t> raw;
-    if (!zstd_decompress_block(block, block_size, size_t(h.vertex_count) * 5, raw, error))
-      return error = "key frame: vertex map: " + error, false;
+    if (!read_block_field(r, "key frame", "vertex map", "vertex map", size_t(h.vertex_count) * 5, raw, error))
+      return false;
     ByteReader m(raw.data(), raw.size());
     c.vertex_map.resize(h.vertex_count);
     for (auto& v : c.vertex_map) {
@@ -111,6 +117,35 @@ bool parse(const std::vector<uint8_t>& payload, const SequenceHeader& h, const D
   if (!read_ascending(r, h.face_count, h.face_count, c.skipped_faces, "skipped face", error)) return false;
   if (!read_ascending(r, std::min(h.vertex_count, limits.max_anchors), h.vertex_count, c.anchors, "anchor", error))
     return false;
+  c.mode_count = 0;
+  c.mode_frames = 0;
+  c.mode_value_residuals.clear();
+  c.coefficient_residuals.clear();
+  if (flags & 2) {
+    c.mode_count = r.u8();
+    c.coefficient_step_shift = int8_t(r.u8());
+    c.mode_step_log2 = r.u8();
+    uint64_t mode_frames = r.varint();
+    if (!r.ok()) return error = "key frame chunk is cut short", false;
+    if (c.mode_count == 0 || c.mode_count > kMaxResidualModes)
+      return error = "key frame: residual mode count out of range", false;
+    if (std::abs(c.coefficient_step_shift) > kMaxCoefficientStepShift || c.mode_step_log2 < 1 ||
+        c.mode_step_log2 > kMaxModeStepLog2)
+      return error = "key frame: residual mode step out of range", false;
+    // The modes cover the frames after this one, at least one and never past the sequence's end.
+    if (mode_frames == 0 || mode_frames > h.frame_count - 1 - c.frame_index ||
+        mode_frames * c.mode_count * 3 > kMaxModeValues)
+      return error = "key frame: residual mode frame count out of range", false;
+    c.mode_frames = uint32_t(mode_frames);
+    c.mode_value_residuals.resize(size_t(mode_frames) * c.mode_count * 3);
+    if (!read_svarint_block(r, "key frame", "mode value", "mode values", "mode value", c.mode_value_residuals,
+                            error))
+      return false;
+    c.coefficient_residuals.resize(size_t(h.vertex_count) * c.mode_count);
+    if (!read_svarint_block(r, "key frame", "coefficient", "coefficients", "mode coefficient",
+                            c.coefficient_residuals, error))
+      return false;
+  }
   if (!r.ok()) return error = "key frame chunk is cut short", false;
   if (!r.at_end()) return error = "key frame chunk has bytes after its last field", false;
   return true;

@@ -20,12 +20,29 @@ struct KeyFrameChunk {
   std::vector<float> loose_positions;   // x y z of each vertex mapped to 0, in vertex order
   std::vector<uint32_t> skipped_faces;  // faces degenerate in this key frame, ascending
   std::vector<uint32_t> anchors;        // anchor vertices, ascending
+  // Format 1.2 (flag bit 1): the GOP's residual modes. Intermediate frame m of the GOP (m = 0 for
+  // the frame after the key frame) adds Σᵢ cᵢ(v) · bᵢ(m) to vertex v. mode_count 0: no modes.
+  uint32_t mode_count = 0;
+  int coefficient_step_shift = 0;  // coefficient step = SEQH's anchor step · 2^shift
+  int mode_step_log2 = 0;          // mode values are quantised to steps of 2^-this
+  uint32_t mode_frames = 0;        // the GOP's intermediate frames, which the modes cover
+  // mode_frames · mode_count · 3: frame by frame, mode by mode, x y z, against constant velocity.
+  std::vector<int32_t> mode_value_residuals;
+  // V · mode_count: mode by mode, vertex by vertex, against the mean of the lower neighbours'.
+  std::vector<int32_t> coefficient_residuals;
 };
+
+// Limits on the residual modes' fields (spec §3.3).
+constexpr uint32_t kMaxResidualModes = 32;
+constexpr int kMaxCoefficientStepShift = 30;
+constexpr int kMaxModeStepLog2 = 30;
+constexpr uint64_t kMaxModeValues = uint64_t(1) << 24;  // mode_frames · mode_count · 3
 
 // Bytes of the payload taken by each part, for the encoder's breakdown.
 struct KeyFrameLayout {
   size_t geometry_bytes = 0;  // Draco mesh, vertex map, loose positions, skipped faces
   size_t anchor_bytes = 0;
+  size_t mode_bytes = 0;    // the residual modes: values and coefficients
   size_t header_bytes = 0;  // frame index and flags
 };
 

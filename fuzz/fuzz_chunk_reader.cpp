@@ -71,6 +71,10 @@ void check_key_frame(const format::KeyFrameChunk& key, const format::SequenceHea
   for (float p : key.loose_positions) check(std::isfinite(p));
   check(key.skipped_faces.size() <= h.face_count && ascending_below(key.skipped_faces, h.face_count));
   check(key.anchors.size() <= limits.max_anchors && ascending_below(key.anchors, h.vertex_count));
+  check(key.mode_count <= format::kMaxResidualModes);
+  check(key.coefficient_residuals.size() == size_t(h.vertex_count) * key.mode_count);
+  check(key.mode_value_residuals.size() == size_t(key.mode_frames) * 3 * key.mode_count);
+  if (key.mode_count > 0) check(key.mode_step_log2 >= 1 && key.mode_step_log2 <= format::kMaxModeStepLog2);
 }
 
 void check_intermediate(const format::IntermediateFrameChunk& frame, const format::SequenceHeader& h,

@@ -36,7 +36,7 @@ check "LTMC's errors are a few percent KG, not garbage" '.methods["ltmc-k16-gop"
 check "Eq. 11 for K = 16: (576 · 16 + 4 · faces) / vertices" \
   '((.methods["ltmc-k16-gop"].paper_eq11_bpvf - (576 * 16 + 4 * 5804) / 2904) | fabs) < 1e-4'
 check "the parts of the LTMC file add up to its rate" \
-  '.methods["ltmc-k16-gop"] | ((.key_frames_bpvf + .connectivity_bpvf + .labels_bpvf + .matrices_bpvf + .anchors_bpvf + .container_bpvf - .bpvf) | fabs) < 1e-3'
+  '.methods["ltmc-k16-gop"] | ((.key_frames_bpvf + .connectivity_bpvf + .labels_bpvf + .matrices_bpvf + .anchors_bpvf + .modes_bpvf + .container_bpvf - .bpvf) | fabs) < 1e-3'
 check "the spectral rate is the paper accounting, 3 · 30 · 64 / vertices" \
   '.methods["spectral-30"] | .rate == "paper accounting" and ((.bpvf - 3 * 30 * 64 / 2904) | fabs) < 1e-6 * .bpvf'
 if grep -q "Draco qp 14" "$work/table.txt" && grep -q "paper parity" "$work/table.txt"; then echo "ok   the table and the paper parity are printed"

@@ -81,11 +81,12 @@ void print_paper_parity(const BenchRun& run, std::FILE* out) {
     std::fprintf(out,
                  "  %s: Eq. 11 %.2f bpvf per intermediate frame (matrices %.2f + labels %.2f), %.2f over the "
                  "sequence with these key frames;\n    this file %.3f bpvf (labels %.3f, matrices %.3f, key frames "
-                 "%.3f, anchors %.3f, connectivity and container %.3f)\n",
+                 "%.3f, anchors %.3f, modes %.3f, connectivity and container %.3f)\n",
                  m.label.c_str(), figure(m, "paper_eq11_bpvf"), figure(m, "paper_eq11_matrices_bpvf"),
                  figure(m, "paper_eq11_labels_bpvf"), figure(m, "paper_eq11_with_key_frames_bpvf"), m.bpvf,
                  figure(m, "labels_bpvf"), figure(m, "matrices_bpvf"), figure(m, "key_frames_bpvf"),
-                 figure(m, "anchors_bpvf"), figure(m, "connectivity_bpvf") + figure(m, "container_bpvf"));
+                 figure(m, "anchors_bpvf"), figure(m, "modes_bpvf"),
+                 figure(m, "connectivity_bpvf") + figure(m, "container_bpvf"));
   }
 }
 

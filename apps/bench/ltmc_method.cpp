@@ -107,6 +107,7 @@ MethodResult run_ltmc(const BenchSequence& sequence, const EncoderOptions& optio
       {"labels_bpvf", part(sizes.labels)},
       {"matrices_bpvf", part(sizes.matrices)},
       {"anchors_bpvf", part(sizes.anchors)},
+      {"modes_bpvf", part(sizes.modes)},
       {"container_bpvf", part(sizes.container)},
       {"encode_seconds", median(encode_seconds)},
   };

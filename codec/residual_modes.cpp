@@ -1,0 +1,173 @@
+#include "codec/residual_modes.h"
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+
+#include "codec/frame_prediction.h"
+
+namespace ltmc {
+namespace {
+
+// The neighbours' mean, rounded half away from zero, in integers so that every decoder forms the
+// same prediction.
+int64_t predict(const std::vector<int64_t>& q, uint32_t modes, const LowerNeighbours& n, uint32_t v, uint32_t i) {
+  const uint32_t begin = n.start[v], end = n.start[v + 1];
+  if (begin == end) return 0;
+  // |q| ≤ 2^40 and a vertex may have up to 2^25 neighbours: the sum needs more than 64 bits.
+  __int128 sum = 0;
+  for (uint32_t e = begin; e < end; ++e) sum += q[size_t(n.index[e]) * modes + i];
+  const __int128 count = end - begin;
+  return int64_t(sum >= 0 ? (sum + count / 2) / count : -((-sum + count / 2) / count));
+}
+
+}  // namespace
+
+LowerNeighbours LowerNeighbours::of(const std::vector<uint32_t>& faces, uint32_t vertex_count) {
+  // Each corner pair once per face, as (higher, lower); sorted and deduplicated.
+  std::vector<uint64_t> pairs;
+  pairs.reserve(faces.size() * 2);
+  for (size_t f = 0; f + 2 < faces.size(); f += 3)
+    for (int c = 0; c < 3; ++c) {
+      uint32_t a = faces[f + c], b = faces[f + (c + 1) % 3];
+      if (a == b || a >= vertex_count || b >= vertex_count) continue;
+      pairs.push_back(uint64_t(std::max(a, b)) << 32 | std::min(a, b));
+    }
+  std::sort(pairs.begin(), pairs.end());
+  pairs.erase(std::unique(pairs.begin(), pairs.end()), pairs.end());
+  LowerNeighbours n;
+  n.start.assign(size_t(vertex_count) + 1, 0);
+  n.index.reserve(pairs.size());
+  for (uint64_t p : pairs) {
+    ++n.start[(p >> 32) + 1];
+    n.index.push_back(uint32_t(p));
+  }
+  for (uint32_t v = 0; v < vertex_count; ++v) n.start[v + 1] += n.start[v];
+  return n;
+}
+
+bool reconstruct_coefficients(const std::vector<int32_t>& residuals, uint32_t modes, const LowerNeighbours& neighbours,
+                              std::vector<int64_t>& q) {
+  const uint32_t vertex_count = uint32_t(neighbours.start.size() - 1);
+  q.assign(residuals.size(), 0);
+  for (uint32_t i = 0; i < modes; ++i)
+    for (uint32_t v = 0; v < vertex_count; ++v) {
+      const int64_t value = predict(q, modes, neighbours, v, i) + residuals[size_t(i) * vertex_count + v];
+      if (value < -kMaxQuantised || value > kMaxQuantised) return false;
+      q[size_t(v) * modes + i] = value;
+    }
+  return true;
+}
+
+bool coefficient_residuals(const std::vector<int64_t>& q, uint32_t modes, const LowerNeighbours& neighbours,
+                           std::vector<int32_t>& residuals) {
+  const uint32_t vertex_count = uint32_t(neighbours.start.size() - 1);
+  residuals.resize(q.size());
+  for (uint32_t i = 0; i < modes; ++i)
+    for (uint32_t v = 0; v < vertex_count; ++v) {
+      const int64_t r = q[size_t(v) * modes + i] - predict(q, modes, neighbours, v, i);
+      if (r < INT32_MIN || r > INT32_MAX) return false;
+      residuals[size_t(i) * vertex_count + v] = int32_t(r);
+    }
+  return true;
+}
+
+bool reconstruct_mode_values(const std::vector<int32_t>& residuals, uint32_t modes, std::vector<int64_t>& values) {
+  const size_t per_frame = size_t(modes) * 3;
+  values.resize(residuals.size());
+  ConstantVelocityTrack track;
+  track.start(std::vector<int64_t>(per_frame, 0));
+  for (size_t frame = 0; frame * per_frame < residuals.size(); ++frame) {
+    std::vector<int64_t> current(per_frame);
+    for (size_t i = 0; i < per_frame; ++i)
+      if (!track.reconstruct(i, residuals[frame * per_frame + i], current[i])) return false;
+    std::copy(current.begin(), current.end(), values.begin() + frame * per_frame);
+    track.push(std::move(current));
+  }
+  return true;
+}
+
+bool mode_value_residuals(const std::vector<int64_t>& values, uint32_t modes, std::vector<int32_t>& residuals) {
+  const size_t per_frame = size_t(modes) * 3;
+  residuals.resize(values.size());
+  ConstantVelocityTrack track;
+  track.start(std::vector<int64_t>(per_frame, 0));
+  for (size_t frame = 0; frame * per_frame < values.size(); ++frame) {
+    for (size_t i = 0; i < per_frame; ++i) {
+      const int64_t r = values[frame * per_frame + i] - track.predict(i);
+      if (r < INT32_MIN || r > INT32_MAX) return false;
+      residuals[frame * per_frame + i] = int32_t(r);
+    }
+    track.push(std::vector<int64_t>(values.begin() + frame * per_frame, values.begin() + (frame + 1) * per_frame));
+  }
+  return true;
+}
+
+bool fit_residual_modes(const std::vector<std::vector<double>>& residuals, uint32_t vertex_count,
+                        const std::vector<uint32_t>& fixed, uint32_t modes, double coefficient_step,
+                        int mode_step_log2, QuantisedModes& out) {
+  out = QuantisedModes{};
+  const Eigen::Index columns = Eigen::Index(residuals.size()) * 3;
+  if (modes == 0 || columns == 0 || vertex_count == 0) return true;
+  // E: a row per vertex, its residual trajectory (frame by frame, x y z).
+  Eigen::MatrixXd e(vertex_count, columns);
+  for (size_t m = 0; m < residuals.size(); ++m)
+    for (uint32_t v = 0; v < vertex_count; ++v)
+      for (int k = 0; k < 3; ++k) e(v, Eigen::Index(3 * m + k)) = residuals[m][3 * size_t(v) + k];
+  for (uint32_t v : fixed) e.row(v).setZero();
+  // The temporal modes: leading eigenvectors of EᵀE (columns × columns, small beside E itself).
+  Eigen::MatrixXd gram = Eigen::MatrixXd::Zero(columns, columns);
+  gram.selfadjointView<Eigen::Lower>().rankUpdate(e.transpose());
+  gram = gram.selfadjointView<Eigen::Lower>();
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(gram);
+  if (eigen.info() != Eigen::Success) return true;  // no correction rather than a wrong one
+  const Eigen::VectorXd& energy = eigen.eigenvalues();  // ascending
+  const double total = std::max(energy.sum(), 0.0);
+  uint32_t r = 0;
+  while (r < modes && r < columns && energy(columns - 1 - r) > 1e-12 * total && total > 0) ++r;
+  if (r == 0) return true;
+  // Quantised basis B (r × columns), then the coefficients that fit E best with that basis.
+  const double scale = std::ldexp(1.0, mode_step_log2);
+  Eigen::MatrixXd basis(r, columns);
+  for (uint32_t i = 0; i < r; ++i)
+    for (Eigen::Index c = 0; c < columns; ++c)
+      basis(i, c) = std::round(eigen.eigenvectors()(c, columns - 1 - i) * scale) / scale;
+  Eigen::MatrixXd normal = basis * basis.transpose();
+  Eigen::LDLT<Eigen::MatrixXd> normal_factor(normal);
+  if (normal_factor.info() != Eigen::Success) return true;
+  Eigen::MatrixXd coefficients = normal_factor.solve(basis * e.transpose()).transpose();  // V × r
+  out.modes = r;
+  out.coefficients.resize(size_t(vertex_count) * r);
+  for (uint32_t v = 0; v < vertex_count; ++v)
+    for (uint32_t i = 0; i < r; ++i) {
+      const double scaled = coefficients(v, i) / coefficient_step;
+      if (!std::isfinite(scaled) || !quantised_in_range(scaled)) return false;
+      out.coefficients[size_t(v) * r + i] = std::llround(scaled);
+    }
+  out.values.resize(residuals.size() * r * 3);
+  for (size_t m = 0; m < residuals.size(); ++m)
+    for (uint32_t i = 0; i < r; ++i)
+      for (int k = 0; k < 3; ++k)
+        out.values[(m * r + i) * 3 + k] = std::llround(basis(i, Eigen::Index(3 * m + k)) * scale);
+  return true;
+}
+
+void add_residual_modes(const std::vector<int64_t>& coefficients, uint32_t modes, const double* values,
+                        std::vector<double>& positions) {
+  const size_t vertex_count = positions.size() / 3;
+  for (size_t v = 0; v < vertex_count; ++v) {
+    const int64_t* c = &coefficients[v * modes];
+    double dx = 0, dy = 0, dz = 0;
+    for (uint32_t i = 0; i < modes; ++i) {
+      const double coefficient = double(c[i]);
+      dx += coefficient * values[3 * i];
+      dy += coefficient * values[3 * i + 1];
+      dz += coefficient * values[3 * i + 2];
+    }
+    positions[3 * v] += dx;
+    positions[3 * v + 1] += dy;
+    positions[3 * v + 2] += dz;
+  }
+}
+
+}  // namespace ltmc

@@ -1,0 +1,56 @@
+#pragma once
+// Residual modes: a low-rank correction of a GOP's reconstructions. What K cluster matrices cannot
+// follow (the motion inside a cluster, and the low-frequency drift it integrates into) is strongly
+// correlated over a GOP, so a few temporal modes recover most of it: vertex v of intermediate
+// frame t gets Σᵢ cᵢ(v) · bᵢ(t) added, with the coefficients cᵢ(v) sent once per GOP (in the KEYF)
+// and the mode values bᵢ(t), x y z, per frame (in the INTF). The modes are the leading right
+// singular vectors of the GOP's residual trajectories (a vertex's residuals over all its
+// intermediate frames form one row), so they are the best rank-r fit in the least-squares sense.
+// Both sets travel in the KEYF (spec §3.3): the encoder has the whole GOP before it writes it.
+#include <cstdint>
+#include <vector>
+
+namespace ltmc {
+
+// For each vertex, its neighbours (vertices sharing a face with it) of lower index, which the
+// decoder has decoded before it: a coefficient is predicted from theirs (spec §3.3).
+struct LowerNeighbours {
+  std::vector<uint32_t> start;  // vertex_count + 1 offsets into index
+  std::vector<uint32_t> index;  // ascending within each vertex
+  static LowerNeighbours of(const std::vector<uint32_t>& faces, uint32_t vertex_count);
+};
+
+// Decoder side: coefficient residuals (as sent: mode by mode, vertex by vertex) to quantised
+// coefficients (vertex by vertex, `modes` each). False if a coefficient leaves ±2^40.
+bool reconstruct_coefficients(const std::vector<int32_t>& residuals, uint32_t modes, const LowerNeighbours& neighbours,
+                              std::vector<int64_t>& coefficients);
+// Encoder side, the inverse. False if a residual leaves the signed 32-bit range.
+bool coefficient_residuals(const std::vector<int64_t>& coefficients, uint32_t modes,
+                           const LowerNeighbours& neighbours, std::vector<int32_t>& residuals);
+
+// Mode values, 3 per mode per frame, are predicted by constant velocity from the two frames before
+// (zero before the first). Decoder side: residuals to values (same layout, frame by frame); false
+// if a value leaves ±2^40. Encoder side: the inverse; false if a residual leaves 32 bits.
+bool reconstruct_mode_values(const std::vector<int32_t>& residuals, uint32_t modes, std::vector<int64_t>& values);
+bool mode_value_residuals(const std::vector<int64_t>& values, uint32_t modes, std::vector<int32_t>& residuals);
+
+struct QuantisedModes {
+  uint32_t modes = 0;                        // 0: the residuals are (numerically) zero
+  std::vector<int64_t> coefficients;         // vertex by vertex, `modes` each, in coefficient steps
+  std::vector<int64_t> values;               // frame by frame, 3 per mode (x y z), in 2^-mode_step_log2
+};
+
+// Fits at most `modes` modes to `residuals` (per intermediate frame, 3 per vertex: original minus
+// reconstruction). The `fixed` vertices (ascending; the anchors, which are sent exactly) get zero
+// coefficients and stay where the solve put them. Deterministic. False if a quantised value would
+// leave ±2^40.
+bool fit_residual_modes(const std::vector<std::vector<double>>& residuals, uint32_t vertex_count,
+                        const std::vector<uint32_t>& fixed, uint32_t modes, double coefficient_step,
+                        int mode_step_log2, QuantisedModes& out);
+
+// positions[3v + k] += Σᵢ coefficients[v · modes + i] · scaled_values[3i + k], where a scaled
+// value is the mode value times the coefficient step (so the coefficients stay integers).
+void add_residual_modes(const std::vector<int64_t>& coefficients, uint32_t modes, const double* scaled_values,
+                        std::vector<double>& positions);
+
+}  // namespace ltmc

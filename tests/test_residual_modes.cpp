@@ -1,0 +1,199 @@
+// Residual modes (codec/residual_modes.h): the integer predictions both sides share, the fit, and
+// what they do to a real file's error.
+#include <catch2/catch.hpp>
+#include <cmath>
+
+#include "app_common.h"
+#include "bitstream/byte_source.h"
+#include "bitstream/byte_writer.h"
+#include "codec/decoder.h"
+#include "codec/encoder.h"
+#include "codec/residual_modes.h"
+#include "codec/splitmix64.h"
+#include "decoded_error.h"
+#include "format/chunk_reader.h"
+#include "format/container.h"
+#include "format/key_frame_chunk.h"
+#include "mesh_file.h"
+
+using namespace ltmc;
+
+namespace {
+
+// A 3 × 3 grid of vertices, two triangles per cell.
+std::vector<uint32_t> grid_faces() {
+  std::vector<uint32_t> faces;
+  for (uint32_t y = 0; y < 2; ++y)
+    for (uint32_t x = 0; x < 2; ++x) {
+      uint32_t v = 3 * y + x;
+      faces.insert(faces.end(), {v, v + 1, v + 4, v, v + 4, v + 3});
+    }
+  return faces;
+}
+
+std::vector<uint8_t> encode_sample(const EncoderOptions& options, uint32_t frames, PartSizes& sizes) {
+  app::MeshSequence sequence = app::open_mesh_sequence(LTMC_SAMPLE_DIR);
+  sequence.files.resize(frames);
+  std::vector<uint8_t> bytes;
+  std::string error;
+  bool ok = encode_sequence(options, sequence.faces, sequence.vertex_count, frames, app::mesh_frame_source(sequence),
+                            bytes, sizes, error);
+  INFO(error);
+  REQUIRE(ok);
+  return bytes;
+}
+
+std::string decode_all(const std::vector<uint8_t>& bytes, uint32_t& frames) {
+  MemorySource source(bytes.data(), bytes.size());
+  SequenceDecoder decoder(source);
+  std::vector<float> xyz;
+  SequenceDecoder::Status status;
+  frames = 0;
+  while ((status = decoder.next_frame(xyz)) == SequenceDecoder::Status::kFrame) ++frames;
+  return status == SequenceDecoder::Status::kEnd ? std::string() : decoder.error();
+}
+
+// The file's chunks written again, each through `edit` (which may drop one by returning false).
+template <typename Edit>
+std::vector<uint8_t> rewrite_chunks(const std::vector<uint8_t>& bytes, Edit edit) {
+  MemorySource source(bytes.data(), bytes.size());
+  format::ChunkReader reader(source, 1u << 30);
+  REQUIRE(reader.read_file_header());
+  ByteWriter out;
+  format::write_file_header(out);
+  format::Chunk chunk;
+  size_t index = 0;
+  while (reader.next(chunk))
+    if (edit(index++, chunk)) format::write_chunk(out, chunk.type, chunk.payload);
+  return out.take();
+}
+
+}  // namespace
+
+TEST_CASE("lower neighbours are the vertices sharing a face, of lower index, once each", "[modes]") {
+  LowerNeighbours n = LowerNeighbours::of(grid_faces(), 9);
+  REQUIRE(n.start.size() == 10);
+  REQUIRE(n.start[1] == 0);  // vertex 0 has none below it
+  std::vector<uint32_t> of4(n.index.begin() + n.start[4], n.index.begin() + n.start[5]);
+  REQUIRE(of4 == std::vector<uint32_t>{0, 1, 3});  // 5, 7 and 8 are above it
+}
+
+TEST_CASE("coefficients and mode values come back exactly from their residuals", "[modes]") {
+  const uint32_t vertices = 9, modes = 3;
+  LowerNeighbours n = LowerNeighbours::of(grid_faces(), vertices);
+  uint64_t random = 7;
+  std::vector<int64_t> coefficients(vertices * modes);
+  for (uint32_t v = 0; v < vertices; ++v)
+    for (uint32_t i = 0; i < modes; ++i)
+      coefficients[v * modes + i] = int64_t(100 * (v % 3) + 10 * i) - int64_t(splitmix64_next(random) % 5);  // smooth + noise
+  std::vector<int32_t> residuals;
+  REQUIRE(coefficient_residuals(coefficients, modes, n, residuals));
+  std::vector<int64_t> back;
+  REQUIRE(reconstruct_coefficients(residuals, modes, n, back));
+  REQUIRE(back == coefficients);
+  // A smooth field costs less than its values: the neighbours' mean predicts it.
+  double raw = 0, predicted = 0;
+  for (size_t i = 0; i < residuals.size(); ++i) raw += std::fabs(double(coefficients[i])), predicted += std::abs(residuals[i]);
+  REQUIRE(predicted < raw / 2);
+
+  std::vector<int64_t> values;
+  for (int frame = 0; frame < 6; ++frame)
+    for (uint32_t i = 0; i < modes * 3; ++i) values.push_back(int64_t(frame * frame) - int64_t(i));
+  std::vector<int32_t> value_residuals;
+  REQUIRE(mode_value_residuals(values, modes, value_residuals));
+  std::vector<int64_t> values_back;
+  REQUIRE(reconstruct_mode_values(value_residuals, modes, values_back));
+  REQUIRE(values_back == values);
+  // Hostile residuals that would leave ±2^40 are refused, not wrapped: at the largest residual,
+  // constant velocity leaves the range within a few hundred frames.
+  value_residuals.assign(1000 * modes * 3, INT32_MAX);
+  REQUIRE_FALSE(reconstruct_mode_values(value_residuals, modes, values_back));
+}
+
+TEST_CASE("a rank-2 residual is recovered by two modes to within the quantisation", "[modes]") {
+  const uint32_t vertices = 200, frames = 12;
+  std::vector<std::vector<double>> residuals(frames, std::vector<double>(vertices * 3));
+  for (uint32_t m = 0; m < frames; ++m)
+    for (uint32_t v = 0; v < vertices; ++v)
+      for (int k = 0; k < 3; ++k)
+        residuals[m][3 * v + k] = 0.3 * std::sin(0.05 * v) * (k + 1) * std::cos(0.4 * m) + 0.1 * std::cos(0.11 * v) * m / frames;
+  auto error_after = [&](uint32_t modes) {
+    QuantisedModes fit;
+    const double step = 1e-4;
+    REQUIRE(fit_residual_modes(residuals, vertices, {}, modes, step, 12, fit));
+    double before = 0, after = 0;
+    for (uint32_t m = 0; m < frames; ++m) {
+      std::vector<double> corrected(vertices * 3, 0.0);
+      std::vector<double> scaled(fit.modes * 3);
+      for (size_t i = 0; i < scaled.size(); ++i) scaled[i] = double(fit.values[m * fit.modes * 3 + i]) * step / 4096;
+      if (fit.modes > 0) add_residual_modes(fit.coefficients, fit.modes, scaled.data(), corrected);
+      for (size_t i = 0; i < corrected.size(); ++i) {
+        before += residuals[m][i] * residuals[m][i];
+        after += (residuals[m][i] - corrected[i]) * (residuals[m][i] - corrected[i]);
+      }
+    }
+    return std::sqrt(after / before);
+  };
+  const double one = error_after(1), two = error_after(2);
+  REQUIRE(one > 0.05);   // one mode cannot hold two independent ones
+  REQUIRE(two < 0.01);   // two can, up to the 2^-12 and 1e-4 steps
+  REQUIRE(error_after(0) == Approx(1.0));
+}
+
+TEST_CASE("residual modes cut the sample's error, and cost bytes only when enabled", "[modes]") {
+  EncoderOptions options;
+  options.gop_length = 20;
+  PartSizes with_sizes, without_sizes;
+  std::vector<uint8_t> with = encode_sample(options, 40, with_sizes);
+  options.residual_modes = 0;
+  std::vector<uint8_t> without = encode_sample(options, 40, without_sizes);
+  REQUIRE(with_sizes.modes > 0);
+  REQUIRE(without_sizes.modes == 0);
+  REQUIRE(with_sizes.total() == with.size());
+
+  app::MeshSequence sequence = app::open_mesh_sequence(LTMC_SAMPLE_DIR);
+  sequence.files.resize(40);
+  auto kg_of = [&](const std::vector<uint8_t>& bytes) {
+    return app::measure_decoded_file(bytes, "sample", app::mesh_frame_source(sequence), sequence.faces,
+                                     sequence.vertex_count, 40)
+        .kg_percent;
+  };
+  const double kg_with = kg_of(with), kg_without = kg_of(without);
+  INFO("KG with modes " << kg_with << " %, without " << kg_without << " %");
+  REQUIRE(kg_with < 0.8 * kg_without);
+}
+
+TEST_CASE("a GOP that is shorter or longer than its residual modes is rejected", "[modes]") {
+  EncoderOptions options;
+  options.gop_length = 3;
+  options.clusters = 8;
+  PartSizes sizes;
+  std::vector<uint8_t> bytes = encode_sample(options, 6, sizes);  // KEYF INTF INTF, KEYF INTF INTF
+  uint32_t frames = 0;
+  REQUIRE(decode_all(bytes, frames).empty());
+  REQUIRE(frames == 6);
+  // Chunks: SEQH CONN KEYF INTF INTF KEYF INTF INTF sidx FEND. Drop the first GOP's last INTF.
+  std::vector<uint8_t> shorter = rewrite_chunks(bytes, [](size_t index, format::Chunk&) { return index != 4; });
+  std::string error = decode_all(shorter, frames);
+  REQUIRE(error.find("the GOP ends before the frames its residual modes cover") != std::string::npos);
+  REQUIRE(frames == 2);
+  // A first key frame whose modes cover one frame fewer than its GOP holds.
+  std::vector<uint8_t> longer = rewrite_chunks(bytes, [](size_t index, format::Chunk& chunk) {
+    if (index != 2) return true;
+    format::SequenceHeader header;
+    header.vertex_count = 2904;
+    header.face_count = 5804;
+    header.frame_count = 6;
+    format::KeyFrameChunk key;
+    std::string message;
+    REQUIRE(format::parse(chunk.payload, header, format::DecodeLimits{}, key, message));
+    REQUIRE(key.mode_frames == 2);
+    key.mode_frames = 1;
+    key.mode_value_residuals.resize(key.mode_count * 3);
+    chunk.payload = format::serialize(key);
+    return true;
+  });
+  error = decode_all(longer, frames);
+  REQUIRE(error.find("more intermediate frames than the key frame's residual modes cover") != std::string::npos);
+  REQUIRE(frames == 2);
+}

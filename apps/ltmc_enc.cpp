@@ -55,6 +55,12 @@ int main(int argc, char** argv) {
                  "mode coefficients are quantised to steps of (first frame's bounding-box diagonal) * 2^-B")
       ->check(CLI::Range(1, 30))
       ->capture_default_str();
+  cli.add_option("--mode-dead-zone", options.mode_dead_zone,
+                 "mode coefficients within 0.5 + Z steps of their neighbours' mean are sent as that mean")
+      ->check(CLI::Range(0.0, 0.5))
+      ->capture_default_str();
+  cli.add_flag("--keep-face-order", options.keep_face_order,
+               "keep the input's face order (a coded face list) instead of the first key frame's, which costs nothing");
   auto* fps_option = cli.add_option("--fps", options.frames_per_second, "frame rate recorded in the file (an MDD's own by default)")
       ->check(CLI::Range(0.001, 1e6))
       ->capture_default_str();

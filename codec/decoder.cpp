@@ -32,7 +32,12 @@ struct SequenceDecoder::State {
   std::string error;
   uint32_t next_index = 0;
   bool has_sequence_header = false, opened = false, finished = false, failed = false;
-  uint64_t frames_start = 0;  // offset of the first chunk after CONN
+  // CONK: the faces come with the first KEYF, so open() decodes it and keeps frame 0 for next_frame().
+  bool faces_from_key_frame = false;
+  std::vector<uint32_t> point_vertices;  // CONK's, for the first KEYF
+  bool has_pending_frame = false;
+  std::vector<float> pending_frame;
+  uint64_t frames_start = 0;  // offset of the first chunk after CONN or CONK
   struct KeyFrameEntry {
     uint32_t frame;
     uint64_t offset;
@@ -87,7 +92,7 @@ SequenceDecoder::~SequenceDecoder() = default;
 
 const format::SequenceHeader& SequenceDecoder::header() const { return state_->header; }
 const std::vector<uint32_t>& SequenceDecoder::faces() const { return state_->faces; }
-uint32_t SequenceDecoder::frames_decoded() const { return state_->next_index; }
+uint32_t SequenceDecoder::frames_decoded() const { return state_->next_index - (state_->has_pending_frame ? 1 : 0); }
 uint16_t SequenceDecoder::minor_version() const {
   return state_->reader ? state_->reader->minor_version() : state_->assembler.minor_version();
 }
@@ -135,7 +140,15 @@ SequenceDecoder::Status SequenceDecoder::State::handle_chunk(const format::Chunk
     has_sequence_header = true;
     return Status::kNeedData;
   }
-  if (!opened) {
+  if (!opened && !faces_from_key_frame) {
+    if (chunk.type == format::kKeyFrameConnectivityChunk) {
+      if (!format::parse_key_frame_connectivity(chunk.payload, header.vertex_count, header.face_count, point_vertices,
+                                                message))
+        return fail(message), Status::kError;
+      faces_from_key_frame = true;  // opened once the first KEYF has given the faces
+      frames_start = chunk.offset + format::kChunkOverhead + chunk.payload.size();
+      return Status::kNeedData;
+    }
     if (chunk.type != format::kConnectivityChunk)
       return fail("the second chunk is not the connectivity"), Status::kError;
     if (!format::parse_connectivity(chunk.payload, header.vertex_count, header.face_count, faces, message))
@@ -144,6 +157,9 @@ SequenceDecoder::Status SequenceDecoder::State::handle_chunk(const format::Chunk
     frames_start = chunk.offset + format::kChunkOverhead + chunk.payload.size();
     return Status::kNeedData;
   }
+  if (!opened && chunk.type != format::kKeyFrameChunk)
+    return fail(where(chunk) + "the faces come from the first key frame, but the third chunk is not one"),
+           Status::kError;
   if (chunk.type == format::kKeyFrameChunk || chunk.type == format::kIntermediateFrameChunk) {
     bool ok = chunk.type == format::kKeyFrameChunk ? decode_key_frame_chunk(chunk, xyz)
                                                    : decode_intermediate_chunk(chunk, xyz);
@@ -161,7 +177,8 @@ SequenceDecoder::Status SequenceDecoder::State::handle_chunk(const format::Chunk
     finished = true;
     return Status::kEnd;
   }
-  if (chunk.type == format::kSequenceHeaderChunk || chunk.type == format::kConnectivityChunk)
+  if (chunk.type == format::kSequenceHeaderChunk || chunk.type == format::kConnectivityChunk ||
+      chunk.type == format::kKeyFrameConnectivityChunk)
     return fail(where(chunk) + "the chunk appears a second time"), Status::kError;
   if (format::is_critical(chunk.type))
     return fail("unknown critical chunk " + format::chunk_name(chunk.type) + " at byte " +
@@ -216,6 +233,7 @@ bool SequenceDecoder::seek(uint32_t frame) {
     return s.fail("the input cannot seek", format::DecodeErrorKind::kIo);
   s.next_index = s.key_frame_index[k].frame;
   s.have_key_frame = false;
+  s.has_pending_frame = false;
   s.mode_frames_left = 0;  // the GOP left behind need not be complete
   s.finished = false;
   std::vector<float> skipped;
@@ -231,9 +249,12 @@ bool SequenceDecoder::open() {
   while (!s.opened) {
     if (s.failed) return false;
     switch (s.next_chunk(chunk)) {
-      case State::Next::kChunk:
-        if (s.handle_chunk(chunk, unused) == Status::kError) return false;
+      case State::Next::kChunk: {
+        Status status = s.handle_chunk(chunk, s.pending_frame);
+        if (status == Status::kError) return false;
+        if (status == Status::kFrame) s.has_pending_frame = true;  // frame 0, decoded for its faces
         break;
+      }
       case State::Next::kNeedData:
         return false;  // push mode: not enough bytes yet (error() stays empty)
       case State::Next::kEnd:
@@ -263,6 +284,11 @@ SequenceDecoder::Status SequenceDecoder::next_frame(std::vector<float>& xyz) {
   State& s = *state_;
   if (s.failed) return Status::kError;
   if (s.finished) return Status::kEnd;
+  if (s.has_pending_frame) {
+    s.has_pending_frame = false;
+    xyz.swap(s.pending_frame);
+    return Status::kFrame;
+  }
   format::Chunk chunk;
   while (true) {
     switch (s.next_chunk(chunk)) {
@@ -308,6 +334,12 @@ bool SequenceDecoder::State::decode_key_frame_chunk(const format::Chunk& chunk, 
   if (!decode_key_frame(key.draco_mesh.data(), key.draco_mesh.size(), header.face_count, vertex_map,
                         key.loose_positions, positions, message))
     return fail(where(chunk) + message);
+  if (!opened) {  // CONK: this first key frame gives the faces
+    if (!key_frame_faces(key.draco_mesh.data(), key.draco_mesh.size(), header.face_count, vertex_map, point_vertices,
+                         faces, message))
+      return fail(where(chunk) + message);
+    opened = true;
+  }
   std::vector<uint8_t> face_used(header.face_count, 1);
   for (uint32_t j : key.skipped_faces) face_used[j] = 0;
   anchors = std::move(key.anchors);

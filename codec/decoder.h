@@ -24,8 +24,10 @@ class SequenceDecoder {
   explicit SequenceDecoder(const format::DecodeLimits& limits = {});
   ~SequenceDecoder();
 
-  // Reads the file header, the sequence header and the connectivity. False with error() on failure;
-  // in push mode also false, with error() empty, while those bytes have not all arrived.
+  // Reads the file header, the sequence header and the connectivity; when the faces come from the
+  // first key frame (CONK), also that key frame, whose frame the first next_frame() then returns.
+  // False with error() on failure; in push mode also false, with error() empty, while those bytes
+  // have not all arrived.
   bool open();
   bool header_ready() const;
 
@@ -33,7 +35,8 @@ class SequenceDecoder {
   void push(const uint8_t* data, size_t size);
   void finish_input();
   const format::SequenceHeader& header() const;
-  const std::vector<uint32_t>& faces() const;  // 3 per triangle, the input's order
+  // 3 per triangle: the input's order (CONN), or the first key frame's (CONK), the same triangles.
+  const std::vector<uint32_t>& faces() const;
 
   // Decodes the next frame into xyz (3 floats per vertex). kEnd after the final chunk (and only if
   // no bytes follow it); kError with error() set on any damage; kNeedData in push mode when the

@@ -64,7 +64,8 @@ struct KeyFrameState {
 // What is shared by every GOP of a sequence.
 struct SequenceContext {
   const EncoderOptions& options;
-  const std::vector<uint32_t>& faces;
+  const std::vector<uint32_t>& faces;      // the file's face order: every face index refers to it
+  const std::vector<uint32_t>& key_faces;  // the input's, which key frames give Draco (same triangles)
   uint32_t vertex_count;
   uint32_t face_count;
   double anchor_step;
@@ -86,11 +87,13 @@ struct CodedGop {
 bool add_residual_modes(const SequenceContext& sequence, const std::vector<std::vector<double>>& residuals,
                         format::KeyFrameChunk& key_chunk) {
   const EncoderOptions& options = sequence.options;
+  ModeFitOptions fit;
+  fit.modes = options.residual_modes;
+  fit.coefficient_step = std::ldexp(sequence.anchor_step, sequence.coefficient_step_shift);
+  fit.mode_step_log2 = options.mode_value_step_log2;
+  fit.dead_zone = options.mode_dead_zone;
   QuantisedModes modes;
-  if (!fit_residual_modes(residuals, sequence.vertex_count, key_chunk.anchors, options.residual_modes,
-                          std::ldexp(sequence.anchor_step, sequence.coefficient_step_shift),
-                          options.mode_value_step_log2, modes))
-    return false;
+  if (!fit_residual_modes(residuals, sequence.lower_neighbours, key_chunk.anchors, fit, modes)) return false;
   if (modes.modes == 0) return true;  // nothing left to correct
   key_chunk.mode_count = modes.modes;
   key_chunk.coefficient_step_shift = sequence.coefficient_step_shift;
@@ -110,7 +113,7 @@ bool encode_gop(const SequenceContext& sequence, uint32_t key, const std::vector
   std::string& error = gop.error;
   // Key frame: Draco, then everything the solver needs from what the decoder will see.
   CodedKeyFrame coded;
-  if (!encode_key_frame(frames[0], faces, options.key_frame_qp, coded, error))
+  if (!encode_key_frame(frames[0], sequence.key_faces, options.key_frame_qp, coded, error))
     return error = "frame " + std::to_string(key) + ": " + error, false;
   KeyFrameState state;
   state.decoded = std::move(coded.decoded);
@@ -307,12 +310,12 @@ double default_anchor_step(const std::vector<double>& first_frame, int anchor_st
   return std::ldexp(std::max(bounding_box_diagonal(first_frame), 1e-9), -anchor_step_log2);
 }
 
-bool encode_sequence(const EncoderOptions& options, const std::vector<uint32_t>& faces, uint32_t vertex_count,
+bool encode_sequence(const EncoderOptions& options, const std::vector<uint32_t>& input_faces, uint32_t vertex_count,
                      uint32_t frame_count, const FrameSource& source, std::vector<uint8_t>& out, PartSizes& sizes,
                      std::string& error, const ProgressCallback& progress, std::vector<FrameRecord>* frame_records) {
   sizes = PartSizes{};
   if (frame_records) frame_records->clear();
-  const uint32_t face_count = uint32_t(faces.size() / 3);
+  const uint32_t face_count = uint32_t(input_faces.size() / 3);
   if (frame_count == 0 || vertex_count == 0 || face_count == 0) return error = "nothing to encode", false;
   if (options.gop_length == 0 || options.clusters == 0) return error = "GOP length and clusters must be positive", false;
   if (options.key_frame_qp < 1 || options.key_frame_qp > 30) return error = "key-frame qp must be in 1..30", false;
@@ -358,13 +361,35 @@ bool encode_sequence(const EncoderOptions& options, const std::vector<uint32_t>&
   header.anchor_step =
       options.anchor_step > 0 ? options.anchor_step : default_anchor_step(first_frame, options.anchor_step_log2);
 
+  // Unless the input's face order is to be kept, the file's faces are those of the first key
+  // frame's Draco mesh (CONK), which the decoder has anyway: the connectivity then costs nothing.
+  // Draco's order depends on the connectivity alone, and the first key frame is coded again from
+  // the same input below, so it gives the same faces. Meshes that Draco does not carry whole
+  // (repeated corners, split vertices) keep CONN.
+  std::vector<uint32_t> faces = input_faces;
+  bool faces_from_key_frame = false;
+  std::vector<uint32_t> point_vertices;
+  if (!options.keep_face_order) {
+    CodedKeyFrame first_key;
+    std::vector<uint32_t> key_faces;
+    std::string ignored;
+    if (encode_key_frame(first_frame, input_faces, options.key_frame_qp, first_key, ignored) &&
+        key_frame_faces(first_key.draco_mesh.data(), first_key.draco_mesh.size(), face_count, first_key.vertex_map,
+                        first_key.point_vertices, key_faces, ignored) &&
+        same_triangles(key_faces, input_faces)) {
+      faces = std::move(key_faces);
+      faces_from_key_frame = true;
+      point_vertices = std::move(first_key.point_vertices);
+    }
+  }
+
   // GOPs are handed out in order to the threads; each one's result waits in its slot. A failure
   // stops further GOPs from starting, and every GOP before it still finishes, so the error
   // reported is always the earliest GOP's, as with one thread.
   const uint32_t gop_count = uint32_t((uint64_t(frame_count) + options.gop_length - 1) / options.gop_length);
   const LowerNeighbours lower_neighbours =
       options.residual_modes > 0 ? LowerNeighbours::of(faces, vertex_count) : LowerNeighbours{};
-  const SequenceContext context{options, faces, vertex_count, face_count, header.anchor_step, lower_neighbours,
+  const SequenceContext context{options, faces, input_faces, vertex_count, face_count, header.anchor_step, lower_neighbours,
                                 options.anchor_step_log2 - options.mode_coefficient_step_log2};
   std::vector<CodedGop> gops(gop_count);
   std::vector<uint8_t> gop_ok(gop_count, 0);
@@ -409,9 +434,10 @@ bool encode_sequence(const EncoderOptions& options, const std::vector<uint32_t>&
   std::vector<uint8_t> payload = format::serialize(header);
   sizes.container += payload.size();
   add_chunk(format::kSequenceHeaderChunk, payload);
-  payload = format::serialize_connectivity(faces);
+  payload = faces_from_key_frame ? format::serialize_key_frame_connectivity(point_vertices)
+                                 : format::serialize_connectivity(faces);
   sizes.connectivity += payload.size();
-  add_chunk(format::kConnectivityChunk, payload);
+  add_chunk(faces_from_key_frame ? format::kKeyFrameConnectivityChunk : format::kConnectivityChunk, payload);
 
   std::vector<uint32_t> previous_map;
   std::vector<format::SeekEntry> seek_index;

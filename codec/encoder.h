@@ -29,6 +29,8 @@ struct EncoderOptions {
   uint32_t residual_modes = 16;
   int mode_coefficient_step_log2 = 9;
   int mode_value_step_log2 = 7;
+  // Coefficients within 0.5 + this many steps of their prediction take the prediction (0: rounding).
+  double mode_dead_zone = 0.0;
   int kmeans_iterations = 20;
   // GOP labels: trajectories are clustered in the space of their leading principal components
   // (0: in the full 9-per-frame space, as slow as it is exact).
@@ -36,6 +38,10 @@ struct EncoderOptions {
   // True: labels come from clustering each face's transforms over the whole GOP and are sent once
   // per GOP. False: the paper's setting, a new clustering every frame (labels sent as changes).
   bool labels_per_gop = true;
+  // True: the file keeps the input's face order (CONN, a zstd-coded face list). False: the faces
+  // come out in the first key frame's Draco order (CONK), the same triangles, for no bytes at all;
+  // vertex order is kept either way.
+  bool keep_face_order = false;
   float frames_per_second = 30;
   // GOPs encoded at once. Every GOP depends only on its own frames, so the bytes are the same for
   // any number of threads.
@@ -45,7 +51,7 @@ struct EncoderOptions {
 // Bytes of the file taken by each part. Their sum is the file size.
 struct PartSizes {
   uint64_t key_frames = 0;    // Draco meshes, vertex maps, skipped-face lists
-  uint64_t connectivity = 0;  // the input's face list, once
+  uint64_t connectivity = 0;  // the input's face list, once (one byte when the faces come from the first key frame)
   uint64_t labels = 0;
   uint64_t matrices = 0;
   uint64_t anchors = 0;       // anchor indices in key frames, anchor positions in intermediate frames

@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "format/key_frame_chunk.h"
+
 namespace ltmc {
 
 struct CodedKeyFrame {
@@ -13,6 +15,10 @@ struct CodedKeyFrame {
   std::vector<uint32_t> vertex_map;    // per input vertex: decoded Draco point + 1, or 0 (loose)
   std::vector<float> loose_positions;  // x y z per loose vertex, in vertex order
   std::vector<double> decoded;         // what the decoder will reconstruct, 3 per vertex, input order
+  // (point, vertex) pairs, points ascending: the points whose input vertex the map does not tell
+  // (coincident input vertices, Draco's copies of non-manifold ones), as the faces show it. CONK
+  // carries them, so that the decoder can take the key frame's faces (key_frame_faces).
+  std::vector<uint32_t> point_vertices;
 };
 
 // positions: 3 per vertex; faces: 3 per triangle. qp: Draco's position quantisation bits (1..30).
@@ -24,5 +30,20 @@ bool encode_key_frame(const std::vector<double>& positions, const std::vector<ui
 // against the decoded point count, and the loose positions must match the map's zeros.
 bool decode_key_frame(const uint8_t* draco_mesh, size_t size, uint32_t max_faces, const std::vector<uint32_t>& vertex_map,
                       const std::vector<float>& loose_positions, std::vector<double>& positions, std::string& error);
+
+// The key frame's faces (CONK, spec §3.2): the Draco mesh's faces in Draco's order, each corner the
+// input vertex that stands on that point: a point vertex's listed vertex, else the one the vertex
+// map puts there (the lowest, if several). Fails unless there are exactly face_count faces and
+// every corner's point has an input vertex.
+bool key_frame_faces(const uint8_t* draco_mesh, size_t size, uint32_t face_count, const std::vector<uint32_t>& vertex_map,
+                     const std::vector<uint32_t>& point_vertices, std::vector<uint32_t>& faces, std::string& error);
+
+// The same for a parsed KEYF that carries its vertex map.
+bool key_frame_chunk_faces(const format::KeyFrameChunk& key, const std::vector<uint32_t>& point_vertices,
+                           uint32_t face_count, std::vector<uint32_t>& faces, std::string& error);
+
+// True if a and b hold the same triangles, each with the same orientation, in any order and with
+// any rotation of their corners.
+bool same_triangles(const std::vector<uint32_t>& a, const std::vector<uint32_t>& b);
 
 }  // namespace ltmc

@@ -103,10 +103,12 @@ bool mode_value_residuals(const std::vector<int64_t>& values, uint32_t modes, st
   return true;
 }
 
-bool fit_residual_modes(const std::vector<std::vector<double>>& residuals, uint32_t vertex_count,
-                        const std::vector<uint32_t>& fixed, uint32_t modes, double coefficient_step,
-                        int mode_step_log2, QuantisedModes& out) {
+bool fit_residual_modes(const std::vector<std::vector<double>>& residuals, const LowerNeighbours& neighbours,
+                        const std::vector<uint32_t>& fixed, const ModeFitOptions& options, QuantisedModes& out) {
   out = QuantisedModes{};
+  const uint32_t vertex_count = uint32_t(neighbours.start.size() - 1);
+  const uint32_t modes = options.modes;
+  const int mode_step_log2 = options.mode_step_log2;
   const Eigen::Index columns = Eigen::Index(residuals.size()) * 3;
   if (modes == 0 || columns == 0 || vertex_count == 0) return true;
   // E: a row per vertex, its residual trajectory (frame by frame, x y z).
@@ -137,12 +139,19 @@ bool fit_residual_modes(const std::vector<std::vector<double>>& residuals, uint3
   if (normal_factor.info() != Eigen::Success) return true;
   Eigen::MatrixXd coefficients = normal_factor.solve(basis * e.transpose()).transpose();  // V × r
   out.modes = r;
-  out.coefficients.resize(size_t(vertex_count) * r);
-  for (uint32_t v = 0; v < vertex_count; ++v)
-    for (uint32_t i = 0; i < r; ++i) {
-      const double scaled = coefficients(v, i) / coefficient_step;
+  out.coefficients.assign(size_t(vertex_count) * r, 0);
+  std::vector<uint8_t> is_fixed(vertex_count, 0);
+  for (uint32_t v : fixed) is_fixed[v] = 1;
+  // In the decoder's order, so that each prediction is formed from coefficients already rounded.
+  for (uint32_t i = 0; i < r; ++i)
+    for (uint32_t v = 0; v < vertex_count; ++v) {
+      if (is_fixed[v]) continue;
+      const double scaled = coefficients(v, i) / options.coefficient_step;
       if (!std::isfinite(scaled) || !quantised_in_range(scaled)) return false;
-      out.coefficients[size_t(v) * r + i] = std::llround(scaled);
+      const int64_t predicted = predict(out.coefficients, r, neighbours, v, i);
+      const double offset = scaled - double(predicted);
+      const double magnitude = std::floor(std::fabs(offset) + 0.5 - options.dead_zone);
+      out.coefficients[size_t(v) * r + i] = predicted + (magnitude > 0 ? int64_t(std::copysign(magnitude, offset)) : 0);
     }
   out.values.resize(residuals.size() * r * 3);
   for (size_t m = 0; m < residuals.size(); ++m)

@@ -40,13 +40,22 @@ struct QuantisedModes {
   std::vector<int64_t> values;               // frame by frame, 3 per mode (x y z), in 2^-mode_step_log2
 };
 
-// Fits at most `modes` modes to `residuals` (per intermediate frame, 3 per vertex: original minus
+struct ModeFitOptions {
+  uint32_t modes = 16;          // at most this many
+  double coefficient_step = 0;  // absolute
+  int mode_step_log2 = 7;
+  // Coefficients within 0.5 + dead_zone steps of their prediction (the lower neighbours' mean)
+  // take the prediction: fewer bits, and the quantisation error is smooth over the surface
+  // instead of white, which the normals notice less.
+  double dead_zone = 0;
+};
+
+// Fits the modes to `residuals` (per intermediate frame, 3 per vertex: original minus
 // reconstruction). The `fixed` vertices (ascending; the anchors, which are sent exactly) get zero
 // coefficients and stay where the solve put them. Deterministic. False if a quantised value would
 // leave ±2^40.
-bool fit_residual_modes(const std::vector<std::vector<double>>& residuals, uint32_t vertex_count,
-                        const std::vector<uint32_t>& fixed, uint32_t modes, double coefficient_step,
-                        int mode_step_log2, QuantisedModes& out);
+bool fit_residual_modes(const std::vector<std::vector<double>>& residuals, const LowerNeighbours& neighbours,
+                        const std::vector<uint32_t>& fixed, const ModeFitOptions& options, QuantisedModes& out);
 
 // positions[3v + k] += Σᵢ coefficients[v · modes + i] · scaled_values[3i + k], where a scaled
 // value is the mode value times the coefficient step (so the coefficients stay integers).

@@ -54,4 +54,42 @@ bool parse_connectivity(const std::vector<uint8_t>& payload, uint32_t vertex_cou
   return true;
 }
 
+std::vector<uint8_t> serialize_key_frame_connectivity(const std::vector<uint32_t>& point_vertices) {
+  ByteWriter w;
+  w.u8(0);
+  w.varint(point_vertices.size() / 2);
+  uint64_t previous = 0;
+  for (size_t k = 0; k + 1 < point_vertices.size(); k += 2) {
+    w.varint(k == 0 ? point_vertices[k] : point_vertices[k] - previous - 1);
+    w.varint(point_vertices[k + 1]);
+    previous = point_vertices[k];
+  }
+  return w.take();
+}
+
+bool parse_key_frame_connectivity(const std::vector<uint8_t>& payload, uint32_t vertex_count, uint32_t face_count,
+                                  std::vector<uint32_t>& point_vertices, std::string& error) {
+  ByteReader r(payload.data(), payload.size());
+  uint8_t flags = r.u8();
+  uint64_t count = r.varint();
+  if (!r.ok()) return error = "connectivity from the key frame: the chunk is cut short", false;
+  if (flags != 0) return error = "connectivity from the key frame: unknown flags", false;
+  const uint64_t point_bound = uint64_t(face_count) * 3;
+  if (count > point_bound || count * 2 > r.remaining())
+    return error = "connectivity from the key frame: point count out of range", false;
+  point_vertices.resize(count * 2);
+  uint64_t previous = 0;
+  for (uint64_t k = 0; k < count; ++k) {
+    uint64_t gap = r.varint(), vertex = r.varint();
+    uint64_t point = k == 0 ? gap : previous + 1 + gap;
+    if (!r.ok() || gap >= point_bound || point >= point_bound || vertex >= vertex_count)
+      return error = "connectivity from the key frame: a point vertex is out of range", false;
+    point_vertices[2 * k] = uint32_t(point);
+    point_vertices[2 * k + 1] = uint32_t(vertex);
+    previous = point;
+  }
+  if (!r.at_end()) return error = "connectivity from the key frame: bytes after the point vertices", false;
+  return true;
+}
+
 }  // namespace ltmc::format

@@ -23,6 +23,8 @@ constexpr uint32_t fourcc(char a, char b, char c, char d) {
 }
 constexpr uint32_t kSequenceHeaderChunk = fourcc('S', 'E', 'Q', 'H');
 constexpr uint32_t kConnectivityChunk = fourcc('C', 'O', 'N', 'N');
+// Since 1.2, in CONN's place: the faces are the first key frame's (spec §3.2).
+constexpr uint32_t kKeyFrameConnectivityChunk = fourcc('C', 'O', 'N', 'K');
 constexpr uint32_t kKeyFrameChunk = fourcc('K', 'E', 'Y', 'F');
 constexpr uint32_t kIntermediateFrameChunk = fourcc('I', 'N', 'T', 'F');
 constexpr uint32_t kFinalChunk = fourcc('F', 'E', 'N', 'D');

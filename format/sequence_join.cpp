@@ -48,9 +48,11 @@ void set_frame_index(std::vector<uint8_t>& payload, uint32_t index) {
 // What the join carries from one piece to the next, and the joined file's frame chunks.
 struct JoinState {
   const DecodeLimits& limits;
+  const KeyFrameFaces& key_frame_faces;
   SequenceHeader first_header;
   std::string first_name;
   std::vector<uint32_t> faces;
+  uint32_t connectivity_type = 0;  // the first piece's CONN or CONK
   std::vector<uint8_t> connectivity_payload;
   std::vector<uint32_t> vertex_map;   // the one in force at the end of the chunks so far
   ByteWriter frames;                  // the KEYF and INTF chunks, renumbered
@@ -81,19 +83,35 @@ bool append_piece(const JoinPiece& piece, bool is_first, JoinState& s, std::stri
   if (chunk.type != kSequenceHeaderChunk) return fail("the first chunk is not the sequence header");
   if (!parse(chunk.payload, s.limits, header, message)) return fail(message);
   if (!next()) return false;
-  if (chunk.type != kConnectivityChunk) return fail("the second chunk is not the connectivity");
-  std::vector<uint32_t> faces;
-  if (!parse_connectivity(chunk.payload, header.vertex_count, header.face_count, faces, message)) return fail(message);
+  if (chunk.type != kConnectivityChunk && chunk.type != kKeyFrameConnectivityChunk)
+    return fail("the second chunk is not the connectivity");
+  // With CONK the faces are known at the piece's first key frame; they are compared there.
+  const bool faces_from_key_frame = chunk.type == kKeyFrameConnectivityChunk;
+  std::vector<uint32_t> faces, point_vertices;
+  if (faces_from_key_frame) {
+    if (!parse_key_frame_connectivity(chunk.payload, header.vertex_count, header.face_count, point_vertices, message))
+      return fail(message);
+    if (!s.key_frame_faces) return fail("its faces come from its key frame, which this join cannot decode");
+  } else if (!parse_connectivity(chunk.payload, header.vertex_count, header.face_count, faces, message)) {
+    return fail(message);
+  }
+  auto check_faces = [&](std::vector<uint32_t> piece_faces) {
+    if (is_first) {
+      s.faces = std::move(piece_faces);
+      return true;
+    }
+    return piece_faces == s.faces || fail("not the same mesh as " + s.first_name + ": the faces differ");
+  };
   if (is_first) {
     s.first_header = header;
     s.first_name = piece.name;
-    s.faces = std::move(faces);
+    s.connectivity_type = chunk.type;
     s.connectivity_payload = std::move(chunk.payload);
   } else {
     std::string difference = header_difference(s.first_header, header);
     if (!difference.empty()) return fail("not the same sequence as " + s.first_name + " (" + difference + ")");
-    if (faces != s.faces) return fail("not the same mesh as " + s.first_name + ": the faces differ");
   }
+  if (!faces_from_key_frame && !check_faces(std::move(faces))) return false;
   if (uint64_t(s.frames_before) + header.frame_count > s.limits.max_frames)
     return fail("the joined file would have more frames than the limit of " + std::to_string(s.limits.max_frames));
 
@@ -108,6 +126,11 @@ bool append_piece(const JoinPiece& piece, bool is_first, JoinState& s, std::stri
       if (!parse(chunk.payload, header, s.limits, key, message)) return fail(where + message);
       if (key.frame_index != frame) return fail(where + "frame index out of order");
       if (!have_key_frame && !key.has_vertex_map) return fail(where + "the first key frame has no vertex map");
+      if (!have_key_frame && faces_from_key_frame) {
+        std::vector<uint32_t> key_faces;
+        if (!s.key_frame_faces(key, point_vertices, header.face_count, key_faces, message)) return fail(where + message);
+        if (!check_faces(std::move(key_faces))) return false;
+      }
       const uint32_t joined_index = s.frames_before + frame;
       if (key.has_vertex_map && key.vertex_map == s.vertex_map) {
         key.has_vertex_map = false;  // the decoder keeps the map in force; sending it again is waste
@@ -135,7 +158,8 @@ bool append_piece(const JoinPiece& piece, bool is_first, JoinState& s, std::stri
         return fail(where + "the final chunk's frame count does not match the frames in the file");
       if (!reader.at_end()) return fail("bytes after the final chunk");
       break;
-    } else if (chunk.type == kSequenceHeaderChunk || chunk.type == kConnectivityChunk) {
+    } else if (chunk.type == kSequenceHeaderChunk || chunk.type == kConnectivityChunk ||
+               chunk.type == kKeyFrameConnectivityChunk) {
       return fail(where + "the chunk appears a second time");
     } else if (is_critical(chunk.type)) {
       return fail("unknown critical chunk " + chunk_name(chunk.type) + " at byte " + std::to_string(chunk.offset));
@@ -152,9 +176,9 @@ bool append_piece(const JoinPiece& piece, bool is_first, JoinState& s, std::stri
 }  // namespace
 
 bool join_sequences(const std::vector<JoinPiece>& pieces, std::vector<uint8_t>& out, JoinSummary& summary,
-                    std::string& error, const DecodeLimits& limits) {
+                    std::string& error, const KeyFrameFaces& key_frame_faces, const DecodeLimits& limits) {
   if (pieces.empty()) return error = "no files to join", false;
-  JoinState state{limits, {}, {}, {}, {}, {}, {}, {}, 0, {}};
+  JoinState state{limits, key_frame_faces, {}, {}, {}, 0, {}, {}, {}, {}, 0, {}};
   for (size_t i = 0; i < pieces.size(); ++i)
     if (!append_piece(pieces[i], i == 0, state, error)) return false;
 
@@ -163,7 +187,7 @@ bool join_sequences(const std::vector<JoinPiece>& pieces, std::vector<uint8_t>& 
   ByteWriter file;
   write_file_header(file);
   write_chunk(file, kSequenceHeaderChunk, serialize(header));
-  write_chunk(file, kConnectivityChunk, state.connectivity_payload);
+  write_chunk(file, state.connectivity_type, state.connectivity_payload);
   const uint64_t frames_start = file.size();
   file.bytes(state.frames.data());
   for (SeekEntry& entry : state.seek_index) entry.offset += frames_start;

@@ -3,9 +3,11 @@
 // `ltmc-enc --frames A:B` writes become the whole sequence again (ltmc-cat).
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
+#include "format/key_frame_chunk.h"
 #include "format/sequence_header.h"
 
 namespace ltmc::format {
@@ -26,7 +28,7 @@ struct JoinSummary {
 // Writes to `out` one .ltmc file holding the frames of `pieces`, in order, one after another.
 // Every piece must be a whole file whose sequence header equals the first piece's in all fields
 // but frame_count, and whose faces are the first piece's. The joined file keeps the first piece's
-// SEQH (with the summed frame count) and CONN; each KEYF and INTF is copied with its frame index
+// SEQH (with the summed frame count) and CONN (or CONK); each KEYF and INTF is copied with its frame index
 // moved on by the frames before it and a new CRC; the seek index is written anew, then FEND.
 // A GOP boundary falls at every join (spec §2 allows a key frame at any frame). A piece's first
 // key frame must carry a vertex map; where it equals the map already in force, it is left out,
@@ -38,7 +40,13 @@ struct JoinSummary {
 // and fields are checked as a decoder would (CRCs, order, frame indices, counts, limits; not the
 // Draco meshes or the reconstructions). False with `error` naming the piece at fault; `out` is
 // then unspecified.
+//
+// A piece whose faces come from its first key frame (CONK, format 1.2) needs `key_frame_faces`,
+// which gives them from that KEYF (the codec's Draco decode; this layer has none). The joined file
+// keeps the first piece's CONN or CONK.
+using KeyFrameFaces = std::function<bool(const KeyFrameChunk& key, const std::vector<uint32_t>& point_vertices,
+                                         uint32_t face_count, std::vector<uint32_t>& faces, std::string& error)>;
 bool join_sequences(const std::vector<JoinPiece>& pieces, std::vector<uint8_t>& out, JoinSummary& summary,
-                    std::string& error, const DecodeLimits& limits = {});
+                    std::string& error, const KeyFrameFaces& key_frame_faces = {}, const DecodeLimits& limits = {});
 
 }  // namespace ltmc::format

@@ -21,6 +21,7 @@
 #include "bitstream/byte_source.h"
 #include "codec/decoder.h"
 #include "codec/encoder.h"
+#include "codec/key_frame_coding.h"
 #include "codec/splitmix64.h"
 #include "format/chunk_reader.h"
 #include "format/container.h"
@@ -198,7 +199,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   check(decoder.open());
   const format::SequenceHeader& header = decoder.header();
   check(header.vertex_count == vertex_count && header.face_count == face_count && header.frame_count == frame_count);
-  check(decoder.faces() == faces);
+  check(same_triangles(decoder.faces(), faces));  // in the first key frame's order unless keep_face_order
 
   std::vector<float> xyz;
   for (uint32_t t = 0; t < frame_count; ++t) {

@@ -20,8 +20,13 @@ check "-y overwrites" "$tools/ltmc-enc" "$work/frames" -o "$work/a.ltmc" --gop 4
 
 check "decode to OBJ frames" "$tools/ltmc-dec" "$work/a.ltmc" -o "$work/out"
 check "  ... one file per frame" test "$(ls "$work/out" | wc -l)" -eq 10
-check "  ... with the input's faces in the input's order" \
-  cmp -s <(grep '^f' "$sample/1.obj" | awk '{print $2, $3, $4}') <(grep '^f' "$work/out/frame_0000.obj" | awk '{print $2, $3, $4}')
+# Each triangle rotated to start at its smallest corner (orientation kept), then sorted.
+triangles() { grep '^f' "$1" | awk '{a=$2; b=$3; c=$4; if (b < a && b < c) print b, c, a; else if (c < a && c < b) print c, a, b; else print a, b, c}' | sort; }
+check "  ... with the input's triangles (in the first key frame's order)" \
+  cmp -s <(triangles "$sample/1.obj") <(triangles "$work/out/frame_0000.obj")
+check "--keep-face-order keeps the input's face order" bash -c "'$tools/ltmc-enc' '$work/frames' -o '$work/ordered.ltmc' --gop 4 --clusters 32 --keep-face-order >/dev/null && '$tools/ltmc-dec' '$work/ordered.ltmc' -o '$work/ordered'"
+check "  ... face for face" \
+  cmp -s <(grep '^f' "$sample/1.obj" | awk '{print $2, $3, $4}') <(grep '^f' "$work/ordered/frame_0000.obj" | awk '{print $2, $3, $4}')
 check "  ... and the input's vertex count" test "$(grep -c '^v ' "$work/out/frame_0009.obj")" -eq "$vertices"
 check "decode to PLY frames" "$tools/ltmc-dec" "$work/a.ltmc" -o "$work/ply" --format ply
 check "  ... ten of them" test "$(ls "$work/ply"/*.ply | wc -l)" -eq 10

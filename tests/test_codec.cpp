@@ -6,6 +6,7 @@
 #include "bitstream/byte_source.h"
 #include "codec/decoder.h"
 #include "codec/encoder.h"
+#include "codec/key_frame_coding.h"
 #include "error_measures.h"
 #include "format/chunk_reader.h"
 #include "format/seek_index_chunk.h"
@@ -45,7 +46,8 @@ TEST_CASE("round trip on the bundled sample keeps frame count, vertex order and 
   SequenceDecoder decoder(source);
   REQUIRE(decoder.open());
   REQUIRE(decoder.header().frame_count == 40);
-  REQUIRE(decoder.faces() == e.sequence.faces);
+  // The same triangles, in the first key frame's Draco order (CONK); vertex order is the input's.
+  REQUIRE(same_triangles(decoder.faces(), e.sequence.faces));
 
   app::ErrorAccumulator errors(e.sequence.faces);
   FrameSource original = app::mesh_frame_source(e.sequence);

@@ -5,14 +5,12 @@
 
 #include "app_common.h"
 #include "bitstream/byte_source.h"
-#include "bitstream/byte_writer.h"
+#include "chunk_edit.h"
 #include "codec/decoder.h"
 #include "codec/encoder.h"
 #include "codec/residual_modes.h"
 #include "codec/splitmix64.h"
 #include "decoded_error.h"
-#include "format/chunk_reader.h"
-#include "format/container.h"
 #include "format/key_frame_chunk.h"
 #include "mesh_file.h"
 
@@ -51,21 +49,6 @@ std::string decode_all(const std::vector<uint8_t>& bytes, uint32_t& frames) {
   frames = 0;
   while ((status = decoder.next_frame(xyz)) == SequenceDecoder::Status::kFrame) ++frames;
   return status == SequenceDecoder::Status::kEnd ? std::string() : decoder.error();
-}
-
-// The file's chunks written again, each through `edit` (which may drop one by returning false).
-template <typename Edit>
-std::vector<uint8_t> rewrite_chunks(const std::vector<uint8_t>& bytes, Edit edit) {
-  MemorySource source(bytes.data(), bytes.size());
-  format::ChunkReader reader(source, 1u << 30);
-  REQUIRE(reader.read_file_header());
-  ByteWriter out;
-  format::write_file_header(out);
-  format::Chunk chunk;
-  size_t index = 0;
-  while (reader.next(chunk))
-    if (edit(index++, chunk)) format::write_chunk(out, chunk.type, chunk.payload);
-  return out.take();
 }
 
 }  // namespace
@@ -120,7 +103,11 @@ TEST_CASE("a rank-2 residual is recovered by two modes to within the quantisatio
   auto error_after = [&](uint32_t modes) {
     QuantisedModes fit;
     const double step = 1e-4;
-    REQUIRE(fit_residual_modes(residuals, vertices, {}, modes, step, 12, fit));
+    ModeFitOptions options;
+    options.modes = modes;
+    options.coefficient_step = step;
+    options.mode_step_log2 = 12;
+    REQUIRE(fit_residual_modes(residuals, LowerNeighbours::of({}, vertices), {}, options, fit));
     double before = 0, after = 0;
     for (uint32_t m = 0; m < frames; ++m) {
       std::vector<double> corrected(vertices * 3, 0.0);
@@ -173,12 +160,12 @@ TEST_CASE("a GOP that is shorter or longer than its residual modes is rejected",
   REQUIRE(decode_all(bytes, frames).empty());
   REQUIRE(frames == 6);
   // Chunks: SEQH CONN KEYF INTF INTF KEYF INTF INTF sidx FEND. Drop the first GOP's last INTF.
-  std::vector<uint8_t> shorter = rewrite_chunks(bytes, [](size_t index, format::Chunk&) { return index != 4; });
+  std::vector<uint8_t> shorter = test::rewrite_chunks(bytes, [](size_t index, format::Chunk&) { return index != 4; });
   std::string error = decode_all(shorter, frames);
   REQUIRE(error.find("the GOP ends before the frames its residual modes cover") != std::string::npos);
   REQUIRE(frames == 2);
   // A first key frame whose modes cover one frame fewer than its GOP holds.
-  std::vector<uint8_t> longer = rewrite_chunks(bytes, [](size_t index, format::Chunk& chunk) {
+  std::vector<uint8_t> longer = test::rewrite_chunks(bytes, [](size_t index, format::Chunk& chunk) {
     if (index != 2) return true;
     format::SequenceHeader header;
     header.vertex_count = 2904;

@@ -7,6 +7,7 @@
 #include "bitstream/byte_writer.h"
 #include "codec/decoder.h"
 #include "codec/encoder.h"
+#include "codec/key_frame_coding.h"
 #include "format/chunk_reader.h"
 #include "format/connectivity_chunk.h"
 #include "format/container.h"
@@ -21,14 +22,17 @@ namespace {
 constexpr uint32_t kSplit = 7, kFrames = 12;  // pieces 0..6 and 7..11; GOP 3: key frames 0 3 6 | 7 10
 
 // Frames first..last of the bundled sample, encoded as a piece: the whole sequence's anchor step
-// unless `own_anchor_step`, as ltmc-enc --frames does.
-std::vector<uint8_t> encode_piece(uint32_t first, uint32_t last, bool own_anchor_step = false) {
+// unless `own_anchor_step`, as ltmc-enc --frames does. The faces come from the first key frame
+// (CONK) unless `keep_face_order` (CONN, the input's order).
+std::vector<uint8_t> encode_piece(uint32_t first, uint32_t last, bool own_anchor_step = false,
+                                  bool keep_face_order = false) {
   static app::MeshSequence sequence = app::open_mesh_sequence(LTMC_SAMPLE_DIR);
   FrameSource whole = app::mesh_frame_source(sequence);
   EncoderOptions options;
   options.gop_length = 3;
   options.clusters = 8;
   options.kmeans_iterations = 5;
+  options.keep_face_order = keep_face_order;
   std::vector<double> frame0;
   std::string error;
   REQUIRE(whole(0, frame0, error));
@@ -58,7 +62,7 @@ bool join(const std::vector<std::vector<uint8_t>>& files, std::vector<uint8_t>& 
   std::vector<format::JoinPiece> pieces;
   const char* names[] = {"a.ltmc", "b.ltmc", "c.ltmc"};
   for (size_t i = 0; i < files.size(); ++i) pieces.push_back({names[i], files[i].data(), files[i].size()});
-  return format::join_sequences(pieces, out, summary, error);
+  return format::join_sequences(pieces, out, summary, error, key_frame_chunk_faces);
 }
 
 // Every frame of a file, decoded front to back; the decoder must end cleanly.
@@ -181,8 +185,14 @@ TEST_CASE("join: a piece of another mesh is refused, naming it", "[join]") {
   std::vector<uint8_t> joined;
   format::JoinSummary summary;
   std::string error;
+  SECTION("faces in another order (the input's, CONN, after a.ltmc's from its key frame, CONK)") {
+    std::vector<uint8_t> other = encode_piece(kSplit, kFrames - 1, false, true);
+    REQUIRE_FALSE(join({piece_a(), other}, joined, summary, error));
+    REQUIRE(error == "b.ltmc: not the same mesh as a.ltmc: the faces differ");
+  }
   SECTION("other faces") {
-    std::vector<uint8_t> other = rewrite_chunks(piece_b(), [](uint32_t type, std::vector<uint8_t>& payload) {
+    std::vector<uint8_t> first = encode_piece(0, kSplit - 1, false, true);
+    std::vector<uint8_t> other = rewrite_chunks(encode_piece(kSplit, kFrames - 1, false, true), [](uint32_t type, std::vector<uint8_t>& payload) {
       if (type != format::kConnectivityChunk) return;
       std::vector<uint32_t> faces;
       std::string e;
@@ -190,7 +200,7 @@ TEST_CASE("join: a piece of another mesh is refused, naming it", "[join]") {
       std::swap(faces[0], faces[1]);  // the first face turned over
       payload = format::serialize_connectivity(faces);
     });
-    REQUIRE_FALSE(join({piece_a(), other}, joined, summary, error));
+    REQUIRE_FALSE(join({first, other}, joined, summary, error));
     REQUIRE(error == "b.ltmc: not the same mesh as a.ltmc: the faces differ");
   }
   SECTION("another sequence header") {

@@ -69,5 +69,5 @@ TEST_CASE("conformance vectors decode to their recorded frames", "[vectors]") {
     if (LTMC_SOLVER_IS_CHOLMOD) REQUIRE(hash == std::stoull(hash_text, nullptr, 16));
     ++checked;
   }
-  REQUIRE(checked >= 5);
+  REQUIRE(checked >= 6);
 }

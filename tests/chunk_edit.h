@@ -1,0 +1,30 @@
+#pragma once
+// Tests that damage files on purpose: a file's chunks written again, each through `edit`, which
+// may change a chunk or drop it (by returning false). CRCs are computed afresh, as an attacker's
+// would be.
+#include <catch2/catch.hpp>
+#include <cstdint>
+#include <vector>
+
+#include "bitstream/byte_source.h"
+#include "bitstream/byte_writer.h"
+#include "format/chunk_reader.h"
+#include "format/container.h"
+
+namespace ltmc::test {
+
+template <typename Edit>
+std::vector<uint8_t> rewrite_chunks(const std::vector<uint8_t>& bytes, Edit edit) {
+  MemorySource source(bytes.data(), bytes.size());
+  format::ChunkReader reader(source, 1u << 30);
+  REQUIRE(reader.read_file_header());
+  ByteWriter out;
+  format::write_file_header(out);
+  format::Chunk chunk;
+  size_t index = 0;
+  while (reader.next(chunk))
+    if (edit(index++, chunk)) format::write_chunk(out, chunk.type, chunk.payload);
+  return out.take();
+}
+
+}  // namespace ltmc::test

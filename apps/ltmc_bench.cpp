@@ -72,7 +72,7 @@ int main(int argc, char** argv) {
   cli.add_option("--key-qp", options.key_frame_qp, "LTMC: Draco quantisation bits for key frames")
       ->check(CLI::Range(1, 30))
       ->capture_default_str();
-  cli.add_option("--labels", label_modes, "LTMC: gop, frame (the paper's), or both as gop,frame")
+  cli.add_option("--labels", label_modes, "LTMC: gop, frame (the paper's setting: labels every frame, no residual modes), or both as gop,frame")
       ->delimiter(',')
       ->check(CLI::IsMember({"gop", "frame"}))
       ->capture_default_str();
@@ -146,7 +146,7 @@ int main(int argc, char** argv) {
       for (uint32_t k : cluster_counts) {
         ltmc::EncoderOptions o = options;
         o.clusters = k;
-        o.labels_per_gop = mode == "gop";
+        if (mode == "frame") ltmc::use_paper_setting(o);
         progress("LTMC K=" + std::to_string(k) + " labels " + mode);
         run.methods.push_back(
             ltmc::bench::run_ltmc(sequence, o, run.encode_runs, run.decode_runs, &probe, kLtmcDecoder));

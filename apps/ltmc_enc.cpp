@@ -49,7 +49,7 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   cli.add_option("--modes", options.residual_modes,
                  "residual modes per GOP: a low-rank correction of what the clusters miss (0: none)")
-      ->check(CLI::Range(0u, 32u))
+      ->check(CLI::Range(0u, 64u))
       ->capture_default_str();
   cli.add_option("--mode-bits", options.mode_coefficient_step_log2,
                  "mode coefficients are quantised to steps of (first frame's bounding-box diagonal) * 2^-B")
@@ -58,6 +58,10 @@ int main(int argc, char** argv) {
   cli.add_option("--mode-dead-zone", options.mode_dead_zone,
                  "mode coefficients within 0.5 + Z steps of their neighbours' mean are sent as that mean")
       ->check(CLI::Range(0.0, 0.5))
+      ->capture_default_str();
+  cli.add_option("--mode-min-energy", options.mode_min_energy,
+                 "send only the modes whose coefficients carry more than E squared steps per vertex")
+      ->check(CLI::Range(0.0, 1e9))
       ->capture_default_str();
   cli.add_flag("--keep-face-order", options.keep_face_order,
                "keep the input's face order (a coded face list) instead of the first key frame's, which costs nothing");
@@ -82,11 +86,19 @@ int main(int argc, char** argv) {
                      "A:B: only frames A..B (inclusive, from 0), as a file of its own that ltmc-cat can join to the "
                      "pieces before and after it (same options, anchor step of the whole input's frame 0)");
   std::string mode;
-  cli.add_option("--mode", mode, "paper: the paper's setting, a new clustering every frame (as --labels frame)")
+  cli.add_option("--mode", mode,
+                 "paper: the paper's setting, a new clustering every frame (--labels frame), no residual modes, "
+                 "256 clusters (explicit options still win)")
       ->check(CLI::IsMember({"paper"}));
   cli.add_flag("-y,--overwrite", overwrite, "replace OUT if it exists");
   CLI11_PARSE(cli, argc, argv);
-  options.labels_per_gop = labels == "gop" && mode != "paper";
+  options.labels_per_gop = labels == "gop";
+  if (mode == "paper") {
+    const uint32_t modes = options.residual_modes;
+    ltmc::use_paper_setting(options);
+    if (cli.get_option("--modes")->count() > 0) options.residual_modes = modes;
+    if (cli.get_option("--clusters")->count() == 0) options.clusters = 256;
+  }
   options.threads = threads ? threads : std::max(1u, std::thread::hardware_concurrency());
 
   try {

@@ -92,6 +92,7 @@ bool add_residual_modes(const SequenceContext& sequence, const std::vector<std::
   fit.coefficient_step = std::ldexp(sequence.anchor_step, sequence.coefficient_step_shift);
   fit.mode_step_log2 = options.mode_value_step_log2;
   fit.dead_zone = options.mode_dead_zone;
+  fit.min_energy_per_vertex = options.mode_min_energy;
   QuantisedModes modes;
   if (!fit_residual_modes(residuals, sequence.lower_neighbours, key_chunk.anchors, fit, modes)) return false;
   if (modes.modes == 0) return true;  // nothing left to correct
@@ -386,7 +387,12 @@ bool encode_sequence(const EncoderOptions& options, const std::vector<uint32_t>&
   // GOPs are handed out in order to the threads; each one's result waits in its slot. A failure
   // stops further GOPs from starting, and every GOP before it still finishes, so the error
   // reported is always the earliest GOP's, as with one thread.
-  const uint32_t gop_count = uint32_t((uint64_t(frame_count) + options.gop_length - 1) / options.gop_length);
+  // A key frame every gop_length frames, except that a last GOP shorter than half of that joins the
+  // one before: a key frame and a set of residual modes for a handful of frames cost more than
+  // the longer GOP's extra error.
+  uint32_t gop_count = uint32_t((uint64_t(frame_count) + options.gop_length - 1) / options.gop_length);
+  if (gop_count > 1 && 2 * (uint64_t(frame_count) - uint64_t(gop_count - 1) * options.gop_length) < options.gop_length)
+    --gop_count;
   const LowerNeighbours lower_neighbours =
       options.residual_modes > 0 ? LowerNeighbours::of(faces, vertex_count) : LowerNeighbours{};
   const SequenceContext context{options, faces, input_faces, vertex_count, face_count, header.anchor_step, lower_neighbours,
@@ -401,7 +407,8 @@ bool encode_sequence(const EncoderOptions& options, const std::vector<uint32_t>&
       const uint32_t g = next_gop.fetch_add(1);
       if (g >= gop_count) return;
       const uint32_t key = g * options.gop_length;
-      const uint32_t end = uint32_t(std::min<uint64_t>(uint64_t(key) + options.gop_length, frame_count));
+      const uint32_t end =
+          g + 1 == gop_count ? frame_count : uint32_t(std::min<uint64_t>(uint64_t(key) + options.gop_length, frame_count));
       std::vector<std::vector<double>> frames(end - key);
       bool ok = true;
       // Frame 0 was read (and checked) for the header already; only the thread of GOP 0 takes it.

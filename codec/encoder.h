@@ -8,13 +8,13 @@
 namespace ltmc {
 
 struct EncoderOptions {
-  // A key frame every gop_length frames, the first frame being one. 90 rather than 60: on the test
-  // sequences longer than 60 frames it saves 8–15 % of the bits for at most 4 % more KG error
-  // (crane: less), which puts LTMC further below Draco's curve at equal error.
-  uint32_t gop_length = 90;
-  uint32_t clusters = 256;       // k-means clusters per intermediate frame
+  // A key frame every gop_length frames, the first frame being one (a last GOP shorter than half
+  // of it joins the one before). With residual modes a long GOP pays: they follow what 32
+  // clusters miss, and a GOP's modes cost the same for 20 frames as for 150.
+  uint32_t gop_length = 150;
+  uint32_t clusters = 32;        // k-means clusters per intermediate frame
   int key_frame_qp = 14;         // Draco position quantisation bits for key frames
-  uint32_t extra_anchors = 64;   // anchors spread by farthest-point sampling beyond the required ones
+  uint32_t extra_anchors = 16;   // anchors spread by farthest-point sampling beyond the required ones
   int matrix_step_log2 = 5;      // cluster matrices are quantised to steps of 2^-5
   // Matrix residuals are rounded towards zero by this many steps: those within 0.5 + dead zone
   // steps of the prediction are sent as zero (0: plain rounding).
@@ -26,11 +26,14 @@ struct EncoderOptions {
   // Residual modes (format 1.2): each GOP's reconstruction errors are fitted by this many temporal
   // modes (0: none), their per-vertex coefficients quantised to (first frame's bounding-box
   // diagonal) · 2^-mode_coefficient_step_log2 and their per-frame values to 2^-mode_value_step_log2.
-  uint32_t residual_modes = 16;
-  int mode_coefficient_step_log2 = 9;
+  uint32_t residual_modes = 40;
+  int mode_coefficient_step_log2 = 10;
   int mode_value_step_log2 = 7;
   // Coefficients within 0.5 + this many steps of their prediction take the prediction (0: rounding).
-  double mode_dead_zone = 0.0;
+  double mode_dead_zone = 0.3;
+  // A GOP sends only the modes whose coefficients carry more than this many squared steps per
+  // vertex (0: all residual_modes of them).
+  double mode_min_energy = 0.0;
   int kmeans_iterations = 20;
   // GOP labels: trajectories are clustered in the space of their leading principal components
   // (0: in the full 9-per-frame space, as slow as it is exact).
@@ -47,6 +50,13 @@ struct EncoderOptions {
   // any number of threads.
   uint32_t threads = 1;
 };
+
+// The paper's setting (ltmc-enc --mode paper, ltmc-bench --labels frame): a new clustering every
+// frame, and none of what LTMC adds to the reconstruction (no residual modes).
+inline void use_paper_setting(EncoderOptions& options) {
+  options.labels_per_gop = false;
+  options.residual_modes = 0;
+}
 
 // Bytes of the file taken by each part. Their sum is the file size.
 struct PartSizes {

@@ -126,7 +126,12 @@ bool fit_residual_modes(const std::vector<std::vector<double>>& residuals, const
   const Eigen::VectorXd& energy = eigen.eigenvalues();  // ascending
   const double total = std::max(energy.sum(), 0.0);
   uint32_t r = 0;
-  while (r < modes && r < columns && energy(columns - 1 - r) > 1e-12 * total && total > 0) ++r;
+  // A mode is worth its coefficients while they carry more than min_energy_per_vertex (in
+  // squared coefficient steps) per vertex: below that most of them would round to nothing.
+  const double floor = std::max(1e-12 * total,
+                                options.min_energy_per_vertex * options.coefficient_step * options.coefficient_step *
+                                    double(vertex_count));
+  while (r < modes && r < columns && energy(columns - 1 - r) > floor && total > 0) ++r;
   if (r == 0) return true;
   // Quantised basis B (r × columns), then the coefficients that fit E best with that basis.
   const double scale = std::ldexp(1.0, mode_step_log2);

@@ -48,6 +48,9 @@ struct ModeFitOptions {
   // take the prediction: fewer bits, and the quantisation error is smooth over the surface
   // instead of white, which the normals notice less.
   double dead_zone = 0;
+  // Modes whose energy (the eigenvalue: the sum of squared coefficients over the vertices) is
+  // below this many squared coefficient steps per vertex are left out.
+  double min_energy_per_vertex = 0;
 };
 
 // Fits the modes to `residuals` (per intermediate frame, 3 per vertex: original minus

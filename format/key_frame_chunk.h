@@ -33,7 +33,7 @@ struct KeyFrameChunk {
 };
 
 // Limits on the residual modes' fields (spec §3.3).
-constexpr uint32_t kMaxResidualModes = 32;
+constexpr uint32_t kMaxResidualModes = 64;
 constexpr int kMaxCoefficientStepShift = 30;
 constexpr int kMaxModeStepLog2 = 30;
 constexpr uint64_t kMaxModeValues = uint64_t(1) << 24;  // mode_frames · mode_count · 3

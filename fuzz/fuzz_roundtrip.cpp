@@ -14,6 +14,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
+#include <iterator>
 #include <map>
 #include <string>
 #include <vector>
@@ -210,8 +211,10 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     check(xyz.size() == size_t(vertex_count) * 3);
     for (float v : xyz) check(std::isfinite(v));
     const std::vector<double>& input = frames[t];
-    const uint32_t key = t - t % options.gop_length;
-    check(anchors.count(key) == 1);
+    // The GOP's key frame: the last one at or before t (a short last GOP joins the one before).
+    check(!anchors.empty() && anchors.begin()->first == 0);
+    const uint32_t key = std::prev(anchors.upper_bound(t))->first;
+    check(key + options.gop_length > t || std::next(anchors.find(key)) == anchors.end());
     if (t == key) {
       // Draco quantises to steps of extent / (2^qp - 1); the encoder matches points within 2 steps.
       double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};

@@ -56,7 +56,7 @@ for key in ("kg_percent", "eq12_mean", "eq12_max", "max_vertex_error", "normal_e
 assert all(f["eq12"] <= r["eq12_max"] + 1e-9 for f in frames)
 PY
 check "an existing report is kept without -y, and no file is written" bash -c "! '$tools/ltmc-enc' '$work/frames' -o '$work/r2.ltmc' --report '$work/r.json' 2>/dev/null && [ ! -e '$work/r2.ltmc' ]"
-check "--mode paper is --labels frame" bash -c "'$tools/ltmc-enc' '$work/frames' -o '$work/p1.ltmc' --gop 5 --clusters 8 --mode paper >/dev/null && '$tools/ltmc-enc' '$work/frames' -o '$work/p2.ltmc' --gop 5 --clusters 8 --labels frame >/dev/null && cmp -s '$work/p1.ltmc' '$work/p2.ltmc' && ! cmp -s '$work/p1.ltmc' '$work/t1.ltmc'"
+check "--mode paper is --labels frame --modes 0" bash -c "'$tools/ltmc-enc' '$work/frames' -o '$work/p1.ltmc' --gop 5 --clusters 8 --mode paper >/dev/null && '$tools/ltmc-enc' '$work/frames' -o '$work/p2.ltmc' --gop 5 --clusters 8 --labels frame --modes 0 >/dev/null && cmp -s '$work/p1.ltmc' '$work/p2.ltmc' && ! cmp -s '$work/p1.ltmc' '$work/t1.ltmc'"
 check "ltmc-info describes the file" bash -c "'$tools/ltmc-info' '$work/a.ltmc' | grep -q 'key frames at: 0 4 8'"
 check "ltmc-info --json counts the bytes of the file" bash -c "'$tools/ltmc-info' '$work/a.ltmc' --json | grep -q \"\\\"bytes\\\": \$(stat -c %s '$work/a.ltmc')\""
 

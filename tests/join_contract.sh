@@ -8,13 +8,14 @@ sample=$2
 source "$(dirname "$0")/contract_checks.sh"
 fast=(--gop 8 --clusters 8)
 
-# The bundled sample's 40 frames as two pieces, 0-24 and 25-39 (frame t is the file t+1.obj).
+# The bundled sample's 40 frames as two pieces, 0-24 and 25-39 (frame t is the file t+1.obj). The
+# first piece's last GOP (frame 24 alone) joins the one before: key frames 0 8 16 | 25 33.
 check "encode frames 0-24 as a piece" "$tools/ltmc-enc" "$sample" -o "$work/a.ltmc" --frames 0:24 "${fast[@]}"
 check "encode frames 25-39 as a piece" "$tools/ltmc-enc" "$sample" -o "$work/b.ltmc" --frames 25:39 "${fast[@]}"
 check "  ... of 15 frames" bash -c "'$tools/ltmc-info' '$work/b.ltmc' | grep -q 'key frames at: 0 8$'"
 check "join them" "$tools/ltmc-cat" "$work/a.ltmc" "$work/b.ltmc" -o "$work/all.ltmc"
 check "  ... into 40 frames, a key frame where the second piece starts" \
-  bash -c "'$tools/ltmc-info' '$work/all.ltmc' | grep -q 'key frames at: 0 8 16 24 25 33$'"
+  bash -c "'$tools/ltmc-info' '$work/all.ltmc' | grep -q 'key frames at: 0 8 16 25 33$'"
 "$tools/ltmc-dec" --stream "$work/a.ltmc" > "$work/pieces.raw"
 "$tools/ltmc-dec" --stream "$work/b.ltmc" >> "$work/pieces.raw"
 check "the joined file decodes to the pieces' bytes, one after another" \

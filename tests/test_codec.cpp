@@ -78,6 +78,27 @@ TEST_CASE("round trip on the bundled sample keeps frame count, vertex order and 
   REQUIRE(s.eq12_max < 1.0);
 }
 
+TEST_CASE("a key frame starts every GOP and a short last GOP joins the one before", "[codec]") {
+  auto key_frames_of = [](uint32_t frames, uint32_t gop) {
+    EncoderOptions options;
+    options.gop_length = gop;
+    options.clusters = 8;
+    Encoded e = encode_sample(options, frames);
+    MemorySource source(e.bytes.data(), e.bytes.size());
+    format::ChunkReader reader(source, 1u << 30);
+    REQUIRE(reader.read_file_header());
+    std::vector<uint32_t> keys;
+    format::Chunk chunk;
+    while (reader.next(chunk))
+      if (chunk.type == format::kKeyFrameChunk) keys.push_back(ByteReader(chunk.payload.data(), 4).u32());
+    return keys;
+  };
+  REQUIRE(key_frames_of(8, 4) == std::vector<uint32_t>{0, 4});
+  REQUIRE(key_frames_of(10, 4) == std::vector<uint32_t>{0, 4, 8});  // 2 frames left: half a GOP
+  REQUIRE(key_frames_of(9, 4) == std::vector<uint32_t>{0, 4});      // 1 frame left: joins 4..8
+  REQUIRE(key_frames_of(3, 4) == std::vector<uint32_t>{0});
+}
+
 TEST_CASE("encoding the same input twice gives identical bytes", "[codec]") {
   EncoderOptions options;
   options.gop_length = 6;

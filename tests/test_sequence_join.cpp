@@ -19,7 +19,7 @@ using namespace ltmc;
 
 namespace {
 
-constexpr uint32_t kSplit = 7, kFrames = 12;  // pieces 0..6 and 7..11; GOP 3: key frames 0 3 6 | 7 10
+constexpr uint32_t kSplit = 8, kFrames = 13;  // pieces 0..7 and 8..12; GOP 3: key frames 0 3 6 | 8 11
 
 // Frames first..last of the bundled sample, encoded as a piece: the whole sequence's anchor step
 // unless `own_anchor_step`, as ltmc-enc --frames does. The faces come from the first key frame
@@ -137,7 +137,7 @@ TEST_CASE("a joined file's seek index lists every key frame, the joins included,
     key_frames.push_back(entries[i].frame_index);
     REQUIRE(entries[i].offset == key_frame_offsets.at(i));
   }
-  REQUIRE(key_frames == std::vector<uint32_t>{0, 3, 6, 7, 10});
+  REQUIRE(key_frames == std::vector<uint32_t>{0, 3, 6, 8, 11});
 
   std::vector<std::vector<float>> frames = decode_all(joined);
   for (uint32_t target : {8u, 7u, 6u, 11u, 2u}) {

@@ -84,7 +84,7 @@ struct CodedGop {
 };
 
 // Fits the GOP's residual modes and codes them into its key frame. Anchors keep their sent positions.
-bool add_residual_modes(const SequenceContext& sequence, const std::vector<std::vector<double>>& residuals,
+bool code_residual_modes(const SequenceContext& sequence, const std::vector<std::vector<double>>& residuals,
                         format::KeyFrameChunk& key_chunk) {
   const EncoderOptions& options = sequence.options;
   ModeFitOptions fit;
@@ -288,7 +288,7 @@ bool encode_gop(const SequenceContext& sequence, uint32_t key, const std::vector
     track.push(std::move(anchor_q));
   }
 
-  if (with_modes && !add_residual_modes(sequence, residuals, gop.key_chunk))
+  if (with_modes && !code_residual_modes(sequence, residuals, gop.key_chunk))
     return error = "frame " + std::to_string(key) + ": a residual mode is out of range", false;
   for (const format::IntermediateFrameChunk& intermediate : intermediates) {
     format::IntermediateFrameLayout layout;

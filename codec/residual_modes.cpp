@@ -166,21 +166,36 @@ bool fit_residual_modes(const std::vector<std::vector<double>>& residuals, const
   return true;
 }
 
-void add_residual_modes(const std::vector<int64_t>& coefficients, uint32_t modes, const double* values,
-                        std::vector<double>& positions) {
-  const size_t vertex_count = positions.size() / 3;
-  for (size_t v = 0; v < vertex_count; ++v) {
-    const int64_t* c = &coefficients[v * modes];
-    double dx = 0, dy = 0, dz = 0;
-    for (uint32_t i = 0; i < modes; ++i) {
-      const double coefficient = double(c[i]);
-      dx += coefficient * values[3 * i];
-      dy += coefficient * values[3 * i + 1];
-      dz += coefficient * values[3 * i + 2];
+std::vector<double> coefficients_by_mode(const std::vector<int64_t>& coefficients, uint32_t modes) {
+  const size_t vertex_count = modes ? coefficients.size() / modes : 0;
+  std::vector<double> by_mode(coefficients.size());
+  for (size_t v = 0; v < vertex_count; ++v)
+    for (uint32_t i = 0; i < modes; ++i) by_mode[i * vertex_count + v] = double(coefficients[v * modes + i]);
+  return by_mode;
+}
+
+void add_residual_modes(const std::vector<double>& by_mode, uint32_t modes, const double* values,
+                        std::vector<double>& positions, std::vector<double>& scratch) {
+  const size_t n = positions.size() / 3;
+  // Three sums per vertex, built mode after mode: each pass is a plain multiply-add over the
+  // vertices, which the compiler vectorises, and every vertex still sums its modes in order.
+  scratch.assign(3 * n, 0.0);
+  double* dx = scratch.data();
+  double* dy = dx + n;
+  double* dz = dy + n;
+  for (uint32_t i = 0; i < modes; ++i) {
+    const double* c = &by_mode[i * n];
+    const double bx = values[3 * i], by = values[3 * i + 1], bz = values[3 * i + 2];
+    for (size_t v = 0; v < n; ++v) {
+      dx[v] += c[v] * bx;
+      dy[v] += c[v] * by;
+      dz[v] += c[v] * bz;
     }
-    positions[3 * v] += dx;
-    positions[3 * v + 1] += dy;
-    positions[3 * v + 2] += dz;
+  }
+  for (size_t v = 0; v < n; ++v) {
+    positions[3 * v] += dx[v];
+    positions[3 * v + 1] += dy[v];
+    positions[3 * v + 2] += dz[v];
   }
 }
 

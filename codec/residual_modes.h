@@ -60,9 +60,13 @@ struct ModeFitOptions {
 bool fit_residual_modes(const std::vector<std::vector<double>>& residuals, const LowerNeighbours& neighbours,
                         const std::vector<uint32_t>& fixed, const ModeFitOptions& options, QuantisedModes& out);
 
-// positions[3v + k] += Σᵢ coefficients[v · modes + i] · scaled_values[3i + k], where a scaled
-// value is the mode value times the coefficient step (so the coefficients stay integers).
-void add_residual_modes(const std::vector<int64_t>& coefficients, uint32_t modes, const double* scaled_values,
-                        std::vector<double>& positions);
+// The quantised coefficients (vertex by vertex) as the decoder applies them: as doubles (exact:
+// they lie within ±2^40), mode by mode, so that each mode is one pass over the vertices.
+std::vector<double> coefficients_by_mode(const std::vector<int64_t>& coefficients, uint32_t modes);
+
+// positions[3v + k] += Σᵢ by_mode[i · V + v] · scaled_values[3i + k], the sum taken in mode order,
+// where a scaled value is the mode value times the coefficient step. `scratch` is reused memory.
+void add_residual_modes(const std::vector<double>& by_mode, uint32_t modes, const double* scaled_values,
+                        std::vector<double>& positions, std::vector<double>& scratch);
 
 }  // namespace ltmc

@@ -113,7 +113,10 @@ TEST_CASE("a rank-2 residual is recovered by two modes to within the quantisatio
       std::vector<double> corrected(vertices * 3, 0.0);
       std::vector<double> scaled(fit.modes * 3);
       for (size_t i = 0; i < scaled.size(); ++i) scaled[i] = double(fit.values[m * fit.modes * 3 + i]) * step / 4096;
-      if (fit.modes > 0) add_residual_modes(fit.coefficients, fit.modes, scaled.data(), corrected);
+      std::vector<double> scratch;
+      if (fit.modes > 0)
+        add_residual_modes(coefficients_by_mode(fit.coefficients, fit.modes), fit.modes, scaled.data(), corrected,
+                           scratch);
       for (size_t i = 0; i < corrected.size(); ++i) {
         before += residuals[m][i] * residuals[m][i];
         after += (residuals[m][i] - corrected[i]) * (residuals[m][i] - corrected[i]);

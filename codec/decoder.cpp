@@ -57,7 +57,7 @@ struct SequenceDecoder::State {
   // The GOP's residual modes (format 1.2); mode_count 0 when its KEYF has none.
   uint32_t mode_count = 0;
   uint32_t mode_frames_left = 0;           // intermediate frames the modes still have to cover
-  std::vector<double> mode_coefficients;   // mode by mode, V each (coefficients_by_mode)
+  ModeCoefficients mode_coefficients;
   std::vector<double> mode_scratch;
   std::vector<double> scaled_mode_values;  // frame by frame, 3 per mode: value · coefficient step
   size_t mode_frame = 0;                   // the next frame's row in scaled_mode_values
@@ -363,7 +363,7 @@ bool SequenceDecoder::State::decode_key_frame_chunk(const format::Chunk& chunk, 
     std::vector<int64_t> coefficients;
     if (!reconstruct_coefficients(key.coefficient_residuals, mode_count, lower_neighbours, coefficients))
       return fail(where(chunk) + "a mode coefficient leaves the quantised range");
-    mode_coefficients = coefficients_by_mode(coefficients, mode_count);
+    mode_coefficients.assign(coefficients, mode_count);
     std::vector<int64_t> values;
     if (!reconstruct_mode_values(key.mode_value_residuals, mode_count, values))
       return fail(where(chunk) + "a mode value leaves the quantised range");
@@ -410,8 +410,7 @@ bool SequenceDecoder::State::decode_intermediate_chunk(const format::Chunk& chun
   anchor_track.push(std::move(anchor_q));
   if (!system.solve(labels, clusters, anchor_positions, positions)) return fail(where(chunk) + system.error());
   if (mode_count > 0) {
-    add_residual_modes(mode_coefficients, mode_count, &scaled_mode_values[mode_frame * mode_count * 3], positions,
-                       mode_scratch);
+    mode_coefficients.add_to(&scaled_mode_values[mode_frame * mode_count * 3], positions, mode_scratch);
     ++mode_frame;
     --mode_frames_left;
   }

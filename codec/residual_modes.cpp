@@ -3,6 +3,7 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 
 #include "codec/frame_prediction.h"
 
@@ -166,16 +167,11 @@ bool fit_residual_modes(const std::vector<std::vector<double>>& residuals, const
   return true;
 }
 
-std::vector<double> coefficients_by_mode(const std::vector<int64_t>& coefficients, uint32_t modes) {
-  const size_t vertex_count = modes ? coefficients.size() / modes : 0;
-  std::vector<double> by_mode(coefficients.size());
-  for (size_t v = 0; v < vertex_count; ++v)
-    for (uint32_t i = 0; i < modes; ++i) by_mode[i * vertex_count + v] = double(coefficients[v * modes + i]);
-  return by_mode;
-}
+namespace {
 
-void add_residual_modes(const std::vector<double>& by_mode, uint32_t modes, const double* values,
-                        std::vector<double>& positions, std::vector<double>& scratch) {
+template <typename T>
+void add_modes(const std::vector<T>& by_mode, uint32_t modes, const double* values, std::vector<double>& positions,
+               std::vector<double>& scratch) {
   const size_t n = positions.size() / 3;
   // Three sums per vertex, built mode after mode: each pass is a plain multiply-add over the
   // vertices, which the compiler vectorises, and every vertex still sums its modes in order.
@@ -184,18 +180,57 @@ void add_residual_modes(const std::vector<double>& by_mode, uint32_t modes, cons
   double* dy = dx + n;
   double* dz = dy + n;
   for (uint32_t i = 0; i < modes; ++i) {
-    const double* c = &by_mode[i * n];
+    const T* c = &by_mode[i * n];
     const double bx = values[3 * i], by = values[3 * i + 1], bz = values[3 * i + 2];
     for (size_t v = 0; v < n; ++v) {
-      dx[v] += c[v] * bx;
-      dy[v] += c[v] * by;
-      dz[v] += c[v] * bz;
+      const double coefficient = double(c[v]);
+      dx[v] += coefficient * bx;
+      dy[v] += coefficient * by;
+      dz[v] += coefficient * bz;
     }
   }
   for (size_t v = 0; v < n; ++v) {
     positions[3 * v] += dx[v];
     positions[3 * v + 1] += dy[v];
     positions[3 * v + 2] += dz[v];
+  }
+}
+
+template <typename T>
+std::vector<T> by_mode(const std::vector<int64_t>& vertex_major, uint32_t modes, size_t vertex_count) {
+  std::vector<T> out(vertex_major.size());
+  for (size_t v = 0; v < vertex_count; ++v)
+    for (uint32_t i = 0; i < modes; ++i) out[i * vertex_count + v] = T(vertex_major[v * modes + i]);
+  return out;
+}
+
+}  // namespace
+
+void ModeCoefficients::assign(const std::vector<int64_t>& vertex_major, uint32_t modes) {
+  modes_ = modes;
+  vertex_count_ = modes ? vertex_major.size() / modes : 0;
+  narrow_.clear();
+  medium_.clear();
+  wide_.clear();
+  int64_t largest = 0;
+  for (int64_t q : vertex_major) largest = std::max(largest, q < 0 ? -q : q);
+  if (largest <= INT16_MAX) {
+    narrow_ = by_mode<int16_t>(vertex_major, modes, vertex_count_);
+  } else if (largest <= INT32_MAX) {
+    medium_ = by_mode<int32_t>(vertex_major, modes, vertex_count_);
+  } else {
+    wide_ = by_mode<double>(vertex_major, modes, vertex_count_);
+  }
+}
+
+void ModeCoefficients::add_to(const double* values, std::vector<double>& positions,
+                              std::vector<double>& scratch) const {
+  if (!narrow_.empty()) {
+    add_modes(narrow_, modes_, values, positions, scratch);
+  } else if (!medium_.empty()) {
+    add_modes(medium_, modes_, values, positions, scratch);
+  } else if (!wide_.empty()) {
+    add_modes(wide_, modes_, values, positions, scratch);
   }
 }
 

@@ -7,6 +7,7 @@
 // singular vectors of the GOP's residual trajectories (a vertex's residuals over all its
 // intermediate frames form one row), so they are the best rank-r fit in the least-squares sense.
 // Both sets travel in the KEYF (spec §3.3): the encoder has the whole GOP before it writes it.
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 
@@ -60,13 +61,25 @@ struct ModeFitOptions {
 bool fit_residual_modes(const std::vector<std::vector<double>>& residuals, const LowerNeighbours& neighbours,
                         const std::vector<uint32_t>& fixed, const ModeFitOptions& options, QuantisedModes& out);
 
-// The quantised coefficients (vertex by vertex) as the decoder applies them: as doubles (exact:
-// they lie within ±2^40), mode by mode, so that each mode is one pass over the vertices.
-std::vector<double> coefficients_by_mode(const std::vector<int64_t>& coefficients, uint32_t modes);
+// The quantised coefficients as the decoder keeps them for a GOP: mode by mode, so that applying
+// one mode is one pass over the vertices, and in the narrowest integer type that holds them all
+// (int16, else int32, else double, exact since they lie within ±2^40): a frame reads every
+// coefficient once, so their size sets the speed.
+class ModeCoefficients {
+ public:
+  // vertex_major: vertex by vertex, `modes` each (reconstruct_coefficients' output).
+  void assign(const std::vector<int64_t>& vertex_major, uint32_t modes);
+  uint32_t modes() const { return modes_; }
+  // positions[3v + k] += Σᵢ coefficient(v, i) · scaled_values[3i + k], summed in mode order, where a
+  // scaled value is the mode value times the coefficient step. `scratch` is reused memory.
+  void add_to(const double* scaled_values, std::vector<double>& positions, std::vector<double>& scratch) const;
 
-// positions[3v + k] += Σᵢ by_mode[i · V + v] · scaled_values[3i + k], the sum taken in mode order,
-// where a scaled value is the mode value times the coefficient step. `scratch` is reused memory.
-void add_residual_modes(const std::vector<double>& by_mode, uint32_t modes, const double* scaled_values,
-                        std::vector<double>& positions, std::vector<double>& scratch);
+ private:
+  uint32_t modes_ = 0;
+  size_t vertex_count_ = 0;
+  std::vector<int16_t> narrow_;
+  std::vector<int32_t> medium_;
+  std::vector<double> wide_;
+};
 
 }  // namespace ltmc

@@ -93,6 +93,26 @@ TEST_CASE("coefficients and mode values come back exactly from their residuals",
   REQUIRE_FALSE(reconstruct_mode_values(value_residuals, modes, values_back));
 }
 
+TEST_CASE("mode coefficients kept as int16, int32 or double add exactly the same amounts", "[modes]") {
+  const uint32_t vertices = 7, modes = 3;
+  const std::vector<double> values = {0.5, -0.25, 1e-3, 3.0, 0.0, -7.5, 1.0 / 3, 2.0 / 3, -1.0};
+  for (int64_t scale : {int64_t(1), int64_t(1) << 20, int64_t(1) << 39}) {  // int16, int32, double storage
+    std::vector<int64_t> q(vertices * modes);
+    for (size_t i = 0; i < q.size(); ++i) q[i] = (int64_t(i % 5) - 2) * scale + int64_t(i);
+    std::vector<double> positions(vertices * 3, 1.0), expected = positions, scratch;
+    for (uint32_t v = 0; v < vertices; ++v)
+      for (int k = 0; k < 3; ++k) {
+        double sum = 0;
+        for (uint32_t i = 0; i < modes; ++i) sum += double(q[v * modes + i]) * values[3 * i + k];
+        expected[3 * v + k] += sum;
+      }
+    ModeCoefficients coefficients;
+    coefficients.assign(q, modes);
+    coefficients.add_to(values.data(), positions, scratch);
+    REQUIRE(positions == expected);
+  }
+}
+
 TEST_CASE("a rank-2 residual is recovered by two modes to within the quantisation", "[modes]") {
   const uint32_t vertices = 200, frames = 12;
   std::vector<std::vector<double>> residuals(frames, std::vector<double>(vertices * 3));
@@ -114,9 +134,9 @@ TEST_CASE("a rank-2 residual is recovered by two modes to within the quantisatio
       std::vector<double> scaled(fit.modes * 3);
       for (size_t i = 0; i < scaled.size(); ++i) scaled[i] = double(fit.values[m * fit.modes * 3 + i]) * step / 4096;
       std::vector<double> scratch;
-      if (fit.modes > 0)
-        add_residual_modes(coefficients_by_mode(fit.coefficients, fit.modes), fit.modes, scaled.data(), corrected,
-                           scratch);
+      ModeCoefficients coefficients;
+      coefficients.assign(fit.coefficients, fit.modes);
+      coefficients.add_to(scaled.data(), corrected, scratch);
       for (size_t i = 0; i < corrected.size(); ++i) {
         before += residuals[m][i] * residuals[m][i];
         after += (residuals[m][i] - corrected[i]) * (residuals[m][i] - corrected[i]);

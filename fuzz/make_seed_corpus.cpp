@@ -17,6 +17,9 @@ namespace {
 
 using namespace ltmc;
 
+// The format version of the files written here (files of 1.0 and 1.1 carry no suffix).
+constexpr const char* kSeedSuffix = "_v1_2";
+
 struct Mesh {
   std::vector<double> positions;  // rest pose, 3 per vertex
   std::vector<uint32_t> faces;
@@ -163,11 +166,14 @@ int main(int argc, char** argv) {
       ok = false;
       continue;
     }
-    ok &= write_file(root / "chunk_reader" / (std::string(seed.name) + ".bin"), file);
+    // Named after the format version they were written in, so that regenerating adds the new
+    // layout's seeds and keeps the older ones (their decoders' paths stay fuzzed).
+    const std::string file_name = std::string(seed.name) + kSeedSuffix + ".bin";
+    ok &= write_file(root / "chunk_reader" / file_name, file);
     std::vector<uint8_t> prefixed;
     for (int i = 0; i < 8; ++i) prefixed.push_back(uint8_t(seed.piece_seed >> (8 * i)));
     prefixed.insert(prefixed.end(), file.begin(), file.end());
-    ok &= write_file(root / "decoder" / (std::string(seed.name) + ".bin"), prefixed);
+    ok &= write_file(root / "decoder" / file_name, prefixed);
   }
 
   uint64_t state = 0x4C544D43;

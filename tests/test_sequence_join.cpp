@@ -3,6 +3,7 @@
 #include <functional>
 
 #include "app_common.h"
+#include "chunk_edit.h"
 #include "bitstream/byte_source.h"
 #include "bitstream/byte_writer.h"
 #include "codec/decoder.h"
@@ -82,17 +83,10 @@ std::vector<std::vector<float>> decode_all(const std::vector<uint8_t>& bytes) {
 // valid CRCs: what a file of another mesh or a differently encoded piece looks like.
 std::vector<uint8_t> rewrite_chunks(const std::vector<uint8_t>& bytes,
                                     const std::function<void(uint32_t type, std::vector<uint8_t>&)>& edit) {
-  MemorySource source(bytes.data(), bytes.size());
-  format::ChunkReader reader(source, 1u << 30);
-  REQUIRE(reader.read_file_header());
-  ByteWriter out;
-  format::write_file_header(out);
-  format::Chunk chunk;
-  while (reader.next(chunk)) {
+  return test::rewrite_chunks(bytes, [&](size_t, format::Chunk& chunk) {
     edit(chunk.type, chunk.payload);
-    format::write_chunk(out, chunk.type, chunk.payload);
-  }
-  return out.take();
+    return true;
+  });
 }
 
 }  // namespace

@@ -245,7 +245,6 @@ bool SequenceDecoder::seek(uint32_t frame) {
 
 bool SequenceDecoder::open() {
   State& s = *state_;
-  std::vector<float> unused;
   format::Chunk chunk;
   while (!s.opened) {
     if (s.failed) return false;

@@ -365,8 +365,8 @@ bool encode_sequence(const EncoderOptions& options, const std::vector<uint32_t>&
   // Unless the input's face order is to be kept, the file's faces are those of the first key
   // frame's Draco mesh (CONK), which the decoder has anyway: the connectivity then costs nothing.
   // Draco's order depends on the connectivity alone, and the first key frame is coded again from
-  // the same input below, so it gives the same faces. Meshes that Draco does not carry whole
-  // (repeated corners, split vertices) keep CONN.
+  // the same input below, so it gives the same faces. Meshes whose triangles Draco does not give
+  // back exactly (faces that repeat a corner, points that no face ties to one vertex) keep CONN.
   std::vector<uint32_t> faces = input_faces;
   bool faces_from_key_frame = false;
   std::vector<uint32_t> point_vertices;

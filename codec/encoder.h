@@ -10,7 +10,7 @@ namespace ltmc {
 struct EncoderOptions {
   // A key frame every gop_length frames, the first frame being one (a last GOP shorter than half
   // of it joins the one before). With residual modes a long GOP pays: they follow what 32
-  // clusters miss, and a GOP's modes cost the same for 20 frames as for 150.
+  // clusters miss, and a GOP's mode coefficients cost the same for 20 frames as for 150.
   uint32_t gop_length = 150;
   uint32_t clusters = 32;        // k-means clusters per intermediate frame
   int key_frame_qp = 14;         // Draco position quantisation bits for key frames

@@ -169,6 +169,38 @@ bool fit_residual_modes(const std::vector<std::vector<double>>& residuals, const
 
 namespace {
 
+// One mode's pass: d += c · b over the vertices, for x, y and z.
+template <typename T>
+inline void mode_pass(const T* c, size_t n, double bx, double by, double bz, double* dx, double* dy, double* dz) {
+  for (size_t v = 0; v < n; ++v) {
+    const double coefficient = double(c[v]);
+    dx[v] += coefficient * bx;
+    dy[v] += coefficient * by;
+    dz[v] += coefficient * bz;
+  }
+}
+
+// The pass is most of the decoder's time on a GOP with modes, so it is also built for AVX2 (four
+// lanes instead of SSE2's two) and picked at run time where the processor has it. Without FMA:
+// every product and sum is rounded as in the scalar code, so the frames are bit for bit the same.
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && defined(__gnu_linux__)
+#define LTMC_MODE_PASS_CLONES __attribute__((target_clones("avx2", "default")))
+#else
+#define LTMC_MODE_PASS_CLONES
+#endif
+LTMC_MODE_PASS_CLONES void mode_pass_of(const int16_t* c, size_t n, double bx, double by, double bz, double* dx,
+                                        double* dy, double* dz) {
+  mode_pass(c, n, bx, by, bz, dx, dy, dz);
+}
+LTMC_MODE_PASS_CLONES void mode_pass_of(const int32_t* c, size_t n, double bx, double by, double bz, double* dx,
+                                        double* dy, double* dz) {
+  mode_pass(c, n, bx, by, bz, dx, dy, dz);
+}
+LTMC_MODE_PASS_CLONES void mode_pass_of(const double* c, size_t n, double bx, double by, double bz, double* dx,
+                                        double* dy, double* dz) {
+  mode_pass(c, n, bx, by, bz, dx, dy, dz);
+}
+
 template <typename T>
 void add_modes(const std::vector<T>& by_mode, uint32_t modes, const double* values, std::vector<double>& positions,
                std::vector<double>& scratch) {
@@ -179,16 +211,8 @@ void add_modes(const std::vector<T>& by_mode, uint32_t modes, const double* valu
   double* dx = scratch.data();
   double* dy = dx + n;
   double* dz = dy + n;
-  for (uint32_t i = 0; i < modes; ++i) {
-    const T* c = &by_mode[i * n];
-    const double bx = values[3 * i], by = values[3 * i + 1], bz = values[3 * i + 2];
-    for (size_t v = 0; v < n; ++v) {
-      const double coefficient = double(c[v]);
-      dx[v] += coefficient * bx;
-      dy[v] += coefficient * by;
-      dz[v] += coefficient * bz;
-    }
-  }
+  for (uint32_t i = 0; i < modes; ++i)
+    mode_pass_of(&by_mode[i * n], n, values[3 * i], values[3 * i + 1], values[3 * i + 2], dx, dy, dz);
   for (size_t v = 0; v < n; ++v) {
     positions[3 * v] += dx[v];
     positions[3 * v + 1] += dy[v];

@@ -77,7 +77,7 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"gop", "frame"}))
       ->capture_default_str();
   cli.add_option("--modes", options.residual_modes, "LTMC: residual modes per GOP (0: none)")
-      ->check(CLI::Range(0u, 32u))
+      ->check(CLI::Range(0u, 64u))
       ->capture_default_str();
   cli.add_option("--matrix-bits", options.matrix_step_log2, "LTMC: matrices quantised to steps of 2^-B")
       ->check(CLI::Range(0, 24))

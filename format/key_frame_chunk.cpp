@@ -137,6 +137,14 @@ bool parse(const std::vector<uint8_t>& payload, const SequenceHeader& h, const D
         mode_frames * c.mode_count * 3 > kMaxModeValues)
       return error = "key frame: residual mode frame count out of range", false;
     c.mode_frames = uint32_t(mode_frames);
+    // Checked before either block is read: the modes' numbers on top of the decoder's estimate.
+    const uint64_t numbers = uint64_t(h.vertex_count) * c.mode_count + mode_frames * c.mode_count * 3;
+    const uint64_t memory =
+        estimated_decoder_memory(h.vertex_count, h.face_count, h.max_clusters) + numbers * kBytesPerModeNumber;
+    if (memory > limits.max_memory_bytes)
+      return error = "key frame: its residual modes would need " + std::to_string(memory >> 20) +
+                     " MiB, more than the limit of " + std::to_string(limits.max_memory_bytes >> 20) + " MiB",
+             false;
     c.mode_value_residuals.resize(size_t(mode_frames) * c.mode_count * 3);
     if (!read_svarint_block(r, "key frame", "mode value", "mode values", "mode value", c.mode_value_residuals,
                             error))

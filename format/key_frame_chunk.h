@@ -36,7 +36,9 @@ struct KeyFrameChunk {
 constexpr uint32_t kMaxResidualModes = 64;
 constexpr int kMaxCoefficientStepShift = 30;
 constexpr int kMaxModeStepLog2 = 30;
-constexpr uint64_t kMaxModeValues = uint64_t(1) << 24;  // mode_frames · mode_count · 3
+constexpr uint64_t kMaxModeValues = uint64_t(1) << 22;  // mode_frames · mode_count · 3
+// What the decoder needs per coefficient and per mode value while it reads and keeps them.
+constexpr uint64_t kBytesPerModeNumber = 20;
 
 // Bytes of the payload taken by each part, for the encoder's breakdown.
 struct KeyFrameLayout {

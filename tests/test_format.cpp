@@ -135,6 +135,16 @@ TEST_CASE("key frame chunk round trips residual mode coefficients (1.2) and chec
   bad = key;
   bad.mode_step_log2 = 0;
   REQUIRE_FALSE(parse(serialize(bad), small_header(), DecodeLimits{}, back, error));
+  // The modes' numbers count against the decoder's memory limit, before their blocks are read.
+  DecodeLimits tight;
+  const SequenceHeader h = small_header();
+  const uint64_t numbers = 5 * 2 + 2 * 2 * 3;  // coefficients and mode values
+  tight.max_memory_bytes = estimated_decoder_memory(h.vertex_count, h.face_count, h.max_clusters) +
+                           numbers * kBytesPerModeNumber;
+  REQUIRE(parse(bytes, h, tight, back, error));
+  tight.max_memory_bytes -= 1;
+  REQUIRE_FALSE(parse(bytes, h, tight, back, error));
+  REQUIRE(error.find("its residual modes would need") != std::string::npos);
   // Reserved flag bits above bit 1 stay rejected.
   bytes[4] |= 4;
   REQUIRE_FALSE(parse(bytes, small_header(), DecodeLimits{}, back, error));

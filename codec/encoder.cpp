@@ -84,25 +84,38 @@ struct CodedGop {
 };
 
 // Fits the GOP's residual modes and codes them into its key frame. Anchors keep their sent positions.
-bool code_residual_modes(const SequenceContext& sequence, const std::vector<std::vector<double>>& residuals,
-                        format::KeyFrameChunk& key_chunk) {
+// The modes only refine the frames, so a GOP whose modes cannot be coded (a value out of range)
+// goes without them. Their count is held to what a decoder with the default limits accepts.
+void code_residual_modes(const SequenceContext& sequence, const std::vector<std::vector<double>>& residuals,
+                         format::KeyFrameChunk& key_chunk) {
   const EncoderOptions& options = sequence.options;
+  const format::DecodeLimits limits;
+  const uint64_t frames = residuals.size();
+  const uint64_t base = format::estimated_decoder_memory(sequence.vertex_count, sequence.face_count, options.clusters);
+  const uint64_t per_mode = (uint64_t(sequence.vertex_count) + 3 * frames) * format::kBytesPerModeNumber;
+  uint64_t affordable = base < limits.max_memory_bytes ? (limits.max_memory_bytes - base) / per_mode : 0;
+  affordable = std::min(affordable, format::kMaxModeValues / (3 * frames));
   ModeFitOptions fit;
-  fit.modes = options.residual_modes;
+  fit.modes = uint32_t(std::min<uint64_t>(options.residual_modes, affordable));
   fit.coefficient_step = std::ldexp(sequence.anchor_step, sequence.coefficient_step_shift);
   fit.mode_step_log2 = options.mode_value_step_log2;
   fit.dead_zone = options.mode_dead_zone;
   fit.min_energy_per_vertex = options.mode_min_energy;
   QuantisedModes modes;
-  if (!fit_residual_modes(residuals, sequence.lower_neighbours, key_chunk.anchors, fit, modes)) return false;
-  if (modes.modes == 0) return true;  // nothing left to correct
+  if (fit.modes == 0 || !fit_residual_modes(residuals, sequence.lower_neighbours, key_chunk.anchors, fit, modes) ||
+      modes.modes == 0)
+    return;
   key_chunk.mode_count = modes.modes;
   key_chunk.coefficient_step_shift = sequence.coefficient_step_shift;
   key_chunk.mode_step_log2 = options.mode_value_step_log2;
-  key_chunk.mode_frames = uint32_t(residuals.size());
-  return mode_value_residuals(modes.values, modes.modes, key_chunk.mode_value_residuals) &&
-         coefficient_residuals(modes.coefficients, modes.modes, sequence.lower_neighbours,
-                               key_chunk.coefficient_residuals);
+  key_chunk.mode_frames = uint32_t(frames);
+  if (!mode_value_residuals(modes.values, modes.modes, key_chunk.mode_value_residuals) ||
+      !coefficient_residuals(modes.coefficients, modes.modes, sequence.lower_neighbours,
+                             key_chunk.coefficient_residuals)) {
+    key_chunk.mode_count = key_chunk.mode_frames = 0;
+    key_chunk.mode_value_residuals.clear();
+    key_chunk.coefficient_residuals.clear();
+  }
 }
 
 // Encodes the GOP whose key frame is frames[0]; frames[m] is frame key + m.
@@ -288,8 +301,7 @@ bool encode_gop(const SequenceContext& sequence, uint32_t key, const std::vector
     track.push(std::move(anchor_q));
   }
 
-  if (with_modes && !code_residual_modes(sequence, residuals, gop.key_chunk))
-    return error = "frame " + std::to_string(key) + ": a residual mode is out of range", false;
+  if (with_modes) code_residual_modes(sequence, residuals, gop.key_chunk);
   for (const format::IntermediateFrameChunk& intermediate : intermediates) {
     format::IntermediateFrameLayout layout;
     gop.intermediate_payloads.push_back(format::serialize(intermediate, face_count, &layout));

@@ -134,12 +134,20 @@ bool fit_residual_modes(const std::vector<std::vector<double>>& residuals, const
                                     double(vertex_count));
   while (r < modes && r < columns && energy(columns - 1 - r) > floor && total > 0) ++r;
   if (r == 0) return true;
-  // Quantised basis B (r × columns), then the coefficients that fit E best with that basis.
+  // Quantised basis B (r × columns), then the coefficients that fit E best with that basis. A
+  // mode whose values all round to zero carries nothing, and neither do the weaker ones after it.
   const double scale = std::ldexp(1.0, mode_step_log2);
   Eigen::MatrixXd basis(r, columns);
-  for (uint32_t i = 0; i < r; ++i)
+  for (uint32_t i = 0; i < r; ++i) {
     for (Eigen::Index c = 0; c < columns; ++c)
       basis(i, c) = std::round(eigen.eigenvectors()(c, columns - 1 - i) * scale) / scale;
+    if (basis.row(i).isZero(0.0)) {
+      r = i;
+      break;
+    }
+  }
+  if (r == 0) return true;
+  basis.conservativeResize(r, columns);
   Eigen::MatrixXd normal = basis * basis.transpose();
   Eigen::LDLT<Eigen::MatrixXd> normal_factor(normal);
   if (normal_factor.info() != Eigen::Success) return true;

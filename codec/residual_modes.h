@@ -56,8 +56,8 @@ struct ModeFitOptions {
 
 // Fits the modes to `residuals` (per intermediate frame, 3 per vertex: original minus
 // reconstruction). The `fixed` vertices (ascending; the anchors, which are sent exactly) get zero
-// coefficients and stay where the solve put them. Deterministic. False if a quantised value would
-// leave ±2^40.
+// coefficients and stay where the solve put them. Deterministic. Fewer modes (out.modes, maybe 0)
+// when the residuals hold fewer. False if a quantised value would leave ±2^40.
 bool fit_residual_modes(const std::vector<std::vector<double>>& residuals, const LowerNeighbours& neighbours,
                         const std::vector<uint32_t>& fixed, const ModeFitOptions& options, QuantisedModes& out);
 

@@ -331,15 +331,11 @@ bool SequenceDecoder::State::decode_key_frame_chunk(const format::Chunk& chunk, 
   else if (vertex_map.empty())
     return fail(where(chunk) + "the first key frame has no vertex map");
   std::vector<double> positions;
+  // CONK: the first key frame also gives the faces, from the same Draco decode.
   if (!decode_key_frame(key.draco_mesh.data(), key.draco_mesh.size(), header.face_count, vertex_map,
-                        key.loose_positions, positions, message))
+                        key.loose_positions, positions, message, &point_vertices, opened ? nullptr : &faces))
     return fail(where(chunk) + message);
-  if (!opened) {  // CONK: this first key frame gives the faces
-    if (!key_frame_faces(key.draco_mesh.data(), key.draco_mesh.size(), header.face_count, vertex_map, point_vertices,
-                         faces, message))
-      return fail(where(chunk) + message);
-    opened = true;
-  }
+  opened = true;
   std::vector<uint8_t> face_used(header.face_count, 1);
   for (uint32_t j : key.skipped_faces) face_used[j] = 0;
   anchors = std::move(key.anchors);

@@ -119,15 +119,18 @@ void code_residual_modes(const SequenceContext& sequence, const std::vector<std:
 }
 
 // Encodes the GOP whose key frame is frames[0]; frames[m] is frame key + m.
+// `precoded`, if given, is frames[0]'s key frame, already coded.
 bool encode_gop(const SequenceContext& sequence, uint32_t key, const std::vector<std::vector<double>>& frames,
-                CodedGop& gop) {
+                CodedKeyFrame* precoded, CodedGop& gop) {
   const EncoderOptions& options = sequence.options;
   const std::vector<uint32_t>& faces = sequence.faces;
   const uint32_t face_count = sequence.face_count;
   std::string& error = gop.error;
   // Key frame: Draco, then everything the solver needs from what the decoder will see.
   CodedKeyFrame coded;
-  if (!encode_key_frame(frames[0], sequence.key_faces, options.key_frame_qp, coded, error))
+  if (precoded)
+    coded = std::move(*precoded);
+  else if (!encode_key_frame(frames[0], sequence.key_faces, options.key_frame_qp, coded, error))
     return error = "frame " + std::to_string(key) + ": " + error, false;
   KeyFrameState state;
   state.decoded = std::move(coded.decoded);
@@ -374,27 +377,18 @@ bool encode_sequence(const EncoderOptions& options, const std::vector<uint32_t>&
   header.anchor_step =
       options.anchor_step > 0 ? options.anchor_step : default_anchor_step(first_frame, options.anchor_step_log2);
 
-  // Unless the input's face order is to be kept, the file's faces are those of the first key
-  // frame's Draco mesh (CONK), which the decoder has anyway: the connectivity then costs nothing.
-  // Draco's order depends on the connectivity alone, and the first key frame is coded again from
-  // the same input below, so it gives the same faces. Meshes whose triangles Draco does not give
-  // back exactly (faces that repeat a corner, points that no face ties to one vertex) keep CONN.
-  std::vector<uint32_t> faces = input_faces;
-  bool faces_from_key_frame = false;
-  std::vector<uint32_t> point_vertices;
-  if (!options.keep_face_order) {
-    CodedKeyFrame first_key;
-    std::vector<uint32_t> key_faces;
-    std::string ignored;
-    if (encode_key_frame(first_frame, input_faces, options.key_frame_qp, first_key, ignored) &&
-        key_frame_faces(first_key.draco_mesh.data(), first_key.draco_mesh.size(), face_count, first_key.vertex_map,
-                        first_key.point_vertices, key_faces, ignored) &&
-        same_triangles(key_faces, input_faces)) {
-      faces = std::move(key_faces);
-      faces_from_key_frame = true;
-      point_vertices = std::move(first_key.point_vertices);
-    }
-  }
+  // GOP 0's key frame is coded here, before the GOPs, because it decides the face order: unless
+  // the input's is to be kept, the file's faces are those of its Draco mesh (CONK), which the
+  // decoder has anyway, so the connectivity costs nothing. (Draco's order depends on the
+  // connectivity alone.) Meshes whose triangles Draco does not give back exactly (faces that
+  // repeat a corner, points that no face ties to one vertex) keep CONN.
+  CodedKeyFrame first_key;
+  if (!encode_key_frame(first_frame, input_faces, options.key_frame_qp, first_key, error))
+    return error = "frame 0: " + error, false;
+  const bool faces_from_key_frame =
+      !options.keep_face_order && !first_key.faces.empty() && same_triangles(first_key.faces, input_faces);
+  const std::vector<uint32_t> faces = faces_from_key_frame ? first_key.faces : input_faces;
+  const std::vector<uint32_t> point_vertices = faces_from_key_frame ? first_key.point_vertices : std::vector<uint32_t>{};
 
   // GOPs are handed out in order to the threads; each one's result waits in its slot. A failure
   // stops further GOPs from starting, and every GOP before it still finishes, so the error
@@ -426,7 +420,7 @@ bool encode_sequence(const EncoderOptions& options, const std::vector<uint32_t>&
       // Frame 0 was read (and checked) for the header already; only the thread of GOP 0 takes it.
       if (key == 0) frames[0] = std::move(first_frame);
       for (uint32_t t = key == 0 ? 1 : key; t < end && ok; ++t) ok = read_frame(t, frames[t - key], gops[g].error);
-      ok = ok && encode_gop(context, key, frames, gops[g]);
+      ok = ok && encode_gop(context, key, frames, key == 0 ? &first_key : nullptr, gops[g]);
       gop_ok[g] = ok;
       if (!ok) {
         failed = true;

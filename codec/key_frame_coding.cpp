@@ -108,6 +108,72 @@ bool encode_draco(const draco::Mesh& mesh, int qp, std::vector<uint8_t>& out, st
   return true;
 }
 
+// The input vertex the map puts on each point, the lowest if several (UINT32_MAX for none).
+std::vector<uint32_t> vertices_of_points(const std::vector<uint32_t>& vertex_map, uint32_t point_count) {
+  std::vector<uint32_t> vertex_of_point(point_count, UINT32_MAX);
+  for (uint32_t i = uint32_t(vertex_map.size()); i-- > 0;)
+    if (vertex_map[i] != 0 && vertex_map[i] <= point_count) vertex_of_point[vertex_map[i] - 1] = i;
+  return vertex_of_point;
+}
+
+// Draco's faces (point indices) in input vertices: a listed point's vertex, else the map's.
+bool faces_in_vertices(const std::vector<uint32_t>& draco_faces, uint32_t point_count, uint32_t face_count,
+                       const std::vector<uint32_t>& vertex_map, const std::vector<uint32_t>& point_vertices,
+                       std::vector<uint32_t>& faces, std::string& error) {
+  if (draco_faces.size() != size_t(face_count) * 3)
+    return error = "key frame: the Draco mesh does not hold the sequence's face count", false;
+  std::vector<uint32_t> vertex_of_point = vertices_of_points(vertex_map, point_count);
+  for (size_t k = 0; k + 1 < point_vertices.size(); k += 2) {
+    if (point_vertices[k] >= point_count || point_vertices[k + 1] >= vertex_map.size())
+      return error = "key frame: a listed point lies past the Draco mesh or the vertices", false;
+    vertex_of_point[point_vertices[k]] = point_vertices[k + 1];
+  }
+  faces.resize(draco_faces.size());
+  for (size_t c = 0; c < draco_faces.size(); ++c) {
+    if (draco_faces[c] >= point_count || vertex_of_point[draco_faces[c]] == UINT32_MAX)
+      return error = "key frame: a Draco face corner holds no input vertex", false;
+    faces[c] = vertex_of_point[draco_faces[c]];
+  }
+  return true;
+}
+
+// Key positions in the input's vertex order: each vertex's Draco point, or its loose position.
+bool positions_of_vertices(const std::vector<float>& points, const std::vector<uint32_t>& vertex_map,
+                           const std::vector<float>& loose_positions, std::vector<double>& positions,
+                           std::string& error) {
+  const size_t point_count = points.size() / 3;
+  size_t loose = 0;
+  positions.resize(vertex_map.size() * 3);
+  for (size_t i = 0; i < vertex_map.size(); ++i) {
+    const float* p;
+    if (vertex_map[i] == 0) {
+      if (3 * loose + 3 > loose_positions.size()) {
+        error = "key frame: fewer loose positions than the vertex map needs";
+        return false;
+      }
+      p = &loose_positions[3 * loose++];
+    } else {
+      if (vertex_map[i] > point_count) {
+        error = "key frame: vertex map names a point past the Draco mesh";
+        return false;
+      }
+      p = &points[3 * (vertex_map[i] - 1)];
+    }
+    for (int k = 0; k < 3; ++k) {
+      if (!std::isfinite(p[k])) {
+        error = "key frame: position is not finite";
+        return false;
+      }
+      positions[3 * i + k] = p[k];
+    }
+  }
+  if (3 * loose != loose_positions.size()) {
+    error = "key frame: more loose positions than the vertex map needs";
+    return false;
+  }
+  return true;
+}
+
 // The input vertex of every point of the Draco mesh that position matching cannot tell:
 // coincident input vertices (which match the same point) and Draco's copies of non-manifold
 // vertices (which no vertex matches). The faces decide: an input triangle (a, b, c) and a Draco
@@ -126,9 +192,7 @@ std::vector<uint32_t> resolve_point_vertices(const std::vector<uint32_t>& vertex
       ++named[vertex_map[i] - 1];
       vertex_of_point[vertex_map[i] - 1] = i;
     }
-  std::vector<uint32_t> told = vertex_of_point;  // the decoder's reading of the map (the lowest vertex)
-  for (uint32_t i = uint32_t(vertex_map.size()); i-- > 0;)
-    if (vertex_map[i] != 0 && vertex_map[i] <= point_count) told[vertex_map[i] - 1] = i;
+  const std::vector<uint32_t> told = vertices_of_points(vertex_map, point_count);  // the decoder's reading
   for (uint32_t p = 0; p < point_count; ++p)
     if (named[p] != 1) vertex_of_point[p] = unknown;
   // Directed edge (a, b) of an input triangle -> its third corner.
@@ -186,50 +250,30 @@ bool encode_key_frame(const std::vector<double>& positions, const std::vector<ui
   out.vertex_map = match_points(positions, points, 2 * step);
   for (size_t i = 0; i < n; ++i)
     if (!referenced[i]) out.vertex_map[i] = 0;  // not in Draco's mesh: stored on its own
-  out.point_vertices = resolve_point_vertices(out.vertex_map, faces, draco_faces, uint32_t(points.size() / 3));
+  const uint32_t point_count = uint32_t(points.size() / 3);
+  out.point_vertices = resolve_point_vertices(out.vertex_map, faces, draco_faces, point_count);
+  std::string unused;
+  if (!faces_in_vertices(draco_faces, point_count, uint32_t(face_count), out.vertex_map, out.point_vertices,
+                         out.faces, unused))
+    out.faces.clear();
   out.loose_positions.clear();
   for (size_t i = 0; i < n; ++i)
     if (out.vertex_map[i] == 0)
       for (int k = 0; k < 3; ++k) out.loose_positions.push_back(float(positions[3 * i + k]));
-  return decode_key_frame(out.draco_mesh.data(), out.draco_mesh.size(), uint32_t(face_count), out.vertex_map,
-                          out.loose_positions, out.decoded, error);
+  return positions_of_vertices(points, out.vertex_map, out.loose_positions, out.decoded, error);
 }
 
 bool decode_key_frame(const uint8_t* draco_mesh, size_t size, uint32_t max_faces, const std::vector<uint32_t>& vertex_map,
-                      const std::vector<float>& loose_positions, std::vector<double>& positions, std::string& error) {
+                      const std::vector<float>& loose_positions, std::vector<double>& positions, std::string& error,
+                      const std::vector<uint32_t>* point_vertices, std::vector<uint32_t>* faces) {
   std::vector<float> points;
-  if (size > 0 && !decode_draco_points(draco_mesh, size, max_faces, points, error)) return false;
-  const size_t point_count = points.size() / 3;
-  size_t loose = 0;
-  positions.resize(vertex_map.size() * 3);
-  for (size_t i = 0; i < vertex_map.size(); ++i) {
-    const float* p;
-    if (vertex_map[i] == 0) {
-      if (3 * loose + 3 > loose_positions.size()) {
-        error = "key frame: fewer loose positions than the vertex map needs";
-        return false;
-      }
-      p = &loose_positions[3 * loose++];
-    } else {
-      if (vertex_map[i] > point_count) {
-        error = "key frame: vertex map names a point past the Draco mesh";
-        return false;
-      }
-      p = &points[3 * (vertex_map[i] - 1)];
-    }
-    for (int k = 0; k < 3; ++k) {
-      if (!std::isfinite(p[k])) {
-        error = "key frame: position is not finite";
-        return false;
-      }
-      positions[3 * i + k] = p[k];
-    }
-  }
-  if (3 * loose != loose_positions.size()) {
-    error = "key frame: more loose positions than the vertex map needs";
+  std::vector<uint32_t> draco_faces;
+  if (faces && size == 0) return error = "key frame: no Draco mesh to take the faces from", false;
+  if (size > 0 && !decode_draco_points(draco_mesh, size, max_faces, points, error, faces ? &draco_faces : nullptr))
     return false;
-  }
-  return true;
+  if (!positions_of_vertices(points, vertex_map, loose_positions, positions, error)) return false;
+  return !faces || faces_in_vertices(draco_faces, uint32_t(points.size() / 3), max_faces, vertex_map, *point_vertices,
+                                     *faces, error);
 }
 
 bool key_frame_faces(const uint8_t* draco_mesh, size_t size, uint32_t face_count, const std::vector<uint32_t>& vertex_map,
@@ -238,24 +282,8 @@ bool key_frame_faces(const uint8_t* draco_mesh, size_t size, uint32_t face_count
   std::vector<uint32_t> draco_faces;
   if (size == 0) return error = "key frame: no Draco mesh to take the faces from", false;
   if (!decode_draco_points(draco_mesh, size, face_count, points, error, &draco_faces)) return false;
-  if (draco_faces.size() != size_t(face_count) * 3)
-    return error = "key frame: the Draco mesh does not hold the sequence's face count", false;
-  const uint32_t point_count = uint32_t(points.size() / 3);
-  std::vector<uint32_t> vertex_of_point(point_count, UINT32_MAX);
-  for (uint32_t i = uint32_t(vertex_map.size()); i-- > 0;)
-    if (vertex_map[i] != 0 && vertex_map[i] <= point_count) vertex_of_point[vertex_map[i] - 1] = i;
-  for (size_t k = 0; k + 1 < point_vertices.size(); k += 2) {
-    if (point_vertices[k] >= point_count || point_vertices[k + 1] >= vertex_map.size())
-      return error = "key frame: a listed point lies past the Draco mesh or the vertices", false;
-    vertex_of_point[point_vertices[k]] = point_vertices[k + 1];
-  }
-  faces.resize(draco_faces.size());
-  for (size_t c = 0; c < draco_faces.size(); ++c) {
-    if (draco_faces[c] >= point_count || vertex_of_point[draco_faces[c]] == UINT32_MAX)
-      return error = "key frame: a Draco face corner holds no input vertex", false;
-    faces[c] = vertex_of_point[draco_faces[c]];
-  }
-  return true;
+  return faces_in_vertices(draco_faces, uint32_t(points.size() / 3), face_count, vertex_map, point_vertices, faces,
+                           error);
 }
 
 bool key_frame_chunk_faces(const format::KeyFrameChunk& key, const std::vector<uint32_t>& point_vertices,

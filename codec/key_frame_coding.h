@@ -19,6 +19,9 @@ struct CodedKeyFrame {
   // (coincident input vertices, Draco's copies of non-manifold ones), as the faces show it. CONK
   // carries them, so that the decoder can take the key frame's faces (key_frame_faces).
   std::vector<uint32_t> point_vertices;
+  // The Draco mesh's faces in input vertices, in Draco's order (what key_frame_faces gives the
+  // decoder), or empty if some corner cannot be told.
+  std::vector<uint32_t> faces;
 };
 
 // positions: 3 per vertex; faces: 3 per triangle. qp: Draco's position quantisation bits (1..30).
@@ -27,9 +30,12 @@ bool encode_key_frame(const std::vector<double>& positions, const std::vector<ui
 
 // Decodes the Draco mesh and applies the map. Safe on untrusted bytes: the Draco header must declare
 // at most max_faces faces (the sequence's) and 3·max_faces vertices, every map entry is checked
-// against the decoded point count, and the loose positions must match the map's zeros.
+// against the decoded point count, and the loose positions must match the map's zeros. With
+// `faces`, also the key frame's faces from the same decode, as key_frame_faces gives them (then
+// max_faces must be the sequence's face count, and point_vertices is required).
 bool decode_key_frame(const uint8_t* draco_mesh, size_t size, uint32_t max_faces, const std::vector<uint32_t>& vertex_map,
-                      const std::vector<float>& loose_positions, std::vector<double>& positions, std::string& error);
+                      const std::vector<float>& loose_positions, std::vector<double>& positions, std::string& error,
+                      const std::vector<uint32_t>* point_vertices = nullptr, std::vector<uint32_t>* faces = nullptr);
 
 // The key frame's faces (CONK, spec §3.2): the Draco mesh's faces in Draco's order, each corner the
 // input vertex that stands on that point: a point vertex's listed vertex, else the one the vertex

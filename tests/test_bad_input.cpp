@@ -9,6 +9,7 @@
 #include "codec/decoder.h"
 #include "format/container.h"
 #include "format/sequence_header.h"
+#include "test_files.h"
 
 using namespace ltmc;
 
@@ -16,24 +17,6 @@ namespace {
 
 std::vector<uint8_t> small_file() {
   return app::read_whole_file(std::string(LTMC_VECTORS_DIR) + "/awkward-6frames-gop3-k4.ltmc");
-}
-
-struct Outcome {
-  uint32_t frames = 0;
-  bool ended = false;
-  std::string error;
-};
-
-Outcome decode(const std::vector<uint8_t>& bytes, const format::DecodeLimits& limits = {}) {
-  MemorySource source(bytes.data(), bytes.size());
-  SequenceDecoder decoder(source, limits);
-  std::vector<float> xyz;
-  Outcome o;
-  SequenceDecoder::Status status;
-  while ((status = decoder.next_frame(xyz)) == SequenceDecoder::Status::kFrame) ++o.frames;
-  o.ended = status == SequenceDecoder::Status::kEnd;
-  o.error = decoder.error();
-  return o;
 }
 
 // Rewrites the sequence header chunk with a changed field and a valid CRC, as an attacker would.
@@ -49,25 +32,25 @@ std::vector<uint8_t> with_header(std::vector<uint8_t> bytes, size_t field_offset
 }  // namespace
 
 TEST_CASE("the base file decodes", "[bad-input]") {
-  Outcome o = decode(small_file());
+  test::DecodeOutcome o = test::decode_whole(small_file());
   REQUIRE(o.ended);
   REQUIRE(o.frames == 6);
 }
 
 TEST_CASE("R4: empty input and a wrong magic are rejected", "[bad-input]") {
-  REQUIRE(decode({}).error.find("empty") != std::string::npos);
+  REQUIRE(test::decode_whole({}).error.find("empty") != std::string::npos);
   std::vector<uint8_t> bytes = small_file();
   bytes[0] = 'X';
-  REQUIRE(decode(bytes).error.find("magic") != std::string::npos);
+  REQUIRE(test::decode_whole(bytes).error.find("magic") != std::string::npos);
 }
 
 TEST_CASE("R5: a newer major version is rejected, a newer minor version is read", "[bad-input]") {
   std::vector<uint8_t> bytes = small_file();
   bytes[8] = 2;
-  REQUIRE(decode(bytes).error.find("version 2") != std::string::npos);
+  REQUIRE(test::decode_whole(bytes).error.find("version 2") != std::string::npos);
   bytes[8] = 1;
   bytes[10] = 7;
-  REQUIRE(decode(bytes).ended);
+  REQUIRE(test::decode_whole(bytes).ended);
 }
 
 TEST_CASE("R7/R10: a file cut at any byte offset fails after its complete frames", "[bad-input]") {
@@ -75,7 +58,7 @@ TEST_CASE("R7/R10: a file cut at any byte offset fails after its complete frames
   uint32_t frames_before = 0;
   for (size_t cut = 0; cut < bytes.size(); ++cut) {
     std::vector<uint8_t> prefix(bytes.begin(), bytes.begin() + long(cut));
-    Outcome o = decode(prefix);
+    test::DecodeOutcome o = test::decode_whole(prefix);
     INFO("cut at " << cut);
     REQUIRE_FALSE(o.ended);
     REQUIRE_FALSE(o.error.empty());
@@ -92,7 +75,7 @@ TEST_CASE("R6: any single changed byte is rejected, naming the chunk", "[bad-inp
     if (i == 10 || i == 11) continue;  // the minor version: any value is valid
     std::vector<uint8_t> damaged = bytes;
     damaged[i] ^= 0x5A;
-    Outcome o = decode(damaged);
+    test::DecodeOutcome o = test::decode_whole(damaged);
     INFO("byte " << i << ": " << o.error);
     REQUIRE_FALSE(o.ended);
     REQUIRE_FALSE(o.error.empty());
@@ -104,28 +87,28 @@ TEST_CASE("R7: a chunk length pointing past the end is rejected", "[bad-input]")
   std::vector<uint8_t> bytes = small_file();
   bytes[format::kFileHeaderSize + 4] = 0xFF;
   bytes[format::kFileHeaderSize + 5] = 0xFF;
-  Outcome o = decode(bytes);
+  test::DecodeOutcome o = test::decode_whole(bytes);
   REQUIRE(o.error.find("cut short") != std::string::npos);
 }
 
 TEST_CASE("R11/R17: counts needing more memory than the limit are rejected before allocating", "[bad-input]") {
   // Vertex count 2^24 and face count 2^25 are within the count limits but need ~24 GiB.
   std::vector<uint8_t> bytes = with_header(with_header(small_file(), 0, 1u << 24), 4, 1u << 25);
-  Outcome o = decode(bytes);
+  test::DecodeOutcome o = test::decode_whole(bytes);
   REQUIRE(o.error.find("more than the limit") != std::string::npos);
   // The same file is refused under a tighter limit even with its real counts.
   format::DecodeLimits tight;
   tight.max_memory_bytes = 1024;
-  REQUIRE(decode(small_file(), tight).error.find("limit") != std::string::npos);
+  REQUIRE(test::decode_whole(small_file(), tight).error.find("limit") != std::string::npos);
   // Counts above the count limits.
-  REQUIRE_FALSE(decode(with_header(small_file(), 0, 0xFFFFFFFFu)).error.empty());
-  REQUIRE_FALSE(decode(with_header(small_file(), 0, 0)).error.empty());
+  REQUIRE_FALSE(test::decode_whole(with_header(small_file(), 0, 0xFFFFFFFFu)).error.empty());
+  REQUIRE_FALSE(test::decode_whole(with_header(small_file(), 0, 0)).error.empty());
 }
 
 TEST_CASE("R10: trailing bytes after the final chunk are rejected", "[bad-input]") {
   std::vector<uint8_t> bytes = small_file();
   bytes.push_back(0);
-  Outcome o = decode(bytes);
+  test::DecodeOutcome o = test::decode_whole(bytes);
   REQUIRE(o.frames == 6);
   REQUIRE(o.error.find("after the final chunk") != std::string::npos);
 }
@@ -139,7 +122,7 @@ TEST_CASE("R8: an unknown ancillary chunk is skipped, an unknown critical chunk 
     std::vector<uint8_t> edited(bytes.begin(), bytes.end() - 16);
     edited.insert(edited.end(), extra.data().begin(), extra.data().end());
     edited.insert(edited.end(), bytes.end() - 16, bytes.end());
-    Outcome o = decode(edited);
+    test::DecodeOutcome o = test::decode_whole(edited);
     if (format::is_critical(type)) {
       REQUIRE(o.error.find("unknown critical chunk XTRA") != std::string::npos);
     } else {

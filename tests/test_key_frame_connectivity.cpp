@@ -5,6 +5,7 @@
 #include "app_common.h"
 #include "bitstream/byte_source.h"
 #include "chunk_edit.h"
+#include "test_files.h"
 #include "codec/decoder.h"
 #include "codec/encoder.h"
 #include "codec/key_frame_coding.h"
@@ -16,35 +17,11 @@ using namespace ltmc;
 namespace {
 
 std::vector<uint8_t> encode_sample(bool keep_face_order) {
-  app::MeshSequence sequence = app::open_mesh_sequence(LTMC_SAMPLE_DIR);
   EncoderOptions options;
   options.gop_length = 2;
   options.clusters = 8;
   options.keep_face_order = keep_face_order;
-  std::vector<uint8_t> bytes;
-  PartSizes sizes;
-  std::string error;
-  REQUIRE(encode_sequence(options, sequence.faces, sequence.vertex_count, 3, app::mesh_frame_source(sequence), bytes,
-                          sizes, error));
-  return bytes;
-}
-
-struct Outcome {
-  uint32_t frames = 0;
-  std::string error;
-  std::vector<uint32_t> faces;
-};
-
-Outcome decode(const std::vector<uint8_t>& bytes) {
-  MemorySource source(bytes.data(), bytes.size());
-  SequenceDecoder decoder(source);
-  Outcome o;
-  std::vector<float> xyz;
-  SequenceDecoder::Status status;
-  while ((status = decoder.next_frame(xyz)) == SequenceDecoder::Status::kFrame) ++o.frames;
-  if (status != SequenceDecoder::Status::kEnd) o.error = decoder.error();
-  o.faces = decoder.faces();
-  return o;
+  return test::encode_sample(options, 3);
 }
 
 }  // namespace
@@ -52,7 +29,7 @@ Outcome decode(const std::vector<uint8_t>& bytes) {
 TEST_CASE("the sample's faces come from its first key frame: same triangles, one small chunk", "[conk]") {
   std::vector<uint8_t> from_key = encode_sample(false), ordered = encode_sample(true);
   app::MeshSequence sequence = app::open_mesh_sequence(LTMC_SAMPLE_DIR);
-  Outcome a = decode(from_key), b = decode(ordered);
+  test::DecodeOutcome a = test::decode_whole(from_key), b = test::decode_whole(ordered);
   REQUIRE(a.error.empty());
   REQUIRE(b.error.empty());
   REQUIRE(b.faces == sequence.faces);        // CONN: the input's order
@@ -65,13 +42,13 @@ TEST_CASE("CONK: a damaged chunk or one not followed by a key frame is rejected"
   const std::vector<uint8_t> bytes = encode_sample(false);
   // Chunks: SEQH CONK KEYF INTF KEYF sidx FEND.
   SECTION("the key frame dropped") {
-    Outcome o = decode(test::rewrite_chunks(bytes, [](size_t index, format::Chunk&) { return index != 2; }));
+    test::DecodeOutcome o = test::decode_whole(test::rewrite_chunks(bytes, [](size_t index, format::Chunk&) { return index != 2; }));
     REQUIRE(o.error.find("the faces come from the first key frame, but the third chunk is not one") !=
             std::string::npos);
     REQUIRE(o.frames == 0);
   }
   SECTION("reserved flags") {
-    Outcome o = decode(test::rewrite_chunks(bytes, [](size_t index, format::Chunk& chunk) {
+    test::DecodeOutcome o = test::decode_whole(test::rewrite_chunks(bytes, [](size_t index, format::Chunk& chunk) {
       if (index == 1) chunk.payload[0] = 1;
       return true;
     }));
@@ -79,7 +56,7 @@ TEST_CASE("CONK: a damaged chunk or one not followed by a key frame is rejected"
   }
   SECTION("a listed point past 3F, or naming a vertex past V") {
     for (std::vector<uint32_t> pairs : {std::vector<uint32_t>{3 * 5804, 0}, std::vector<uint32_t>{0, 2904}}) {
-      Outcome o = decode(test::rewrite_chunks(bytes, [&](size_t index, format::Chunk& chunk) {
+      test::DecodeOutcome o = test::decode_whole(test::rewrite_chunks(bytes, [&](size_t index, format::Chunk& chunk) {
         if (index == 1) chunk.payload = format::serialize_key_frame_connectivity(pairs);
         return true;
       }));
@@ -87,14 +64,14 @@ TEST_CASE("CONK: a damaged chunk or one not followed by a key frame is rejected"
     }
   }
   SECTION("a listed point past the Draco mesh's points") {
-    Outcome o = decode(test::rewrite_chunks(bytes, [](size_t index, format::Chunk& chunk) {
+    test::DecodeOutcome o = test::decode_whole(test::rewrite_chunks(bytes, [](size_t index, format::Chunk& chunk) {
       if (index == 1) chunk.payload = format::serialize_key_frame_connectivity({3 * 5804 - 1, 0});
       return true;
     }));
     REQUIRE(o.error.find("a listed point lies past the Draco mesh") != std::string::npos);
   }
   SECTION("a second connectivity chunk") {
-    Outcome o = decode(test::rewrite_chunks(bytes, [&](size_t index, format::Chunk& chunk) {
+    test::DecodeOutcome o = test::decode_whole(test::rewrite_chunks(bytes, [&](size_t index, format::Chunk& chunk) {
       if (index == 3) chunk.type = format::kKeyFrameConnectivityChunk, chunk.payload = {0, 0};
       return true;
     }));

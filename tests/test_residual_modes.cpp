@@ -6,6 +6,7 @@
 #include "app_common.h"
 #include "bitstream/byte_source.h"
 #include "chunk_edit.h"
+#include "test_files.h"
 #include "codec/decoder.h"
 #include "codec/encoder.h"
 #include "codec/residual_modes.h"
@@ -29,27 +30,6 @@ std::vector<uint32_t> grid_faces() {
   return faces;
 }
 
-std::vector<uint8_t> encode_sample(const EncoderOptions& options, uint32_t frames, PartSizes& sizes) {
-  app::MeshSequence sequence = app::open_mesh_sequence(LTMC_SAMPLE_DIR);
-  sequence.files.resize(frames);
-  std::vector<uint8_t> bytes;
-  std::string error;
-  bool ok = encode_sequence(options, sequence.faces, sequence.vertex_count, frames, app::mesh_frame_source(sequence),
-                            bytes, sizes, error);
-  INFO(error);
-  REQUIRE(ok);
-  return bytes;
-}
-
-std::string decode_all(const std::vector<uint8_t>& bytes, uint32_t& frames) {
-  MemorySource source(bytes.data(), bytes.size());
-  SequenceDecoder decoder(source);
-  std::vector<float> xyz;
-  SequenceDecoder::Status status;
-  frames = 0;
-  while ((status = decoder.next_frame(xyz)) == SequenceDecoder::Status::kFrame) ++frames;
-  return status == SequenceDecoder::Status::kEnd ? std::string() : decoder.error();
-}
 
 }  // namespace
 
@@ -154,9 +134,9 @@ TEST_CASE("residual modes cut the sample's error, and cost bytes only when enabl
   EncoderOptions options;
   options.gop_length = 20;
   PartSizes with_sizes, without_sizes;
-  std::vector<uint8_t> with = encode_sample(options, 40, with_sizes);
+  std::vector<uint8_t> with = test::encode_sample(options, 40, &with_sizes);
   options.residual_modes = 0;
-  std::vector<uint8_t> without = encode_sample(options, 40, without_sizes);
+  std::vector<uint8_t> without = test::encode_sample(options, 40, &without_sizes);
   REQUIRE(with_sizes.modes > 0);
   REQUIRE(without_sizes.modes == 0);
   REQUIRE(with_sizes.total() == with.size());
@@ -177,16 +157,15 @@ TEST_CASE("a GOP that is shorter or longer than its residual modes is rejected",
   EncoderOptions options;
   options.gop_length = 3;
   options.clusters = 8;
-  PartSizes sizes;
-  std::vector<uint8_t> bytes = encode_sample(options, 6, sizes);  // KEYF INTF INTF, KEYF INTF INTF
-  uint32_t frames = 0;
-  REQUIRE(decode_all(bytes, frames).empty());
-  REQUIRE(frames == 6);
+  std::vector<uint8_t> bytes = test::encode_sample(options, 6);  // KEYF INTF INTF, KEYF INTF INTF
+  test::DecodeOutcome whole = test::decode_whole(bytes);
+  REQUIRE(whole.ended);
+  REQUIRE(whole.frames == 6);
   // Chunks: SEQH CONN KEYF INTF INTF KEYF INTF INTF sidx FEND. Drop the first GOP's last INTF.
   std::vector<uint8_t> shorter = test::rewrite_chunks(bytes, [](size_t index, format::Chunk&) { return index != 4; });
-  std::string error = decode_all(shorter, frames);
-  REQUIRE(error.find("the GOP ends before the frames its residual modes cover") != std::string::npos);
-  REQUIRE(frames == 2);
+  test::DecodeOutcome o = test::decode_whole(shorter);
+  REQUIRE(o.error.find("the GOP ends before the frames its residual modes cover") != std::string::npos);
+  REQUIRE(o.frames == 2);
   // A first key frame whose modes cover one frame fewer than its GOP holds.
   std::vector<uint8_t> longer = test::rewrite_chunks(bytes, [](size_t index, format::Chunk& chunk) {
     if (index != 2) return true;
@@ -203,7 +182,7 @@ TEST_CASE("a GOP that is shorter or longer than its residual modes is rejected",
     chunk.payload = format::serialize(key);
     return true;
   });
-  error = decode_all(longer, frames);
-  REQUIRE(error.find("more intermediate frames than the key frame's residual modes cover") != std::string::npos);
-  REQUIRE(frames == 2);
+  o = test::decode_whole(longer);
+  REQUIRE(o.error.find("more intermediate frames than the key frame's residual modes cover") != std::string::npos);
+  REQUIRE(o.frames == 2);
 }

@@ -56,11 +56,11 @@ struct SequenceDecoder::State {
   ConstantVelocityTrack anchor_track;
   // The GOP's residual modes (format 1.2); mode_count 0 when its KEYF has none.
   uint32_t mode_count = 0;
-  uint32_t mode_frames_left = 0;           // intermediate frames the modes still have to cover
+  uint32_t mode_frames = 0;                // the intermediate frames they cover
   ModeCoefficients mode_coefficients;
   std::vector<double> mode_scratch;
   std::vector<double> scaled_mode_values;  // frame by frame, 3 per mode: value · coefficient step
-  size_t mode_frame = 0;                   // the next frame's row in scaled_mode_values
+  uint32_t mode_frame = 0;                 // the next intermediate frame's row in scaled_mode_values
   LowerNeighbours lower_neighbours;        // from the connectivity, built at the first KEYF with modes
   std::vector<double> positions;  // the frame being decoded, kept to reuse its memory
 
@@ -169,7 +169,7 @@ SequenceDecoder::Status SequenceDecoder::State::handle_chunk(const format::Chunk
     return Status::kFrame;
   }
   if (chunk.type == format::kFinalChunk) {
-    if (mode_frames_left > 0)
+    if (mode_frame < mode_frames)
       return fail(where(chunk) + "the GOP ends before the frames its residual modes cover"), Status::kError;
     uint32_t count = 0;
     if (!format::parse_final(chunk.payload, count) || count != header.frame_count || next_index != header.frame_count)
@@ -235,7 +235,7 @@ bool SequenceDecoder::seek(uint32_t frame) {
   s.next_index = s.key_frame_index[k].frame;
   s.have_key_frame = false;
   s.has_pending_frame = false;
-  s.mode_frames_left = 0;  // the GOP left behind need not be complete
+  s.mode_frames = s.mode_frame = 0;  // the GOP left behind need not be complete
   s.finished = false;
   std::vector<float> skipped;
   while (s.next_index < frame)
@@ -321,7 +321,7 @@ static bool to_float(const std::vector<double>& positions, std::vector<float>& x
 }
 
 bool SequenceDecoder::State::decode_key_frame_chunk(const format::Chunk& chunk, std::vector<float>& xyz) {
-  if (mode_frames_left > 0) return fail(where(chunk) + "the GOP ends before the frames its residual modes cover");
+  if (mode_frame < mode_frames) return fail(where(chunk) + "the GOP ends before the frames its residual modes cover");
   format::KeyFrameChunk key;
   std::string message;
   if (!format::parse(chunk.payload, header, limits, key, message)) return fail(where(chunk) + message);
@@ -351,7 +351,7 @@ bool SequenceDecoder::State::decode_key_frame_chunk(const format::Chunk& chunk, 
     }
   anchor_track.start(std::move(anchor_q));
   mode_count = key.mode_count;
-  mode_frames_left = key.mode_frames;
+  mode_frames = key.mode_frames;
   mode_frame = 0;
   if (mode_count > 0) {
     if (lower_neighbours.start.empty()) lower_neighbours = LowerNeighbours::of(faces, header.vertex_count);
@@ -373,7 +373,7 @@ bool SequenceDecoder::State::decode_key_frame_chunk(const format::Chunk& chunk, 
 
 bool SequenceDecoder::State::decode_intermediate_chunk(const format::Chunk& chunk, std::vector<float>& xyz) {
   if (!have_key_frame) return fail(where(chunk) + "intermediate frame before any key frame");
-  if (mode_count > 0 && mode_frames_left == 0)
+  if (mode_count > 0 && mode_frame == mode_frames)
     return fail(where(chunk) + "more intermediate frames than the key frame's residual modes cover");
   format::IntermediateFrameChunk frame;
   std::string message;
@@ -405,9 +405,8 @@ bool SequenceDecoder::State::decode_intermediate_chunk(const format::Chunk& chun
   anchor_track.push(std::move(anchor_q));
   if (!system.solve(labels, clusters, anchor_positions, positions)) return fail(where(chunk) + system.error());
   if (mode_count > 0) {
-    mode_coefficients.add_to(&scaled_mode_values[mode_frame * mode_count * 3], positions, mode_scratch);
+    mode_coefficients.add_to(&scaled_mode_values[size_t(mode_frame) * mode_count * 3], positions, mode_scratch);
     ++mode_frame;
-    --mode_frames_left;
   }
   if (!to_float(positions, xyz)) return fail(where(chunk) + "the reconstruction leaves the float range");
   return true;

@@ -37,13 +37,15 @@ int main(int argc, char **argv) {
   }
   ltmc_decoder *decoder = NULL;
   int status = ltmc_decoder_open_file(path, &decoder);
+  ltmc_info info;
+  if (status == LTMC_OK) status = ltmc_decoder_get_info(decoder, &info);
   if (status != LTMC_OK) {
-    fprintf(stderr, "ltmc-play: %s: %s\n", path, ltmc_status_string(status));
+    fprintf(stderr, "ltmc-play: %s: %s: %s\n", path, ltmc_status_string(status), ltmc_decoder_error_message(decoder));
+    ltmc_decoder_close(decoder);
     return 1;
   }
-  ltmc_info info;
-  ltmc_decoder_get_info(decoder, &info);
-  float *xyz = malloc(sizeof(float) * 3 * (size_t)info.vertex_count);
+  const size_t capacity = 3 * (size_t)info.vertex_count;
+  float *xyz = malloc(sizeof(float) * capacity);
   if (!xyz) {
     fprintf(stderr, "ltmc-play: out of memory\n");
     ltmc_decoder_close(decoder);
@@ -53,7 +55,7 @@ int main(int argc, char **argv) {
   double start = seconds_now();
   for (long loop = 0; loop < loops && status >= 0; ++loop) {
     if (loop > 0) status = ltmc_decoder_seek(decoder, 0);
-    while (status >= 0 && (status = ltmc_decoder_next_frame(decoder, xyz)) == LTMC_OK) {
+    while (status >= 0 && (status = ltmc_decoder_next_frame(decoder, xyz, capacity)) == LTMC_OK) {
       ++frames;
       /* float32 little-endian on the hosts LTMC supports (x86-64, arm64). */
       if (raw && fwrite(xyz, sizeof(float) * 3, info.vertex_count, stdout) != info.vertex_count) {

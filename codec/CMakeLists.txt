@@ -1,33 +1,44 @@
-# Transforms, clustering, the linear solver, prediction and quantisation; the encoder and decoder.
-add_library(ltmc_codec STATIC
+# The decoder's part of the codec: what libltmc (the C API) needs and nothing more. No encoder,
+# k-means, principal components, Spectra or CLI11, so that players, native and WebAssembly, carry
+# only this (LTMC_DECODER_ONLY builds just this and the library).
+add_library(ltmc_decoding STATIC
   local_frame.cpp
-  kmeans.cpp
-  principal_components.cpp
-  anchors.cpp
   ldlt_factor.cpp
   sparse_cholesky.cpp
   sparse_cholesky_eigen.cpp
   reconstruction.cpp
   residual_modes.cpp
-  point_matching.cpp
+  draco_points.cpp
   key_frame_coding.cpp
-  encoder.cpp
   decoder.cpp)
-target_include_directories(ltmc_codec PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
-target_link_libraries(ltmc_codec PUBLIC ltmc_format Eigen3::Eigen Threads::Threads PRIVATE draco::draco)
+target_include_directories(ltmc_decoding PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
+target_link_libraries(ltmc_decoding PUBLIC ltmc_format Eigen3::Eigen PRIVATE draco::draco)
 if(LTMC_SOLVER STREQUAL "cholmod")
-  target_sources(ltmc_codec PRIVATE sparse_cholesky_cholmod.cpp)
-  target_include_directories(ltmc_codec PRIVATE ${CHOLMOD_INCLUDE_DIR})
-  target_link_libraries(ltmc_codec PRIVATE ${CHOLMOD_LIBRARY})
-  target_compile_definitions(ltmc_codec PRIVATE LTMC_USE_CHOLMOD=1)
+  target_sources(ltmc_decoding PRIVATE sparse_cholesky_cholmod.cpp)
+  target_include_directories(ltmc_decoding PRIVATE ${CHOLMOD_INCLUDE_DIR})
+  target_link_libraries(ltmc_decoding PRIVATE ${CHOLMOD_LIBRARY})
+  target_compile_definitions(ltmc_decoding PRIVATE LTMC_USE_CHOLMOD=1)
 else()
-  target_compile_definitions(ltmc_codec PRIVATE LTMC_USE_CHOLMOD=0)
+  target_compile_definitions(ltmc_decoding PRIVATE LTMC_USE_CHOLMOD=0)
+endif()
+
+# Transforms, clustering, prediction and quantisation: the encoder, over the decoder's part.
+if(NOT LTMC_DECODER_ONLY)
+  add_library(ltmc_codec STATIC
+    kmeans.cpp
+    principal_components.cpp
+    anchors.cpp
+    point_matching.cpp
+    key_frame_encoding.cpp
+    residual_mode_fit.cpp
+    encoder.cpp)
+  target_link_libraries(ltmc_codec PUBLIC ltmc_decoding Threads::Threads PRIVATE draco::draco)
 endif()
 
 # The embeddable decoder: one library holding the C API (include/ltmc/ltmc.h) and the layers
 # under it, shared (libltmc.so, exporting only ltmc_* symbols) and static (libltmc.a).
 set(LTMC_LIBRARY_SOURCES ltmc_c_api.cpp $<TARGET_OBJECTS:ltmc_bitstream> $<TARGET_OBJECTS:ltmc_format>
-                         $<TARGET_OBJECTS:ltmc_codec>)
+                         $<TARGET_OBJECTS:ltmc_decoding>)
 foreach(kind SHARED STATIC)
   if(kind STREQUAL SHARED)
     set(target ltmc)
@@ -42,8 +53,17 @@ foreach(kind SHARED STATIC)
   set_target_properties(${target} PROPERTIES OUTPUT_NAME ltmc)
 endforeach()
 set_target_properties(ltmc PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
-target_link_options(ltmc PRIVATE -Wl,--version-script=${CMAKE_CURRENT_SOURCE_DIR}/ltmc.map)
-set_target_properties(ltmc PROPERTIES LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/ltmc.map)
+# LTMC_API (ltmc.h): dllexport while building the DLL; users of the static library get LTMC_STATIC.
+target_compile_definitions(ltmc PRIVATE LTMC_BUILDING_SHARED)
+target_compile_definitions(ltmc_static PUBLIC LTMC_STATIC)
+# Only the C API leaves the shared library: the layers' objects are not built with hidden
+# visibility, so a GNU linker version script hides them, where the linker takes one.
+include(CheckLinkerFlag)
+check_linker_flag(C "-Wl,--version-script=${CMAKE_CURRENT_SOURCE_DIR}/ltmc.map" LTMC_LINKER_HAS_VERSION_SCRIPT)
+if(LTMC_LINKER_HAS_VERSION_SCRIPT)
+  target_link_options(ltmc PRIVATE -Wl,--version-script=${CMAKE_CURRENT_SOURCE_DIR}/ltmc.map)
+  set_target_properties(ltmc PROPERTIES LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/ltmc.map)
+endif()
 
 # Installation: header, both libraries, a CMake package (find_package(ltmc) -> ltmc::ltmc and
 # ltmc::ltmc_static) and pkg-config's ltmc.pc.

@@ -93,6 +93,7 @@ SequenceDecoder::~SequenceDecoder() = default;
 
 const format::SequenceHeader& SequenceDecoder::header() const { return state_->header; }
 const std::vector<uint32_t>& SequenceDecoder::faces() const { return state_->faces; }
+bool SequenceDecoder::faces_in_key_frame_order() const { return state_->faces_from_key_frame; }
 uint32_t SequenceDecoder::frames_decoded() const { return state_->next_index - (state_->has_pending_frame ? 1 : 0); }
 uint16_t SequenceDecoder::minor_version() const {
   return state_->reader ? state_->reader->minor_version() : state_->assembler.minor_version();

@@ -37,6 +37,8 @@ class SequenceDecoder {
   const format::SequenceHeader& header() const;
   // 3 per triangle: the input's order (CONN), or the first key frame's (CONK), the same triangles.
   const std::vector<uint32_t>& faces() const;
+  // True when faces() is in the first key frame's order (CONK), false for the input's (CONN).
+  bool faces_in_key_frame_order() const;
 
   // Decodes the next frame into xyz (3 floats per vertex). kEnd after the final chunk (and only if
   // no bytes follow it); kError with error() set on any damage; kNeedData in push mode when the

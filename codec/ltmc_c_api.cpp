@@ -30,15 +30,24 @@ namespace {
 
 using ltmc::format::DecodeErrorKind;
 
-ltmc::format::DecodeLimits limits_from(const ltmc_settings* settings) {
-  ltmc::format::DecodeLimits limits;
-  if (settings) {
-    limits.max_memory_bytes = settings->max_memory_bytes;
-    limits.max_vertices = settings->max_vertices;
-    limits.max_faces = settings->max_faces;
-    limits.max_frames = settings->max_frames;
-  }
-  return limits;
+// Settings as the header promises them: 0 takes the default, reserved bytes must be zero, and no
+// limit may pass its LTMC_MAX_*_LIMIT. An empty message means the settings are good.
+std::string limits_from(const ltmc_settings* settings, ltmc::format::DecodeLimits& limits) {
+  limits = {};
+  if (!settings) return {};
+  for (uint8_t byte : settings->reserved)
+    if (byte != 0) return "settings: a reserved byte is not zero";
+  if (settings->max_vertices > LTMC_MAX_VERTICES_LIMIT)
+    return "settings: max_vertices " + std::to_string(settings->max_vertices) + " is over the largest, " +
+           std::to_string(LTMC_MAX_VERTICES_LIMIT);
+  if (settings->max_faces > LTMC_MAX_FACES_LIMIT)
+    return "settings: max_faces " + std::to_string(settings->max_faces) + " is over the largest, " +
+           std::to_string(LTMC_MAX_FACES_LIMIT);
+  if (settings->max_memory_bytes) limits.max_memory_bytes = settings->max_memory_bytes;
+  if (settings->max_vertices) limits.max_vertices = settings->max_vertices;
+  if (settings->max_faces) limits.max_faces = settings->max_faces;
+  if (settings->max_frames) limits.max_frames = settings->max_frames;
+  return {};
 }
 
 int status_of(DecodeErrorKind kind) {
@@ -85,12 +94,38 @@ int guarded(ltmc_decoder* d, Body body) {
   }
 }
 
-int finish_open(std::unique_ptr<ltmc_decoder> d, ltmc_decoder** out) {
-  if (!d->decoder->open()) {
-    return fail_from_decoder(d.get());  // d is freed here; *out stays NULL
-  }
+// Marks d failed with `status` and `message`: every later call returns the status.
+int fail_with(ltmc_decoder* d, int status, std::string message) {
+  d->message = std::move(message);
+  d->sticky_status = status;
+  return status;
+}
+
+// Hands d out, failed or not (the header's open contract), with the status of its open.
+int hand_out(std::unique_ptr<ltmc_decoder>& d, int status, ltmc_decoder** out) {
   *out = d.release();
-  return LTMC_OK;
+  return status;
+}
+
+int finish_open(std::unique_ptr<ltmc_decoder>& d, ltmc_decoder** out) {
+  int status = d->decoder->open() ? LTMC_OK : fail_from_decoder(d.get());
+  return hand_out(d, status, out);
+}
+
+// Creates the handle with checked settings; false (with d failed) when they are refused.
+bool start_handle(const ltmc_settings* settings, std::unique_ptr<ltmc_decoder>& d, ltmc::format::DecodeLimits& limits) {
+  d = std::make_unique<ltmc_decoder>();
+  std::string problem = limits_from(settings, limits);
+  if (problem.empty()) return true;
+  fail_with(d.get(), LTMC_ERROR_INVALID_ARGUMENT, problem);
+  return false;
+}
+
+// A caller's buffer too small for what it asked: refused, with a message, and the decoder usable.
+int too_small(ltmc_decoder* d, const char* call, size_t needed, size_t capacity) {
+  d->message = std::string(call) + ": the buffer holds " + std::to_string(capacity) + " elements, " +
+               std::to_string(needed) + " are needed";
+  return LTMC_ERROR_INVALID_ARGUMENT;
 }
 
 // Push mode: reads the header if its bytes are in, else LTMC_NEED_DATA.
@@ -116,17 +151,24 @@ void ltmc_default_settings(ltmc_settings* settings) {
   settings->max_frames = limits.max_frames;
 }
 
+uint32_t ltmc_version(void) {
+  return uint32_t(LTMC_VERSION_MAJOR) << 16 | uint32_t(LTMC_VERSION_MINOR) << 8 | uint32_t(LTMC_VERSION_PATCH);
+}
+
 int ltmc_decoder_open_file_with(const char* path, const ltmc_settings* settings, ltmc_decoder** out) {
   if (!out) return LTMC_ERROR_INVALID_ARGUMENT;
   *out = nullptr;
-  if (!path) return LTMC_ERROR_INVALID_ARGUMENT;
   return guarded(nullptr, [&] {
-    auto d = std::make_unique<ltmc_decoder>();
+    std::unique_ptr<ltmc_decoder> d;
+    ltmc::format::DecodeLimits limits;
+    if (!start_handle(settings, d, limits)) return hand_out(d, d->sticky_status, out);
+    if (!path) return hand_out(d, fail_with(d.get(), LTMC_ERROR_INVALID_ARGUMENT, "the path is NULL"), out);
     d->file = std::fopen(path, "rb");
-    if (!d->file) return LTMC_ERROR_IO;
+    if (!d->file)
+      return hand_out(d, fail_with(d.get(), LTMC_ERROR_IO, std::string(path) + ": cannot open"), out);
     d->source = std::make_unique<ltmc::StdioSource>(d->file);
-    d->decoder = std::make_unique<ltmc::SequenceDecoder>(*d->source, limits_from(settings));
-    return finish_open(std::move(d), out);
+    d->decoder = std::make_unique<ltmc::SequenceDecoder>(*d->source, limits);
+    return finish_open(d, out);
   });
 }
 
@@ -137,12 +179,15 @@ int ltmc_decoder_open_file(const char* path, ltmc_decoder** out) {
 int ltmc_decoder_open_memory_with(const void* data, size_t size, const ltmc_settings* settings, ltmc_decoder** out) {
   if (!out) return LTMC_ERROR_INVALID_ARGUMENT;
   *out = nullptr;
-  if (!data && size > 0) return LTMC_ERROR_INVALID_ARGUMENT;
   return guarded(nullptr, [&] {
-    auto d = std::make_unique<ltmc_decoder>();
+    std::unique_ptr<ltmc_decoder> d;
+    ltmc::format::DecodeLimits limits;
+    if (!start_handle(settings, d, limits)) return hand_out(d, d->sticky_status, out);
+    if (!data && size > 0)
+      return hand_out(d, fail_with(d.get(), LTMC_ERROR_INVALID_ARGUMENT, "the data is NULL"), out);
     d->source = std::make_unique<ltmc::MemorySource>(static_cast<const uint8_t*>(data), size);
-    d->decoder = std::make_unique<ltmc::SequenceDecoder>(*d->source, limits_from(settings));
-    return finish_open(std::move(d), out);
+    d->decoder = std::make_unique<ltmc::SequenceDecoder>(*d->source, limits);
+    return finish_open(d, out);
   });
 }
 
@@ -154,18 +199,19 @@ int ltmc_decoder_open_push(const ltmc_settings* settings, ltmc_decoder** out) {
   if (!out) return LTMC_ERROR_INVALID_ARGUMENT;
   *out = nullptr;
   return guarded(nullptr, [&] {
-    auto d = std::make_unique<ltmc_decoder>();
+    std::unique_ptr<ltmc_decoder> d;
+    ltmc::format::DecodeLimits limits;
+    if (!start_handle(settings, d, limits)) return hand_out(d, d->sticky_status, out);
     d->push_mode = true;
-    d->decoder = std::make_unique<ltmc::SequenceDecoder>(limits_from(settings));
-    *out = d.release();
-    return LTMC_OK;
+    d->decoder = std::make_unique<ltmc::SequenceDecoder>(limits);
+    return hand_out(d, LTMC_OK, out);
   });
 }
 
 int ltmc_decoder_push(ltmc_decoder* d, const void* data, size_t size) {
   if (!d || (!data && size > 0)) return LTMC_ERROR_INVALID_ARGUMENT;
-  if (!d->push_mode) return LTMC_ERROR_STATE;
   if (d->sticky_status < 0) return d->sticky_status;
+  if (!d->push_mode) return LTMC_ERROR_STATE;
   return guarded(d, [&] {
     d->decoder->push(static_cast<const uint8_t*>(data), size);
     return LTMC_OK;
@@ -174,6 +220,7 @@ int ltmc_decoder_push(ltmc_decoder* d, const void* data, size_t size) {
 
 int ltmc_decoder_push_end(ltmc_decoder* d) {
   if (!d) return LTMC_ERROR_INVALID_ARGUMENT;
+  if (d->sticky_status < 0) return d->sticky_status;
   if (!d->push_mode) return LTMC_ERROR_STATE;
   d->decoder->finish_input();
   return LTMC_OK;
@@ -193,25 +240,33 @@ int ltmc_decoder_get_info(ltmc_decoder* d, ltmc_info* info) {
     info->gop_length = h.gop_length;
     info->version_major = ltmc::format::kVersionMajor;
     info->version_minor = d->decoder->minor_version();
+    info->face_order = d->decoder->faces_in_key_frame_order() ? LTMC_FACE_ORDER_KEY_FRAME : LTMC_FACE_ORDER_INPUT;
     return LTMC_OK;
   });
 }
 
-int ltmc_decoder_get_faces(ltmc_decoder* d, uint32_t* indices) {
+int ltmc_decoder_get_faces(ltmc_decoder* d, uint32_t* indices, size_t capacity) {
   if (!d || !indices) return LTMC_ERROR_INVALID_ARGUMENT;
   return guarded(d, [&] {
     int status = ensure_header(d);
     if (status != LTMC_OK) return status;
     const auto& faces = d->decoder->faces();
+    if (capacity < faces.size()) return too_small(d, "get_faces", faces.size(), capacity);
     std::memcpy(indices, faces.data(), faces.size() * sizeof(uint32_t));
     return LTMC_OK;
   });
 }
 
-int ltmc_decoder_next_frame(ltmc_decoder* d, float* xyz) {
+int ltmc_decoder_next_frame(ltmc_decoder* d, float* xyz, size_t capacity) {
   if (!d || !xyz) return LTMC_ERROR_INVALID_ARGUMENT;
   if (d->sticky_status < 0) return d->sticky_status;
   return guarded(d, [&] {
+    // The buffer is checked before anything is decoded, so a call with too small a buffer leaves
+    // the decoder where it was.
+    int status = ensure_header(d);
+    if (status != LTMC_OK) return status;
+    const size_t needed = size_t(d->decoder->header().vertex_count) * 3;
+    if (capacity < needed) return too_small(d, "next_frame", needed, capacity);
     switch (d->decoder->next_frame(d->frame)) {
       case ltmc::SequenceDecoder::Status::kFrame:
         std::memcpy(xyz, d->frame.data(), d->frame.size() * sizeof(float));
@@ -229,8 +284,8 @@ int ltmc_decoder_next_frame(ltmc_decoder* d, float* xyz) {
 
 int ltmc_decoder_seek(ltmc_decoder* d, uint32_t frame) {
   if (!d) return LTMC_ERROR_INVALID_ARGUMENT;
-  if (d->push_mode) return LTMC_ERROR_STATE;
   if (d->sticky_status < 0) return d->sticky_status;
+  if (d->push_mode) return LTMC_ERROR_STATE;
   if (frame >= d->decoder->header().frame_count) return LTMC_ERROR_INVALID_ARGUMENT;
   return guarded(d, [&] { return d->decoder->seek(frame) ? LTMC_OK : fail_from_decoder(d); });
 }

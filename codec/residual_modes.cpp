@@ -1,6 +1,5 @@
 #include "codec/residual_modes.h"
 
-#include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -8,11 +7,10 @@
 #include "codec/frame_prediction.h"
 
 namespace ltmc {
-namespace {
 
 // The neighbours' mean, rounded half away from zero, in integers so that every decoder forms the
 // same prediction.
-int64_t predict(const std::vector<int64_t>& q, uint32_t modes, const LowerNeighbours& n, uint32_t v, uint32_t i) {
+int64_t predicted_coefficient(const std::vector<int64_t>& q, uint32_t modes, const LowerNeighbours& n, uint32_t v, uint32_t i) {
   const uint32_t begin = n.start[v], end = n.start[v + 1];
   if (begin == end) return 0;
   // |q| ≤ 2^40 and a vertex may have up to 2^25 neighbours: the sum needs more than 64 bits.
@@ -22,7 +20,6 @@ int64_t predict(const std::vector<int64_t>& q, uint32_t modes, const LowerNeighb
   return int64_t(sum >= 0 ? (sum + count / 2) / count : -((-sum + count / 2) / count));
 }
 
-}  // namespace
 
 LowerNeighbours LowerNeighbours::of(const std::vector<uint32_t>& faces, uint32_t vertex_count) {
   // Each corner pair once per face, as (higher, lower); sorted and deduplicated.
@@ -53,7 +50,7 @@ bool reconstruct_coefficients(const std::vector<int32_t>& residuals, uint32_t mo
   q.assign(residuals.size(), 0);
   for (uint32_t i = 0; i < modes; ++i)
     for (uint32_t v = 0; v < vertex_count; ++v) {
-      const int64_t value = predict(q, modes, neighbours, v, i) + residuals[size_t(i) * vertex_count + v];
+      const int64_t value = predicted_coefficient(q, modes, neighbours, v, i) + residuals[size_t(i) * vertex_count + v];
       if (value < -kMaxQuantised || value > kMaxQuantised) return false;
       q[size_t(v) * modes + i] = value;
     }
@@ -66,7 +63,7 @@ bool coefficient_residuals(const std::vector<int64_t>& q, uint32_t modes, const 
   residuals.resize(q.size());
   for (uint32_t i = 0; i < modes; ++i)
     for (uint32_t v = 0; v < vertex_count; ++v) {
-      const int64_t r = q[size_t(v) * modes + i] - predict(q, modes, neighbours, v, i);
+      const int64_t r = q[size_t(v) * modes + i] - predicted_coefficient(q, modes, neighbours, v, i);
       if (r < INT32_MIN || r > INT32_MAX) return false;
       residuals[size_t(i) * vertex_count + v] = int32_t(r);
     }
@@ -101,77 +98,6 @@ bool mode_value_residuals(const std::vector<int64_t>& values, uint32_t modes, st
     }
     track.push(std::vector<int64_t>(values.begin() + frame * per_frame, values.begin() + (frame + 1) * per_frame));
   }
-  return true;
-}
-
-bool fit_residual_modes(const std::vector<std::vector<double>>& residuals, const LowerNeighbours& neighbours,
-                        const std::vector<uint32_t>& fixed, const ModeFitOptions& options, QuantisedModes& out) {
-  out = QuantisedModes{};
-  const uint32_t vertex_count = uint32_t(neighbours.start.size() - 1);
-  const uint32_t modes = options.modes;
-  const int mode_step_log2 = options.mode_step_log2;
-  const Eigen::Index columns = Eigen::Index(residuals.size()) * 3;
-  if (modes == 0 || columns == 0 || vertex_count == 0) return true;
-  // E: a row per vertex, its residual trajectory (frame by frame, x y z).
-  Eigen::MatrixXd e(vertex_count, columns);
-  for (size_t m = 0; m < residuals.size(); ++m)
-    for (uint32_t v = 0; v < vertex_count; ++v)
-      for (int k = 0; k < 3; ++k) e(v, Eigen::Index(3 * m + k)) = residuals[m][3 * size_t(v) + k];
-  for (uint32_t v : fixed) e.row(v).setZero();
-  // The temporal modes: leading eigenvectors of EᵀE (columns × columns, small beside E itself).
-  Eigen::MatrixXd gram = Eigen::MatrixXd::Zero(columns, columns);
-  gram.selfadjointView<Eigen::Lower>().rankUpdate(e.transpose());
-  gram = gram.selfadjointView<Eigen::Lower>();
-  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(gram);
-  if (eigen.info() != Eigen::Success) return true;  // no correction rather than a wrong one
-  const Eigen::VectorXd& energy = eigen.eigenvalues();  // ascending
-  const double total = std::max(energy.sum(), 0.0);
-  uint32_t r = 0;
-  // A mode is worth its coefficients while they carry more than min_energy_per_vertex (in
-  // squared coefficient steps) per vertex: below that most of them would round to nothing.
-  const double floor = std::max(1e-12 * total,
-                                options.min_energy_per_vertex * options.coefficient_step * options.coefficient_step *
-                                    double(vertex_count));
-  while (r < modes && r < columns && energy(columns - 1 - r) > floor && total > 0) ++r;
-  if (r == 0) return true;
-  // Quantised basis B (r × columns), then the coefficients that fit E best with that basis. A
-  // mode whose values all round to zero carries nothing, and neither do the weaker ones after it.
-  const double scale = std::ldexp(1.0, mode_step_log2);
-  Eigen::MatrixXd basis(r, columns);
-  for (uint32_t i = 0; i < r; ++i) {
-    for (Eigen::Index c = 0; c < columns; ++c)
-      basis(i, c) = std::round(eigen.eigenvectors()(c, columns - 1 - i) * scale) / scale;
-    if (basis.row(i).isZero(0.0)) {
-      r = i;
-      break;
-    }
-  }
-  if (r == 0) return true;
-  basis.conservativeResize(r, columns);
-  Eigen::MatrixXd normal = basis * basis.transpose();
-  Eigen::LDLT<Eigen::MatrixXd> normal_factor(normal);
-  if (normal_factor.info() != Eigen::Success) return true;
-  Eigen::MatrixXd coefficients = normal_factor.solve(basis * e.transpose()).transpose();  // V × r
-  out.modes = r;
-  out.coefficients.assign(size_t(vertex_count) * r, 0);
-  std::vector<uint8_t> is_fixed(vertex_count, 0);
-  for (uint32_t v : fixed) is_fixed[v] = 1;
-  // In the decoder's order, so that each prediction is formed from coefficients already rounded.
-  for (uint32_t i = 0; i < r; ++i)
-    for (uint32_t v = 0; v < vertex_count; ++v) {
-      if (is_fixed[v]) continue;
-      const double scaled = coefficients(v, i) / options.coefficient_step;
-      if (!std::isfinite(scaled) || !quantised_in_range(scaled)) return false;
-      const int64_t predicted = predict(out.coefficients, r, neighbours, v, i);
-      const double offset = scaled - double(predicted);
-      const double magnitude = std::floor(std::fabs(offset) + 0.5 - options.dead_zone);
-      out.coefficients[size_t(v) * r + i] = predicted + (magnitude > 0 ? int64_t(std::copysign(magnitude, offset)) : 0);
-    }
-  out.values.resize(residuals.size() * r * 3);
-  for (size_t m = 0; m < residuals.size(); ++m)
-    for (uint32_t i = 0; i < r; ++i)
-      for (int k = 0; k < 3; ++k)
-        out.values[(m * r + i) * 3 + k] = std::llround(basis(i, Eigen::Index(3 * m + k)) * scale);
   return true;
 }
 

@@ -21,6 +21,11 @@ struct LowerNeighbours {
   static LowerNeighbours of(const std::vector<uint32_t>& faces, uint32_t vertex_count);
 };
 
+// A coefficient's prediction (spec §3.3): the mean of its lower neighbours' quantised coefficients
+// of mode i (q vertex by vertex, `modes` each), rounded half away from zero, in integers.
+int64_t predicted_coefficient(const std::vector<int64_t>& q, uint32_t modes, const LowerNeighbours& n, uint32_t v,
+                              uint32_t i);
+
 // Decoder side: coefficient residuals (as sent: mode by mode, vertex by vertex) to quantised
 // coefficients (vertex by vertex, `modes` each). False if a coefficient leaves ±2^40.
 bool reconstruct_coefficients(const std::vector<int32_t>& residuals, uint32_t modes, const LowerNeighbours& neighbours,
@@ -54,7 +59,7 @@ struct ModeFitOptions {
   double min_energy_per_vertex = 0;
 };
 
-// Fits the modes to `residuals` (per intermediate frame, 3 per vertex: original minus
+// Encoder side (residual_mode_fit.cpp). Fits the modes to `residuals` (per intermediate frame, 3 per vertex: original minus
 // reconstruction). The `fixed` vertices (ascending; the anchors, which are sent exactly) get zero
 // coefficients and stay where the solve put them. Deterministic. Fewer modes (out.modes, maybe 0)
 // when the residuals hold fewer. False if a quantised value would leave ±2^40.

@@ -1,8 +1,10 @@
 // The C API (ltmc/ltmc.h), through the shared library as a player links it.
 #include <catch2/catch.hpp>
+#include <cstring>
 #include <thread>
 
 #include "app_common.h"
+#include "codec/key_frame_coding.h"
 #include "ltmc/ltmc.h"
 
 namespace {
@@ -17,7 +19,7 @@ std::vector<std::vector<float>> decode_all(ltmc_decoder* d) {
   std::vector<std::vector<float>> frames;
   std::vector<float> xyz(size_t(info.vertex_count) * 3);
   int status;
-  while ((status = ltmc_decoder_next_frame(d, xyz.data())) == LTMC_OK) frames.push_back(xyz);
+  while ((status = ltmc_decoder_next_frame(d, xyz.data(), xyz.size())) == LTMC_OK) frames.push_back(xyz);
   REQUIRE(status == LTMC_END);
   return frames;
 }
@@ -34,8 +36,9 @@ TEST_CASE("C API: memory and file decoders give the same frames and the input's 
   REQUIRE(info.face_count == 5804);
   REQUIRE(info.frame_count == 5);
   REQUIRE(info.version_major == 1);
+  REQUIRE(info.face_order == LTMC_FACE_ORDER_INPUT);  // this file carries the input's face list (CONN)
   std::vector<uint32_t> faces(size_t(info.face_count) * 3);
-  REQUIRE(ltmc_decoder_get_faces(from_memory, faces.data()) == LTMC_OK);
+  REQUIRE(ltmc_decoder_get_faces(from_memory, faces.data(), faces.size()) == LTMC_OK);
   ltmc::app::MeshSequence original = ltmc::app::open_mesh_sequence(LTMC_SAMPLE_DIR);
   REQUIRE(faces == original.faces);
   auto frames = decode_all(from_memory);
@@ -57,7 +60,7 @@ TEST_CASE("C API: seek gives the frames of a sequential decode", "[c-api]") {
   std::vector<float> xyz(frames[0].size());
   for (uint32_t target : {4u, 1u, 3u, 0u}) {
     REQUIRE(ltmc_decoder_seek(d, target) == LTMC_OK);
-    REQUIRE(ltmc_decoder_next_frame(d, xyz.data()) == LTMC_OK);
+    REQUIRE(ltmc_decoder_next_frame(d, xyz.data(), xyz.size()) == LTMC_OK);
     REQUIRE(xyz == frames[target]);
   }
   REQUIRE(ltmc_decoder_seek(d, 5) == LTMC_ERROR_INVALID_ARGUMENT);
@@ -81,7 +84,7 @@ TEST_CASE("C API: push mode takes pieces and says when it needs more", "[c-api]"
   size_t offset = 0;
   int status;
   while (true) {
-    status = ltmc_decoder_next_frame(d, xyz.data());
+    status = ltmc_decoder_next_frame(d, xyz.data(), xyz.size());
     if (status == LTMC_OK) {
       frames.push_back(xyz);
     } else if (status == LTMC_NEED_DATA) {
@@ -102,14 +105,21 @@ TEST_CASE("C API: push mode takes pieces and says when it needs more", "[c-api]"
 TEST_CASE("C API: bad input gives the documented negative statuses", "[c-api]") {
   std::vector<uint8_t> bytes = vector_file("awkward-6frames-gop3-k4.ltmc");
   ltmc_decoder* d = nullptr;
+  // A failed open still hands out a decoder, which carries the status and the message.
   REQUIRE(ltmc_decoder_open_memory(bytes.data(), 0, &d) == LTMC_ERROR_NOT_LTMC);
-  REQUIRE(d == nullptr);
+  REQUIRE(d != nullptr);
+  REQUIRE(std::string(ltmc_decoder_error_message(d)) != "");
+  ltmc_info failed_info;
+  REQUIRE(ltmc_decoder_get_info(d, &failed_info) == LTMC_ERROR_NOT_LTMC);
+  ltmc_decoder_close(d);
   std::vector<uint8_t> other = bytes;
   other[0] = 0;
   REQUIRE(ltmc_decoder_open_memory(other.data(), other.size(), &d) == LTMC_ERROR_NOT_LTMC);
+  ltmc_decoder_close(d);
   other = bytes;
   other[8] = 9;
   REQUIRE(ltmc_decoder_open_memory(other.data(), other.size(), &d) == LTMC_ERROR_VERSION);
+  ltmc_decoder_close(d);
   other = bytes;
   other[10] = 3;  // a newer minor version is read, and reported
   REQUIRE(ltmc_decoder_open_memory(other.data(), other.size(), &d) == LTMC_OK);
@@ -118,12 +128,16 @@ TEST_CASE("C API: bad input gives the documented negative statuses", "[c-api]") 
   REQUIRE(info.version_minor == 3);
   ltmc_decoder_close(d);
   REQUIRE(ltmc_decoder_open_file("/nonexistent/file.ltmc", &d) == LTMC_ERROR_IO);
+  REQUIRE(std::string(ltmc_decoder_error_message(d)).find("/nonexistent/file.ltmc") != std::string::npos);
+  ltmc_decoder_close(d);
   REQUIRE(ltmc_decoder_open_memory(bytes.data(), bytes.size(), nullptr) == LTMC_ERROR_INVALID_ARGUMENT);
 
   ltmc_settings settings;
   ltmc_default_settings(&settings);
   settings.max_memory_bytes = 1000;
   REQUIRE(ltmc_decoder_open_memory_with(bytes.data(), bytes.size(), &settings, &d) == LTMC_ERROR_LIMIT);
+  REQUIRE(std::string(ltmc_decoder_error_message(d)).find("limit") != std::string::npos);
+  ltmc_decoder_close(d);
 
   // Damage in a frame chunk: the frames before it decode, then a sticky error with a message.
   other = bytes;
@@ -132,16 +146,16 @@ TEST_CASE("C API: bad input gives the documented negative statuses", "[c-api]") 
   std::vector<float> xyz(9 * 3);
   int status;
   int frames = 0;
-  while ((status = ltmc_decoder_next_frame(d, xyz.data())) == LTMC_OK) ++frames;
+  while ((status = ltmc_decoder_next_frame(d, xyz.data(), xyz.size())) == LTMC_OK) ++frames;
   REQUIRE(status == LTMC_ERROR_DAMAGED);
   REQUIRE(frames < 6);
   REQUIRE(std::string(ltmc_decoder_error_message(d)).find("CRC") != std::string::npos);
-  REQUIRE(ltmc_decoder_next_frame(d, xyz.data()) == LTMC_ERROR_DAMAGED);
+  REQUIRE(ltmc_decoder_next_frame(d, xyz.data(), xyz.size()) == LTMC_ERROR_DAMAGED);
   ltmc_decoder_close(d);
 
   other.assign(bytes.begin(), bytes.end() - 30);
   REQUIRE(ltmc_decoder_open_memory(other.data(), other.size(), &d) == LTMC_OK);
-  while ((status = ltmc_decoder_next_frame(d, xyz.data())) == LTMC_OK) {
+  while ((status = ltmc_decoder_next_frame(d, xyz.data(), xyz.size())) == LTMC_OK) {
   }
   REQUIRE(status == LTMC_ERROR_TRUNCATED);
   ltmc_decoder_close(d);
@@ -169,7 +183,7 @@ TEST_CASE("C API: separate decoders work in separate threads at the same time", 
         size_t f = 0;
         bool ok = true;
         int status;
-        while ((status = ltmc_decoder_next_frame(d, xyz.data())) == LTMC_OK) ok = ok && f < expected.size() && xyz == expected[f++];
+        while ((status = ltmc_decoder_next_frame(d, xyz.data(), xyz.size())) == LTMC_OK) ok = ok && f < expected.size() && xyz == expected[f++];
         ltmc_decoder_close(d);
         if (!ok || status != LTMC_END || f != expected.size()) return;
       }
@@ -177,4 +191,114 @@ TEST_CASE("C API: separate decoders work in separate threads at the same time", 
     });
   for (auto& thread : threads) thread.join();
   REQUIRE(same == std::vector<int>(4, 1));
+}
+
+TEST_CASE("C API: the version macros and ltmc_version agree", "[c-api]") {
+  REQUIRE(LTMC_API_VERSION == 2);
+  REQUIRE(ltmc_version() == (uint32_t(LTMC_VERSION_MAJOR) << 16 | uint32_t(LTMC_VERSION_MINOR) << 8 |
+                             uint32_t(LTMC_VERSION_PATCH)));
+}
+
+TEST_CASE("C API: a buffer too small is refused, nothing is written, and the decoder goes on", "[c-api]") {
+  std::vector<uint8_t> bytes = vector_file("pcow-5frames-gop3-k8-conk-v1.2.ltmc");
+  ltmc_decoder* reference = nullptr;
+  REQUIRE(ltmc_decoder_open_memory(bytes.data(), bytes.size(), &reference) == LTMC_OK);
+  auto expected = decode_all(reference);
+  ltmc_decoder_close(reference);
+
+  ltmc_decoder* d = nullptr;
+  REQUIRE(ltmc_decoder_open_memory(bytes.data(), bytes.size(), &d) == LTMC_OK);
+  ltmc_info info;
+  REQUIRE(ltmc_decoder_get_info(d, &info) == LTMC_OK);
+  const size_t frame_floats = size_t(info.vertex_count) * 3, face_indices = size_t(info.face_count) * 3;
+  // One element more than the call may write, as a guard that must stay untouched.
+  std::vector<float> xyz(frame_floats + 1, -7.0f);
+  REQUIRE(ltmc_decoder_next_frame(d, xyz.data(), frame_floats - 1) == LTMC_ERROR_INVALID_ARGUMENT);
+  REQUIRE(std::string(ltmc_decoder_error_message(d)).find("next_frame") != std::string::npos);
+  REQUIRE(xyz == std::vector<float>(frame_floats + 1, -7.0f));
+  REQUIRE(ltmc_decoder_next_frame(d, xyz.data(), 0) == LTMC_ERROR_INVALID_ARGUMENT);
+  for (size_t f = 0; f < expected.size(); ++f) {
+    REQUIRE(ltmc_decoder_next_frame(d, xyz.data(), frame_floats - 1) == LTMC_ERROR_INVALID_ARGUMENT);
+    REQUIRE(ltmc_decoder_next_frame(d, xyz.data(), frame_floats) == LTMC_OK);
+    REQUIRE(std::vector<float>(xyz.begin(), xyz.end() - 1) == expected[f]);  // the same frame, in order
+    REQUIRE(xyz.back() == -7.0f);
+  }
+  REQUIRE(ltmc_decoder_next_frame(d, xyz.data(), frame_floats) == LTMC_END);
+
+  std::vector<uint32_t> faces(face_indices + 1, 0xdeadbeefu);
+  REQUIRE(ltmc_decoder_get_faces(d, faces.data(), face_indices - 1) == LTMC_ERROR_INVALID_ARGUMENT);
+  REQUIRE(faces == std::vector<uint32_t>(face_indices + 1, 0xdeadbeefu));
+  REQUIRE(ltmc_decoder_get_faces(d, faces.data(), face_indices) == LTMC_OK);
+  REQUIRE(faces.back() == 0xdeadbeefu);
+  ltmc_decoder_close(d);
+
+  // Push mode: the check waits for the header, then refuses in the same way.
+  REQUIRE(ltmc_decoder_open_push(nullptr, &d) == LTMC_OK);
+  REQUIRE(ltmc_decoder_next_frame(d, xyz.data(), 1) == LTMC_NEED_DATA);
+  REQUIRE(ltmc_decoder_push(d, bytes.data(), bytes.size()) == LTMC_OK);
+  REQUIRE(ltmc_decoder_push_end(d) == LTMC_OK);
+  REQUIRE(ltmc_decoder_next_frame(d, xyz.data(), 1) == LTMC_ERROR_INVALID_ARGUMENT);
+  REQUIRE(ltmc_decoder_next_frame(d, xyz.data(), frame_floats) == LTMC_OK);
+  REQUIRE(std::vector<float>(xyz.begin(), xyz.end() - 1) == expected[0]);
+  ltmc_decoder_close(d);
+}
+
+TEST_CASE("C API: settings are checked: 0 is the default, reserved bytes and limits out of range are refused",
+          "[c-api]") {
+  std::vector<uint8_t> bytes = vector_file("pcow-5frames-gop2-k8.ltmc");
+  ltmc_settings zero;
+  std::memset(&zero, 0, sizeof zero);
+  ltmc_decoder* d = nullptr;
+  REQUIRE(ltmc_decoder_open_memory_with(bytes.data(), bytes.size(), &zero, &d) == LTMC_OK);
+  REQUIRE(decode_all(d).size() == 5);
+  ltmc_decoder_close(d);
+
+  ltmc_settings settings;
+  ltmc_default_settings(&settings);
+  settings.reserved[43] = 1;
+  REQUIRE(ltmc_decoder_open_memory_with(bytes.data(), bytes.size(), &settings, &d) == LTMC_ERROR_INVALID_ARGUMENT);
+  REQUIRE(std::string(ltmc_decoder_error_message(d)).find("reserved") != std::string::npos);
+  ltmc_decoder_close(d);
+  REQUIRE(ltmc_decoder_open_push(&settings, &d) == LTMC_ERROR_INVALID_ARGUMENT);
+  REQUIRE(ltmc_decoder_push(d, bytes.data(), bytes.size()) == LTMC_ERROR_INVALID_ARGUMENT);
+  REQUIRE(ltmc_decoder_push_end(d) == LTMC_ERROR_INVALID_ARGUMENT);
+  ltmc_decoder_close(d);
+
+  ltmc_default_settings(&settings);
+  settings.max_vertices = LTMC_MAX_VERTICES_LIMIT + 1;
+  REQUIRE(ltmc_decoder_open_memory_with(bytes.data(), bytes.size(), &settings, &d) == LTMC_ERROR_INVALID_ARGUMENT);
+  REQUIRE(std::string(ltmc_decoder_error_message(d)).find("max_vertices") != std::string::npos);
+  ltmc_decoder_close(d);
+  ltmc_default_settings(&settings);
+  settings.max_faces = LTMC_MAX_FACES_LIMIT + 1;
+  REQUIRE(ltmc_decoder_open_file_with("unused.ltmc", &settings, &d) == LTMC_ERROR_INVALID_ARGUMENT);
+  REQUIRE(std::string(ltmc_decoder_error_message(d)).find("max_faces") != std::string::npos);
+  ltmc_decoder_close(d);
+
+  ltmc_default_settings(&settings);
+  settings.max_vertices = 100;  // a limit that is in range but lower than the file needs
+  REQUIRE(ltmc_decoder_open_memory_with(bytes.data(), bytes.size(), &settings, &d) == LTMC_ERROR_LIMIT);
+  ltmc_decoder_close(d);
+}
+
+TEST_CASE("C API: get_info says which face order get_faces gives", "[c-api]") {
+  ltmc::app::MeshSequence original = ltmc::app::open_mesh_sequence(LTMC_SAMPLE_DIR);
+  for (const char* name : {"pcow-5frames-gop3-k8-modes-v1.2.ltmc", "pcow-5frames-gop3-k8-conk-v1.2.ltmc"}) {
+    std::vector<uint8_t> bytes = vector_file(name);
+    ltmc_decoder* d = nullptr;
+    REQUIRE(ltmc_decoder_open_memory(bytes.data(), bytes.size(), &d) == LTMC_OK);
+    ltmc_info info;
+    REQUIRE(ltmc_decoder_get_info(d, &info) == LTMC_OK);
+    std::vector<uint32_t> faces(size_t(info.face_count) * 3);
+    REQUIRE(ltmc_decoder_get_faces(d, faces.data(), faces.size()) == LTMC_OK);
+    REQUIRE(ltmc::same_triangles(faces, original.faces));
+    if (std::string(name).find("conk") != std::string::npos) {
+      REQUIRE(info.face_order == LTMC_FACE_ORDER_KEY_FRAME);
+      REQUIRE(faces != original.faces);  // the key frame's order is not the input's here
+    } else {
+      REQUIRE(info.face_order == LTMC_FACE_ORDER_INPUT);
+      REQUIRE(faces == original.faces);
+    }
+    ltmc_decoder_close(d);
+  }
 }

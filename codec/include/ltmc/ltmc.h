@@ -16,11 +16,35 @@
 extern "C" {
 #endif
 
-#if defined(_WIN32)
+/* LTMC_API marks the exported functions. Windows: dllexport while building the DLL, dllimport
+ * when using it, nothing for the static library (its CMake target and ltmc.pc define LTMC_STATIC).
+ * GCC and Clang: default visibility, so that a library built with hidden visibility exports them. */
+#if defined(_WIN32) || defined(__CYGWIN__)
+#if defined(LTMC_BUILDING_SHARED)
+#define LTMC_API __declspec(dllexport)
+#elif defined(LTMC_STATIC)
 #define LTMC_API
 #else
-#define LTMC_API __attribute__((visibility("default")))
+#define LTMC_API __declspec(dllimport)
 #endif
+#elif defined(__GNUC__) || defined(__clang__)
+#define LTMC_API __attribute__((visibility("default")))
+#else
+#define LTMC_API
+#endif
+
+/* The library's version. LTMC_API_VERSION is the ABI's: it goes up when a function's signature or
+ * meaning changes, a function is removed, or a struct's layout or size changes. Adding a function,
+ * giving a reserved field a meaning (zero keeps the old behaviour) or adding a status code does not
+ * bump it. Version 2 gave get_faces and next_frame their buffers' capacities. */
+#define LTMC_VERSION_MAJOR 0
+#define LTMC_VERSION_MINOR 2
+#define LTMC_VERSION_PATCH 0
+#define LTMC_API_VERSION 2
+
+/* (LTMC_VERSION_MAJOR << 16) | (LTMC_VERSION_MINOR << 8) | LTMC_VERSION_PATCH of the library
+ * linked at run time, which may differ from the header compiled against. */
+LTMC_API uint32_t ltmc_version(void);
 
 /* Status codes. The numbers are stable across versions. */
 #define LTMC_OK 0
@@ -39,31 +63,51 @@ extern "C" {
 
 typedef struct ltmc_decoder ltmc_decoder;
 
+/* Which order ltmc_decoder_get_faces gives the triangles in (ltmc_info.face_order). Either way they
+ * are the input's triangles, each with its corners in the input's cyclic order (the same
+ * orientation), and the vertices are always in the input's order. */
+#define LTMC_FACE_ORDER_INPUT 0     /* the input's face order (the file carries a face list, CONN) */
+#define LTMC_FACE_ORDER_KEY_FRAME 1 /* the first key frame's Draco mesh's order (CONK, the default) */
+
 typedef struct ltmc_info {
   uint32_t vertex_count;
   uint32_t face_count;
   uint32_t frame_count;
   float fps;
   uint32_t gop_length;       /* informative: the encoder's key-frame interval */
-  uint32_t version_major;
+  uint32_t version_major;    /* of the file's format */
   uint32_t version_minor;
-  uint8_t reserved[36];      /* zero; room to grow without breaking the layout */
+  uint32_t face_order;       /* LTMC_FACE_ORDER_INPUT or LTMC_FACE_ORDER_KEY_FRAME */
+  uint8_t reserved[32];      /* zero; room to grow without breaking the layout */
 } ltmc_info;
 
+/* The largest limits a decoder accepts in ltmc_settings (larger counts could not be addressed on
+ * 32-bit hosts such as WebAssembly). */
+#define LTMC_MAX_VERTICES_LIMIT (1u << 28)
+#define LTMC_MAX_FACES_LIMIT (1u << 28)
+#define LTMC_MAX_FRAMES_LIMIT 0xFFFFFFFFu
+
+/* Decoder limits. A field left at 0 takes its default; a value over its LTMC_MAX_*_LIMIT, or a
+ * reserved byte that is not zero, makes open fail with LTMC_ERROR_INVALID_ARGUMENT. */
 typedef struct ltmc_settings {
   uint64_t max_memory_bytes; /* refuse files whose decoding needs more (default 1 GiB) */
   uint32_t max_vertices;     /* default 2^24 */
   uint32_t max_faces;        /* default 2^25 */
   uint32_t max_frames;       /* default 2^24 */
-  uint8_t reserved[44];
+  uint8_t reserved[44];      /* must be zero */
 } ltmc_settings;
 
 /* Fills `settings` with the defaults. */
 LTMC_API void ltmc_default_settings(ltmc_settings *settings);
 
-/* Open a decoder on a file or on a buffer (which must stay valid until close). The header is read
- * at once: a file that is not LTMC fails here. `settings` may be NULL for the defaults. On failure
- * *out is NULL. */
+/* Open a decoder on a file or on a buffer (which must stay valid until close). The file header,
+ * the sequence header and the faces are read at once: a file that is not LTMC fails here.
+ * `settings` may be NULL for the defaults.
+ *
+ * Like sqlite3_open, a decoder is handed out also on failure, so that its error message can be
+ * read: unless `out` is NULL or memory runs out (then *out is NULL), *out is a decoder, and on
+ * failure every later call on it returns the same status and ltmc_decoder_error_message says why.
+ * Close it in every case. */
 LTMC_API int ltmc_decoder_open_file(const char *path, ltmc_decoder **out);
 LTMC_API int ltmc_decoder_open_memory(const void *data, size_t size, ltmc_decoder **out);
 LTMC_API int ltmc_decoder_open_file_with(const char *path, const ltmc_settings *settings, ltmc_decoder **out);
@@ -72,23 +116,33 @@ LTMC_API int ltmc_decoder_open_memory_with(const void *data, size_t size, const 
 
 /* Push mode: a decoder that is handed the stream in pieces of any size with ltmc_decoder_push,
  * and told the end with ltmc_decoder_push_end. get_info, get_faces and next_frame return
- * LTMC_NEED_DATA until the bytes they need have arrived. The bytes are copied. */
+ * LTMC_NEED_DATA until the bytes they need have arrived. The bytes are copied. On failure (bad
+ * settings) *out is a failed decoder, as for open. */
 LTMC_API int ltmc_decoder_open_push(const ltmc_settings *settings, ltmc_decoder **out);
 LTMC_API int ltmc_decoder_push(ltmc_decoder *decoder, const void *data, size_t size);
 LTMC_API int ltmc_decoder_push_end(ltmc_decoder *decoder);
 
 LTMC_API int ltmc_decoder_get_info(ltmc_decoder *decoder, ltmc_info *info);
-/* 3 × face_count indices, 0-based, the input's face order. */
-LTMC_API int ltmc_decoder_get_faces(ltmc_decoder *decoder, uint32_t *indices);
-/* Decodes the next frame into 3 × vertex_count floats (x y z per vertex, the input's vertex order).
- * LTMC_OK, LTMC_END after the last frame, LTMC_NEED_DATA (push mode), or an error. After an error
- * the decoder stays failed. */
-LTMC_API int ltmc_decoder_next_frame(ltmc_decoder *decoder, float *xyz);
+
+/* Writes the 3 × face_count vertex indices (0-based) of the triangles, in the order info.face_order
+ * names, into `indices`, which holds `capacity` elements. LTMC_ERROR_INVALID_ARGUMENT, and nothing
+ * written, if capacity < 3 × face_count; the decoder stays usable. */
+LTMC_API int ltmc_decoder_get_faces(ltmc_decoder *decoder, uint32_t *indices, size_t capacity);
+
+/* Decodes the next frame into `xyz`, which holds `capacity` floats: 3 × vertex_count are written
+ * (x y z per vertex, the input's vertex order). LTMC_OK, LTMC_END after the last frame,
+ * LTMC_NEED_DATA (push mode), or an error; after an error the decoder stays failed. If capacity <
+ * 3 × vertex_count: LTMC_ERROR_INVALID_ARGUMENT, nothing written, nothing decoded, and the decoder
+ * stays usable (the next call with a large enough buffer returns the same frame). */
+LTMC_API int ltmc_decoder_next_frame(ltmc_decoder *decoder, float *xyz, size_t capacity);
+
 /* File and memory decoders only: the next next_frame returns frame `frame`, bit-identical to a
  * sequential decode. LTMC_ERROR_INVALID_ARGUMENT past the last frame (the decoder stays usable). */
 LTMC_API int ltmc_decoder_seek(ltmc_decoder *decoder, uint32_t frame);
-/* One line describing the last error (with the byte offset and frame where known), or "". */
+/* One line describing the last error (with the byte offset and frame where known), or "". The
+ * text stays valid until the next call on the decoder. */
 LTMC_API const char *ltmc_decoder_error_message(const ltmc_decoder *decoder);
+/* NULL is allowed. */
 LTMC_API void ltmc_decoder_close(ltmc_decoder *decoder);
 
 /* A fixed English name for a status code. */

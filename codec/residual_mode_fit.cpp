@@ -1,0 +1,84 @@
+// The encoder's side of residual modes: the fit of a GOP's residual trajectories and its
+// quantisation in the decoder's order.
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+
+#include "codec/frame_prediction.h"
+#include "codec/residual_modes.h"
+
+namespace ltmc {
+
+bool fit_residual_modes(const std::vector<std::vector<double>>& residuals, const LowerNeighbours& neighbours,
+                        const std::vector<uint32_t>& fixed, const ModeFitOptions& options, QuantisedModes& out) {
+  out = QuantisedModes{};
+  const uint32_t vertex_count = uint32_t(neighbours.start.size() - 1);
+  const uint32_t modes = options.modes;
+  const int mode_step_log2 = options.mode_step_log2;
+  const Eigen::Index columns = Eigen::Index(residuals.size()) * 3;
+  if (modes == 0 || columns == 0 || vertex_count == 0) return true;
+  // E: a row per vertex, its residual trajectory (frame by frame, x y z).
+  Eigen::MatrixXd e(vertex_count, columns);
+  for (size_t m = 0; m < residuals.size(); ++m)
+    for (uint32_t v = 0; v < vertex_count; ++v)
+      for (int k = 0; k < 3; ++k) e(v, Eigen::Index(3 * m + k)) = residuals[m][3 * size_t(v) + k];
+  for (uint32_t v : fixed) e.row(v).setZero();
+  // The temporal modes: leading eigenvectors of EᵀE (columns × columns, small beside E itself).
+  Eigen::MatrixXd gram = Eigen::MatrixXd::Zero(columns, columns);
+  gram.selfadjointView<Eigen::Lower>().rankUpdate(e.transpose());
+  gram = gram.selfadjointView<Eigen::Lower>();
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(gram);
+  if (eigen.info() != Eigen::Success) return true;  // no correction rather than a wrong one
+  const Eigen::VectorXd& energy = eigen.eigenvalues();  // ascending
+  const double total = std::max(energy.sum(), 0.0);
+  uint32_t r = 0;
+  // A mode is worth its coefficients while they carry more than min_energy_per_vertex (in
+  // squared coefficient steps) per vertex: below that most of them would round to nothing.
+  const double floor = std::max(1e-12 * total,
+                                options.min_energy_per_vertex * options.coefficient_step * options.coefficient_step *
+                                    double(vertex_count));
+  while (r < modes && r < columns && energy(columns - 1 - r) > floor && total > 0) ++r;
+  if (r == 0) return true;
+  // Quantised basis B (r × columns), then the coefficients that fit E best with that basis. A
+  // mode whose values all round to zero carries nothing, and neither do the weaker ones after it.
+  const double scale = std::ldexp(1.0, mode_step_log2);
+  Eigen::MatrixXd basis(r, columns);
+  for (uint32_t i = 0; i < r; ++i) {
+    for (Eigen::Index c = 0; c < columns; ++c)
+      basis(i, c) = std::round(eigen.eigenvectors()(c, columns - 1 - i) * scale) / scale;
+    if (basis.row(i).isZero(0.0)) {
+      r = i;
+      break;
+    }
+  }
+  if (r == 0) return true;
+  basis.conservativeResize(r, columns);
+  Eigen::MatrixXd normal = basis * basis.transpose();
+  Eigen::LDLT<Eigen::MatrixXd> normal_factor(normal);
+  if (normal_factor.info() != Eigen::Success) return true;
+  Eigen::MatrixXd coefficients = normal_factor.solve(basis * e.transpose()).transpose();  // V × r
+  out.modes = r;
+  out.coefficients.assign(size_t(vertex_count) * r, 0);
+  std::vector<uint8_t> is_fixed(vertex_count, 0);
+  for (uint32_t v : fixed) is_fixed[v] = 1;
+  // In the decoder's order, so that each prediction is formed from coefficients already rounded.
+  for (uint32_t i = 0; i < r; ++i)
+    for (uint32_t v = 0; v < vertex_count; ++v) {
+      if (is_fixed[v]) continue;
+      const double scaled = coefficients(v, i) / options.coefficient_step;
+      if (!std::isfinite(scaled) || !quantised_in_range(scaled)) return false;
+      const int64_t predicted = predicted_coefficient(out.coefficients, r, neighbours, v, i);
+      const double offset = scaled - double(predicted);
+      const double magnitude = std::floor(std::fabs(offset) + 0.5 - options.dead_zone);
+      out.coefficients[size_t(v) * r + i] = predicted + (magnitude > 0 ? int64_t(std::copysign(magnitude, offset)) : 0);
+    }
+  out.values.resize(residuals.size() * r * 3);
+  for (size_t m = 0; m < residuals.size(); ++m)
+    for (uint32_t i = 0; i < r; ++i)
+      for (int k = 0; k < 3; ++k)
+        out.values[(m * r + i) * 3 + k] = std::llround(basis(i, Eigen::Index(3 * m + k)) * scale);
+  return true;
+}
+
+}  // namespace ltmc

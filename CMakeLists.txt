@@ -30,8 +30,23 @@ endif()
 add_compile_options(-Wall -Wextra)
 
 # Dependencies: Debian packages only (see README).
-find_package(zstd CONFIG REQUIRED)
-find_package(draco CONFIG REQUIRED)
+if(EMSCRIPTEN)
+  # The web decoder (apps/web/build.sh): Draco's decoder and zstd's decompressor built for
+  # WebAssembly from Debian's source packages by apps/web/build-deps.sh into LTMC_WEB_DEPS.
+  set(LTMC_WEB_DEPS "" CACHE PATH "Prefix with Draco and zstd built for WebAssembly (apps/web/build-deps.sh)")
+  if(NOT LTMC_DECODER_ONLY OR NOT LTMC_SOLVER STREQUAL "eigen" OR NOT EXISTS "${LTMC_WEB_DEPS}/lib/libdraco.a")
+    message(FATAL_ERROR "the WebAssembly build needs -DLTMC_DECODER_ONLY=ON -DLTMC_SOLVER=eigen -DLTMC_WEB_DEPS=PREFIX")
+  endif()
+  add_library(draco::draco STATIC IMPORTED GLOBAL)
+  set_target_properties(draco::draco PROPERTIES IMPORTED_LOCATION ${LTMC_WEB_DEPS}/lib/libdraco.a
+                                                INTERFACE_INCLUDE_DIRECTORIES ${LTMC_WEB_DEPS}/include)
+  add_library(zstd::libzstd_shared STATIC IMPORTED GLOBAL)  # the name the native build links
+  set_target_properties(zstd::libzstd_shared PROPERTIES IMPORTED_LOCATION ${LTMC_WEB_DEPS}/lib/libzstd.a
+                                                        INTERFACE_INCLUDE_DIRECTORIES ${LTMC_WEB_DEPS}/include)
+else()
+  find_package(zstd CONFIG REQUIRED)
+  find_package(draco CONFIG REQUIRED)
+endif()
 find_package(Eigen3 CONFIG REQUIRED)
 find_package(Threads REQUIRED)
 if(NOT LTMC_DECODER_ONLY)
@@ -52,6 +67,9 @@ endif()
 add_subdirectory(bitstream)
 add_subdirectory(format)
 add_subdirectory(codec)
+if(EMSCRIPTEN)
+  add_subdirectory(apps/web)
+endif()
 if(LTMC_DECODER_ONLY)
   return()
 endif()

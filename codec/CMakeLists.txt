@@ -39,7 +39,13 @@ endif()
 # under it, shared (libltmc.so, exporting only ltmc_* symbols) and static (libltmc.a).
 set(LTMC_LIBRARY_SOURCES ltmc_c_api.cpp $<TARGET_OBJECTS:ltmc_bitstream> $<TARGET_OBJECTS:ltmc_format>
                          $<TARGET_OBJECTS:ltmc_decoding>)
-foreach(kind SHARED STATIC)
+# WebAssembly has no shared libraries: the web build (apps/web) links the static one.
+if(EMSCRIPTEN)
+  set(LTMC_LIBRARY_KINDS STATIC)
+else()
+  set(LTMC_LIBRARY_KINDS SHARED STATIC)
+endif()
+foreach(kind ${LTMC_LIBRARY_KINDS})
   if(kind STREQUAL SHARED)
     set(target ltmc)
   else()
@@ -52,10 +58,13 @@ foreach(kind SHARED STATIC)
   target_link_libraries(${target} PRIVATE draco::draco zstd::libzstd_shared ${LTMC_SOLVER_LIBRARIES})
   set_target_properties(${target} PROPERTIES OUTPUT_NAME ltmc)
 endforeach()
-set_target_properties(ltmc PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
-# LTMC_API (ltmc.h): dllexport while building the DLL; users of the static library get LTMC_STATIC.
-target_compile_definitions(ltmc PRIVATE LTMC_BUILDING_SHARED)
 target_compile_definitions(ltmc_static PUBLIC LTMC_STATIC)
+if(EMSCRIPTEN)
+  return()
+endif()
+# LTMC_API (ltmc.h): dllexport while building the DLL; users of the static library get LTMC_STATIC.
+set_target_properties(ltmc PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
+target_compile_definitions(ltmc PRIVATE LTMC_BUILDING_SHARED)
 # Only the C API leaves the shared library: the layers' objects are not built with hidden
 # visibility, so a GNU linker version script hides them, where the linker takes one.
 include(CheckLinkerFlag)

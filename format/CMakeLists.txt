@@ -8,7 +8,12 @@ add_library(ltmc_format STATIC
   block_field.cpp
   intermediate_frame_chunk.cpp
   seek_index_chunk.cpp
-  chunk_assembler.cpp
-  sequence_join.cpp)
+  chunk_assembler.cpp)
 target_include_directories(ltmc_format PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(ltmc_format PUBLIC ltmc_bitstream)
+
+# Joining files without re-encoding (ltmc-cat): a tool's part of the format layer, not the decoder's.
+if(NOT LTMC_DECODER_ONLY)
+  add_library(ltmc_join STATIC sequence_join.cpp)
+  target_link_libraries(ltmc_join PUBLIC ltmc_format)
+endif()

@@ -1,0 +1,46 @@
+#!/usr/bin/env bash
+# Builds the web player into OUTDIR: index.html, player.js, the decoder module (ltmc.js, ltmc.d.ts,
+# ltmc_wasm.js, ltmc_wasm.wasm) and three.js, so that any static HTTP server can serve OUTDIR.
+# Usage: bash apps/web/build.sh OUTDIR
+#   LTMC_WEB_DEPS_DIR  where build-deps.sh keeps Draco and zstd for WebAssembly (~/.cache/ltmc-web-deps)
+#   LTMC_WASM_BUILD    the CMake build folder of the WebAssembly decoder (build-wasm in the repository)
+set -euo pipefail
+die() { echo "build.sh: $*" >&2; exit 1; }
+[ $# -eq 1 ] && [ -n "$1" ] || die "usage: build.sh OUTDIR"
+web=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
+repo=$(cd "$web/../.." && pwd)
+out=$1
+deps=${LTMC_WEB_DEPS_DIR:-$HOME/.cache/ltmc-web-deps}
+build=${LTMC_WASM_BUILD:-$repo/build-wasm}
+
+bash "$web/build-deps.sh" "$deps"
+
+# three.js (and, for the tests, puppeteer-core and draco3d) from npm, as the lockfile pins them.
+if ! cmp -s "$web/package-lock.json" "$web/node_modules/.package-lock.json" 2>/dev/null; then
+  (cd "$web" && npm ci --no-audit --no-fund --loglevel=error) || die "npm ci failed"
+fi
+
+# The decoder library alone (no encoder), on Eigen's solver, as WebAssembly. Emscripten's JS tools
+# need Debian's acorn, which lives in /usr/share/nodejs.
+export NODE_PATH=/usr/share/nodejs${NODE_PATH:+:$NODE_PATH} EMSCRIPTEN=/usr/share/emscripten
+mkdir -p "$build"
+log=$build/build-web.log
+emcmake cmake -S "$repo" -B "$build" -DCMAKE_BUILD_TYPE=Release -DLTMC_DECODER_ONLY=ON -DLTMC_SOLVER=eigen \
+  -DLTMC_WEB_DEPS="$deps/prefix" -DEigen3_DIR=/usr/share/eigen3/cmake >"$log" 2>&1 ||
+  die "configuring the WebAssembly build failed (see $log)"
+emmake cmake --build "$build" -j"$(nproc)" --target ltmc_wasm >>"$log" 2>&1 ||
+  die "building the WebAssembly decoder failed (see $log)"
+
+# Assembled in a temporary folder and moved into place, so that a failed build leaves no half OUTDIR.
+mkdir -p "$(dirname "$out")"
+staging=$(mktemp -d "$(dirname "$out")/.web-build.XXXXXX")
+trap 'rm -rf "$staging"' EXIT
+cp "$build/apps/web/ltmc_wasm.js" "$build/apps/web/ltmc_wasm.wasm" "$staging/"
+cp "$web/src/index.html" "$web/src/player.js" "$web/src/ltmc.js" "$web/src/ltmc.d.ts" "$staging/"
+cp "$web/node_modules/three/build/three.module.js" "$web/node_modules/three/examples/jsm/controls/OrbitControls.js" \
+  "$staging/"
+cp "$web/node_modules/three/LICENSE" "$staging/three.LICENSE"
+rm -rf "$out"
+mv "$staging" "$out"
+trap - EXIT
+echo "build.sh: the player is in $out ($(du -sh "$out" | cut -f1)); serve it, e.g. python3 -m http.server -d $out"

@@ -1,0 +1,66 @@
+// Type declarations of ltmc.js, LTMC's decoder as an ES module over WebAssembly.
+
+/** The C status codes of ltmc.h (stable numbers). */
+export declare const Status: Readonly<{
+  OK: 0; END: 1; NEED_DATA: 2; INVALID_ARGUMENT: -1; IO: -2; NOT_LTMC: -3; VERSION: -4; TRUNCATED: -5;
+  DAMAGED: -6; LIMIT: -7; MALFORMED: -8; OUT_OF_MEMORY: -9; STATE: -10;
+}>;
+
+/** Which order getFaces gives the triangles in: the input's, or the first key frame's (the default). */
+export declare const FaceOrder: Readonly<{ INPUT: 0; KEY_FRAME: 1 }>;
+
+export interface LtmcOptions {
+  /** Where ltmc_wasm.wasm is; by default beside ltmc.js. */
+  wasmUrl?: string;
+}
+
+export interface LtmcInfo {
+  vertexCount: number;
+  faceCount: number;
+  frameCount: number;
+  fps: number;
+  /** Informative: the encoder's key-frame interval. */
+  gopLength: number;
+  versionMajor: number;
+  versionMinor: number;
+  faceOrder: 0 | 1;
+}
+
+/** Thrown by every failing call: the C status, its name and the decoder's message. */
+export declare class LtmcError extends Error {
+  readonly status: number;
+  readonly statusName: string;
+  /** ltmc_decoder_error_message: the chunk, byte offset and frame where known. */
+  readonly decoderMessage: string;
+  /** Frames handed out before the error. */
+  readonly framesDecoded: number;
+}
+
+/** Loads the WebAssembly module (once). */
+export declare function loadLtmc(options?: LtmcOptions): Promise<unknown>;
+
+export declare class LtmcDecoder {
+  /** A complete file in memory; seek works at once. */
+  static fromArrayBuffer(buffer: ArrayBuffer, options?: LtmcOptions): Promise<LtmcDecoder>;
+  /** Push mode: frames come out as the stream's bytes arrive. Resolves once the header is in. */
+  static fromStream(stream: ReadableStream<Uint8Array>, options?: LtmcOptions): Promise<LtmcDecoder>;
+  /** fetch(url), then fromStream on its body. */
+  static fromUrl(url: string, options?: LtmcOptions): Promise<LtmcDecoder>;
+
+  /** Bytes of the file received so far, and its size once known (0 before). */
+  readonly bytesReceived: number;
+  readonly byteLength: number;
+  readonly framesDecoded: number;
+
+  getInfo(): LtmcInfo;
+  /** 3 × faceCount vertex indices (0-based), in the order info.faceOrder names. */
+  getFaces(): Uint32Array;
+  /** Writes the next frame (x y z per vertex, the input's vertex order); false after the last one. */
+  nextFrame(xyz: Float32Array): Promise<boolean>;
+  /** The next nextFrame gives `frame`. A stream is read to its end first. */
+  seek(frame: number): Promise<void>;
+  close(): void;
+}
+
+/** Every frame of the file at `url`: float32 x y z per vertex, frames back to back, as `ltmc-dec --stream`. */
+export declare function decodeAll(url: string, options?: LtmcOptions): Promise<ArrayBuffer>;

@@ -1,0 +1,288 @@
+// LTMC's decoder in the browser: an ES module over the C API (codec/include/ltmc/ltmc.h), which
+// runs as WebAssembly (ltmc_wasm.js + ltmc_wasm.wasm). It opens a file from a URL, an ArrayBuffer or
+// a ReadableStream. A stream is decoded in push mode as its bytes arrive, so the first frames come
+// out before the file has arrived. Errors are LtmcError exceptions carrying the C status and the
+// decoder's message; damaged data never takes the page down.
+import createLtmcWasm from './ltmc_wasm.js';
+
+// C status codes (ltmc.h); the numbers are stable.
+export const Status = Object.freeze({
+  OK: 0, END: 1, NEED_DATA: 2, INVALID_ARGUMENT: -1, IO: -2, NOT_LTMC: -3, VERSION: -4, TRUNCATED: -5,
+  DAMAGED: -6, LIMIT: -7, MALFORMED: -8, OUT_OF_MEMORY: -9, STATE: -10,
+});
+export const FaceOrder = Object.freeze({ INPUT: 0, KEY_FRAME: 1 });
+
+// ltmc_info's layout (ltmc.h): eight 32-bit fields, then reserved bytes; 64 bytes in all.
+const INFO_SIZE = 64;
+
+export class LtmcError extends Error {
+  constructor(status, statusName, message, framesDecoded) {
+    super(message ? `${statusName}: ${message}` : statusName);
+    this.name = 'LtmcError';
+    this.status = status;          // the C status (a negative number)
+    this.statusName = statusName;  // ltmc_status_string's name for it
+    this.decoderMessage = message; // ltmc_decoder_error_message, with the byte offset and frame
+    this.framesDecoded = framesDecoded;
+  }
+}
+
+let modulePromise = null;
+
+// Loads the WebAssembly module once. `wasmUrl` defaults to ltmc_wasm.wasm beside this file.
+export function loadLtmc(options = {}) {
+  if (!modulePromise) {
+    const wasmUrl = options.wasmUrl ?? new URL('./ltmc_wasm.wasm', import.meta.url).href;
+    modulePromise = createLtmcWasm({ locateFile: () => wasmUrl });
+  }
+  return modulePromise;
+}
+
+// One decoder. Make it with LtmcDecoder.fromUrl, fromArrayBuffer or fromStream.
+export class LtmcDecoder {
+  constructor(wasm) {
+    this.wasm = wasm;
+    this.handle = 0;
+    this.memory = 0;       // the file's bytes inside the module's heap (memory decoders)
+    this.reader = null;    // push mode: the stream the bytes come from
+    this.streamDone = true;
+    this.chunks = [];      // push mode: every byte pushed, kept so that seek can reopen in memory
+    this.bytesReceived = 0;
+    this.byteLength = 0;   // the file's size, once known
+    this.framesDecoded = 0;
+    this.info = null;
+    this.frameBuffer = 0;
+    this.frameCapacity = 0;
+    this.failed = null;
+  }
+
+  // Opens a complete file held in memory. Seek works at once.
+  static async fromArrayBuffer(buffer, options = {}) {
+    const decoder = new LtmcDecoder(await loadLtmc(options));
+    decoder.openMemory(new Uint8Array(buffer));
+    return decoder;
+  }
+
+  // Opens a stream of the file's bytes (a fetch() body, say) in push mode: info() and the first
+  // frames are ready as soon as their bytes have arrived. Seek waits for the whole stream.
+  static async fromStream(stream, options = {}) {
+    const decoder = new LtmcDecoder(await loadLtmc(options));
+    decoder.openPush(stream.getReader());
+    await decoder.waitForInfo();
+    return decoder;
+  }
+
+  // Fetches `url` and decodes its body as it arrives.
+  static async fromUrl(url, options = {}) {
+    const response = await fetch(url);
+    if (!response.ok) throw new LtmcError(Status.IO, 'input/output error', `${url}: HTTP ${response.status}`, 0);
+    const decoder = await LtmcDecoder.fromStream(response.body, options);
+    const length = Number(response.headers.get('Content-Length'));
+    if (length > 0) decoder.byteLength = length;
+    return decoder;
+  }
+
+  // The sequence: vertexCount, faceCount, frameCount, fps, gopLength, versionMajor, versionMinor,
+  // faceOrder (FaceOrder.INPUT or FaceOrder.KEY_FRAME).
+  getInfo() {
+    return this.info;
+  }
+
+  // 3 × faceCount vertex indices, in the order info.faceOrder names.
+  getFaces() {
+    const count = this.info.faceCount * 3;
+    const pointer = this.allocate(count * 4);
+    try {
+      this.check(this.wasm._ltmc_decoder_get_faces(this.handle, pointer, count));
+      return new Uint32Array(this.wasm.HEAPU8.buffer, pointer, count).slice();
+    } finally {
+      this.wasm._free(pointer);
+    }
+  }
+
+  // Decodes the next frame into `xyz` (a Float32Array of at least 3 × vertexCount): true, or false
+  // after the last frame. In push mode it waits for the frame's bytes.
+  async nextFrame(xyz) {
+    const needed = this.info.vertexCount * 3;
+    if (!(xyz instanceof Float32Array) || xyz.length < needed)
+      throw new LtmcError(Status.INVALID_ARGUMENT, 'invalid argument', `nextFrame needs a Float32Array of ${needed}`,
+                          this.framesDecoded);
+    for (;;) {
+      const status = this.guard(() => this.wasm._ltmc_decoder_next_frame(this.handle, this.frameBuffer, needed));
+      if (status === Status.OK) {
+        xyz.set(new Float32Array(this.wasm.HEAPU8.buffer, this.frameBuffer, needed));
+        this.framesDecoded++;
+        return true;
+      }
+      if (status === Status.END) return false;
+      if (status !== Status.NEED_DATA) this.check(status);
+      await this.pump();
+    }
+  }
+
+  // The next nextFrame gives frame `frame`, bit-identical to a sequential decode. A stream is
+  // read to its end first.
+  async seek(frame) {
+    if (this.reader) {
+      while (!this.streamDone) await this.pump();
+      const whole = new Uint8Array(this.bytesReceived);
+      let offset = 0;
+      for (const chunk of this.chunks) whole.set(chunk, offset), (offset += chunk.length);
+      this.releaseHandle();
+      this.chunks = [];
+      this.reader = null;
+      this.openMemory(whole);
+    }
+    this.check(this.guard(() => this.wasm._ltmc_decoder_seek(this.handle, frame)));
+    this.framesDecoded = frame;
+  }
+
+  close() {
+    if (this.reader && !this.streamDone) this.reader.cancel().catch(() => {});
+    this.releaseHandle();
+  }
+
+  // ---- internals ----
+
+  openMemory(bytes) {
+    this.memory = this.allocate(Math.max(bytes.length, 1));
+    this.wasm.HEAPU8.set(bytes, this.memory);
+    this.byteLength = bytes.length;
+    this.bytesReceived = bytes.length;
+    this.openWith((out) => this.wasm._ltmc_decoder_open_memory_with(this.memory, bytes.length, 0, out));
+    this.readInfo();
+  }
+
+  openPush(reader) {
+    this.reader = reader;
+    this.streamDone = false;
+    this.openWith((out) => this.wasm._ltmc_decoder_open_push(0, out));
+  }
+
+  // ltmc.h hands out a decoder also when open fails, so that its message can be read.
+  openWith(open) {
+    const out = this.allocate(4);
+    let status;
+    try {
+      status = this.guard(() => open(out));
+      this.handle = this.wasm.HEAPU32[out >> 2];
+    } finally {
+      this.wasm._free(out);
+    }
+    if (!this.handle) throw new LtmcError(Status.OUT_OF_MEMORY, 'out of memory', '', 0);
+    this.check(status);
+  }
+
+  async waitForInfo() {
+    for (;;) {
+      const status = this.tryReadInfo();
+      if (status === Status.OK) return;
+      if (status !== Status.NEED_DATA) this.check(status);
+      await this.pump();
+    }
+  }
+
+  readInfo() {
+    this.check(this.tryReadInfo());
+  }
+
+  tryReadInfo() {
+    const pointer = this.allocate(INFO_SIZE);
+    try {
+      const status = this.guard(() => this.wasm._ltmc_decoder_get_info(this.handle, pointer));
+      if (status !== Status.OK) return status;
+      const u32 = new Uint32Array(this.wasm.HEAPU8.buffer, pointer, 8);
+      const f32 = new Float32Array(this.wasm.HEAPU8.buffer, pointer, 8);
+      this.info = {
+        vertexCount: u32[0], faceCount: u32[1], frameCount: u32[2], fps: f32[3], gopLength: u32[4],
+        versionMajor: u32[5], versionMinor: u32[6], faceOrder: u32[7],
+      };
+    } finally {
+      this.wasm._free(pointer);
+    }
+    this.frameCapacity = this.info.vertexCount * 3;
+    if (!this.frameBuffer) this.frameBuffer = this.allocate(this.frameCapacity * 4);
+    return Status.OK;
+  }
+
+  // Push mode: hands the next piece of the stream to the decoder, or tells it the end.
+  async pump() {
+    if (!this.reader || this.streamDone)
+      throw new LtmcError(Status.STATE, 'call not valid in this decoder state', 'no more data to wait for',
+                          this.framesDecoded);
+    let piece;
+    try {
+      piece = await this.reader.read();
+    } catch (error) {
+      throw new LtmcError(Status.IO, 'input/output error', `the stream failed: ${error.message}`, this.framesDecoded);
+    }
+    if (piece.done) {
+      this.streamDone = true;
+      this.check(this.wasm._ltmc_decoder_push_end(this.handle));
+      return;
+    }
+    const bytes = piece.value;
+    this.chunks.push(bytes);
+    this.bytesReceived += bytes.length;
+    const pointer = this.allocate(Math.max(bytes.length, 1));
+    try {
+      this.wasm.HEAPU8.set(bytes, pointer);
+      this.check(this.guard(() => this.wasm._ltmc_decoder_push(this.handle, pointer, bytes.length)));
+    } finally {
+      this.wasm._free(pointer);
+    }
+  }
+
+  allocate(size) {
+    const pointer = this.wasm._malloc(size);
+    if (!pointer) throw new LtmcError(Status.OUT_OF_MEMORY, 'out of memory', `${size} bytes`, this.framesDecoded);
+    return pointer;
+  }
+
+  // A call into the module. A WebAssembly trap (which the C API's checks should make impossible)
+  // becomes an LtmcError too, so a page never sees anything else.
+  guard(call) {
+    if (this.failed) throw this.failed;
+    try {
+      return call();
+    } catch (error) {
+      this.failed = new LtmcError(Status.MALFORMED, 'internal error', `the decoder stopped: ${error.message}`,
+                                  this.framesDecoded);
+      throw this.failed;
+    }
+  }
+
+  check(status) {
+    if (status >= 0) return status;
+    const name = this.wasm.UTF8ToString(this.wasm._ltmc_status_string(status));
+    const message = this.handle ? this.wasm.UTF8ToString(this.wasm._ltmc_decoder_error_message(this.handle)) : '';
+    throw new LtmcError(status, name, message, this.framesDecoded);
+  }
+
+  releaseHandle() {
+    if (this.handle) this.wasm._ltmc_decoder_close(this.handle);
+    if (this.memory) this.wasm._free(this.memory);
+    if (this.frameBuffer) this.wasm._free(this.frameBuffer);
+    this.handle = this.memory = this.frameBuffer = 0;
+  }
+}
+
+// Every frame of the file at `url`, as one ArrayBuffer of float32 x y z per vertex, frames back to
+// back: exactly what `ltmc-dec --stream` writes. Rejects with an LtmcError on a damaged file.
+export async function decodeAll(url, options = {}) {
+  const decoder = await LtmcDecoder.fromUrl(url, options);
+  try {
+    const { vertexCount, frameCount } = decoder.getInfo();
+    const frameFloats = vertexCount * 3;
+    const all = new Float32Array(frameFloats * frameCount);
+    const frame = new Float32Array(frameFloats);
+    let count = 0;
+    while (await decoder.nextFrame(frame)) {
+      if (count === frameCount)
+        throw new LtmcError(Status.MALFORMED, 'malformed data', 'more frames than the header says', count);
+      all.set(frame, count++ * frameFloats);
+    }
+    return all.buffer;
+  } finally {
+    decoder.close();
+  }
+}

@@ -1,0 +1,255 @@
+// The LTMC player: plays an .ltmc file (?src=URL, a chosen or dropped file) at its frame rate with
+// three.js. The file is decoded while it downloads, so the first frame shows before the last byte
+// arrives. Each frame's positions go into one BufferGeometry, whose normals are recomputed.
+//
+// For tests and scripts: window.ltmcDecodeAll(url) resolves to every frame as ltmc-dec --stream
+// writes them; window.ltmcPlayer exposes the state (frames shown, bytes received at the first
+// frame, the error) and a few controls (load, pause, showFrame, setView).
+import * as THREE from 'three';
+import { OrbitControls } from './OrbitControls.js';
+import { LtmcDecoder, decodeAll } from './ltmc.js';
+
+const view = document.getElementById('view');
+const hud = document.getElementById('hud');
+const errorBox = document.getElementById('error');
+const playButton = document.getElementById('play');
+const scrub = document.getElementById('scrub');
+const frameLabel = document.getElementById('frame-label');
+const openBox = document.getElementById('open');
+
+// ---- the scene: one mesh, a fixed light rig, a camera fitted to the first frame ----
+const renderer = new THREE.WebGLRenderer({ antialias: true, preserveDrawingBuffer: true });
+renderer.setPixelRatio(window.devicePixelRatio);
+view.appendChild(renderer.domElement);
+const scene = new THREE.Scene();
+scene.background = new THREE.Color(0x1d1f24);
+scene.add(new THREE.HemisphereLight(0xdde6ff, 0x30281e, 0.9));
+const keyLight = new THREE.DirectionalLight(0xffffff, 1.6);
+keyLight.position.set(1.5, 2.0, 2.5);
+scene.add(keyLight);
+const camera = new THREE.PerspectiveCamera(35, 1, 0.01, 1000);
+const controls = new OrbitControls(camera, renderer.domElement);
+const geometry = new THREE.BufferGeometry();
+const material = new THREE.MeshStandardMaterial({ color: 0xc9c2b8, roughness: 0.55, metalness: 0.0,
+                                                  side: THREE.DoubleSide });
+const mesh = new THREE.Mesh(geometry, material);
+scene.add(mesh);
+
+function resize() {
+  const { clientWidth: w, clientHeight: h } = view;
+  renderer.setSize(w, h, false);
+  camera.aspect = w / Math.max(h, 1);
+  camera.updateProjectionMatrix();
+}
+window.addEventListener('resize', resize);
+resize();
+
+// Frames the mesh from the front (+z), the key light moving with the camera.
+function fitCamera() {
+  geometry.computeBoundingSphere();
+  const { center, radius } = geometry.boundingSphere;
+  const distance = radius / Math.sin(THREE.MathUtils.degToRad(camera.fov / 2)) * 1.05;
+  setView([center.x, center.y, center.z + distance], [center.x, center.y, center.z]);
+}
+
+function setView(position, target) {
+  camera.position.set(...position);
+  controls.target.set(...target);
+  camera.near = 0.01 * Math.hypot(position[0] - target[0], position[1] - target[1], position[2] - target[2]);
+  camera.far = 100 * camera.near;
+  camera.updateProjectionMatrix();
+  controls.update();
+}
+
+function setMesh(faces, vertexCount) {
+  geometry.setIndex(new THREE.BufferAttribute(faces, 1));
+  geometry.setAttribute('position', new THREE.BufferAttribute(new Float32Array(vertexCount * 3), 3));
+  geometry.setAttribute('normal', new THREE.BufferAttribute(new Float32Array(vertexCount * 3), 3));
+}
+
+function drawFrame(xyz) {
+  const position = geometry.getAttribute('position');
+  position.array.set(xyz);
+  position.needsUpdate = true;
+  geometry.computeVertexNormals();
+}
+
+// ---- playback ----
+const state = {
+  src: null, info: null, bpvf: null, frame: -1, framesShown: 0, playing: false, error: null,
+  firstFrameTime: null, firstFrameBytes: null, startTime: null, decodeMs: [], finished: false,
+};
+let decoder = null;
+let frame = null;
+let loadId = 0;
+let busy = false;     // a decode is running: ticks wait for it
+let nextDue = 0;      // when the next frame should show, in performance.now() milliseconds
+
+function showError(error) {
+  state.error = { message: error.message, status: error.status ?? null, framesDecoded: error.framesDecoded ?? 0 };
+  errorBox.textContent = error.message;
+  errorBox.style.display = 'block';
+  setPlaying(false);
+  playButton.disabled = true;
+}
+
+function updateHud() {
+  const info = state.info;
+  if (!info) return (hud.textContent = state.src ? `loading ${state.src}` : '');
+  const recent = state.decodeMs.slice(-30);
+  const ms = recent.length ? recent.reduce((a, b) => a + b, 0) / recent.length : 0;
+  const received = decoder ? decoder.bytesReceived : 0;
+  const total = decoder && decoder.byteLength ? decoder.byteLength : 0;
+  const loaded = total && received < total ? `  loaded ${(100 * received / total).toFixed(0)} %` : '';
+  hud.textContent =
+    `frame ${state.frame + 1} / ${info.frameCount}   ${info.vertexCount} vertices   ${info.fps} fps\n` +
+    `${state.bpvf === null ? '–' : state.bpvf.toFixed(3)} bpvf   decode ${ms.toFixed(2)} ms/frame${loaded}`;
+  frameLabel.textContent = `${state.frame + 1} / ${info.frameCount}`;
+  scrub.value = String(Math.max(state.frame, 0));
+}
+
+function setPlaying(playing) {
+  state.playing = playing;
+  playButton.textContent = playing ? 'Pause' : 'Play';
+  nextDue = performance.now();
+}
+
+// Decodes and shows the next frame; at the end, starts again from frame 0.
+async function advance() {
+  const id = loadId;
+  busy = true;
+  try {
+    const start = performance.now();
+    let got = await decoder.nextFrame(frame);
+    if (id !== loadId) return;
+    if (!got) {
+      state.finished = true;
+      await decoder.seek(0);
+      got = await decoder.nextFrame(frame);
+      state.frame = -1;
+    }
+    state.decodeMs.push(performance.now() - start);
+    state.frame += 1;
+    drawFrame(frame);
+    if (state.framesShown++ === 0) {
+      fitCamera();
+      state.firstFrameTime = performance.now() - state.startTime;
+      state.firstFrameBytes = decoder.bytesReceived;
+    }
+  } catch (error) {
+    if (id === loadId) showError(error);
+  } finally {
+    if (id === loadId) busy = false;
+  }
+}
+
+async function seekTo(target) {
+  if (!decoder || busy) return;
+  setPlaying(false);
+  busy = true;
+  const id = loadId;
+  try {
+    await decoder.seek(target);
+    if (id !== loadId) return;
+    state.frame = target - 1;
+  } catch (error) {
+    if (id === loadId) showError(error);
+    return;
+  } finally {
+    if (id === loadId) busy = false;
+  }
+  await advance();
+}
+
+function tick(now) {
+  requestAnimationFrame(tick);
+  if (decoder && state.playing && !busy && !state.error && now >= nextDue) {
+    nextDue = Math.max(nextDue + 1000 / state.info.fps, now - 1000 / state.info.fps);
+    advance().then(updateHud);
+  }
+  controls.update();
+  renderer.render(scene, camera);
+}
+requestAnimationFrame(tick);
+
+// Opens `source` (a URL, or a File) and starts playing as soon as the first frame is in.
+async function load(source) {
+  const id = ++loadId;
+  if (decoder) decoder.close();
+  decoder = null;
+  Object.assign(state, { src: typeof source === 'string' ? source : source.name, info: null, bpvf: null, frame: -1,
+                         framesShown: 0, error: null, firstFrameTime: null, firstFrameBytes: null,
+                         startTime: performance.now(), decodeMs: [], finished: false });
+  errorBox.style.display = 'none';
+  openBox.style.display = 'none';
+  updateHud();
+  try {
+    const opened = typeof source === 'string' ? await LtmcDecoder.fromUrl(source)
+                                              : await LtmcDecoder.fromArrayBuffer(await source.arrayBuffer());
+    if (id !== loadId) return opened.close();
+    decoder = opened;
+    const info = decoder.getInfo();
+    state.info = info;
+    frame = new Float32Array(info.vertexCount * 3);
+    setMesh(decoder.getFaces(), info.vertexCount);
+    scrub.max = String(info.frameCount - 1);
+    scrub.disabled = false;
+    playButton.disabled = false;
+    await advance();
+    if (id !== loadId || state.error) return;
+    setPlaying(true);
+    updateHud();
+    // bpvf counts the whole file, so it shows once the size is known.
+    const sizeKnown = () => decoder.byteLength || (decoder.streamDone && decoder.bytesReceived);
+    const showRate = () => {
+      if (id !== loadId) return;
+      const bytes = sizeKnown();
+      if (bytes) state.bpvf = 8 * bytes / (info.vertexCount * info.frameCount);
+      else setTimeout(showRate, 200);
+    };
+    showRate();
+  } catch (error) {
+    if (id === loadId) showError(error);
+  }
+}
+
+playButton.addEventListener('click', () => setPlaying(!state.playing));
+scrub.addEventListener('input', () => seekTo(Number(scrub.value)).then(updateHud));
+document.getElementById('file').addEventListener('change', (event) => event.target.files[0] && load(event.target.files[0]));
+window.addEventListener('dragover', (event) => event.preventDefault());
+window.addEventListener('drop', (event) => {
+  event.preventDefault();
+  if (event.dataTransfer.files[0]) load(event.dataTransfer.files[0]);
+});
+setInterval(updateHud, 250);
+
+// ---- for tests and scripts ----
+window.ltmcDecodeAll = (url) => decodeAll(url);
+window.ltmcPlayer = {
+  state,
+  load,
+  pause: () => setPlaying(false),
+  seek: (target) => seekTo(target),
+  // Shows one frame given outside the decoder (an original, or another codec's), for comparisons
+  // with the same camera and lights: positions as float32 x y z, faces as uint32 triples.
+  showFrame(positions, faces) {
+    loadId++;
+    if (decoder) decoder.close();
+    decoder = null;
+    setPlaying(false);
+    setMesh(new Uint32Array(faces), positions.byteLength / 12);
+    drawFrame(new Float32Array(positions));
+  },
+  setView,
+  getView: () => ({ position: camera.position.toArray(), target: controls.target.toArray() }),
+  hideControls() {
+    document.getElementById('bar').style.display = 'none';
+    hud.style.display = 'none';
+    view.style.inset = '0';
+    resize();
+  },
+};
+
+const src = new URLSearchParams(location.search).get('src');
+if (src) load(src);
+else openBox.style.display = 'block';

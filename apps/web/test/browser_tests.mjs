@@ -1,0 +1,232 @@
+// The web player's tests, in Debian's Chromium against a server on 127.0.0.1 that this script
+// starts and stops. Usage:
+//   node apps/web/test/browser_tests.mjs WEB_DIR NATIVE_BUILD_DIR [--screenshot PNG]
+// WEB_DIR is what apps/web/build.sh built; NATIVE_BUILD_DIR holds ltmc-enc and ltmc-dec (the
+// CHOLMOD build), whose `ltmc-dec --stream` is the reference. Crane comes from ../shared/data
+// (or $LTMC_DATA); without it the crane tests are skipped, and say so.
+//
+// What is checked:
+//  - every conformance vector and the bundled sample decode in the page (ltmcDecodeAll, Eigen's
+//    solver) to within 1e-5 of the mean edge length of ltmc-dec --stream (CHOLMOD's);
+//  - a truncated file and a file with one changed byte show an error in the page after exactly the
+//    frames ltmc-dec gives before the damage, ltmcDecodeAll rejects with the decoder's message, and
+//    the page neither crashes nor hangs;
+//  - served at a throttled rate, the first frame is drawn before the last byte has arrived;
+//  - the player playing crane is not blank (pixel variance) and shows the mesh (pixel coverage).
+import { execFileSync } from 'node:child_process';
+import fs from 'node:fs';
+import os from 'node:os';
+import path from 'node:path';
+import { fileURLToPath } from 'node:url';
+import { launchBrowser } from './browser.mjs';
+import { startServer } from './static_server.mjs';
+
+const repo = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '../../..');
+const args = process.argv.slice(2);
+const option = (name) => (args.includes(name) ? args[args.indexOf(name) + 1] : null);
+const [webDir, nativeDir] = args.filter((a, i) => !a.startsWith('--') && !(i > 0 && args[i - 1].startsWith('--')));
+if (!webDir || !nativeDir) {
+  console.error('usage: browser_tests.mjs WEB_DIR NATIVE_BUILD_DIR [--screenshot PNG]');
+  process.exit(2);
+}
+const enc = path.resolve(nativeDir, 'apps/ltmc-enc');
+const dec = path.resolve(nativeDir, 'apps/ltmc-dec');
+const work = fs.mkdtempSync(path.join(os.tmpdir(), 'ltmc-web-test-'));
+const TOLERANCE = 1e-5;  // of the mean edge length (spec: the conformance tolerance)
+
+let failures = 0;
+function check(condition, what, detail = '') {
+  console.log(`${condition ? 'PASS' : 'FAIL'} ${what}${detail ? ` (${detail})` : ''}`);
+  if (!condition) failures++;
+}
+
+// ltmc-dec --stream's bytes, also for a damaged file (then: the whole frames before the damage).
+function nativeStream(file) {
+  try {
+    return { bytes: execFileSync(dec, ['--stream', file], { maxBuffer: 1 << 30, stdio: ['ignore', 'pipe', 'pipe'] }),
+             failed: false };
+  } catch (error) {
+    return { bytes: error.stdout, failed: true, message: String(error.stderr).trim() };
+  }
+}
+
+function encode(input, output, extra = []) {
+  execFileSync(enc, [input, '-o', output, '-y', ...extra], { stdio: ['ignore', 'ignore', 'pipe'] });
+  return output;
+}
+
+// ---- the files under test ----
+const files = {};  // URL path -> file
+const serve = (name, file) => ((files[`/f/${name}`] = file), `/f/${name}`);
+const vectors = fs.readdirSync(path.join(repo, 'tests/vectors')).filter((f) => f.endsWith('.ltmc')).sort();
+const decodeCases = vectors.map((name) => ({ name, file: path.join(repo, 'tests/vectors', name) }));
+execFileSync('tar', ['-xJf', path.join(repo, 'tests/data/pcow-excerpt.tar.xz'), '-C', work]);
+const sampleDir = path.join(work, 'pcow-excerpt');
+const sampleVertices = fs.readFileSync(path.join(sampleDir, '1.obj'), 'utf8').split('\n').filter((l) => l.startsWith('v ')).length;
+decodeCases.push({ name: 'sample.ltmc', file: encode(sampleDir, path.join(work, 'sample.ltmc')) });
+// Short GOPs, so that there are whole frames before the damage.
+const gop10 = fs.readFileSync(encode(sampleDir, path.join(work, 'sample-gop10.ltmc'), ['--gop', '10']));
+const truncated = path.join(work, 'sample-truncated.ltmc');
+fs.writeFileSync(truncated, gop10.subarray(0, Math.floor(gop10.length * 0.7)));
+const flipped = path.join(work, 'sample-flipped.ltmc');
+const changed = Buffer.from(gop10);
+changed[Math.floor(changed.length * 0.8)] ^= 0x20;
+fs.writeFileSync(flipped, changed);
+
+let crane = null;
+try {
+  const dataDir = execFileSync(path.join(repo, '../shared/data/unpack'), ['crane'], { encoding: 'utf8' }).trim();
+  crane = encode(path.join(dataDir, 'crane'), path.join(work, 'crane.ltmc'));
+} catch (error) {
+  console.log(`SKIP crane tests: no crane sequence (${String(error.message).split('\n')[0]})`);
+}
+
+for (const c of decodeCases) {
+  const reference = nativeStream(c.file);
+  if (reference.failed) throw new Error(`ltmc-dec fails on ${c.name}: ${reference.message}`);
+  c.url = serve(c.name, c.file);
+  c.refUrl = serve(`${c.name}.raw`, path.join(work, `${c.name}.raw`));
+  fs.writeFileSync(files[c.refUrl], reference.bytes);
+}
+
+const server = await startServer(path.resolve(webDir), files);
+const { browser, close } = await launchBrowser();
+const pageErrors = [];
+async function openPlayer(query = '') {
+  const page = await browser.newPage();
+  page.on('pageerror', (error) => pageErrors.push(error.message));
+  page.on('error', (error) => pageErrors.push(`crash: ${error.message}`));
+  await page.setViewport({ width: 960, height: 640 });
+  await page.goto(`${server.url}/index.html${query}`);
+  await page.waitForFunction(() => window.ltmcPlayer !== undefined);
+  return page;
+}
+
+try {
+  // ---- decoding in the page against ltmc-dec --stream ----
+  const page = await openPlayer();
+  for (const c of decodeCases) {
+    const result = await page.evaluate(async ({ url, refUrl }) => {
+      const { LtmcDecoder } = await import('./ltmc.js');
+      const all = new Float32Array(await window.ltmcDecodeAll(url));
+      const ref = new Float32Array(await (await fetch(refUrl)).arrayBuffer());
+      const decoder = await LtmcDecoder.fromUrl(url);
+      const faces = decoder.getFaces();
+      const { vertexCount } = decoder.getInfo();
+      decoder.close();
+      // Eq. 12's L̄: the mean length of the faces' edges over all frames.
+      let edgeSum = 0, edgeCount = 0;
+      const frames = ref.length / (3 * vertexCount);
+      for (let f = 0; f < frames; ++f) {
+        const base = f * 3 * vertexCount;
+        for (let t = 0; t < faces.length; t += 3)
+          for (let k = 0; k < 3; ++k) {
+            const a = base + 3 * faces[t + k], b = base + 3 * faces[t + (k + 1) % 3];
+            edgeSum += Math.hypot(ref[a] - ref[b], ref[a + 1] - ref[b + 1], ref[a + 2] - ref[b + 2]);
+            edgeCount++;
+          }
+      }
+      let largest = 0;
+      if (all.length === ref.length)
+        for (let i = 0; i < ref.length; i += 3)
+          largest = Math.max(largest, Math.hypot(all[i] - ref[i], all[i + 1] - ref[i + 1], all[i + 2] - ref[i + 2]));
+      return { floats: all.length, refFloats: ref.length, frames, largest, meanEdge: edgeSum / edgeCount };
+    }, c);
+    const relative = result.largest / result.meanEdge;
+    check(result.floats === result.refFloats && relative <= TOLERANCE, `${c.name} decodes in the page as ltmc-dec does`,
+          `${result.frames} frames, largest vertex difference ${relative.toExponential(2)} of the mean edge`);
+  }
+  await page.close();
+
+  // ---- damaged files: an error shown after the frames before the damage; no crash, no hang ----
+  for (const [name, file] of [['truncated', truncated], ['one changed byte', flipped]]) {
+    const native = nativeStream(file);
+    const frameBytes = 12 * sampleVertices;
+    const nativeFrames = native.bytes.length / frameBytes;
+    const url = serve(path.basename(file), file);
+    const player = await openPlayer(`?src=${encodeURIComponent(url)}`);
+    const shown = await player.waitForFunction(() => window.ltmcPlayer.state.error, { timeout: 30000 })
+      .then(() => true, () => false);
+    const state = await player.evaluate(() => ({
+      error: window.ltmcPlayer.state.error, framesShown: window.ltmcPlayer.state.framesShown,
+      visible: getComputedStyle(document.getElementById('error')).display !== 'none',
+      text: document.getElementById('error').textContent,
+    }));
+    check(native.failed && nativeFrames > 0, `${name}: ltmc-dec gives ${nativeFrames} frames, then fails`,
+          native.message);
+    check(shown && state.visible && state.text.length > 0, `${name}: the player shows the error`, state.text);
+    check(state.framesShown === nativeFrames, `${name}: the player shows the frames before the damage`,
+          `${state.framesShown} shown, ${nativeFrames} expected`);
+    const rejected = await player.evaluate(async (u) => {
+      try {
+        await window.ltmcDecodeAll(u);
+        return { rejected: false };
+      } catch (error) {
+        return { rejected: true, message: error.message, status: error.status, frames: error.framesDecoded };
+      }
+    }, url);
+    check(rejected.rejected && rejected.status < 0 && rejected.frames === nativeFrames && rejected.message.length > 0,
+          `${name}: ltmcDecodeAll rejects with the decoder's status and message`,
+          `status ${rejected.status}, after ${rejected.frames} frames: ${rejected.message}`);
+    check(await player.evaluate(() => 6 * 7) === 42, `${name}: the page still answers`);
+    await player.close();
+  }
+
+  // ---- throttled: the first frame is drawn before the last byte arrives ----
+  const slowFile = crane ?? decodeCases.find((c) => c.name === 'sample.ltmc').file;
+  const slowUrl = serve(path.basename(slowFile), slowFile);
+  const size = fs.statSync(slowFile).size;
+  const rate = Math.ceil(size / 4);  // four seconds for the whole file
+  const slow = await openPlayer(`?src=${encodeURIComponent(`${slowUrl}?rate=${rate}`)}`);
+  await slow.waitForFunction(() => window.ltmcPlayer.state.framesShown > 0 || window.ltmcPlayer.state.error,
+                             { timeout: 60000 });
+  const first = await slow.evaluate(() => window.ltmcPlayer.state);
+  check(!first.error && first.firstFrameBytes < size,
+        `${path.basename(slowFile)} at ${rate} bytes/s: the first frame is drawn before the last byte arrives`,
+        `after ${first.firstFrameBytes} of ${size} bytes (${(100 * first.firstFrameBytes / size).toFixed(1)} %), ` +
+        `${first.firstFrameTime.toFixed(0)} ms`);
+  await slow.close();
+
+  // ---- a picture of crane playing: not blank, and the mesh is in it ----
+  if (crane) {
+    const player = await openPlayer(`?src=${encodeURIComponent(serve('crane.ltmc', crane))}`);
+    await player.waitForFunction(() => window.ltmcPlayer.state.framesShown >= 20 || window.ltmcPlayer.state.error,
+                                 { timeout: 60000 });
+    await player.evaluate(() => window.ltmcPlayer.pause());
+    const picture = await player.evaluate(() => {
+      const canvas = document.querySelector('#view canvas');
+      const copy = document.createElement('canvas');
+      copy.width = canvas.width, copy.height = canvas.height;
+      const context = copy.getContext('2d');
+      context.drawImage(canvas, 0, 0);
+      const pixels = context.getImageData(0, 0, copy.width, copy.height).data;
+      let sum = 0, squares = 0, mesh = 0;
+      const n = pixels.length / 4;
+      for (let i = 0; i < pixels.length; i += 4) {
+        const y = 0.299 * pixels[i] + 0.587 * pixels[i + 1] + 0.114 * pixels[i + 2];
+        sum += y, (squares += y * y);
+        // The background is #1d1f24; the mesh is lit, far brighter.
+        if (Math.abs(pixels[i] - 0x1d) + Math.abs(pixels[i + 1] - 0x1f) + Math.abs(pixels[i + 2] - 0x24) > 40) mesh++;
+      }
+      const mean = sum / n;
+      return { variance: squares / n - mean * mean, coverage: mesh / n, error: window.ltmcPlayer.state.error };
+    });
+    check(!picture.error && picture.variance > 100, 'crane playing: the picture is not blank',
+          `luminance variance ${picture.variance.toFixed(0)}`);
+    check(picture.coverage > 0.03 && picture.coverage < 0.8, 'crane playing: the mesh covers part of the picture',
+          `${(100 * picture.coverage).toFixed(1)} % of the pixels`);
+    const screenshot = option('--screenshot');
+    if (screenshot) {
+      await player.screenshot({ path: screenshot });
+      console.log(`screenshot: ${screenshot}`);
+    }
+    await player.close();
+  }
+  check(pageErrors.length === 0, 'no uncaught error or crash in any page', pageErrors.join('; '));
+} finally {
+  await close();
+  await server.close();
+  fs.rmSync(work, { recursive: true, force: true });
+}
+console.log(failures ? `${failures} browser test(s) failed` : 'all browser tests passed');
+process.exit(failures ? 1 : 0);

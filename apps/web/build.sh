@@ -4,6 +4,8 @@
 # Usage: bash apps/web/build.sh OUTDIR
 #   LTMC_WEB_DEPS_DIR  where build-deps.sh keeps Draco and zstd for WebAssembly (~/.cache/ltmc-web-deps)
 #   LTMC_WASM_BUILD    the CMake build folder of the WebAssembly decoder (build-wasm in the repository)
+#   LTMC_ALLOW_OLDER_SOURCE=1  passed to build-deps.sh: accept another Debian revision of Draco's or
+#                      zstd's source when the mirror lacks the one apt wants (see build-deps.sh)
 set -euo pipefail
 die() { echo "build.sh: $*" >&2; exit 1; }
 [ $# -eq 1 ] && [ -n "$1" ] || die "usage: build.sh OUTDIR"
@@ -40,6 +42,13 @@ cp "$web/src/index.html" "$web/src/player.js" "$web/src/ltmc.js" "$web/src/ltmc.
 cp "$web/node_modules/three/build/three.module.js" "$web/node_modules/three/examples/jsm/controls/OrbitControls.js" \
   "$staging/"
 cp "$web/node_modules/three/LICENSE" "$staging/three.LICENSE"
+# What the module was built from, so that a deployment can tell whether it has Debian's fixes.
+{
+  echo "ltmc $(git -C "$repo" describe --always --dirty 2>/dev/null || echo unknown)"
+  sed -n 's/^built /sources: /p' "$deps/prefix/build-deps.stamp"
+  sed -n 's/^key [0-9a-f]* /wanted:  /p' "$deps/prefix/build-deps.stamp"
+  echo "emscripten $(emcc --version | head -1 | awk '{print $(NF-1)}')"
+} >"$staging/BUILD-INFO.txt"
 rm -rf "$out"
 mv "$staging" "$out"
 trap - EXIT

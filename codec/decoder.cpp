@@ -15,6 +15,7 @@
 #include "format/container.h"
 #include "format/intermediate_frame_chunk.h"
 #include "format/key_frame_chunk.h"
+#include "format/residual_modes_chunk.h"
 
 namespace ltmc {
 
@@ -61,6 +62,7 @@ struct SequenceDecoder::State {
   std::vector<double> mode_scratch;
   std::vector<double> scaled_mode_values;  // frame by frame, 3 per mode: value · coefficient step
   uint32_t mode_frame = 0;                 // the next intermediate frame's row in scaled_mode_values
+  bool modes_may_follow = false;           // right after a KEYF without modes: an RMOD may come (1.3)
   LowerNeighbours lower_neighbours;        // from the connectivity, built at the first KEYF with modes
   std::vector<double> positions;  // the frame being decoded, kept to reuse its memory
 
@@ -83,6 +85,8 @@ struct SequenceDecoder::State {
   bool no_bytes_after_final_chunk();
   bool decode_key_frame_chunk(const format::Chunk& chunk, std::vector<float>& xyz);
   bool decode_intermediate_chunk(const format::Chunk& chunk, std::vector<float>& xyz);
+  bool decode_residual_modes_chunk(const format::Chunk& chunk);
+  bool start_residual_modes(const format::ResidualModeFields& modes, const format::Chunk& chunk);
 };
 
 SequenceDecoder::SequenceDecoder(ByteSource& source, const format::DecodeLimits& limits)
@@ -162,6 +166,8 @@ SequenceDecoder::Status SequenceDecoder::State::handle_chunk(const format::Chunk
   if (!opened && chunk.type != format::kKeyFrameChunk)
     return fail(where(chunk) + "the faces come from the first key frame, but the third chunk is not one"),
            Status::kError;
+  if (chunk.type == format::kResidualModesChunk) return decode_residual_modes_chunk(chunk) ? Status::kNeedData : Status::kError;
+  if (format::is_critical(chunk.type)) modes_may_follow = false;  // RMOD comes next or not at all
   if (chunk.type == format::kKeyFrameChunk || chunk.type == format::kIntermediateFrameChunk) {
     bool ok = chunk.type == format::kKeyFrameChunk ? decode_key_frame_chunk(chunk, xyz)
                                                    : decode_intermediate_chunk(chunk, xyz);
@@ -351,25 +357,41 @@ bool SequenceDecoder::State::decode_key_frame_chunk(const format::Chunk& chunk, 
       anchor_q.push_back(std::llround(scaled));
     }
   anchor_track.start(std::move(anchor_q));
-  mode_count = key.mode_count;
-  mode_frames = key.mode_frames;
-  mode_frame = 0;
-  if (mode_count > 0) {
-    if (lower_neighbours.start.empty()) lower_neighbours = LowerNeighbours::of(faces, header.vertex_count);
-    std::vector<int64_t> coefficients;
-    if (!reconstruct_coefficients(key.coefficient_residuals, mode_count, lower_neighbours, coefficients))
-      return fail(where(chunk) + "a mode coefficient leaves the quantised range");
-    mode_coefficients.assign(coefficients, mode_count);
-    std::vector<int64_t> values;
-    if (!reconstruct_mode_values(key.mode_value_residuals, mode_count, values))
-      return fail(where(chunk) + "a mode value leaves the quantised range");
-    const double scale = std::ldexp(header.anchor_step, key.coefficient_step_shift - key.mode_step_log2);
-    scaled_mode_values.resize(values.size());
-    for (size_t i = 0; i < values.size(); ++i) scaled_mode_values[i] = double(values[i]) * scale;
-  }
+  mode_count = mode_frames = mode_frame = 0;
+  if (key.modes.mode_count > 0 && !start_residual_modes(key.modes, chunk)) return false;
+  modes_may_follow = key.modes.mode_count == 0;  // 1.3: in an RMOD chunk next
   have_key_frame = true;
   if (!to_float(positions, xyz)) return fail(where(chunk) + "a key-frame position leaves the float range");
   return true;
+}
+
+// The GOP's residual modes, from its KEYF (1.2) or the RMOD after it (1.3).
+bool SequenceDecoder::State::start_residual_modes(const format::ResidualModeFields& modes, const format::Chunk& chunk) {
+  mode_count = modes.mode_count;
+  mode_frames = modes.mode_frames;
+  mode_frame = 0;
+  if (lower_neighbours.start.empty()) lower_neighbours = LowerNeighbours::of(faces, header.vertex_count);
+  std::vector<int64_t> coefficients;
+  if (!reconstruct_coefficients(modes.coefficient_residuals, mode_count, lower_neighbours, coefficients))
+    return fail(where(chunk) + "a mode coefficient leaves the quantised range");
+  mode_coefficients.assign(coefficients, mode_count);
+  std::vector<int64_t> values;
+  if (!reconstruct_mode_values(modes.mode_value_residuals, mode_count, values))
+    return fail(where(chunk) + "a mode value leaves the quantised range");
+  const double scale = std::ldexp(header.anchor_step, modes.coefficient_step_shift - modes.mode_step_log2);
+  scaled_mode_values.resize(values.size());
+  for (size_t i = 0; i < values.size(); ++i) scaled_mode_values[i] = double(values[i]) * scale;
+  return true;
+}
+
+bool SequenceDecoder::State::decode_residual_modes_chunk(const format::Chunk& chunk) {
+  if (!modes_may_follow) return fail(where(chunk) + "residual modes that do not follow a key frame without them");
+  modes_may_follow = false;
+  format::ResidualModesChunk modes;
+  std::string message;
+  if (!format::parse(chunk.payload, header, limits, modes, message)) return fail(where(chunk) + message);
+  if (modes.frame_index + 1 != next_index) return fail(where(chunk) + "not the frame index of its key frame");
+  return start_residual_modes(modes.modes, chunk);
 }
 
 bool SequenceDecoder::State::decode_intermediate_chunk(const format::Chunk& chunk, std::vector<float>& xyz) {

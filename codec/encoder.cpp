@@ -20,6 +20,7 @@
 #include "format/container.h"
 #include "format/intermediate_frame_chunk.h"
 #include "format/key_frame_chunk.h"
+#include "format/residual_modes_chunk.h"
 #include "format/seek_index_chunk.h"
 #include "format/sequence_header.h"
 
@@ -105,16 +106,16 @@ void code_residual_modes(const SequenceContext& sequence, const std::vector<std:
   if (fit.modes == 0 || !fit_residual_modes(residuals, sequence.lower_neighbours, key_chunk.anchors, fit, modes) ||
       modes.modes == 0)
     return;
-  key_chunk.mode_count = modes.modes;
-  key_chunk.coefficient_step_shift = sequence.coefficient_step_shift;
-  key_chunk.mode_step_log2 = options.mode_value_step_log2;
-  key_chunk.mode_frames = uint32_t(frames);
-  if (!mode_value_residuals(modes.values, modes.modes, key_chunk.mode_value_residuals) ||
+  key_chunk.modes.mode_count = modes.modes;
+  key_chunk.modes.coefficient_step_shift = sequence.coefficient_step_shift;
+  key_chunk.modes.mode_step_log2 = options.mode_value_step_log2;
+  key_chunk.modes.mode_frames = uint32_t(frames);
+  if (!mode_value_residuals(modes.values, modes.modes, key_chunk.modes.mode_value_residuals) ||
       !coefficient_residuals(modes.coefficients, modes.modes, sequence.lower_neighbours,
-                             key_chunk.coefficient_residuals)) {
-    key_chunk.mode_count = key_chunk.mode_frames = 0;
-    key_chunk.mode_value_residuals.clear();
-    key_chunk.coefficient_residuals.clear();
+                             key_chunk.modes.coefficient_residuals)) {
+    key_chunk.modes.mode_count = key_chunk.modes.mode_frames = 0;
+    key_chunk.modes.mode_value_residuals.clear();
+    key_chunk.modes.coefficient_residuals.clear();
   }
 }
 
@@ -460,6 +461,10 @@ bool encode_sequence(const EncoderOptions& options, const std::vector<uint32_t>&
     chunk.has_vertex_map = map != previous_map;
     if (chunk.has_vertex_map) chunk.vertex_map = map;
     previous_map = std::move(map);
+    // Format 1.3: the modes go in an RMOD chunk after the KEYF, so that a player can show the key
+    // frame before the modes, most of the GOP's bytes, have arrived.
+    format::ResidualModesChunk modes_chunk{chunk.frame_index, std::move(chunk.modes)};
+    chunk.modes = {};
     format::KeyFrameLayout key_layout;
     payload = format::serialize(chunk, &key_layout);
     FrameRecord key_record;
@@ -475,6 +480,15 @@ bool encode_sequence(const EncoderOptions& options, const std::vector<uint32_t>&
     sizes.container += key_layout.header_bytes;
     seek_index.push_back({chunk.frame_index, file.size()});
     add_chunk(format::kKeyFrameChunk, payload);
+    if (modes_chunk.modes.mode_count > 0) {
+      payload = format::serialize(modes_chunk);
+      const size_t frame_index_bytes = 4;
+      key_record.bytes.modes += payload.size() - frame_index_bytes;
+      key_record.bytes.container += frame_index_bytes + format::kChunkOverhead;
+      sizes.modes += payload.size() - frame_index_bytes;
+      sizes.container += frame_index_bytes;
+      add_chunk(format::kResidualModesChunk, payload);
+    }
     if (frame_records) frame_records->push_back(key_record);
     for (size_t m = 0; m < gop.intermediate_payloads.size(); ++m) {
       const FrameRecord& record = gop.intermediate_records[m];

@@ -11,7 +11,7 @@ namespace ltmc::format {
 
 constexpr uint8_t kMagic[8] = {0x89, 'L', 'T', 'M', 'C', '\r', '\n', 0x1A};
 constexpr uint16_t kVersionMajor = 1;
-constexpr uint16_t kVersionMinor = 2;  // 1.2: residual modes in KEYF and INTF (spec §6)
+constexpr uint16_t kVersionMinor = 3;  // 1.3: residual modes in RMOD after the KEYF (spec §6)
 constexpr size_t kFileHeaderSize = 12;
 constexpr size_t kChunkOverhead = 12;  // type, length, CRC
 
@@ -27,6 +27,8 @@ constexpr uint32_t kConnectivityChunk = fourcc('C', 'O', 'N', 'N');
 constexpr uint32_t kKeyFrameConnectivityChunk = fourcc('C', 'O', 'N', 'K');
 constexpr uint32_t kKeyFrameChunk = fourcc('K', 'E', 'Y', 'F');
 constexpr uint32_t kIntermediateFrameChunk = fourcc('I', 'N', 'T', 'F');
+// Since 1.3: a GOP's residual modes, right after its KEYF (spec §3.3a).
+constexpr uint32_t kResidualModesChunk = fourcc('R', 'M', 'O', 'D');
 constexpr uint32_t kFinalChunk = fourcc('F', 'E', 'N', 'D');
 
 inline bool is_critical(uint32_t type) {

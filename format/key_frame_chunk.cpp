@@ -1,7 +1,6 @@
 #include "format/key_frame_chunk.h"
 
 #include <cmath>
-#include <cstdlib>
 
 #include "bitstream/byte_reader.h"
 #include "bitstream/byte_writer.h"
@@ -47,7 +46,7 @@ bool read_ascending(ByteReader& r, uint64_t max_count, uint64_t bound, std::vect
 std::vector<uint8_t> serialize(const KeyFrameChunk& c, KeyFrameLayout* layout) {
   ByteWriter w;
   w.u32(c.frame_index);
-  w.u8(uint8_t((c.has_vertex_map ? 1 : 0) | (c.mode_count > 0 ? 2 : 0)));
+  w.u8(uint8_t((c.has_vertex_map ? 1 : 0) | (c.modes.mode_count > 0 ? 2 : 0)));
   size_t header_end = w.size();
   w.varint(c.draco_mesh.size());
   w.bytes(c.draco_mesh);
@@ -62,14 +61,7 @@ std::vector<uint8_t> serialize(const KeyFrameChunk& c, KeyFrameLayout* layout) {
   size_t geometry_end = w.size();
   write_ascending(w, c.anchors);
   size_t anchors_end = w.size();
-  if (c.mode_count > 0) {
-    w.u8(uint8_t(c.mode_count));
-    w.u8(uint8_t(int8_t(c.coefficient_step_shift)));
-    w.u8(uint8_t(c.mode_step_log2));
-    w.varint(c.mode_frames);
-    write_block_field(w, svarint_bytes(c.mode_value_residuals));
-    write_block_field(w, svarint_bytes(c.coefficient_residuals));
-  }
+  if (c.modes.mode_count > 0) write_residual_mode_fields(w, c.modes);
   if (layout) {
     layout->header_bytes = header_end;
     layout->geometry_bytes = geometry_end - header_end;
@@ -117,43 +109,9 @@ bool parse(const std::vector<uint8_t>& payload, const SequenceHeader& h, const D
   if (!read_ascending(r, h.face_count, h.face_count, c.skipped_faces, "skipped face", error)) return false;
   if (!read_ascending(r, std::min(h.vertex_count, limits.max_anchors), h.vertex_count, c.anchors, "anchor", error))
     return false;
-  c.mode_count = 0;
-  c.mode_frames = 0;
-  c.mode_value_residuals.clear();
-  c.coefficient_residuals.clear();
-  if (flags & 2) {
-    c.mode_count = r.u8();
-    c.coefficient_step_shift = int8_t(r.u8());
-    c.mode_step_log2 = r.u8();
-    uint64_t mode_frames = r.varint();
-    if (!r.ok()) return error = "key frame chunk is cut short", false;
-    if (c.mode_count == 0 || c.mode_count > kMaxResidualModes)
-      return error = "key frame: residual mode count out of range", false;
-    if (std::abs(c.coefficient_step_shift) > kMaxCoefficientStepShift || c.mode_step_log2 < 1 ||
-        c.mode_step_log2 > kMaxModeStepLog2)
-      return error = "key frame: residual mode step out of range", false;
-    // The modes cover the frames after this one, at least one and never past the sequence's end.
-    if (mode_frames == 0 || mode_frames > h.frame_count - 1 - c.frame_index ||
-        mode_frames * c.mode_count * 3 > kMaxModeValues)
-      return error = "key frame: residual mode frame count out of range", false;
-    c.mode_frames = uint32_t(mode_frames);
-    // Checked before either block is read: the modes' numbers on top of the decoder's estimate.
-    const uint64_t numbers = uint64_t(h.vertex_count) * c.mode_count + mode_frames * c.mode_count * 3;
-    const uint64_t memory =
-        estimated_decoder_memory(h.vertex_count, h.face_count, h.max_clusters) + numbers * kBytesPerModeNumber;
-    if (memory > limits.max_memory_bytes)
-      return error = "key frame: its residual modes would need " + std::to_string(memory >> 20) +
-                     " MiB, more than the limit of " + std::to_string(limits.max_memory_bytes >> 20) + " MiB",
-             false;
-    c.mode_value_residuals.resize(size_t(mode_frames) * c.mode_count * 3);
-    if (!read_svarint_block(r, "key frame", "mode value", "mode values", "mode value", c.mode_value_residuals,
-                            error))
-      return false;
-    c.coefficient_residuals.resize(size_t(h.vertex_count) * c.mode_count);
-    if (!read_svarint_block(r, "key frame", "coefficient", "coefficients", "mode coefficient",
-                            c.coefficient_residuals, error))
-      return false;
-  }
+  c.modes = ResidualModeFields{};
+  if ((flags & 2) && !read_residual_mode_fields(r, h, limits, c.frame_index, "key frame", c.modes, error))
+    return false;
   if (!r.ok()) return error = "key frame chunk is cut short", false;
   if (!r.at_end()) return error = "key frame chunk has bytes after its last field", false;
   return true;

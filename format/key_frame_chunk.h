@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "format/residual_modes_chunk.h"
 #include "format/sequence_header.h"
 
 namespace ltmc::format {
@@ -20,25 +21,10 @@ struct KeyFrameChunk {
   std::vector<float> loose_positions;   // x y z of each vertex mapped to 0, in vertex order
   std::vector<uint32_t> skipped_faces;  // faces degenerate in this key frame, ascending
   std::vector<uint32_t> anchors;        // anchor vertices, ascending
-  // Format 1.2 (flag bit 1): the GOP's residual modes. Intermediate frame m of the GOP (m = 0 for
-  // the frame after the key frame) adds Σᵢ cᵢ(v) · bᵢ(m) to vertex v. mode_count 0: no modes.
-  uint32_t mode_count = 0;
-  int coefficient_step_shift = 0;  // coefficient step = SEQH's anchor step · 2^shift
-  int mode_step_log2 = 0;          // mode values are quantised to steps of 2^-this
-  uint32_t mode_frames = 0;        // the GOP's intermediate frames, which the modes cover
-  // mode_frames · mode_count · 3: frame by frame, mode by mode, x y z, against constant velocity.
-  std::vector<int32_t> mode_value_residuals;
-  // V · mode_count: mode by mode, vertex by vertex, against the mean of the lower neighbours'.
-  std::vector<int32_t> coefficient_residuals;
+  // Format 1.2 (flag bit 1): the GOP's residual modes, inside the KEYF. Since 1.3 the encoder
+  // sends them in an RMOD chunk after the KEYF instead (residual_modes_chunk.h).
+  ResidualModeFields modes;
 };
-
-// Limits on the residual modes' fields (spec §3.3).
-constexpr uint32_t kMaxResidualModes = 64;
-constexpr int kMaxCoefficientStepShift = 30;
-constexpr int kMaxModeStepLog2 = 30;
-constexpr uint64_t kMaxModeValues = uint64_t(1) << 22;  // mode_frames · mode_count · 3
-// What the decoder needs per coefficient and per mode value while it reads and keeps them.
-constexpr uint64_t kBytesPerModeNumber = 20;
 
 // Bytes of the payload taken by each part, for the encoder's breakdown.
 struct KeyFrameLayout {

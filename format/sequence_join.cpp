@@ -9,6 +9,7 @@
 #include "format/container.h"
 #include "format/intermediate_frame_chunk.h"
 #include "format/key_frame_chunk.h"
+#include "format/residual_modes_chunk.h"
 #include "format/seek_index_chunk.h"
 
 namespace ltmc::format {
@@ -40,7 +41,7 @@ std::string header_difference(const SequenceHeader& a, const SequenceHeader& b) 
   return {};
 }
 
-// KEYF and INTF payloads both start with the frame index as a u32.
+// KEYF, INTF and RMOD payloads all start with a frame index as a u32.
 void set_frame_index(std::vector<uint8_t>& payload, uint32_t index) {
   for (int i = 0; i < 4; ++i) payload[i] = uint8_t(index >> (8 * i));
 }
@@ -152,6 +153,14 @@ bool append_piece(const JoinPiece& piece, bool is_first, JoinState& s, std::stri
       if (!parse(chunk.payload, header, anchor_count, intermediate, message)) return fail(where + message);
       if (intermediate.frame_index != frame) return fail(where + "frame index out of order");
       set_frame_index(chunk.payload, s.frames_before + frame);
+    } else if (chunk.type == kResidualModesChunk) {
+      ResidualModesChunk modes;
+      if (!parse(chunk.payload, header, s.limits, modes, message)) return fail(where + message);
+      if (!have_key_frame || modes.frame_index + 1 != frame)
+        return fail(where + "residual modes that do not follow their key frame");
+      set_frame_index(chunk.payload, s.frames_before + modes.frame_index);
+      write_chunk(s.frames, chunk.type, chunk.payload);
+      continue;  // the key frame's modes: no frame of its own
     } else if (chunk.type == kFinalChunk) {
       uint32_t count = 0;
       if (!parse_final(chunk.payload, count) || count != header.frame_count || frame != header.frame_count)

@@ -17,6 +17,7 @@
 #include "format/intermediate_frame_chunk.h"
 #include "format/decode_error.h"
 #include "format/key_frame_chunk.h"
+#include "format/residual_modes_chunk.h"
 #include "format/seek_index_chunk.h"
 #include "format/sequence_header.h"
 
@@ -58,6 +59,14 @@ void check_header(const format::SequenceHeader& h, const format::DecodeLimits& l
   check(h.matrix_step_log2 <= 30);
 }
 
+// What the residual mode fields promise once parsed, in a KEYF (1.2) or an RMOD (1.3).
+void check_modes(const format::ResidualModeFields& modes, const format::SequenceHeader& h) {
+  check(modes.mode_count <= format::kMaxResidualModes);
+  check(modes.coefficient_residuals.size() == size_t(h.vertex_count) * modes.mode_count);
+  check(modes.mode_value_residuals.size() == size_t(modes.mode_frames) * 3 * modes.mode_count);
+  if (modes.mode_count > 0) check(modes.mode_step_log2 >= 1 && modes.mode_step_log2 <= format::kMaxModeStepLog2);
+}
+
 void check_key_frame(const format::KeyFrameChunk& key, const format::SequenceHeader& h,
                      const format::DecodeLimits& limits) {
   check(key.frame_index < h.frame_count);
@@ -71,10 +80,7 @@ void check_key_frame(const format::KeyFrameChunk& key, const format::SequenceHea
   for (float p : key.loose_positions) check(std::isfinite(p));
   check(key.skipped_faces.size() <= h.face_count && ascending_below(key.skipped_faces, h.face_count));
   check(key.anchors.size() <= limits.max_anchors && ascending_below(key.anchors, h.vertex_count));
-  check(key.mode_count <= format::kMaxResidualModes);
-  check(key.coefficient_residuals.size() == size_t(h.vertex_count) * key.mode_count);
-  check(key.mode_value_residuals.size() == size_t(key.mode_frames) * 3 * key.mode_count);
-  if (key.mode_count > 0) check(key.mode_step_log2 >= 1 && key.mode_step_log2 <= format::kMaxModeStepLog2);
+  check_modes(key.modes, h);
 }
 
 void check_intermediate(const format::IntermediateFrameChunk& frame, const format::SequenceHeader& h,
@@ -141,6 +147,17 @@ void read_all(const uint8_t* data, size_t size) {
         if (format::parse(chunk.payload, header, limits, key, error)) {
           check_key_frame(key, header, limits);
           anchor_count = uint32_t(key.anchors.size());
+        } else {
+          check(!error.empty());
+        }
+        break;
+      }
+      case format::kResidualModesChunk: {
+        if (!have_header) break;
+        format::ResidualModesChunk modes;
+        if (format::parse(chunk.payload, header, limits, modes, error)) {
+          check(modes.modes.mode_count >= 1 && modes.frame_index < header.frame_count);
+          check_modes(modes.modes, header);
         } else {
           check(!error.empty());
         }

@@ -22,6 +22,7 @@ add_executable(ltmc_tests
   test_sequence_join.cpp
   test_error_heatmap.cpp
   test_residual_modes.cpp
+  test_residual_modes_chunk.cpp
   test_key_frame_connectivity.cpp
   test_bench.cpp)
 target_link_libraries(ltmc_tests PRIVATE ltmc_app_common ltmc_bench_methods ltmc Catch2::Catch2)

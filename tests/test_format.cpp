@@ -88,52 +88,52 @@ TEST_CASE("key frame chunk round trips residual mode coefficients (1.2) and chec
   key.frame_index = 1;
   key.vertex_map = {1, 2, 3, 4, 5};
   key.anchors = {0};
-  key.mode_count = 2;
-  key.coefficient_step_shift = -3;
-  key.mode_step_log2 = 12;
-  key.mode_frames = 2;
-  key.mode_value_residuals = {10, -20, 30, 0, 0, -4096, 1, 1, 1, 2, 2, 2};  // 2 frames × 2 modes × xyz
-  key.coefficient_residuals = {1, -1, 0, 7, -300000, 2, 0, 0, 5, 4};      // 2 modes × 5 vertices
+  key.modes.mode_count = 2;
+  key.modes.coefficient_step_shift = -3;
+  key.modes.mode_step_log2 = 12;
+  key.modes.mode_frames = 2;
+  key.modes.mode_value_residuals = {10, -20, 30, 0, 0, -4096, 1, 1, 1, 2, 2, 2};  // 2 frames × 2 modes × xyz
+  key.modes.coefficient_residuals = {1, -1, 0, 7, -300000, 2, 0, 0, 5, 4};      // 2 modes × 5 vertices
   std::string error;
   std::vector<uint8_t> bytes = serialize(key);
   REQUIRE(bytes[4] == 3);  // has_vertex_map | has_residual_modes
   REQUIRE(parse(bytes, small_header(), DecodeLimits{}, back, error));
-  REQUIRE(back.mode_count == 2);
-  REQUIRE(back.coefficient_step_shift == -3);
-  REQUIRE(back.mode_step_log2 == 12);
-  REQUIRE(back.mode_frames == 2);
-  REQUIRE(back.mode_value_residuals == key.mode_value_residuals);
-  REQUIRE(back.coefficient_residuals == key.coefficient_residuals);
+  REQUIRE(back.modes.mode_count == 2);
+  REQUIRE(back.modes.coefficient_step_shift == -3);
+  REQUIRE(back.modes.mode_step_log2 == 12);
+  REQUIRE(back.modes.mode_frames == 2);
+  REQUIRE(back.modes.mode_value_residuals == key.modes.mode_value_residuals);
+  REQUIRE(back.modes.coefficient_residuals == key.modes.coefficient_residuals);
   REQUIRE(back.anchors == key.anchors);
   // Without modes the flag bit stays clear and the fields are absent.
   KeyFrameChunk plain = key;
-  plain.mode_count = 0;
-  plain.coefficient_residuals.clear();
-  plain.mode_value_residuals.clear();
+  plain.modes.mode_count = 0;
+  plain.modes.coefficient_residuals.clear();
+  plain.modes.mode_value_residuals.clear();
   REQUIRE(serialize(plain)[4] == 1);
   REQUIRE(parse(serialize(plain), small_header(), DecodeLimits{}, back, error));
-  REQUIRE(back.mode_count == 0);
-  REQUIRE(back.coefficient_residuals.empty());
+  REQUIRE(back.modes.mode_count == 0);
+  REQUIRE(back.modes.coefficient_residuals.empty());
   // One coefficient short, too many modes, a zero mode step: each is rejected.
   KeyFrameChunk bad = key;
-  bad.coefficient_residuals.pop_back();
+  bad.modes.coefficient_residuals.pop_back();
   REQUIRE_FALSE(parse(serialize(bad), small_header(), DecodeLimits{}, back, error));
   REQUIRE(error.find("coefficient block") != std::string::npos);
   bad = key;
-  bad.mode_count = kMaxResidualModes + 1;
-  bad.coefficient_residuals.assign(5 * bad.mode_count, 0);
+  bad.modes.mode_count = kMaxResidualModes + 1;
+  bad.modes.coefficient_residuals.assign(5 * bad.modes.mode_count, 0);
   REQUIRE_FALSE(parse(serialize(bad), small_header(), DecodeLimits{}, back, error));
   bad = key;
-  bad.mode_value_residuals.push_back(0);
+  bad.modes.mode_value_residuals.push_back(0);
   REQUIRE_FALSE(parse(serialize(bad), small_header(), DecodeLimits{}, back, error));
   REQUIRE(error.find("mode value block") != std::string::npos);
   // The modes may not cover frames past the sequence's end (small_header has 4 frames; this key frame is frame 1).
   bad = key;
-  bad.mode_frames = 3;
-  bad.mode_value_residuals.assign(3 * 2 * 3, 0);
+  bad.modes.mode_frames = 3;
+  bad.modes.mode_value_residuals.assign(3 * 2 * 3, 0);
   REQUIRE_FALSE(parse(serialize(bad), small_header(), DecodeLimits{}, back, error));
   bad = key;
-  bad.mode_step_log2 = 0;
+  bad.modes.mode_step_log2 = 0;
   REQUIRE_FALSE(parse(serialize(bad), small_header(), DecodeLimits{}, back, error));
   // The modes' numbers count against the decoder's memory limit, before their blocks are read.
   DecodeLimits tight;

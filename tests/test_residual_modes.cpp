@@ -13,6 +13,7 @@
 #include "codec/splitmix64.h"
 #include "decoded_error.h"
 #include "format/key_frame_chunk.h"
+#include "format/residual_modes_chunk.h"
 #include "mesh_file.h"
 
 using namespace ltmc;
@@ -161,25 +162,26 @@ TEST_CASE("a GOP that is shorter or longer than its residual modes is rejected",
   test::DecodeOutcome whole = test::decode_whole(bytes);
   REQUIRE(whole.ended);
   REQUIRE(whole.frames == 6);
-  // Chunks: SEQH CONN KEYF INTF INTF KEYF INTF INTF sidx FEND. Drop the first GOP's last INTF.
-  std::vector<uint8_t> shorter = test::rewrite_chunks(bytes, [](size_t index, format::Chunk&) { return index != 4; });
+  // Chunks (1.3): SEQH CONK KEYF RMOD INTF INTF KEYF RMOD INTF INTF sidx FEND. Drop the first GOP's last INTF.
+  std::vector<uint8_t> shorter = test::rewrite_chunks(bytes, [](size_t index, format::Chunk&) { return index != 5; });
   test::DecodeOutcome o = test::decode_whole(shorter);
   REQUIRE(o.error.find("the GOP ends before the frames its residual modes cover") != std::string::npos);
   REQUIRE(o.frames == 2);
   // A first key frame whose modes cover one frame fewer than its GOP holds.
   std::vector<uint8_t> longer = test::rewrite_chunks(bytes, [](size_t index, format::Chunk& chunk) {
-    if (index != 2) return true;
+    if (index != 3) return true;
+    REQUIRE(chunk.type == format::kResidualModesChunk);
     format::SequenceHeader header;
     header.vertex_count = 2904;
     header.face_count = 5804;
     header.frame_count = 6;
-    format::KeyFrameChunk key;
+    format::ResidualModesChunk modes;
     std::string message;
-    REQUIRE(format::parse(chunk.payload, header, format::DecodeLimits{}, key, message));
-    REQUIRE(key.mode_frames == 2);
-    key.mode_frames = 1;
-    key.mode_value_residuals.resize(key.mode_count * 3);
-    chunk.payload = format::serialize(key);
+    REQUIRE(format::parse(chunk.payload, header, format::DecodeLimits{}, modes, message));
+    REQUIRE(modes.modes.mode_frames == 2);
+    modes.modes.mode_frames = 1;
+    modes.modes.mode_value_residuals.resize(modes.modes.mode_count * 3);
+    chunk.payload = format::serialize(modes);
     return true;
   });
   o = test::decode_whole(longer);

@@ -50,6 +50,7 @@ cp "$web/node_modules/three/LICENSE" "$staging/three.LICENSE"
   echo "emscripten $(emcc --version | head -1 | awk '{print $(NF-1)}')"
 } >"$staging/BUILD-INFO.txt"
 rm -rf "$out"
+chmod 755 "$staging"  # mktemp makes it private; a web server may run as another user
 mv "$staging" "$out"
 trap - EXIT
 echo "build.sh: the player is in $out ($(du -sh "$out" | cut -f1)); serve it, e.g. python3 -m http.server -d $out"

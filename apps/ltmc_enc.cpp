@@ -97,6 +97,7 @@ int main(int argc, char** argv) {
     const uint32_t modes = options.residual_modes;
     ltmc::use_paper_setting(options);
     if (cli.get_option("--modes")->count() > 0) options.residual_modes = modes;
+    if (cli.get_option("--labels")->count() > 0) options.labels_per_gop = labels == "gop";
     if (cli.get_option("--clusters")->count() == 0) options.clusters = 256;
   }
   options.threads = threads ? threads : std::max(1u, std::thread::hardware_concurrency());

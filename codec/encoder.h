@@ -42,8 +42,8 @@ struct EncoderOptions {
   // per GOP. False: the paper's setting, a new clustering every frame (labels sent as changes).
   bool labels_per_gop = true;
   // True: the file keeps the input's face order (CONN, a zstd-coded face list). False: the faces
-  // come out in the first key frame's Draco order (CONK), the same triangles, for no bytes at all;
-  // vertex order is kept either way.
+  // come out in the first key frame's Draco order (CONK), the same triangles, for the few bytes of
+  // CONK's listed points (crane: 2); vertex order is kept either way.
   bool keep_face_order = false;
   float frames_per_second = 30;
   // GOPs encoded at once. Every GOP depends only on its own frames, so the bytes are the same for
@@ -61,11 +61,11 @@ inline void use_paper_setting(EncoderOptions& options) {
 // Bytes of the file taken by each part. Their sum is the file size.
 struct PartSizes {
   uint64_t key_frames = 0;    // Draco meshes, vertex maps, skipped-face lists
-  uint64_t connectivity = 0;  // the input's face list, once (one byte when the faces come from the first key frame)
+  uint64_t connectivity = 0;  // CONN's face list, or CONK's flags and listed points (a few bytes)
   uint64_t labels = 0;
   uint64_t matrices = 0;
   uint64_t anchors = 0;       // anchor indices in key frames, anchor positions in intermediate frames
-  uint64_t modes = 0;         // residual modes: coefficients in key frames, mode values in intermediate frames
+  uint64_t modes = 0;         // residual modes: coefficients and mode values, in each GOP's RMOD
   uint64_t container = 0;     // file header, chunk headers and CRCs, sequence header, frame fields, seek index, final chunk
   uint64_t total() const { return key_frames + connectivity + labels + matrices + anchors + modes + container; }
 };

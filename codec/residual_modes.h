@@ -2,11 +2,12 @@
 // Residual modes: a low-rank correction of a GOP's reconstructions. What K cluster matrices cannot
 // follow (the motion inside a cluster, and the low-frequency drift it integrates into) is strongly
 // correlated over a GOP, so a few temporal modes recover most of it: vertex v of intermediate
-// frame t gets Σᵢ cᵢ(v) · bᵢ(t) added, with the coefficients cᵢ(v) sent once per GOP (in the KEYF)
-// and the mode values bᵢ(t), x y z, per frame (in the INTF). The modes are the leading right
-// singular vectors of the GOP's residual trajectories (a vertex's residuals over all its
-// intermediate frames form one row), so they are the best rank-r fit in the least-squares sense.
-// Both sets travel in the KEYF (spec §3.3): the encoder has the whole GOP before it writes it.
+// frame t gets Σᵢ cᵢ(v) · bᵢ(t) added, with the coefficients cᵢ(v) and the mode values bᵢ(t),
+// x y z per frame, both sent once per GOP. The modes are the leading right singular vectors of the
+// GOP's residual trajectories (a vertex's residuals over all its intermediate frames form one row),
+// so they are the best rank-r fit in the least-squares sense. Both sets travel in the RMOD chunk
+// after the GOP's KEYF (spec §3.3a; inside the KEYF in format 1.2): the encoder has the whole GOP
+// before it writes it.
 #include <cstddef>
 #include <cstdint>
 #include <vector>

@@ -31,13 +31,20 @@ bool parse_connectivity(const std::vector<uint8_t>& payload, uint32_t vertex_cou
   }
   ByteReader r(raw.data(), raw.size());
   faces.assign(size_t(face_count) * 3, 0);
+  // The deltas are untrusted and may be anything in int64; the corners they lead to are valid
+  // vertex indices or the face is refused. A delta is range-checked before it is added, so the
+  // sums stay within ±2^33 and cannot overflow.
+  auto corner = [vertex_count](int64_t base, int64_t delta, int64_t& out) {
+    if (delta <= -int64_t(vertex_count) || delta >= int64_t(vertex_count)) return false;
+    out = base + delta;
+    return out >= 0 && out < int64_t(vertex_count);
+  };
   int64_t previous = 0;
   for (size_t f = 0; f < face_count; ++f) {
-    int64_t a = previous + r.svarint();
-    int64_t b = a + r.svarint();
-    int64_t c = a + r.svarint();
+    const int64_t d0 = r.svarint(), d1 = r.svarint(), d2 = r.svarint();
     if (!r.ok()) break;
-    if (a < 0 || b < 0 || c < 0 || a >= vertex_count || b >= vertex_count || c >= vertex_count) {
+    int64_t a = 0, b = 0, c = 0;
+    if (!corner(previous, d0, a) || !corner(a, d1, b) || !corner(a, d2, c)) {
       error = "connectivity: face " + std::to_string(f) + " names a vertex past the " + std::to_string(vertex_count) +
               " vertices";
       return false;

@@ -6,7 +6,7 @@
 
 namespace ltmc::format {
 
-// Upper bounds a decoder enforces before allocating (spec §4, "Limits").
+// Upper bounds a decoder enforces before allocating (spec §5, "Limits").
 struct DecodeLimits {
   uint32_t max_vertices = 1u << 24;
   uint32_t max_faces = 1u << 25;

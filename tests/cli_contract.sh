@@ -57,6 +57,7 @@ assert all(f["eq12"] <= r["eq12_max"] + 1e-9 for f in frames)
 PY
 check "an existing report is kept without -y, and no file is written" bash -c "! '$tools/ltmc-enc' '$work/frames' -o '$work/r2.ltmc' --report '$work/r.json' 2>/dev/null && [ ! -e '$work/r2.ltmc' ]"
 check "--mode paper is --labels frame --modes 0" bash -c "'$tools/ltmc-enc' '$work/frames' -o '$work/p1.ltmc' --gop 5 --clusters 8 --mode paper >/dev/null && '$tools/ltmc-enc' '$work/frames' -o '$work/p2.ltmc' --gop 5 --clusters 8 --labels frame --modes 0 >/dev/null && cmp -s '$work/p1.ltmc' '$work/p2.ltmc' && ! cmp -s '$work/p1.ltmc' '$work/t1.ltmc'"
+check "--mode paper --labels gop keeps the labels asked for" bash -c "'$tools/ltmc-enc' '$work/frames' -o '$work/p3.ltmc' --gop 5 --clusters 8 --mode paper --labels gop >/dev/null && '$tools/ltmc-enc' '$work/frames' -o '$work/p4.ltmc' --gop 5 --clusters 8 --labels gop --modes 0 >/dev/null && cmp -s '$work/p3.ltmc' '$work/p4.ltmc' && ! cmp -s '$work/p3.ltmc' '$work/p1.ltmc'"
 check "ltmc-info describes the file" bash -c "'$tools/ltmc-info' '$work/a.ltmc' | grep -q 'key frames at: 0 4 8'"
 check "ltmc-info --json counts the bytes of the file" bash -c "'$tools/ltmc-info' '$work/a.ltmc' --json | grep -q \"\\\"bytes\\\": \$(stat -c %s '$work/a.ltmc')\""
 

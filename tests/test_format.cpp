@@ -1,7 +1,9 @@
 #include <catch2/catch.hpp>
+#include <cstdint>
 
 #include "bitstream/byte_source.h"
 #include "bitstream/byte_writer.h"
+#include "bitstream/zstd_block.h"
 #include "format/chunk_reader.h"
 #include "format/connectivity_chunk.h"
 #include "format/container.h"
@@ -51,6 +53,29 @@ TEST_CASE("connectivity round trips and rejects indices past the vertices", "[fo
   REQUIRE(back == faces);
   REQUIRE_FALSE(parse_connectivity(serialize_connectivity(faces), 4, 3, back, error));
   REQUIRE_FALSE(parse_connectivity(serialize_connectivity(faces), 5, 2, back, error));
+}
+
+TEST_CASE("R12: connectivity deltas at the ends of int64 are refused, not added (no signed overflow)", "[format]") {
+  const int64_t extremes[] = {INT64_MAX, INT64_MIN, INT64_MAX - 1, INT64_MIN + 1};
+  for (int64_t first : extremes)
+    for (int64_t second : extremes) {
+      ByteWriter w;
+      w.svarint(first);
+      w.svarint(second);
+      w.svarint(1);
+      std::vector<uint32_t> back;
+      std::string error;
+      REQUIRE_FALSE(parse_connectivity(zstd_compress_block(w.data(), 3), 9, 1, back, error));
+      REQUIRE(error.find("names a vertex past the 9 vertices") != std::string::npos);
+    }
+  // A face whose first corner is valid but whose next delta would overflow it.
+  ByteWriter w;
+  w.svarint(8);
+  w.svarint(INT64_MAX);
+  w.svarint(0);
+  std::vector<uint32_t> back;
+  std::string error;
+  REQUIRE_FALSE(parse_connectivity(zstd_compress_block(w.data(), 3), 9, 1, back, error));
 }
 
 TEST_CASE("key frame chunk round trips its fields", "[format]") {

@@ -1,6 +1,7 @@
-/* ltmc-play FILE [--raw] [--loops N]: the example player. It uses only the installed C API
- * (<ltmc/ltmc.h>): decodes every frame, optionally writes them to stdout as float32 x y z (the
- * same bytes as `ltmc-dec --stream`), and reports the decoding rate on stderr. */
+/* ltmc-play FILE [--raw] [--loops N] [--seek F]: the example player. It uses only the installed C
+ * API (<ltmc/ltmc.h>): decodes every frame (from frame F with --seek, after reporting how long the
+ * seek took), optionally writes them to stdout as float32 x y z (the same bytes as
+ * `ltmc-dec --stream`), and reports the decoding rate on stderr. */
 #define _POSIX_C_SOURCE 200112L /* clock_gettime and getrusage under -std=c99 */
 #include <ltmc/ltmc.h>
 #include <stdio.h>
@@ -19,19 +20,22 @@ int main(int argc, char **argv) {
   const char *path = NULL;
   int raw = 0;
   long loops = 1;
+  long seek_to = -1;
   for (int i = 1; i < argc; ++i) {
     if (strcmp(argv[i], "--raw") == 0) {
       raw = 1;
     } else if (strcmp(argv[i], "--loops") == 0 && i + 1 < argc) {
       loops = strtol(argv[++i], NULL, 10);
+    } else if (strcmp(argv[i], "--seek") == 0 && i + 1 < argc) {
+      seek_to = strtol(argv[++i], NULL, 10);
     } else if (!path && argv[i][0] != '-') {
       path = argv[i];
     } else {
-      fprintf(stderr, "usage: ltmc-play FILE [--raw] [--loops N]\n");
+      fprintf(stderr, "usage: ltmc-play FILE [--raw] [--loops N] [--seek F]\n");
       return 2;
     }
   }
-  if (!path || loops < 1) {
+  if (!path || loops < 1 || seek_to < -1) {
     fprintf(stderr, "usage: ltmc-play FILE [--raw] [--loops N]\n");
     return 2;
   }
@@ -50,6 +54,11 @@ int main(int argc, char **argv) {
     fprintf(stderr, "ltmc-play: out of memory\n");
     ltmc_decoder_close(decoder);
     return 1;
+  }
+  if (seek_to >= 0) {
+    const double seek_start = seconds_now();
+    status = ltmc_decoder_seek(decoder, (uint32_t)seek_to);
+    if (status == LTMC_OK) fprintf(stderr, "seek to frame %ld: %.3f ms\n", seek_to, 1e3 * (seconds_now() - seek_start));
   }
   unsigned long frames = 0;
   double start = seconds_now();

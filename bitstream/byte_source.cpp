@@ -26,6 +26,16 @@ bool StdioSource::seek(uint64_t offset) {
   return offset <= uint64_t(LONG_MAX) && std::fseek(file_, long(offset), SEEK_SET) == 0;
 }
 
+bool StdioSource::size(uint64_t& bytes) {
+  const long here = std::ftell(file_);
+  if (here < 0 || std::fseek(file_, 0, SEEK_END) != 0) return false;
+  const long end = std::ftell(file_);
+  const bool back = std::fseek(file_, here, SEEK_SET) == 0;
+  if (end < 0 || !back) return false;
+  bytes = uint64_t(end);
+  return true;
+}
+
 bool MemorySource::seek(uint64_t offset) {
   if (offset > size_) return false;
   pos_ = size_t(offset);

@@ -16,6 +16,9 @@ class ByteSource {
   virtual std::string error() const { return {}; }
   // Moves to an absolute byte offset for random access; false if the source cannot (a pipe).
   virtual bool seek(uint64_t /*offset*/) { return false; }
+  // The data's whole size, if the source knows it (a file, memory); false for a pipe. The read
+  // position is left where it was.
+  virtual bool size(uint64_t& /*bytes*/) { return false; }
 };
 
 // Reads from a C stdio stream it does not own (stdin, or a file opened by the caller).
@@ -25,6 +28,7 @@ class StdioSource : public ByteSource {
   size_t read(uint8_t* dst, size_t size) override;
   std::string error() const override;
   bool seek(uint64_t offset) override;
+  bool size(uint64_t& bytes) override;
 
  private:
   std::FILE* file_;
@@ -36,6 +40,10 @@ class MemorySource : public ByteSource {
   MemorySource(const uint8_t* data, size_t size) : data_(data), size_(size) {}
   size_t read(uint8_t* dst, size_t size) override;
   bool seek(uint64_t offset) override;
+  bool size(uint64_t& bytes) override {
+    bytes = size_;
+    return true;
+  }
 
  private:
   const uint8_t* data_;

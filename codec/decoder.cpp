@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 
+#include "bitstream/byte_reader.h"
 #include "codec/frame_prediction.h"
 #include "codec/key_frame_coding.h"
 #include "codec/local_frame.h"
@@ -15,17 +16,20 @@
 #include "format/container.h"
 #include "format/intermediate_frame_chunk.h"
 #include "format/key_frame_chunk.h"
+#include "format/seek_index_chunk.h"
 #include "format/residual_modes_chunk.h"
 
 namespace ltmc {
 
 struct SequenceDecoder::State {
-  State(ByteSource* source, const format::DecodeLimits& l) : limits(l), assembler(l.max_chunk_size) {
+  State(ByteSource* source, const format::DecodeLimits& l)
+      : limits(l), source(source), assembler(l.max_chunk_size) {
     if (source) reader = std::make_unique<format::ChunkReader>(*source, l.max_chunk_size);
   }
 
   format::DecodeLimits limits;
-  std::unique_ptr<format::ChunkReader> reader;  // pull mode
+  ByteSource* source = nullptr;                 // pull mode
+  std::unique_ptr<format::ChunkReader> reader;  // pull mode, over source
   format::ChunkAssembler assembler;             // push mode
   bool file_header_read = false;
   format::SequenceHeader header;
@@ -39,13 +43,21 @@ struct SequenceDecoder::State {
   bool has_pending_frame = false;
   std::vector<float> pending_frame;
   uint64_t frames_start = 0;  // offset of the first chunk after CONN or CONK
+  // Where the key frames are, for seek(): from the seek index (sidx) when the file has a sound
+  // one, else from a walk over the chunk headers. Whether a key frame carries a vertex map is
+  // known after a walk; from the index, only once its chunk has been read.
   struct KeyFrameEntry {
     uint32_t frame;
     uint64_t offset;
-    bool has_vertex_map;
+    enum class Map : uint8_t { kUnknown, kYes, kNo } vertex_map;
   };
   std::vector<KeyFrameEntry> key_frame_index;  // built on the first seek
+  bool key_frame_index_from_seek_index = false;
   bool build_key_frame_index();
+  bool index_from_seek_index();
+  // Reads the KEYF of entry `k` into `chunk`; false (no error set) if it is not the KEYF of that
+  // frame, which means that the seek index does not describe the file.
+  bool read_indexed_key_frame(size_t k, format::Chunk& chunk);
 
   // The current GOP.
   bool have_key_frame = false;
@@ -195,10 +207,25 @@ SequenceDecoder::Status SequenceDecoder::State::handle_chunk(const format::Chunk
   return Status::kNeedData;  // an unknown ancillary chunk: skipped
 }
 
+// Takes the key frames from the seek index, if the file ends in a sound one: no walk over the
+// chunks is needed then.
+bool SequenceDecoder::State::index_from_seek_index() {
+  uint64_t size = 0;
+  std::vector<format::SeekEntry> entries;
+  if (!source->size(size) || !format::find_seek_index(*source, size, header.frame_count, frames_start, entries))
+    return false;
+  key_frame_index.clear();
+  for (const format::SeekEntry& e : entries)
+    key_frame_index.push_back({e.frame_index, e.offset, KeyFrameEntry::Map::kUnknown});
+  key_frame_index_from_seek_index = true;
+  return true;
+}
+
 // Walks the chunks after CONN once, noting each key frame's offset. It needs no seek index, so
-// it also works on files written without one.
+// it also works on files written without one (or with a damaged one).
 bool SequenceDecoder::State::build_key_frame_index() {
-  if (!key_frame_index.empty()) return true;
+  key_frame_index.clear();
+  key_frame_index_from_seek_index = false;
   if (!reader->seek(frames_start)) return fail("the input cannot seek", format::DecodeErrorKind::kIo);
   format::Chunk chunk;
   while (reader->next(chunk)) {
@@ -206,15 +233,39 @@ bool SequenceDecoder::State::build_key_frame_index() {
     if (chunk.type != format::kKeyFrameChunk) continue;
     if (chunk.payload.size() < 5)
       return fail("key frame chunk at byte " + std::to_string(chunk.offset) + " is too short");
-    uint32_t frame = uint32_t(chunk.payload[0]) | uint32_t(chunk.payload[1]) << 8 | uint32_t(chunk.payload[2]) << 16 |
-                     uint32_t(chunk.payload[3]) << 24;
+    ByteReader fields(chunk.payload.data(), chunk.payload.size());
+    const uint32_t frame = fields.u32();
+    const bool has_map = (fields.u8() & 1) != 0;
     if (!key_frame_index.empty() && frame <= key_frame_index.back().frame)
       return fail("key frames out of order at byte " + std::to_string(chunk.offset));
-    key_frame_index.push_back({frame, chunk.offset, (chunk.payload[4] & 1) != 0});
+    key_frame_index.push_back(
+        {frame, chunk.offset, has_map ? KeyFrameEntry::Map::kYes : KeyFrameEntry::Map::kNo});
   }
   if (!reader->error().empty()) return fail(reader->error(), reader->error_kind());
-  if (key_frame_index.empty() || key_frame_index[0].frame != 0 || !key_frame_index[0].has_vertex_map)
+  if (key_frame_index.empty() || key_frame_index[0].frame != 0 ||
+      key_frame_index[0].vertex_map != KeyFrameEntry::Map::kYes)
     return fail("the file has no usable first key frame");
+  return true;
+}
+
+bool SequenceDecoder::State::read_indexed_key_frame(size_t k, format::Chunk& chunk) {
+  KeyFrameEntry& entry = key_frame_index[k];
+  // The chunk's header first: a stale or hostile index must not make the reader allocate for a
+  // length that is not a KEYF's.
+  uint8_t head[8];
+  uint64_t size = 0;
+  if (!source->size(size) || entry.offset + sizeof head > size || !source->seek(entry.offset) ||
+      source->read(head, sizeof head) != sizeof head)
+    return false;
+  ByteReader fields(head, sizeof head);
+  const uint32_t type = fields.u32(), length = fields.u32();
+  if (type != format::kKeyFrameChunk || length < 5 || size - entry.offset < format::kChunkOverhead ||
+      length > size - entry.offset - format::kChunkOverhead)
+    return false;
+  if (!reader->seek(entry.offset) || !reader->next(chunk)) return false;
+  ByteReader payload(chunk.payload.data(), chunk.payload.size());
+  if (payload.u32() != entry.frame) return false;
+  entry.vertex_map = (payload.u8() & 1) ? KeyFrameEntry::Map::kYes : KeyFrameEntry::Map::kNo;
   return true;
 }
 
@@ -223,18 +274,31 @@ bool SequenceDecoder::seek(uint32_t frame) {
   if (!s.reader) return s.fail("seeking needs a file or memory input", format::DecodeErrorKind::kIo);
   if (s.failed || (!s.opened && !open())) return false;
   if (frame >= s.header.frame_count) return s.fail("seek past the last frame", format::DecodeErrorKind::kLimit);
-  if (!s.build_key_frame_index()) return false;
+  if (s.key_frame_index.empty() && !s.index_from_seek_index() && !s.build_key_frame_index()) return false;
   size_t k = 0;
   while (k + 1 < s.key_frame_index.size() && s.key_frame_index[k + 1].frame <= frame) ++k;
   // The vertex map in force at key frame k comes from the latest key frame up to k that has one.
-  size_t with_map = k;
-  while (!s.key_frame_index[with_map].has_vertex_map) --with_map;
   format::Chunk chunk;
-  std::string message;
-  if (!s.reader->seek(s.key_frame_index[with_map].offset) || !s.reader->next(chunk))
-    return s.fail("cannot read the key frame at byte " + std::to_string(s.key_frame_index[with_map].offset),
-                  format::DecodeErrorKind::kIo);
+  size_t with_map = k;
+  for (;;) {
+    State::KeyFrameEntry& entry = s.key_frame_index[with_map];
+    if (entry.vertex_map != State::KeyFrameEntry::Map::kNo) {
+      const bool read = s.key_frame_index_from_seek_index ? s.read_indexed_key_frame(with_map, chunk)
+                                                          : s.reader->seek(entry.offset) && s.reader->next(chunk);
+      if (!read && s.key_frame_index_from_seek_index) {
+        // The seek index does not describe this file: walk its chunks instead, and start again.
+        if (!s.build_key_frame_index()) return false;
+        return seek(frame);
+      }
+      if (!read)
+        return s.fail("cannot read the key frame at byte " + std::to_string(entry.offset), format::DecodeErrorKind::kIo);
+      if (entry.vertex_map == State::KeyFrameEntry::Map::kYes) break;
+    }
+    if (with_map == 0) return s.fail("the file has no usable first key frame");
+    --with_map;
+  }
   format::KeyFrameChunk key;
+  std::string message;
   if (!format::parse(chunk.payload, s.header, s.limits, key, message)) return s.fail(message);
   s.vertex_map = std::move(key.vertex_map);
   if (!s.reader->seek(s.key_frame_index[k].offset))

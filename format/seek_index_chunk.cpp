@@ -1,7 +1,10 @@
 #include "format/seek_index_chunk.h"
 
+#include <algorithm>
+
 #include "bitstream/byte_reader.h"
 #include "bitstream/byte_writer.h"
+#include "bitstream/crc32c.h"
 
 namespace ltmc::format {
 
@@ -36,6 +39,48 @@ bool parse_seek_index(const std::vector<uint8_t>& payload, uint32_t frame_count,
   }
   if (!r.at_end()) return error = "seek index: bytes after the last entry", false;
   return true;
+}
+
+namespace {
+
+uint32_t u32_at(const uint8_t* p) { return uint32_t(p[0]) | uint32_t(p[1]) << 8 | uint32_t(p[2]) << 16 | uint32_t(p[3]) << 24; }
+
+bool read_at(ByteSource& source, uint64_t offset, uint8_t* dst, size_t size) {
+  return source.seek(offset) && source.read(dst, size) == size;
+}
+
+}  // namespace
+
+bool find_seek_index(ByteSource& source, uint64_t file_size, uint32_t frame_count, uint64_t first_offset,
+                     std::vector<SeekEntry>& entries) {
+  entries.clear();
+  constexpr uint64_t kFinalChunkSize = 16;  // type, length 4, frame count, CRC
+  if (file_size < first_offset + kFinalChunkSize + kChunkOverhead) return false;
+  const uint64_t final_at = file_size - kFinalChunkSize;
+  uint8_t final_chunk[kFinalChunkSize];
+  if (!read_at(source, final_at, final_chunk, sizeof final_chunk) || u32_at(final_chunk) != kFinalChunk ||
+      u32_at(final_chunk + 4) != 4 || crc32c(0, final_chunk, 12) != u32_at(final_chunk + 12))
+    return false;
+  // The sidx chunk ends at final_at; its payload holds a count and two varints (≤ 10 bytes each)
+  // per entry, so only that much of the tail can hold it.
+  const uint64_t longest = std::min<uint64_t>(10 + 20 * uint64_t(frame_count), final_at - first_offset);
+  std::vector<uint8_t> tail(size_t(std::min<uint64_t>(longest + kChunkOverhead, final_at - first_offset)));
+  if (!read_at(source, final_at - tail.size(), tail.data(), tail.size())) return false;
+  for (size_t length = 0; length + kChunkOverhead <= tail.size(); ++length) {
+    const uint8_t* chunk = tail.data() + tail.size() - kChunkOverhead - length;
+    if (u32_at(chunk) != kSeekIndexChunk || u32_at(chunk + 4) != length) continue;
+    if (crc32c(0, chunk, 8 + length) != u32_at(chunk + 8 + length)) return false;
+    std::string error;
+    const std::vector<uint8_t> payload(chunk + 8, chunk + 8 + length);
+    const uint64_t index_at = final_at - kChunkOverhead - length;
+    if (!parse_seek_index(payload, frame_count, entries, error) || entries.empty() || entries[0].frame_index != 0 ||
+        entries[0].offset < first_offset || entries.back().offset >= index_at) {
+      entries.clear();
+      return false;
+    }
+    return true;
+  }
+  return false;
 }
 
 }  // namespace ltmc::format

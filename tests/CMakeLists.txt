@@ -23,6 +23,7 @@ add_executable(ltmc_tests
   test_error_heatmap.cpp
   test_residual_modes.cpp
   test_residual_modes_chunk.cpp
+  test_seek_index.cpp
   test_key_frame_connectivity.cpp
   test_bench.cpp)
 target_link_libraries(ltmc_tests PRIVATE ltmc_app_common ltmc_bench_methods ltmc Catch2::Catch2)

@@ -33,6 +33,7 @@ const geometry = new THREE.BufferGeometry();
 const material = new THREE.MeshStandardMaterial({ color: 0xc9c2b8, roughness: 0.55, metalness: 0.0,
                                                   side: THREE.DoubleSide });
 const mesh = new THREE.Mesh(geometry, material);
+mesh.frustumCulled = false;  // the positions change every frame; a bounding sphere would go stale
 scene.add(mesh);
 
 function resize() {
@@ -55,8 +56,9 @@ function fitCamera() {
 function setView(position, target) {
   camera.position.set(...position);
   controls.target.set(...target);
-  camera.near = 0.01 * Math.hypot(position[0] - target[0], position[1] - target[1], position[2] - target[2]);
-  camera.far = 100 * camera.near;
+  const distance = Math.hypot(position[0] - target[0], position[1] - target[1], position[2] - target[2]);
+  camera.near = 0.01 * distance;
+  camera.far = 100 * distance;
   camera.updateProjectionMatrix();
   controls.update();
 }
@@ -78,12 +80,16 @@ function drawFrame(xyz) {
 const state = {
   src: null, info: null, bpvf: null, frame: -1, framesShown: 0, playing: false, error: null,
   firstFrameTime: null, firstFrameBytes: null, startTime: null, decodeMs: [], finished: false,
+  ticks: 0,  // animation frames rendered since the page opened
 };
 let decoder = null;
 let frame = null;
 let loadId = 0;
 let busy = false;     // a decode is running: ticks wait for it
 let nextDue = 0;      // when the next frame should show, in performance.now() milliseconds
+// ?fps=max: a new frame on every animation frame the decoder is free for, not at the file's rate,
+// so that frames shown per second measure what decoding and drawing allow (apps/web/bench).
+const fpsMax = new URLSearchParams(location.search).get('fps') === 'max';
 
 function showError(error) {
   state.error = { message: error.message, status: error.status ?? null, framesDecoded: error.framesDecoded ?? 0 };
@@ -163,7 +169,8 @@ async function seekTo(target) {
 
 function tick(now) {
   requestAnimationFrame(tick);
-  if (decoder && state.playing && !busy && !state.error && now >= nextDue) {
+  state.ticks++;
+  if (decoder && state.playing && !busy && !state.error && (fpsMax || now >= nextDue)) {
     nextDue = Math.max(nextDue + 1000 / state.info.fps, now - 1000 / state.info.fps);
     advance().then(updateHud);
   }
@@ -237,6 +244,7 @@ window.ltmcPlayer = {
     if (decoder) decoder.close();
     decoder = null;
     setPlaying(false);
+    openBox.style.display = 'none';
     setMesh(new Uint32Array(faces), positions.byteLength / 12);
     drawFrame(new Float32Array(positions));
   },

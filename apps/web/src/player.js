@@ -45,12 +45,15 @@ function resize() {
 window.addEventListener('resize', resize);
 resize();
 
-// Frames the mesh from the front (+z), the key light moving with the camera.
+// Frames the first frame's bounding sphere in a three-quarter view (35° from +z towards −x, 10°
+// up), which shows the shading of a surface better than a view straight on.
 function fitCamera() {
   geometry.computeBoundingSphere();
   const { center, radius } = geometry.boundingSphere;
   const distance = radius / Math.sin(THREE.MathUtils.degToRad(camera.fov / 2)) * 1.05;
-  setView([center.x, center.y, center.z + distance], [center.x, center.y, center.z]);
+  const azimuth = THREE.MathUtils.degToRad(-35), elevation = THREE.MathUtils.degToRad(10);
+  const direction = [Math.sin(azimuth) * Math.cos(elevation), Math.sin(elevation), Math.cos(azimuth) * Math.cos(elevation)];
+  setView(direction.map((d, k) => center.getComponent(k) + distance * d), [center.x, center.y, center.z]);
 }
 
 function setView(position, target) {

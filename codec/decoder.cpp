@@ -151,10 +151,8 @@ SequenceDecoder::Status SequenceDecoder::State::handle_chunk(const format::Chunk
   if (!has_sequence_header) {
     if (chunk.type != format::kSequenceHeaderChunk)
       return fail("the first chunk is not the sequence header"), Status::kError;
-    if (!format::parse(chunk.payload, limits, header, message))
-      return fail(message, message.find("limit") != std::string::npos ? format::DecodeErrorKind::kLimit
-                                                                      : format::DecodeErrorKind::kMalformed),
-             Status::kError;
+    format::DecodeErrorKind kind = format::DecodeErrorKind::kMalformed;
+    if (!format::parse(chunk.payload, limits, header, message, &kind)) return fail(message, kind), Status::kError;
     has_sequence_header = true;
     return Status::kNeedData;
   }
@@ -299,7 +297,8 @@ bool SequenceDecoder::seek(uint32_t frame) {
   }
   format::KeyFrameChunk key;
   std::string message;
-  if (!format::parse(chunk.payload, s.header, s.limits, key, message)) return s.fail(message);
+  format::DecodeErrorKind kind = format::DecodeErrorKind::kMalformed;
+  if (!format::parse(chunk.payload, s.header, s.limits, key, message, &kind)) return s.fail(message, kind);
   s.vertex_map = std::move(key.vertex_map);
   if (!s.reader->seek(s.key_frame_index[k].offset))
     return s.fail("the input cannot seek", format::DecodeErrorKind::kIo);
@@ -395,7 +394,8 @@ bool SequenceDecoder::State::decode_key_frame_chunk(const format::Chunk& chunk, 
   if (mode_frame < mode_frames) return fail(where(chunk) + "the GOP ends before the frames its residual modes cover");
   format::KeyFrameChunk key;
   std::string message;
-  if (!format::parse(chunk.payload, header, limits, key, message)) return fail(where(chunk) + message);
+  format::DecodeErrorKind kind = format::DecodeErrorKind::kMalformed;
+  if (!format::parse(chunk.payload, header, limits, key, message, &kind)) return fail(where(chunk) + message, kind);
   if (key.frame_index != next_index) return fail(where(chunk) + "frame index out of order");
   if (key.has_vertex_map)
     vertex_map = std::move(key.vertex_map);
@@ -453,7 +453,8 @@ bool SequenceDecoder::State::decode_residual_modes_chunk(const format::Chunk& ch
   modes_may_follow = false;
   format::ResidualModesChunk modes;
   std::string message;
-  if (!format::parse(chunk.payload, header, limits, modes, message)) return fail(where(chunk) + message);
+  format::DecodeErrorKind kind = format::DecodeErrorKind::kMalformed;
+  if (!format::parse(chunk.payload, header, limits, modes, message, &kind)) return fail(where(chunk) + message, kind);
   if (modes.frame_index + 1 != next_index) return fail(where(chunk) + "not the frame index of its key frame");
   return start_residual_modes(modes.modes, chunk);
 }

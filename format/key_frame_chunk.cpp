@@ -72,7 +72,8 @@ std::vector<uint8_t> serialize(const KeyFrameChunk& c, KeyFrameLayout* layout) {
 }
 
 bool parse(const std::vector<uint8_t>& payload, const SequenceHeader& h, const DecodeLimits& limits, KeyFrameChunk& c,
-           std::string& error) {
+           std::string& error, DecodeErrorKind* kind) {
+  if (kind) *kind = DecodeErrorKind::kMalformed;
   ByteReader r(payload.data(), payload.size());
   c.frame_index = r.u32();
   uint8_t flags = r.u8();
@@ -110,7 +111,7 @@ bool parse(const std::vector<uint8_t>& payload, const SequenceHeader& h, const D
   if (!read_ascending(r, std::min(h.vertex_count, limits.max_anchors), h.vertex_count, c.anchors, "anchor", error))
     return false;
   c.modes = ResidualModeFields{};
-  if ((flags & 2) && !read_residual_mode_fields(r, h, limits, c.frame_index, "key frame", c.modes, error))
+  if ((flags & 2) && !read_residual_mode_fields(r, h, limits, c.frame_index, "key frame", c.modes, error, kind))
     return false;
   if (!r.ok()) return error = "key frame chunk is cut short", false;
   if (!r.at_end()) return error = "key frame chunk has bytes after its last field", false;

@@ -37,7 +37,8 @@ struct KeyFrameLayout {
 std::vector<uint8_t> serialize(const KeyFrameChunk& chunk, KeyFrameLayout* layout = nullptr);
 // Checks every count against the header and limits, every index against the vertex/face counts,
 // ascending order, and that positions are finite. Does not decode the Draco mesh.
+// `kind`, if given, tells a limit (kLimit) from a malformed field (kMalformed).
 bool parse(const std::vector<uint8_t>& payload, const SequenceHeader& header, const DecodeLimits& limits,
-           KeyFrameChunk& chunk, std::string& error);
+           KeyFrameChunk& chunk, std::string& error, DecodeErrorKind* kind = nullptr);
 
 }  // namespace ltmc::format

@@ -17,8 +17,9 @@ void write_residual_mode_fields(ByteWriter& w, const ResidualModeFields& m) {
 
 bool read_residual_mode_fields(ByteReader& r, const SequenceHeader& h, const DecodeLimits& limits,
                                uint32_t key_frame_index, const char* chunk, ResidualModeFields& m,
-                               std::string& error) {
+                               std::string& error, DecodeErrorKind* kind) {
   const std::string prefix = std::string(chunk) + ": ";
+  if (kind) *kind = DecodeErrorKind::kMalformed;
   m.mode_count = r.u8();
   m.coefficient_step_shift = int8_t(r.u8());
   m.mode_step_log2 = r.u8();
@@ -38,10 +39,12 @@ bool read_residual_mode_fields(ByteReader& r, const SequenceHeader& h, const Dec
   const uint64_t numbers = uint64_t(h.vertex_count) * m.mode_count + mode_frames * m.mode_count * 3;
   const uint64_t memory =
       estimated_decoder_memory(h.vertex_count, h.face_count, h.max_clusters) + numbers * kBytesPerModeNumber;
-  if (memory > limits.max_memory_bytes)
-    return error = prefix + "its residual modes would need " + std::to_string(memory >> 20) +
-                   " MiB, more than the limit of " + std::to_string(limits.max_memory_bytes >> 20) + " MiB",
-           false;
+  if (memory > limits.max_memory_bytes) {
+    if (kind) *kind = DecodeErrorKind::kLimit;
+    error = prefix + "its residual modes would need " + std::to_string(memory >> 20) + " MiB, more than the limit of " +
+            std::to_string(limits.max_memory_bytes >> 20) + " MiB";
+    return false;
+  }
   m.mode_value_residuals.resize(size_t(mode_frames) * m.mode_count * 3);
   if (!read_svarint_block(r, chunk, "mode value", "mode values", "mode value", m.mode_value_residuals, error))
     return false;
@@ -58,11 +61,12 @@ std::vector<uint8_t> serialize(const ResidualModesChunk& c) {
 }
 
 bool parse(const std::vector<uint8_t>& payload, const SequenceHeader& h, const DecodeLimits& limits,
-           ResidualModesChunk& c, std::string& error) {
+           ResidualModesChunk& c, std::string& error, DecodeErrorKind* kind) {
+  if (kind) *kind = DecodeErrorKind::kMalformed;
   ByteReader r(payload.data(), payload.size());
   c.frame_index = r.u32();
   if (!r.ok()) return error = "residual modes chunk is cut short", false;
-  if (!read_residual_mode_fields(r, h, limits, c.frame_index, "residual modes", c.modes, error)) return false;
+  if (!read_residual_mode_fields(r, h, limits, c.frame_index, "residual modes", c.modes, error, kind)) return false;
   if (!r.ok()) return error = "residual modes chunk is cut short", false;
   if (!r.at_end()) return error = "residual modes chunk has bytes after its last field", false;
   return true;

@@ -38,9 +38,10 @@ constexpr uint64_t kBytesPerModeNumber = 20;
 void write_residual_mode_fields(ByteWriter& w, const ResidualModeFields& modes);
 // Checks every field against its range, the frames left after `key_frame_index` and the memory
 // limit (before either block is read). Errors start with "<chunk>: ".
+// `kind`, if given, tells a memory limit (kLimit) from a malformed field (kMalformed).
 bool read_residual_mode_fields(ByteReader& r, const SequenceHeader& header, const DecodeLimits& limits,
                                uint32_t key_frame_index, const char* chunk, ResidualModeFields& modes,
-                               std::string& error);
+                               std::string& error, DecodeErrorKind* kind = nullptr);
 
 // RMOD: the frame index of its KEYF, then the fields.
 struct ResidualModesChunk {
@@ -50,6 +51,6 @@ struct ResidualModesChunk {
 
 std::vector<uint8_t> serialize(const ResidualModesChunk& chunk);
 bool parse(const std::vector<uint8_t>& payload, const SequenceHeader& header, const DecodeLimits& limits,
-           ResidualModesChunk& chunk, std::string& error);
+           ResidualModesChunk& chunk, std::string& error, DecodeErrorKind* kind = nullptr);
 
 }  // namespace ltmc::format

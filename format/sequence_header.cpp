@@ -28,7 +28,19 @@ uint64_t estimated_decoder_memory(uint32_t vertex_count, uint32_t face_count, ui
   return 1024 * uint64_t(vertex_count) + 256 * uint64_t(face_count) + 256 * uint64_t(clusters);
 }
 
-bool parse(const std::vector<uint8_t>& payload, const DecodeLimits& limits, SequenceHeader& h, std::string& error) {
+bool parse(const std::vector<uint8_t>& payload, const DecodeLimits& limits, SequenceHeader& h, std::string& error,
+           DecodeErrorKind* kind) {
+  // Counts of zero break the format; counts over a limit break only this decoder's settings.
+  auto malformed = [&](std::string message) {
+    if (kind) *kind = DecodeErrorKind::kMalformed;
+    error = std::move(message);
+    return false;
+  };
+  auto over_limit = [&](std::string message) {
+    if (kind) *kind = DecodeErrorKind::kLimit;
+    error = std::move(message);
+    return false;
+  };
   ByteReader r(payload.data(), payload.size());
   h.vertex_count = r.u32();
   h.face_count = r.u32();
@@ -40,28 +52,30 @@ bool parse(const std::vector<uint8_t>& payload, const DecodeLimits& limits, Sequ
   h.matrix_step_log2 = r.u8();
   uint16_t reserved = r.u16();
   h.anchor_step = r.f64();
-  if (!r.ok() || !r.at_end()) return error = "sequence header has the wrong size", false;
-  if (reserved != 0) return error = "sequence header: reserved field is not zero", false;
-  if (h.vertex_count == 0 || h.vertex_count > limits.max_vertices)
-    return error = "sequence header: vertex count " + std::to_string(h.vertex_count) + " is zero or over the limit",
-           false;
-  if (h.face_count == 0 || h.face_count > limits.max_faces)
-    return error = "sequence header: face count " + std::to_string(h.face_count) + " is zero or over the limit", false;
-  if (h.frame_count == 0 || h.frame_count > limits.max_frames)
-    return error = "sequence header: frame count " + std::to_string(h.frame_count) + " is zero or over the limit",
-           false;
-  if (h.max_clusters == 0 || h.max_clusters > limits.max_clusters)
-    return error = "sequence header: cluster count is zero or over the limit", false;
+  if (!r.ok() || !r.at_end()) return malformed("sequence header has the wrong size");
+  if (reserved != 0) return malformed("sequence header: reserved field is not zero");
+  const struct {
+    const char* name;
+    uint32_t value, limit;
+  } counts[] = {{"vertex count", h.vertex_count, limits.max_vertices},
+                {"face count", h.face_count, limits.max_faces},
+                {"frame count", h.frame_count, limits.max_frames},
+                {"cluster count", h.max_clusters, limits.max_clusters}};
+  for (const auto& c : counts) {
+    if (c.value == 0) return malformed(std::string("sequence header: ") + c.name + " is zero");
+    if (c.value > c.limit)
+      return over_limit(std::string("sequence header: ") + c.name + " " + std::to_string(c.value) +
+                        " is over the limit of " + std::to_string(c.limit));
+  }
   if (!(std::isfinite(h.frames_per_second) && h.frames_per_second > 0))
-    return error = "sequence header: frame rate is not a positive number", false;
-  if (h.matrix_step_log2 > 30) return error = "sequence header: matrix step out of range", false;
+    return malformed("sequence header: frame rate is not a positive number");
+  if (h.matrix_step_log2 > 30) return malformed("sequence header: matrix step out of range");
   if (!(std::isfinite(h.anchor_step) && h.anchor_step > 0))
-    return error = "sequence header: anchor step is not a positive number", false;
+    return malformed("sequence header: anchor step is not a positive number");
   uint64_t memory = estimated_decoder_memory(h.vertex_count, h.face_count, h.max_clusters);
   if (memory > limits.max_memory_bytes)
-    return error = "sequence header: decoding needs about " + std::to_string(memory >> 20) +
-                   " MiB, more than the limit of " + std::to_string(limits.max_memory_bytes >> 20) + " MiB",
-           false;
+    return over_limit("sequence header: decoding needs about " + std::to_string(memory >> 20) +
+                      " MiB, more than the limit of " + std::to_string(limits.max_memory_bytes >> 20) + " MiB");
   return true;
 }
 

@@ -4,6 +4,8 @@
 #include <string>
 #include <vector>
 
+#include "format/decode_error.h"
+
 namespace ltmc::format {
 
 // Upper bounds a decoder enforces before allocating (spec §5, "Limits").
@@ -35,7 +37,9 @@ struct SequenceHeader {
 };
 
 std::vector<uint8_t> serialize(const SequenceHeader& header);
-// False with `error` set if the payload is malformed or a count breaks a limit.
-bool parse(const std::vector<uint8_t>& payload, const DecodeLimits& limits, SequenceHeader& header, std::string& error);
+// False with `error` set if the payload is malformed or a count breaks a limit; `kind`, if given,
+// says which (kLimit or kMalformed).
+bool parse(const std::vector<uint8_t>& payload, const DecodeLimits& limits, SequenceHeader& header, std::string& error,
+           DecodeErrorKind* kind = nullptr);
 
 }  // namespace ltmc::format

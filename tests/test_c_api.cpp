@@ -4,7 +4,10 @@
 #include <thread>
 
 #include "app_common.h"
+#include "chunk_edit.h"
 #include "codec/key_frame_coding.h"
+#include "format/container.h"
+#include "format/sequence_header.h"
 #include "ltmc/ltmc.h"
 
 namespace {
@@ -301,4 +304,46 @@ TEST_CASE("C API: get_info says which face order get_faces gives", "[c-api]") {
     }
     ltmc_decoder_close(d);
   }
+}
+
+TEST_CASE("C API: error kinds come from the parser, not from the message's words", "[c-api]") {
+  std::vector<uint8_t> bytes = vector_file("pcow-5frames-gop3-k8-rmod-v1.3.ltmc");
+  // A zero vertex count breaks the format (MALFORMED); a count over the decoder's limit breaks only
+  // its settings (LIMIT), though both messages are about the same field.
+  std::vector<uint8_t> zero_vertices = ltmc::test::rewrite_chunks(bytes, [](size_t, ltmc::format::Chunk& chunk) {
+    if (chunk.type == ltmc::format::kSequenceHeaderChunk) std::fill(chunk.payload.begin(), chunk.payload.begin() + 4, 0);
+    return true;
+  });
+  ltmc_decoder* d = nullptr;
+  REQUIRE(ltmc_decoder_open_memory(zero_vertices.data(), zero_vertices.size(), &d) == LTMC_ERROR_MALFORMED);
+  REQUIRE(std::string(ltmc_decoder_error_message(d)).find("vertex count is zero") != std::string::npos);
+  ltmc_decoder_close(d);
+  ltmc_settings settings;
+  ltmc_default_settings(&settings);
+  settings.max_vertices = 1000;
+  REQUIRE(ltmc_decoder_open_memory_with(bytes.data(), bytes.size(), &settings, &d) == LTMC_ERROR_LIMIT);
+  ltmc_decoder_close(d);
+  // The residual modes' memory (R17), checked when their RMOD is read: over a limit that the
+  // sequence header alone fits.
+  ltmc::format::SequenceHeader header;
+  ltmc::test::rewrite_chunks(bytes, [&](size_t, ltmc::format::Chunk& chunk) {
+    std::string message;
+    if (chunk.type == ltmc::format::kSequenceHeaderChunk)
+      REQUIRE(ltmc::format::parse(chunk.payload, ltmc::format::DecodeLimits{}, header, message));
+    return true;
+  });
+  ltmc_default_settings(&settings);
+  settings.max_memory_bytes =
+      ltmc::format::estimated_decoder_memory(header.vertex_count, header.face_count, header.max_clusters);
+  REQUIRE(ltmc_decoder_open_memory_with(bytes.data(), bytes.size(), &settings, &d) == LTMC_OK);
+  ltmc_info info;
+  REQUIRE(ltmc_decoder_get_info(d, &info) == LTMC_OK);
+  std::vector<float> xyz(size_t(info.vertex_count) * 3);
+  int status;
+  while ((status = ltmc_decoder_next_frame(d, xyz.data(), xyz.size())) == LTMC_OK) {
+  }
+  INFO(ltmc_decoder_error_message(d));
+  REQUIRE(status == LTMC_ERROR_LIMIT);
+  REQUIRE(std::string(ltmc_decoder_error_message(d)).find("residual modes would need") != std::string::npos);
+  ltmc_decoder_close(d);
 }

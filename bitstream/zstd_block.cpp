@@ -20,6 +20,12 @@ std::vector<uint8_t> zstd_compress_block(const std::vector<uint8_t>& data, int l
 bool zstd_decompress_block(const uint8_t* data, size_t size, size_t max_output, std::vector<uint8_t>& out,
                            std::string& error) {
   out.clear();
+  // A zstd frame proper: zstd would also take a skippable frame, as an empty one (spec §1).
+  if (size < 4 || (uint32_t(data[0]) | uint32_t(data[1]) << 8 | uint32_t(data[2]) << 16 | uint32_t(data[3]) << 24) !=
+                      ZSTD_MAGICNUMBER) {
+    error = "not a zstd frame";
+    return false;
+  }
   size_t frame_size = ZSTD_findFrameCompressedSize(data, size);
   if (ZSTD_isError(frame_size)) {
     error = "damaged zstd block";

@@ -85,3 +85,13 @@ TEST_CASE("zstd blocks round trip and respect the output bound", "[bitstream]") 
   std::vector<uint8_t> garbage = {1, 2, 3, 4, 5};
   REQUIRE_FALSE(zstd_decompress_block(garbage.data(), garbage.size(), 100, out, error));
 }
+
+TEST_CASE("a skippable zstd frame is not a zstd block (spec §1)", "[bitstream]") {
+  // Magic 0x184D2A50 (little-endian), a 4-byte frame size, then that many bytes to skip. zstd
+  // itself would decompress this to nothing.
+  const std::vector<uint8_t> skippable = {0x50, 0x2A, 0x4D, 0x18, 2, 0, 0, 0, 7, 7};
+  std::vector<uint8_t> out;
+  std::string error;
+  REQUIRE_FALSE(zstd_decompress_block(skippable.data(), skippable.size(), 100, out, error));
+  REQUIRE(error == "not a zstd frame");
+}

@@ -171,12 +171,8 @@ try {
         window.ltmcPlayer.showFrame(await get(`/p${i}.bin`), await get(`/f${i}.bin`));
         window.ltmcPlayer.setView(position, target);
         await new Promise((done) => requestAnimationFrame(() => requestAnimationFrame(done)));
-        const canvas = document.querySelector('#view canvas');
-        const copy = document.createElement('canvas');
-        copy.width = canvas.width, copy.height = canvas.height;
-        const context = copy.getContext('2d');
-        context.drawImage(canvas, 0, 0);
-        const pixels = context.getImageData(0, 0, copy.width, copy.height).data;
+        const copy = window.ltmcPlayer.snapshot();
+        const pixels = copy.getContext('2d').getImageData(0, 0, copy.width, copy.height).data;
         // The share of pixels that are not the background (#1d1f24): the mesh is in the picture.
         // Luminance against the first picture's (the original): mean |ΔL|, and the share of pixels
         // that differ by more than 10 of 255.

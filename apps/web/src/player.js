@@ -4,7 +4,7 @@
 //
 // For tests and scripts: window.ltmcDecodeAll(url) resolves to every frame as ltmc-dec --stream
 // writes them; window.ltmcPlayer exposes the state (frames shown, bytes received at the first
-// frame, the error) and a few controls (load, pause, showFrame, setView).
+// frame, the error) and a few controls (load, pause, seek, showFrame, setView, snapshot).
 import * as THREE from 'three';
 import { OrbitControls } from './OrbitControls.js';
 import { LtmcDecoder, decodeAll } from './ltmc.js';
@@ -83,7 +83,8 @@ function drawFrame(xyz) {
 const state = {
   src: null, info: null, bpvf: null, frame: -1, framesShown: 0, playing: false, error: null,
   firstFrameTime: null, firstFrameBytes: null, startTime: null, decodeMs: [], finished: false,
-  ticks: 0,  // animation frames rendered since the page opened
+  drawMs: [],  // per frame: positions in and normals recomputed (the GPU's work comes after)
+  ticks: 0,    // animation frames rendered since the page opened
 };
 let decoder = null;
 let frame = null;
@@ -139,7 +140,9 @@ async function advance() {
     }
     state.decodeMs.push(performance.now() - start);
     state.frame += 1;
+    const drawStart = performance.now();
     drawFrame(frame);
+    state.drawMs.push(performance.now() - drawStart);
     if (state.framesShown++ === 0) {
       fitCamera();
       state.firstFrameTime = performance.now() - state.startTime;
@@ -189,7 +192,7 @@ async function load(source) {
   decoder = null;
   Object.assign(state, { src: typeof source === 'string' ? source : source.name, info: null, bpvf: null, frame: -1,
                          framesShown: 0, error: null, firstFrameTime: null, firstFrameBytes: null,
-                         startTime: performance.now(), decodeMs: [], finished: false });
+                         startTime: performance.now(), decodeMs: [], drawMs: [], finished: false });
   errorBox.style.display = 'none';
   openBox.style.display = 'none';
   updateHud();
@@ -252,6 +255,13 @@ window.ltmcPlayer = {
     drawFrame(new Float32Array(positions));
   },
   setView,
+  // The picture as drawn, copied into a 2D canvas (for pixel checks and crops).
+  snapshot() {
+    const copy = document.createElement('canvas');
+    copy.width = renderer.domElement.width, copy.height = renderer.domElement.height;
+    copy.getContext('2d').drawImage(renderer.domElement, 0, 0);
+    return copy;
+  },
   getView: () => ({ position: camera.position.toArray(), target: controls.target.toArray() }),
   hideControls() {
     document.getElementById('bar').style.display = 'none';

@@ -194,12 +194,8 @@ try {
                                  { timeout: 60000 });
     await player.evaluate(() => window.ltmcPlayer.pause());
     const picture = await player.evaluate(() => {
-      const canvas = document.querySelector('#view canvas');
-      const copy = document.createElement('canvas');
-      copy.width = canvas.width, copy.height = canvas.height;
-      const context = copy.getContext('2d');
-      context.drawImage(canvas, 0, 0);
-      const pixels = context.getImageData(0, 0, copy.width, copy.height).data;
+      const copy = window.ltmcPlayer.snapshot();
+      const pixels = copy.getContext('2d').getImageData(0, 0, copy.width, copy.height).data;
       let sum = 0, squares = 0, mesh = 0;
       const n = pixels.length / 4;
       for (let i = 0; i < pixels.length; i += 4) {

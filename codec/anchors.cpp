@@ -7,21 +7,10 @@
 #include <numeric>
 #include <utility>
 
+#include "codec/disjoint_sets.h"
+
 namespace ltmc {
 namespace {
-
-struct DisjointSets {
-  std::vector<uint32_t> parent;
-  explicit DisjointSets(size_t n) : parent(n) { std::iota(parent.begin(), parent.end(), 0u); }
-  uint32_t find(uint32_t v) {
-    while (parent[v] != v) v = parent[v] = parent[parent[v]];
-    return v;
-  }
-  void unite(uint32_t a, uint32_t b) {
-    a = find(a), b = find(b);
-    if (a != b) parent[std::max(a, b)] = std::min(a, b);
-  }
-};
 
 double distance2(const std::vector<double>& p, uint32_t a, uint32_t b) {
   double s = 0;

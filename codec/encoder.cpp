@@ -9,6 +9,7 @@
 
 #include "bitstream/byte_writer.h"
 #include "codec/anchors.h"
+#include "codec/bounding_box.h"
 #include "codec/frame_prediction.h"
 #include "codec/key_frame_coding.h"
 #include "codec/kmeans.h"
@@ -28,15 +29,6 @@ namespace ltmc {
 namespace {
 
 constexpr uint64_t kKMeansSeed = 0x4C544D43u;  // "LTMC"
-
-double bounding_box_diagonal(const std::vector<double>& p) {
-  double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
-  for (size_t i = 0; i + 2 < p.size(); i += 3)
-    for (int k = 0; k < 3; ++k) lo[k] = std::min(lo[k], p[i + k]), hi[k] = std::max(hi[k], p[i + k]);
-  double d = 0;
-  for (int k = 0; k < 3; ++k) d += (hi[k] - lo[k]) * (hi[k] - lo[k]);
-  return std::sqrt(d);
-}
 
 std::vector<int64_t> quantise_anchors(const std::vector<double>& positions, const std::vector<uint32_t>& anchors,
                                       double step) {
@@ -324,7 +316,7 @@ bool encode_gop(const SequenceContext& sequence, uint32_t key, const std::vector
 }  // namespace
 
 double default_anchor_step(const std::vector<double>& first_frame, int anchor_step_log2) {
-  return std::ldexp(std::max(bounding_box_diagonal(first_frame), 1e-9), -anchor_step_log2);
+  return std::ldexp(std::max(BoundingBox::of(first_frame).diagonal(), 1e-9), -anchor_step_log2);
 }
 
 bool encode_sequence(const EncoderOptions& options, const std::vector<uint32_t>& input_faces, uint32_t vertex_count,

@@ -8,6 +8,7 @@
 #include <limits>
 #include <memory>
 
+#include "codec/bounding_box.h"
 #include "codec/draco_points.h"
 #include "codec/key_frame_coding.h"
 #include "codec/point_matching.h"
@@ -119,11 +120,7 @@ bool encode_key_frame(const std::vector<double>& positions, const std::vector<ui
                                                       uint32_t(face_count), points, error, &draco_faces))
     return false;
   // A decoded point lies within half a quantisation step per axis of its input vertex.
-  double lo[3], hi[3];
-  for (int k = 0; k < 3; ++k) lo[k] = std::numeric_limits<double>::infinity(), hi[k] = -lo[k];
-  for (size_t i = 0; i < n; ++i)
-    for (int k = 0; k < 3; ++k) lo[k] = std::min(lo[k], positions[3 * i + k]), hi[k] = std::max(hi[k], positions[3 * i + k]);
-  double extent = std::max({hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2], 1e-30});
+  double extent = BoundingBox::of(positions).largest_side(1e-30);
   double step = extent / double((1u << qp) - 1);
   out.vertex_map = match_points(positions, points, 2 * step);
   for (size_t i = 0; i < n; ++i)

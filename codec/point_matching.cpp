@@ -5,19 +5,18 @@
 #include <cmath>
 #include <limits>
 
+#include "codec/bounding_box.h"
+
 namespace ltmc {
 
 std::vector<uint32_t> match_points(const std::vector<double>& positions, const std::vector<float>& points,
                                    double radius) {
   const size_t n = positions.size() / 3, m = points.size() / 3;
-  double lo[3], hi[3];
-  for (int k = 0; k < 3; ++k) lo[k] = std::numeric_limits<double>::infinity(), hi[k] = -lo[k];
-  for (size_t i = 0; i < n; ++i)
-    for (int k = 0; k < 3; ++k)
-      lo[k] = std::min(lo[k], positions[3 * i + k]), hi[k] = std::max(hi[k], positions[3 * i + k]);
+  const BoundingBox box = BoundingBox::of(positions);
+  double lo[3] = {box.lo[0], box.lo[1], box.lo[2]};
   // Cells no smaller than the radius (so neighbours cover it) and few enough per axis that the
   // cell coordinates fit the key's 21 bits, whatever the extent of the points.
-  double extent = std::max({hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2], 0.0});
+  double extent = box.largest_side(0.0);
   const double cell = std::max({radius, extent / 1e6, std::numeric_limits<double>::min()});
   for (int k = 0; k < 3; ++k) lo[k] -= 2 * cell;
   auto cell_of = [&](double x, double y, double z) {

@@ -2,6 +2,7 @@
 
 #include <numeric>
 
+#include "codec/disjoint_sets.h"
 #include "codec/local_frame.h"
 
 namespace ltmc {
@@ -12,11 +13,6 @@ Eigen::Matrix<double, 4, 3> corner_to_edge() {
   Eigen::Matrix<double, 4, 3> c;
   c << -1, -1, -1, 1, 0, 0, 0, 1, 0, 0, 0, 1;
   return c;
-}
-
-uint32_t find_root(std::vector<uint32_t>& parent, uint32_t v) {
-  while (parent[v] != v) v = parent[v] = parent[parent[v]];
-  return v;
 }
 
 }  // namespace
@@ -38,8 +34,7 @@ bool ReconstructionSystem::build(const std::vector<double>& key, const std::vect
 
   // Coverage and components, to fail clearly instead of handing CHOLMOD a singular matrix.
   std::vector<uint8_t> covered(vertex_count_, 0);
-  std::vector<uint32_t> parent(vertex_count_);
-  std::iota(parent.begin(), parent.end(), 0u);
+  DisjointSets parts(vertex_count_);
 
   const Eigen::Matrix<double, 4, 3> c = corner_to_edge();
   std::vector<MatrixEntry> lower, coupling;
@@ -58,7 +53,7 @@ bool ReconstructionSystem::build(const std::vector<double>& key, const std::vect
     used_faces_.push_back(uint32_t(j));
     for (int r = 0; r < 3; ++r) {
       covered[f[r]] = 1;
-      parent[find_root(parent, f[r])] = find_root(parent, f[0]);
+      parts.unite(f[r], f[0]);
       int32_t row = free_index_[f[r]];
       if (row < 0) continue;
       for (int s = 0; s < 3; ++s) {
@@ -70,12 +65,12 @@ bool ReconstructionSystem::build(const std::vector<double>& key, const std::vect
   }
   std::vector<uint8_t> anchored(vertex_count_, 0);
   for (uint32_t a : anchors) {
-    anchored[find_root(parent, a)] = 1;
+    anchored[parts.find(a)] = 1;
   }
   for (uint32_t v = 0; v < vertex_count_; ++v) {
     if (!covered[v] && free_index_[v] >= 0)
       return fail("vertex " + std::to_string(v) + " is in no usable face and is not an anchor");
-    if (!anchored[find_root(parent, v)])
+    if (!anchored[parts.find(v)])
       return fail("the part holding vertex " + std::to_string(v) + " has no anchor");
   }
   // Anchor couplings refer to anchors by slot so the solve can index anchor_positions directly.

@@ -19,15 +19,20 @@ bash "$web/build-deps.sh" "$deps"
 
 # three.js (and, for the tests, puppeteer-core and draco3d) from npm, as the lockfile pins them.
 if ! cmp -s "$web/package-lock.json" "$web/node_modules/.package-lock.json" 2>/dev/null; then
-  (cd "$web" && npm ci --no-audit --no-fund --loglevel=error) || die "npm ci failed"
+  (cd "$web" && npm ci --no-audit --no-fund --loglevel=error) ||
+    die "npm ci failed (behind a TLS-intercepting proxy npm needs its CA: npm config get cafile)"
 fi
 
 # The decoder library alone (no encoder), on Eigen's solver, as WebAssembly. Emscripten's JS tools
-# need Debian's acorn, which lives in /usr/share/nodejs.
+# need Debian's acorn, which lives in /usr/share/nodejs. -msimd128 lets clang vectorise loops
+# of the frame decode and of the key frame's factorisation: about 7 % more frames per second in
+# Chromium for 2.8 KB more gzipped (apps/web/bench). Browsers need WebAssembly SIMD for it
+# (Chrome 91, Firefox 89, Safari 16.4).
 export NODE_PATH=/usr/share/nodejs${NODE_PATH:+:$NODE_PATH} EMSCRIPTEN=/usr/share/emscripten
 mkdir -p "$build"
 log=$build/build-web.log
 emcmake cmake -S "$repo" -B "$build" -DCMAKE_BUILD_TYPE=Release -DLTMC_DECODER_ONLY=ON -DLTMC_SOLVER=eigen \
+  -DCMAKE_CXX_FLAGS=-msimd128 -DCMAKE_C_FLAGS=-msimd128 \
   -DLTMC_WEB_DEPS="$deps/prefix" -DEigen3_DIR=/usr/share/eigen3/cmake >"$log" 2>&1 ||
   die "configuring the WebAssembly build failed (see $log)"
 emmake cmake --build "$build" -j"$(nproc)" --target ltmc_wasm >>"$log" 2>&1 ||

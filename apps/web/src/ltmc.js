@@ -71,9 +71,9 @@ export class LtmcDecoder {
     return decoder;
   }
 
-  // Fetches `url` and decodes its body as it arrives.
+  // Fetches `url` and decodes its body as it arrives. The module loads while the request goes out.
   static async fromUrl(url, options = {}) {
-    const response = await fetch(url);
+    const [, response] = await Promise.all([loadLtmc(options), fetch(url)]);
     if (!response.ok) throw new LtmcError(Status.IO, 'input/output error', `${url}: HTTP ${response.status}`, 0);
     const decoder = await LtmcDecoder.fromStream(response.body, options);
     const length = Number(response.headers.get('Content-Length'));

@@ -7,7 +7,7 @@
 // frame, the error) and a few controls (load, pause, seek, showFrame, setView, snapshot).
 import * as THREE from 'three';
 import { OrbitControls } from './OrbitControls.js';
-import { LtmcDecoder, decodeAll } from './ltmc.js';
+import { LtmcDecoder, decodeAll, loadLtmc } from './ltmc.js';
 
 const view = document.getElementById('view');
 const hud = document.getElementById('hud');
@@ -271,6 +271,8 @@ window.ltmcPlayer = {
   },
 };
 
+// Compile the decoder while the page sets up; a failure shows when a file is opened.
+loadLtmc().catch(() => {});
 const src = new URLSearchParams(location.search).get('src');
 if (src) load(src);
 else openBox.style.display = 'block';

@@ -18,9 +18,12 @@ build=${LTMC_WASM_BUILD:-$repo/build-wasm}
 bash "$web/build-deps.sh" "$deps"
 
 # three.js (and, for the tests, puppeteer-core and draco3d) from npm, as the lockfile pins them.
-if ! cmp -s "$web/package-lock.json" "$web/node_modules/.package-lock.json" 2>/dev/null; then
+# npm ci starts from an empty node_modules, so it runs only when the lockfile differs from the one
+# it last installed (kept beside the modules as a stamp).
+if ! cmp -s "$web/package-lock.json" "$web/node_modules/.ltmc-installed-lock.json" 2>/dev/null; then
   (cd "$web" && npm ci --no-audit --no-fund --loglevel=error) ||
     die "npm ci failed (behind a TLS-intercepting proxy npm needs its CA: npm config get cafile)"
+  cp "$web/package-lock.json" "$web/node_modules/.ltmc-installed-lock.json"
 fi
 
 # The decoder library alone (no encoder), on Eigen's solver, as WebAssembly. Emscripten's JS tools

@@ -58,17 +58,17 @@ export class LtmcDecoder {
   // Opens a complete file held in memory. Seek works at once.
   static async fromArrayBuffer(buffer, options = {}) {
     const decoder = new LtmcDecoder(await loadLtmc(options));
-    decoder.openMemory(new Uint8Array(buffer));
-    return decoder;
+    return decoder.closeOnError(() => decoder.openMemory(new Uint8Array(buffer)));
   }
 
   // Opens a stream of the file's bytes (a fetch() body, say) in push mode: info() and the first
   // frames are ready as soon as their bytes have arrived. Seek waits for the whole stream.
   static async fromStream(stream, options = {}) {
     const decoder = new LtmcDecoder(await loadLtmc(options));
-    decoder.openPush(stream.getReader());
-    await decoder.waitForInfo();
-    return decoder;
+    return decoder.closeOnError(async () => {
+      decoder.openPush(stream.getReader());
+      await decoder.waitForInfo();
+    });
   }
 
   // Fetches `url` and decodes its body as it arrives. The module loads while the request goes out.
@@ -142,6 +142,18 @@ export class LtmcDecoder {
   }
 
   // ---- internals ----
+
+  // Runs an opening step; if it fails, the decoder's memory goes back to the module before the
+  // error reaches the caller, who never got a decoder to close.
+  async closeOnError(step) {
+    try {
+      await step();
+      return this;
+    } catch (error) {
+      this.close();
+      throw error;
+    }
+  }
 
   openMemory(bytes) {
     this.memory = this.allocate(Math.max(bytes.length, 1));

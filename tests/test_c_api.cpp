@@ -27,6 +27,15 @@ std::vector<std::vector<float>> decode_all(ltmc_decoder* d) {
   return frames;
 }
 
+// Every frame of a file held in memory, by a decoder of its own.
+std::vector<std::vector<float>> frames_of(const std::vector<uint8_t>& bytes) {
+  ltmc_decoder* d = nullptr;
+  REQUIRE(ltmc_decoder_open_memory(bytes.data(), bytes.size(), &d) == LTMC_OK);
+  auto frames = decode_all(d);
+  ltmc_decoder_close(d);
+  return frames;
+}
+
 }  // namespace
 
 TEST_CASE("C API: memory and file decoders give the same frames and the input's faces", "[c-api]") {
@@ -73,10 +82,7 @@ TEST_CASE("C API: seek gives the frames of a sequential decode", "[c-api]") {
 
 TEST_CASE("C API: push mode takes pieces and says when it needs more", "[c-api]") {
   std::vector<uint8_t> bytes = vector_file("pcow-5frames-gop2-k8.ltmc");
-  ltmc_decoder* reference = nullptr;
-  REQUIRE(ltmc_decoder_open_memory(bytes.data(), bytes.size(), &reference) == LTMC_OK);
-  auto expected = decode_all(reference);
-  ltmc_decoder_close(reference);
+  const auto expected = frames_of(bytes);
 
   ltmc_decoder* d = nullptr;
   REQUIRE(ltmc_decoder_open_push(nullptr, &d) == LTMC_OK);
@@ -171,10 +177,7 @@ TEST_CASE("C API: bad input gives the documented negative statuses", "[c-api]") 
 
 TEST_CASE("C API: separate decoders work in separate threads at the same time", "[c-api]") {
   std::vector<uint8_t> bytes = vector_file("pcow-5frames-gop2-k8.ltmc");
-  ltmc_decoder* reference = nullptr;
-  REQUIRE(ltmc_decoder_open_memory(bytes.data(), bytes.size(), &reference) == LTMC_OK);
-  auto expected = decode_all(reference);
-  ltmc_decoder_close(reference);
+  const auto expected = frames_of(bytes);
   std::vector<int> same(4, 0);
   std::vector<std::thread> threads;
   for (int t = 0; t < 4; ++t)
@@ -204,10 +207,7 @@ TEST_CASE("C API: the version macros and ltmc_version agree", "[c-api]") {
 
 TEST_CASE("C API: a buffer too small is refused, nothing is written, and the decoder goes on", "[c-api]") {
   std::vector<uint8_t> bytes = vector_file("pcow-5frames-gop3-k8-conk-v1.2.ltmc");
-  ltmc_decoder* reference = nullptr;
-  REQUIRE(ltmc_decoder_open_memory(bytes.data(), bytes.size(), &reference) == LTMC_OK);
-  auto expected = decode_all(reference);
-  ltmc_decoder_close(reference);
+  const auto expected = frames_of(bytes);
 
   ltmc_decoder* d = nullptr;
   REQUIRE(ltmc_decoder_open_memory(bytes.data(), bytes.size(), &d) == LTMC_OK);

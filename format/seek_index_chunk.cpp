@@ -43,7 +43,7 @@ bool parse_seek_index(const std::vector<uint8_t>& payload, uint32_t frame_count,
 
 namespace {
 
-uint32_t u32_at(const uint8_t* p) { return uint32_t(p[0]) | uint32_t(p[1]) << 8 | uint32_t(p[2]) << 16 | uint32_t(p[3]) << 24; }
+uint32_t u32_at(const uint8_t* p) { return ByteReader(p, 4).u32(); }
 
 bool read_at(ByteSource& source, uint64_t offset, uint8_t* dst, size_t size) {
   return source.seek(offset) && source.read(dst, size) == size;
@@ -63,8 +63,8 @@ bool find_seek_index(ByteSource& source, uint64_t file_size, uint32_t frame_coun
     return false;
   // The sidx chunk ends at final_at; its payload holds a count and two varints (≤ 10 bytes each)
   // per entry, so only that much of the tail can hold it.
-  const uint64_t longest = std::min<uint64_t>(10 + 20 * uint64_t(frame_count), final_at - first_offset);
-  std::vector<uint8_t> tail(size_t(std::min<uint64_t>(longest + kChunkOverhead, final_at - first_offset)));
+  const uint64_t longest_chunk = kChunkOverhead + 10 + 20 * uint64_t(frame_count);
+  std::vector<uint8_t> tail(size_t(std::min<uint64_t>(longest_chunk, final_at - first_offset)));
   if (!read_at(source, final_at - tail.size(), tail.data(), tail.size())) return false;
   for (size_t length = 0; length + kChunkOverhead <= tail.size(); ++length) {
     const uint8_t* chunk = tail.data() + tail.size() - kChunkOverhead - length;

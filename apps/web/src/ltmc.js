@@ -229,6 +229,7 @@ export class LtmcDecoder {
     }
     if (piece.done) {
       this.streamDone = true;
+      if (!this.byteLength) this.byteLength = this.bytesReceived;  // no Content-Length: now it is known
       this.check(this.wasm._ltmc_decoder_push_end(this.handle));
       return;
     }

@@ -111,6 +111,8 @@ function updateHud() {
   const received = decoder ? decoder.bytesReceived : 0;
   const total = decoder && decoder.byteLength ? decoder.byteLength : 0;
   const loaded = total && received < total ? `  loaded ${(100 * received / total).toFixed(0)} %` : '';
+  // bpvf counts the whole file, so it shows once the file's size is known.
+  state.bpvf = total ? 8 * total / (info.vertexCount * info.frameCount) : null;
   hud.textContent =
     `frame ${state.frame + 1} / ${info.frameCount}   ${info.vertexCount} vertices   ${info.fps} fps\n` +
     `${state.bpvf === null ? '–' : state.bpvf.toFixed(3)} bpvf   decode ${ms.toFixed(2)} ms/frame${loaded}`;
@@ -212,15 +214,6 @@ async function load(source) {
     if (id !== loadId || state.error) return;
     setPlaying(true);
     updateHud();
-    // bpvf counts the whole file, so it shows once the size is known.
-    const sizeKnown = () => decoder.byteLength || (decoder.streamDone && decoder.bytesReceived);
-    const showRate = () => {
-      if (id !== loadId) return;
-      const bytes = sizeKnown();
-      if (bytes) state.bpvf = 8 * bytes / (info.vertexCount * info.frameCount);
-      else setTimeout(showRate, 200);
-    };
-    showRate();
   } catch (error) {
     if (id === loadId) showError(error);
   }

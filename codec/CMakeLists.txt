@@ -31,6 +31,9 @@ if(NOT LTMC_DECODER_ONLY)
     point_matching.cpp
     key_frame_encoding.cpp
     residual_mode_fit.cpp
+    cluster_matrices.cpp
+    gop_encoder.cpp
+    sequence_writer.cpp
     encoder.cpp)
   target_link_libraries(ltmc_codec PUBLIC ltmc_decoding Threads::Threads PRIVATE draco::draco)
 endif()

@@ -29,6 +29,21 @@ inline Eigen::Matrix3d dequantise_matrix(const int64_t* q, int step_log2) {
   return m;
 }
 
+// Anchor positions on the anchor step, x y z per anchor: round(position / step) in binary64,
+// halves away from zero (spec §3.4). False if one leaves ±kMaxQuantised.
+inline bool quantise_anchor_positions(const std::vector<double>& positions, const std::vector<uint32_t>& anchors,
+                                      double step, std::vector<int64_t>& q) {
+  q.clear();
+  q.reserve(anchors.size() * 3);
+  for (uint32_t a : anchors)
+    for (int k = 0; k < 3; ++k) {
+      const double scaled = positions[3 * size_t(a) + k] / step;
+      if (!quantised_in_range(scaled)) return false;
+      q.push_back(std::llround(scaled));
+    }
+  return true;
+}
+
 // The two previous frames' quantised values (anchor coordinates, matrix entries), predicting the
 // next by constant velocity. At a GOP's start both are the key frame's values.
 struct ConstantVelocityTrack {

@@ -1,0 +1,287 @@
+#include "codec/gop_encoder.h"
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+
+#include "codec/anchors.h"
+#include "codec/cluster_matrices.h"
+#include "codec/frame_prediction.h"
+#include "codec/kmeans.h"
+#include "codec/local_frame.h"
+#include "codec/principal_components.h"
+#include "codec/reconstruction.h"
+#include "format/container.h"
+#include "format/intermediate_frame_chunk.h"
+
+namespace ltmc {
+namespace {
+
+constexpr uint64_t kKMeansSeed = 0x4C544D43u;  // "LTMC"
+
+std::string at_frame(uint32_t t, const std::string& what) { return "frame " + std::to_string(t) + ": " + what; }
+
+// Everything the encoder keeps about the GOP's key frame, as the decoder will see it.
+struct KeyFrameState {
+  std::vector<double> decoded;
+  std::vector<uint8_t> face_used;
+  std::vector<uint32_t> used;                  // the used faces, ascending
+  std::vector<Eigen::Matrix3d> frame;          // V per face (identity for the unused)
+  std::vector<Eigen::Matrix3d> frame_inverse;  // V⁻¹ per face (identity for the unused)
+  std::vector<uint32_t> anchors;
+  ReconstructionSystem system;
+};
+
+// Step 1, the key frame: Draco, then what the solver needs from the decoded positions: which
+// faces it can use (a degenerate one is skipped), the anchors, every face's local frame, and the
+// system itself, whose building here checks that the decoder will be able to build it.
+bool code_key_frame(const SequenceContext& sequence, uint32_t key, const std::vector<double>& positions,
+                    CodedKeyFrame* precoded, KeyFrameState& state, format::KeyFrameChunk& chunk, std::string& error) {
+  const std::vector<uint32_t>& faces = sequence.faces;
+  CodedKeyFrame coded;
+  if (precoded)
+    coded = std::move(*precoded);
+  else if (!encode_key_frame(positions, sequence.key_faces, sequence.options.key_frame_qp, coded, error))
+    return error = at_frame(key, error), false;
+  state.decoded = std::move(coded.decoded);
+  const double* p = state.decoded.data();
+  chunk.frame_index = key;
+  state.face_used.assign(sequence.face_count, 0);
+  for (uint32_t j = 0; j < sequence.face_count; ++j) {
+    const uint32_t* f = &faces[3 * size_t(j)];
+    if (frame_is_usable(p + 3 * f[0], p + 3 * f[1], p + 3 * f[2])) {
+      state.face_used[j] = 1;
+      state.used.push_back(j);
+    } else {
+      chunk.skipped_faces.push_back(j);
+    }
+  }
+  state.anchors = choose_anchors(state.decoded, faces, state.face_used, sequence.options.extra_anchors);
+  for (uint32_t j = 0; j < sequence.face_count; ++j) {
+    const uint32_t* f = &faces[3 * size_t(j)];
+    Eigen::Matrix3d v = Eigen::Matrix3d::Identity();
+    if (state.face_used[j]) v = local_frame(p + 3 * f[0], p + 3 * f[1], p + 3 * f[2]);
+    state.frame.push_back(v);
+    state.frame_inverse.push_back(state.face_used[j] ? Eigen::Matrix3d(v.inverse()) : v);
+  }
+  if (!state.system.build(state.decoded, faces, state.face_used, state.anchors))
+    return error = at_frame(key, state.system.error()), false;
+  chunk.draco_mesh = std::move(coded.draco_mesh);
+  chunk.has_vertex_map = true;
+  chunk.vertex_map = std::move(coded.vertex_map);
+  chunk.loose_positions = std::move(coded.loose_positions);
+  chunk.anchors = state.anchors;
+  return true;
+}
+
+// Step 2, the transforms (the paper's Eq. 4): for each intermediate frame m (frames[m + 1]), 9
+// floats per used face, its local frame there times its inverse one in the decoded key frame.
+std::vector<std::vector<float>> face_transforms(const SequenceContext& sequence, const KeyFrameState& state,
+                                                const std::vector<std::vector<double>>& frames) {
+  std::vector<std::vector<float>> transforms(frames.size() - 1);
+  for (size_t m = 0; m < transforms.size(); ++m) {
+    const std::vector<double>& frame = frames[m + 1];
+    transforms[m].resize(state.used.size() * 9);
+    for (size_t u = 0; u < state.used.size(); ++u) {
+      const uint32_t* f = &sequence.faces[3 * size_t(state.used[u])];
+      const Eigen::Matrix3d q =
+          local_frame(&frame[3 * f[0]], &frame[3 * f[1]], &frame[3 * f[2]]) * state.frame_inverse[state.used[u]];
+      for (int i = 0; i < 9; ++i) transforms[m][9 * u + i] = float(q(i / 3, i % 3));
+    }
+  }
+  return transforms;
+}
+
+// Step 3, the clustering: a label per used face, and the cluster count (at least 1).
+struct Labelling {
+  std::vector<uint32_t> labels;
+  uint32_t clusters = 1;
+};
+
+// Labels for the whole GOP: a face's trajectory of transforms over the GOP is one point, so faces
+// that move alike share a label (clustered on its leading principal components, if asked).
+Labelling cluster_trajectories(const EncoderOptions& options, const std::vector<std::vector<float>>& transforms,
+                               size_t used_faces, uint32_t key) {
+  const size_t frames = transforms.size();
+  const size_t dim = 9 * frames;
+  std::vector<float> trajectories(used_faces * dim);
+  for (size_t u = 0; u < used_faces; ++u)
+    for (size_t m = 0; m < frames; ++m) std::copy_n(&transforms[m][9 * u], 9, &trajectories[u * dim + 9 * m]);
+  size_t cluster_dim = dim;
+  if (options.trajectory_components > 0 && options.trajectory_components < dim) {
+    trajectories = project_on_principal_components(trajectories, dim, options.trajectory_components);
+    cluster_dim = options.trajectory_components;
+  }
+  KMeansResult clusters =
+      kmeans(trajectories, cluster_dim, options.clusters, nullptr, options.kmeans_iterations, kKMeansSeed + key);
+  return {std::move(clusters.labels), std::max<uint32_t>(clusters.k, 1)};
+}
+
+// Labels for frame t alone (the paper's setting), the clustering started from the previous
+// frame's centroids, which it then replaces.
+Labelling cluster_frame(const EncoderOptions& options, const std::vector<float>& transforms, uint32_t t,
+                        std::vector<float>& centroids) {
+  KMeansResult clusters = kmeans(transforms, 9, options.clusters, centroids.empty() ? nullptr : &centroids,
+                                 options.kmeans_iterations, kKMeansSeed + t);
+  centroids = std::move(clusters.centroids);
+  return {std::move(clusters.labels), std::max<uint32_t>(clusters.k, 1)};
+}
+
+// The labels as sent: the faces whose label differs from the one they hold (`labels`, per face,
+// all 0 at the key frame), which then take it.
+void code_label_changes(const std::vector<uint32_t>& used, const std::vector<uint32_t>& frame_labels,
+                        std::vector<uint32_t>& labels, format::IntermediateFrameChunk& intermediate) {
+  for (size_t u = 0; u < used.size(); ++u) {
+    const uint32_t j = used[u];
+    if (frame_labels[u] != labels[j]) {
+      intermediate.changed_faces.push_back(j);
+      intermediate.new_labels.push_back(frame_labels[u]);
+      labels[j] = frame_labels[u];
+    }
+  }
+  intermediate.has_label_changes = !intermediate.changed_faces.empty();
+}
+
+// Step 5, the anchors: their positions on the anchor step, frame after frame, sent as residuals
+// against the constant-velocity prediction from the two frames before (the key frame's at first).
+class AnchorCoder {
+ public:
+  AnchorCoder(const std::vector<uint32_t>& anchors, double step) : anchors_(anchors), step_(step) {}
+  bool start(const std::vector<double>& key_positions) {
+    std::vector<int64_t> q;
+    if (!quantise_anchor_positions(key_positions, anchors_, step_, q)) return false;
+    track_.start(std::move(q));
+    return true;
+  }
+  // Appends 3 residuals per anchor, and gives the positions the decoder will form.
+  bool code(const std::vector<double>& target, std::vector<int32_t>& residuals, std::vector<double>& positions,
+            std::string& error) {
+    std::vector<int64_t> q;
+    if (!quantise_anchor_positions(target, anchors_, step_, q))
+      return error = "an anchor lies too far from the origin", false;
+    positions.resize(q.size());
+    for (size_t i = 0; i < q.size(); ++i) {
+      const int64_t residual = q[i] - track_.predict(i);
+      if (residual < INT32_MIN || residual > INT32_MAX) return error = "an anchor moved too far to code", false;
+      residuals.push_back(int32_t(residual));
+      positions[i] = double(q[i]) * step_;
+    }
+    track_.push(std::move(q));
+    return true;
+  }
+
+ private:
+  const std::vector<uint32_t>& anchors_;
+  double step_;
+  ConstantVelocityTrack track_;
+};
+
+// Step 7, the residual modes: fitted to the GOP's residuals (what the decoder's solves miss) and
+// coded into its key frame. Anchors keep their sent positions. The modes only refine the frames,
+// so a GOP whose modes cannot be coded (a value out of range) goes without them. Their count is
+// held to what a decoder with the default limits accepts.
+void code_residual_modes(const SequenceContext& sequence, const std::vector<std::vector<double>>& residuals,
+                         format::KeyFrameChunk& key_chunk) {
+  const EncoderOptions& options = sequence.options;
+  const format::DecodeLimits limits;
+  const uint64_t frames = residuals.size();
+  const uint64_t base = format::estimated_decoder_memory(sequence.vertex_count, sequence.face_count, options.clusters);
+  const uint64_t per_mode = (uint64_t(sequence.vertex_count) + 3 * frames) * format::kBytesPerModeNumber;
+  uint64_t affordable = base < limits.max_memory_bytes ? (limits.max_memory_bytes - base) / per_mode : 0;
+  affordable = std::min(affordable, format::kMaxModeValues / (3 * frames));
+  ModeFitOptions fit;
+  fit.modes = uint32_t(std::min<uint64_t>(options.residual_modes, affordable));
+  fit.coefficient_step = std::ldexp(sequence.anchor_step, sequence.coefficient_step_shift);
+  fit.mode_step_log2 = options.mode_value_step_log2;
+  fit.dead_zone = options.mode_dead_zone;
+  fit.min_energy_per_vertex = options.mode_min_energy;
+  QuantisedModes modes;
+  if (fit.modes == 0 || !fit_residual_modes(residuals, sequence.lower_neighbours, key_chunk.anchors, fit, modes) ||
+      modes.modes == 0)
+    return;
+  format::ResidualModeFields& fields = key_chunk.modes;
+  fields.mode_count = modes.modes;
+  fields.coefficient_step_shift = sequence.coefficient_step_shift;
+  fields.mode_step_log2 = options.mode_value_step_log2;
+  fields.mode_frames = uint32_t(frames);
+  if (!mode_value_residuals(modes.values, modes.modes, fields.mode_value_residuals) ||
+      !coefficient_residuals(modes.coefficients, modes.modes, sequence.lower_neighbours, fields.coefficient_residuals))
+    fields = format::ResidualModeFields{};
+}
+
+// The intermediate frames' payloads, and their bytes per part for reports.
+void serialize_intermediates(const std::vector<format::IntermediateFrameChunk>& intermediates, uint32_t face_count,
+                             CodedGop& gop) {
+  for (const format::IntermediateFrameChunk& intermediate : intermediates) {
+    format::IntermediateFrameLayout layout;
+    gop.intermediate_payloads.push_back(format::serialize(intermediate, face_count, &layout));
+    FrameRecord record;
+    record.frame = intermediate.frame_index;
+    record.clusters = intermediate.cluster_count;
+    record.bytes.labels = layout.label_bytes;
+    record.bytes.matrices = layout.matrix_bytes;
+    record.bytes.anchors = layout.anchor_bytes;
+    record.bytes.container = layout.header_bytes + format::kChunkOverhead;
+    gop.intermediate_records.push_back(record);
+  }
+}
+
+}  // namespace
+
+bool encode_gop(const SequenceContext& sequence, uint32_t key, const std::vector<std::vector<double>>& frames,
+                CodedKeyFrame* precoded, CodedGop& gop) {
+  const EncoderOptions& options = sequence.options;
+  std::string& error = gop.error;
+  KeyFrameState state;
+  if (!code_key_frame(sequence, key, frames[0], precoded, state, gop.key_chunk, error)) return false;
+  AnchorCoder anchor_coder(state.anchors, sequence.anchor_step);
+  if (!anchor_coder.start(state.decoded))
+    return error = at_frame(key, "the mesh lies too far from the origin for its size"), false;
+
+  const uint32_t intermediate_count = uint32_t(frames.size() - 1);
+  const std::vector<std::vector<float>> transforms = face_transforms(sequence, state, frames);
+  Labelling gop_labelling;
+  if (options.labels_per_gop && intermediate_count > 0)
+    gop_labelling = cluster_trajectories(options, transforms, state.used.size(), key);
+
+  ClusterMatrixCoder matrix_coder(options.matrix_step_log2, options.matrix_dead_zone);
+  std::vector<uint32_t> labels(sequence.face_count, 0);  // per face, as the decoder holds them
+  std::vector<float> centroids;                          // per-frame clustering: the previous frame's
+  // With residual modes: what the decoder's solve misses in each frame (original minus reconstruction).
+  const bool with_modes = options.residual_modes > 0 && intermediate_count > 0;
+  std::vector<std::vector<double>> residuals(with_modes ? intermediate_count : 0);
+  std::vector<format::IntermediateFrameChunk> intermediates(intermediate_count);
+  for (uint32_t m = 0; m < intermediate_count; ++m) {
+    const uint32_t t = key + 1 + m;
+    const std::vector<double>& target = frames[m + 1];
+    format::IntermediateFrameChunk& intermediate = intermediates[m];
+    intermediate.frame_index = t;
+    // Step 3.
+    const Labelling frame_labelling =
+        options.labels_per_gop ? gop_labelling : cluster_frame(options, transforms[m], t, centroids);
+    intermediate.cluster_count = frame_labelling.clusters;
+    code_label_changes(state.used, frame_labelling.labels, labels, intermediate);
+    // Step 4, one matrix per cluster (Eq. 10), coded on the matrix step.
+    const std::vector<Eigen::Matrix3d> matrices = fit_cluster_matrices(
+        frame_labelling.clusters, frame_labelling.labels, state.used, sequence.faces, state.frame, target);
+    std::vector<Eigen::Matrix3d> decoded_matrices;
+    if (!matrix_coder.code(matrices, intermediate.matrix_residuals, &decoded_matrices, error))
+      return error = at_frame(t, error), false;
+    // Step 5.
+    std::vector<double> anchor_positions;
+    if (!anchor_coder.code(target, intermediate.anchor_residuals, anchor_positions, error))
+      return error = at_frame(t, error), false;
+    // Step 6, the decoder's reconstruction of this frame, exactly as it will form it, for the modes.
+    if (with_modes) {
+      std::vector<double>& residual = residuals[m];
+      if (!state.system.solve(labels, decoded_matrices, anchor_positions, residual))
+        return error = at_frame(t, state.system.error()), false;
+      for (size_t i = 0; i < residual.size(); ++i) residual[i] = target[i] - residual[i];
+    }
+  }
+  if (with_modes) code_residual_modes(sequence, residuals, gop.key_chunk);
+  serialize_intermediates(intermediates, sequence.face_count, gop);
+  return true;
+}
+
+}  // namespace ltmc

@@ -1,0 +1,43 @@
+#pragma once
+// One GOP through the method's steps: its key frame, every face's transforms, clustering, the
+// cluster matrices, the anchors, the reconstruction the decoder will form, and the residual modes
+// fitted to what it misses. Each GOP depends only on its own frames, so GOPs can be coded at once.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "codec/encoder.h"
+#include "codec/key_frame_coding.h"
+#include "codec/residual_modes.h"
+#include "format/key_frame_chunk.h"
+
+namespace ltmc {
+
+// What is shared by every GOP of a sequence.
+struct SequenceContext {
+  const EncoderOptions& options;
+  const std::vector<uint32_t>& faces;      // the file's face order: every face index refers to it
+  const std::vector<uint32_t>& key_faces;  // the input's, which key frames give Draco (same triangles)
+  uint32_t vertex_count;
+  uint32_t face_count;
+  double anchor_step;
+  const LowerNeighbours& lower_neighbours;  // for the residual modes' coefficients
+  int coefficient_step_shift;               // their step is anchor_step · 2^this
+};
+
+// One GOP's chunks, ready to be written in order. The key frame's vertex map is always filled in:
+// whether it is sent or is "the same as before" depends on the GOP before, and is settled when the
+// GOPs are written (SequenceWriter).
+struct CodedGop {
+  format::KeyFrameChunk key_chunk;  // its residual modes included, which are written as RMOD
+  std::vector<std::vector<uint8_t>> intermediate_payloads;
+  std::vector<FrameRecord> intermediate_records;
+  std::string error;
+};
+
+// Encodes the GOP whose key frame is frames[0]; frames[m] is frame key + m. `precoded`, if given,
+// is frames[0]'s key frame, already coded (and taken). False with gop.error naming the frame.
+bool encode_gop(const SequenceContext& sequence, uint32_t key, const std::vector<std::vector<double>>& frames,
+                CodedKeyFrame* precoded, CodedGop& gop);
+
+}  // namespace ltmc

@@ -25,22 +25,36 @@ struct SequenceDecoder::State {
   State(ByteSource* source, const format::DecodeLimits& l)
       : limits(l), source(source), assembler(l.max_chunk_size) {
     if (source) reader = std::make_unique<format::ChunkReader>(*source, l.max_chunk_size);
+    stage = source ? Stage::kFileHeader : Stage::kSequenceHeader;
   }
+
+  // Where the decoder is in the file, following §2 and R9: each chunk moves it on. The end and a
+  // failure are final (a seek goes back to kKeyFrameDue).
+  enum class Stage : uint8_t {
+    kFileHeader,         // pull mode: the file header comes first (in push mode the assembler reads it)
+    kSequenceHeader,     // SEQH must come
+    kConnectivity,       // CONN or CONK must come
+    kFacesFromKeyFrame,  // after CONK: the first KEYF must come at once, and gives the faces
+    kKeyFrameDue,        // the faces are known, and a KEYF must come before any INTF
+    kModesMayFollow,     // right after a KEYF without residual modes: its RMOD may come (1.3)
+    kInGop,              // INTFs of the GOP, the next KEYF, or FEND
+    kEnded,              // FEND was read
+    kFailed,             // error says why
+  };
+  Stage stage;
 
   format::DecodeLimits limits;
   ByteSource* source = nullptr;                 // pull mode
   std::unique_ptr<format::ChunkReader> reader;  // pull mode, over source
   format::ChunkAssembler assembler;             // push mode
-  bool file_header_read = false;
   format::SequenceHeader header;
   std::vector<uint32_t> faces;
   std::string error;
   uint32_t next_index = 0;
-  bool has_sequence_header = false, opened = false, finished = false, failed = false;
-  // CONK: the faces come with the first KEYF, so open() decodes it and keeps frame 0 for next_frame().
+  // The file has CONK: its faces come with the first KEYF, so open() decodes it, and keeps frame 0
+  // in pending_frame (empty when there is none) for next_frame().
   bool faces_from_key_frame = false;
   std::vector<uint32_t> point_vertices;  // CONK's, for the first KEYF
-  bool has_pending_frame = false;
   std::vector<float> pending_frame;
   uint64_t frames_start = 0;  // offset of the first chunk after CONN or CONK
   // Where the key frames are, for seek(): from the seek index (sidx) when the file has a sound
@@ -60,7 +74,6 @@ struct SequenceDecoder::State {
   bool read_indexed_key_frame(size_t k, format::Chunk& chunk);
 
   // The current GOP.
-  bool have_key_frame = false;
   std::vector<uint32_t> vertex_map;
   std::vector<uint32_t> anchors;
   ReconstructionSystem system;
@@ -74,7 +87,6 @@ struct SequenceDecoder::State {
   std::vector<double> mode_scratch;
   std::vector<double> scaled_mode_values;  // frame by frame, 3 per mode: value · coefficient step
   uint32_t mode_frame = 0;                 // the next intermediate frame's row in scaled_mode_values
-  bool modes_may_follow = false;           // right after a KEYF without modes: an RMOD may come (1.3)
   LowerNeighbours lower_neighbours;        // from the connectivity, built at the first KEYF with modes
   std::vector<double> positions;  // the frame being decoded, kept to reuse its memory
 
@@ -82,7 +94,7 @@ struct SequenceDecoder::State {
 
   bool fail(const std::string& message, format::DecodeErrorKind kind = format::DecodeErrorKind::kMalformed) {
     if (error.empty()) error = message, error_kind = kind;
-    failed = true;
+    stage = Stage::kFailed;
     return false;
   }
   std::string where(const format::Chunk& chunk) const {
@@ -95,6 +107,8 @@ struct SequenceDecoder::State {
   // kFrame: xyz holds a frame; kNeedData: the chunk held no frame, go on; kEnd, kError.
   Status handle_chunk(const format::Chunk& chunk, std::vector<float>& xyz);
   bool no_bytes_after_final_chunk();
+  Status read_sequence_header(const format::Chunk& chunk);
+  Status read_connectivity(const format::Chunk& chunk);
   bool decode_key_frame_chunk(const format::Chunk& chunk, std::vector<float>& xyz);
   bool decode_intermediate_chunk(const format::Chunk& chunk, std::vector<float>& xyz);
   bool decode_residual_modes_chunk(const format::Chunk& chunk);
@@ -110,7 +124,9 @@ SequenceDecoder::~SequenceDecoder() = default;
 const format::SequenceHeader& SequenceDecoder::header() const { return state_->header; }
 const std::vector<uint32_t>& SequenceDecoder::faces() const { return state_->faces; }
 bool SequenceDecoder::faces_in_key_frame_order() const { return state_->faces_from_key_frame; }
-uint32_t SequenceDecoder::frames_decoded() const { return state_->next_index - (state_->has_pending_frame ? 1 : 0); }
+uint32_t SequenceDecoder::frames_decoded() const {
+  return state_->next_index - (state_->pending_frame.empty() ? 0 : 1);
+}
 uint16_t SequenceDecoder::minor_version() const {
   return state_->reader ? state_->reader->minor_version() : state_->assembler.minor_version();
 }
@@ -119,9 +135,9 @@ format::DecodeErrorKind SequenceDecoder::error_kind() const { return state_->err
 
 SequenceDecoder::State::Next SequenceDecoder::State::next_chunk(format::Chunk& chunk) {
   if (reader) {
-    if (!file_header_read) {
+    if (stage == Stage::kFileHeader) {
       if (!reader->read_file_header()) return fail(reader->error(), reader->error_kind()), Next::kError;
-      file_header_read = true;
+      stage = Stage::kSequenceHeader;
     }
     if (reader->next(chunk)) return Next::kChunk;
     if (!reader->error().empty()) return fail(reader->error(), reader->error_kind()), Next::kError;
@@ -146,38 +162,55 @@ bool SequenceDecoder::State::no_bytes_after_final_chunk() {
   return !assembler.has_pending_bytes();
 }
 
-SequenceDecoder::Status SequenceDecoder::State::handle_chunk(const format::Chunk& chunk, std::vector<float>& xyz) {
+SequenceDecoder::Status SequenceDecoder::State::read_sequence_header(const format::Chunk& chunk) {
+  if (chunk.type != format::kSequenceHeaderChunk) return fail("the first chunk is not the sequence header"), Status::kError;
   std::string message;
-  if (!has_sequence_header) {
-    if (chunk.type != format::kSequenceHeaderChunk)
-      return fail("the first chunk is not the sequence header"), Status::kError;
-    format::DecodeErrorKind kind = format::DecodeErrorKind::kMalformed;
-    if (!format::parse(chunk.payload, limits, header, message, &kind)) return fail(message, kind), Status::kError;
-    has_sequence_header = true;
-    return Status::kNeedData;
-  }
-  if (!opened && !faces_from_key_frame) {
-    if (chunk.type == format::kKeyFrameConnectivityChunk) {
-      if (!format::parse_key_frame_connectivity(chunk.payload, header.vertex_count, header.face_count, point_vertices,
-                                                message))
-        return fail(message), Status::kError;
-      faces_from_key_frame = true;  // opened once the first KEYF has given the faces
-      frames_start = chunk.offset + format::kChunkOverhead + chunk.payload.size();
-      return Status::kNeedData;
-    }
-    if (chunk.type != format::kConnectivityChunk)
-      return fail("the second chunk is not the connectivity"), Status::kError;
-    if (!format::parse_connectivity(chunk.payload, header.vertex_count, header.face_count, faces, message))
+  format::DecodeErrorKind kind = format::DecodeErrorKind::kMalformed;
+  if (!format::parse(chunk.payload, limits, header, message, &kind)) return fail(message, kind), Status::kError;
+  stage = Stage::kConnectivity;
+  return Status::kNeedData;
+}
+
+SequenceDecoder::Status SequenceDecoder::State::read_connectivity(const format::Chunk& chunk) {
+  std::string message;
+  if (chunk.type == format::kKeyFrameConnectivityChunk) {
+    if (!format::parse_key_frame_connectivity(chunk.payload, header.vertex_count, header.face_count, point_vertices,
+                                              message))
       return fail(message), Status::kError;
-    opened = true;
-    frames_start = chunk.offset + format::kChunkOverhead + chunk.payload.size();
-    return Status::kNeedData;
+    faces_from_key_frame = true;
+    stage = Stage::kFacesFromKeyFrame;
+  } else if (chunk.type == format::kConnectivityChunk) {
+    std::vector<uint32_t> parsed;  // faces stays empty until it is whole: header_ready() reads it
+    if (!format::parse_connectivity(chunk.payload, header.vertex_count, header.face_count, parsed, message))
+      return fail(message), Status::kError;
+    faces = std::move(parsed);
+    stage = Stage::kKeyFrameDue;
+  } else {
+    return fail("the second chunk is not the connectivity"), Status::kError;
   }
-  if (!opened && chunk.type != format::kKeyFrameChunk)
-    return fail(where(chunk) + "the faces come from the first key frame, but the third chunk is not one"),
-           Status::kError;
+  frames_start = chunk.offset + format::kChunkOverhead + chunk.payload.size();
+  return Status::kNeedData;
+}
+
+SequenceDecoder::Status SequenceDecoder::State::handle_chunk(const format::Chunk& chunk, std::vector<float>& xyz) {
+  switch (stage) {
+    case Stage::kSequenceHeader:
+      return read_sequence_header(chunk);
+    case Stage::kConnectivity:
+      return read_connectivity(chunk);
+    case Stage::kFacesFromKeyFrame:
+      if (chunk.type != format::kKeyFrameChunk)
+        return fail(where(chunk) + "the faces come from the first key frame, but the third chunk is not one"),
+               Status::kError;
+      break;
+    case Stage::kModesMayFollow:
+      if (chunk.type != format::kResidualModesChunk && format::is_critical(chunk.type))
+        stage = Stage::kInGop;  // its RMOD comes next or not at all
+      break;
+    default:
+      break;
+  }
   if (chunk.type == format::kResidualModesChunk) return decode_residual_modes_chunk(chunk) ? Status::kNeedData : Status::kError;
-  if (format::is_critical(chunk.type)) modes_may_follow = false;  // RMOD comes next or not at all
   if (chunk.type == format::kKeyFrameChunk || chunk.type == format::kIntermediateFrameChunk) {
     bool ok = chunk.type == format::kKeyFrameChunk ? decode_key_frame_chunk(chunk, xyz)
                                                    : decode_intermediate_chunk(chunk, xyz);
@@ -192,7 +225,7 @@ SequenceDecoder::Status SequenceDecoder::State::handle_chunk(const format::Chunk
     if (!format::parse_final(chunk.payload, count) || count != header.frame_count || next_index != header.frame_count)
       return fail(where(chunk) + "the final chunk's frame count does not match the frames in the file"), Status::kError;
     if (!no_bytes_after_final_chunk()) return fail("bytes after the final chunk"), Status::kError;
-    finished = true;
+    stage = Stage::kEnded;
     return Status::kEnd;
   }
   if (chunk.type == format::kSequenceHeaderChunk || chunk.type == format::kConnectivityChunk ||
@@ -270,7 +303,7 @@ bool SequenceDecoder::State::read_indexed_key_frame(size_t k, format::Chunk& chu
 bool SequenceDecoder::seek(uint32_t frame) {
   State& s = *state_;
   if (!s.reader) return s.fail("seeking needs a file or memory input", format::DecodeErrorKind::kIo);
-  if (s.failed || (!s.opened && !open())) return false;
+  if (s.stage == State::Stage::kFailed || (!header_ready() && !open())) return false;
   if (frame >= s.header.frame_count) return s.fail("seek past the last frame", format::DecodeErrorKind::kLimit);
   if (s.key_frame_index.empty() && !s.index_from_seek_index() && !s.build_key_frame_index()) return false;
   size_t k = 0;
@@ -303,10 +336,9 @@ bool SequenceDecoder::seek(uint32_t frame) {
   if (!s.reader->seek(s.key_frame_index[k].offset))
     return s.fail("the input cannot seek", format::DecodeErrorKind::kIo);
   s.next_index = s.key_frame_index[k].frame;
-  s.have_key_frame = false;
-  s.has_pending_frame = false;
+  s.stage = State::Stage::kKeyFrameDue;
+  s.pending_frame.clear();
   s.mode_frames = s.mode_frame = 0;  // the GOP left behind need not be complete
-  s.finished = false;
   std::vector<float> skipped;
   while (s.next_index < frame)
     if (next_frame(skipped) != Status::kFrame) return s.fail(s.error.empty() ? "seek: the GOP ends early" : s.error);
@@ -316,19 +348,19 @@ bool SequenceDecoder::seek(uint32_t frame) {
 bool SequenceDecoder::open() {
   State& s = *state_;
   format::Chunk chunk;
-  while (!s.opened) {
-    if (s.failed) return false;
+  while (!header_ready()) {
+    if (s.stage == State::Stage::kFailed) return false;
     switch (s.next_chunk(chunk)) {
       case State::Next::kChunk: {
         Status status = s.handle_chunk(chunk, s.pending_frame);
         if (status == Status::kError) return false;
-        if (status == Status::kFrame) s.has_pending_frame = true;  // frame 0, decoded for its faces
+        // kFrame: frame 0, decoded for its faces, is now in pending_frame.
         break;
       }
       case State::Next::kNeedData:
         return false;  // push mode: not enough bytes yet (error() stays empty)
       case State::Next::kEnd:
-        return s.fail(s.has_sequence_header ? "no connectivity chunk" : "no sequence header",
+        return s.fail(s.stage > State::Stage::kSequenceHeader ? "no connectivity chunk" : "no sequence header",
                       format::DecodeErrorKind::kTruncated);
       case State::Next::kError:
         return false;
@@ -339,7 +371,7 @@ bool SequenceDecoder::open() {
 
 void SequenceDecoder::push(const uint8_t* data, size_t size) {
   State& s = *state_;
-  if (s.finished && size > 0 && !s.failed) {
+  if (s.stage == State::Stage::kEnded && size > 0) {
     s.fail("bytes after the final chunk");
     return;
   }
@@ -348,15 +380,16 @@ void SequenceDecoder::push(const uint8_t* data, size_t size) {
 
 void SequenceDecoder::finish_input() { state_->assembler.finish(); }
 
-bool SequenceDecoder::header_ready() const { return state_->opened; }
+// The faces are known once CONN, or CONK's first KEYF, is read (and kept if a later chunk fails).
+bool SequenceDecoder::header_ready() const { return !state_->faces.empty(); }
 
 SequenceDecoder::Status SequenceDecoder::next_frame(std::vector<float>& xyz) {
   State& s = *state_;
-  if (s.failed) return Status::kError;
-  if (s.finished) return Status::kEnd;
-  if (s.has_pending_frame) {
-    s.has_pending_frame = false;
+  if (s.stage == State::Stage::kFailed) return Status::kError;
+  if (s.stage == State::Stage::kEnded) return Status::kEnd;
+  if (!s.pending_frame.empty()) {
     xyz.swap(s.pending_frame);
+    s.pending_frame.clear();
     return Status::kFrame;
   }
   format::Chunk chunk;
@@ -403,10 +436,12 @@ bool SequenceDecoder::State::decode_key_frame_chunk(const format::Chunk& chunk, 
     return fail(where(chunk) + "the first key frame has no vertex map");
   std::vector<double> positions;
   // CONK: the first key frame also gives the faces, from the same Draco decode.
+  const bool gives_faces = stage == Stage::kFacesFromKeyFrame;
+  std::vector<uint32_t> key_faces;
   if (!decode_key_frame(key.draco_mesh.data(), key.draco_mesh.size(), header.face_count, vertex_map,
-                        key.loose_positions, positions, message, &point_vertices, opened ? nullptr : &faces))
+                        key.loose_positions, positions, message, &point_vertices, gives_faces ? &key_faces : nullptr))
     return fail(where(chunk) + message);
-  opened = true;
+  if (gives_faces) faces = std::move(key_faces);
   std::vector<uint8_t> face_used(header.face_count, 1);
   for (uint32_t j : key.skipped_faces) face_used[j] = 0;
   anchors = std::move(key.anchors);
@@ -414,17 +449,12 @@ bool SequenceDecoder::State::decode_key_frame_chunk(const format::Chunk& chunk, 
   labels.assign(header.face_count, 0);
   matrix_track = {};
   std::vector<int64_t> anchor_q;
-  for (uint32_t a : anchors)
-    for (int k = 0; k < 3; ++k) {
-      double scaled = positions[3 * a + k] / header.anchor_step;
-      if (!quantised_in_range(scaled)) return fail(where(chunk) + "an anchor lies out of range for the anchor step");
-      anchor_q.push_back(std::llround(scaled));
-    }
+  if (!quantise_anchor_positions(positions, anchors, header.anchor_step, anchor_q))
+    return fail(where(chunk) + "an anchor lies out of range for the anchor step");
   anchor_track.start(std::move(anchor_q));
   mode_count = mode_frames = mode_frame = 0;
   if (key.modes.mode_count > 0 && !start_residual_modes(key.modes, chunk)) return false;
-  modes_may_follow = key.modes.mode_count == 0;  // 1.3: in an RMOD chunk next
-  have_key_frame = true;
+  stage = key.modes.mode_count == 0 ? Stage::kModesMayFollow : Stage::kInGop;  // 1.3: RMOD may come next
   if (!to_float(positions, xyz)) return fail(where(chunk) + "a key-frame position leaves the float range");
   return true;
 }
@@ -449,8 +479,9 @@ bool SequenceDecoder::State::start_residual_modes(const format::ResidualModeFiel
 }
 
 bool SequenceDecoder::State::decode_residual_modes_chunk(const format::Chunk& chunk) {
-  if (!modes_may_follow) return fail(where(chunk) + "residual modes that do not follow a key frame without them");
-  modes_may_follow = false;
+  if (stage != Stage::kModesMayFollow)
+    return fail(where(chunk) + "residual modes that do not follow a key frame without them");
+  stage = Stage::kInGop;
   format::ResidualModesChunk modes;
   std::string message;
   format::DecodeErrorKind kind = format::DecodeErrorKind::kMalformed;
@@ -460,7 +491,7 @@ bool SequenceDecoder::State::decode_residual_modes_chunk(const format::Chunk& ch
 }
 
 bool SequenceDecoder::State::decode_intermediate_chunk(const format::Chunk& chunk, std::vector<float>& xyz) {
-  if (!have_key_frame) return fail(where(chunk) + "intermediate frame before any key frame");
+  if (stage == Stage::kKeyFrameDue) return fail(where(chunk) + "intermediate frame before any key frame");
   if (mode_count > 0 && mode_frame == mode_frames)
     return fail(where(chunk) + "more intermediate frames than the key frame's residual modes cover");
   format::IntermediateFrameChunk frame;

@@ -118,6 +118,9 @@ TEST_CASE("decoder memory probe reports the peak of a child that only decodes", 
   const long floor_before = probe.peak_kib(-1, {});
   // The parent grows by 96 MiB after the probe started: that must not show in the children's figures.
   std::vector<uint8_t> ballast(size_t(96) << 20, 7);
+  // Keeps the ballast's allocation and its writes from being optimised away, as a check on its
+  // bytes did (which asserted nothing about the probe).
+  asm volatile("" : : "r"(ballast.data()) : "memory");
   const long floor = probe.peak_kib(-1, {});
   const long peak = probe.peak_kib(0, std::vector<uint8_t>(1000, 1));
   CHECK(floor < floor_before + 8 * 1024);
@@ -125,5 +128,4 @@ TEST_CASE("decoder memory probe reports the peak of a child that only decodes", 
   CHECK(peak - floor >= 60 * 1024);
   CHECK_THROWS(probe.peak_kib(1, {}));
   CHECK(probe.peak_kib(-1, {}) > 0);  // still serving after a failed decode
-  CHECK(ballast[12345] == 7);
 }

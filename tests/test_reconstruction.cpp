@@ -5,6 +5,7 @@
 #include "codec/anchors.h"
 #include "codec/local_frame.h"
 #include "codec/reconstruction.h"
+#include "codec/sparse_cholesky.h"
 #include "mesh_file.h"
 
 using namespace ltmc;
@@ -92,7 +93,57 @@ TEST_CASE("degenerate key-frame triangles are recognised", "[codec]") {
   REQUIRE_FALSE(frame_is_usable(a, b, nan));
 }
 
+TEST_CASE("each available factorisation solves a mesh's system as a dense LDLT does", "[codec]") {
+  // An independent reference for whichever backends this build has (in an Eigen-only build the
+  // comparison below would set Eigen against itself): the sample's graph Laplacian plus a
+  // diagonal, a sparse SPD matrix shaped like the decoder's, solved densely.
+  app::MeshSequence sample = app::open_mesh_sequence(LTMC_SAMPLE_DIR);
+  const auto& faces = sample.faces;
+  const uint32_t n = uint32_t(meshio::read_mesh(sample.files[0]).positions.size() / 3);
+  std::vector<MatrixEntry> lower;
+  Eigen::MatrixXd dense = Eigen::MatrixXd::Zero(n, n);
+  auto add = [&](uint32_t r, uint32_t c, double v) {
+    if (r < c) std::swap(r, c);
+    lower.push_back({r, c, v});
+    dense(r, c) += v;
+    if (r != c) dense(c, r) += v;
+  };
+  for (uint32_t v = 0; v < n; ++v) add(v, v, 0.01 * (1 + v % 7));  // positive definite
+  for (size_t j = 0; j < faces.size(); j += 3)
+    for (int e = 0; e < 3; ++e) {
+      const uint32_t a = faces[j + e], b = faces[j + (e + 1) % 3];
+      add(a, a, 1), add(b, b, 1), add(a, b, -1);  // each edge twice (two faces): duplicates sum
+    }
+  Eigen::MatrixXd rhs(n, 3);
+  for (uint32_t v = 0; v < n; ++v)
+    for (int k = 0; k < 3; ++k) rhs(v, k) = std::sin(0.37 * v + k) + 0.1 * k;
+  const Eigen::MatrixXd reference = dense.ldlt().solve(rhs);
+  int backends_checked = 0;
+  for (SolverBackend backend : {SolverBackend::kEigen, SolverBackend::kCholmod}) {
+    std::unique_ptr<SparseCholesky> cholesky = make_sparse_cholesky(backend);
+    if (!cholesky) continue;  // CHOLMOD, in an Eigen-only build
+    LdltFactor factor;
+    REQUIRE(cholesky->factor(n, lower, factor));
+    std::vector<double> x(size_t(n) * 3), scratch;
+    for (uint32_t v = 0; v < n; ++v)
+      for (int k = 0; k < 3; ++k) x[3 * v + k] = rhs(v, k);
+    factor.solve3(x.data(), scratch);
+    double worst = 0;
+    for (uint32_t v = 0; v < n; ++v)
+      for (int k = 0; k < 3; ++k) worst = std::max(worst, std::fabs(x[3 * v + k] - reference(v, k)));
+    INFO("backend " << int(backend));
+    REQUIRE(worst < 1e-9 * reference.cwiseAbs().maxCoeff());
+    ++backends_checked;
+  }
+  REQUIRE(backends_checked >= 1);
+}
+
+// Needs CHOLMOD: an Eigen-only build has only the test above, against a dense solve.
 TEST_CASE("the Eigen and CHOLMOD backends reconstruct the same frames within 1e-5 of the mean edge", "[codec]") {
+  if (!make_sparse_cholesky(SolverBackend::kCholmod)) {
+    WARN("no CHOLMOD in this build: nothing to compare Eigen's reconstruction with");
+    return;
+  }
   app::MeshSequence sample = app::open_mesh_sequence(LTMC_SAMPLE_DIR);
   std::vector<double> key = meshio::read_mesh(sample.files[0]).positions;
   std::vector<double> target = meshio::read_mesh(sample.files[25]).positions;
@@ -106,7 +157,7 @@ TEST_CASE("the Eigen and CHOLMOD backends reconstruct the same frames within 1e-
   std::vector<Eigen::Matrix3d> q = exact_transforms(key, target, faces);
   for (auto& m : q) m = (m * 8).array().round().matrix() / 8;
   std::vector<double> results[2];
-  SolverBackend backends[2] = {SolverBackend::kEigen, SolverBackend::kDefault};
+  SolverBackend backends[2] = {SolverBackend::kEigen, SolverBackend::kCholmod};
   for (int b = 0; b < 2; ++b) {
     ReconstructionSystem system(backends[b]);
     REQUIRE(system.build(key, faces, used, anchors));

@@ -5,7 +5,7 @@
 #include <vector>
 
 #include "codec/encoder.h"
-#include "error_measures.h"
+#include "codec/error_measures.h"
 
 namespace ltmc::app {
 

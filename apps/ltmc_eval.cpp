@@ -8,7 +8,7 @@
 #include "bitstream/byte_source.h"
 #include "codec/decoder.h"
 #include "error_heatmap.h"
-#include "error_measures.h"
+#include "codec/error_measures.h"
 #include "mesh_file.h"
 
 namespace {
@@ -43,7 +43,7 @@ int main(int argc, char** argv) {
   try {
     ltmc::app::MeshSequence original = ltmc::app::open_mesh_sequence(original_input, rest);
     ltmc::FrameSource original_frames = ltmc::app::mesh_frame_source(original);
-    ltmc::app::ErrorAccumulator errors(original.faces);
+    ltmc::ErrorAccumulator errors(original.faces);
     std::vector<double> a, b;
     std::string error;
     const uint32_t frames = original.frame_count;
@@ -56,7 +56,7 @@ int main(int argc, char** argv) {
       if (!heatmap_path.empty()) heatmap.offer(t, a, b);
     };
 
-    ltmc::app::ErrorSummary s;
+    ltmc::ErrorSummary s;
     if (ends_with(decoded_input, ".ltmc")) {
       s = ltmc::app::measure_decoded_file(
           ltmc::app::read_whole_file(decoded_input), decoded_input, original_frames, original.faces,

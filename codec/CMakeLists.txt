@@ -31,6 +31,7 @@ if(NOT LTMC_DECODER_ONLY)
     point_matching.cpp
     key_frame_encoding.cpp
     residual_mode_fit.cpp
+    error_measures.cpp
     cluster_matrices.cpp
     gop_encoder.cpp
     sequence_writer.cpp

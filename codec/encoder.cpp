@@ -123,7 +123,9 @@ double default_anchor_step(const std::vector<double>& first_frame, int anchor_st
 
 bool encode_sequence(const EncoderOptions& options, const std::vector<uint32_t>& input_faces, uint32_t vertex_count,
                      uint32_t frame_count, const FrameSource& source, std::vector<uint8_t>& out, PartSizes& sizes,
-                     std::string& error, const ProgressCallback& progress, std::vector<FrameRecord>* frame_records) {
+                     std::string& error, const ProgressCallback& progress, std::vector<FrameRecord>* frame_records,
+                     std::vector<GopRecord>* gop_records) {
+  if (gop_records) gop_records->clear();
   SequenceWriter writer(sizes, frame_records);
   const uint32_t face_count = uint32_t(input_faces.size() / 3);
   if (frame_count == 0 || vertex_count == 0 || face_count == 0) return error = "nothing to encode", false;
@@ -164,7 +166,8 @@ bool encode_sequence(const EncoderOptions& options, const std::vector<uint32_t>&
       options.residual_modes > 0 ? LowerNeighbours::of(faces, vertex_count) : LowerNeighbours{};
   const SequenceContext context{options,     faces,      input_faces,      vertex_count,
                                 face_count,  header.anchor_step, lower_neighbours,
-                                options.anchor_step_log2 - options.mode_coefficient_step_log2};
+                                options.anchor_step_log2 - options.mode_coefficient_step_log2,
+                                gop_records != nullptr};
   std::vector<CodedGop> gops;
   if (!encode_gops(context, gop_boundaries(frame_count, options.gop_length), reader, first_frame, first_key,
                    options.threads, gops, error))
@@ -172,7 +175,12 @@ bool encode_sequence(const EncoderOptions& options, const std::vector<uint32_t>&
 
   writer.begin(header, faces_from_key_frame ? format::kKeyFrameConnectivityChunk : format::kConnectivityChunk,
                connectivity);
-  for (CodedGop& gop : gops) writer.add_gop(gop);
+  for (CodedGop& gop : gops) {
+    GopRecord record = std::move(gop.record);
+    if (gop.errors) record.errors = gop.errors->summary();
+    record.bytes = writer.add_gop(gop);
+    if (gop_records) gop_records->push_back(std::move(record));
+  }
   out = writer.finish(frame_count);
   return true;
 }

@@ -5,6 +5,8 @@
 #include <string>
 #include <vector>
 
+#include "codec/error_measures.h"
+
 namespace ltmc {
 
 struct EncoderOptions {
@@ -83,6 +85,22 @@ struct FrameRecord {
   PartSizes bytes;
 };
 
+// What one GOP of the file holds, for reports: the settings it was coded with, its bytes per part,
+// and the errors of its frames as the decoder gives them (measured by the encoder, with the GOP's
+// own mean edge length as the unit of Eq. 12 and the vertex error).
+struct GopRecord {
+  uint32_t first_frame = 0;
+  uint32_t frames = 0;
+  uint32_t max_clusters = 0;       // the largest cluster count among its intermediate frames
+  int key_frame_qp = 0;
+  int matrix_step_log2 = 0;
+  uint32_t residual_modes = 0;     // 0: none
+  int mode_coefficient_step_log2 = 0;  // when residual_modes > 0: steps of bounding-box diagonal · 2^-this
+  int mode_value_step_log2 = 0;
+  PartSizes bytes;                 // its KEYF, RMOD and INTF chunks
+  ErrorSummary errors;
+};
+
 // Fills `positions` (3 per vertex, input order) with frame `index`; false with `error` on failure.
 // Called from several threads at once when EncoderOptions::threads > 1.
 using FrameSource = std::function<bool(uint32_t index, std::vector<double>& positions, std::string& error)>;
@@ -91,10 +109,12 @@ using ProgressCallback = std::function<void(uint32_t frames_done)>;
 // Encodes frames 0..frame_count-1 read from `source`, each GOP's frames in turn; with several threads
 // `source` is called from all of them, possibly at once, so it must be safe for that. Deterministic: the same frames and options give
 // the same bytes. False with `error` naming the frame at fault (the earliest GOP's, if several fail).
-// `progress` is called, one call at a time, with the number of frames done so far.
+// `progress` is called, one call at a time, with the number of frames done so far. `gop_records`,
+// if given, gets one record per GOP; measuring its errors costs about a decode.
 bool encode_sequence(const EncoderOptions& options, const std::vector<uint32_t>& faces, uint32_t vertex_count,
                      uint32_t frame_count, const FrameSource& source, std::vector<uint8_t>& out, PartSizes& sizes,
                      std::string& error, const ProgressCallback& progress = {},
-                     std::vector<FrameRecord>* frame_records = nullptr);
+                     std::vector<FrameRecord>* frame_records = nullptr,
+                     std::vector<GopRecord>* gop_records = nullptr);
 
 }  // namespace ltmc

@@ -32,9 +32,22 @@ struct KeyFrameState {
   ReconstructionSystem system;
 };
 
+// A key-frame face whose local frame's condition number is above this is skipped, though the
+// decoder could use it: coarse quantisation (a low Draco qp) makes slivers whose frames reach 10⁷,
+// and one such face makes the solve so ill-conditioned that two correct decoders (CHOLMOD's and
+// Eigen's factorisations, say) part by more than the spec's tolerance (§4). Faces of real meshes
+// stay far below it (the sample's largest is 280).
+constexpr double kMaxFrameCondition = 1e4;
+
+bool well_conditioned(const Eigen::Matrix3d& frame) {
+  const Eigen::Vector3d sigma = Eigen::JacobiSVD<Eigen::Matrix3d>(frame).singularValues();  // descending
+  return sigma(2) > 0 && sigma(0) <= kMaxFrameCondition * sigma(2);
+}
+
 // Step 1, the key frame: Draco, then what the solver needs from the decoded positions: which
-// faces it can use (a degenerate one is skipped), the anchors, every face's local frame, and the
-// system itself, whose building here checks that the decoder will be able to build it.
+// faces it can use (a degenerate or ill-conditioned one is skipped), the anchors, every face's
+// local frame, and the system itself, whose building here checks that the decoder will be able to
+// build it.
 bool code_key_frame(const SequenceContext& sequence, uint32_t key, const std::vector<double>& positions,
                     CodedKeyFrame* precoded, KeyFrameState& state, format::KeyFrameChunk& chunk, std::string& error) {
   const std::vector<uint32_t>& faces = sequence.faces;
@@ -49,7 +62,8 @@ bool code_key_frame(const SequenceContext& sequence, uint32_t key, const std::ve
   state.face_used.assign(sequence.face_count, 0);
   for (uint32_t j = 0; j < sequence.face_count; ++j) {
     const uint32_t* f = &faces[3 * size_t(j)];
-    if (frame_is_usable(p + 3 * f[0], p + 3 * f[1], p + 3 * f[2])) {
+    if (frame_is_usable(p + 3 * f[0], p + 3 * f[1], p + 3 * f[2]) &&
+        well_conditioned(local_frame(p + 3 * f[0], p + 3 * f[1], p + 3 * f[2]))) {
       state.face_used[j] = 1;
       state.used.push_back(j);
     } else {
@@ -180,8 +194,9 @@ class AnchorCoder {
 // coded into its key frame. Anchors keep their sent positions. The modes only refine the frames,
 // so a GOP whose modes cannot be coded (a value out of range) goes without them. Their count is
 // held to what a decoder with the default limits accepts.
-void code_residual_modes(const SequenceContext& sequence, const std::vector<std::vector<double>>& residuals,
-                         format::KeyFrameChunk& key_chunk) {
+// True if they were: `modes` then holds them as fitted.
+bool code_residual_modes(const SequenceContext& sequence, const std::vector<std::vector<double>>& residuals,
+                         format::KeyFrameChunk& key_chunk, QuantisedModes& modes) {
   const EncoderOptions& options = sequence.options;
   const format::DecodeLimits limits;
   const uint64_t frames = residuals.size();
@@ -195,18 +210,50 @@ void code_residual_modes(const SequenceContext& sequence, const std::vector<std:
   fit.mode_step_log2 = options.mode_value_step_log2;
   fit.dead_zone = options.mode_dead_zone;
   fit.min_energy_per_vertex = options.mode_min_energy;
-  QuantisedModes modes;
   if (fit.modes == 0 || !fit_residual_modes(residuals, sequence.lower_neighbours, key_chunk.anchors, fit, modes) ||
       modes.modes == 0)
-    return;
+    return false;
   format::ResidualModeFields& fields = key_chunk.modes;
   fields.mode_count = modes.modes;
   fields.coefficient_step_shift = sequence.coefficient_step_shift;
   fields.mode_step_log2 = options.mode_value_step_log2;
   fields.mode_frames = uint32_t(frames);
   if (!mode_value_residuals(modes.values, modes.modes, fields.mode_value_residuals) ||
-      !coefficient_residuals(modes.coefficients, modes.modes, sequence.lower_neighbours, fields.coefficient_residuals))
+      !coefficient_residuals(modes.coefficients, modes.modes, sequence.lower_neighbours, fields.coefficient_residuals)) {
     fields = format::ResidualModeFields{};
+    return false;
+  }
+  return true;
+}
+
+// The errors of the GOP's frames as the decoder will output them: the decoded key frame, and each
+// intermediate frame's reconstruction (the original minus `residuals`) plus its residual modes, if
+// coded, the sum formed as the decoder forms it, then rounded to float32.
+ErrorAccumulator measure_gop(const SequenceContext& sequence, const std::vector<std::vector<double>>& frames,
+                             const std::vector<double>& decoded_key, const std::vector<std::vector<double>>& residuals,
+                             const QuantisedModes* modes, const format::ResidualModeFields& fields) {
+  ErrorAccumulator errors(sequence.faces);
+  auto as_output = [](std::vector<double>& positions) {
+    for (double& v : positions) v = double(float(v));
+  };
+  std::vector<double> decoded = decoded_key;
+  as_output(decoded);
+  errors.add_frame(frames[0], decoded);
+  ModeCoefficients coefficients;
+  std::vector<double> scaled_values, scratch;
+  if (modes) {
+    coefficients.assign(modes->coefficients, modes->modes);
+    const double scale = std::ldexp(sequence.anchor_step, fields.coefficient_step_shift - fields.mode_step_log2);
+    for (int64_t value : modes->values) scaled_values.push_back(double(value) * scale);
+  }
+  for (size_t m = 0; m < residuals.size(); ++m) {
+    const std::vector<double>& target = frames[m + 1];
+    for (size_t i = 0; i < target.size(); ++i) decoded[i] = target[i] - residuals[m][i];
+    if (modes) coefficients.add_to(&scaled_values[m * modes->modes * 3], decoded, scratch);
+    as_output(decoded);
+    errors.add_frame(target, decoded);
+  }
+  return errors;
 }
 
 // The intermediate frames' payloads, and their bytes per part for reports.
@@ -247,9 +294,11 @@ bool encode_gop(const SequenceContext& sequence, uint32_t key, const std::vector
   ClusterMatrixCoder matrix_coder(options.matrix_step_log2, options.matrix_dead_zone);
   std::vector<uint32_t> labels(sequence.face_count, 0);  // per face, as the decoder holds them
   std::vector<float> centroids;                          // per-frame clustering: the previous frame's
-  // With residual modes: what the decoder's solve misses in each frame (original minus reconstruction).
+  // What the decoder's solve misses in each frame (original minus reconstruction): for the
+  // residual modes, and for measuring the errors.
   const bool with_modes = options.residual_modes > 0 && intermediate_count > 0;
-  std::vector<std::vector<double>> residuals(with_modes ? intermediate_count : 0);
+  const bool reconstruct = with_modes || sequence.measure_errors;
+  std::vector<std::vector<double>> residuals(reconstruct ? intermediate_count : 0);
   std::vector<format::IntermediateFrameChunk> intermediates(intermediate_count);
   for (uint32_t m = 0; m < intermediate_count; ++m) {
     const uint32_t t = key + 1 + m;
@@ -271,16 +320,32 @@ bool encode_gop(const SequenceContext& sequence, uint32_t key, const std::vector
     std::vector<double> anchor_positions;
     if (!anchor_coder.code(target, intermediate.anchor_residuals, anchor_positions, error))
       return error = at_frame(t, error), false;
-    // Step 6, the decoder's reconstruction of this frame, exactly as it will form it, for the modes.
-    if (with_modes) {
+    // Step 6, the decoder's reconstruction of this frame, exactly as it will form it.
+    if (reconstruct) {
       std::vector<double>& residual = residuals[m];
       if (!state.system.solve(labels, decoded_matrices, anchor_positions, residual))
         return error = at_frame(t, state.system.error()), false;
       for (size_t i = 0; i < residual.size(); ++i) residual[i] = target[i] - residual[i];
     }
   }
-  if (with_modes) code_residual_modes(sequence, residuals, gop.key_chunk);
+  QuantisedModes modes;
+  const bool modes_coded = with_modes && code_residual_modes(sequence, residuals, gop.key_chunk, modes);
+  if (sequence.measure_errors)
+    gop.errors = measure_gop(sequence, frames, state.decoded, residuals, modes_coded ? &modes : nullptr,
+                             gop.key_chunk.modes);
   serialize_intermediates(intermediates, sequence.face_count, gop);
+  GopRecord& record = gop.record;
+  record.first_frame = key;
+  record.frames = uint32_t(frames.size());
+  for (const format::IntermediateFrameChunk& intermediate : intermediates)
+    record.max_clusters = std::max(record.max_clusters, intermediate.cluster_count);
+  record.key_frame_qp = options.key_frame_qp;
+  record.matrix_step_log2 = options.matrix_step_log2;
+  if (modes_coded) {
+    record.residual_modes = gop.key_chunk.modes.mode_count;
+    record.mode_coefficient_step_log2 = options.mode_coefficient_step_log2;
+    record.mode_value_step_log2 = gop.key_chunk.modes.mode_step_log2;
+  }
   return true;
 }
 

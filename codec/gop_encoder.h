@@ -3,10 +3,12 @@
 // cluster matrices, the anchors, the reconstruction the decoder will form, and the residual modes
 // fitted to what it misses. Each GOP depends only on its own frames, so GOPs can be coded at once.
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "codec/encoder.h"
+#include "codec/error_measures.h"
 #include "codec/key_frame_coding.h"
 #include "codec/residual_modes.h"
 #include "format/key_frame_chunk.h"
@@ -23,6 +25,7 @@ struct SequenceContext {
   double anchor_step;
   const LowerNeighbours& lower_neighbours;  // for the residual modes' coefficients
   int coefficient_step_shift;               // their step is anchor_step · 2^this
+  bool measure_errors;                      // fill CodedGop::errors
 };
 
 // One GOP's chunks, ready to be written in order. The key frame's vertex map is always filled in:
@@ -32,6 +35,8 @@ struct CodedGop {
   format::KeyFrameChunk key_chunk;  // its residual modes included, which are written as RMOD
   std::vector<std::vector<uint8_t>> intermediate_payloads;
   std::vector<FrameRecord> intermediate_records;
+  GopRecord record;                        // its settings (its bytes and errors are filled later)
+  std::optional<ErrorAccumulator> errors;  // its frames as the decoder will give them, if measured
   std::string error;
 };
 

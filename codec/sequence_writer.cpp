@@ -28,7 +28,8 @@ void SequenceWriter::begin(const format::SequenceHeader& header, uint32_t connec
   add_chunk(connectivity_type, connectivity_payload);
 }
 
-void SequenceWriter::add_gop(CodedGop& gop) {
+PartSizes SequenceWriter::add_gop(CodedGop& gop) {
+  const PartSizes before = sizes_;
   format::KeyFrameChunk& chunk = gop.key_chunk;
   std::vector<uint32_t> map = std::move(chunk.vertex_map);
   chunk.has_vertex_map = map != previous_map_;
@@ -73,6 +74,15 @@ void SequenceWriter::add_gop(CodedGop& gop) {
     if (records_) records_->push_back(record);
   }
   gop = CodedGop{};
+  PartSizes bytes;
+  bytes.key_frames = sizes_.key_frames - before.key_frames;
+  bytes.connectivity = sizes_.connectivity - before.connectivity;
+  bytes.labels = sizes_.labels - before.labels;
+  bytes.matrices = sizes_.matrices - before.matrices;
+  bytes.anchors = sizes_.anchors - before.anchors;
+  bytes.modes = sizes_.modes - before.modes;
+  bytes.container = sizes_.container - before.container;
+  return bytes;
 }
 
 std::vector<uint8_t> SequenceWriter::finish(uint32_t frame_count) {

@@ -20,8 +20,8 @@ class SequenceWriter {
   // The file header, SEQH and the connectivity chunk (CONN or CONK, with its payload).
   void begin(const format::SequenceHeader& header, uint32_t connectivity_type,
              const std::vector<uint8_t>& connectivity_payload);
-  // The next GOP's chunks; `gop` is emptied.
-  void add_gop(CodedGop& gop);
+  // The next GOP's chunks, whose bytes per part it returns; `gop` is emptied.
+  PartSizes add_gop(CodedGop& gop);
   // The seek index and FEND, then the file.
   std::vector<uint8_t> finish(uint32_t frame_count);
 

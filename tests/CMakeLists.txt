@@ -46,6 +46,18 @@ add_test(NAME join_contract
 add_test(NAME bench_json_has_every_method_and_sane_values
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bench_json.sh $<TARGET_FILE:ltmc-bench> ${LTMC_SAMPLE_ROOT}/pcow-excerpt)
 
+# The second decoder, written from the spec alone (spec/reference), against ltmc-dec. Debian's
+# Python first: it is the one with python3-numpy, python3-scipy and python3-zstandard.
+find_program(LTMC_SYSTEM_PYTHON3 NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(NOT LTMC_SYSTEM_PYTHON3)
+  find_program(LTMC_SYSTEM_PYTHON3 NAMES python3 REQUIRED)
+endif()
+if(NOT LTMC_SANITIZE)  # Python's speed is the same there, and ltmc-dec is checked by the others
+  add_test(NAME second_decoder_agrees_with_ltmc_dec
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/second_decoder.sh $<TARGET_FILE_DIR:ltmc-enc>
+                   ${LTMC_SAMPLE_ROOT}/pcow-excerpt ${LTMC_SYSTEM_PYTHON3})
+endif()
+
 # Not in sanitizer builds: an instrumented libltmc.a cannot link into a plain consumer, and
 # ASan's quarantine keeps freed memory, which is what the memory test measures.
 if(NOT LTMC_SANITIZE)

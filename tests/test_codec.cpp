@@ -7,7 +7,7 @@
 #include "codec/decoder.h"
 #include "codec/encoder.h"
 #include "codec/key_frame_coding.h"
-#include "error_measures.h"
+#include "codec/error_measures.h"
 #include "format/chunk_reader.h"
 #include "format/seek_index_chunk.h"
 #include "mesh_file.h"
@@ -49,7 +49,7 @@ TEST_CASE("round trip on the bundled sample keeps frame count, vertex order and 
   // The same triangles, in the first key frame's Draco order (CONK); vertex order is the input's.
   REQUIRE(same_triangles(decoder.faces(), e.sequence.faces));
 
-  app::ErrorAccumulator errors(e.sequence.faces);
+  ErrorAccumulator errors(e.sequence.faces);
   FrameSource original = app::mesh_frame_source(e.sequence);
   std::vector<float> xyz;
   std::vector<double> a, b;
@@ -72,7 +72,7 @@ TEST_CASE("round trip on the bundled sample keeps frame count, vertex order and 
   INFO(decoder.error());
   REQUIRE(status == SequenceDecoder::Status::kEnd);
   REQUIRE(frames == 40);
-  app::ErrorSummary s = errors.summary();
+  ErrorSummary s = errors.summary();
   REQUIRE(s.finite);
   REQUIRE(s.kg_percent < 3.0);
   REQUIRE(s.eq12_max < 1.0);
@@ -187,7 +187,7 @@ TEST_CASE("a matrix dead zone makes the matrices smaller and keeps the error bou
   // Each coded matrix entry stays within one step of the fitted one: the decoded frames differ
   // little, measured against the original.
   auto kg = [](const Encoded& e) {
-    app::ErrorAccumulator errors(e.sequence.faces);
+    ErrorAccumulator errors(e.sequence.faces);
     MemorySource source(e.bytes.data(), e.bytes.size());
     SequenceDecoder decoder(source);
     FrameSource original = app::mesh_frame_source(e.sequence);

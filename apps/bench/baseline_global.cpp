@@ -38,7 +38,7 @@ MethodResult run_global_baseline(const BenchSequence& sequence, uint32_t cluster
   for (uint32_t c = 0; c < k; ++c) gram_inverse[c] = gram[c].completeOrthogonalDecomposition().pseudoInverse();
   double encode_seconds = encode_watch.seconds(), decode_seconds = 0;
 
-  app::ErrorAccumulator errors(sequence.faces);
+  ErrorAccumulator errors(sequence.faces);
   std::vector<double> rebuilt(3 * size_t(n));
   std::vector<Eigen::Matrix<double, 3, 4>> cross(k), transforms(k);
   for (uint32_t t = 0; t < frames; ++t) {

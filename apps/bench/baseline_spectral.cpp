@@ -115,7 +115,7 @@ MethodResult run_spectral_baseline(const BenchSequence& sequence, uint32_t coeff
 
   // Coefficients c = Ψᵀ M^1/2 x (the M-orthogonal projection of each coordinate), and back x̂ = M^-1/2 Ψ c.
   const Eigen::VectorXd sqrt_mass = mass.cwiseSqrt();
-  app::ErrorAccumulator errors(sequence.faces);
+  ErrorAccumulator errors(sequence.faces);
   std::vector<double> rebuilt(3 * size_t(n));
   double project_seconds = 0, rebuild_seconds = 0;
   for (uint32_t t = 0; t < frames; ++t) {

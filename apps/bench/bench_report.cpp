@@ -101,7 +101,7 @@ std::string to_json(const BenchRun& run) {
   j += "  \"decoder_floor_mib\": " + number(run.decoder_floor_mib) + ",\n  \"methods\": {";
   for (size_t i = 0; i < run.methods.size(); ++i) {
     const MethodResult& m = run.methods[i];
-    const app::ErrorSummary& e = m.errors;
+    const ErrorSummary& e = m.errors;
     j += i ? ",\n" : "\n";
     j += "    " + quoted(m.key) + ": {\"label\": " + quoted(m.label) + ", \"bytes\": " + std::to_string(m.bytes) +
          ", \"bpvf\": " + number(m.bpvf) +

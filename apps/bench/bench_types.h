@@ -7,7 +7,7 @@
 #include <utility>
 #include <vector>
 
-#include "error_measures.h"
+#include "codec/error_measures.h"
 
 namespace ltmc::bench {
 
@@ -27,7 +27,7 @@ struct MethodResult {
   uint64_t bytes = 0;
   double bpvf = 0;
   bool rate_from_accounting = false;  // true: bpvf is coefficients × bits, not bytes of a file
-  app::ErrorSummary errors;
+  ErrorSummary errors;
   double encode_fps = NAN, decode_fps = NAN;  // frames per second, medians over the runs
   double decoder_peak_mib = NAN;              // a child that only decodes: wait4's ru_maxrss
   // Method-specific figures (Eq. 11 rates, rate parts, eigen-solver time, ...), in the JSON entry.

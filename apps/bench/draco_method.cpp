@@ -125,7 +125,7 @@ MethodResult run_draco(const BenchSequence& sequence, int qp, int encode_runs, i
   result.bpvf = 8.0 * double(result.bytes) / sequence.vertex_frames();
   result.encode_fps = frames / median(encode_seconds);
 
-  app::ErrorAccumulator errors(sequence.faces);
+  ErrorAccumulator errors(sequence.faces);
   std::vector<float> points;
   uint32_t unmatched = 0;
   for (uint32_t t = 0; t < frames; ++t) {

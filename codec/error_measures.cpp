@@ -1,9 +1,9 @@
-#include "error_measures.h"
+#include "codec/error_measures.h"
 
 #include <algorithm>
 #include <cmath>
 
-namespace ltmc::app {
+namespace ltmc {
 
 ErrorAccumulator::ErrorAccumulator(const std::vector<uint32_t>& faces) : faces_(faces) {
   for (size_t j = 0; j + 2 < faces.size(); j += 3)
@@ -72,6 +72,22 @@ void ErrorAccumulator::add_frame(const std::vector<double>& a, const std::vector
   frame_normal_error_.push_back(frame_area > 0 ? frame_angle_area / frame_area : 0.0);
 }
 
+void ErrorAccumulator::append(const ErrorAccumulator& later) {
+  error2_ += later.error2_;
+  spread2_ += later.spread2_;
+  edge_sum_ += later.edge_sum_;
+  edge_count_ += later.edge_count_;
+  max_error_ = std::max(max_error_, later.max_error_);
+  normal_angle_area_ += later.normal_angle_area_;
+  normal_area_ += later.normal_area_;
+  if (later.vertex_count_) vertex_count_ = later.vertex_count_;
+  finite_ = finite_ && later.finite_;
+  frame_error2_.insert(frame_error2_.end(), later.frame_error2_.begin(), later.frame_error2_.end());
+  frame_max_error_.insert(frame_max_error_.end(), later.frame_max_error_.begin(), later.frame_max_error_.end());
+  frame_normal_error_.insert(frame_normal_error_.end(), later.frame_normal_error_.begin(),
+                             later.frame_normal_error_.end());
+}
+
 ErrorSummary ErrorAccumulator::summary() const {
   ErrorSummary s;
   s.frames = uint32_t(frame_error2_.size());
@@ -96,4 +112,4 @@ ErrorSummary ErrorAccumulator::summary() const {
   return s;
 }
 
-}  // namespace ltmc::app
+}  // namespace ltmc

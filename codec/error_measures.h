@@ -1,10 +1,13 @@
 #pragma once
-// The error measures of ../NOTES.md §2, used by ltmc-eval and the tests: KG error (per-frame
-// centroid), the paper's Eq. 12, the largest vertex error, and the area-weighted normal error.
+// The error measures that ltmc-eval reports, and the encoder's targets steer by: KG error
+// (100·‖A − Â‖/‖A − E(A)‖ over the whole sequence, E(A) each frame's centroid), the paper's Eq. 12
+// per frame (RMS vertex error over the mean edge length L̄ of the original over all frames), the
+// largest vertex error in L̄, and the area-weighted mean angle between face normals (a face of
+// zero original area carries no weight; a decoded face that collapsed counts as 90°).
 #include <cstdint>
 #include <vector>
 
-namespace ltmc::app {
+namespace ltmc {
 
 struct ErrorSummary {
   uint32_t frames = 0;
@@ -24,6 +27,9 @@ class ErrorAccumulator {
   explicit ErrorAccumulator(const std::vector<uint32_t>& faces);
   // Both 3 values per vertex, the input's vertex order.
   void add_frame(const std::vector<double>& original, const std::vector<double>& decoded);
+  // Frames measured apart (a GOP each, say) and joined in frame order: the summary is then that
+  // of all frames fed to one accumulator.
+  void append(const ErrorAccumulator& later);
   ErrorSummary summary() const;
 
  private:
@@ -36,4 +42,4 @@ class ErrorAccumulator {
   std::vector<double> frame_error2_, frame_max_error_, frame_normal_error_;
 };
 
-}  // namespace ltmc::app
+}  // namespace ltmc

@@ -56,6 +56,23 @@ std::string encode_report_json(const EncodeReportInput& r) {
   j += "  \"kg_percent\": " + number(e.kg_percent) + ", \"eq12_mean\": " + number(e.eq12_mean) +
        ", \"eq12_max\": " + number(e.eq12_max) + ", \"max_vertex_error\": " + number(e.max_vertex_error) +
        ", \"normal_error_deg\": " + number(e.normal_error_deg) + ",\n";
+  j += "  \"per_gop\": [\n";
+  for (size_t i = 0; i < r.gops.size(); ++i) {
+    const GopRecord& g = r.gops[i];
+    const ErrorSummary& ge = g.errors;
+    j += "    {\"first_frame\": " + std::to_string(g.first_frame) + ", \"frames\": " + std::to_string(g.frames) +
+         ", \"clusters\": " + std::to_string(g.max_clusters) + ", \"key_qp\": " + std::to_string(g.key_frame_qp) +
+         ", \"matrix_bits\": " + std::to_string(g.matrix_step_log2) +
+         ", \"modes\": " + std::to_string(g.residual_modes) +
+         ", \"mode_bits\": " + std::to_string(g.mode_coefficient_step_log2) +
+         ", \"mode_value_bits\": " + std::to_string(g.mode_value_step_log2) + ", \"bytes\": " + parts_json(g.bytes) +
+         ", \"bpvf\": " + number(8.0 * double(g.bytes.total()) / (double(r.vertex_count) * g.frames)) +
+         ", \"kg_percent\": " + number(ge.kg_percent) + ", \"eq12_mean\": " + number(ge.eq12_mean) +
+         ", \"max_vertex_error\": " + number(ge.max_vertex_error) +
+         ", \"normal_error_deg\": " + number(ge.normal_error_deg);
+    j += i + 1 < r.gops.size() ? "},\n" : "}\n";
+  }
+  j += "  ],\n";
   j += "  \"per_frame\": [\n";
   for (size_t i = 0; i < r.frames.size(); ++i) {
     const FrameRecord& f = r.frames[i];

@@ -1,6 +1,7 @@
 #pragma once
 // ltmc-enc --report: one JSON object with the settings, the bytes per part, the error measures
-// of the decoded file, and per frame its kind, cluster count, bytes per part and errors.
+// of the decoded file, per GOP its settings, bytes and errors, and per frame its kind, cluster
+// count, bytes per part and errors.
 #include <string>
 #include <vector>
 
@@ -15,6 +16,7 @@ struct EncodeReportInput {
   uint32_t vertex_count = 0, face_count = 0, frame_count = 0;
   PartSizes sizes;
   std::vector<FrameRecord> frames;
+  std::vector<GopRecord> gops;
   ErrorSummary errors;  // of the decoded file, with per-frame values
   double encode_seconds = 0;
 };

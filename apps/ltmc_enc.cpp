@@ -131,9 +131,10 @@ int main(int argc, char** argv) {
     ltmc::PartSizes sizes;
     std::string error;
     std::vector<ltmc::FrameRecord> records;
-        const auto started = std::chrono::steady_clock::now();
+    std::vector<ltmc::GopRecord> gops;  // measured only for the report
+    const auto started = std::chrono::steady_clock::now();
     bool ok = ltmc::encode_sequence(options, sequence.faces, sequence.vertex_count, frames, piece, bytes, sizes, error,
-                                    progress, &records);
+                                    progress, &records, report.empty() ? nullptr : &gops);
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
     if (show_progress) std::fprintf(stderr, "\n");
     if (!ok) throw std::runtime_error(error);
@@ -148,6 +149,7 @@ int main(int argc, char** argv) {
       r.frame_count = frames;
       r.sizes = sizes;
       r.frames = std::move(records);
+      r.gops = std::move(gops);
       r.encode_seconds = seconds;
       r.errors = ltmc::app::measure_decoded_file(bytes, output, piece, sequence.faces, sequence.vertex_count, frames);
       report_json = ltmc::app::encode_report_json(r);

@@ -1,5 +1,6 @@
-// ltmc-info FILE [--json]: header fields, GOP layout, and bytes and bpvf per chunk type.
-// Reads the container only; it does not decode geometry.
+// ltmc-info FILE [--json]: header fields, GOP layout, bytes and bpvf per chunk type, and per GOP
+// its settings (cluster counts, residual modes and their steps) and bytes. Parses the chunks; it
+// does not decode geometry.
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <map>
@@ -8,8 +9,23 @@
 #include "bitstream/byte_source.h"
 #include "format/chunk_reader.h"
 #include "format/container.h"
+#include "format/intermediate_frame_chunk.h"
+#include "format/key_frame_chunk.h"
+#include "format/residual_modes_chunk.h"
 #include "format/seek_index_chunk.h"
 #include "format/sequence_header.h"
+
+namespace {
+
+// One GOP as the file gives it.
+struct GopInfo {
+  uint32_t first_frame = 0, frames = 0;
+  uint64_t bytes = 0;  // its KEYF, RMOD and INTF chunks
+  uint32_t anchors = 0, max_clusters = 0;
+  ltmc::format::ResidualModeFields modes;  // mode_count 0: none
+};
+
+}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App cli{"Describe an .ltmc file: its header, GOP layout and the bytes of each chunk type."};
@@ -30,6 +46,7 @@ int main(int argc, char** argv) {
   ltmc::format::SequenceHeader header;
   std::map<std::string, std::pair<uint64_t, uint64_t>> per_type;  // name -> (count, bytes)
   std::vector<std::pair<uint32_t, uint64_t>> key_frames;          // frame, offset
+  std::vector<GopInfo> gops;
   bool has_header = false, has_index = false, has_final = false;
   std::string error;
   ltmc::format::Chunk chunk;
@@ -41,8 +58,28 @@ int main(int argc, char** argv) {
     if (chunk.type == ltmc::format::kSequenceHeaderChunk) {
       if (!ltmc::format::parse(chunk.payload, limits, header, error)) break;
       has_header = true;
-    } else if (chunk.type == ltmc::format::kKeyFrameChunk) {
-      key_frames.push_back({ltmc::ByteReader(chunk.payload.data(), chunk.payload.size()).u32(), chunk.offset});
+    } else if (chunk.type == ltmc::format::kKeyFrameChunk && has_header) {
+      ltmc::format::KeyFrameChunk key;
+      if (!ltmc::format::parse(chunk.payload, header, limits, key, error)) break;
+      key_frames.push_back({key.frame_index, chunk.offset});
+      GopInfo gop;
+      gop.first_frame = key.frame_index;
+      gop.frames = 1;
+      gop.anchors = uint32_t(key.anchors.size());
+      gop.modes = std::move(key.modes);  // format 1.2 keeps them here
+      gop.bytes = chunk.payload.size() + ltmc::format::kChunkOverhead;
+      gops.push_back(std::move(gop));
+    } else if (chunk.type == ltmc::format::kResidualModesChunk && has_header && !gops.empty()) {
+      ltmc::format::ResidualModesChunk modes;
+      if (!ltmc::format::parse(chunk.payload, header, limits, modes, error)) break;
+      gops.back().modes = std::move(modes.modes);
+      gops.back().bytes += chunk.payload.size() + ltmc::format::kChunkOverhead;
+    } else if (chunk.type == ltmc::format::kIntermediateFrameChunk && has_header && !gops.empty()) {
+      ltmc::format::IntermediateFrameChunk frame;
+      if (!ltmc::format::parse(chunk.payload, header, gops.back().anchors, frame, error)) break;
+      gops.back().max_clusters = std::max(gops.back().max_clusters, frame.cluster_count);
+      gops.back().frames += 1;
+      gops.back().bytes += chunk.payload.size() + ltmc::format::kChunkOverhead;
     } else if (chunk.type == ltmc::format::kSeekIndexChunk) {
       std::vector<ltmc::format::SeekEntry> entries;
       has_index = has_header && ltmc::format::parse_seek_index(chunk.payload, header.frame_count, entries, error);
@@ -59,6 +96,7 @@ int main(int argc, char** argv) {
   const uint64_t file_bytes = reader.offset();
   const double vertex_frames = double(header.vertex_count) * header.frame_count;
   auto bpvf = [&](uint64_t bytes) { return 8.0 * double(bytes) / vertex_frames; };
+  auto gop_bpvf = [&](const GopInfo& g) { return 8.0 * double(g.bytes) / (double(header.vertex_count) * g.frames); };
   if (json) {
     std::printf("{\"file\": \"%s\", \"version\": \"%u.%u\", \"bytes\": %llu, \"bpvf\": %.6g, \"vertices\": %u, "
                 "\"faces\": %u, \"frames\": %u, \"fps\": %g, \"gop\": %u, \"max_clusters\": %u, \"key_frame_qp\": %u, "
@@ -78,7 +116,15 @@ int main(int argc, char** argv) {
                   bpvf(stats.second));
       first = false;
     }
-    std::printf("}}\n");
+    std::printf("}, \"gops\": [");
+    for (size_t i = 0; i < gops.size(); ++i) {
+      const GopInfo& g = gops[i];
+      std::printf("%s{\"first_frame\": %u, \"frames\": %u, \"bytes\": %llu, \"bpvf\": %.6g, \"clusters\": %u, "
+                  "\"anchors\": %u, \"modes\": %u, \"mode_coefficient_step_shift\": %d, \"mode_value_step_log2\": %d}",
+                  i ? ", " : "", g.first_frame, g.frames, static_cast<unsigned long long>(g.bytes), gop_bpvf(g),
+                  g.max_clusters, g.anchors, g.modes.mode_count, g.modes.coefficient_step_shift, g.modes.mode_step_log2);
+    }
+    std::printf("]}\n");
   } else {
     std::printf("%s: LTMC version %u.%u, %llu bytes, %.3f bpvf\n", input.c_str(), ltmc::format::kVersionMajor,
                 reader.minor_version(), static_cast<unsigned long long>(file_bytes), bpvf(file_bytes));
@@ -93,6 +139,16 @@ int main(int argc, char** argv) {
       std::printf("  %-5s %6llu chunks %10llu bytes %8.3f bpvf\n", name.c_str(),
                   static_cast<unsigned long long>(stats.first), static_cast<unsigned long long>(stats.second),
                   bpvf(stats.second));
+    std::printf("  GOPs (first frame, frames: bytes, bpvf; clusters, anchors; residual modes)\n");
+    for (const GopInfo& g : gops) {
+      std::printf("  %6u %5u: %9llu bytes %8.3f bpvf; %4u clusters, %4u anchors; ", g.first_frame, g.frames,
+                  static_cast<unsigned long long>(g.bytes), gop_bpvf(g), g.max_clusters, g.anchors);
+      if (g.modes.mode_count > 0)
+        std::printf("%u modes, coefficient step anchor step · 2^%d, values 2^-%d\n", g.modes.mode_count,
+                    g.modes.coefficient_step_shift, g.modes.mode_step_log2);
+      else
+        std::printf("no modes\n");
+    }
   }
   if (!error.empty() || !has_final) {
     std::fprintf(stderr, "ltmc-info: %s: %s\n", input.c_str(),

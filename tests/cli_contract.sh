@@ -54,6 +54,14 @@ assert sum(f["bytes"]["total"] for f in frames) < r["bytes"]["total"]
 for key in ("kg_percent", "eq12_mean", "eq12_max", "max_vertex_error", "normal_error_deg"):
     assert 0 <= r[key] < 10, key
 assert all(f["eq12"] <= r["eq12_max"] + 1e-9 for f in frames)
+gops = r["per_gop"]
+assert [(g["first_frame"], g["frames"]) for g in gops] == [(0, 4), (4, 4), (8, 2)]
+assert all(g["clusters"] == 16 and 0 < g["kg_percent"] < 10 for g in gops)
+# ltmc-info reads the same GOPs, and the same bytes, from the file alone.
+info = json.loads(subprocess.run([os.path.dirname(enc) + "/ltmc-info", work + "/r.ltmc", "--json"], check=True,
+                                 capture_output=True, text=True).stdout)
+assert [(g["first_frame"], g["frames"], g["bytes"], g["modes"]) for g in info["gops"]] == \
+       [(g["first_frame"], g["frames"], g["bytes"]["total"], g["modes"]) for g in gops]
 PY
 check "an existing report is kept without -y, and no file is written" bash -c "! '$tools/ltmc-enc' '$work/frames' -o '$work/r2.ltmc' --report '$work/r.json' 2>/dev/null && [ ! -e '$work/r2.ltmc' ]"
 check "--mode paper is --labels frame --modes 0" bash -c "'$tools/ltmc-enc' '$work/frames' -o '$work/p1.ltmc' --gop 5 --clusters 8 --mode paper >/dev/null && '$tools/ltmc-enc' '$work/frames' -o '$work/p2.ltmc' --gop 5 --clusters 8 --labels frame --modes 0 >/dev/null && cmp -s '$work/p1.ltmc' '$work/p2.ltmc' && ! cmp -s '$work/p1.ltmc' '$work/t1.ltmc'"

@@ -450,3 +450,59 @@ TEST_CASE("after seek(N) the frames are bit-identical to a sequential decode", "
   }
   REQUIRE_FALSE(decoder.seek(5));
 }
+
+TEST_CASE("the encoder's GOP records measure what the decoder gives, and add up to the file", "[codec]") {
+  app::MeshSequence sequence = app::open_mesh_sequence(LTMC_SAMPLE_DIR);
+  const uint32_t frames = uint32_t(sequence.files.size());
+  for (bool paper : {false, true}) {  // with residual modes, and without (the encoder then solves to measure)
+    EncoderOptions options;
+    options.gop_length = 15;
+    if (paper) use_paper_setting(options);
+    std::vector<uint8_t> bytes;
+    PartSizes sizes;
+    std::vector<FrameRecord> records;
+    std::vector<GopRecord> gops;
+    std::string error;
+    REQUIRE(encode_sequence(options, sequence.faces, sequence.vertex_count, frames, app::mesh_frame_source(sequence),
+                            bytes, sizes, error, {}, &records, &gops));
+    REQUIRE(gops.size() == 3);  // 15 + 15 + 10
+    uint64_t gop_bytes = 0;
+    uint32_t next = 0;
+    for (const GopRecord& g : gops) {
+      REQUIRE(g.first_frame == next);
+      next += g.frames;
+      gop_bytes += g.bytes.total();
+      REQUIRE(g.errors.frames == g.frames);
+      if (paper)
+        REQUIRE(g.residual_modes == 0);
+      else
+        REQUIRE(g.residual_modes > 0);
+    }
+    REQUIRE(next == frames);
+    // The rest is the file's own: header, SEQH, CONK, seek index, FEND.
+    REQUIRE(gop_bytes < bytes.size());
+    REQUIRE(bytes.size() - gop_bytes < 200);
+
+    // Each GOP's errors against those of the decoded file's frames of that GOP.
+    MemorySource source(bytes.data(), bytes.size());
+    SequenceDecoder decoder(source);
+    REQUIRE(decoder.open());
+    FrameSource original = app::mesh_frame_source(sequence);
+    std::vector<float> xyz;
+    std::vector<double> a, b;
+    for (const GopRecord& g : gops) {
+      ErrorAccumulator decoded(sequence.faces);
+      for (uint32_t t = g.first_frame; t < g.first_frame + g.frames; ++t) {
+        REQUIRE(decoder.next_frame(xyz) == SequenceDecoder::Status::kFrame);
+        REQUIRE(original(t, a, error));
+        b.assign(xyz.begin(), xyz.end());
+        decoded.add_frame(a, b);
+      }
+      const ErrorSummary d = decoded.summary();
+      INFO("GOP at " << g.first_frame << (paper ? ", paper setting" : ""));
+      CHECK(g.errors.kg_percent == Approx(d.kg_percent).epsilon(1e-4));
+      CHECK(g.errors.normal_error_deg == Approx(d.normal_error_deg).epsilon(1e-4));
+      CHECK(g.errors.max_vertex_error == Approx(d.max_vertex_error).epsilon(1e-4));
+    }
+  }
+}

@@ -3,6 +3,8 @@
 #include <unistd.h>
 
 #include <filesystem>
+#include <cmath>
+#include <cstdlib>
 #include <fstream>
 #include <mutex>
 #include <stdexcept>
@@ -93,6 +95,28 @@ FrameRange parse_frame_range(const std::string& text, uint32_t frame_count) {
     throw std::runtime_error(bad + "the input has only " + std::to_string(frame_count) + " frames (0.." +
                              std::to_string(frame_count - 1) + ")");
   return range;
+}
+
+std::string parse_target(const std::string& text, EncoderTarget& target) {
+  const std::string bad = "--target " + text + ": ";
+  const size_t equals = text.find('=');
+  const std::string name = text.substr(0, equals);
+  using Measure = EncoderTarget::Measure;
+  const Measure measure = name == "kg"       ? Measure::kKg
+                          : name == "normal" ? Measure::kNormal
+                          : name == "vertex" ? Measure::kVertex
+                          : name == "bpvf"   ? Measure::kBpvf
+                                             : Measure::kNone;
+  if (equals == std::string::npos || measure == Measure::kNone)
+    return bad + "expected kg=P, normal=D, vertex=E or bpvf=B";
+  const std::string digits = text.substr(equals + 1);
+  char* end = nullptr;
+  const double value = digits.empty() ? 0 : std::strtod(digits.c_str(), &end);
+  if (digits.empty() || *end != '\0' || !(value > 0) || !std::isfinite(value))
+    return bad + "the value must be a positive number";
+  target.measure = measure;
+  target.value = value;
+  return {};
 }
 
 std::vector<uint8_t> read_whole_file(const std::string& path) {

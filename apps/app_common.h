@@ -40,6 +40,10 @@ struct FrameRange {
 // the bad range.
 FrameRange parse_frame_range(const std::string& text, uint32_t frame_count);
 
+// Parses ltmc-enc's --target: "kg=P", "normal=D", "vertex=E" or "bpvf=B" with a positive finite
+// value. Empty on success, else a one-line message.
+std::string parse_target(const std::string& text, EncoderTarget& target);
+
 // Writes `bytes` to `path` through a temporary file in the same folder, renamed into place at the
 // end, so a reader never sees half a file. Throws std::runtime_error.
 void write_file_atomically(const std::string& path, const std::vector<uint8_t>& bytes);

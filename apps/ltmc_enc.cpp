@@ -90,8 +90,23 @@ int main(int argc, char** argv) {
                  "paper: the paper's setting, a new clustering every frame (--labels frame), no residual modes, "
                  "256 clusters (explicit options still win)")
       ->check(CLI::IsMember({"paper"}));
+  std::string target;
+  cli.add_option("--target", target,
+                 "kg=P (KG error in percent), normal=D (mean normal error in degrees), vertex=E (largest vertex "
+                 "error in mean edge lengths) or bpvf=B: each GOP chooses its clusters, mode step and residual modes "
+                 "to meet it (instead of --clusters, --mode-bits, --modes)");
   cli.add_flag("-y,--overwrite", overwrite, "replace OUT if it exists");
   CLI11_PARSE(cli, argc, argv);
+  if (!target.empty()) {
+    std::string problem = ltmc::app::parse_target(target, options.target);
+    for (const char* chosen : {"--clusters", "--mode-bits", "--modes", "--mode"})
+      if (problem.empty() && cli.get_option(chosen)->count() > 0)
+        problem = std::string("--target chooses what ") + chosen + " sets: give one or the other";
+    if (!problem.empty()) {
+      std::fprintf(stderr, "ltmc-enc: %s\n", problem.c_str());
+      return 2;
+    }
+  }
   options.labels_per_gop = labels == "gop";
   if (mode == "paper") {
     const uint32_t modes = options.residual_modes;
@@ -131,13 +146,23 @@ int main(int argc, char** argv) {
     ltmc::PartSizes sizes;
     std::string error;
     std::vector<ltmc::FrameRecord> records;
-    std::vector<ltmc::GopRecord> gops;  // measured only for the report
+    std::vector<ltmc::GopRecord> gops;  // measured only for the report or a target
     const auto started = std::chrono::steady_clock::now();
     bool ok = ltmc::encode_sequence(options, sequence.faces, sequence.vertex_count, frames, piece, bytes, sizes, error,
-                                    progress, &records, report.empty() ? nullptr : &gops);
+                                    progress, &records,
+                                    report.empty() && target.empty() ? nullptr : &gops);
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
     if (show_progress) std::fprintf(stderr, "\n");
     if (!ok) throw std::runtime_error(error);
+    if (!target.empty()) {
+      // A target that some GOP cannot reach: it took the nearest, its finest setting.
+      std::string missed;
+      for (const ltmc::GopRecord& g : gops)
+        if (!g.target_met) missed += (missed.empty() ? "" : ", ") + std::to_string(g.first_frame);
+      if (!missed.empty())
+        std::fprintf(stderr, "ltmc-enc: --target %s is out of reach for the GOPs at frames %s; they take the nearest\n",
+                     target.c_str(), missed.c_str());
+    }
     std::string report_json;
     if (!report.empty()) {
       ltmc::app::EncodeReportInput r;

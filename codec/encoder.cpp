@@ -140,7 +140,7 @@ bool encode_sequence(const EncoderOptions& options, const std::vector<uint32_t>&
   header.frame_count = frame_count;
   header.frames_per_second = options.frames_per_second;
   header.gop_length = options.gop_length;
-  header.max_clusters = options.clusters;
+  header.max_clusters = most_clusters(options);
   header.key_frame_qp = uint8_t(options.key_frame_qp);
   header.matrix_step_log2 = uint8_t(options.matrix_step_log2);
   header.anchor_step =
@@ -176,7 +176,7 @@ bool encode_sequence(const EncoderOptions& options, const std::vector<uint32_t>&
   writer.begin(header, faces_from_key_frame ? format::kKeyFrameConnectivityChunk : format::kConnectivityChunk,
                connectivity);
   for (CodedGop& gop : gops) {
-    GopRecord record = std::move(gop.record);
+    GopRecord record = std::move(gop.record);  // bytes and errors still to come
     if (gop.errors) record.errors = gop.errors->summary();
     record.bytes = writer.add_gop(gop);
     if (gop_records) gop_records->push_back(std::move(record));

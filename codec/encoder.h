@@ -9,6 +9,17 @@
 
 namespace ltmc {
 
+// A quality or a size for the file to meet (ltmc-enc --target), instead of the fixed settings.
+// Each GOP then chooses its cluster count, mode coefficient step and residual mode count so that
+// its own measure meets the value: a KG error in percent, an area-weighted mean
+// normal error in degrees, a largest vertex error in mean edge lengths, or bits per vertex and
+// frame. (Each GOP's KG, normal error or bpvf at the value puts the file's at it too.)
+struct EncoderTarget {
+  enum class Measure { kNone, kKg, kNormal, kVertex, kBpvf };
+  Measure measure = Measure::kNone;
+  double value = 0;
+};
+
 struct EncoderOptions {
   // A key frame every gop_length frames, the first frame being one (a last GOP shorter than half
   // of it joins the one before). With residual modes a long GOP pays: they follow what 32
@@ -48,6 +59,9 @@ struct EncoderOptions {
   // CONK's listed points (crane: 2); vertex order is kept either way.
   bool keep_face_order = false;
   float frames_per_second = 30;
+  // kNone: the settings above. Otherwise they are chosen per GOP (clusters, mode coefficient
+  // step, residual modes); the other settings, such as key_frame_qp, stay.
+  EncoderTarget target;
   // GOPs encoded at once. Every GOP depends only on its own frames, so the bytes are the same for
   // any number of threads.
   uint32_t threads = 1;
@@ -99,6 +113,7 @@ struct GopRecord {
   int mode_value_step_log2 = 0;
   PartSizes bytes;                 // its KEYF, RMOD and INTF chunks
   ErrorSummary errors;
+  bool target_met = true;          // with a target: false if even its finest setting missed it
 };
 
 // Fills `positions` (3 per vertex, input order) with frame `index`; false with `error` on failure.

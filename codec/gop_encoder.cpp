@@ -3,6 +3,7 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
+#include <memory>
 
 #include "codec/anchors.h"
 #include "codec/cluster_matrices.h"
@@ -13,6 +14,7 @@
 #include "codec/reconstruction.h"
 #include "format/container.h"
 #include "format/intermediate_frame_chunk.h"
+#include "format/residual_modes_chunk.h"
 
 namespace ltmc {
 namespace {
@@ -194,30 +196,32 @@ class AnchorCoder {
 // coded into its key frame. Anchors keep their sent positions. The modes only refine the frames,
 // so a GOP whose modes cannot be coded (a value out of range) goes without them. Their count is
 // held to what a decoder with the default limits accepts.
-// True if they were: `modes` then holds them as fitted.
-bool code_residual_modes(const SequenceContext& sequence, const std::vector<std::vector<double>>& residuals,
-                         format::KeyFrameChunk& key_chunk, QuantisedModes& modes) {
+ModeFitOptions mode_fit_options(const SequenceContext& sequence, size_t intermediate_frames, uint32_t wanted) {
   const EncoderOptions& options = sequence.options;
   const format::DecodeLimits limits;
-  const uint64_t frames = residuals.size();
+  const uint64_t frames = intermediate_frames;
   const uint64_t base = format::estimated_decoder_memory(sequence.vertex_count, sequence.face_count, options.clusters);
   const uint64_t per_mode = (uint64_t(sequence.vertex_count) + 3 * frames) * format::kBytesPerModeNumber;
   uint64_t affordable = base < limits.max_memory_bytes ? (limits.max_memory_bytes - base) / per_mode : 0;
   affordable = std::min(affordable, format::kMaxModeValues / (3 * frames));
   ModeFitOptions fit;
-  fit.modes = uint32_t(std::min<uint64_t>(options.residual_modes, affordable));
+  fit.modes = uint32_t(std::min<uint64_t>(wanted, affordable));
   fit.coefficient_step = std::ldexp(sequence.anchor_step, sequence.coefficient_step_shift);
   fit.mode_step_log2 = options.mode_value_step_log2;
   fit.dead_zone = options.mode_dead_zone;
   fit.min_energy_per_vertex = options.mode_min_energy;
-  if (fit.modes == 0 || !fit_residual_modes(residuals, sequence.lower_neighbours, key_chunk.anchors, fit, modes) ||
-      modes.modes == 0)
-    return false;
-  format::ResidualModeFields& fields = key_chunk.modes;
+  return fit;
+}
+
+// The fields of quantised modes; false (and no fields) if there are none or a value is out of range.
+bool code_modes(const SequenceContext& sequence, const QuantisedModes& modes, size_t intermediate_frames,
+                format::ResidualModeFields& fields) {
+  fields = format::ResidualModeFields{};
+  if (modes.modes == 0) return false;
   fields.mode_count = modes.modes;
   fields.coefficient_step_shift = sequence.coefficient_step_shift;
-  fields.mode_step_log2 = options.mode_value_step_log2;
-  fields.mode_frames = uint32_t(frames);
+  fields.mode_step_log2 = sequence.options.mode_value_step_log2;
+  fields.mode_frames = uint32_t(intermediate_frames);
   if (!mode_value_residuals(modes.values, modes.modes, fields.mode_value_residuals) ||
       !coefficient_residuals(modes.coefficients, modes.modes, sequence.lower_neighbours, fields.coefficient_residuals)) {
     fields = format::ResidualModeFields{};
@@ -273,14 +277,19 @@ void serialize_intermediates(const std::vector<format::IntermediateFrameChunk>& 
   }
 }
 
-}  // namespace
-
-bool encode_gop(const SequenceContext& sequence, uint32_t key, const std::vector<std::vector<double>>& frames,
-                CodedKeyFrame* precoded, CodedGop& gop) {
-  const EncoderOptions& options = sequence.options;
-  std::string& error = gop.error;
+// A GOP coded at one setting up to its residual modes (steps 1 to 6).
+struct GopDraft {
   KeyFrameState state;
-  if (!code_key_frame(sequence, key, frames[0], precoded, state, gop.key_chunk, error)) return false;
+  format::KeyFrameChunk key_chunk;
+  std::vector<format::IntermediateFrameChunk> intermediates;
+  std::vector<std::vector<double>> residuals;  // per intermediate frame, when reconstructed
+};
+
+bool code_gop_frames(const SequenceContext& sequence, uint32_t key, const std::vector<std::vector<double>>& frames,
+                     CodedKeyFrame* precoded, bool reconstruct, GopDraft& draft, std::string& error) {
+  const EncoderOptions& options = sequence.options;
+  KeyFrameState& state = draft.state;
+  if (!code_key_frame(sequence, key, frames[0], precoded, state, draft.key_chunk, error)) return false;
   AnchorCoder anchor_coder(state.anchors, sequence.anchor_step);
   if (!anchor_coder.start(state.decoded))
     return error = at_frame(key, "the mesh lies too far from the origin for its size"), false;
@@ -296,14 +305,12 @@ bool encode_gop(const SequenceContext& sequence, uint32_t key, const std::vector
   std::vector<float> centroids;                          // per-frame clustering: the previous frame's
   // What the decoder's solve misses in each frame (original minus reconstruction): for the
   // residual modes, and for measuring the errors.
-  const bool with_modes = options.residual_modes > 0 && intermediate_count > 0;
-  const bool reconstruct = with_modes || sequence.measure_errors;
-  std::vector<std::vector<double>> residuals(reconstruct ? intermediate_count : 0);
-  std::vector<format::IntermediateFrameChunk> intermediates(intermediate_count);
+  draft.residuals.assign(reconstruct ? intermediate_count : 0, {});
+  draft.intermediates.assign(intermediate_count, {});
   for (uint32_t m = 0; m < intermediate_count; ++m) {
     const uint32_t t = key + 1 + m;
     const std::vector<double>& target = frames[m + 1];
-    format::IntermediateFrameChunk& intermediate = intermediates[m];
+    format::IntermediateFrameChunk& intermediate = draft.intermediates[m];
     intermediate.frame_index = t;
     // Step 3.
     const Labelling frame_labelling =
@@ -322,31 +329,263 @@ bool encode_gop(const SequenceContext& sequence, uint32_t key, const std::vector
       return error = at_frame(t, error), false;
     // Step 6, the decoder's reconstruction of this frame, exactly as it will form it.
     if (reconstruct) {
-      std::vector<double>& residual = residuals[m];
+      std::vector<double>& residual = draft.residuals[m];
       if (!state.system.solve(labels, decoded_matrices, anchor_positions, residual))
         return error = at_frame(t, state.system.error()), false;
       for (size_t i = 0; i < residual.size(); ++i) residual[i] = target[i] - residual[i];
     }
   }
-  QuantisedModes modes;
-  const bool modes_coded = with_modes && code_residual_modes(sequence, residuals, gop.key_chunk, modes);
-  if (sequence.measure_errors)
-    gop.errors = measure_gop(sequence, frames, state.decoded, residuals, modes_coded ? &modes : nullptr,
-                             gop.key_chunk.modes);
-  serialize_intermediates(intermediates, sequence.face_count, gop);
+  return true;
+}
+
+// The bytes of the GOP's KEYF and INTF chunks in the file, headers included. The vertex map is
+// counted for the first GOP only: the later ones' is nearly always the same map, which the file
+// then does not repeat.
+uint64_t frame_chunk_bytes(const GopDraft& draft, uint32_t face_count) {
+  format::KeyFrameChunk key = draft.key_chunk;
+  if (key.frame_index != 0) {
+    key.has_vertex_map = false;
+    key.vertex_map.clear();
+  }
+  uint64_t bytes = format::serialize(key).size() + format::kChunkOverhead;
+  for (const format::IntermediateFrameChunk& intermediate : draft.intermediates)
+    bytes += format::serialize(intermediate, face_count).size() + format::kChunkOverhead;
+  return bytes;
+}
+
+// The bytes of its RMOD chunk, if it has modes.
+uint64_t modes_chunk_bytes(uint32_t key, const format::ResidualModeFields& fields) {
+  if (fields.mode_count == 0) return 0;
+  return format::serialize(format::ResidualModesChunk{key, fields}).size() + format::kChunkOverhead;
+}
+
+// The GOP's chunks and record from a draft and its modes.
+void finish_gop(const SequenceContext& sequence, uint32_t key, const std::vector<std::vector<double>>& frames,
+                GopDraft& draft, const format::ResidualModeFields& fields, std::optional<ErrorAccumulator> errors,
+                CodedGop& gop) {
+  const EncoderOptions& options = sequence.options;
+  gop.key_chunk = std::move(draft.key_chunk);
+  gop.key_chunk.modes = fields;
+  gop.errors = std::move(errors);
+  serialize_intermediates(draft.intermediates, sequence.face_count, gop);
   GopRecord& record = gop.record;
   record.first_frame = key;
   record.frames = uint32_t(frames.size());
-  for (const format::IntermediateFrameChunk& intermediate : intermediates)
+  for (const format::IntermediateFrameChunk& intermediate : draft.intermediates)
     record.max_clusters = std::max(record.max_clusters, intermediate.cluster_count);
   record.key_frame_qp = options.key_frame_qp;
   record.matrix_step_log2 = options.matrix_step_log2;
-  if (modes_coded) {
-    record.residual_modes = gop.key_chunk.modes.mode_count;
+  if (fields.mode_count > 0) {
+    record.residual_modes = fields.mode_count;
     record.mode_coefficient_step_log2 = options.mode_coefficient_step_log2;
-    record.mode_value_step_log2 = gop.key_chunk.modes.mode_step_log2;
+    record.mode_value_step_log2 = fields.mode_step_log2;
   }
+}
+
+// The fixed settings: the options as given.
+bool encode_gop_as_set(const SequenceContext& sequence, uint32_t key, const std::vector<std::vector<double>>& frames,
+                       CodedKeyFrame* precoded, CodedGop& gop) {
+  const size_t intermediate_count = frames.size() - 1;
+  const bool with_modes = sequence.options.residual_modes > 0 && intermediate_count > 0;
+  auto draft = std::make_unique<GopDraft>();
+  if (!code_gop_frames(sequence, key, frames, precoded, with_modes || sequence.measure_errors, *draft, gop.error))
+    return false;
+  QuantisedModes modes;
+  format::ResidualModeFields fields;
+  bool modes_coded = false;
+  if (with_modes) {
+    const ModeFitOptions fit = mode_fit_options(sequence, intermediate_count, sequence.options.residual_modes);
+    modes_coded = fit.modes > 0 &&
+                  fit_residual_modes(draft->residuals, sequence.lower_neighbours, draft->key_chunk.anchors, fit, modes) &&
+                  code_modes(sequence, modes, intermediate_count, fields);
+  }
+  std::optional<ErrorAccumulator> errors;
+  if (sequence.measure_errors)
+    errors = measure_gop(sequence, frames, draft->state.decoded, draft->residuals, modes_coded ? &modes : nullptr,
+                         fields);
+  finish_gop(sequence, key, frames, *draft, fields, std::move(errors), gop);
   return true;
+}
+
+// With a target (EncoderOptions::target), the settings a GOP steps through, coarse to fine: its
+// cluster count and mode coefficient step. Within each, the residual mode count is searched (its
+// fit is done once). The matrix step, the key frame's qp and the anchor step are the file's (SEQH
+// holds the matrix step for every frame) and stay as given.
+struct TargetLevel {
+  uint32_t clusters;
+  int mode_coefficient_step_log2;
+};
+constexpr TargetLevel kTargetLevels[] = {{16, 8}, {24, 9}, {32, 10}, {64, 11}, {128, 12}, {256, 13}};
+constexpr int kTargetLevelCount = int(sizeof kTargetLevels / sizeof kTargetLevels[0]);
+constexpr int kDefaultTargetLevel = 2;  // the defaults' own
+
+// One way to code the GOP: a level and a mode count, with what it gives.
+struct TargetCandidate {
+  int level = -1;
+  uint32_t modes = 0;
+  format::ResidualModeFields fields;
+  std::optional<ErrorAccumulator> errors;
+  uint64_t bytes = 0;
+  double metric = 0;  // the target's measure: KG %, normal °, vertex error in L̄, or bpvf
+  bool met = false;
+};
+
+double target_measure(const EncoderTarget& target, const ErrorSummary& errors, uint64_t bytes, uint32_t vertex_count,
+                      size_t frames) {
+  switch (target.measure) {
+    case EncoderTarget::Measure::kKg:
+      return errors.kg_percent;
+    case EncoderTarget::Measure::kNormal:
+      return errors.normal_error_deg;
+    case EncoderTarget::Measure::kVertex:
+      return errors.max_vertex_error;
+    case EncoderTarget::Measure::kBpvf:
+    case EncoderTarget::Measure::kNone:
+      break;
+  }
+  return 8.0 * double(bytes) / (double(vertex_count) * double(frames));
+}
+
+// Which of two candidates to keep: one that meets the target before one that does not; among those
+// that meet it, the smaller (or for bpvf, the one with the lower KG); among those that do not,
+// the nearer.
+bool better(const EncoderTarget& target, const TargetCandidate& a, const TargetCandidate& b) {
+  if (b.level < 0) return true;
+  if (a.met != b.met) return a.met;
+  if (!a.met) return a.metric < b.metric;  // both above the target: the nearer
+  if (target.measure == EncoderTarget::Measure::kBpvf)
+    return a.errors->summary().kg_percent < b.errors->summary().kg_percent;
+  return a.bytes < b.bytes;
+}
+
+// The context of one level's options, which must outlive it.
+SequenceContext with_options(const SequenceContext& sequence, const EncoderOptions& options) {
+  return SequenceContext{options,
+                         sequence.faces,
+                         sequence.key_faces,
+                         sequence.vertex_count,
+                         sequence.face_count,
+                         sequence.anchor_step,
+                         sequence.lower_neighbours,
+                         options.anchor_step_log2 - options.mode_coefficient_step_log2,
+                         sequence.measure_errors};
+}
+
+bool encode_gop_for_target(const SequenceContext& sequence, uint32_t key, const std::vector<std::vector<double>>& frames,
+                           CodedKeyFrame* precoded, CodedGop& gop) {
+  const EncoderTarget& target = sequence.options.target;
+  const bool size_target = target.measure == EncoderTarget::Measure::kBpvf;
+  const size_t intermediate_count = frames.size() - 1;
+  TargetCandidate best;
+  std::unique_ptr<GopDraft> best_draft;
+  EncoderOptions best_options;
+  std::vector<uint8_t> visited(kTargetLevelCount, 0);
+  int level = kDefaultTargetLevel;
+  int direction = 0;  // set by the first level: +1 finer, -1 coarser
+  while (level >= 0 && level < kTargetLevelCount && !visited[level]) {
+    visited[level] = 1;
+    EncoderOptions options = sequence.options;
+    options.clusters = kTargetLevels[level].clusters;
+    options.mode_coefficient_step_log2 = kTargetLevels[level].mode_coefficient_step_log2;
+    options.residual_modes = format::kMaxResidualModes;
+    const SequenceContext at_level = with_options(sequence, options);
+    auto draft = std::make_unique<GopDraft>();
+    CodedKeyFrame key_frame;
+    if (precoded) key_frame = *precoded;
+    if (!code_gop_frames(at_level, key, frames, precoded ? &key_frame : nullptr, true, *draft, gop.error)) return false;
+    ResidualModeFit fit;
+    ModeFitOptions fit_options = mode_fit_options(at_level, intermediate_count, options.residual_modes);
+    if (intermediate_count > 0 && fit_options.modes > 0 &&
+        !fit.fit(draft->residuals, draft->key_chunk.anchors, sequence.vertex_count, fit_options))
+      fit = ResidualModeFit{};
+    const uint64_t fixed_bytes = frame_chunk_bytes(*draft, sequence.face_count);
+    // The measure at r modes (0 .. fit.modes()), each tried once.
+    std::vector<std::optional<TargetCandidate>> tried(fit.modes() + 1);
+    auto at = [&](uint32_t r) -> TargetCandidate& {
+      if (!tried[r]) {
+        TargetCandidate c;
+        c.level = level;
+        QuantisedModes modes;
+        const bool coded =
+            r > 0 && fit.quantise(r, sequence.lower_neighbours, fit_options, modes) &&
+            code_modes(at_level, modes, intermediate_count, c.fields);
+        c.modes = coded ? c.fields.mode_count : 0;
+        c.errors = measure_gop(at_level, frames, draft->state.decoded, draft->residuals, coded ? &modes : nullptr,
+                               c.fields);
+        c.bytes = fixed_bytes + modes_chunk_bytes(key, c.fields);
+        c.metric = target_measure(target, c.errors->summary(), c.bytes, sequence.vertex_count, frames.size());
+        c.met = c.metric <= target.value;
+        tried[r] = std::move(c);
+      }
+      return *tried[r];
+    };
+    // Quality grows with r and so do the bytes: the fewest modes that meet a quality target, the
+    // most that fit a size. A bisection, taking the measure as monotonic in r.
+    const uint32_t most = fit.modes();
+    uint32_t chosen;
+    if (!size_target) {
+      if (!at(most).met) {
+        chosen = most;
+      } else {
+        uint32_t lo = 0, hi = most;  // at(hi) meets it
+        while (lo < hi) {
+          const uint32_t mid = (lo + hi) / 2;
+          if (at(mid).met) hi = mid; else lo = mid + 1;
+        }
+        chosen = hi;
+      }
+    } else {
+      if (!at(0).met) {
+        chosen = 0;
+      } else {
+        uint32_t lo = 0, hi = most;  // at(lo) fits
+        while (lo < hi) {
+          const uint32_t mid = (lo + hi + 1) / 2;
+          if (at(mid).met) lo = mid; else hi = mid - 1;
+        }
+        chosen = lo;
+      }
+    }
+    TargetCandidate& candidate = at(chosen);
+    const bool improved = better(target, candidate, best);
+    if (improved) {
+      best = std::move(candidate);
+      best_draft = std::move(draft);
+      best_options = options;
+    }
+    // Where to look next. A quality target not met even with every mode: finer. Met with no mode at
+    // all: coarser, while that keeps saving bytes. A size target over budget with no mode: coarser;
+    // within it with every mode: finer, while that keeps lowering KG.
+    int next;
+    if (!size_target)
+      next = !best.met ? +1 : (chosen == 0 ? -1 : 0);
+    else
+      next = !best.met ? -1 : (chosen == most ? +1 : 0);
+    if (next == 0 || (direction != 0 && (next != direction || !improved))) break;
+    direction = next;
+    level += next;
+  }
+  const SequenceContext chosen_context = with_options(sequence, best_options);
+  finish_gop(chosen_context, key, frames, *best_draft, best.fields,
+             sequence.measure_errors ? std::move(best.errors) : std::nullopt, gop);
+  gop.record.target_met = best.met;
+  return true;
+}
+
+}  // namespace
+
+uint32_t most_clusters(const EncoderOptions& options) {
+  if (options.target.measure == EncoderTarget::Measure::kNone) return options.clusters;
+  uint32_t most = 0;
+  for (const TargetLevel& level : kTargetLevels) most = std::max(most, level.clusters);
+  return most;
+}
+
+bool encode_gop(const SequenceContext& sequence, uint32_t key, const std::vector<std::vector<double>>& frames,
+                CodedKeyFrame* precoded, CodedGop& gop) {
+  if (sequence.options.target.measure != EncoderTarget::Measure::kNone)
+    return encode_gop_for_target(sequence, key, frames, precoded, gop);
+  return encode_gop_as_set(sequence, key, frames, precoded, gop);
 }
 
 }  // namespace ltmc

@@ -10,23 +10,23 @@
 
 namespace ltmc {
 
-bool fit_residual_modes(const std::vector<std::vector<double>>& residuals, const LowerNeighbours& neighbours,
-                        const std::vector<uint32_t>& fixed, const ModeFitOptions& options, QuantisedModes& out) {
-  out = QuantisedModes{};
-  const uint32_t vertex_count = uint32_t(neighbours.start.size() - 1);
+bool ResidualModeFit::fit(const std::vector<std::vector<double>>& residuals, const std::vector<uint32_t>& fixed,
+                          uint32_t vertex_count, const ModeFitOptions& options) {
+  *this = ResidualModeFit{};
+  frames_ = residuals.size();
+  fixed_ = fixed;
   const uint32_t modes = options.modes;
-  const int mode_step_log2 = options.mode_step_log2;
   const Eigen::Index columns = Eigen::Index(residuals.size()) * 3;
   if (modes == 0 || columns == 0 || vertex_count == 0) return true;
   // E: a row per vertex, its residual trajectory (frame by frame, x y z).
-  Eigen::MatrixXd e(vertex_count, columns);
+  e_.resize(vertex_count, columns);
   for (size_t m = 0; m < residuals.size(); ++m)
     for (uint32_t v = 0; v < vertex_count; ++v)
-      for (int k = 0; k < 3; ++k) e(v, Eigen::Index(3 * m + k)) = residuals[m][3 * size_t(v) + k];
-  for (uint32_t v : fixed) e.row(v).setZero();
+      for (int k = 0; k < 3; ++k) e_(v, Eigen::Index(3 * m + k)) = residuals[m][3 * size_t(v) + k];
+  for (uint32_t v : fixed) e_.row(v).setZero();
   // The temporal modes: leading eigenvectors of EᵀE (columns × columns, small beside E itself).
   Eigen::MatrixXd gram = Eigen::MatrixXd::Zero(columns, columns);
-  gram.selfadjointView<Eigen::Lower>().rankUpdate(e.transpose());
+  gram.selfadjointView<Eigen::Lower>().rankUpdate(e_.transpose());
   gram = gram.selfadjointView<Eigen::Lower>();
   Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(gram);
   if (eigen.info() != Eigen::Success) return true;  // no correction rather than a wrong one
@@ -39,14 +39,24 @@ bool fit_residual_modes(const std::vector<std::vector<double>>& residuals, const
                                 options.min_energy_per_vertex * options.coefficient_step * options.coefficient_step *
                                     double(vertex_count));
   while (r < modes && r < columns && energy(columns - 1 - r) > floor && total > 0) ++r;
+  modes_.resize(columns, r);
+  for (uint32_t i = 0; i < r; ++i) modes_.col(i) = eigen.eigenvectors().col(columns - 1 - i);
+  return true;
+}
+
+bool ResidualModeFit::quantise(uint32_t modes, const LowerNeighbours& neighbours, const ModeFitOptions& options,
+                               QuantisedModes& out) const {
+  out = QuantisedModes{};
+  uint32_t r = std::min<uint32_t>(modes, uint32_t(modes_.cols()));
   if (r == 0) return true;
+  const uint32_t vertex_count = uint32_t(e_.rows());
+  const Eigen::Index columns = e_.cols();
   // Quantised basis B (r × columns), then the coefficients that fit E best with that basis. A
   // mode whose values all round to zero carries nothing, and neither do the weaker ones after it.
-  const double scale = std::ldexp(1.0, mode_step_log2);
+  const double scale = std::ldexp(1.0, options.mode_step_log2);
   Eigen::MatrixXd basis(r, columns);
   for (uint32_t i = 0; i < r; ++i) {
-    for (Eigen::Index c = 0; c < columns; ++c)
-      basis(i, c) = std::round(eigen.eigenvectors()(c, columns - 1 - i) * scale) / scale;
+    for (Eigen::Index c = 0; c < columns; ++c) basis(i, c) = std::round(modes_(c, i) * scale) / scale;
     if (basis.row(i).isZero(0.0)) {
       r = i;
       break;
@@ -57,11 +67,11 @@ bool fit_residual_modes(const std::vector<std::vector<double>>& residuals, const
   Eigen::MatrixXd normal = basis * basis.transpose();
   Eigen::LDLT<Eigen::MatrixXd> normal_factor(normal);
   if (normal_factor.info() != Eigen::Success) return true;
-  Eigen::MatrixXd coefficients = normal_factor.solve(basis * e.transpose()).transpose();  // V × r
+  Eigen::MatrixXd coefficients = normal_factor.solve(basis * e_.transpose()).transpose();  // V × r
   out.modes = r;
   out.coefficients.assign(size_t(vertex_count) * r, 0);
   std::vector<uint8_t> is_fixed(vertex_count, 0);
-  for (uint32_t v : fixed) is_fixed[v] = 1;
+  for (uint32_t v : fixed_) is_fixed[v] = 1;
   // In the decoder's order, so that each prediction is formed from coefficients already rounded.
   for (uint32_t i = 0; i < r; ++i)
     for (uint32_t v = 0; v < vertex_count; ++v) {
@@ -73,12 +83,19 @@ bool fit_residual_modes(const std::vector<std::vector<double>>& residuals, const
       const double magnitude = std::floor(std::fabs(offset) + 0.5 - options.dead_zone);
       out.coefficients[size_t(v) * r + i] = predicted + (magnitude > 0 ? int64_t(std::copysign(magnitude, offset)) : 0);
     }
-  out.values.resize(residuals.size() * r * 3);
-  for (size_t m = 0; m < residuals.size(); ++m)
+  out.values.resize(frames_ * r * 3);
+  for (size_t m = 0; m < frames_; ++m)
     for (uint32_t i = 0; i < r; ++i)
       for (int k = 0; k < 3; ++k)
         out.values[(m * r + i) * 3 + k] = std::llround(basis(i, Eigen::Index(3 * m + k)) * scale);
   return true;
+}
+
+bool fit_residual_modes(const std::vector<std::vector<double>>& residuals, const LowerNeighbours& neighbours,
+                        const std::vector<uint32_t>& fixed, const ModeFitOptions& options, QuantisedModes& out) {
+  ResidualModeFit fit;
+  return fit.fit(residuals, fixed, uint32_t(neighbours.start.size() - 1), options) &&
+         fit.quantise(options.modes, neighbours, options, out);
 }
 
 }  // namespace ltmc

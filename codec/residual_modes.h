@@ -9,6 +9,7 @@
 // after the GOP's KEYF (spec §3.3a; inside the KEYF in format 1.2): the encoder has the whole GOP
 // before it writes it.
 #include <cstddef>
+#include <Eigen/Dense>
 #include <cstdint>
 #include <vector>
 
@@ -66,6 +67,24 @@ struct ModeFitOptions {
 // when the residuals hold fewer. False if a quantised value would leave ±2^40.
 bool fit_residual_modes(const std::vector<std::vector<double>>& residuals, const LowerNeighbours& neighbours,
                         const std::vector<uint32_t>& fixed, const ModeFitOptions& options, QuantisedModes& out);
+
+// The same in two steps, for an encoder that tries several mode counts on one GOP: fit() finds up
+// to options.modes modes (the eigen decomposition, the costly part), then quantise() codes the
+// leading `modes` of them as fit_residual_modes would with that count.
+class ResidualModeFit {
+ public:
+  bool fit(const std::vector<std::vector<double>>& residuals, const std::vector<uint32_t>& fixed,
+           uint32_t vertex_count, const ModeFitOptions& options);
+  uint32_t modes() const { return uint32_t(modes_.cols()); }  // found: at most options.modes
+  bool quantise(uint32_t modes, const LowerNeighbours& neighbours, const ModeFitOptions& options,
+                QuantisedModes& out) const;
+
+ private:
+  Eigen::MatrixXd e_;      // the residual trajectories, a row per vertex (fixed ones zero)
+  Eigen::MatrixXd modes_;  // the leading unit eigenvectors of EᵀE, strongest first, a column each
+  std::vector<uint32_t> fixed_;
+  size_t frames_ = 0;
+};
 
 // The quantised coefficients as the decoder keeps them for a GOP: mode by mode, so that applying
 // one mode is one pass over the vertices, and in the narrowest integer type that holds them all

@@ -87,6 +87,10 @@ status=$?
 check "--stream on a cut file exits non-zero" test $status -ne 0
 check "  ... after writing the whole frames before the cut" bash -c "s=\$(stat -c %s '$work/cut.raw'); [ \$s -gt 0 ] && [ \$((s % ($vertices * 12))) -eq 0 ]"
 
+for bad in "--target kg" "--target kg=" "--target size=1" "--target kg=-1" "--target kg=nan" "--target kg=0.5 --clusters 8"; do
+  check "$bad is one line and non-zero, and writes nothing" bash -c "! '$tools/ltmc-enc' '$work/frames' -o '$work/x.ltmc' $bad 2>'$work/err' && [ \$(wc -l < '$work/err') -eq 1 ] && [ ! -e '$work/x.ltmc' ]"
+done
+check "an unreachable target says so in one line and takes the nearest" bash -c "'$tools/ltmc-enc' '$work/frames' -o '$work/u.ltmc' --target kg=0.0001 >/dev/null 2>'$work/err' && [ \$(wc -l < '$work/err') -eq 1 ] && grep -q 'out of reach' '$work/err' && [ -s '$work/u.ltmc' ]"
 check "a missing input is one line and non-zero" bash -c "! '$tools/ltmc-enc' '$work/nowhere' -o '$work/x.ltmc' 2>'$work/err' && [ \$(wc -l < '$work/err') -eq 1 ] && [ ! -e '$work/x.ltmc' ]"
 mkdir "$work/bad"
 cp "$sample/1.obj" "$sample/2.obj" "$work/bad/"

@@ -506,3 +506,53 @@ TEST_CASE("the encoder's GOP records measure what the decoder gives, and add up 
     }
   }
 }
+
+TEST_CASE("a target is met within 10 % by the decoded file, with the same bytes for any thread count", "[codec]") {
+  app::MeshSequence sequence = app::open_mesh_sequence(LTMC_SAMPLE_DIR);
+  const uint32_t frames = uint32_t(sequence.files.size());
+  struct Case {
+    EncoderTarget::Measure measure;
+    double value;
+  };
+  for (const Case& c : {Case{EncoderTarget::Measure::kKg, 0.5}, Case{EncoderTarget::Measure::kNormal, 3.0},
+                        Case{EncoderTarget::Measure::kBpvf, 3.0}}) {
+    std::vector<uint8_t> bytes[2];
+    for (uint32_t threads : {1u, 2u}) {
+      EncoderOptions options;
+      options.gop_length = 20;
+      options.target = {c.measure, c.value};
+      options.threads = threads;
+      PartSizes sizes;
+      std::vector<FrameRecord> records;
+      std::vector<GopRecord> gops;
+      std::string error;
+      REQUIRE(encode_sequence(options, sequence.faces, sequence.vertex_count, frames, app::mesh_frame_source(sequence),
+                              bytes[threads - 1], sizes, error, {}, &records, &gops));
+      for (const GopRecord& g : gops) REQUIRE(g.target_met);
+    }
+    REQUIRE(bytes[0] == bytes[1]);
+    // What the decoder gives, measured as ltmc-eval does.
+    MemorySource source(bytes[0].data(), bytes[0].size());
+    SequenceDecoder decoder(source);
+    REQUIRE(decoder.open());
+    ErrorAccumulator errors(sequence.faces);
+    FrameSource original = app::mesh_frame_source(sequence);
+    std::vector<float> xyz;
+    std::vector<double> a, b;
+    std::string error;
+    for (uint32_t t = 0; t < frames; ++t) {
+      REQUIRE(decoder.next_frame(xyz) == SequenceDecoder::Status::kFrame);
+      REQUIRE(original(t, a, error));
+      b.assign(xyz.begin(), xyz.end());
+      errors.add_frame(a, b);
+    }
+    const ErrorSummary s = errors.summary();
+    const double bpvf = 8.0 * double(bytes[0].size()) / (double(sequence.vertex_count) * frames);
+    const double achieved = c.measure == EncoderTarget::Measure::kKg       ? s.kg_percent
+                            : c.measure == EncoderTarget::Measure::kNormal ? s.normal_error_deg
+                                                                           : bpvf;
+    INFO("measure " << int(c.measure) << " target " << c.value << " achieved " << achieved);
+    CHECK(achieved <= c.value * 1.1);
+    CHECK(achieved >= c.value * 0.9);
+  }
+}

@@ -4,6 +4,10 @@
 # fuzz_<name>_replay, the target plus a main() that runs it on saved inputs. Either way ctest's
 # fuzz_replay_<name> runs the target on corpus/<name> and regressions/<name>.
 set(LTMC_FUZZ_TARGETS chunk_reader decoder roundtrip)
+# Targets whose inputs are .ltmc streams: their libFuzzer binaries mutate inputs as chunks and zstd
+# blocks (structure_mutator.h, LLVMFuzzerCustomMutator; it calls LLVMFuzzerMutate, so never in a
+# replay build). LTMC_FUZZ_PLAIN_MUTATOR=1 in the environment turns it back to byte mutations.
+set(LTMC_FUZZ_STREAM_TARGETS chunk_reader decoder)
 
 if(LTMC_FUZZ_LIBFUZZER)
   if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang" OR NOT CMAKE_C_COMPILER_ID MATCHES "Clang")
@@ -15,7 +19,10 @@ if(LTMC_FUZZ_LIBFUZZER)
   # coverage-instrumented build of the libraries (-fsanitize=fuzzer-no-link). The real libraries,
   # and everything built from them (tools, tests, libltmc), stay uninstrumented: they need no
   # libFuzzer runtime, and a fuzz build directory produces the same tools as any other.
-  set(ltmc_fuzz_libraries ltmc_bitstream ltmc_format ltmc_codec)
+  # Every library the targets reach: a library left out (as ltmc_decoding was once it was split off
+  # ltmc_codec) is linked uninstrumented and pulls in uninstrumented copies of the layers below it,
+  # so that libFuzzer sees no coverage of it.
+  set(ltmc_fuzz_libraries ltmc_bitstream ltmc_format ltmc_decoding ltmc_codec)
   set(ltmc_fuzz_sources)
   set(ltmc_fuzz_dependencies)
   foreach(library ${ltmc_fuzz_libraries})
@@ -52,6 +59,9 @@ foreach(name ${LTMC_FUZZ_TARGETS})
     target_compile_options(${binary} PRIVATE -fsanitize=fuzzer)
     target_link_options(${binary} PRIVATE -fsanitize=fuzzer)
     target_link_libraries(${binary} PRIVATE ltmc_fuzz_instrumented)
+    if(name IN_LIST LTMC_FUZZ_STREAM_TARGETS)
+      target_compile_definitions(${binary} PRIVATE LTMC_FUZZ_STRUCTURE_MUTATOR)
+    endif()
     # -runs=0: run every saved input once, no fuzzing.
     set(replay_command $<TARGET_FILE:${binary}> -runs=0)
   else()

@@ -3,6 +3,7 @@
 // they accept (indices in range, ascending lists, finite floats, sizes matching counts).
 // Input: raw .ltmc bytes. Each input runs as it is and, if that changes it, once more with every
 // chunk's CRC recomputed (chunk_crc_repair.h), so that mutated payloads reach their parsers.
+// libFuzzer builds mutate inputs as chunks and zstd blocks (structure_mutator.h).
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -20,6 +21,9 @@
 #include "format/residual_modes_chunk.h"
 #include "format/seek_index_chunk.h"
 #include "format/sequence_header.h"
+#ifdef LTMC_FUZZ_STRUCTURE_MUTATOR
+#include "fuzz/structure_mutator.h"
+#endif
 
 namespace {
 
@@ -213,3 +217,15 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   if (fuzz::repair_chunk_crcs(repaired)) read_all(repaired.data(), repaired.size());
   return 0;
 }
+
+#ifdef LTMC_FUZZ_STRUCTURE_MUTATOR
+// libFuzzer only: mutations that keep chunks and zstd blocks well formed (structure_mutator.h).
+extern "C" size_t LLVMFuzzerCustomMutator(uint8_t* data, size_t size, size_t max_size, unsigned int seed) {
+  return ltmc::fuzz::mutate_ltmc_input(data, size, max_size, seed, 0);
+}
+
+extern "C" size_t LLVMFuzzerCustomCrossOver(const uint8_t* data1, size_t size1, const uint8_t* data2, size_t size2,
+                                            uint8_t* out, size_t max_out_size, unsigned int seed) {
+  return ltmc::fuzz::cross_over_ltmc_inputs(data1, size1, data2, size2, out, max_out_size, seed, 0);
+}
+#endif

@@ -9,6 +9,7 @@
 // same stream in push mode, pushed in pseudo-random pieces (the seed's top bit set: the first
 // next_frame() comes before the first push()), must give bit-identical frames and the same outcome; and when the stream decodes to its end, seek() to a frame chosen by the seed must
 // give that frame bit-identically.
+// libFuzzer builds mutate the stream as chunks and zstd blocks (structure_mutator.h).
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
@@ -23,11 +24,16 @@
 #include "format/sequence_header.h"
 #include "codec/splitmix64.h"
 #include "fuzz/chunk_crc_repair.h"
+#ifdef LTMC_FUZZ_STRUCTURE_MUTATOR
+#include "fuzz/structure_mutator.h"
+#endif
 
 namespace {
 
 using namespace ltmc;
 using Status = SequenceDecoder::Status;
+
+constexpr size_t kSeedBytes = 8;  // before the stream: the piece sizes, push order and seek frame
 
 void check(bool condition) {
   if (!condition) __builtin_trap();
@@ -195,7 +201,7 @@ void decode_all(const uint8_t* data, size_t size, uint64_t seed) {
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
-  const size_t seed_size = std::min<size_t>(size, 8);
+  const size_t seed_size = std::min(size, kSeedBytes);
   uint64_t seed = 0;
   for (size_t i = 0; i < seed_size; ++i) seed |= uint64_t(data[i]) << (8 * i);
   decode_all(data + seed_size, size - seed_size, seed);
@@ -203,3 +209,16 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   if (fuzz::repair_chunk_crcs(repaired)) decode_all(repaired.data(), repaired.size(), seed);
   return 0;
 }
+
+#ifdef LTMC_FUZZ_STRUCTURE_MUTATOR
+// libFuzzer only: mutations that keep the stream's chunks and zstd blocks well formed, the seed
+// bytes apart (structure_mutator.h).
+extern "C" size_t LLVMFuzzerCustomMutator(uint8_t* data, size_t size, size_t max_size, unsigned int seed) {
+  return ltmc::fuzz::mutate_ltmc_input(data, size, max_size, seed, kSeedBytes);
+}
+
+extern "C" size_t LLVMFuzzerCustomCrossOver(const uint8_t* data1, size_t size1, const uint8_t* data2, size_t size2,
+                                            uint8_t* out, size_t max_out_size, unsigned int seed) {
+  return ltmc::fuzz::cross_over_ltmc_inputs(data1, size1, data2, size2, out, max_out_size, seed, kSeedBytes);
+}
+#endif

@@ -415,9 +415,10 @@ struct TargetLevel {
   uint32_t clusters;
   int mode_coefficient_step_log2;
 };
-constexpr TargetLevel kTargetLevels[] = {{16, 8}, {24, 9}, {32, 10}, {64, 11}, {128, 12}, {256, 13}};
+constexpr TargetLevel kTargetLevels[] = {{4, 8},   {8, 8},    {16, 8},   {24, 9},
+                                         {32, 10}, {64, 11}, {128, 12}, {256, 13}};
 constexpr int kTargetLevelCount = int(sizeof kTargetLevels / sizeof kTargetLevels[0]);
-constexpr int kDefaultTargetLevel = 2;  // the defaults' own
+constexpr int kDefaultTargetLevel = 4;  // the defaults' own
 
 // One way to code the GOP: a level and a mode count, with what it gives.
 struct TargetCandidate {
@@ -553,12 +554,13 @@ bool encode_gop_for_target(const SequenceContext& sequence, uint32_t key, const 
       best_draft = std::move(draft);
       best_options = options;
     }
-    // Where to look next. A quality target not met even with every mode: finer. Met with no mode at
-    // all: coarser, while that keeps saving bytes. A size target over budget with no mode: coarser;
-    // within it with every mode: finer, while that keeps lowering KG.
+    // Where to look next. A quality target not met even with every mode: finer. Met: coarser, while
+    // that keeps saving bytes (fewer clusters and a coarser mode step can pay for more modes). A
+    // size target over budget with no mode: coarser; within it with every mode: finer, while that
+    // keeps lowering KG.
     int next;
     if (!size_target)
-      next = !best.met ? +1 : (chosen == 0 ? -1 : 0);
+      next = !best.met ? +1 : -1;
     else
       next = !best.met ? -1 : (chosen == most ? +1 : 0);
     if (next == 0 || (direction != 0 && (next != direction || !improved))) break;

@@ -63,6 +63,9 @@ int main(int argc, char** argv) {
                  "send only the modes whose coefficients carry more than E squared steps per vertex")
       ->check(CLI::Range(0.0, 1e9))
       ->capture_default_str();
+  bool no_cuts = false;
+  cli.add_flag("--no-cuts", no_cuts,
+               "key frames only every --gop frames, not also where the input cuts to another pose");
   cli.add_flag("--keep-face-order", options.keep_face_order,
                "keep the input's face order (a coded face list) instead of the first key frame's, which costs nothing");
   auto* fps_option = cli.add_option("--fps", options.frames_per_second, "frame rate recorded in the file (an MDD's own by default)")
@@ -108,6 +111,7 @@ int main(int argc, char** argv) {
     }
   }
   options.labels_per_gop = labels == "gop";
+  options.key_frames_at_cuts = !no_cuts;
   if (mode == "paper") {
     const uint32_t modes = options.residual_modes;
     ltmc::use_paper_setting(options);

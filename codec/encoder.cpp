@@ -62,16 +62,86 @@ class FrameReader {
   uint32_t frames_done_ = 0;
 };
 
-// The first frame of each GOP: one every gop_length frames, except that a last GOP shorter than
-// half of that joins the one before (a key frame and a set of residual modes for a handful of
-// frames cost more than the longer GOP's extra error). The last entry is frame_count.
-std::vector<uint32_t> gop_boundaries(uint32_t frame_count, uint32_t gop_length) {
-  uint32_t gop_count = uint32_t((uint64_t(frame_count) + gop_length - 1) / gop_length);
-  if (gop_count > 1 && 2 * (uint64_t(frame_count) - uint64_t(gop_count - 1) * gop_length) < gop_length) --gop_count;
+// The first frame of each GOP, and frame_count last. A GOP starts at frame 0, at every cut, and
+// every gop_length frames after either, except that a last GOP before a cut or the end that is
+// shorter than half of gop_length joins the one before (a key frame and a set of residual modes
+// for a handful of frames cost more than the longer GOP's extra error).
+std::vector<uint32_t> gop_boundaries(uint32_t frame_count, uint32_t gop_length, const std::vector<uint32_t>& cuts) {
   std::vector<uint32_t> boundaries;
-  for (uint32_t g = 0; g < gop_count; ++g) boundaries.push_back(g * gop_length);
+  std::vector<uint32_t> segment_ends = cuts;
+  segment_ends.push_back(frame_count);
+  uint32_t start = 0;
+  for (uint32_t end : segment_ends) {
+    const uint64_t length = end - start;
+    uint64_t gop_count = (length + gop_length - 1) / gop_length;
+    if (gop_count > 1 && 2 * (length - (gop_count - 1) * gop_length) < gop_length) --gop_count;
+    for (uint64_t g = 0; g < gop_count; ++g) boundaries.push_back(uint32_t(start + g * gop_length));
+    start = end;
+  }
   boundaries.push_back(frame_count);
   return boundaries;
+}
+
+// A cut: a frame whose mean vertex displacement from the frame before is above kCutFactor times
+// the sequence's median displacement, and above the first frame's mean edge length. Natural motion
+// stays under 3.2 times the median on the shared sequences; joining two poses makes a jump of 8
+// (crane) to 12 (the sample) times it.
+constexpr double kCutFactor = 5;
+
+double mean_edge_length(const std::vector<double>& p, const std::vector<uint32_t>& faces) {
+  double sum = 0;
+  for (size_t j = 0; j < faces.size(); ++j) {
+    const uint32_t a = faces[j], b = faces[j - j % 3 + (j % 3 + 1) % 3];
+    double d2 = 0;
+    for (int k = 0; k < 3; ++k) d2 += (p[3 * size_t(a) + k] - p[3 * size_t(b) + k]) * (p[3 * size_t(a) + k] - p[3 * size_t(b) + k]);
+    sum += std::sqrt(d2);
+  }
+  return faces.empty() ? 0 : sum / double(faces.size());
+}
+
+// The cuts of the input, in ascending order, from one pass over its frames (frame t - 1 and t
+// read by the same thread, each thread a run of frames).
+bool find_cuts(const FrameReader& reader, uint32_t frame_count, const std::vector<uint32_t>& faces,
+               const std::vector<double>& first_frame, uint32_t threads, std::vector<uint32_t>& cuts,
+               std::string& error) {
+  cuts.clear();
+  if (frame_count < 3) return true;
+  std::vector<double> displacement(frame_count, 0);  // [t]: from frame t - 1
+  const uint32_t thread_count = std::max<uint32_t>(1, std::min<uint32_t>(threads, frame_count - 1));
+  std::vector<std::string> errors(thread_count);
+  auto run = [&](uint32_t i) {
+    const uint32_t first = 1 + uint32_t(uint64_t(frame_count - 1) * i / thread_count);
+    const uint32_t last = 1 + uint32_t(uint64_t(frame_count - 1) * (i + 1) / thread_count);
+    std::vector<double> previous, current;
+    if (first == 1)
+      previous = first_frame;
+    else if (!reader.read(first - 1, previous, errors[i]))
+      return;
+    for (uint32_t t = first; t < last; ++t) {
+      if (!reader.read(t, current, errors[i])) return;
+      double sum = 0;
+      for (size_t v = 0; v < current.size(); v += 3) {
+        double d2 = 0;
+        for (int k = 0; k < 3; ++k) d2 += (current[v + k] - previous[v + k]) * (current[v + k] - previous[v + k]);
+        sum += std::sqrt(d2);
+      }
+      displacement[t] = sum / double(current.size() / 3);
+      previous.swap(current);
+    }
+  };
+  std::vector<std::thread> pool;
+  for (uint32_t i = 1; i < thread_count; ++i) pool.emplace_back(run, i);
+  run(0);
+  for (std::thread& thread : pool) thread.join();
+  for (const std::string& e : errors)
+    if (!e.empty()) return error = e, false;
+  std::vector<double> sorted(displacement.begin() + 1, displacement.end());
+  std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
+  const double median = sorted[sorted.size() / 2];
+  const double edge = mean_edge_length(first_frame, faces);
+  for (uint32_t t = 1; t < frame_count; ++t)
+    if (displacement[t] > kCutFactor * median && displacement[t] > edge) cuts.push_back(t);
+  return true;
 }
 
 // Codes the GOPs between `boundaries`, handed out in order to `threads` threads; each one's
@@ -168,8 +238,12 @@ bool encode_sequence(const EncoderOptions& options, const std::vector<uint32_t>&
                                 face_count,  header.anchor_step, lower_neighbours,
                                 options.anchor_step_log2 - options.mode_coefficient_step_log2,
                                 gop_records != nullptr};
+  std::vector<uint32_t> cuts;
+  if (options.key_frames_at_cuts &&
+      !find_cuts(reader, frame_count, input_faces, first_frame, options.threads, cuts, error))
+    return false;
   std::vector<CodedGop> gops;
-  if (!encode_gops(context, gop_boundaries(frame_count, options.gop_length), reader, first_frame, first_key,
+  if (!encode_gops(context, gop_boundaries(frame_count, options.gop_length, cuts), reader, first_frame, first_key,
                    options.threads, gops, error))
     return false;
 

@@ -22,9 +22,11 @@ struct EncoderTarget {
 
 struct EncoderOptions {
   // A key frame every gop_length frames, the first frame being one (a last GOP shorter than half
-  // of it joins the one before). With residual modes a long GOP pays: they follow what 32
+  // of it joins the one before). With key_frames_at_cuts, also at every cut in the input (a frame
+  // that jumps to another pose), from which the spacing starts again. With residual modes a long GOP pays: they follow what 32
   // clusters miss, and a GOP's mode coefficients cost the same for 20 frames as for 150.
   uint32_t gop_length = 150;
+  bool key_frames_at_cuts = true;
   uint32_t clusters = 32;        // k-means clusters per intermediate frame
   int key_frame_qp = 14;         // Draco position quantisation bits for key frames
   uint32_t extra_anchors = 16;   // anchors spread by farthest-point sampling beyond the required ones

@@ -556,3 +556,31 @@ TEST_CASE("a target is met within 10 % by the decoded file, with the same bytes 
     CHECK(achieved >= c.value * 0.9);
   }
 }
+
+TEST_CASE("a cut to another pose gets a key frame, and natural motion none", "[codec]") {
+  app::MeshSequence sequence = app::open_mesh_sequence(LTMC_SAMPLE_DIR);
+  const uint32_t frames = uint32_t(sequence.files.size());
+  FrameSource in_order = app::mesh_frame_source(sequence);
+  // Frames 0..19, then 39 down to 20: frame 20 jumps from the pose of 19 to that of 39.
+  FrameSource with_cut = [&](uint32_t t, std::vector<double>& xyz, std::string& error) {
+    return in_order(t < 20 ? t : frames - 1 - (t - 20), xyz, error);
+  };
+  auto key_frames = [&](const FrameSource& source, bool at_cuts) {
+    EncoderOptions options;
+    options.key_frames_at_cuts = at_cuts;
+    options.threads = 2;
+    std::vector<uint8_t> bytes;
+    PartSizes sizes;
+    std::vector<FrameRecord> records;
+    std::string error;
+    REQUIRE(encode_sequence(options, sequence.faces, sequence.vertex_count, frames, source, bytes, sizes, error, {},
+                            &records));
+    std::vector<uint32_t> keys;
+    for (const FrameRecord& r : records)
+      if (r.key_frame) keys.push_back(r.frame);
+    return keys;
+  };
+  CHECK(key_frames(with_cut, true) == std::vector<uint32_t>{0, 20});
+  CHECK(key_frames(with_cut, false) == std::vector<uint32_t>{0});
+  CHECK(key_frames(in_order, true) == std::vector<uint32_t>{0});
+}

@@ -116,20 +116,29 @@ struct Labelling {
 
 // Labels for the whole GOP: a face's trajectory of transforms over the GOP is one point, so faces
 // that move alike share a label (clustered on its leading principal components, if asked).
-Labelling cluster_trajectories(const EncoderOptions& options, const std::vector<std::vector<float>>& transforms,
-                               size_t used_faces, uint32_t key) {
+struct Trajectories {
+  std::vector<float> points;  // dim per used face
+  size_t dim = 0;
+};
+
+Trajectories face_trajectories(const EncoderOptions& options, const std::vector<std::vector<float>>& transforms,
+                               size_t used_faces) {
   const size_t frames = transforms.size();
-  const size_t dim = 9 * frames;
-  std::vector<float> trajectories(used_faces * dim);
+  Trajectories t;
+  t.dim = 9 * frames;
+  t.points.resize(used_faces * t.dim);
   for (size_t u = 0; u < used_faces; ++u)
-    for (size_t m = 0; m < frames; ++m) std::copy_n(&transforms[m][9 * u], 9, &trajectories[u * dim + 9 * m]);
-  size_t cluster_dim = dim;
-  if (options.trajectory_components > 0 && options.trajectory_components < dim) {
-    trajectories = project_on_principal_components(trajectories, dim, options.trajectory_components);
-    cluster_dim = options.trajectory_components;
+    for (size_t m = 0; m < frames; ++m) std::copy_n(&transforms[m][9 * u], 9, &t.points[u * t.dim + 9 * m]);
+  if (options.trajectory_components > 0 && options.trajectory_components < t.dim) {
+    t.points = project_on_principal_components(t.points, t.dim, options.trajectory_components);
+    t.dim = options.trajectory_components;
   }
-  KMeansResult clusters =
-      kmeans(trajectories, cluster_dim, options.clusters, nullptr, options.kmeans_iterations, kKMeansSeed + key);
+  return t;
+}
+
+Labelling cluster_trajectories(const EncoderOptions& options, const Trajectories& trajectories, uint32_t key) {
+  KMeansResult clusters = kmeans(trajectories.points, trajectories.dim, options.clusters, nullptr,
+                                 options.kmeans_iterations, kKMeansSeed + key);
   return {std::move(clusters.labels), std::max<uint32_t>(clusters.k, 1)};
 }
 
@@ -277,28 +286,42 @@ void serialize_intermediates(const std::vector<format::IntermediateFrameChunk>& 
   }
 }
 
-// A GOP coded at one setting up to its residual modes (steps 1 to 6).
-struct GopDraft {
+// What a GOP's coding needs whatever its cluster count: its key frame (step 1), every face's
+// transforms (step 2), and with labels per GOP their trajectories, projected.
+struct GopBasis {
   KeyFrameState state;
   format::KeyFrameChunk key_chunk;
+  std::vector<std::vector<float>> transforms;
+  Trajectories trajectories;
+};
+
+bool prepare_gop(const SequenceContext& sequence, uint32_t key, const std::vector<std::vector<double>>& frames,
+                 CodedKeyFrame* precoded, GopBasis& basis, std::string& error) {
+  if (!code_key_frame(sequence, key, frames[0], precoded, basis.state, basis.key_chunk, error)) return false;
+  basis.transforms = face_transforms(sequence, basis.state, frames);
+  if (sequence.options.labels_per_gop && frames.size() > 1)
+    basis.trajectories = face_trajectories(sequence.options, basis.transforms, basis.state.used.size());
+  return true;
+}
+
+// A GOP coded at one setting up to its residual modes (steps 3 to 6).
+struct GopDraft {
   std::vector<format::IntermediateFrameChunk> intermediates;
   std::vector<std::vector<double>> residuals;  // per intermediate frame, when reconstructed
 };
 
 bool code_gop_frames(const SequenceContext& sequence, uint32_t key, const std::vector<std::vector<double>>& frames,
-                     CodedKeyFrame* precoded, bool reconstruct, GopDraft& draft, std::string& error) {
+                     GopBasis& basis, bool reconstruct, GopDraft& draft, std::string& error) {
   const EncoderOptions& options = sequence.options;
-  KeyFrameState& state = draft.state;
-  if (!code_key_frame(sequence, key, frames[0], precoded, state, draft.key_chunk, error)) return false;
+  KeyFrameState& state = basis.state;
   AnchorCoder anchor_coder(state.anchors, sequence.anchor_step);
   if (!anchor_coder.start(state.decoded))
     return error = at_frame(key, "the mesh lies too far from the origin for its size"), false;
 
   const uint32_t intermediate_count = uint32_t(frames.size() - 1);
-  const std::vector<std::vector<float>> transforms = face_transforms(sequence, state, frames);
   Labelling gop_labelling;
   if (options.labels_per_gop && intermediate_count > 0)
-    gop_labelling = cluster_trajectories(options, transforms, state.used.size(), key);
+    gop_labelling = cluster_trajectories(options, basis.trajectories, key);
 
   ClusterMatrixCoder matrix_coder(options.matrix_step_log2, options.matrix_dead_zone);
   std::vector<uint32_t> labels(sequence.face_count, 0);  // per face, as the decoder holds them
@@ -314,7 +337,7 @@ bool code_gop_frames(const SequenceContext& sequence, uint32_t key, const std::v
     intermediate.frame_index = t;
     // Step 3.
     const Labelling frame_labelling =
-        options.labels_per_gop ? gop_labelling : cluster_frame(options, transforms[m], t, centroids);
+        options.labels_per_gop ? gop_labelling : cluster_frame(options, basis.transforms[m], t, centroids);
     intermediate.cluster_count = frame_labelling.clusters;
     code_label_changes(state.used, frame_labelling.labels, labels, intermediate);
     // Step 4, one matrix per cluster (Eq. 10), coded on the matrix step.
@@ -341,8 +364,8 @@ bool code_gop_frames(const SequenceContext& sequence, uint32_t key, const std::v
 // The bytes of the GOP's KEYF and INTF chunks in the file, headers included. The vertex map is
 // counted for the first GOP only: the later ones' is nearly always the same map, which the file
 // then does not repeat.
-uint64_t frame_chunk_bytes(const GopDraft& draft, uint32_t face_count) {
-  format::KeyFrameChunk key = draft.key_chunk;
+uint64_t frame_chunk_bytes(const GopBasis& basis, const GopDraft& draft, uint32_t face_count) {
+  format::KeyFrameChunk key = basis.key_chunk;
   if (key.frame_index != 0) {
     key.has_vertex_map = false;
     key.vertex_map.clear();
@@ -361,10 +384,10 @@ uint64_t modes_chunk_bytes(uint32_t key, const format::ResidualModeFields& field
 
 // The GOP's chunks and record from a draft and its modes.
 void finish_gop(const SequenceContext& sequence, uint32_t key, const std::vector<std::vector<double>>& frames,
-                GopDraft& draft, const format::ResidualModeFields& fields, std::optional<ErrorAccumulator> errors,
-                CodedGop& gop) {
+                GopBasis& basis, GopDraft& draft, const format::ResidualModeFields& fields,
+                std::optional<ErrorAccumulator> errors, CodedGop& gop) {
   const EncoderOptions& options = sequence.options;
-  gop.key_chunk = std::move(draft.key_chunk);
+  gop.key_chunk = std::move(basis.key_chunk);
   gop.key_chunk.modes = fields;
   gop.errors = std::move(errors);
   serialize_intermediates(draft.intermediates, sequence.face_count, gop);
@@ -387,8 +410,10 @@ bool encode_gop_as_set(const SequenceContext& sequence, uint32_t key, const std:
                        CodedKeyFrame* precoded, CodedGop& gop) {
   const size_t intermediate_count = frames.size() - 1;
   const bool with_modes = sequence.options.residual_modes > 0 && intermediate_count > 0;
+  auto basis = std::make_unique<GopBasis>();
   auto draft = std::make_unique<GopDraft>();
-  if (!code_gop_frames(sequence, key, frames, precoded, with_modes || sequence.measure_errors, *draft, gop.error))
+  if (!prepare_gop(sequence, key, frames, precoded, *basis, gop.error) ||
+      !code_gop_frames(sequence, key, frames, *basis, with_modes || sequence.measure_errors, *draft, gop.error))
     return false;
   QuantisedModes modes;
   format::ResidualModeFields fields;
@@ -396,14 +421,14 @@ bool encode_gop_as_set(const SequenceContext& sequence, uint32_t key, const std:
   if (with_modes) {
     const ModeFitOptions fit = mode_fit_options(sequence, intermediate_count, sequence.options.residual_modes);
     modes_coded = fit.modes > 0 &&
-                  fit_residual_modes(draft->residuals, sequence.lower_neighbours, draft->key_chunk.anchors, fit, modes) &&
+                  fit_residual_modes(draft->residuals, sequence.lower_neighbours, basis->key_chunk.anchors, fit, modes) &&
                   code_modes(sequence, modes, intermediate_count, fields);
   }
   std::optional<ErrorAccumulator> errors;
   if (sequence.measure_errors)
-    errors = measure_gop(sequence, frames, draft->state.decoded, draft->residuals, modes_coded ? &modes : nullptr,
+    errors = measure_gop(sequence, frames, basis->state.decoded, draft->residuals, modes_coded ? &modes : nullptr,
                          fields);
-  finish_gop(sequence, key, frames, *draft, fields, std::move(errors), gop);
+  finish_gop(sequence, key, frames, *basis, *draft, fields, std::move(errors), gop);
   return true;
 }
 
@@ -477,6 +502,9 @@ bool encode_gop_for_target(const SequenceContext& sequence, uint32_t key, const 
   const EncoderTarget& target = sequence.options.target;
   const bool size_target = target.measure == EncoderTarget::Measure::kBpvf;
   const size_t intermediate_count = frames.size() - 1;
+  // The key frame, the transforms and the trajectories are the same at every level.
+  auto basis = std::make_unique<GopBasis>();
+  if (!prepare_gop(sequence, key, frames, precoded, *basis, gop.error)) return false;
   TargetCandidate best;
   std::unique_ptr<GopDraft> best_draft;
   EncoderOptions best_options;
@@ -491,15 +519,13 @@ bool encode_gop_for_target(const SequenceContext& sequence, uint32_t key, const 
     options.residual_modes = format::kMaxResidualModes;
     const SequenceContext at_level = with_options(sequence, options);
     auto draft = std::make_unique<GopDraft>();
-    CodedKeyFrame key_frame;
-    if (precoded) key_frame = *precoded;
-    if (!code_gop_frames(at_level, key, frames, precoded ? &key_frame : nullptr, true, *draft, gop.error)) return false;
+    if (!code_gop_frames(at_level, key, frames, *basis, true, *draft, gop.error)) return false;
     ResidualModeFit fit;
     ModeFitOptions fit_options = mode_fit_options(at_level, intermediate_count, options.residual_modes);
     if (intermediate_count > 0 && fit_options.modes > 0 &&
-        !fit.fit(draft->residuals, draft->key_chunk.anchors, sequence.vertex_count, fit_options))
+        !fit.fit(draft->residuals, basis->key_chunk.anchors, sequence.vertex_count, fit_options))
       fit = ResidualModeFit{};
-    const uint64_t fixed_bytes = frame_chunk_bytes(*draft, sequence.face_count);
+    const uint64_t fixed_bytes = frame_chunk_bytes(*basis, *draft, sequence.face_count);
     // The measure at r modes (0 .. fit.modes()), each tried once.
     std::vector<std::optional<TargetCandidate>> tried(fit.modes() + 1);
     auto at = [&](uint32_t r) -> TargetCandidate& {
@@ -511,7 +537,7 @@ bool encode_gop_for_target(const SequenceContext& sequence, uint32_t key, const 
             r > 0 && fit.quantise(r, sequence.lower_neighbours, fit_options, modes) &&
             code_modes(at_level, modes, intermediate_count, c.fields);
         c.modes = coded ? c.fields.mode_count : 0;
-        c.errors = measure_gop(at_level, frames, draft->state.decoded, draft->residuals, coded ? &modes : nullptr,
+        c.errors = measure_gop(at_level, frames, basis->state.decoded, draft->residuals, coded ? &modes : nullptr,
                                c.fields);
         c.bytes = fixed_bytes + modes_chunk_bytes(key, c.fields);
         c.metric = target_measure(target, c.errors->summary(), c.bytes, sequence.vertex_count, frames.size());
@@ -568,7 +594,7 @@ bool encode_gop_for_target(const SequenceContext& sequence, uint32_t key, const 
     level += next;
   }
   const SequenceContext chosen_context = with_options(sequence, best_options);
-  finish_gop(chosen_context, key, frames, *best_draft, best.fields,
+  finish_gop(chosen_context, key, frames, *basis, *best_draft, best.fields,
              sequence.measure_errors ? std::move(best.errors) : std::nullopt, gop);
   gop.record.target_met = best.met;
   return true;

@@ -45,7 +45,7 @@ struct CodedGop {
 uint32_t most_clusters(const EncoderOptions& options);
 
 // Encodes the GOP whose key frame is frames[0]; frames[m] is frame key + m. `precoded`, if given,
-// is frames[0]'s key frame, already coded (and taken, or copied with a target). With a target, it
+// is frames[0]'s key frame, already coded (and taken). With a target, it
 // tries settings until the GOP meets it. False with gop.error naming the frame.
 bool encode_gop(const SequenceContext& sequence, uint32_t key, const std::vector<std::vector<double>>& frames,
                 CodedKeyFrame* precoded, CodedGop& gop);

@@ -161,11 +161,24 @@ int main(int argc, char** argv) {
     if (!target.empty()) {
       // A target that some GOP cannot reach: it took the nearest, its finest setting.
       std::string missed;
-      for (const ltmc::GopRecord& g : gops)
-        if (!g.target_met) missed += (missed.empty() ? "" : ", ") + std::to_string(g.first_frame);
+      double nearest = 0;  // the farthest of the missed GOPs' figures
+      using Measure = ltmc::EncoderTarget::Measure;
+      for (const ltmc::GopRecord& g : gops) {
+        if (g.target_met) continue;
+        missed += (missed.empty() ? "" : ", ") + std::to_string(g.first_frame);
+        const Measure m = options.target.measure;
+        const double figure = m == Measure::kKg       ? g.errors.kg_percent
+                              : m == Measure::kNormal ? g.errors.normal_error_deg
+                              : m == Measure::kVertex ? g.errors.max_vertex_error
+                                                      : 8.0 * double(g.bytes.total()) /
+                                                            (double(sequence.vertex_count) * g.frames);
+        nearest = std::max(nearest, figure);
+      }
       if (!missed.empty())
-        std::fprintf(stderr, "ltmc-enc: --target %s is out of reach for the GOPs at frames %s; they take the nearest\n",
-                     target.c_str(), missed.c_str());
+        std::fprintf(stderr,
+                     "ltmc-enc: --target %s is out of reach for the GOPs at frames %s, which reach %.4g at their "
+                     "nearest\n",
+                     target.c_str(), missed.c_str(), nearest);
     }
     std::string report_json;
     if (!report.empty()) {

@@ -53,9 +53,15 @@ if(NOT LTMC_SYSTEM_PYTHON3)
   find_program(LTMC_SYSTEM_PYTHON3 NAMES python3 REQUIRED)
 endif()
 if(NOT LTMC_SANITIZE)  # Python's speed is the same there, and ltmc-dec is checked by the others
+  # The reference decoder is ltmc-dec on CHOLMOD; built with Eigen, its output need not hash as
+  # the vectors' MANIFEST says.
+  set(ltmc_not_reference "")
+  if(NOT LTMC_SOLVER STREQUAL "cholmod")
+    set(ltmc_not_reference "--not-reference")
+  endif()
   add_test(NAME second_decoder_agrees_with_ltmc_dec
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/second_decoder.sh $<TARGET_FILE_DIR:ltmc-enc>
-                   ${LTMC_SAMPLE_ROOT}/pcow-excerpt ${LTMC_SYSTEM_PYTHON3})
+                   ${LTMC_SAMPLE_ROOT}/pcow-excerpt ${LTMC_SYSTEM_PYTHON3} ${ltmc_not_reference})
 endif()
 
 # Not in sanitizer builds: an instrumented libltmc.a cannot link into a plain consumer, and

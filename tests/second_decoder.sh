@@ -4,9 +4,11 @@
 # encoded at the defaults and at settings that reach the rest of the format (no modes, per-frame
 # labels, CONN, one-frame GOPs, coarse and fine steps, a file joined by ltmc-cat). Each must agree
 # to §4's tolerance, frame for frame.
-# Usage: second_decoder.sh TOOLS_DIR SAMPLE_DIR PYTHON
+# Usage: second_decoder.sh TOOLS_DIR SAMPLE_DIR PYTHON [--not-reference]
+# (--not-reference: the tools are not the reference decoder, e.g. an Eigen build, whose output
+# need not hash as MANIFEST says.)
 set -euo pipefail
-tools=$1 sample=$2 python=$3
+tools=$1 sample=$2 python=$3 not_reference=${4:-}
 spec=$(cd "$(dirname "$0")/../spec" && pwd)
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
@@ -32,4 +34,4 @@ SETTINGS
 "$tools/ltmc-cat" "$work/first.ltmc" "$work/second.ltmc" -o "$work/joined.ltmc" >/dev/null
 files+=("$work/joined.ltmc")
 
-"$python" "$spec/reference/compare.py" "$tools/ltmc-dec" --vectors "$spec/../tests/vectors" "${files[@]}"
+"$python" "$spec/reference/compare.py" "$tools/ltmc-dec" --vectors "$spec/../tests/vectors" $not_reference "${files[@]}"

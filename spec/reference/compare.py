@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Checks the Python decoder against the reference decoder (spec/ltmc-format.md §4, Conformance).
 
-    /usr/bin/python3 spec/reference/compare.py LTMC_DEC FILE.ltmc... [--vectors DIR]
+    /usr/bin/python3 spec/reference/compare.py LTMC_DEC FILE.ltmc... [--vectors DIR] [--not-reference]
 
 For each file: runs `LTMC_DEC --stream FILE` and `ltmc_decode.py FILE`, and checks that both
 output the same number of frames and that every coordinate of every frame agrees to within
@@ -14,7 +14,9 @@ With --vectors DIR (default: tests/vectors next to this script's spec/ folder, w
 given), it also checks the conformance vectors: each one's MANIFEST line (frame count and
 FNV-1a-64 of the decoded float32 stream) against the reference output, and the Python output
 against the tolerance (its hash is printed, but a hash differing is not a failure: §4 asks for
-agreement within the tolerance, not bit for bit).
+agreement within the tolerance, not bit for bit). --not-reference: LTMC_DEC is not the reference
+decoder (ltmc-dec on CHOLMOD) but another conforming one, such as ltmc-dec built with Eigen's
+solver, so its own output need not match the MANIFEST hashes either.
 """
 
 import os
@@ -24,6 +26,7 @@ import time
 
 import numpy as np
 
+NOT_REFERENCE = False
 sys.dont_write_bytecode = True   # no __pycache__ in the repository
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
@@ -121,7 +124,7 @@ def compare(dec, path, expect=None):
         problems.append(f"largest difference {diff:.3g} mean edges at frame {where[0]} "
                         f"vertex {where[1]} coordinate {where[2]}")
     extra = ""
-    if expect is not None:
+    if expect is not None and not NOT_REFERENCE:
         frames, h = expect
         href, hpy = fnv1a64(ref), fnv1a64(py)
         if nref != frames or f"{href:016x}" != h:
@@ -137,7 +140,11 @@ def compare(dec, path, expect=None):
 
 
 def main(argv):
+    global NOT_REFERENCE
     args = argv[1:]
+    if "--not-reference" in args:
+        NOT_REFERENCE = True
+        args.remove("--not-reference")
     vectors = None
     if "--vectors" in args:
         i = args.index("--vectors")

@@ -162,17 +162,11 @@ int main(int argc, char** argv) {
       // A target that some GOP cannot reach: it took the nearest, its finest setting.
       std::string missed;
       double nearest = 0;  // the farthest of the missed GOPs' figures
-      using Measure = ltmc::EncoderTarget::Measure;
       for (const ltmc::GopRecord& g : gops) {
         if (g.target_met) continue;
         missed += (missed.empty() ? "" : ", ") + std::to_string(g.first_frame);
-        const Measure m = options.target.measure;
-        const double figure = m == Measure::kKg       ? g.errors.kg_percent
-                              : m == Measure::kNormal ? g.errors.normal_error_deg
-                              : m == Measure::kVertex ? g.errors.max_vertex_error
-                                                      : 8.0 * double(g.bytes.total()) /
-                                                            (double(sequence.vertex_count) * g.frames);
-        nearest = std::max(nearest, figure);
+        nearest = std::max(nearest, ltmc::target_figure(options.target, g.errors, g.bytes.total(),
+                                                        sequence.vertex_count, g.frames));
       }
       if (!missed.empty())
         std::fprintf(stderr,

@@ -234,10 +234,8 @@ bool encode_sequence(const EncoderOptions& options, const std::vector<uint32_t>&
 
   const LowerNeighbours lower_neighbours =
       options.residual_modes > 0 ? LowerNeighbours::of(faces, vertex_count) : LowerNeighbours{};
-  const SequenceContext context{options,     faces,      input_faces,      vertex_count,
-                                face_count,  header.anchor_step, lower_neighbours,
-                                options.anchor_step_log2 - options.mode_coefficient_step_log2,
-                                gop_records != nullptr};
+  const SequenceContext context{options,    faces,  input_faces, vertex_count, face_count, header.anchor_step,
+                                lower_neighbours, gop_records != nullptr};
   std::vector<uint32_t> cuts;
   if (options.key_frames_at_cuts &&
       !find_cuts(reader, frame_count, input_faces, first_frame, options.threads, cuts, error))

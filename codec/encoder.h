@@ -20,6 +20,11 @@ struct EncoderTarget {
   double value = 0;
 };
 
+// The figure a target speaks of, for frames with these errors in `bytes`: KG %, normal error °,
+// largest vertex error in mean edges, or bits per vertex and frame.
+double target_figure(const EncoderTarget& target, const ErrorSummary& errors, uint64_t bytes, uint32_t vertex_count,
+                     uint32_t frames);
+
 struct EncoderOptions {
   // A key frame every gop_length frames, the first frame being one (a last GOP shorter than half
   // of it joins the one before). With key_frames_at_cuts, also at every cut in the input (a frame

@@ -215,7 +215,7 @@ ModeFitOptions mode_fit_options(const SequenceContext& sequence, size_t intermed
   affordable = std::min(affordable, format::kMaxModeValues / (3 * frames));
   ModeFitOptions fit;
   fit.modes = uint32_t(std::min<uint64_t>(wanted, affordable));
-  fit.coefficient_step = std::ldexp(sequence.anchor_step, sequence.coefficient_step_shift);
+  fit.coefficient_step = std::ldexp(sequence.anchor_step, sequence.coefficient_step_shift());
   fit.mode_step_log2 = options.mode_value_step_log2;
   fit.dead_zone = options.mode_dead_zone;
   fit.min_energy_per_vertex = options.mode_min_energy;
@@ -228,7 +228,7 @@ bool code_modes(const SequenceContext& sequence, const QuantisedModes& modes, si
   fields = format::ResidualModeFields{};
   if (modes.modes == 0) return false;
   fields.mode_count = modes.modes;
-  fields.coefficient_step_shift = sequence.coefficient_step_shift;
+  fields.coefficient_step_shift = sequence.coefficient_step_shift();
   fields.mode_step_log2 = sequence.options.mode_value_step_log2;
   fields.mode_frames = uint32_t(intermediate_frames);
   if (!mode_value_residuals(modes.values, modes.modes, fields.mode_value_residuals) ||
@@ -271,10 +271,10 @@ ErrorAccumulator measure_gop(const SequenceContext& sequence, const std::vector<
 
 // The intermediate frames' payloads, and their bytes per part for reports.
 void serialize_intermediates(const std::vector<format::IntermediateFrameChunk>& intermediates, uint32_t face_count,
-                             CodedGop& gop) {
+                             std::vector<std::vector<uint8_t>>& payloads, std::vector<FrameRecord>& records) {
   for (const format::IntermediateFrameChunk& intermediate : intermediates) {
     format::IntermediateFrameLayout layout;
-    gop.intermediate_payloads.push_back(format::serialize(intermediate, face_count, &layout));
+    payloads.push_back(format::serialize(intermediate, face_count, &layout));
     FrameRecord record;
     record.frame = intermediate.frame_index;
     record.clusters = intermediate.cluster_count;
@@ -282,7 +282,7 @@ void serialize_intermediates(const std::vector<format::IntermediateFrameChunk>& 
     record.bytes.matrices = layout.matrix_bytes;
     record.bytes.anchors = layout.anchor_bytes;
     record.bytes.container = layout.header_bytes + format::kChunkOverhead;
-    gop.intermediate_records.push_back(record);
+    records.push_back(record);
   }
 }
 
@@ -307,6 +307,8 @@ bool prepare_gop(const SequenceContext& sequence, uint32_t key, const std::vecto
 // A GOP coded at one setting up to its residual modes (steps 3 to 6).
 struct GopDraft {
   std::vector<format::IntermediateFrameChunk> intermediates;
+  std::vector<std::vector<uint8_t>> payloads;  // the intermediates serialised, and their records
+  std::vector<FrameRecord> records;
   std::vector<std::vector<double>> residuals;  // per intermediate frame, when reconstructed
 };
 
@@ -358,21 +360,26 @@ bool code_gop_frames(const SequenceContext& sequence, uint32_t key, const std::v
       for (size_t i = 0; i < residual.size(); ++i) residual[i] = target[i] - residual[i];
     }
   }
+  serialize_intermediates(draft.intermediates, sequence.face_count, draft.payloads, draft.records);
   return true;
 }
 
-// The bytes of the GOP's KEYF and INTF chunks in the file, headers included. The vertex map is
-// counted for the first GOP only: the later ones' is nearly always the same map, which the file
-// then does not repeat.
-uint64_t frame_chunk_bytes(const GopBasis& basis, const GopDraft& draft, uint32_t face_count) {
+// The bytes of the GOP's KEYF chunk in the file, header included, without modes. The vertex map
+// is counted for the first GOP only: the later ones' is nearly always the same map, which the
+// file then does not repeat.
+uint64_t key_chunk_bytes(const GopBasis& basis) {
   format::KeyFrameChunk key = basis.key_chunk;
   if (key.frame_index != 0) {
     key.has_vertex_map = false;
     key.vertex_map.clear();
   }
-  uint64_t bytes = format::serialize(key).size() + format::kChunkOverhead;
-  for (const format::IntermediateFrameChunk& intermediate : draft.intermediates)
-    bytes += format::serialize(intermediate, face_count).size() + format::kChunkOverhead;
+  return format::serialize(key).size() + format::kChunkOverhead;
+}
+
+// The bytes of its INTF chunks, headers included.
+uint64_t intermediate_chunk_bytes(const GopDraft& draft) {
+  uint64_t bytes = 0;
+  for (const std::vector<uint8_t>& payload : draft.payloads) bytes += payload.size() + format::kChunkOverhead;
   return bytes;
 }
 
@@ -390,7 +397,8 @@ void finish_gop(const SequenceContext& sequence, uint32_t key, const std::vector
   gop.key_chunk = std::move(basis.key_chunk);
   gop.key_chunk.modes = fields;
   gop.errors = std::move(errors);
-  serialize_intermediates(draft.intermediates, sequence.face_count, gop);
+  gop.intermediate_payloads = std::move(draft.payloads);
+  gop.intermediate_records = std::move(draft.records);
   GopRecord& record = gop.record;
   record.first_frame = key;
   record.frames = uint32_t(frames.size());
@@ -456,22 +464,6 @@ struct TargetCandidate {
   bool met = false;
 };
 
-double target_measure(const EncoderTarget& target, const ErrorSummary& errors, uint64_t bytes, uint32_t vertex_count,
-                      size_t frames) {
-  switch (target.measure) {
-    case EncoderTarget::Measure::kKg:
-      return errors.kg_percent;
-    case EncoderTarget::Measure::kNormal:
-      return errors.normal_error_deg;
-    case EncoderTarget::Measure::kVertex:
-      return errors.max_vertex_error;
-    case EncoderTarget::Measure::kBpvf:
-    case EncoderTarget::Measure::kNone:
-      break;
-  }
-  return 8.0 * double(bytes) / (double(vertex_count) * double(frames));
-}
-
 // Which of two candidates to keep: one that meets the target before one that does not; among those
 // that meet it, the smaller (or for bpvf, the one with the lower KG); among those that do not,
 // the nearer.
@@ -493,7 +485,6 @@ SequenceContext with_options(const SequenceContext& sequence, const EncoderOptio
                          sequence.face_count,
                          sequence.anchor_step,
                          sequence.lower_neighbours,
-                         options.anchor_step_log2 - options.mode_coefficient_step_log2,
                          sequence.measure_errors};
 }
 
@@ -505,6 +496,7 @@ bool encode_gop_for_target(const SequenceContext& sequence, uint32_t key, const 
   // The key frame, the transforms and the trajectories are the same at every level.
   auto basis = std::make_unique<GopBasis>();
   if (!prepare_gop(sequence, key, frames, precoded, *basis, gop.error)) return false;
+  const uint64_t key_bytes = key_chunk_bytes(*basis);
   TargetCandidate best;
   std::unique_ptr<GopDraft> best_draft;
   EncoderOptions best_options;
@@ -525,7 +517,7 @@ bool encode_gop_for_target(const SequenceContext& sequence, uint32_t key, const 
     if (intermediate_count > 0 && fit_options.modes > 0 &&
         !fit.fit(draft->residuals, basis->key_chunk.anchors, sequence.vertex_count, fit_options))
       fit = ResidualModeFit{};
-    const uint64_t fixed_bytes = frame_chunk_bytes(*basis, *draft, sequence.face_count);
+    const uint64_t fixed_bytes = key_bytes + intermediate_chunk_bytes(*draft);
     // The measure at r modes (0 .. fit.modes()), each tried once.
     std::vector<std::optional<TargetCandidate>> tried(fit.modes() + 1);
     auto at = [&](uint32_t r) -> TargetCandidate& {
@@ -540,7 +532,8 @@ bool encode_gop_for_target(const SequenceContext& sequence, uint32_t key, const 
         c.errors = measure_gop(at_level, frames, basis->state.decoded, draft->residuals, coded ? &modes : nullptr,
                                c.fields);
         c.bytes = fixed_bytes + modes_chunk_bytes(key, c.fields);
-        c.metric = target_measure(target, c.errors->summary(), c.bytes, sequence.vertex_count, frames.size());
+        c.metric =
+            target_figure(target, c.errors->summary(), c.bytes, sequence.vertex_count, uint32_t(frames.size()));
         c.met = c.metric <= target.value;
         tried[r] = std::move(c);
       }
@@ -601,6 +594,22 @@ bool encode_gop_for_target(const SequenceContext& sequence, uint32_t key, const 
 }
 
 }  // namespace
+
+double target_figure(const EncoderTarget& target, const ErrorSummary& errors, uint64_t bytes, uint32_t vertex_count,
+                     uint32_t frames) {
+  switch (target.measure) {
+    case EncoderTarget::Measure::kKg:
+      return errors.kg_percent;
+    case EncoderTarget::Measure::kNormal:
+      return errors.normal_error_deg;
+    case EncoderTarget::Measure::kVertex:
+      return errors.max_vertex_error;
+    case EncoderTarget::Measure::kBpvf:
+    case EncoderTarget::Measure::kNone:
+      break;
+  }
+  return 8.0 * double(bytes) / (double(vertex_count) * double(frames));
+}
 
 uint32_t most_clusters(const EncoderOptions& options) {
   if (options.target.measure == EncoderTarget::Measure::kNone) return options.clusters;

@@ -24,8 +24,9 @@ struct SequenceContext {
   uint32_t face_count;
   double anchor_step;
   const LowerNeighbours& lower_neighbours;  // for the residual modes' coefficients
-  int coefficient_step_shift;               // their step is anchor_step · 2^this
   bool measure_errors;                      // fill CodedGop::errors
+  // The modes' coefficient step is anchor_step · 2^this.
+  int coefficient_step_shift() const { return options.anchor_step_log2 - options.mode_coefficient_step_log2; }
 };
 
 // One GOP's chunks, ready to be written in order. The key frame's vertex map is always filled in:

@@ -232,8 +232,10 @@ bool encode_sequence(const EncoderOptions& options, const std::vector<uint32_t>&
                                                 ? format::serialize_key_frame_connectivity(first_key.point_vertices)
                                                 : format::serialize_connectivity(faces);
 
+  // A target fits residual modes whatever residual_modes says.
+  const bool modes_possible = options.residual_modes > 0 || options.target.measure != EncoderTarget::Measure::kNone;
   const LowerNeighbours lower_neighbours =
-      options.residual_modes > 0 ? LowerNeighbours::of(faces, vertex_count) : LowerNeighbours{};
+      modes_possible ? LowerNeighbours::of(faces, vertex_count) : LowerNeighbours{};
   const SequenceContext context{options,    faces,  input_faces, vertex_count, face_count, header.anchor_step,
                                 lower_neighbours, gop_records != nullptr};
   std::vector<uint32_t> cuts;

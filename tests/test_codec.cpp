@@ -521,6 +521,7 @@ TEST_CASE("a target is met within 10 % by the decoded file, with the same bytes 
       EncoderOptions options;
       options.gop_length = 20;
       options.target = {c.measure, c.value};
+      options.residual_modes = 0;  // a target chooses the modes itself, whatever this says
       options.threads = threads;
       PartSizes sizes;
       std::vector<FrameRecord> records;

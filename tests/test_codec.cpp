@@ -34,6 +34,23 @@ Encoded encode_sample(const EncoderOptions& options, uint32_t frames) {
   return e;
 }
 
+// The errors of the decoder's next `count` frames against the original's frames first, first + 1, ...
+ErrorSummary decoded_errors(SequenceDecoder& decoder, const app::MeshSequence& sequence, uint32_t first,
+                            uint32_t count) {
+  ErrorAccumulator errors(sequence.faces);
+  FrameSource original = app::mesh_frame_source(sequence);
+  std::vector<float> xyz;
+  std::vector<double> a, b;
+  std::string error;
+  for (uint32_t t = first; t < first + count; ++t) {
+    REQUIRE(decoder.next_frame(xyz) == SequenceDecoder::Status::kFrame);
+    REQUIRE(original(t, a, error));
+    b.assign(xyz.begin(), xyz.end());
+    errors.add_frame(a, b);
+  }
+  return errors.summary();
+}
+
 }  // namespace
 
 TEST_CASE("round trip on the bundled sample keeps frame count, vertex order and a KG bound", "[codec]") {
@@ -487,18 +504,8 @@ TEST_CASE("the encoder's GOP records measure what the decoder gives, and add up 
     MemorySource source(bytes.data(), bytes.size());
     SequenceDecoder decoder(source);
     REQUIRE(decoder.open());
-    FrameSource original = app::mesh_frame_source(sequence);
-    std::vector<float> xyz;
-    std::vector<double> a, b;
     for (const GopRecord& g : gops) {
-      ErrorAccumulator decoded(sequence.faces);
-      for (uint32_t t = g.first_frame; t < g.first_frame + g.frames; ++t) {
-        REQUIRE(decoder.next_frame(xyz) == SequenceDecoder::Status::kFrame);
-        REQUIRE(original(t, a, error));
-        b.assign(xyz.begin(), xyz.end());
-        decoded.add_frame(a, b);
-      }
-      const ErrorSummary d = decoded.summary();
+      const ErrorSummary d = decoded_errors(decoder, sequence, g.first_frame, g.frames);
       INFO("GOP at " << g.first_frame << (paper ? ", paper setting" : ""));
       CHECK(g.errors.kg_percent == Approx(d.kg_percent).epsilon(1e-4));
       CHECK(g.errors.normal_error_deg == Approx(d.normal_error_deg).epsilon(1e-4));
@@ -536,18 +543,7 @@ TEST_CASE("a target is met within 10 % by the decoded file, with the same bytes 
     MemorySource source(bytes[0].data(), bytes[0].size());
     SequenceDecoder decoder(source);
     REQUIRE(decoder.open());
-    ErrorAccumulator errors(sequence.faces);
-    FrameSource original = app::mesh_frame_source(sequence);
-    std::vector<float> xyz;
-    std::vector<double> a, b;
-    std::string error;
-    for (uint32_t t = 0; t < frames; ++t) {
-      REQUIRE(decoder.next_frame(xyz) == SequenceDecoder::Status::kFrame);
-      REQUIRE(original(t, a, error));
-      b.assign(xyz.begin(), xyz.end());
-      errors.add_frame(a, b);
-    }
-    const ErrorSummary s = errors.summary();
+    const ErrorSummary s = decoded_errors(decoder, sequence, 0, frames);
     const double bpvf = 8.0 * double(bytes[0].size()) / (double(sequence.vertex_count) * frames);
     const double achieved = c.measure == EncoderTarget::Measure::kKg       ? s.kg_percent
                             : c.measure == EncoderTarget::Measure::kNormal ? s.normal_error_deg

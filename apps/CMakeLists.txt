@@ -1,7 +1,8 @@
 # Command-line tools: argument parsing and file I/O only; the work is in the codec library.
 add_subdirectory(meshio)
 
-add_library(ltmc_app_common STATIC app_common.cpp error_heatmap.cpp decoded_error.cpp encode_report.cpp)
+add_library(ltmc_app_common STATIC app_common.cpp error_heatmap.cpp decoded_error.cpp encode_report.cpp
+            raw_frame_reader.cpp)
 target_include_directories(ltmc_app_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(ltmc_app_common PUBLIC ltmc_codec ltmc_join ltmc_meshio)
 

@@ -1,16 +1,126 @@
 // ltmc-enc INPUT -o OUT.ltmc [--gop N] [--clusters K] [--key-qp B] [--frames A:B] [--threads N] [--report R.json] [-y]
+// ltmc-enc - --rest MESH.obj -o OUT.ltmc|- [--max-delay N] ...   raw float32 frames from stdin, coded as they come
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <chrono>
 #include <filesystem>
+#include <optional>
 #include <thread>
 
 #include "app_common.h"
 #include "decoded_error.h"
 #include "encode_report.h"
+#include "mesh_file.h"
+#include "raw_frame_reader.h"
 #include "codec/encoder.h"
+#include "codec/live_encoder.h"
+
+namespace {
+
+// The file's size by part, on `out` (stderr when the file itself goes to stdout).
+void print_summary(std::FILE* out, const std::string& output, uint32_t frames, uint32_t vertex_count,
+                   size_t face_count, const ltmc::PartSizes& sizes) {
+  const double vertex_frames = double(vertex_count) * frames;
+  auto line = [&](const char* name, uint64_t bytes_of_part) {
+    std::fprintf(out, "  %-13s %10llu bytes  %7.3f bpvf\n", name, static_cast<unsigned long long>(bytes_of_part),
+                 8.0 * double(bytes_of_part) / vertex_frames);
+  };
+  std::fprintf(out, "%s: %u frames, %u vertices, %zu faces\n", output == "-" ? "stdout" : output.c_str(), frames,
+               vertex_count, face_count);
+  line("key frames", sizes.key_frames);
+  line("connectivity", sizes.connectivity);
+  line("labels", sizes.labels);
+  line("matrices", sizes.matrices);
+  line("anchors", sizes.anchors);
+  line("modes", sizes.modes);
+  line("container", sizes.container);
+  line("total", sizes.total());
+}
+
+// A target that some GOP cannot reach: it took the nearest, its finest setting. One line says so.
+void report_missed_target(const std::string& target_text, const ltmc::EncoderTarget& target,
+                          const std::vector<ltmc::GopRecord>& gops, uint32_t vertex_count) {
+  std::string missed;
+  double nearest = 0;  // the farthest of the missed GOPs' figures
+  for (const ltmc::GopRecord& g : gops) {
+    if (g.target_met) continue;
+    missed += (missed.empty() ? "" : ", ") + std::to_string(g.first_frame);
+    nearest = std::max(nearest, ltmc::target_figure(target, g.errors, g.bytes.total(), vertex_count, g.frames));
+  }
+  if (!missed.empty())
+    std::fprintf(stderr,
+                 "ltmc-enc: --target %s is out of reach for the GOPs at frames %s, which reach %.4g at their nearest\n",
+                 target_text.c_str(), missed.c_str(), nearest);
+}
+
+// ltmc-enc -: frames from standard input as a live producer writes them, each GOP's chunks
+// written (and flushed) as soon as it is coded. When the input stops early (inside a frame, or at
+// a bad frame) the file still ends properly with the frames before, and the run fails with one line.
+int encode_live(const ltmc::EncoderOptions& options, const std::string& rest, const std::string& output,
+                bool overwrite, uint32_t max_delay, const std::string& target_text) {
+  if (rest.empty()) throw std::runtime_error("live input (-) needs --rest MESH.obj for the faces and vertex count");
+  ltmc::meshio::MeshData mesh = ltmc::meshio::read_mesh(rest);
+  if (mesh.face_count() == 0) throw std::runtime_error(rest + ": the mesh has no faces");
+  const uint32_t vertex_count = uint32_t(mesh.vertex_count());
+  const bool to_stdout = output == "-";
+  if (!to_stdout && !overwrite && std::filesystem::exists(output))
+    throw std::runtime_error(output + ": exists (use -y to overwrite)");
+  std::optional<ltmc::app::PendingOutput> pending;
+  std::FILE* out = stdout;
+  if (!to_stdout) {
+    pending.emplace(output);
+    out = std::fopen(pending->temporary_path().c_str(), "wb");
+    if (!out) throw std::runtime_error(output + ": cannot open for writing");
+  }
+  bool write_failed = false;
+  ltmc::LiveEncoder encoder(options, mesh.faces, vertex_count, max_delay, [&](const uint8_t* data, size_t size) {
+    write_failed = std::fwrite(data, 1, size, out) != size || std::fflush(out) != 0;
+    return !write_failed;
+  });
+  ltmc::app::RawFrameReader reader(stdin, vertex_count);
+  std::string stopped;  // why the input stopped early
+  std::vector<double> xyz;
+  for (;;) {
+    const uint32_t t = encoder.frames_added();
+    const ltmc::app::RawFrameReader::Result result = reader.next(xyz);
+    if (result == ltmc::app::RawFrameReader::Result::kEnd) break;
+    if (result == ltmc::app::RawFrameReader::Result::kPartial) {
+      stopped = "standard input ended " + std::to_string(reader.partial_bytes()) + " bytes into frame " +
+                std::to_string(t) + ", which takes " + std::to_string(reader.frame_bytes());
+      break;
+    }
+    if (result == ltmc::app::RawFrameReader::Result::kError) {
+      stopped = "standard input: read error in frame " + std::to_string(t);
+      break;
+    }
+    if (!encoder.add_frame(std::move(xyz))) {
+      stopped = encoder.error();
+      break;
+    }
+  }
+  const bool finished = encoder.finish();
+  if (!to_stdout && std::fclose(out) != 0) write_failed = true;
+  const std::string name = to_stdout ? "stdout" : output;
+  if (write_failed) throw std::runtime_error(name + ": write error");
+  if (encoder.frames_sent() == 0)
+    throw std::runtime_error(!stopped.empty()            ? stopped
+                             : !encoder.error().empty() ? encoder.error()
+                                                         : "standard input held no frame");
+  if (pending) pending->commit(overwrite);
+  if (!stopped.empty() || !finished) {
+    std::fprintf(stderr, "ltmc-enc: %s; %s ends after frame %u\n", (stopped.empty() ? encoder.error() : stopped).c_str(),
+                 name.c_str(), encoder.frames_sent() - 1);
+    return 1;
+  }
+  if (!target_text.empty()) report_missed_target(target_text, options.target, encoder.gop_records(), vertex_count);
+  print_summary(to_stdout ? stderr : stdout, output, encoder.frames_sent(), vertex_count, mesh.face_count(),
+                encoder.sizes());
+  return 0;
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App cli{"Encode a folder of mesh frames (.obj/.ply) into one .ltmc file."};
@@ -19,11 +129,18 @@ int main(int argc, char** argv) {
   ltmc::EncoderOptions options;
   std::string rest;
   cli.add_option("INPUT", input,
-                 "folder of .obj or .ply frames (natural order), a printf pattern like f_%04d.obj, or a .pc2/.mdd "
-                 "point cache")
+                 "folder of .obj or .ply frames (natural order), a printf pattern like f_%04d.obj, a .pc2/.mdd "
+                 "point cache, or - for live input: raw float32 x y z per vertex, frame after frame, on stdin "
+                 "(with --rest), each GOP written as soon as it is coded")
       ->required();
-  cli.add_option("--rest", rest, "for a point cache: the mesh (.obj/.ply) giving the faces, same vertex order");
-  cli.add_option("-o,--output", output, "the .ltmc file to write")->required();
+  cli.add_option("--rest", rest,
+                 "for a point cache or live input (-): the mesh (.obj/.ply) giving the faces, same vertex order");
+  cli.add_option("-o,--output", output, "the .ltmc file to write, or - for stdout")->required();
+  uint32_t max_delay = 0;
+  auto* max_delay_option =
+      cli.add_option("--max-delay", max_delay,
+                     "live input (-): frames of look-ahead at most, so GOPs of at most N frames (default: --gop)")
+          ->check(CLI::Range(1u, 1u << 20));
   cli.add_option("--gop", options.gop_length, "frames per group: a key frame every N frames")
       ->check(CLI::Range(1u, 1u << 20))
       ->capture_default_str();
@@ -122,7 +239,15 @@ int main(int argc, char** argv) {
   options.threads = threads ? threads : std::max(1u, std::thread::hardware_concurrency());
 
   try {
-    if (!overwrite && std::filesystem::exists(output))
+    if (input == "-") {
+      for (const char* whole_input_only : {"--report", "--frames"})
+        if (cli.get_option(whole_input_only)->count() > 0)
+          throw std::runtime_error(std::string(whole_input_only) + " needs a whole input, not live input (-)");
+      return encode_live(options, rest, output, overwrite,
+                         max_delay_option->count() > 0 ? max_delay : options.gop_length, target);
+    }
+    if (max_delay_option->count() > 0) throw std::runtime_error("--max-delay is for live input (-)");
+    if (output != "-" && !overwrite && std::filesystem::exists(output))
       throw std::runtime_error(output + ": exists (use -y to overwrite)");
     ltmc::app::MeshSequence sequence = ltmc::app::open_mesh_sequence(input, rest);
     const bool piece_only = frames_option->count() > 0;
@@ -158,22 +283,7 @@ int main(int argc, char** argv) {
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
     if (show_progress) std::fprintf(stderr, "\n");
     if (!ok) throw std::runtime_error(error);
-    if (!target.empty()) {
-      // A target that some GOP cannot reach: it took the nearest, its finest setting.
-      std::string missed;
-      double nearest = 0;  // the farthest of the missed GOPs' figures
-      for (const ltmc::GopRecord& g : gops) {
-        if (g.target_met) continue;
-        missed += (missed.empty() ? "" : ", ") + std::to_string(g.first_frame);
-        nearest = std::max(nearest, ltmc::target_figure(options.target, g.errors, g.bytes.total(),
-                                                        sequence.vertex_count, g.frames));
-      }
-      if (!missed.empty())
-        std::fprintf(stderr,
-                     "ltmc-enc: --target %s is out of reach for the GOPs at frames %s, which reach %.4g at their "
-                     "nearest\n",
-                     target.c_str(), missed.c_str(), nearest);
-    }
+    if (!target.empty()) report_missed_target(target, options.target, gops, sequence.vertex_count);
     std::string report_json;
     if (!report.empty()) {
       ltmc::app::EncodeReportInput r;
@@ -194,27 +304,18 @@ int main(int argc, char** argv) {
     // its file is removed again.
     if (!report.empty()) ltmc::app::write_file_atomically(report, std::vector<uint8_t>(report_json.begin(), report_json.end()));
     try {
-      ltmc::app::write_file_atomically(output, bytes);
+      if (output == "-") {
+        if (std::fwrite(bytes.data(), 1, bytes.size(), stdout) != bytes.size() || std::fflush(stdout) != 0)
+          throw std::runtime_error("stdout: write error");
+      } else {
+        ltmc::app::write_file_atomically(output, bytes);
+      }
     } catch (...) {
       if (!report.empty()) std::filesystem::remove(report);
       throw;
     }
-
-    const double vertex_frames = double(sequence.vertex_count) * frames;
-    auto line = [&](const char* name, uint64_t bytes_of_part) {
-      std::printf("  %-13s %10llu bytes  %7.3f bpvf\n", name, static_cast<unsigned long long>(bytes_of_part),
-                  8.0 * double(bytes_of_part) / vertex_frames);
-    };
-    std::printf("%s: %u frames, %u vertices, %zu faces\n", output.c_str(), frames, sequence.vertex_count,
-                sequence.faces.size() / 3);
-    line("key frames", sizes.key_frames);
-    line("connectivity", sizes.connectivity);
-    line("labels", sizes.labels);
-    line("matrices", sizes.matrices);
-    line("anchors", sizes.anchors);
-    line("modes", sizes.modes);
-    line("container", sizes.container);
-    line("total", sizes.total());
+    print_summary(output == "-" ? stderr : stdout, output, frames, sequence.vertex_count, sequence.faces.size() / 3,
+                  sizes);
     return 0;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "ltmc-enc: %s\n", e.what());

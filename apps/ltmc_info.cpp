@@ -44,6 +44,8 @@ int main(int argc, char** argv) {
   ltmc::format::DecodeLimits limits;
   ltmc::format::ChunkReader reader(source, limits.max_chunk_size);
   ltmc::format::SequenceHeader header;
+  ltmc::format::SequenceHeader bounds;  // an open-ended file's frame count is FEND's
+  uint32_t frames_seen = 0, final_count = 0;
   std::map<std::string, std::pair<uint64_t, uint64_t>> per_type;  // name -> (count, bytes)
   std::vector<std::pair<uint32_t, uint64_t>> key_frames;          // frame, offset
   std::vector<GopInfo> gops;
@@ -57,10 +59,12 @@ int main(int argc, char** argv) {
     per_type[name].second += chunk.payload.size() + ltmc::format::kChunkOverhead;
     if (chunk.type == ltmc::format::kSequenceHeaderChunk) {
       if (!ltmc::format::parse(chunk.payload, limits, header, error)) break;
+      bounds = ltmc::format::chunk_bounds(header, limits);
       has_header = true;
     } else if (chunk.type == ltmc::format::kKeyFrameChunk && has_header) {
       ltmc::format::KeyFrameChunk key;
-      if (!ltmc::format::parse(chunk.payload, header, limits, key, error)) break;
+      if (!ltmc::format::parse(chunk.payload, bounds, limits, key, error)) break;
+      ++frames_seen;
       key_frames.push_back({key.frame_index, chunk.offset});
       GopInfo gop;
       gop.first_frame = key.frame_index;
@@ -71,20 +75,23 @@ int main(int argc, char** argv) {
       gops.push_back(std::move(gop));
     } else if (chunk.type == ltmc::format::kResidualModesChunk && has_header && !gops.empty()) {
       ltmc::format::ResidualModesChunk modes;
-      if (!ltmc::format::parse(chunk.payload, header, limits, modes, error)) break;
+      if (!ltmc::format::parse(chunk.payload, bounds, limits, modes, error)) break;
       gops.back().modes = std::move(modes.modes);
       gops.back().bytes += chunk.payload.size() + ltmc::format::kChunkOverhead;
     } else if (chunk.type == ltmc::format::kIntermediateFrameChunk && has_header && !gops.empty()) {
       ltmc::format::IntermediateFrameChunk frame;
-      if (!ltmc::format::parse(chunk.payload, header, gops.back().anchors, frame, error)) break;
+      if (!ltmc::format::parse(chunk.payload, bounds, gops.back().anchors, frame, error)) break;
+      ++frames_seen;
       gops.back().max_clusters = std::max(gops.back().max_clusters, frame.cluster_count);
       gops.back().frames += 1;
       gops.back().bytes += chunk.payload.size() + ltmc::format::kChunkOverhead;
     } else if (chunk.type == ltmc::format::kSeekIndexChunk) {
       std::vector<ltmc::format::SeekEntry> entries;
-      has_index = has_header && ltmc::format::parse_seek_index(chunk.payload, header.frame_count, entries, error);
+      // In an open-ended file the index follows the last frame: the frames seen bound it.
+      has_index = has_header && ltmc::format::parse_seek_index(
+                                    chunk.payload, header.frame_count ? header.frame_count : frames_seen, entries, error);
     } else if (chunk.type == ltmc::format::kFinalChunk) {
-      has_final = true;
+      has_final = ltmc::format::parse_final(chunk.payload, final_count);
     }
   }
   std::fclose(file);
@@ -94,17 +101,21 @@ int main(int argc, char** argv) {
     return 1;
   }
   const uint64_t file_bytes = reader.offset();
-  const double vertex_frames = double(header.vertex_count) * header.frame_count;
+  const bool open_ended = header.frame_count == 0;
+  // An open-ended file's count: its FEND's, or the frames it holds so far.
+  const uint32_t frame_count = !open_ended ? header.frame_count : has_final ? final_count : frames_seen;
+  const double vertex_frames = double(header.vertex_count) * frame_count;
   auto bpvf = [&](uint64_t bytes) { return 8.0 * double(bytes) / vertex_frames; };
   auto gop_bpvf = [&](const GopInfo& g) { return 8.0 * double(g.bytes) / (double(header.vertex_count) * g.frames); };
   if (json) {
     std::printf("{\"file\": \"%s\", \"version\": \"%u.%u\", \"bytes\": %llu, \"bpvf\": %.6g, \"vertices\": %u, "
                 "\"faces\": %u, \"frames\": %u, \"fps\": %g, \"gop\": %u, \"max_clusters\": %u, \"key_frame_qp\": %u, "
-                "\"seek_index\": %s, \"complete\": %s, \"key_frames\": [",
+                "\"open_ended\": %s, \"seek_index\": %s, \"complete\": %s, \"key_frames\": [",
                 input.c_str(), ltmc::format::kVersionMajor, reader.minor_version(),
                 static_cast<unsigned long long>(file_bytes), bpvf(file_bytes), header.vertex_count, header.face_count,
-                header.frame_count, header.frames_per_second, header.gop_length, header.max_clusters,
-                header.key_frame_qp, has_index ? "true" : "false", has_final && error.empty() ? "true" : "false");
+                frame_count, header.frames_per_second, header.gop_length, header.max_clusters, header.key_frame_qp,
+                open_ended ? "true" : "false", has_index ? "true" : "false",
+                has_final && error.empty() ? "true" : "false");
     for (size_t i = 0; i < key_frames.size(); ++i)
       std::printf("%s{\"frame\": %u, \"offset\": %llu}", i ? ", " : "", key_frames[i].first,
                   static_cast<unsigned long long>(key_frames[i].second));
@@ -128,8 +139,9 @@ int main(int argc, char** argv) {
   } else {
     std::printf("%s: LTMC version %u.%u, %llu bytes, %.3f bpvf\n", input.c_str(), ltmc::format::kVersionMajor,
                 reader.minor_version(), static_cast<unsigned long long>(file_bytes), bpvf(file_bytes));
-    std::printf("  %u vertices, %u faces, %u frames at %g fps\n", header.vertex_count, header.face_count,
-                header.frame_count, header.frames_per_second);
+    std::printf("  %u vertices, %u faces, %u frames at %g fps%s\n", header.vertex_count, header.face_count, frame_count,
+                header.frames_per_second,
+                !open_ended ? "" : has_final ? " (open-ended: the count is FEND's)" : " so far (open-ended, no FEND yet)");
     std::printf("  GOP %u, up to %u clusters, key frames at Draco qp %u, matrix step 2^-%u\n", header.gop_length,
                 header.max_clusters, header.key_frame_qp, header.matrix_step_log2);
     std::printf("  key frames at:");

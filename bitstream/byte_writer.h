@@ -22,7 +22,11 @@ class ByteWriter {
   void bytes(const std::vector<uint8_t>& data) { bytes(data.data(), data.size()); }
 
   const std::vector<uint8_t>& data() const { return bytes_; }
-  std::vector<uint8_t> take() { return std::move(bytes_); }
+  std::vector<uint8_t> take() {  // the bytes so far; the writer is empty after
+    std::vector<uint8_t> bytes = std::move(bytes_);
+    bytes_.clear();
+    return bytes;
+  }
   size_t size() const { return bytes_.size(); }
 
  private:

@@ -35,7 +35,10 @@ if(NOT LTMC_DECODER_ONLY)
     cluster_matrices.cpp
     gop_encoder.cpp
     sequence_writer.cpp
-    encoder.cpp)
+    sequence_start.cpp
+    cut_detection.cpp
+    encoder.cpp
+    live_encoder.cpp)
   target_link_libraries(ltmc_codec PUBLIC ltmc_decoding Threads::Threads PRIVATE draco::draco)
 endif()
 

@@ -47,7 +47,16 @@ struct SequenceDecoder::State {
   ByteSource* source = nullptr;                 // pull mode
   std::unique_ptr<format::ChunkReader> reader;  // pull mode, over source
   format::ChunkAssembler assembler;             // push mode
+  // SEQH as read, except that an open-ended file's frame_count (0, since 1.4) is filled in once it
+  // is known: when the file is opened, from the FEND that ends a seekable input, or else when FEND
+  // arrives.
   format::SequenceHeader header;
+  format::SequenceHeader bounds;  // what each chunk is checked against: format::chunk_bounds(header)
+  void set_frame_count(uint32_t count) {
+    header.frame_count = count;
+    bounds = format::chunk_bounds(header, limits);
+  }
+  bool learn_frame_count_from_end(uint64_t resume_at);
   std::vector<uint32_t> faces;
   std::string error;
   uint32_t next_index = 0;
@@ -167,8 +176,23 @@ SequenceDecoder::Status SequenceDecoder::State::read_sequence_header(const forma
   std::string message;
   format::DecodeErrorKind kind = format::DecodeErrorKind::kMalformed;
   if (!format::parse(chunk.payload, limits, header, message, &kind)) return fail(message, kind), Status::kError;
+  set_frame_count(header.frame_count);
+  if (header.frame_count == 0 && reader && !learn_frame_count_from_end(chunk.offset + format::kChunkOverhead + chunk.payload.size()))
+    return Status::kError;
   stage = Stage::kConnectivity;
   return Status::kNeedData;
+}
+
+// An open-ended file read from a seekable input: its FEND, if the input ends in a sound one, gives
+// the frame count before any frame is decoded (for seeking and for players' timelines); the FEND
+// is checked again when the decoder reaches it. An input that cannot seek, or does not end in
+// FEND yet, leaves the count unknown (0).
+bool SequenceDecoder::State::learn_frame_count_from_end(uint64_t resume_at) {
+  uint64_t size = 0;
+  uint32_t count = 0;
+  if (!source->size(size)) return true;
+  if (format::read_final_chunk_at_end(*source, size, count) && count <= limits.max_frames) set_frame_count(count);
+  return reader->seek(resume_at) || fail("the input cannot seek back", format::DecodeErrorKind::kIo);
 }
 
 SequenceDecoder::Status SequenceDecoder::State::read_connectivity(const format::Chunk& chunk) {
@@ -222,8 +246,10 @@ SequenceDecoder::Status SequenceDecoder::State::handle_chunk(const format::Chunk
     if (mode_frame < mode_frames)
       return fail(where(chunk) + "the GOP ends before the frames its residual modes cover"), Status::kError;
     uint32_t count = 0;
-    if (!format::parse_final(chunk.payload, count) || count != header.frame_count || next_index != header.frame_count)
+    if (!format::parse_final(chunk.payload, count) || count != next_index || next_index == 0 ||
+        (header.frame_count != 0 && count != header.frame_count))
       return fail(where(chunk) + "the final chunk's frame count does not match the frames in the file"), Status::kError;
+    set_frame_count(count);
     if (!no_bytes_after_final_chunk()) return fail("bytes after the final chunk"), Status::kError;
     stage = Stage::kEnded;
     return Status::kEnd;
@@ -304,6 +330,9 @@ bool SequenceDecoder::seek(uint32_t frame) {
   State& s = *state_;
   if (!s.reader) return s.fail("seeking needs a file or memory input", format::DecodeErrorKind::kIo);
   if (s.stage == State::Stage::kFailed || (!header_ready() && !open())) return false;
+  if (s.header.frame_count == 0)
+    return s.fail("seek: the file is open-ended and does not end in its final chunk yet, so its frame count is unknown",
+                  format::DecodeErrorKind::kTruncated);
   if (frame >= s.header.frame_count) return s.fail("seek past the last frame", format::DecodeErrorKind::kLimit);
   if (s.key_frame_index.empty() && !s.index_from_seek_index() && !s.build_key_frame_index()) return false;
   size_t k = 0;
@@ -331,7 +360,7 @@ bool SequenceDecoder::seek(uint32_t frame) {
   format::KeyFrameChunk key;
   std::string message;
   format::DecodeErrorKind kind = format::DecodeErrorKind::kMalformed;
-  if (!format::parse(chunk.payload, s.header, s.limits, key, message, &kind)) return s.fail(message, kind);
+  if (!format::parse(chunk.payload, s.bounds, s.limits, key, message, &kind)) return s.fail(message, kind);
   s.vertex_map = std::move(key.vertex_map);
   if (!s.reader->seek(s.key_frame_index[k].offset))
     return s.fail("the input cannot seek", format::DecodeErrorKind::kIo);
@@ -428,7 +457,7 @@ bool SequenceDecoder::State::decode_key_frame_chunk(const format::Chunk& chunk, 
   format::KeyFrameChunk key;
   std::string message;
   format::DecodeErrorKind kind = format::DecodeErrorKind::kMalformed;
-  if (!format::parse(chunk.payload, header, limits, key, message, &kind)) return fail(where(chunk) + message, kind);
+  if (!format::parse(chunk.payload, bounds, limits, key, message, &kind)) return fail(where(chunk) + message, kind);
   if (key.frame_index != next_index) return fail(where(chunk) + "frame index out of order");
   if (key.has_vertex_map)
     vertex_map = std::move(key.vertex_map);
@@ -485,7 +514,7 @@ bool SequenceDecoder::State::decode_residual_modes_chunk(const format::Chunk& ch
   format::ResidualModesChunk modes;
   std::string message;
   format::DecodeErrorKind kind = format::DecodeErrorKind::kMalformed;
-  if (!format::parse(chunk.payload, header, limits, modes, message, &kind)) return fail(where(chunk) + message, kind);
+  if (!format::parse(chunk.payload, bounds, limits, modes, message, &kind)) return fail(where(chunk) + message, kind);
   if (modes.frame_index + 1 != next_index) return fail(where(chunk) + "not the frame index of its key frame");
   return start_residual_modes(modes.modes, chunk);
 }
@@ -496,7 +525,7 @@ bool SequenceDecoder::State::decode_intermediate_chunk(const format::Chunk& chun
     return fail(where(chunk) + "more intermediate frames than the key frame's residual modes cover");
   format::IntermediateFrameChunk frame;
   std::string message;
-  if (!format::parse(chunk.payload, header, uint32_t(anchors.size()), frame, message))
+  if (!format::parse(chunk.payload, bounds, uint32_t(anchors.size()), frame, message))
     return fail(where(chunk) + message);
   if (frame.frame_index != next_index) return fail(where(chunk) + "frame index out of order");
   const uint32_t k = frame.cluster_count;

@@ -7,28 +7,13 @@
 #include <thread>
 
 #include "codec/bounding_box.h"
+#include "codec/cut_detection.h"
 #include "codec/gop_encoder.h"
-#include "codec/key_frame_coding.h"
-#include "codec/residual_modes.h"
+#include "codec/sequence_start.h"
 #include "codec/sequence_writer.h"
-#include "format/connectivity_chunk.h"
-#include "format/container.h"
-#include "format/residual_modes_chunk.h"  // the modes' limits
-#include "format/sequence_header.h"
 
 namespace ltmc {
 namespace {
-
-bool check_options(const EncoderOptions& options, std::string& error) {
-  if (options.gop_length == 0 || options.clusters == 0) return error = "GOP length and clusters must be positive", false;
-  if (options.key_frame_qp < 1 || options.key_frame_qp > 30) return error = "key-frame qp must be in 1..30", false;
-  if (options.residual_modes > format::kMaxResidualModes)
-    return error = "at most " + std::to_string(format::kMaxResidualModes) + " residual modes", false;
-  if (std::abs(options.anchor_step_log2 - options.mode_coefficient_step_log2) > format::kMaxCoefficientStepShift ||
-      options.mode_value_step_log2 < 1 || options.mode_value_step_log2 > format::kMaxModeStepLog2)
-    return error = "residual mode steps out of range", false;
-  return true;
-}
 
 // Reads frames from the source, checks them, and reports progress. Threads read their frames
 // themselves (parsing them is a good part of the work); progress is reported one call at a time.
@@ -38,15 +23,7 @@ class FrameReader {
       : source_(source), vertex_count_(vertex_count), progress_(progress) {}
 
   bool read(uint32_t index, std::vector<double>& frame, std::string& error) const {
-    if (!source_(index, frame, error)) return false;
-    if (frame.size() != size_t(vertex_count_) * 3)
-      return error = "frame " + std::to_string(index) + " has " + std::to_string(frame.size() / 3) +
-                     " vertices, not " + std::to_string(vertex_count_),
-             false;
-    for (double v : frame)
-      if (!std::isfinite(v))
-        return error = "frame " + std::to_string(index) + " has a coordinate that is not finite", false;
-    return true;
+    return source_(index, frame, error) && check_frame(index, frame, vertex_count_, error);
   }
   void finished(uint32_t frames) {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -82,23 +59,6 @@ std::vector<uint32_t> gop_boundaries(uint32_t frame_count, uint32_t gop_length, 
   return boundaries;
 }
 
-// A cut: a frame whose mean vertex displacement from the frame before is above kCutFactor times
-// the sequence's median displacement, and above the first frame's mean edge length. Natural motion
-// stays under 3.2 times the median on the shared sequences; joining two poses makes a jump of 8
-// (crane) to 12 (the sample) times it.
-constexpr double kCutFactor = 5;
-
-double mean_edge_length(const std::vector<double>& p, const std::vector<uint32_t>& faces) {
-  double sum = 0;
-  for (size_t j = 0; j < faces.size(); ++j) {
-    const uint32_t a = faces[j], b = faces[j - j % 3 + (j % 3 + 1) % 3];
-    double d2 = 0;
-    for (int k = 0; k < 3; ++k) d2 += (p[3 * size_t(a) + k] - p[3 * size_t(b) + k]) * (p[3 * size_t(a) + k] - p[3 * size_t(b) + k]);
-    sum += std::sqrt(d2);
-  }
-  return faces.empty() ? 0 : sum / double(faces.size());
-}
-
 // The cuts of the input, in ascending order, from one pass over its frames (frame t - 1 and t
 // read by the same thread, each thread a run of frames).
 bool find_cuts(const FrameReader& reader, uint32_t frame_count, const std::vector<uint32_t>& faces,
@@ -119,13 +79,7 @@ bool find_cuts(const FrameReader& reader, uint32_t frame_count, const std::vecto
       return;
     for (uint32_t t = first; t < last; ++t) {
       if (!reader.read(t, current, errors[i])) return;
-      double sum = 0;
-      for (size_t v = 0; v < current.size(); v += 3) {
-        double d2 = 0;
-        for (int k = 0; k < 3; ++k) d2 += (current[v + k] - previous[v + k]) * (current[v + k] - previous[v + k]);
-        sum += std::sqrt(d2);
-      }
-      displacement[t] = sum / double(current.size() / 3);
+      displacement[t] = mean_displacement(previous, current);
       previous.swap(current);
     }
   };
@@ -140,7 +94,7 @@ bool find_cuts(const FrameReader& reader, uint32_t frame_count, const std::vecto
   const double median = sorted[sorted.size() / 2];
   const double edge = mean_edge_length(first_frame, faces);
   for (uint32_t t = 1; t < frame_count; ++t)
-    if (displacement[t] > kCutFactor * median && displacement[t] > edge) cuts.push_back(t);
+    if (is_cut(displacement[t], median, edge)) cuts.push_back(t);
   return true;
 }
 
@@ -204,55 +158,22 @@ bool encode_sequence(const EncoderOptions& options, const std::vector<uint32_t>&
   std::vector<double> first_frame;
   if (!reader.read(0, first_frame, error)) return false;
 
-  format::SequenceHeader header;
-  header.vertex_count = vertex_count;
-  header.face_count = face_count;
-  header.frame_count = frame_count;
-  header.frames_per_second = options.frames_per_second;
-  header.gop_length = options.gop_length;
-  header.max_clusters = most_clusters(options);
-  header.key_frame_qp = uint8_t(options.key_frame_qp);
-  header.matrix_step_log2 = uint8_t(options.matrix_step_log2);
-  header.anchor_step =
-      options.anchor_step > 0 ? options.anchor_step : default_anchor_step(first_frame, options.anchor_step_log2);
-
-  // GOP 0's key frame is coded here, before the GOPs, because it decides the face order: unless
-  // the input's is to be kept, the file's faces are those of its Draco mesh (CONK), which the
-  // decoder has anyway, so the connectivity costs nothing. (Draco's order depends on the
-  // connectivity alone.) Meshes whose triangles Draco does not give back exactly (faces that
-  // repeat a corner, points that no face ties to one vertex) keep CONN.
-  CodedKeyFrame first_key;
-  if (!encode_key_frame(first_frame, input_faces, options.key_frame_qp, first_key, error))
-    return error = "frame 0: " + error, false;
-  const bool faces_from_key_frame =
-      !options.keep_face_order && !first_key.faces.empty() && same_triangles(first_key.faces, input_faces);
-  const std::vector<uint32_t> faces = faces_from_key_frame ? first_key.faces : input_faces;
-  // CONK's payload now: GOP 0 takes the coded key frame.
-  const std::vector<uint8_t> connectivity = faces_from_key_frame
-                                                ? format::serialize_key_frame_connectivity(first_key.point_vertices)
-                                                : format::serialize_connectivity(faces);
-
-  // A target fits residual modes whatever residual_modes says.
-  const bool modes_possible = options.residual_modes > 0 || options.target.measure != EncoderTarget::Measure::kNone;
-  const LowerNeighbours lower_neighbours =
-      modes_possible ? LowerNeighbours::of(faces, vertex_count) : LowerNeighbours{};
-  const SequenceContext context{options,    faces,  input_faces, vertex_count, face_count, header.anchor_step,
-                                lower_neighbours, gop_records != nullptr};
+  SequenceStart start;
+  if (!start_sequence(options, input_faces, vertex_count, frame_count, first_frame, start, error)) return false;
+  const SequenceContext context{options,          start.faces, input_faces, vertex_count, face_count,
+                                start.header.anchor_step, start.lower_neighbours, gop_records != nullptr};
   std::vector<uint32_t> cuts;
   if (options.key_frames_at_cuts &&
       !find_cuts(reader, frame_count, input_faces, first_frame, options.threads, cuts, error))
     return false;
   std::vector<CodedGop> gops;
-  if (!encode_gops(context, gop_boundaries(frame_count, options.gop_length, cuts), reader, first_frame, first_key,
-                   options.threads, gops, error))
+  if (!encode_gops(context, gop_boundaries(frame_count, options.gop_length, cuts), reader, first_frame,
+                   start.first_key, options.threads, gops, error))
     return false;
 
-  writer.begin(header, faces_from_key_frame ? format::kKeyFrameConnectivityChunk : format::kConnectivityChunk,
-               connectivity);
+  writer.begin(start.header, start.connectivity_type, start.connectivity);
   for (CodedGop& gop : gops) {
-    GopRecord record = std::move(gop.record);  // bytes and errors still to come
-    if (gop.errors) record.errors = gop.errors->summary();
-    record.bytes = writer.add_gop(gop);
+    GopRecord record = writer.add_gop(gop);
     if (gop_records) gop_records->push_back(std::move(record));
   }
   out = writer.finish(frame_count);

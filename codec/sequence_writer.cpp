@@ -19,7 +19,7 @@ void SequenceWriter::add_chunk(uint32_t type, const std::vector<uint8_t>& payloa
 
 void SequenceWriter::begin(const format::SequenceHeader& header, uint32_t connectivity_type,
                            const std::vector<uint8_t>& connectivity_payload) {
-  format::write_file_header(file_);
+  format::write_file_header(file_, format::minor_version_for(header.frame_count));
   sizes_.container += format::kFileHeaderSize;
   const std::vector<uint8_t> payload = format::serialize(header);
   sizes_.container += payload.size();
@@ -28,8 +28,10 @@ void SequenceWriter::begin(const format::SequenceHeader& header, uint32_t connec
   add_chunk(connectivity_type, connectivity_payload);
 }
 
-PartSizes SequenceWriter::add_gop(CodedGop& gop) {
+GopRecord SequenceWriter::add_gop(CodedGop& gop) {
   const PartSizes before = sizes_;
+  GopRecord record = std::move(gop.record);
+  if (gop.errors) record.errors = gop.errors->summary();
   format::KeyFrameChunk& chunk = gop.key_chunk;
   std::vector<uint32_t> map = std::move(chunk.vertex_map);
   chunk.has_vertex_map = map != previous_map_;
@@ -52,7 +54,7 @@ PartSizes SequenceWriter::add_gop(CodedGop& gop) {
   sizes_.anchors += key_layout.anchor_bytes;
   sizes_.modes += key_layout.mode_bytes;
   sizes_.container += key_layout.header_bytes;
-  seek_index_.push_back({chunk.frame_index, file_.size()});
+  seek_index_.push_back({chunk.frame_index, taken_ + file_.size()});
   add_chunk(format::kKeyFrameChunk, payload);
   if (modes_chunk.modes.mode_count > 0) {
     payload = format::serialize(modes_chunk);
@@ -74,7 +76,7 @@ PartSizes SequenceWriter::add_gop(CodedGop& gop) {
     if (records_) records_->push_back(record);
   }
   gop = CodedGop{};
-  PartSizes bytes;
+  PartSizes& bytes = record.bytes;
   bytes.key_frames = sizes_.key_frames - before.key_frames;
   bytes.connectivity = sizes_.connectivity - before.connectivity;
   bytes.labels = sizes_.labels - before.labels;
@@ -82,7 +84,12 @@ PartSizes SequenceWriter::add_gop(CodedGop& gop) {
   bytes.anchors = sizes_.anchors - before.anchors;
   bytes.modes = sizes_.modes - before.modes;
   bytes.container = sizes_.container - before.container;
-  return bytes;
+  return record;
+}
+
+std::vector<uint8_t> SequenceWriter::take_written() {
+  taken_ += file_.size();
+  return file_.take();
 }
 
 std::vector<uint8_t> SequenceWriter::finish(uint32_t frame_count) {

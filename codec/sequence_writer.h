@@ -20,15 +20,20 @@ class SequenceWriter {
   // The file header, SEQH and the connectivity chunk (CONN or CONK, with its payload).
   void begin(const format::SequenceHeader& header, uint32_t connectivity_type,
              const std::vector<uint8_t>& connectivity_payload);
-  // The next GOP's chunks, whose bytes per part it returns; `gop` is emptied.
-  PartSizes add_gop(CodedGop& gop);
-  // The seek index and FEND, then the file.
+  // The next GOP's chunks; returns its record with its bytes per part and its errors (if measured)
+  // filled in. `gop` is emptied.
+  GopRecord add_gop(CodedGop& gop);
+  // The bytes written since the last call, for a writer that sends the file as it goes (a live
+  // encoder); the seek index still counts them.
+  std::vector<uint8_t> take_written();
+  // The seek index and FEND, then the file (what take_written() has not taken of it).
   std::vector<uint8_t> finish(uint32_t frame_count);
 
  private:
   void add_chunk(uint32_t type, const std::vector<uint8_t>& payload);
 
   ByteWriter file_;
+  uint64_t taken_ = 0;  // bytes of the file already taken by take_written()
   PartSizes& sizes_;
   std::vector<FrameRecord>* records_;
   std::vector<uint32_t> previous_map_;  // the vertex map in force: a KEYF with the same one omits it

@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <cstring>
 
+#include "bitstream/byte_reader.h"
 #include "bitstream/crc32c.h"
 
 namespace ltmc::format {
@@ -21,10 +22,10 @@ std::string chunk_name(uint32_t type) {
   return name;
 }
 
-void write_file_header(ByteWriter& out) {
+void write_file_header(ByteWriter& out, uint16_t minor_version) {
   out.bytes(kMagic, sizeof kMagic);
   out.u16(kVersionMajor);
-  out.u16(kVersionMinor);
+  out.u16(minor_version);
 }
 
 bool check_file_header(const uint8_t* header, uint16_t& minor_version, std::string& error, bool& wrong_version) {
@@ -65,6 +66,18 @@ bool parse_final(const std::vector<uint8_t>& payload, uint32_t& frame_count) {
   frame_count =
       uint32_t(payload[0]) | uint32_t(payload[1]) << 8 | uint32_t(payload[2]) << 16 | uint32_t(payload[3]) << 24;
   return true;
+}
+
+bool read_final_chunk_at_end(ByteSource& source, uint64_t file_size, uint32_t& frame_count) {
+  uint8_t chunk[kFinalChunkSize];
+  if (file_size < kFinalChunkSize || !source.seek(file_size - kFinalChunkSize) ||
+      source.read(chunk, sizeof chunk) != sizeof chunk)
+    return false;
+  ByteReader fields(chunk, sizeof chunk);
+  const uint32_t type = fields.u32(), length = fields.u32();
+  frame_count = fields.u32();
+  const uint32_t crc = fields.u32();
+  return type == kFinalChunk && length == 4 && crc32c(0, chunk, 12) == crc;
 }
 
 }  // namespace ltmc::format

@@ -5,13 +5,14 @@
 #include <string>
 #include <vector>
 
+#include "bitstream/byte_source.h"
 #include "bitstream/byte_writer.h"
 
 namespace ltmc::format {
 
 constexpr uint8_t kMagic[8] = {0x89, 'L', 'T', 'M', 'C', '\r', '\n', 0x1A};
 constexpr uint16_t kVersionMajor = 1;
-constexpr uint16_t kVersionMinor = 3;  // 1.3: residual modes in RMOD after the KEYF (spec §6)
+constexpr uint16_t kVersionMinor = 4;  // 1.4: open-ended files, whose frame count FEND gives (spec §7)
 constexpr size_t kFileHeaderSize = 12;
 constexpr size_t kChunkOverhead = 12;  // type, length, CRC
 
@@ -37,7 +38,10 @@ inline bool is_critical(uint32_t type) {
 }
 std::string chunk_name(uint32_t type);  // "KEYF", or hex for unprintable bytes
 
-void write_file_header(ByteWriter& out);
+// A file is written with the lowest minor version that describes it, so that the decoders of 1.3
+// read every file but an open-ended one (frame_count 0 in SEQH, since 1.4).
+inline uint16_t minor_version_for(uint32_t sequence_header_frame_count) { return sequence_header_frame_count ? 3 : 4; }
+void write_file_header(ByteWriter& out, uint16_t minor_version);
 
 // Checks a whole 12-byte file header (R4, R5). Returns the minor version, or false with `error`.
 bool check_file_header(const uint8_t* header, uint16_t& minor_version, std::string& error, bool& wrong_version);
@@ -47,7 +51,12 @@ void write_chunk(ByteWriter& out, uint32_t type, const std::vector<uint8_t>& pay
 
 namespace ltmc::format {
 // FEND: the last chunk. Its payload is the number of frames the file holds (u32), which must
-// equal the sequence header's frame count; nothing may follow it.
+// equal the sequence header's frame count (unless that is 0: an open-ended file); nothing may follow it.
+constexpr size_t kFinalChunkSize = 16;  // type, length 4, frame count, CRC
 std::vector<uint8_t> serialize_final(uint32_t frame_count);
 bool parse_final(const std::vector<uint8_t>& payload, uint32_t& frame_count);
+// The frame count of the FEND chunk that ends a complete file of `file_size` bytes; false if its
+// last 16 bytes are not a sound FEND chunk. (A reader that can seek learns an open-ended file's
+// frame count this way before decoding it.) The source's position is left anywhere.
+bool read_final_chunk_at_end(ByteSource& source, uint64_t file_size, uint32_t& frame_count);
 }  // namespace ltmc::format

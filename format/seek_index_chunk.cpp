@@ -54,13 +54,10 @@ bool read_at(ByteSource& source, uint64_t offset, uint8_t* dst, size_t size) {
 bool find_seek_index(ByteSource& source, uint64_t file_size, uint32_t frame_count, uint64_t first_offset,
                      std::vector<SeekEntry>& entries) {
   entries.clear();
-  constexpr uint64_t kFinalChunkSize = 16;  // type, length 4, frame count, CRC
   if (file_size < first_offset + kFinalChunkSize + kChunkOverhead) return false;
   const uint64_t final_at = file_size - kFinalChunkSize;
-  uint8_t final_chunk[kFinalChunkSize];
-  if (!read_at(source, final_at, final_chunk, sizeof final_chunk) || u32_at(final_chunk) != kFinalChunk ||
-      u32_at(final_chunk + 4) != 4 || crc32c(0, final_chunk, 12) != u32_at(final_chunk + 12))
-    return false;
+  uint32_t final_count = 0;
+  if (!read_final_chunk_at_end(source, file_size, final_count)) return false;
   // The sidx chunk ends at final_at; its payload holds a count and two varints (≤ 10 bytes each)
   // per entry, so only that much of the tail can hold it.
   const uint64_t longest_chunk = kChunkOverhead + 10 + 20 * uint64_t(frame_count);

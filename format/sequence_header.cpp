@@ -7,6 +7,12 @@
 
 namespace ltmc::format {
 
+SequenceHeader chunk_bounds(const SequenceHeader& header, const DecodeLimits& limits) {
+  SequenceHeader bounds = header;
+  if (bounds.frame_count == 0) bounds.frame_count = limits.max_frames;
+  return bounds;
+}
+
 std::vector<uint8_t> serialize(const SequenceHeader& h) {
   ByteWriter w;
   w.u32(h.vertex_count);
@@ -57,12 +63,13 @@ bool parse(const std::vector<uint8_t>& payload, const DecodeLimits& limits, Sequ
   const struct {
     const char* name;
     uint32_t value, limit;
-  } counts[] = {{"vertex count", h.vertex_count, limits.max_vertices},
-                {"face count", h.face_count, limits.max_faces},
-                {"frame count", h.frame_count, limits.max_frames},
-                {"cluster count", h.max_clusters, limits.max_clusters}};
+    bool may_be_zero;
+  } counts[] = {{"vertex count", h.vertex_count, limits.max_vertices, false},
+                {"face count", h.face_count, limits.max_faces, false},
+                {"frame count", h.frame_count, limits.max_frames, true},  // 0: open-ended (1.4), FEND gives it
+                {"cluster count", h.max_clusters, limits.max_clusters, false}};
   for (const auto& c : counts) {
-    if (c.value == 0) return malformed(std::string("sequence header: ") + c.name + " is zero");
+    if (c.value == 0 && !c.may_be_zero) return malformed(std::string("sequence header: ") + c.name + " is zero");
     if (c.value > c.limit)
       return over_limit(std::string("sequence header: ") + c.name + " " + std::to_string(c.value) +
                         " is over the limit of " + std::to_string(c.limit));

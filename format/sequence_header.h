@@ -27,7 +27,7 @@ uint64_t estimated_decoder_memory(uint32_t vertex_count, uint32_t face_count, ui
 struct SequenceHeader {
   uint32_t vertex_count = 0;
   uint32_t face_count = 0;
-  uint32_t frame_count = 0;
+  uint32_t frame_count = 0;      // 0: open-ended (since 1.4), not known when the file began; FEND gives it
   float frames_per_second = 30.0f;
   uint32_t gop_length = 0;       // key frame every gop_length frames (informative)
   uint32_t max_clusters = 0;     // no intermediate frame uses more clusters than this
@@ -35,6 +35,10 @@ struct SequenceHeader {
   uint8_t matrix_step_log2 = 0;  // matrix entries are integers times 2^-matrix_step_log2
   double anchor_step = 0;        // anchor coordinates are integers times anchor_step
 };
+
+// `header` as the chunks after it are checked against: an open-ended file's frame count, not
+// known until FEND (spec §3.6), taken as the limit's.
+SequenceHeader chunk_bounds(const SequenceHeader& header, const DecodeLimits& limits);
 
 std::vector<uint8_t> serialize(const SequenceHeader& header);
 // False with `error` set if the payload is malformed or a count breaks a limit; `kind`, if given,

@@ -116,6 +116,7 @@ bool append_piece(const JoinPiece& piece, bool is_first, JoinState& s, std::stri
   if (uint64_t(s.frames_before) + header.frame_count > s.limits.max_frames)
     return fail("the joined file would have more frames than the limit of " + std::to_string(s.limits.max_frames));
 
+  const SequenceHeader bounds = chunk_bounds(header, s.limits);  // an open-ended piece's count comes with FEND
   uint32_t anchor_count = 0;
   bool have_key_frame = false;
   while (true) {
@@ -124,7 +125,7 @@ bool append_piece(const JoinPiece& piece, bool is_first, JoinState& s, std::stri
                               std::to_string(chunk.offset) + "): ";
     if (chunk.type == kKeyFrameChunk) {
       KeyFrameChunk key;
-      if (!parse(chunk.payload, header, s.limits, key, message)) return fail(where + message);
+      if (!parse(chunk.payload, bounds, s.limits, key, message)) return fail(where + message);
       if (key.frame_index != frame) return fail(where + "frame index out of order");
       if (!have_key_frame && !key.has_vertex_map) return fail(where + "the first key frame has no vertex map");
       if (!have_key_frame && faces_from_key_frame) {
@@ -150,12 +151,12 @@ bool append_piece(const JoinPiece& piece, bool is_first, JoinState& s, std::stri
     } else if (chunk.type == kIntermediateFrameChunk) {
       if (!have_key_frame) return fail(where + "intermediate frame before any key frame");
       IntermediateFrameChunk intermediate;
-      if (!parse(chunk.payload, header, anchor_count, intermediate, message)) return fail(where + message);
+      if (!parse(chunk.payload, bounds, anchor_count, intermediate, message)) return fail(where + message);
       if (intermediate.frame_index != frame) return fail(where + "frame index out of order");
       set_frame_index(chunk.payload, s.frames_before + frame);
     } else if (chunk.type == kResidualModesChunk) {
       ResidualModesChunk modes;
-      if (!parse(chunk.payload, header, s.limits, modes, message)) return fail(where + message);
+      if (!parse(chunk.payload, bounds, s.limits, modes, message)) return fail(where + message);
       if (!have_key_frame || modes.frame_index + 1 != frame)
         return fail(where + "residual modes that do not follow their key frame");
       set_frame_index(chunk.payload, s.frames_before + modes.frame_index);
@@ -163,7 +164,8 @@ bool append_piece(const JoinPiece& piece, bool is_first, JoinState& s, std::stri
       continue;  // the key frame's modes: no frame of its own
     } else if (chunk.type == kFinalChunk) {
       uint32_t count = 0;
-      if (!parse_final(chunk.payload, count) || count != header.frame_count || frame != header.frame_count)
+      if (!parse_final(chunk.payload, count) || count != frame || frame == 0 ||
+          (header.frame_count != 0 && count != header.frame_count))
         return fail(where + "the final chunk's frame count does not match the frames in the file");
       if (!reader.at_end()) return fail("bytes after the final chunk");
       break;
@@ -178,7 +180,9 @@ bool append_piece(const JoinPiece& piece, bool is_first, JoinState& s, std::stri
     write_chunk(s.frames, chunk.type, chunk.payload);
     ++frame;
   }
-  s.frames_before += header.frame_count;
+  if (uint64_t(s.frames_before) + frame > s.limits.max_frames)
+    return fail("the joined file would have more frames than the limit of " + std::to_string(s.limits.max_frames));
+  s.frames_before += frame;
   return true;
 }
 
@@ -194,7 +198,7 @@ bool join_sequences(const std::vector<JoinPiece>& pieces, std::vector<uint8_t>& 
   SequenceHeader header = state.first_header;
   header.frame_count = state.frames_before;
   ByteWriter file;
-  write_file_header(file);
+  write_file_header(file, minor_version_for(header.frame_count));
   write_chunk(file, kSequenceHeaderChunk, serialize(header));
   write_chunk(file, state.connectivity_type, state.connectivity_payload);
   const uint64_t frames_start = file.size();

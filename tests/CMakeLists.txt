@@ -25,6 +25,7 @@ add_executable(ltmc_tests
   test_residual_modes_chunk.cpp
   test_seek_index.cpp
   test_key_frame_connectivity.cpp
+  test_live_encoder.cpp
   test_bench.cpp)
 target_link_libraries(ltmc_tests PRIVATE ltmc_app_common ltmc_bench_methods ltmc Catch2::Catch2)
 target_compile_definitions(ltmc_tests PRIVATE LTMC_SAMPLE_DIR="${LTMC_SAMPLE_ROOT}/pcow-excerpt"
@@ -63,6 +64,12 @@ if(NOT LTMC_SANITIZE)  # Python's speed is the same there, and ltmc-dec is check
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/second_decoder.sh $<TARGET_FILE_DIR:ltmc-enc>
                    ${LTMC_SAMPLE_ROOT}/pcow-excerpt ${LTMC_SYSTEM_PYTHON3} ${ltmc_not_reference})
 endif()
+
+# Live encoding: producer | ltmc-enc - | ltmc-dec --stream -, with a bounded delay (the producer
+# is Python's standard library only).
+add_test(NAME live_pipe_plays_with_bounded_delay
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/live_pipe.sh $<TARGET_FILE_DIR:ltmc-enc>
+                 ${LTMC_SAMPLE_ROOT}/pcow-excerpt ${LTMC_SYSTEM_PYTHON3})
 
 # Not in sanitizer builds: an instrumented libltmc.a cannot link into a plain consumer, and
 # ASan's quarantine keeps freed memory, which is what the memory test measures.

@@ -19,7 +19,7 @@ std::vector<uint8_t> rewrite_chunks(const std::vector<uint8_t>& bytes, Edit edit
   format::ChunkReader reader(source, 1u << 30);
   REQUIRE(reader.read_file_header());
   ByteWriter out;
-  format::write_file_header(out);
+  format::write_file_header(out, reader.minor_version());
   format::Chunk chunk;
   size_t index = 0;
   while (reader.next(chunk))

@@ -225,7 +225,7 @@ TEST_CASE("intermediate frame anchors round trip as 1.0 plain svarints and as a 
 
 TEST_CASE("chunk reader verifies the CRC and names the damaged chunk", "[format]") {
   ByteWriter w;
-  write_file_header(w);
+  write_file_header(w, kVersionMinor);
   write_chunk(w, kSequenceHeaderChunk, serialize(small_header()));
   std::vector<uint8_t> bytes = w.take();
   {
@@ -250,7 +250,7 @@ TEST_CASE("chunk reader verifies the CRC and names the damaged chunk", "[format]
 
 TEST_CASE("chunk reader rejects a wrong magic, a newer major version and an oversized length", "[format]") {
   ByteWriter w;
-  write_file_header(w);
+  write_file_header(w, kVersionMinor);
   std::vector<uint8_t> header = w.take();
   {
     std::vector<uint8_t> bad = header;

@@ -29,7 +29,7 @@ std::vector<format::Chunk> chunks_of(const std::vector<uint8_t>& bytes) {
 
 std::vector<uint8_t> file_of(const std::vector<format::Chunk>& chunks) {
   ByteWriter out;
-  format::write_file_header(out);
+  format::write_file_header(out, 3);  // these files are 1.3 ones
   for (const format::Chunk& chunk : chunks) format::write_chunk(out, chunk.type, chunk.payload);
   return out.take();
 }

@@ -297,8 +297,10 @@ class SequenceHeader:
         for name, v, lim in (("vertex_count", self.V, limits.V), ("face_count", self.F, limits.F),
                              ("frame_count", self.frame_count, limits.frames),
                              ("max_clusters", self.max_clusters, limits.clusters)):
-            if v == 0 or v > lim:
+            if (v == 0 and name != "frame_count") or v > lim:
                 fail("R11" if v == 0 else "R17", f"SEQH {name} {v} is 0 or above the limit {lim}")
+        # §2.2: frame_count 0 is an open-ended file; the frame limit bounds frame indices until FEND
+        self.frame_bound = self.frame_count or limits.frames
         if not (math.isfinite(self.fps) and self.fps > 0):
             fail("R11", "SEQH frame rate is not a finite positive number")
         if not (math.isfinite(self.h) and self.h > 0):
@@ -513,7 +515,7 @@ class ResidualModes:
             fail(rule, f"{what}: e = {e} outside -30 ... 30")
         if not 1 <= s_b <= 30:
             fail(rule, f"{what}: s_b = {s_b} outside 1 ... 30")
-        if not 1 <= L <= seq.frame_count - 1 - frame_index or 3 * r * L > (1 << 22):
+        if not 1 <= L <= seq.frame_bound - 1 - frame_index or 3 * r * L > (1 << 22):
             fail(rule, f"{what}: L = {L} out of range")
         # §5 / R17: 20 bytes per coefficient and mode value on top of the estimate
         if seq.memory + 20 * (r * seq.V + 3 * r * L) > limits.memory:
@@ -675,7 +677,7 @@ class KeyFrame:
         self.frame_index = rd.u32()
         if self.frame_index != dec.next_frame:
             fail("R13", f"KEYF frame_index {self.frame_index} is not the next frame {dec.next_frame}")
-        if self.frame_index >= seq.frame_count:
+        if self.frame_index >= seq.frame_bound:
             fail("R13", f"KEYF frame_index {self.frame_index} past SEQH's frame_count")
         flags = rd.u8()
         if flags & ~3:
@@ -820,7 +822,7 @@ class Decoder:
                 if len(payload) != 4:
                     fail("R15", "FEND payload is not 4 bytes")
                 n = struct.unpack("<I", payload)[0]
-                if n != self.seq.frame_count or n != self.frames_out:
+                if n != self.frames_out or n == 0 or (self.seq.frame_count and n != self.seq.frame_count):
                     fail("R15", f"FEND count {n}; SEQH says {self.seq.frame_count}, "
                          f"{self.frames_out} frames decoded")
             else:
@@ -879,7 +881,7 @@ class Decoder:
         fi = rd.u32()
         if fi != self.next_frame:
             fail("R14", f"INTF frame_index {fi} is not the next frame {self.next_frame}")
-        if fi >= seq.frame_count:
+        if fi >= seq.frame_bound:
             fail("R14", f"INTF frame_index {fi} past SEQH's frame_count")
         modes = g["modes"]
         if modes is not None and g["m"] >= modes.L:

@@ -93,7 +93,14 @@ int main(int argc, char** argv) {
       throw std::runtime_error("-o writes obj or ply frames, or a point cache named .pc2 or .mdd");
     const std::string name = input == "-" ? "stdin" : input;
     if (!decoder.open()) throw std::runtime_error(name + ": " + decoder.error());
+    // 0 only for an open-ended file (a live stream) whose end has not been read: from a pipe, or
+    // a file that does not end in its final chunk yet.
     const uint32_t count = decoder.header().frame_count;
+    const bool point_cache = stream ? file_format == "pc2" : ltmc::meshio::is_point_cache_path(output_dir);
+    if (count == 0 && point_cache)
+      throw std::runtime_error(name + ": open-ended (a live stream): its frame count comes at its end, but a point "
+                                      "cache's header needs it first" +
+                               (stream ? std::string(" (use --format raw)") : std::string()));
     std::vector<float> xyz;
 
     if (stream) {

@@ -68,8 +68,16 @@ def feed(args):
             first_output.setdefault("seconds", time.monotonic() - started)
             return True
 
+    appeared = []  # [k]: frames written when decoded frame k came out
+
     def watch():
-        while not stop.is_set() and not output_seen():
+        while not stop.is_set():
+            output_seen()
+            with lock:
+                while len(appeared) < min(output_frames(), count):
+                    appeared.append(written)
+            if len(appeared) == count:
+                return
             time.sleep(0.001)
 
     watcher = threading.Thread(target=watch, daemon=True)
@@ -96,8 +104,13 @@ def feed(args):
     stop.set()
     if args.report:
         with open(args.report, "w") as f:
-            f.write("frames_written_at_first_output %s\nseconds_at_first_output %s\nframes %d\n" %
-                    (first_output.get("frames_written", "none"), first_output.get("seconds", "none"), count))
+            # A frame's delay: the frames written after it by the time it came out.
+            delays = [w - (k + 1) for k, w in enumerate(appeared)]
+            f.write("frames_written_at_first_output %s\nseconds_at_first_output %s\nframes %d\n"
+                    "largest_delay_frames %s\nmedian_delay_frames %s\n" %
+                    (first_output.get("frames_written", "none"), first_output.get("seconds", "none"), count,
+                     max(delays) if delays else "none",
+                     sorted(delays)[len(delays) // 2] if delays else "none"))
 
 
 def main():

@@ -113,7 +113,10 @@ export class LtmcDecoder {
         this.framesDecoded++;
         return true;
       }
-      if (status === Status.END) return false;
+      if (status === Status.END) {
+        if (!this.info.frameCount) this.readInfo();  // an open-ended file's count is known at its end
+        return false;
+      }
       if (status !== Status.NEED_DATA) this.check(status);
       await this.pump();
     }
@@ -286,15 +289,21 @@ export async function decodeAll(url, options = {}) {
   try {
     const { vertexCount, frameCount } = decoder.getInfo();
     const frameFloats = vertexCount * 3;
-    const all = new Float32Array(frameFloats * frameCount);
+    // An open-ended file (a live stream, frameCount 0) gives its count at its end: grow as it comes.
+    let all = new Float32Array(frameFloats * Math.max(frameCount, 1));
     const frame = new Float32Array(frameFloats);
     let count = 0;
     while (await decoder.nextFrame(frame)) {
-      if (count === frameCount)
+      if (frameCount && count === frameCount)
         throw new LtmcError(Status.MALFORMED, 'malformed data', 'more frames than the header says', count);
+      if ((count + 1) * frameFloats > all.length) {
+        const grown = new Float32Array(all.length * 2);
+        grown.set(all);
+        all = grown;
+      }
       all.set(frame, count++ * frameFloats);
     }
-    return all.buffer;
+    return all.buffer.slice(0, count * frameFloats * 4);
   } finally {
     decoder.close();
   }

@@ -112,11 +112,13 @@ function updateHud() {
   const total = decoder && decoder.byteLength ? decoder.byteLength : 0;
   const loaded = total && received < total ? `  loaded ${(100 * received / total).toFixed(0)} %` : '';
   // bpvf counts the whole file, so it shows once the file's size is known.
-  state.bpvf = total ? 8 * total / (info.vertexCount * info.frameCount) : null;
+  // An open-ended file (a live stream) has no frame count until its end: "?" until then.
+  const frames = info.frameCount || '?';
+  state.bpvf = total && info.frameCount ? 8 * total / (info.vertexCount * info.frameCount) : null;
   hud.textContent =
-    `frame ${state.frame + 1} / ${info.frameCount}   ${info.vertexCount} vertices   ${info.fps} fps\n` +
+    `frame ${state.frame + 1} / ${frames}   ${info.vertexCount} vertices   ${info.fps} fps\n` +
     `${state.bpvf === null ? '–' : state.bpvf.toFixed(3)} bpvf   decode ${ms.toFixed(2)} ms/frame${loaded}`;
-  frameLabel.textContent = `${state.frame + 1} / ${info.frameCount}`;
+  frameLabel.textContent = `${state.frame + 1} / ${frames}`;
   scrub.value = String(Math.max(state.frame, 0));
 }
 
@@ -124,6 +126,13 @@ function setPlaying(playing) {
   state.playing = playing;
   playButton.textContent = playing ? 'Pause' : 'Play';
   nextDue = performance.now();
+}
+
+// The scrub bar spans the frames once their count is known (an open-ended file's only at its end).
+function setFrameCount(count) {
+  state.info = { ...state.info, frameCount: count };
+  scrub.max = String(Math.max(count - 1, 0));
+  scrub.disabled = count === 0;
 }
 
 // Decodes and shows the next frame; at the end, starts again from frame 0.
@@ -136,6 +145,7 @@ async function advance() {
     if (id !== loadId) return;
     if (!got) {
       state.finished = true;
+      if (!state.info.frameCount) setFrameCount(decoder.getInfo().frameCount);  // an open-ended file's, at its end
       await decoder.seek(0);
       got = await decoder.nextFrame(frame);
       state.frame = -1;
@@ -207,8 +217,7 @@ async function load(source) {
     state.info = info;
     frame = new Float32Array(info.vertexCount * 3);
     setMesh(decoder.getFaces(), info.vertexCount);
-    scrub.max = String(info.frameCount - 1);
-    scrub.disabled = false;
+    setFrameCount(info.frameCount);
     playButton.disabled = false;
     await advance();
     if (id !== loadId || state.error) return;

@@ -172,6 +172,24 @@ try {
     await player.close();
   }
 
+  // ---- an open-ended file (a live stream, format 1.4): it plays, and its count shows at its end ----
+  const openEnded = decodeCases.find((c) => c.name.includes('-live-'));
+  if (openEnded) {
+    const live = await openPlayer(`?src=${encodeURIComponent(openEnded.url)}`);
+    await live.waitForFunction(() => window.ltmcPlayer.state.finished || window.ltmcPlayer.state.error,
+                               { timeout: 30000 });
+    const liveState = await live.evaluate(() => ({
+      error: window.ltmcPlayer.state.error, frames: window.ltmcPlayer.state.info.frameCount,
+      shown: window.ltmcPlayer.state.framesShown, label: document.getElementById('frame-label').textContent,
+    }));
+    const expected = nativeStream(openEnded.file).bytes.length / (12 * sampleVertices);
+    check(!liveState.error && liveState.frames === expected && liveState.shown >= expected &&
+          liveState.label.endsWith(`/ ${expected}`),
+          `${openEnded.name}: the player plays an open-ended file and learns its count at the end`,
+          `${liveState.shown} frames shown, count ${liveState.frames} (${expected} expected), label "${liveState.label}"`);
+    await live.close();
+  }
+
   // ---- throttled: the first frame is drawn before the last byte arrives ----
   const slowFile = crane ?? decodeCases.find((c) => c.name === 'sample.ltmc').file;
   const slowUrl = serve(path.basename(slowFile), slowFile);

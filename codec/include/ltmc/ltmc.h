@@ -72,7 +72,9 @@ typedef struct ltmc_decoder ltmc_decoder;
 typedef struct ltmc_info {
   uint32_t vertex_count;
   uint32_t face_count;
-  uint32_t frame_count;
+  uint32_t frame_count;      /* 0: an open-ended file (a live stream, format 1.4) whose final chunk
+                                has not been read yet; a file opened from seekable input gives its
+                                count at once, a stream once it has ended */
   float fps;
   uint32_t gop_length;       /* informative: the encoder's key-frame interval */
   uint32_t version_major;    /* of the file's format */

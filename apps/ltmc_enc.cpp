@@ -139,7 +139,8 @@ int main(int argc, char** argv) {
   uint32_t max_delay = 0;
   auto* max_delay_option =
       cli.add_option("--max-delay", max_delay,
-                     "live input (-): frames of look-ahead at most, so GOPs of at most N frames (default: --gop)")
+                     "live input (-): frames held at most before coding (the delay), so a GOP every min(--gop, N) "
+                     "frames; from 1.5 --gop on, the GOPs of a whole-file encode (default: --gop)")
           ->check(CLI::Range(1u, 1u << 20));
   cli.add_option("--gop", options.gop_length, "frames per group: a key frame every N frames")
       ->check(CLI::Range(1u, 1u << 20))

@@ -36,7 +36,7 @@ if(NOT LTMC_DECODER_ONLY)
     gop_encoder.cpp
     sequence_writer.cpp
     sequence_start.cpp
-    cut_detection.cpp
+    gop_placement.cpp
     encoder.cpp
     live_encoder.cpp)
   target_link_libraries(ltmc_codec PUBLIC ltmc_decoding Threads::Threads PRIVATE draco::draco)

@@ -7,7 +7,7 @@
 #include <thread>
 
 #include "codec/bounding_box.h"
-#include "codec/cut_detection.h"
+#include "codec/gop_placement.h"
 #include "codec/gop_encoder.h"
 #include "codec/sequence_start.h"
 #include "codec/sequence_writer.h"
@@ -38,26 +38,6 @@ class FrameReader {
   std::mutex mutex_;
   uint32_t frames_done_ = 0;
 };
-
-// The first frame of each GOP, and frame_count last. A GOP starts at frame 0, at every cut, and
-// every gop_length frames after either, except that a last GOP before a cut or the end that is
-// shorter than half of gop_length joins the one before (a key frame and a set of residual modes
-// for a handful of frames cost more than the longer GOP's extra error).
-std::vector<uint32_t> gop_boundaries(uint32_t frame_count, uint32_t gop_length, const std::vector<uint32_t>& cuts) {
-  std::vector<uint32_t> boundaries;
-  std::vector<uint32_t> segment_ends = cuts;
-  segment_ends.push_back(frame_count);
-  uint32_t start = 0;
-  for (uint32_t end : segment_ends) {
-    const uint64_t length = end - start;
-    uint64_t gop_count = (length + gop_length - 1) / gop_length;
-    if (gop_count > 1 && 2 * (length - (gop_count - 1) * gop_length) < gop_length) --gop_count;
-    for (uint64_t g = 0; g < gop_count; ++g) boundaries.push_back(uint32_t(start + g * gop_length));
-    start = end;
-  }
-  boundaries.push_back(frame_count);
-  return boundaries;
-}
 
 // The cuts of the input, in ascending order, from one pass over its frames (frame t - 1 and t
 // read by the same thread, each thread a run of frames).
@@ -94,7 +74,7 @@ bool find_cuts(const FrameReader& reader, uint32_t frame_count, const std::vecto
   const double median = sorted[sorted.size() / 2];
   const double edge = mean_edge_length(first_frame, faces);
   for (uint32_t t = 1; t < frame_count; ++t)
-    if (is_cut(displacement[t], median, edge)) cuts.push_back(t);
+    if (is_cut(displacement[t], displacement[t - 1], median, edge)) cuts.push_back(t);
   return true;
 }
 

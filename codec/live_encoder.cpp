@@ -8,7 +8,7 @@
 #include <optional>
 #include <thread>
 
-#include "codec/cut_detection.h"
+#include "codec/gop_placement.h"
 #include "codec/gop_encoder.h"
 #include "codec/sequence_start.h"
 #include "codec/sequence_writer.h"
@@ -20,6 +20,7 @@ struct LiveEncoder::State {
       : options(o),
         input_faces(std::move(f)),
         vertex_count(v),
+        hold_limit(std::max<uint32_t>(1, max_delay)),
         gop_limit(std::max<uint32_t>(1, std::min(o.gop_length, max_delay))),
         sink(std::move(s)),
         writer(sizes, nullptr) {}
@@ -27,7 +28,8 @@ struct LiveEncoder::State {
   const EncoderOptions options;
   const std::vector<uint32_t> input_faces;
   const uint32_t vertex_count;
-  const uint32_t gop_limit;  // the longest GOP: gop_length, or max_delay if that is shorter
+  const uint32_t hold_limit;  // max_delay: the most frames held before some must be coded
+  const uint32_t gop_limit;   // the GOP spacing: gop_length, or max_delay if that is shorter
   const Sink sink;
 
   // Decided by frame 0.
@@ -36,10 +38,11 @@ struct LiveEncoder::State {
   double mean_edge = 0;                    // frame 0's, for the cuts
   RunningMedian displacements;             // of every frame so far from the one before
   std::vector<double> previous;            // the last frame added
+  double previous_displacement = 0;        // its displacement from the one before it (0 for frame 0)
 
-  // The GOP being gathered (main thread only).
-  uint32_t gop_key = 0;
-  std::vector<std::vector<double>> gop_frames;
+  // The frames held, not yet given to a GOP (main thread only): held[0] is frame held_key.
+  uint32_t held_key = 0;
+  std::vector<std::vector<double>> held;
   uint32_t frames_added = 0;
   bool stopped = false;  // add_frame refuses frames
 
@@ -78,7 +81,8 @@ struct LiveEncoder::State {
   void send_ready();  // under mutex
   void work();
   bool begin(const std::vector<double>& first_frame);
-  bool submit();
+  bool submit(uint32_t frames);
+  bool submit_held();
 };
 
 // Sends the coded GOPs that are next in the file, in order. A GOP that failed ends the file's
@@ -141,18 +145,27 @@ bool LiveEncoder::State::begin(const std::vector<double>& first_frame) {
   return true;
 }
 
-// Hands the gathered frames to the coding threads as the next GOP. Waits while as many GOPs as
-// there are threads wait already, so that the frames held stay bounded.
-bool LiveEncoder::State::submit() {
-  if (gop_frames.empty()) return true;
+// Hands the first `frames` held frames to the coding threads as the next GOP. Waits while as many
+// GOPs as there are threads wait already, so that the frames in memory stay bounded.
+bool LiveEncoder::State::submit(uint32_t frames) {
   std::unique_lock<std::mutex> lock(mutex);
   changed.wait(lock, [&] { return queue.size() < workers.size() || failed; });
   if (failed) return false;
-  const uint32_t frames = uint32_t(gop_frames.size());
-  queue.push_back(Job{gops_submitted++, gop_key, std::move(gop_frames)});
-  gop_frames.clear();
-  gop_key += frames;
+  std::vector<std::vector<double>> gop(std::make_move_iterator(held.begin()),
+                                       std::make_move_iterator(held.begin() + frames));
+  held.erase(held.begin(), held.begin() + frames);
+  queue.push_back(Job{gops_submitted++, held_key, std::move(gop)});
+  held_key += frames;
   changed.notify_all();
+  return true;
+}
+
+// Every frame held, as the whole-file encoder would place GOPs over them (at a cut or the end): a
+// short last GOP joins the one before if that one is still held.
+bool LiveEncoder::State::submit_held() {
+  const std::vector<uint32_t> boundaries = gop_boundaries(uint32_t(held.size()), gop_limit, {});
+  for (size_t g = 0; g + 1 < boundaries.size(); ++g)
+    if (!submit(boundaries[g + 1] - boundaries[g])) return false;
   return true;
 }
 
@@ -193,13 +206,16 @@ bool LiveEncoder::add_frame(std::vector<double> frame) {
     const double displacement = mean_displacement(s.previous, frame);
     s.displacements.add(displacement);
     // A cut ends the GOP gathered so far, and the spacing starts again from it.
-    if (s.options.key_frames_at_cuts && is_cut(displacement, s.displacements.median(), s.mean_edge) && !s.submit())
-      return s.stopped = true, false;
+    const bool cut = is_cut(displacement, s.previous_displacement, s.displacements.median(), s.mean_edge);
+    s.previous_displacement = displacement;
+    if (s.options.key_frames_at_cuts && cut && !s.submit_held()) return s.stopped = true, false;
   }
   s.previous = frame;
-  s.gop_frames.push_back(std::move(frame));
+  s.held.push_back(std::move(frame));
   ++s.frames_added;
-  if (s.gop_frames.size() == s.gop_limit && !s.submit()) return s.stopped = true, false;
+  // Held frames are coded as late as max_delay allows: with max_delay at least 1.5 gop_length, a
+  // short last GOP can still join the one before, as in a whole-file encode.
+  if (s.held.size() == s.hold_limit && !s.submit(s.gop_limit)) return s.stopped = true, false;
   std::lock_guard<std::mutex> lock(s.mutex);
   if (s.failed) {
     s.stopped = true;
@@ -212,7 +228,7 @@ bool LiveEncoder::finish() {
   State& s = *state_;
   if (s.frames_added == 0) return s.fail(s.error.empty() ? "no frames to encode" : s.error);
   s.stopped = true;
-  s.submit();
+  s.submit_held();
   {
     std::lock_guard<std::mutex> lock(s.mutex);
     s.finishing = true;

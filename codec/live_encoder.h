@@ -18,11 +18,14 @@ class LiveEncoder {
   // Takes bytes of the file in order; false (a write error) stops the encoder.
   using Sink = std::function<bool(const uint8_t* data, size_t size)>;
 
-  // A GOP is at most max_delay frames long (and options.gop_length), and ends early where the
-  // input cuts to another pose (options.key_frames_at_cuts). So the last frame of a GOP is at most
-  // max_delay − 1 frames after its key frame, and the GOP's chunks go to `sink` once it is coded.
-  // Up to options.threads GOPs are coded at once while the next frames arrive; the bytes are the
-  // same for any number of threads. Frame 0 decides the header, which is sent with it.
+  // At most max_delay frames are held before the first of them go to a GOP, so a frame's chunk
+  // goes to `sink` at most max_delay − 1 frames after the frame came (plus the time to code its
+  // GOP). GOPs are placed as the whole-file encoder places them, every min(gop_length, max_delay)
+  // frames and at cuts (options.key_frames_at_cuts, judged against the frames so far), except
+  // that a short last GOP can join the one before only while that one is still held: with
+  // max_delay at least 1.5 gop_length, always. Up to options.threads GOPs are coded at once while
+  // the next frames arrive; the bytes are the same for any number of threads. Frame 0 decides the
+  // header, which is sent with it.
   LiveEncoder(const EncoderOptions& options, std::vector<uint32_t> faces, uint32_t vertex_count, uint32_t max_delay,
               Sink sink);
   ~LiveEncoder();

@@ -264,3 +264,58 @@ TEST_CASE("an open-ended file's FEND must count the frames decoded, at least one
   CHECK(outcome.frames == 0);
   CHECK(outcome.error.find("final chunk") != std::string::npos);
 }
+
+TEST_CASE("a live input that speeds up from rest gets no cut", "[live]") {
+  // Frame 0 moved along x, its speed growing 1.4 times a frame from 0.1 % of a mean edge to three
+  // mean edges a frame: many times the median of the frames so far, but never a jump. (The
+  // sample's own motion, 2.3 mean edges a frame, would hide the ramp.)
+  const auto& s = sample();
+  double edge_sum = 0;
+  for (size_t j = 0; j < s.faces.size(); ++j) {
+    const uint32_t a = s.faces[j], b = s.faces[j - j % 3 + (j % 3 + 1) % 3];
+    double d2 = 0;
+    for (int k = 0; k < 3; ++k) d2 += std::pow(s.frames[0][3 * a + k] - s.frames[0][3 * b + k], 2);
+    edge_sum += std::sqrt(d2);
+  }
+  const double edge = edge_sum / double(s.faces.size());
+  std::vector<std::vector<double>> frames;
+  double x = 0, speed = 0.001 * edge;
+  for (int t = 0; t < 40; ++t) {
+    std::vector<double> frame = s.frames[0];
+    for (size_t v = 0; v < frame.size(); v += 3) frame[v] += x;
+    frames.push_back(std::move(frame));
+    x += speed;
+    speed = std::min(speed * 1.4, 3 * edge);
+  }
+  EncoderOptions options;
+  options.threads = 2;
+  CollectedBytes out;
+  LiveEncoder encoder(options, s.faces, s.vertex_count, 150, out.sink());
+  for (const auto& frame : frames) REQUIRE(encoder.add_frame(frame));
+  REQUIRE(encoder.finish());
+  REQUIRE(encoder.gop_records().size() == 1);
+  CHECK(encoder.gop_records()[0].frames == 40);
+}
+
+TEST_CASE("with max_delay of 1.5 GOPs a live encode places GOPs as the whole-file one", "[live]") {
+  EncoderOptions options;
+  options.gop_length = 18;  // 40 frames: 0–17 and 18–39, the short 36–39 joining the GOP before
+  options.threads = 2;
+  auto key_frames = [](const std::vector<uint8_t>& bytes) {
+    std::vector<uint32_t> keys;
+    test::rewrite_chunks(bytes, [&](size_t, format::Chunk& chunk) {
+      if (chunk.type == format::kKeyFrameChunk)
+        keys.push_back(uint32_t(chunk.payload[0] | chunk.payload[1] << 8 | chunk.payload[2] << 16));
+      return true;
+    });
+    return keys;
+  };
+  const std::vector<uint8_t> whole = test::encode_sample(options, 40);
+  const std::vector<uint8_t> held = encode_live(options, 27, sample().frames);
+  CHECK(key_frames(whole) == std::vector<uint32_t>{0, 18});
+  CHECK(key_frames(held) == key_frames(whole));
+  CHECK(held.size() == whole.size());
+  CHECK(decode_all(held) == decode_all(whole));
+  // A delay of one GOP cannot wait to see the end: the last four frames make a GOP of their own.
+  CHECK(key_frames(encode_live(options, 18, sample().frames)) == std::vector<uint32_t>{0, 18, 36});
+}

@@ -1,9 +1,25 @@
-#include "codec/cut_detection.h"
+#include "codec/gop_placement.h"
 
 #include <cmath>
 #include <functional>
 
 namespace ltmc {
+
+std::vector<uint32_t> gop_boundaries(uint32_t frame_count, uint32_t gop_length, const std::vector<uint32_t>& cuts) {
+  std::vector<uint32_t> boundaries;
+  std::vector<uint32_t> segment_ends = cuts;
+  segment_ends.push_back(frame_count);
+  uint32_t start = 0;
+  for (uint32_t end : segment_ends) {
+    const uint64_t length = end - start;
+    uint64_t gop_count = (length + gop_length - 1) / gop_length;
+    if (gop_count > 1 && 2 * (length - (gop_count - 1) * gop_length) < gop_length) --gop_count;
+    for (uint64_t g = 0; g < gop_count; ++g) boundaries.push_back(uint32_t(start + g * gop_length));
+    start = end;
+  }
+  boundaries.push_back(frame_count);
+  return boundaries;
+}
 
 double mean_edge_length(const std::vector<double>& p, const std::vector<uint32_t>& faces) {
   double sum = 0;

@@ -114,7 +114,6 @@ void LiveEncoder::State::work() {
     if (queue.empty()) return;
     Job job = std::move(queue.front());
     queue.pop_front();
-    changed.notify_all();  // room in the queue
     CodedGop gop;
     bool ok = false;
     if (!failed) {  // after a failure, GOPs still queued are dropped uncoded
@@ -145,11 +144,12 @@ bool LiveEncoder::State::begin(const std::vector<double>& first_frame) {
   return true;
 }
 
-// Hands the first `frames` held frames to the coding threads as the next GOP. Waits while as many
-// GOPs as there are threads wait already, so that the frames in memory stay bounded.
+// Hands the first `frames` held frames to the coding threads as the next GOP. Waits while two GOPs
+// per thread are queued, being coded or coded and waiting for an earlier one, so that the frames
+// in memory stay bounded (the producer then waits on its pipe).
 bool LiveEncoder::State::submit(uint32_t frames) {
   std::unique_lock<std::mutex> lock(mutex);
-  changed.wait(lock, [&] { return queue.size() < workers.size() || failed; });
+  changed.wait(lock, [&] { return gops_submitted - gops_sent < 2 * workers.size() || failed; });
   if (failed) return false;
   std::vector<std::vector<double>> gop(std::make_move_iterator(held.begin()),
                                        std::make_move_iterator(held.begin() + frames));

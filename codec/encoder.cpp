@@ -84,9 +84,10 @@ bool find_cuts(const FrameReader& reader, uint32_t frame_count, const std::vecto
 // Frame 0 (`first_frame`, already read and checked) and its coded key frame go to GOP 0.
 bool encode_gops(const SequenceContext& context, const std::vector<uint32_t>& boundaries, FrameReader& reader,
                  std::vector<double>& first_frame, CodedKeyFrame& first_key, uint32_t threads,
-                 std::vector<CodedGop>& gops, std::string& error) {
+                 std::vector<std::vector<CodedGop>>& gops, std::string& error) {
   const uint32_t gop_count = uint32_t(boundaries.size() - 1);
-  gops.assign(gop_count, CodedGop{});
+  gops.assign(gop_count, {});  // a GOP missing a quality target may come back as several
+  std::vector<std::string> errors(gop_count);
   std::vector<uint8_t> gop_ok(gop_count, 0);
   std::atomic<uint32_t> next_gop{0};
   std::atomic<bool> failed{false};
@@ -99,8 +100,11 @@ bool encode_gops(const SequenceContext& context, const std::vector<uint32_t>& bo
       std::vector<std::vector<double>> frames(end - key);
       bool ok = true;
       if (key == 0) frames[0] = std::move(first_frame);
-      for (uint32_t t = key == 0 ? 1 : key; t < end && ok; ++t) ok = reader.read(t, frames[t - key], gops[g].error);
-      ok = ok && encode_gop(context, key, frames, key == 0 ? &first_key : nullptr, gops[g]);
+      for (uint32_t t = key == 0 ? 1 : key; t < end && ok; ++t) ok = reader.read(t, frames[t - key], errors[g]);
+      if (ok && !encode_gop_pieces(context, key, frames, key == 0 ? &first_key : nullptr, gops[g])) {
+        errors[g] = gops[g].back().error;
+        ok = false;
+      }
       gop_ok[g] = ok;
       if (!ok) {
         failed = true;
@@ -115,7 +119,7 @@ bool encode_gops(const SequenceContext& context, const std::vector<uint32_t>& bo
   worker();
   for (std::thread& thread : pool) thread.join();
   for (uint32_t g = 0; g < gop_count; ++g)
-    if (!gop_ok[g]) return error = gops[g].error.empty() ? "encoding stopped" : gops[g].error, false;
+    if (!gop_ok[g]) return error = errors[g].empty() ? "encoding stopped" : errors[g], false;
   return true;
 }
 
@@ -146,16 +150,17 @@ bool encode_sequence(const EncoderOptions& options, const std::vector<uint32_t>&
   if (options.key_frames_at_cuts &&
       !find_cuts(reader, frame_count, input_faces, first_frame, options.threads, cuts, error))
     return false;
-  std::vector<CodedGop> gops;
+  std::vector<std::vector<CodedGop>> gops;
   if (!encode_gops(context, gop_boundaries(frame_count, options.gop_length, cuts), reader, first_frame,
                    start.first_key, options.threads, gops, error))
     return false;
 
   writer.begin(start.header, start.connectivity_type, start.connectivity);
-  for (CodedGop& gop : gops) {
-    GopRecord record = writer.add_gop(gop);
-    if (gop_records) gop_records->push_back(std::move(record));
-  }
+  for (std::vector<CodedGop>& pieces : gops)
+    for (CodedGop& gop : pieces) {
+      GopRecord record = writer.add_gop(gop);
+      if (gop_records) gop_records->push_back(std::move(record));
+    }
   out = writer.finish(frame_count);
   return true;
 }

@@ -590,6 +590,7 @@ bool encode_gop_for_target(const SequenceContext& sequence, uint32_t key, const 
   finish_gop(chosen_context, key, frames, *basis, *best_draft, best.fields,
              sequence.measure_errors ? std::move(best.errors) : std::nullopt, gop);
   gop.record.target_met = best.met;
+  gop.target_figure = best.metric;
   return true;
 }
 
@@ -623,6 +624,45 @@ bool encode_gop(const SequenceContext& sequence, uint32_t key, const std::vector
   if (sequence.options.target.measure != EncoderTarget::Measure::kNone)
     return encode_gop_for_target(sequence, key, frames, precoded, gop);
   return encode_gop_as_set(sequence, key, frames, precoded, gop);
+}
+
+bool encode_gop_pieces(const SequenceContext& sequence, uint32_t key, const std::vector<std::vector<double>>& frames,
+                       CodedKeyFrame* precoded, std::vector<CodedGop>& pieces) {
+  const EncoderTarget::Measure measure = sequence.options.target.measure;
+  const bool may_split = measure != EncoderTarget::Measure::kNone && measure != EncoderTarget::Measure::kBpvf &&
+                         frames.size() >= 2 * kShortestSplitGop;
+  std::optional<CodedKeyFrame> precoded_copy;  // the first half's key frame is the same frame
+  if (may_split && precoded) precoded_copy = *precoded;
+  CodedGop whole;
+  if (!encode_gop(sequence, key, frames, precoded, whole)) {
+    pieces.push_back(std::move(whole));
+    return false;
+  }
+  if (!may_split || whole.record.target_met) {
+    pieces.push_back(std::move(whole));
+    return true;
+  }
+  const size_t half = frames.size() / 2;
+  const std::vector<std::vector<double>> first(frames.begin(), frames.begin() + half);
+  const std::vector<std::vector<double>> second(frames.begin() + half, frames.end());
+  std::vector<CodedGop> split;
+  if (!encode_gop_pieces(sequence, key, first, precoded_copy ? &*precoded_copy : nullptr, split) ||
+      !encode_gop_pieces(sequence, key + uint32_t(half), second, nullptr, split)) {
+    pieces.push_back(std::move(split.back()));
+    return false;
+  }
+  bool all_met = true;
+  double farthest = 0;
+  for (const CodedGop& piece : split) {
+    all_met = all_met && piece.record.target_met;
+    farthest = std::max(farthest, piece.target_figure);
+  }
+  if (all_met || farthest < whole.target_figure) {
+    for (CodedGop& piece : split) pieces.push_back(std::move(piece));
+  } else {
+    pieces.push_back(std::move(whole));
+  }
+  return true;
 }
 
 }  // namespace ltmc

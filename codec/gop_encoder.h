@@ -38,6 +38,7 @@ struct CodedGop {
   std::vector<FrameRecord> intermediate_records;
   GopRecord record;                        // its settings (its bytes and errors are filled later)
   std::optional<ErrorAccumulator> errors;  // its frames as the decoder will give them, if measured
+  double target_figure = 0;                // with a target: the figure it reached (target_figure())
   std::string error;
 };
 
@@ -50,5 +51,16 @@ uint32_t most_clusters(const EncoderOptions& options);
 // tries settings until the GOP meets it. False with gop.error naming the frame.
 bool encode_gop(const SequenceContext& sequence, uint32_t key, const std::vector<std::vector<double>>& frames,
                 CodedKeyFrame* precoded, CodedGop& gop);
+
+// A quality target that a GOP misses even at its finest setting may be met by shorter GOPs, whose
+// clusters and modes follow fewer frames: the GOP is then split in two halves, each coded for the
+// target and split again if it still misses, down to kShortestSplitGop frames. The split is kept
+// if every piece meets the target, or if the farthest piece is nearer to it than the whole GOP.
+constexpr uint32_t kShortestSplitGop = 8;
+
+// encode_gop, and with a quality target the split above: one CodedGop per piece, in frame order,
+// appended to `pieces`. False with the error in the last piece.
+bool encode_gop_pieces(const SequenceContext& sequence, uint32_t key, const std::vector<std::vector<double>>& frames,
+                       CodedKeyFrame* precoded, std::vector<CodedGop>& pieces);
 
 }  // namespace ltmc

@@ -55,7 +55,9 @@ struct LiveEncoder::State {
   std::mutex mutex;
   std::condition_variable changed;
   std::deque<Job> queue;
-  std::map<uint32_t, CodedGop> coded;  // waiting for the GOPs before them (a failed one keeps its error)
+  // Coded GOPs waiting for the ones before them (a GOP missing a quality target may be split in
+  // pieces; a failed one keeps its error in its last).
+  std::map<uint32_t, std::vector<CodedGop>> coded;
   std::map<uint32_t, bool> coded_ok;
   uint32_t gops_submitted = 0, gops_sent = 0;
   bool finishing = false;
@@ -91,14 +93,18 @@ void LiveEncoder::State::send_ready() {
   while (!failed) {
     auto next = coded.find(gops_sent);
     if (next == coded.end()) return;
-    CodedGop& gop = next->second;
+    std::vector<CodedGop>& pieces = next->second;
     if (!coded_ok[gops_sent]) {
       failed = true;
-      fail(gop.error.empty() ? "the GOP after frame " + std::to_string(frames_sent) + " could not be coded" : gop.error);
+      const std::string message = pieces.empty() ? std::string() : pieces.back().error;
+      fail(message.empty() ? "the GOP after frame " + std::to_string(frames_sent) + " could not be coded" : message);
       return;
     }
-    const uint32_t frames = uint32_t(gop.intermediate_payloads.size() + 1);
-    records.push_back(writer.add_gop(gop));
+    uint32_t frames = 0;
+    for (CodedGop& gop : pieces) {
+      frames += uint32_t(gop.intermediate_payloads.size() + 1);
+      records.push_back(writer.add_gop(gop));
+    }
     coded.erase(next);
     coded_ok.erase(gops_sent);
     ++gops_sent;
@@ -114,14 +120,14 @@ void LiveEncoder::State::work() {
     if (queue.empty()) return;
     Job job = std::move(queue.front());
     queue.pop_front();
-    CodedGop gop;
+    std::vector<CodedGop> pieces;
     bool ok = false;
     if (!failed) {  // after a failure, GOPs still queued are dropped uncoded
       lock.unlock();
-      ok = encode_gop(*context, job.key, job.frames, job.key == 0 ? &start.first_key : nullptr, gop);
+      ok = encode_gop_pieces(*context, job.key, job.frames, job.key == 0 ? &start.first_key : nullptr, pieces);
       lock.lock();
     }
-    coded.emplace(job.gop, std::move(gop));
+    coded.emplace(job.gop, std::move(pieces));
     coded_ok[job.gop] = ok;
     send_ready();
     changed.notify_all();

@@ -6,6 +6,7 @@
 #include "bitstream/byte_source.h"
 #include "codec/decoder.h"
 #include "codec/encoder.h"
+#include "codec/gop_encoder.h"  // kShortestSplitGop
 #include "codec/key_frame_coding.h"
 #include "codec/error_measures.h"
 #include "format/chunk_reader.h"
@@ -580,4 +581,34 @@ TEST_CASE("a cut to another pose gets a key frame, and natural motion none", "[c
   CHECK(key_frames(with_cut, true) == std::vector<uint32_t>{0, 20});
   CHECK(key_frames(with_cut, false) == std::vector<uint32_t>{0});
   CHECK(key_frames(in_order, true) == std::vector<uint32_t>{0});
+}
+
+TEST_CASE("a quality target out of one GOP's reach is met by splitting it", "[codec]") {
+  // At KG 0.07 % the sample's 40 frames as one GOP miss even at 256 clusters and 64 modes; as two
+  // GOPs of 20 they meet it.
+  app::MeshSequence sequence = app::open_mesh_sequence(LTMC_SAMPLE_DIR);
+  const uint32_t frames = uint32_t(sequence.files.size());
+  EncoderOptions options;
+  options.target = {EncoderTarget::Measure::kKg, 0.07};
+  options.threads = 2;
+  std::vector<uint8_t> bytes;
+  PartSizes sizes;
+  std::vector<FrameRecord> records;
+  std::vector<GopRecord> gops;
+  std::string error;
+  REQUIRE(encode_sequence(options, sequence.faces, sequence.vertex_count, frames, app::mesh_frame_source(sequence),
+                          bytes, sizes, error, {}, &records, &gops));
+  REQUIRE(gops.size() >= 2);
+  uint32_t next = 0;
+  for (const GopRecord& g : gops) {
+    CHECK(g.first_frame == next);
+    CHECK(g.frames >= kShortestSplitGop);
+    CHECK(g.target_met);
+    next += g.frames;
+  }
+  CHECK(next == frames);
+  MemorySource source(bytes.data(), bytes.size());
+  SequenceDecoder decoder(source);
+  REQUIRE(decoder.open());
+  CHECK(decoded_errors(decoder, sequence, 0, frames).kg_percent <= 0.07 * 1.1);
 }

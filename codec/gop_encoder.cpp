@@ -476,6 +476,30 @@ bool better(const EncoderTarget& target, const TargetCandidate& a, const TargetC
   return a.bytes < b.bytes;
 }
 
+// The mode count to take at one level, of 0 .. most, given whether r modes meet the target.
+// Quality grows with r and so do the bytes: the fewest modes that meet a quality target (all of
+// them if none does), the most that fit a size (none if even that does not). A bisection, taking
+// the measure as monotonic in r.
+template <typename Meets>
+uint32_t choose_mode_count(bool size_target, uint32_t most, Meets meets) {
+  if (!size_target) {
+    if (!meets(most)) return most;
+    uint32_t lo = 0, hi = most;  // hi meets it
+    while (lo < hi) {
+      const uint32_t mid = (lo + hi) / 2;
+      if (meets(mid)) hi = mid; else lo = mid + 1;
+    }
+    return hi;
+  }
+  if (!meets(0)) return 0;
+  uint32_t lo = 0, hi = most;  // lo fits
+  while (lo < hi) {
+    const uint32_t mid = (lo + hi + 1) / 2;
+    if (meets(mid)) lo = mid; else hi = mid - 1;
+  }
+  return lo;
+}
+
 // The context of one level's options, which must outlive it.
 SequenceContext with_options(const SequenceContext& sequence, const EncoderOptions& options) {
   return SequenceContext{options,
@@ -539,33 +563,8 @@ bool encode_gop_for_target(const SequenceContext& sequence, uint32_t key, const 
       }
       return *tried[r];
     };
-    // Quality grows with r and so do the bytes: the fewest modes that meet a quality target, the
-    // most that fit a size. A bisection, taking the measure as monotonic in r.
     const uint32_t most = fit.modes();
-    uint32_t chosen;
-    if (!size_target) {
-      if (!at(most).met) {
-        chosen = most;
-      } else {
-        uint32_t lo = 0, hi = most;  // at(hi) meets it
-        while (lo < hi) {
-          const uint32_t mid = (lo + hi) / 2;
-          if (at(mid).met) hi = mid; else lo = mid + 1;
-        }
-        chosen = hi;
-      }
-    } else {
-      if (!at(0).met) {
-        chosen = 0;
-      } else {
-        uint32_t lo = 0, hi = most;  // at(lo) fits
-        while (lo < hi) {
-          const uint32_t mid = (lo + hi + 1) / 2;
-          if (at(mid).met) lo = mid; else hi = mid - 1;
-        }
-        chosen = lo;
-      }
-    }
+    const uint32_t chosen = choose_mode_count(size_target, most, [&](uint32_t r) { return at(r).met; });
     TargetCandidate& candidate = at(chosen);
     const bool improved = better(target, candidate, best);
     if (improved) {

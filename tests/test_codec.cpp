@@ -52,6 +52,20 @@ ErrorSummary decoded_errors(SequenceDecoder& decoder, const app::MeshSequence& s
   return errors.summary();
 }
 
+// The whole sample encoded with `options`, with its GOP records.
+std::vector<uint8_t> encode_with_gop_records(const EncoderOptions& options, const app::MeshSequence& sequence,
+                                             std::vector<GopRecord>& gops) {
+  std::vector<uint8_t> bytes;
+  PartSizes sizes;
+  std::vector<FrameRecord> records;
+  std::string error;
+  const bool ok = encode_sequence(options, sequence.faces, sequence.vertex_count, uint32_t(sequence.files.size()),
+                                  app::mesh_frame_source(sequence), bytes, sizes, error, {}, &records, &gops);
+  INFO(error);
+  REQUIRE(ok);
+  return bytes;
+}
+
 }  // namespace
 
 TEST_CASE("round trip on the bundled sample keeps frame count, vertex order and a KG bound", "[codec]") {
@@ -476,13 +490,8 @@ TEST_CASE("the encoder's GOP records measure what the decoder gives, and add up 
     EncoderOptions options;
     options.gop_length = 15;
     if (paper) use_paper_setting(options);
-    std::vector<uint8_t> bytes;
-    PartSizes sizes;
-    std::vector<FrameRecord> records;
     std::vector<GopRecord> gops;
-    std::string error;
-    REQUIRE(encode_sequence(options, sequence.faces, sequence.vertex_count, frames, app::mesh_frame_source(sequence),
-                            bytes, sizes, error, {}, &records, &gops));
+    const std::vector<uint8_t> bytes = encode_with_gop_records(options, sequence, gops);
     REQUIRE(gops.size() == 3);  // 15 + 15 + 10
     uint64_t gop_bytes = 0;
     uint32_t next = 0;
@@ -591,13 +600,8 @@ TEST_CASE("a quality target out of one GOP's reach is met by splitting it", "[co
   EncoderOptions options;
   options.target = {EncoderTarget::Measure::kKg, 0.07};
   options.threads = 2;
-  std::vector<uint8_t> bytes;
-  PartSizes sizes;
-  std::vector<FrameRecord> records;
   std::vector<GopRecord> gops;
-  std::string error;
-  REQUIRE(encode_sequence(options, sequence.faces, sequence.vertex_count, frames, app::mesh_frame_source(sequence),
-                          bytes, sizes, error, {}, &records, &gops));
+  const std::vector<uint8_t> bytes = encode_with_gop_records(options, sequence, gops);
   REQUIRE(gops.size() >= 2);
   uint32_t next = 0;
   for (const GopRecord& g : gops) {

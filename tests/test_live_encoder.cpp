@@ -8,6 +8,7 @@
 
 #include "chunk_edit.h"
 #include "test_files.h"
+#include "codec/gop_placement.h"
 #include "codec/live_encoder.h"
 #include "format/container.h"
 #include "format/sequence_header.h"
@@ -50,14 +51,17 @@ struct CollectedBytes {
   }
 };
 
+// The file of `frames` coded live, each frame added in turn; `gops`, if given, gets the GOP records.
 std::vector<uint8_t> encode_live(const EncoderOptions& options, uint32_t max_delay,
-                                 const std::vector<std::vector<double>>& frames) {
+                                 const std::vector<std::vector<double>>& frames,
+                                 std::vector<GopRecord>* gops = nullptr) {
   CollectedBytes out;
   LiveEncoder encoder(options, sample().faces, sample().vertex_count, max_delay, out.sink());
   for (const std::vector<double>& frame : frames) REQUIRE(encoder.add_frame(frame));
   INFO(encoder.error());
   REQUIRE(encoder.finish());
   REQUIRE(encoder.frames_sent() == frames.size());
+  if (gops) *gops = encoder.gop_records();
   return out.bytes;
 }
 
@@ -157,15 +161,13 @@ TEST_CASE("a live input that cuts to another pose gets a key frame there", "[liv
   for (uint32_t t = 39; t >= 20; --t) frames.push_back(s.frames[t]);
   EncoderOptions options;
   options.threads = 2;
-  CollectedBytes out;
-  LiveEncoder encoder(options, s.faces, s.vertex_count, 150, out.sink());
-  for (const auto& frame : frames) REQUIRE(encoder.add_frame(frame));
-  REQUIRE(encoder.finish());
+  std::vector<GopRecord> gops;
+  const std::vector<uint8_t> bytes = encode_live(options, 150, frames, &gops);
   std::vector<uint32_t> keys;
-  for (const GopRecord& g : encoder.gop_records()) keys.push_back(g.first_frame);
+  for (const GopRecord& g : gops) keys.push_back(g.first_frame);
   CHECK(keys == std::vector<uint32_t>{0, 20});
   uint32_t decoded = 0;
-  decode_all(out.bytes, &decoded);
+  decode_all(bytes, &decoded);
   CHECK(decoded == 40);
 }
 
@@ -270,14 +272,7 @@ TEST_CASE("a live input that speeds up from rest gets no cut", "[live]") {
   // mean edges a frame: many times the median of the frames so far, but never a jump. (The
   // sample's own motion, 2.3 mean edges a frame, would hide the ramp.)
   const auto& s = sample();
-  double edge_sum = 0;
-  for (size_t j = 0; j < s.faces.size(); ++j) {
-    const uint32_t a = s.faces[j], b = s.faces[j - j % 3 + (j % 3 + 1) % 3];
-    double d2 = 0;
-    for (int k = 0; k < 3; ++k) d2 += std::pow(s.frames[0][3 * a + k] - s.frames[0][3 * b + k], 2);
-    edge_sum += std::sqrt(d2);
-  }
-  const double edge = edge_sum / double(s.faces.size());
+  const double edge = mean_edge_length(s.frames[0], s.faces);  // as the cut test measures it
   std::vector<std::vector<double>> frames;
   double x = 0, speed = 0.001 * edge;
   for (int t = 0; t < 40; ++t) {
@@ -289,12 +284,10 @@ TEST_CASE("a live input that speeds up from rest gets no cut", "[live]") {
   }
   EncoderOptions options;
   options.threads = 2;
-  CollectedBytes out;
-  LiveEncoder encoder(options, s.faces, s.vertex_count, 150, out.sink());
-  for (const auto& frame : frames) REQUIRE(encoder.add_frame(frame));
-  REQUIRE(encoder.finish());
-  REQUIRE(encoder.gop_records().size() == 1);
-  CHECK(encoder.gop_records()[0].frames == 40);
+  std::vector<GopRecord> gops;
+  encode_live(options, 150, frames, &gops);
+  REQUIRE(gops.size() == 1);
+  CHECK(gops[0].frames == 40);
 }
 
 TEST_CASE("with max_delay of 1.5 GOPs a live encode places GOPs as the whole-file one", "[live]") {

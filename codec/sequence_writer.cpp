@@ -19,7 +19,7 @@ void SequenceWriter::add_chunk(uint32_t type, const std::vector<uint8_t>& payloa
 
 void SequenceWriter::begin(const format::SequenceHeader& header, uint32_t connectivity_type,
                            const std::vector<uint8_t>& connectivity_payload) {
-  format::write_file_header(file_, format::minor_version_for(header.frame_count));
+  format::write_file_header(file_, format::kVersionMinor);
   sizes_.container += format::kFileHeaderSize;
   const std::vector<uint8_t> payload = format::serialize(header);
   sizes_.container += payload.size();

@@ -12,7 +12,7 @@ namespace ltmc::format {
 
 constexpr uint8_t kMagic[8] = {0x89, 'L', 'T', 'M', 'C', '\r', '\n', 0x1A};
 constexpr uint16_t kVersionMajor = 1;
-constexpr uint16_t kVersionMinor = 4;  // 1.4: open-ended files, whose frame count FEND gives (spec §7)
+constexpr uint16_t kVersionMinor = 4;  // 1.4: open-ended files, and vertex maps as deltas (spec §7)
 constexpr size_t kFileHeaderSize = 12;
 constexpr size_t kChunkOverhead = 12;  // type, length, CRC
 
@@ -38,9 +38,7 @@ inline bool is_critical(uint32_t type) {
 }
 std::string chunk_name(uint32_t type);  // "KEYF", or hex for unprintable bytes
 
-// A file is written with the lowest minor version that describes it, so that the decoders of 1.3
-// read every file but an open-ended one (frame_count 0 in SEQH, since 1.4).
-inline uint16_t minor_version_for(uint32_t sequence_header_frame_count) { return sequence_header_frame_count ? 3 : 4; }
+// Writers write kVersionMinor; a tool that copies a file's chunks keeps its minor version.
 void write_file_header(ByteWriter& out, uint16_t minor_version);
 
 // Checks a whole 12-byte file header (R4, R5). Returns the minor version, or false with `error`.

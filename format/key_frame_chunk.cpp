@@ -46,13 +46,21 @@ bool read_ascending(ByteReader& r, uint64_t max_count, uint64_t bound, std::vect
 std::vector<uint8_t> serialize(const KeyFrameChunk& c, KeyFrameLayout* layout) {
   ByteWriter w;
   w.u32(c.frame_index);
-  w.u8(uint8_t((c.has_vertex_map ? 1 : 0) | (c.modes.mode_count > 0 ? 2 : 0)));
+  const bool deltas = c.has_vertex_map && c.vertex_map_as_deltas;
+  w.u8(uint8_t((c.has_vertex_map ? 1 : 0) | (c.modes.mode_count > 0 ? 2 : 0) | (deltas ? 4 : 0)));
   size_t header_end = w.size();
   w.varint(c.draco_mesh.size());
   w.bytes(c.draco_mesh);
   if (c.has_vertex_map) {
     ByteWriter map;
-    for (uint32_t v : c.vertex_map) map.varint(v);
+    uint32_t previous = 0;
+    for (uint32_t v : c.vertex_map) {
+      if (deltas)
+        map.svarint(int64_t(v) - int64_t(previous));
+      else
+        map.varint(v);
+      previous = v;
+    }
     write_block_field(w, map.data());
   }
   w.varint(c.loose_positions.size() / 3);
@@ -78,9 +86,11 @@ bool parse(const std::vector<uint8_t>& payload, const SequenceHeader& h, const D
   c.frame_index = r.u32();
   uint8_t flags = r.u8();
   if (!r.ok()) return error = "key frame chunk is cut short", false;
-  if (flags > 3) return error = "key frame: unknown flags", false;
+  if (flags > 7) return error = "key frame: unknown flags", false;
   if (c.frame_index >= h.frame_count) return error = "key frame: frame index past the frame count", false;
   c.has_vertex_map = (flags & 1) != 0;
+  c.vertex_map_as_deltas = (flags & 4) != 0;
+  if (c.vertex_map_as_deltas && !c.has_vertex_map) return error = "key frame: map deltas without a vertex map", false;
   uint64_t draco_size = r.varint();
   if (!r.ok() || draco_size > r.remaining()) return error = "key frame: Draco mesh size past the chunk", false;
   const uint8_t* draco = r.bytes(draco_size);
@@ -92,10 +102,22 @@ bool parse(const std::vector<uint8_t>& payload, const SequenceHeader& h, const D
       return false;
     ByteReader m(raw.data(), raw.size());
     c.vertex_map.resize(h.vertex_count);
+    const int64_t most = int64_t(limits.max_vertices);
+    int64_t previous = 0;
     for (auto& v : c.vertex_map) {
-      uint64_t value = m.varint();
-      if (value > limits.max_vertices) return error = "key frame: vertex map entry out of range", false;
+      int64_t value;
+      if (c.vertex_map_as_deltas) {
+        const int64_t delta = m.svarint();  // checked before the sum, which then cannot overflow
+        if (delta < -most || delta > most) return error = "key frame: vertex map entry out of range", false;
+        value = previous + delta;
+      } else {
+        const uint64_t raw_value = m.varint();
+        value = raw_value > uint64_t(most) ? -1 : int64_t(raw_value);
+      }
+      if (!m.ok()) break;
+      if (value < 0 || value > most) return error = "key frame: vertex map entry out of range", false;
       v = static_cast<uint32_t>(value);
+      previous = value;
     }
     if (!m.ok() || !m.at_end()) return error = "key frame: vertex map has the wrong length", false;
   }

@@ -17,6 +17,10 @@ struct KeyFrameChunk {
   // False: the map is the previous key frame's (Draco's point order depends only on connectivity,
   // so it rarely changes). The first key frame must carry one.
   bool has_vertex_map = true;
+  // How the map is coded (format 1.4, flag bit 2): each entry as its difference from the one
+  // before, which costs half as much, since Draco's order follows the input's in runs. Parsing
+  // sets it from the flag; serialising writes it.
+  bool vertex_map_as_deltas = true;
   std::vector<uint32_t> vertex_map;     // per input vertex: Draco point index + 1, or 0 if Draco dropped it
   std::vector<float> loose_positions;   // x y z of each vertex mapped to 0, in vertex order
   std::vector<uint32_t> skipped_faces;  // faces degenerate in this key frame, ascending

@@ -18,7 +18,7 @@ namespace {
 using namespace ltmc;
 
 // The format version of the files written here (files of 1.0 and 1.1 carry no suffix).
-constexpr const char* kSeedSuffix = "_v1_3";
+constexpr const char* kSeedSuffix = "_v1_4";
 
 struct Mesh {
   std::vector<double> positions;  // rest pose, 3 per vertex

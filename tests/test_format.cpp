@@ -121,7 +121,7 @@ TEST_CASE("key frame chunk round trips residual mode coefficients (1.2) and chec
   key.modes.coefficient_residuals = {1, -1, 0, 7, -300000, 2, 0, 0, 5, 4};      // 2 modes × 5 vertices
   std::string error;
   std::vector<uint8_t> bytes = serialize(key);
-  REQUIRE(bytes[4] == 3);  // has_vertex_map | has_residual_modes
+  REQUIRE(bytes[4] == 7);  // has_vertex_map | has_residual_modes | vertex map as deltas (1.4)
   REQUIRE(parse(bytes, small_header(), DecodeLimits{}, back, error));
   REQUIRE(back.modes.mode_count == 2);
   REQUIRE(back.modes.coefficient_step_shift == -3);
@@ -135,7 +135,7 @@ TEST_CASE("key frame chunk round trips residual mode coefficients (1.2) and chec
   plain.modes.mode_count = 0;
   plain.modes.coefficient_residuals.clear();
   plain.modes.mode_value_residuals.clear();
-  REQUIRE(serialize(plain)[4] == 1);
+  REQUIRE(serialize(plain)[4] == 5);  // has_vertex_map | vertex map as deltas
   REQUIRE(parse(serialize(plain), small_header(), DecodeLimits{}, back, error));
   REQUIRE(back.modes.mode_count == 0);
   REQUIRE(back.modes.coefficient_residuals.empty());
@@ -170,8 +170,8 @@ TEST_CASE("key frame chunk round trips residual mode coefficients (1.2) and chec
   tight.max_memory_bytes -= 1;
   REQUIRE_FALSE(parse(bytes, h, tight, back, error));
   REQUIRE(error.find("its residual modes would need") != std::string::npos);
-  // Reserved flag bits above bit 1 stay rejected.
-  bytes[4] |= 4;
+  // Reserved flag bits above bit 2 stay rejected.
+  bytes[4] |= 8;
   REQUIRE_FALSE(parse(bytes, small_header(), DecodeLimits{}, back, error));
 }
 
@@ -278,4 +278,34 @@ TEST_CASE("chunk reader rejects a wrong magic, a newer major version and an over
   REQUIRE(reader.read_file_header());
   REQUIRE_FALSE(reader.next(chunk));
   REQUIRE(reader.error().find("limit") != std::string::npos);
+}
+
+TEST_CASE("a vertex map round trips as deltas (1.4) and as plain entries, and bad deltas are refused", "[format]") {
+  KeyFrameChunk key, back;
+  key.frame_index = 1;
+  key.vertex_map = {3, 4, 5, 1, 0};  // the last vertex loose
+  key.loose_positions = {0.5f, 0.5f, 0.5f};
+  key.anchors = {0};
+  std::string error;
+  for (bool deltas : {true, false}) {
+    key.vertex_map_as_deltas = deltas;
+    const std::vector<uint8_t> bytes = serialize(key);
+    REQUIRE(bytes[4] == (deltas ? 5 : 1));
+    REQUIRE(parse(bytes, small_header(), DecodeLimits{}, back, error));
+    CHECK(back.vertex_map == key.vertex_map);
+    CHECK(back.vertex_map_as_deltas == deltas);
+  }
+  // An entry that the deltas carry past the vertex limit is refused at the map.
+  DecodeLimits limits;
+  limits.max_vertices = 1000;
+  key.vertex_map_as_deltas = true;
+  REQUIRE(parse(serialize(key), small_header(), limits, back, error));
+  key.vertex_map = {3, 4, 5, 1, 1001};
+  REQUIRE_FALSE(parse(serialize(key), small_header(), limits, back, error));
+  CHECK(error.find("vertex map entry out of range") != std::string::npos);
+  // Flag bit 2 without a vertex map.
+  key.has_vertex_map = false;
+  std::vector<uint8_t> without = serialize(key);
+  without[4] |= 4;
+  REQUIRE_FALSE(parse(without, small_header(), limits, back, error));
 }

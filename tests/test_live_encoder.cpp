@@ -99,13 +99,11 @@ TEST_CASE("a live encode is an open-ended file that decodes like the whole-file 
   const std::vector<uint8_t> whole = test::encode_sample(options, 40);
   CHECK(sequence_header_frame_count(live) == 0);
   CHECK(sequence_header_frame_count(whole) == 40);
-  CHECK((live[10] | live[11] << 8) == 4);   // minor version 1.4: open-ended
-  CHECK((whole[10] | whole[11] << 8) == 3);  // every other file stays 1.3
   // Four GOPs of 10 frames either way: the same chunks but SEQH's frame count (and its CRC).
   REQUIRE(live.size() == whole.size());
   size_t differing = 0;
   for (size_t i = 0; i < live.size(); ++i) differing += live[i] != whole[i];
-  CHECK(differing <= 1 + 4 + 4);  // the minor version byte, the frame count, the CRC
+  CHECK(differing <= 4 + 4);  // the frame count, the CRC
   uint32_t frames = 0;
   CHECK(decode_all(live, &frames) == decode_all(whole));
   CHECK(frames == 40);

@@ -680,17 +680,25 @@ class KeyFrame:
         if self.frame_index >= seq.frame_bound:
             fail("R13", f"KEYF frame_index {self.frame_index} past SEQH's frame_count")
         flags = rd.u8()
-        if flags & ~3:
+        if flags & ~7:
             fail("R3", "KEYF reserved flag bits set")
-        has_map, has_modes = flags & 1, flags & 2
+        has_map, has_modes, map_deltas = flags & 1, flags & 2, flags & 4
+        if map_deltas and not has_map:
+            fail("R13", "KEYF vertex_map_deltas without has_vertex_map")
         drc = rd.bytes(rd.varint())
         check_draco_header(drc, seq)
         if has_map:
             content = read_block(rd, 5 * seq.V, "vertex map")
-            m = decode_varints(content, "vertex map", signed=False)
+            m = decode_varints(content, "vertex map", signed=bool(map_deltas))
             if m.size != seq.V:
                 fail("R13", f"vertex map block holds {m.size} varints, not V = {seq.V}")
-            if m.size and m.max() > np.uint64(3 * seq.F):   # points <= 3F (checked exactly below)
+            if map_deltas:   # §3.3, since 1.4: differences of consecutive entries, from map(-1) = 0
+                if m.size and (m.min() < -Limits.V or m.max() > Limits.V):
+                    fail("R13", "vertex map entry outside 0 ... the vertex limit")
+                m = np.cumsum(m)
+                if m.size and (m.min() < 0 or m.max() > Limits.V):
+                    fail("R13", "vertex map entry outside 0 ... the vertex limit")
+            if m.size and m.max() > 3 * seq.F:   # points <= 3F (checked exactly below)
                 fail("R13", "vertex map entry above the Draco mesh's point count")
             vmap = m.astype(np.int64)
         else:

@@ -443,15 +443,17 @@ bool encode_gop_as_set(const SequenceContext& sequence, uint32_t key, const std:
 // With a target (EncoderOptions::target), the settings a GOP steps through, coarse to fine: its
 // cluster count and mode coefficient step. Within each, the residual mode count is searched (its
 // fit is done once). The matrix step, the key frame's qp and the anchor step are the file's (SEQH
-// holds the matrix step for every frame) and stay as given.
+// holds the matrix step for every frame) and stay as given. The steps follow the best fixed
+// settings at equal KG on the shared sequences (tests/bench/targets.sh), which pair 2^-8 with 32
+// to 128 clusters and finer steps with 128 to 256.
 struct TargetLevel {
   uint32_t clusters;
   int mode_coefficient_step_log2;
 };
-constexpr TargetLevel kTargetLevels[] = {{4, 8},   {8, 8},    {16, 8},   {24, 9},
-                                         {32, 10}, {64, 11}, {128, 12}, {256, 13}};
+constexpr TargetLevel kTargetLevels[] = {{4, 8},  {8, 8},   {16, 8},   {32, 8},
+                                         {64, 8}, {128, 8}, {128, 10}, {256, 12}};
 constexpr int kTargetLevelCount = int(sizeof kTargetLevels / sizeof kTargetLevels[0]);
-constexpr int kDefaultTargetLevel = 4;  // the defaults' own
+constexpr int kFirstTargetLevel = 3;  // the defaults' cluster count
 
 // One way to code the GOP: a level and a mode count, with what it gives.
 struct TargetCandidate {
@@ -524,18 +526,17 @@ bool encode_gop_for_target(const SequenceContext& sequence, uint32_t key, const 
   TargetCandidate best;
   std::unique_ptr<GopDraft> best_draft;
   EncoderOptions best_options;
-  std::vector<uint8_t> visited(kTargetLevelCount, 0);
-  int level = kDefaultTargetLevel;
-  int direction = 0;  // set by the first level: +1 finer, -1 coarser
-  while (level >= 0 && level < kTargetLevelCount && !visited[level]) {
-    visited[level] = 1;
+  bool best_takes_every_mode = false;
+  // Codes the GOP at one level and keeps it if it is better than the best so far: whether it was,
+  // or nothing on an error (in gop.error).
+  auto try_level = [&](int level) -> std::optional<bool> {
     EncoderOptions options = sequence.options;
     options.clusters = kTargetLevels[level].clusters;
     options.mode_coefficient_step_log2 = kTargetLevels[level].mode_coefficient_step_log2;
     options.residual_modes = format::kMaxResidualModes;
     const SequenceContext at_level = with_options(sequence, options);
     auto draft = std::make_unique<GopDraft>();
-    if (!code_gop_frames(at_level, key, frames, *basis, true, *draft, gop.error)) return false;
+    if (!code_gop_frames(at_level, key, frames, *basis, true, *draft, gop.error)) return std::nullopt;
     ResidualModeFit fit;
     ModeFitOptions fit_options = mode_fit_options(at_level, intermediate_count, options.residual_modes);
     if (intermediate_count > 0 && fit_options.modes > 0 &&
@@ -566,24 +567,28 @@ bool encode_gop_for_target(const SequenceContext& sequence, uint32_t key, const 
     const uint32_t most = fit.modes();
     const uint32_t chosen = choose_mode_count(size_target, most, [&](uint32_t r) { return at(r).met; });
     TargetCandidate& candidate = at(chosen);
-    const bool improved = better(target, candidate, best);
-    if (improved) {
-      best = std::move(candidate);
-      best_draft = std::move(draft);
-      best_options = options;
-    }
-    // Where to look next. A quality target not met even with every mode: finer. Met: coarser, while
-    // that keeps saving bytes (fewer clusters and a coarser mode step can pay for more modes). A
-    // size target over budget with no mode: coarser; within it with every mode: finer, while that
-    // keeps lowering KG.
-    int next;
-    if (!size_target)
-      next = !best.met ? +1 : -1;
-    else
-      next = !best.met ? -1 : (chosen == most ? +1 : 0);
-    if (next == 0 || (direction != 0 && (next != direction || !improved))) break;
-    direction = next;
-    level += next;
+    if (!better(target, candidate, best)) return false;
+    best = std::move(candidate);
+    best_draft = std::move(draft);
+    best_options = options;
+    best_takes_every_mode = chosen == most;
+    return true;
+  };
+  // The defaults' level and the next finer one first, since the cost need not fall steadily on
+  // either side; then on from the better of the two, away from the other, while that keeps
+  // improving. A quality target not met yet: finer until it is. A size target over budget:
+  // coarser until it fits; within it with every mode: finer, while that lowers KG.
+  for (int level : {kFirstTargetLevel, kFirstTargetLevel + 1})
+    if (!try_level(level).has_value()) return false;
+  int direction = best.level > kFirstTargetLevel ? +1 : -1;
+  if (!best.met) direction = size_target ? -1 : +1;
+  if (size_target && best.met && !best_takes_every_mode && best.level == kFirstTargetLevel) direction = -1;
+  for (int level = direction > 0 ? kFirstTargetLevel + 2 : kFirstTargetLevel - 1;
+       level >= 0 && level < kTargetLevelCount; level += direction) {
+    const std::optional<bool> improved = try_level(level);
+    if (!improved.has_value()) return false;
+    const bool still_missing = !best.met && (size_target ? direction < 0 : direction > 0);
+    if (!*improved && !still_missing) break;
   }
   const SequenceContext chosen_context = with_options(sequence, best_options);
   finish_gop(chosen_context, key, frames, *basis, *best_draft, best.fields,

@@ -450,10 +450,10 @@ struct TargetLevel {
   uint32_t clusters;
   int mode_coefficient_step_log2;
 };
-constexpr TargetLevel kTargetLevels[] = {{4, 8},  {8, 8},   {16, 8},   {32, 8},
+constexpr TargetLevel kTargetLevels[] = {{4, 8},  {8, 8},   {16, 8},  {32, 8},   {32, 10},
                                          {64, 8}, {128, 8}, {128, 10}, {256, 12}};
 constexpr int kTargetLevelCount = int(sizeof kTargetLevels / sizeof kTargetLevels[0]);
-constexpr int kFirstTargetLevel = 3;  // the defaults' cluster count
+constexpr int kFirstTargetLevel = 3;  // 32 clusters: the defaults' count, at both steps, then 64
 
 // One way to code the GOP: a level and a mode count, with what it gives.
 struct TargetCandidate {
@@ -574,16 +574,17 @@ bool encode_gop_for_target(const SequenceContext& sequence, uint32_t key, const 
     best_takes_every_mode = chosen == most;
     return true;
   };
-  // The defaults' level and the next finer one first, since the cost need not fall steadily on
-  // either side; then on from the better of the two, away from the other, while that keeps
-  // improving. A quality target not met yet: finer until it is. A size target over budget:
-  // coarser until it fits; within it with every mode: finer, while that lowers KG.
-  for (int level : {kFirstTargetLevel, kFirstTargetLevel + 1})
+  // The defaults' cluster count at both steps and the next finer level first, since the cost
+  // need not fall steadily either way; then on from the best of them (coarser from the first,
+  // finer from the others) while that keeps improving. A quality target not met yet: finer until
+  // it is. A size target over budget: coarser until it fits.
+  constexpr int kFirstProbes = 3;
+  for (int level = kFirstTargetLevel; level < kFirstTargetLevel + kFirstProbes; ++level)
     if (!try_level(level).has_value()) return false;
   int direction = best.level > kFirstTargetLevel ? +1 : -1;
   if (!best.met) direction = size_target ? -1 : +1;
   if (size_target && best.met && !best_takes_every_mode && best.level == kFirstTargetLevel) direction = -1;
-  for (int level = direction > 0 ? kFirstTargetLevel + 2 : kFirstTargetLevel - 1;
+  for (int level = direction > 0 ? kFirstTargetLevel + kFirstProbes : kFirstTargetLevel - 1;
        level >= 0 && level < kTargetLevelCount; level += direction) {
     const std::optional<bool> improved = try_level(level);
     if (!improved.has_value()) return false;

@@ -105,9 +105,9 @@ int encode_live(const ltmc::EncoderOptions& options, const std::string& rest, co
   const std::string name = to_stdout ? "stdout" : output;
   if (write_failed) throw std::runtime_error(name + ": write error");
   if (encoder.frames_sent() == 0)
-    throw std::runtime_error(!stopped.empty()            ? stopped
-                             : !encoder.error().empty() ? encoder.error()
-                                                         : "standard input held no frame");
+    throw std::runtime_error(!stopped.empty()                ? stopped
+                             : encoder.frames_added() == 0 ? std::string("standard input held no frame")
+                                                             : encoder.error());
   if (pending) pending->commit(overwrite);
   if (!stopped.empty() || !finished) {
     std::fprintf(stderr, "ltmc-enc: %s; %s ends after frame %u\n", (stopped.empty() ? encoder.error() : stopped).c_str(),

@@ -526,7 +526,6 @@ bool encode_gop_for_target(const SequenceContext& sequence, uint32_t key, const 
   TargetCandidate best;
   std::unique_ptr<GopDraft> best_draft;
   EncoderOptions best_options;
-  bool best_takes_every_mode = false;
   // Codes the GOP at one level and keeps it if it is better than the best so far: whether it was,
   // or nothing on an error (in gop.error).
   auto try_level = [&](int level) -> std::optional<bool> {
@@ -571,7 +570,6 @@ bool encode_gop_for_target(const SequenceContext& sequence, uint32_t key, const 
     best = std::move(candidate);
     best_draft = std::move(draft);
     best_options = options;
-    best_takes_every_mode = chosen == most;
     return true;
   };
   // The defaults' cluster count at both steps and the next finer level first, since the cost
@@ -583,7 +581,6 @@ bool encode_gop_for_target(const SequenceContext& sequence, uint32_t key, const 
     if (!try_level(level).has_value()) return false;
   int direction = best.level > kFirstTargetLevel ? +1 : -1;
   if (!best.met) direction = size_target ? -1 : +1;
-  if (size_target && best.met && !best_takes_every_mode && best.level == kFirstTargetLevel) direction = -1;
   for (int level = direction > 0 ? kFirstTargetLevel + kFirstProbes : kFirstTargetLevel - 1;
        level >= 0 && level < kTargetLevelCount; level += direction) {
     const std::optional<bool> improved = try_level(level);

@@ -51,11 +51,8 @@ struct SequenceDecoder::State {
   // is known: when the file is opened, from the FEND that ends a seekable input, or else when FEND
   // arrives.
   format::SequenceHeader header;
-  format::SequenceHeader bounds;  // what each chunk is checked against: format::chunk_bounds(header)
-  void set_frame_count(uint32_t count) {
-    header.frame_count = count;
-    bounds = format::chunk_bounds(header, limits);
-  }
+  // What each chunk is checked against: an unknown frame count taken as the limit's.
+  format::SequenceHeader bounds() const { return format::chunk_bounds(header, limits); }
   bool learn_frame_count_from_end(uint64_t resume_at);
   std::vector<uint32_t> faces;
   std::string error;
@@ -176,7 +173,6 @@ SequenceDecoder::Status SequenceDecoder::State::read_sequence_header(const forma
   std::string message;
   format::DecodeErrorKind kind = format::DecodeErrorKind::kMalformed;
   if (!format::parse(chunk.payload, limits, header, message, &kind)) return fail(message, kind), Status::kError;
-  set_frame_count(header.frame_count);
   if (header.frame_count == 0 && reader && !learn_frame_count_from_end(chunk.offset + format::kChunkOverhead + chunk.payload.size()))
     return Status::kError;
   stage = Stage::kConnectivity;
@@ -191,7 +187,7 @@ bool SequenceDecoder::State::learn_frame_count_from_end(uint64_t resume_at) {
   uint64_t size = 0;
   uint32_t count = 0;
   if (!source->size(size)) return true;
-  if (format::read_final_chunk_at_end(*source, size, count) && count <= limits.max_frames) set_frame_count(count);
+  if (format::read_final_chunk_at_end(*source, size, count) && count <= limits.max_frames) header.frame_count = count;
   return reader->seek(resume_at) || fail("the input cannot seek back", format::DecodeErrorKind::kIo);
 }
 
@@ -249,7 +245,7 @@ SequenceDecoder::Status SequenceDecoder::State::handle_chunk(const format::Chunk
     if (!format::parse_final(chunk.payload, count) || count != next_index || next_index == 0 ||
         (header.frame_count != 0 && count != header.frame_count))
       return fail(where(chunk) + "the final chunk's frame count does not match the frames in the file"), Status::kError;
-    set_frame_count(count);
+    header.frame_count = count;
     if (!no_bytes_after_final_chunk()) return fail("bytes after the final chunk"), Status::kError;
     stage = Stage::kEnded;
     return Status::kEnd;
@@ -360,7 +356,7 @@ bool SequenceDecoder::seek(uint32_t frame) {
   format::KeyFrameChunk key;
   std::string message;
   format::DecodeErrorKind kind = format::DecodeErrorKind::kMalformed;
-  if (!format::parse(chunk.payload, s.bounds, s.limits, key, message, &kind)) return s.fail(message, kind);
+  if (!format::parse(chunk.payload, s.bounds(), s.limits, key, message, &kind)) return s.fail(message, kind);
   s.vertex_map = std::move(key.vertex_map);
   if (!s.reader->seek(s.key_frame_index[k].offset))
     return s.fail("the input cannot seek", format::DecodeErrorKind::kIo);
@@ -457,7 +453,7 @@ bool SequenceDecoder::State::decode_key_frame_chunk(const format::Chunk& chunk, 
   format::KeyFrameChunk key;
   std::string message;
   format::DecodeErrorKind kind = format::DecodeErrorKind::kMalformed;
-  if (!format::parse(chunk.payload, bounds, limits, key, message, &kind)) return fail(where(chunk) + message, kind);
+  if (!format::parse(chunk.payload, bounds(), limits, key, message, &kind)) return fail(where(chunk) + message, kind);
   if (key.frame_index != next_index) return fail(where(chunk) + "frame index out of order");
   if (key.has_vertex_map)
     vertex_map = std::move(key.vertex_map);
@@ -514,7 +510,7 @@ bool SequenceDecoder::State::decode_residual_modes_chunk(const format::Chunk& ch
   format::ResidualModesChunk modes;
   std::string message;
   format::DecodeErrorKind kind = format::DecodeErrorKind::kMalformed;
-  if (!format::parse(chunk.payload, bounds, limits, modes, message, &kind)) return fail(where(chunk) + message, kind);
+  if (!format::parse(chunk.payload, bounds(), limits, modes, message, &kind)) return fail(where(chunk) + message, kind);
   if (modes.frame_index + 1 != next_index) return fail(where(chunk) + "not the frame index of its key frame");
   return start_residual_modes(modes.modes, chunk);
 }
@@ -525,7 +521,7 @@ bool SequenceDecoder::State::decode_intermediate_chunk(const format::Chunk& chun
     return fail(where(chunk) + "more intermediate frames than the key frame's residual modes cover");
   format::IntermediateFrameChunk frame;
   std::string message;
-  if (!format::parse(chunk.payload, bounds, uint32_t(anchors.size()), frame, message))
+  if (!format::parse(chunk.payload, bounds(), uint32_t(anchors.size()), frame, message))
     return fail(where(chunk) + message);
   if (frame.frame_index != next_index) return fail(where(chunk) + "frame index out of order");
   const uint32_t k = frame.cluster_count;

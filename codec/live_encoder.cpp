@@ -138,7 +138,7 @@ bool LiveEncoder::State::begin(const std::vector<double>& first_frame) {
   std::string message;
   if (!start_sequence(options, input_faces, vertex_count, 0, first_frame, start, message)) return fail(message);
   start.header.gop_length = gop_limit;
-  context.emplace(SequenceContext{options, start.faces, input_faces, vertex_count, uint32_t(input_faces.size() / 3),
+  context.emplace(SequenceContext{options, start.faces, input_faces, vertex_count, start.header.face_count,
                                   start.header.anchor_step, start.lower_neighbours,
                                   options.target.measure != EncoderTarget::Measure::kNone});
   mean_edge = mean_edge_length(first_frame, input_faces);

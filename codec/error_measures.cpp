@@ -5,7 +5,8 @@
 
 namespace ltmc {
 
-ErrorAccumulator::ErrorAccumulator(const std::vector<uint32_t>& faces) : faces_(faces) {
+ErrorAccumulator::ErrorAccumulator(const std::vector<uint32_t>& faces, bool with_normals)
+    : faces_(faces), with_normals_(with_normals) {
   for (size_t j = 0; j + 2 < faces.size(); j += 3)
     for (int r = 0; r < 3; ++r) {
       uint32_t a = faces[j + r], b = faces[j + (r + 1) % 3];
@@ -52,7 +53,7 @@ void ErrorAccumulator::add_frame(const std::vector<double>& a, const std::vector
     edge_sum_ += std::sqrt(d);
   }
   edge_count_ += edges_.size();
-  for (size_t j = 0; j + 2 < faces_.size(); j += 3) {
+  for (size_t j = 0; with_normals_ && j + 2 < faces_.size(); j += 3) {
     double na[3], nb[3];
     face_normal(a, &faces_[j], na);
     face_normal(b, &faces_[j], nb);

@@ -24,7 +24,9 @@ struct ErrorSummary {
 
 class ErrorAccumulator {
  public:
-  explicit ErrorAccumulator(const std::vector<uint32_t>& faces);
+  // Without normals, the normal error is not measured (it reads as 0): an encoder searching for a
+  // KG, vertex or size target measures many candidates, and the normals are most of the cost.
+  explicit ErrorAccumulator(const std::vector<uint32_t>& faces, bool with_normals = true);
   // Both 3 values per vertex, the input's vertex order.
   void add_frame(const std::vector<double>& original, const std::vector<double>& decoded);
   // Frames measured apart (a GOP each, say) and joined in frame order: the summary is then that
@@ -34,6 +36,7 @@ class ErrorAccumulator {
 
  private:
   std::vector<uint32_t> faces_;
+  bool with_normals_;
   std::vector<std::pair<uint32_t, uint32_t>> edges_;
   double error2_ = 0, spread2_ = 0, edge_sum_ = 0, max_error_ = 0;
   double normal_angle_area_ = 0, normal_area_ = 0;

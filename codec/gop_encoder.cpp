@@ -244,8 +244,9 @@ bool code_modes(const SequenceContext& sequence, const QuantisedModes& modes, si
 // coded, the sum formed as the decoder forms it, then rounded to float32.
 ErrorAccumulator measure_gop(const SequenceContext& sequence, const std::vector<std::vector<double>>& frames,
                              const std::vector<double>& decoded_key, const std::vector<std::vector<double>>& residuals,
-                             const QuantisedModes* modes, const format::ResidualModeFields& fields) {
-  ErrorAccumulator errors(sequence.faces);
+                             const QuantisedModes* modes, const format::ResidualModeFields& fields,
+                             bool with_normals = true) {
+  ErrorAccumulator errors(sequence.faces, with_normals);
   auto as_output = [](std::vector<double>& positions) {
     for (double& v : positions) v = double(float(v));
   };
@@ -459,8 +460,9 @@ constexpr int kFirstTargetLevel = 3;  // 32 clusters: the defaults' count, at bo
 struct TargetCandidate {
   int level = -1;
   uint32_t modes = 0;
+  QuantisedModes quantised;  // the modes as fields hold them, if coded
   format::ResidualModeFields fields;
-  std::optional<ErrorAccumulator> errors;
+  std::optional<ErrorAccumulator> errors;  // the normals only with a normal target (measure_normals)
   uint64_t bytes = 0;
   double metric = 0;  // the target's measure: KG %, normal °, vertex error in L̄, or bpvf
   bool met = false;
@@ -523,6 +525,8 @@ bool encode_gop_for_target(const SequenceContext& sequence, uint32_t key, const 
   auto basis = std::make_unique<GopBasis>();
   if (!prepare_gop(sequence, key, frames, precoded, *basis, gop.error)) return false;
   const uint64_t key_bytes = key_chunk_bytes(*basis);
+  // The candidates are measured for what the target needs; the chosen one for everything below.
+  const bool measure_normals = target.measure == EncoderTarget::Measure::kNormal;
   TargetCandidate best;
   std::unique_ptr<GopDraft> best_draft;
   EncoderOptions best_options;
@@ -548,13 +552,13 @@ bool encode_gop_for_target(const SequenceContext& sequence, uint32_t key, const 
       if (!tried[r]) {
         TargetCandidate c;
         c.level = level;
-        QuantisedModes modes;
         const bool coded =
-            r > 0 && fit.quantise(r, sequence.lower_neighbours, fit_options, modes) &&
-            code_modes(at_level, modes, intermediate_count, c.fields);
+            r > 0 && fit.quantise(r, sequence.lower_neighbours, fit_options, c.quantised) &&
+            code_modes(at_level, c.quantised, intermediate_count, c.fields);
         c.modes = coded ? c.fields.mode_count : 0;
-        c.errors = measure_gop(at_level, frames, basis->state.decoded, draft->residuals, coded ? &modes : nullptr,
-                               c.fields);
+        if (!coded) c.quantised = QuantisedModes{};
+        c.errors = measure_gop(at_level, frames, basis->state.decoded, draft->residuals,
+                               coded ? &c.quantised : nullptr, c.fields, measure_normals);
         c.bytes = fixed_bytes + modes_chunk_bytes(key, c.fields);
         c.metric =
             target_figure(target, c.errors->summary(), c.bytes, sequence.vertex_count, uint32_t(frames.size()));
@@ -589,6 +593,9 @@ bool encode_gop_for_target(const SequenceContext& sequence, uint32_t key, const 
     if (!*improved && !still_missing) break;
   }
   const SequenceContext chosen_context = with_options(sequence, best_options);
+  if (sequence.measure_errors && !measure_normals)
+    best.errors = measure_gop(chosen_context, frames, basis->state.decoded, best_draft->residuals,
+                              best.modes > 0 ? &best.quantised : nullptr, best.fields);
   finish_gop(chosen_context, key, frames, *basis, *best_draft, best.fields,
              sequence.measure_errors ? std::move(best.errors) : std::nullopt, gop);
   gop.record.target_met = best.met;

@@ -44,30 +44,42 @@ bool ResidualModeFit::fit(const std::vector<std::vector<double>>& residuals, con
   return true;
 }
 
-bool ResidualModeFit::quantise(uint32_t modes, const LowerNeighbours& neighbours, const ModeFitOptions& options,
-                               QuantisedModes& out) const {
-  out = QuantisedModes{};
-  uint32_t r = std::min<uint32_t>(modes, uint32_t(modes_.cols()));
-  if (r == 0) return true;
-  const uint32_t vertex_count = uint32_t(e_.rows());
-  const Eigen::Index columns = e_.cols();
-  // Quantised basis B (r × columns), then the coefficients that fit E best with that basis. A
-  // mode whose values all round to zero carries nothing, and neither do the weaker ones after it.
+void ResidualModeFit::prepare(const ModeFitOptions& options) {
+  if (prepared_step_log2_ == options.mode_step_log2) return;
+  prepared_step_log2_ = options.mode_step_log2;
+  // Quantised basis B (a row per mode), and B·Eᵀ, which every mode count reads the leading rows
+  // of. A mode whose values all round to zero carries nothing, and neither do the weaker ones
+  // after it.
   const double scale = std::ldexp(1.0, options.mode_step_log2);
-  Eigen::MatrixXd basis(r, columns);
-  for (uint32_t i = 0; i < r; ++i) {
-    for (Eigen::Index c = 0; c < columns; ++c) basis(i, c) = std::round(modes_(c, i) * scale) / scale;
-    if (basis.row(i).isZero(0.0)) {
+  const Eigen::Index columns = e_.cols();
+  Eigen::Index r = modes_.cols();
+  basis_.resize(r, columns);
+  for (Eigen::Index i = 0; i < r; ++i) {
+    for (Eigen::Index c = 0; c < columns; ++c) basis_(i, c) = std::round(modes_(c, i) * scale) / scale;
+    if (basis_.row(i).isZero(0.0)) {
       r = i;
       break;
     }
   }
+  basis_.conservativeResize(r, columns);
+  basis_e_ = basis_ * e_.transpose();
+}
+
+bool ResidualModeFit::quantise(uint32_t modes, const LowerNeighbours& neighbours, const ModeFitOptions& options,
+                               QuantisedModes& out) {
+  out = QuantisedModes{};
+  if (modes_.cols() == 0 || modes == 0) return true;
+  prepare(options);
+  const uint32_t r = std::min<uint32_t>(modes, uint32_t(basis_.rows()));
   if (r == 0) return true;
-  basis.conservativeResize(r, columns);
+  const uint32_t vertex_count = uint32_t(e_.rows());
+  const double scale = std::ldexp(1.0, options.mode_step_log2);
+  // The coefficients that fit E best with the leading r rows of the basis.
+  const auto basis = basis_.topRows(r);
   Eigen::MatrixXd normal = basis * basis.transpose();
   Eigen::LDLT<Eigen::MatrixXd> normal_factor(normal);
   if (normal_factor.info() != Eigen::Success) return true;
-  Eigen::MatrixXd coefficients = normal_factor.solve(basis * e_.transpose()).transpose();  // V × r
+  Eigen::MatrixXd coefficients = normal_factor.solve(basis_e_.topRows(r)).transpose();  // V × r
   out.modes = r;
   out.coefficients.assign(size_t(vertex_count) * r, 0);
   std::vector<uint8_t> is_fixed(vertex_count, 0);

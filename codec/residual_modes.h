@@ -70,20 +70,28 @@ bool fit_residual_modes(const std::vector<std::vector<double>>& residuals, const
 
 // The same in two steps, for an encoder that tries several mode counts on one GOP: fit() finds up
 // to options.modes modes (the eigen decomposition, the costly part), then quantise() codes the
-// leading `modes` of them as fit_residual_modes would with that count.
+// leading `modes` of them as fit_residual_modes would with that count. The quantised basis and its
+// product with the residuals are formed at the first quantise() and shared by the counts after it
+// (the same mode step each time).
 class ResidualModeFit {
  public:
   bool fit(const std::vector<std::vector<double>>& residuals, const std::vector<uint32_t>& fixed,
            uint32_t vertex_count, const ModeFitOptions& options);
   uint32_t modes() const { return uint32_t(modes_.cols()); }  // found: at most options.modes
   bool quantise(uint32_t modes, const LowerNeighbours& neighbours, const ModeFitOptions& options,
-                QuantisedModes& out) const;
+                QuantisedModes& out);
 
  private:
+  // The quantised basis and its product with Eᵀ, for every mode count at once.
+  void prepare(const ModeFitOptions& options);
+
   Eigen::MatrixXd e_;      // the residual trajectories, a row per vertex (fixed ones zero)
   Eigen::MatrixXd modes_;  // the leading unit eigenvectors of EᵀE, strongest first, a column each
   std::vector<uint32_t> fixed_;
   size_t frames_ = 0;
+  int prepared_step_log2_ = -1;  // the mode step basis_ was quantised on; -1: not yet
+  Eigen::MatrixXd basis_;        // a row per mode, up to the first that rounds to zero
+  Eigen::MatrixXd basis_e_;      // basis_ · Eᵀ
 };
 
 // The quantised coefficients as the decoder keeps them for a GOP: mode by mode, so that applying

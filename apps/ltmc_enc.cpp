@@ -1,6 +1,9 @@
 // ltmc-enc INPUT -o OUT.ltmc [--gop N] [--clusters K] [--key-qp B] [--frames A:B] [--threads N] [--report R.json] [-y]
 // ltmc-enc - --rest MESH.obj -o OUT.ltmc|- [--max-delay N] ...   raw float32 frames from stdin, coded as they come
 #include <unistd.h>
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
 
 #include <CLI/CLI.hpp>
 #include <cstdio>
@@ -123,6 +126,13 @@ int encode_live(const ltmc::EncoderOptions& options, const std::string& rest, co
 }  // namespace
 
 int main(int argc, char** argv) {
+#if defined(__GLIBC__)
+  // The encoder allocates and frees buffers of megabytes over and over (a GOP's residuals, each
+  // candidate's modes with a target). By default glibc gives each back to the kernel and faults it
+  // in again when it is next needed, a sixth of the time of a target search on crane. Keep them.
+  mallopt(M_MMAP_THRESHOLD, 32 << 20);
+  mallopt(M_TRIM_THRESHOLD, 512 << 20);
+#endif
   CLI::App cli{"Encode a folder of mesh frames (.obj/.ply) into one .ltmc file."};
   std::string input, output;
   bool overwrite = false;

@@ -33,6 +33,10 @@ class ErrorAccumulator {
   // of all frames fed to one accumulator.
   void append(const ErrorAccumulator& later);
   ErrorSummary summary() const;
+  // KG's two sums so far, Σ‖A − Â‖² and Σ‖A − E(A)‖²: an encoder that knows how a change moves
+  // the first can form KG without measuring again.
+  double squared_error() const { return error2_; }
+  double squared_spread() const { return spread2_; }
 
  private:
   std::vector<uint32_t> faces_;

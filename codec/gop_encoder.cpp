@@ -2,6 +2,7 @@
 
 #include <Eigen/Dense>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <memory>
 
@@ -9,6 +10,7 @@
 #include "codec/cluster_matrices.h"
 #include "codec/frame_prediction.h"
 #include "codec/kmeans.h"
+#include "codec/mode_count_search.h"
 #include "codec/local_frame.h"
 #include "codec/principal_components.h"
 #include "codec/reconstruction.h"
@@ -296,25 +298,31 @@ struct GopBasis {
   Trajectories trajectories;
 };
 
+// Without trajectories, its drafts must take their labels from another's (code_gop_frames).
 bool prepare_gop(const SequenceContext& sequence, uint32_t key, const std::vector<std::vector<double>>& frames,
-                 CodedKeyFrame* precoded, GopBasis& basis, std::string& error) {
+                 CodedKeyFrame* precoded, GopBasis& basis, std::string& error, bool with_trajectories = true) {
   if (!code_key_frame(sequence, key, frames[0], precoded, basis.state, basis.key_chunk, error)) return false;
   basis.transforms = face_transforms(sequence, basis.state, frames);
-  if (sequence.options.labels_per_gop && frames.size() > 1)
+  if (with_trajectories && sequence.options.labels_per_gop && frames.size() > 1)
     basis.trajectories = face_trajectories(sequence.options, basis.transforms, basis.state.used.size());
   return true;
 }
 
 // A GOP coded at one setting up to its residual modes (steps 3 to 6).
 struct GopDraft {
+  std::vector<Labelling> labellings;  // per intermediate frame, or one for the GOP (labels_per_gop)
   std::vector<format::IntermediateFrameChunk> intermediates;
   std::vector<std::vector<uint8_t>> payloads;  // the intermediates serialised, and their records
   std::vector<FrameRecord> records;
   std::vector<std::vector<double>> residuals;  // per intermediate frame, when reconstructed
 };
 
+// `labels_from`, if given, is a draft of the same GOP whose labels are taken instead of clustering
+// again (when its key frame used the same faces): a key frame at another qp moves the transforms
+// too little to change which faces move alike.
 bool code_gop_frames(const SequenceContext& sequence, uint32_t key, const std::vector<std::vector<double>>& frames,
-                     GopBasis& basis, bool reconstruct, GopDraft& draft, std::string& error) {
+                     GopBasis& basis, bool reconstruct, GopDraft& draft, std::string& error,
+                     const GopDraft* labels_from = nullptr) {
   const EncoderOptions& options = sequence.options;
   KeyFrameState& state = basis.state;
   AnchorCoder anchor_coder(state.anchors, sequence.anchor_step);
@@ -322,9 +330,13 @@ bool code_gop_frames(const SequenceContext& sequence, uint32_t key, const std::v
     return error = at_frame(key, "the mesh lies too far from the origin for its size"), false;
 
   const uint32_t intermediate_count = uint32_t(frames.size() - 1);
-  Labelling gop_labelling;
-  if (options.labels_per_gop && intermediate_count > 0)
-    gop_labelling = cluster_trajectories(options, basis.trajectories, key);
+  const bool reuse = labels_from && !labels_from->labellings.empty() &&
+                     labels_from->labellings[0].labels.size() == state.used.size();
+  if (reuse) {
+    draft.labellings = labels_from->labellings;
+  } else if (options.labels_per_gop && intermediate_count > 0) {
+    draft.labellings.push_back(cluster_trajectories(options, basis.trajectories, key));
+  }
 
   ClusterMatrixCoder matrix_coder(options.matrix_step_log2, options.matrix_dead_zone);
   std::vector<uint32_t> labels(sequence.face_count, 0);  // per face, as the decoder holds them
@@ -339,8 +351,9 @@ bool code_gop_frames(const SequenceContext& sequence, uint32_t key, const std::v
     format::IntermediateFrameChunk& intermediate = draft.intermediates[m];
     intermediate.frame_index = t;
     // Step 3.
-    const Labelling frame_labelling =
-        options.labels_per_gop ? gop_labelling : cluster_frame(options, basis.transforms[m], t, centroids);
+    if (!reuse && !options.labels_per_gop)
+      draft.labellings.push_back(cluster_frame(options, basis.transforms[m], t, centroids));
+    const Labelling& frame_labelling = draft.labellings[draft.labellings.size() == 1 ? 0 : m];
     intermediate.cluster_count = frame_labelling.clusters;
     code_label_changes(state.used, frame_labelling.labels, labels, intermediate);
     // Step 4, one matrix per cluster (Eq. 10), coded on the matrix step.
@@ -442,19 +455,25 @@ bool encode_gop_as_set(const SequenceContext& sequence, uint32_t key, const std:
 }
 
 // With a target (EncoderOptions::target), the settings a GOP steps through, coarse to fine: its
-// cluster count and mode coefficient step. Within each, the residual mode count is searched (its
-// fit is done once). The matrix step, the key frame's qp and the anchor step are the file's (SEQH
-// holds the matrix step for every frame) and stay as given. The steps follow the best fixed
-// settings at equal KG on the shared sequences (tests/bench/targets.sh), which pair 2^-8 with 32
-// to 128 clusters and finer steps with 128 to 256.
+// cluster count, and at each count one or more mode coefficient steps. A count's frames are coded
+// and its residual modes fitted once, for all its steps; within each step the residual mode count
+// is searched. The matrix step, the key frame's qp and the anchor step are the file's (SEQH holds
+// the matrix step for every frame) and stay as given. The steps follow the best fixed settings at
+// equal KG on the shared sequences (tests/bench/targets.sh), which pair 2^-8 with 32 to 128
+// clusters and finer steps with 128 to 256.
 struct TargetLevel {
   uint32_t clusters;
-  int mode_coefficient_step_log2;
+  std::array<int8_t, 3> mode_coefficient_step_log2;  // coarse to fine; 0 ends the list
 };
-constexpr TargetLevel kTargetLevels[] = {{4, 8},  {8, 8},   {16, 8},  {32, 8},   {32, 10},
-                                         {64, 8}, {128, 8}, {128, 10}, {256, 12}};
+constexpr TargetLevel kTargetLevels[] = {{4, {8}},          {8, {8}},        {16, {8, 9}},   {32, {8, 9, 10}},
+                                         {64, {8, 9, 10}}, {128, {8, 10}}, {256, {10, 12}}};
 constexpr int kTargetLevelCount = int(sizeof kTargetLevels / sizeof kTargetLevels[0]);
 constexpr int kFirstTargetLevel = 3;  // 32 clusters: the defaults' count, at both steps, then 64
+// The key frame's qp a target may choose, around the asked one (--key-qp), and how many it tries
+// (each costs about a level): two steps reach most of the gain (crane at kg=0.5: 0.900 bpvf at
+// qp 14, 0.858 at 12, 0.853 at 11).
+constexpr int kLowestTargetKeyQp = 10, kHighestTargetKeyQp = 18;
+constexpr int kMostKeyQpTrials = 2;
 
 // One way to code the GOP: a level and a mode count, with what it gives.
 struct TargetCandidate {
@@ -462,8 +481,11 @@ struct TargetCandidate {
   uint32_t modes = 0;
   QuantisedModes quantised;  // the modes as fields hold them, if coded
   format::ResidualModeFields fields;
-  std::optional<ErrorAccumulator> errors;  // the normals only with a normal target (measure_normals)
-  uint64_t bytes = 0;
+  // Measured only for a normal or vertex target (the normals only for the first); a KG or size
+  // target reads the KG from the modes' fit (kg_percent).
+  std::optional<ErrorAccumulator> errors;
+  double kg_percent = 0;
+  uint64_t bytes = 0;  // for a quality target, only once it is a level's choice
   double metric = 0;  // the target's measure: KG %, normal °, vertex error in L̄, or bpvf
   bool met = false;
 };
@@ -475,33 +497,8 @@ bool better(const EncoderTarget& target, const TargetCandidate& a, const TargetC
   if (b.level < 0) return true;
   if (a.met != b.met) return a.met;
   if (!a.met) return a.metric < b.metric;  // both above the target: the nearer
-  if (target.measure == EncoderTarget::Measure::kBpvf)
-    return a.errors->summary().kg_percent < b.errors->summary().kg_percent;
+  if (target.measure == EncoderTarget::Measure::kBpvf) return a.kg_percent < b.kg_percent;
   return a.bytes < b.bytes;
-}
-
-// The mode count to take at one level, of 0 .. most, given whether r modes meet the target.
-// Quality grows with r and so do the bytes: the fewest modes that meet a quality target (all of
-// them if none does), the most that fit a size (none if even that does not). A bisection, taking
-// the measure as monotonic in r.
-template <typename Meets>
-uint32_t choose_mode_count(bool size_target, uint32_t most, Meets meets) {
-  if (!size_target) {
-    if (!meets(most)) return most;
-    uint32_t lo = 0, hi = most;  // hi meets it
-    while (lo < hi) {
-      const uint32_t mid = (lo + hi) / 2;
-      if (meets(mid)) hi = mid; else lo = mid + 1;
-    }
-    return hi;
-  }
-  if (!meets(0)) return 0;
-  uint32_t lo = 0, hi = most;  // lo fits
-  while (lo < hi) {
-    const uint32_t mid = (lo + hi + 1) / 2;
-    if (meets(mid)) lo = mid; else hi = mid - 1;
-  }
-  return lo;
 }
 
 // The context of one level's options, which must outlive it.
@@ -521,85 +518,196 @@ bool encode_gop_for_target(const SequenceContext& sequence, uint32_t key, const 
   const EncoderTarget& target = sequence.options.target;
   const bool size_target = target.measure == EncoderTarget::Measure::kBpvf;
   const size_t intermediate_count = frames.size() - 1;
+  // The first key frame fixed the file's connectivity (CONK): at another qp, it must come out of
+  // Draco with the same map, points and faces.
+  std::optional<CodedKeyFrame> first_key;
+  if (precoded) first_key = *precoded;
   // The key frame, the transforms and the trajectories are the same at every level.
-  auto basis = std::make_unique<GopBasis>();
+  auto basis = std::make_shared<GopBasis>();
   if (!prepare_gop(sequence, key, frames, precoded, *basis, gop.error)) return false;
-  const uint64_t key_bytes = key_chunk_bytes(*basis);
   // The candidates are measured for what the target needs; the chosen one for everything below.
   const bool measure_normals = target.measure == EncoderTarget::Measure::kNormal;
+  const bool measure_positions = measure_normals || target.measure == EncoderTarget::Measure::kVertex;
+  auto bpvf = [&](uint64_t bytes) {
+    return 8.0 * double(bytes) / (double(sequence.vertex_count) * double(frames.size()));
+  };
   TargetCandidate best;
   std::unique_ptr<GopDraft> best_draft;
+  std::shared_ptr<GopBasis> best_basis;
   EncoderOptions best_options;
-  // Codes the GOP at one level and keeps it if it is better than the best so far: whether it was,
-  // or nothing on an error (in gop.error).
-  auto try_level = [&](int level) -> std::optional<bool> {
-    EncoderOptions options = sequence.options;
-    options.clusters = kTargetLevels[level].clusters;
-    options.mode_coefficient_step_log2 = kTargetLevels[level].mode_coefficient_step_log2;
+  // Codes the GOP at one level on `basis` (whose key frame has qp options.key_frame_qp) and keeps it
+  // if it is better than the best so far: whether it was, or nothing on an error (in gop.error).
+  // With `only_step`, at that one of the level's steps, with `labels_from`, on its labels, and with
+  // a `modes_hint`, searching the mode count from there.
+  auto try_level = [&](int level, const EncoderOptions& key_options, const std::shared_ptr<GopBasis>& basis,
+                       int only_step = 0, const GopDraft* labels_from = nullptr,
+                       std::optional<uint32_t> modes_hint = std::nullopt) -> std::optional<bool> {
+    TargetLevel setting = kTargetLevels[level];
+    if (only_step != 0) setting.mode_coefficient_step_log2 = {int8_t(only_step)};
+    const uint64_t key_bytes = key_chunk_bytes(*basis);
+    EncoderOptions options = key_options;
+    options.clusters = setting.clusters;
     options.residual_modes = format::kMaxResidualModes;
-    const SequenceContext at_level = with_options(sequence, options);
+    // The fit's energy floor (if any) is the finest step's, which finds the most modes: a coarser
+    // step's mode count search then takes fewer if that is cheaper.
+    for (int8_t step : setting.mode_coefficient_step_log2)
+      if (step != 0) options.mode_coefficient_step_log2 = step;
     auto draft = std::make_unique<GopDraft>();
-    if (!code_gop_frames(at_level, key, frames, *basis, true, *draft, gop.error)) return std::nullopt;
+    if (!code_gop_frames(with_options(sequence, options), key, frames, *basis, true, *draft, gop.error, labels_from))
+      return std::nullopt;
     ResidualModeFit fit;
-    ModeFitOptions fit_options = mode_fit_options(at_level, intermediate_count, options.residual_modes);
-    if (intermediate_count > 0 && fit_options.modes > 0 &&
-        !fit.fit(draft->residuals, basis->key_chunk.anchors, sequence.vertex_count, fit_options))
-      fit = ResidualModeFit{};
+    {
+      const ModeFitOptions fit_options =
+          mode_fit_options(with_options(sequence, options), intermediate_count, options.residual_modes);
+      if (intermediate_count > 0 && fit_options.modes > 0 &&
+          !fit.fit(draft->residuals, basis->key_chunk.anchors, sequence.vertex_count, fit_options))
+        fit = ResidualModeFit{};
+    }
     const uint64_t fixed_bytes = key_bytes + intermediate_chunk_bytes(*draft);
-    // The measure at r modes (0 .. fit.modes()), each tried once.
-    std::vector<std::optional<TargetCandidate>> tried(fit.modes() + 1);
-    auto at = [&](uint32_t r) -> TargetCandidate& {
-      if (!tried[r]) {
-        TargetCandidate c;
-        c.level = level;
-        const bool coded =
-            r > 0 && fit.quantise(r, sequence.lower_neighbours, fit_options, c.quantised) &&
-            code_modes(at_level, c.quantised, intermediate_count, c.fields);
-        c.modes = coded ? c.fields.mode_count : 0;
-        if (!coded) c.quantised = QuantisedModes{};
-        c.errors = measure_gop(at_level, frames, basis->state.decoded, draft->residuals,
-                               coded ? &c.quantised : nullptr, c.fields, measure_normals);
-        c.bytes = fixed_bytes + modes_chunk_bytes(key, c.fields);
-        c.metric =
-            target_figure(target, c.errors->summary(), c.bytes, sequence.vertex_count, uint32_t(frames.size()));
-        c.met = c.metric <= target.value;
-        tried[r] = std::move(c);
-      }
-      return *tried[r];
+    // The GOP's KG sums without modes, which the fit's remaining energy then corrects.
+    const ErrorAccumulator without_modes =
+        measure_gop(sequence, frames, basis->state.decoded, draft->residuals, nullptr, {}, false);
+    auto kg_with = [&](double remaining_energy) {
+      const double error2 = without_modes.squared_error() - fit.energy() + remaining_energy;
+      const double spread2 = without_modes.squared_spread();
+      return spread2 > 0 ? 100.0 * std::sqrt(std::max(0.0, error2) / spread2) : 0.0;
     };
-    const uint32_t most = fit.modes();
-    const uint32_t chosen = choose_mode_count(size_target, most, [&](uint32_t r) { return at(r).met; });
-    TargetCandidate& candidate = at(chosen);
-    if (!better(target, candidate, best)) return false;
-    best = std::move(candidate);
-    best_draft = std::move(draft);
-    best_options = options;
-    return true;
+    bool improved = false;
+    for (int8_t step : setting.mode_coefficient_step_log2) {
+      if (step == 0) break;
+      options.mode_coefficient_step_log2 = step;
+      const SequenceContext at_step = with_options(sequence, options);
+      const ModeFitOptions fit_options = mode_fit_options(at_step, intermediate_count, options.residual_modes);
+      // The measure at r modes (0 .. fit.modes()), each tried once.
+      std::vector<std::optional<TargetCandidate>> tried(fit.modes() + 1);
+      // The modes' steps, for measuring before their fields are coded.
+      format::ResidualModeFields steps;
+      steps.coefficient_step_shift = at_step.coefficient_step_shift();
+      steps.mode_step_log2 = options.mode_value_step_log2;
+      // A candidate's quality, from its quantised modes.
+      auto measure = [&](TargetCandidate& c) {
+        if (measure_positions) {
+          c.errors = measure_gop(at_step, frames, basis->state.decoded, draft->residuals,
+                                 c.modes > 0 ? &c.quantised : nullptr, steps, measure_normals);
+          c.kg_percent = c.errors->summary().kg_percent;
+        } else {
+          c.kg_percent =
+              kg_with(c.modes > 0 ? fit.remaining_energy(c.quantised, fit_options.coefficient_step) : fit.energy());
+        }
+      };
+      // Its fields and bytes, which a quality target needs only for a step's choice.
+      auto code = [&](TargetCandidate& c) {
+        if (c.modes > 0 && !code_modes(at_step, c.quantised, intermediate_count, c.fields)) {
+          c.modes = 0;  // a coefficient too far from its prediction to send: no modes
+          c.quantised = QuantisedModes{};
+          measure(c);
+        }
+        c.bytes = fixed_bytes + modes_chunk_bytes(key, c.fields);
+      };
+      auto judge = [&](TargetCandidate& c) {
+        c.metric = c.errors ? target_figure(target, c.errors->summary(), c.bytes, sequence.vertex_count,
+                                            uint32_t(frames.size()))
+                 : size_target ? bpvf(c.bytes)
+                               : c.kg_percent;
+        c.met = c.metric <= target.value;
+      };
+      auto at = [&](uint32_t r) -> TargetCandidate& {
+        if (!tried[r]) {
+          TargetCandidate c;
+          c.level = level;
+          const bool quantised = r > 0 && fit.quantise(r, sequence.lower_neighbours, fit_options, c.quantised);
+          c.modes = quantised ? c.quantised.modes : 0;
+          if (!quantised) c.quantised = QuantisedModes{};
+          measure(c);
+          if (size_target) code(c);
+          judge(c);
+          tried[r] = std::move(c);
+        }
+        return *tried[r];
+      };
+      auto meets = [&](uint32_t r) { return at(r).met; };
+      const uint32_t chosen = modes_hint ? choose_mode_count_near(size_target, fit.modes(), *modes_hint, meets)
+                                         : choose_mode_count(size_target, fit.modes(), meets);
+      TargetCandidate& candidate = at(chosen);
+      if (!size_target) {
+        code(candidate);
+        judge(candidate);
+      }
+      if (!better(target, candidate, best)) continue;
+      best = std::move(candidate);
+      best_options = options;
+      improved = true;
+    }
+    if (improved) {
+      best_draft = std::move(draft);
+      best_basis = basis;
+    }
+    return improved;
   };
   // The defaults' cluster count at both steps and the next finer level first, since the cost
   // need not fall steadily either way; then on from the best of them (coarser from the first,
   // finer from the others) while that keeps improving. A quality target not met yet: finer until
   // it is. A size target over budget: coarser until it fits.
-  constexpr int kFirstProbes = 3;
+  constexpr int kFirstProbes = 2;
+  auto at_asked_qp = [&](int level) { return try_level(level, sequence.options, basis); };
   for (int level = kFirstTargetLevel; level < kFirstTargetLevel + kFirstProbes; ++level)
-    if (!try_level(level).has_value()) return false;
+    if (!at_asked_qp(level).has_value()) return false;
   int direction = best.level > kFirstTargetLevel ? +1 : -1;
   if (!best.met) direction = size_target ? -1 : +1;
   for (int level = direction > 0 ? kFirstTargetLevel + kFirstProbes : kFirstTargetLevel - 1;
        level >= 0 && level < kTargetLevelCount; level += direction) {
-    const std::optional<bool> improved = try_level(level);
+    const std::optional<bool> improved = at_asked_qp(level);
     if (!improved.has_value()) return false;
     const bool still_missing = !best.met && (size_target ? direction < 0 : direction > 0);
     if (!*improved && !still_missing) break;
   }
+  // Then the key frame's qp, at the best level and step and on its labels: one step each way
+  // (finer first where more bits are wanted, a quality missed or a size not spent), and on while
+  // that keeps improving.
+  const bool want_more = size_target ? best.met : !best.met;
+  const int asked_qp = sequence.options.key_frame_qp;
+  int qp_trials = 0;
+  for (int direction : {want_more ? +1 : -1, want_more ? -1 : +1}) {
+    bool moved = false;
+    for (int qp = asked_qp + direction;
+         qp >= kLowestTargetKeyQp && qp <= kHighestTargetKeyQp && qp_trials < kMostKeyQpTrials; qp += direction) {
+      ++qp_trials;
+      EncoderOptions key_options = sequence.options;
+      key_options.key_frame_qp = qp;
+      const SequenceContext at_qp = with_options(sequence, key_options);
+      std::optional<CodedKeyFrame> coded;
+      if (first_key) {
+        coded.emplace();
+        std::string ignored;
+        if (!encode_key_frame(frames[0], sequence.key_faces, qp, *coded, ignored) ||
+            coded->vertex_map != first_key->vertex_map || coded->point_vertices != first_key->point_vertices ||
+            coded->faces != first_key->faces)
+          break;
+      }
+      auto qp_basis = std::make_shared<GopBasis>();
+      if (!prepare_gop(at_qp, key, frames, coded ? &*coded : nullptr, *qp_basis, gop.error, false)) return false;
+      if (qp_basis->state.used != best_basis->state.used) break;  // the labels would not fit
+      const std::optional<bool> improved =
+          try_level(best.level, key_options, qp_basis, best_options.mode_coefficient_step_log2, best_draft.get(),
+                    best.modes);
+      if (!improved.has_value()) return false;
+      if (!*improved) break;
+      moved = true;
+    }
+    if (moved) break;
+  }
   const SequenceContext chosen_context = with_options(sequence, best_options);
-  if (sequence.measure_errors && !measure_normals)
-    best.errors = measure_gop(chosen_context, frames, basis->state.decoded, best_draft->residuals,
+  double figure = best.metric;
+  if (sequence.measure_errors && !measure_normals) {
+    // Measured in full, as the decoder will give it: the figure the GOP is said to reach.
+    best.errors = measure_gop(chosen_context, frames, best_basis->state.decoded, best_draft->residuals,
                               best.modes > 0 ? &best.quantised : nullptr, best.fields);
-  finish_gop(chosen_context, key, frames, *basis, *best_draft, best.fields,
+    figure = target_figure(target, best.errors->summary(), best.bytes, sequence.vertex_count, uint32_t(frames.size()));
+  }
+  finish_gop(chosen_context, key, frames, *best_basis, *best_draft, best.fields,
              sequence.measure_errors ? std::move(best.errors) : std::nullopt, gop);
-  gop.record.target_met = best.met;
-  gop.target_figure = best.metric;
+  gop.record.target_met = figure <= target.value;
+  gop.target_figure = figure;
   return true;
 }
 

@@ -10,6 +10,21 @@
 
 namespace ltmc {
 
+namespace {
+
+// E: a row per vertex, its residual trajectory (frame by frame, x y z); the fixed vertices' zero.
+Eigen::MatrixXd residual_trajectories(const std::vector<std::vector<double>>& residuals,
+                                      const std::vector<uint32_t>& fixed, uint32_t vertex_count) {
+  Eigen::MatrixXd e(vertex_count, Eigen::Index(residuals.size()) * 3);
+  for (size_t m = 0; m < residuals.size(); ++m)
+    for (uint32_t v = 0; v < vertex_count; ++v)
+      for (int k = 0; k < 3; ++k) e(v, Eigen::Index(3 * m + k)) = residuals[m][3 * size_t(v) + k];
+  for (uint32_t v : fixed) e.row(v).setZero();
+  return e;
+}
+
+}  // namespace
+
 bool ResidualModeFit::fit(const std::vector<std::vector<double>>& residuals, const std::vector<uint32_t>& fixed,
                           uint32_t vertex_count, const ModeFitOptions& options) {
   *this = ResidualModeFit{};
@@ -18,12 +33,7 @@ bool ResidualModeFit::fit(const std::vector<std::vector<double>>& residuals, con
   const uint32_t modes = options.modes;
   const Eigen::Index columns = Eigen::Index(residuals.size()) * 3;
   if (modes == 0 || columns == 0 || vertex_count == 0) return true;
-  // E: a row per vertex, its residual trajectory (frame by frame, x y z).
-  e_.resize(vertex_count, columns);
-  for (size_t m = 0; m < residuals.size(); ++m)
-    for (uint32_t v = 0; v < vertex_count; ++v)
-      for (int k = 0; k < 3; ++k) e_(v, Eigen::Index(3 * m + k)) = residuals[m][3 * size_t(v) + k];
-  for (uint32_t v : fixed) e_.row(v).setZero();
+  e_ = residual_trajectories(residuals, fixed, vertex_count);
   // The temporal modes: leading eigenvectors of EᵀE (columns × columns, small beside E itself).
   Eigen::MatrixXd gram = Eigen::MatrixXd::Zero(columns, columns);
   gram.selfadjointView<Eigen::Lower>().rankUpdate(e_.transpose());
@@ -101,6 +111,21 @@ bool ResidualModeFit::quantise(uint32_t modes, const LowerNeighbours& neighbours
       for (int k = 0; k < 3; ++k)
         out.values[(m * r + i) * 3 + k] = std::llround(basis(i, Eigen::Index(3 * m + k)) * scale);
   return true;
+}
+
+double ResidualModeFit::remaining_energy(const QuantisedModes& modes, double coefficient_step) const {
+  const uint32_t r = modes.modes;
+  if (r == 0) return energy();
+  const Eigen::Index vertex_count = e_.rows();
+  // C, V × r, in position units (the coefficients are laid out vertex by vertex, r each).
+  Eigen::MatrixXd c(vertex_count, r);
+  for (Eigen::Index v = 0; v < vertex_count; ++v)
+    for (uint32_t i = 0; i < r; ++i) c(v, i) = double(modes.coefficients[size_t(v) * r + i]) * coefficient_step;
+  const auto basis = basis_.topRows(r);
+  const Eigen::MatrixXd gram = basis * basis.transpose();
+  const double cross = (c.transpose().cwiseProduct(basis_e_.topRows(r))).sum();
+  const double square = ((c * gram).cwiseProduct(c)).sum();
+  return std::max(0.0, energy() - 2.0 * cross + square);
 }
 
 bool fit_residual_modes(const std::vector<std::vector<double>>& residuals, const LowerNeighbours& neighbours,

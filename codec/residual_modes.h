@@ -80,6 +80,11 @@ class ResidualModeFit {
   uint32_t modes() const { return uint32_t(modes_.cols()); }  // found: at most options.modes
   bool quantise(uint32_t modes, const LowerNeighbours& neighbours, const ModeFitOptions& options,
                 QuantisedModes& out);
+  // The squared residual left over the fitted (not fixed) vertices once `modes`, from quantise()
+  // with this coefficient step, are added: ‖E − C·B‖² = ‖E‖² − 2⟨C, B·Eᵀ⟩ + Σᵥ cᵥ·(B·Bᵀ)·cᵥᵀ, in
+  // O(V·r²) instead of a pass over every frame. Without the decoder's rounding to float32.
+  double remaining_energy(const QuantisedModes& modes, double coefficient_step) const;
+  double energy() const { return e_.squaredNorm(); }  // the same without modes
 
  private:
   // The quantised basis and its product with Eᵀ, for every mode count at once.

@@ -15,6 +15,7 @@ add_executable(ltmc_tests
   test_kmeans.cpp
   test_reconstruction.cpp
   test_codec.cpp
+  test_mode_count_search.cpp
   test_vectors.cpp
   test_bad_input.cpp
   test_c_api.cpp

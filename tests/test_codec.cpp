@@ -564,6 +564,35 @@ TEST_CASE("a target is met within 10 % by the decoded file, with the same bytes 
   }
 }
 
+TEST_CASE("a target chooses each key frame's qp, and the decoder gives the errors measured", "[codec]") {
+  app::MeshSequence sequence = app::open_mesh_sequence(LTMC_SAMPLE_DIR);
+  EncoderOptions options;
+  options.gop_length = 20;
+  options.target = {EncoderTarget::Measure::kKg, 0.5};
+  std::vector<GopRecord> gops;
+  const std::vector<uint8_t> bytes = encode_with_gop_records(options, sequence, gops);
+  REQUIRE(gops.size() == 2);
+  // At KG 0.5 % the asked qp 14 is finer than the sample needs: a coarser key frame costs fewer
+  // bits than the modes it makes necessary.
+  bool another_qp = false;
+  for (const GopRecord& g : gops) {
+    CHECK(g.key_frame_qp >= 10);
+    CHECK(g.key_frame_qp <= 18);
+    another_qp = another_qp || g.key_frame_qp != options.key_frame_qp;
+  }
+  CHECK(another_qp);
+  MemorySource source(bytes.data(), bytes.size());
+  SequenceDecoder decoder(source);
+  REQUIRE(decoder.open());
+  for (const GopRecord& g : gops) {
+    const ErrorSummary d = decoded_errors(decoder, sequence, g.first_frame, g.frames);
+    INFO("GOP at " << g.first_frame << ", key qp " << g.key_frame_qp);
+    CHECK(g.target_met);
+    CHECK(g.errors.kg_percent == Approx(d.kg_percent).epsilon(1e-4));
+    CHECK(g.errors.normal_error_deg == Approx(d.normal_error_deg).epsilon(1e-4));
+  }
+}
+
 TEST_CASE("a cut to another pose gets a key frame, and natural motion none", "[codec]") {
   app::MeshSequence sequence = app::open_mesh_sequence(LTMC_SAMPLE_DIR);
   const uint32_t frames = uint32_t(sequence.files.size());

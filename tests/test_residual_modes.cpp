@@ -1,6 +1,7 @@
 // Residual modes (codec/residual_modes.h): the integer predictions both sides share, the fit, and
 // what they do to a real file's error.
 #include <catch2/catch.hpp>
+#include <algorithm>
 #include <cmath>
 
 #include "app_common.h"
@@ -129,6 +130,50 @@ TEST_CASE("a rank-2 residual is recovered by two modes to within the quantisatio
   REQUIRE(one > 0.05);   // one mode cannot hold two independent ones
   REQUIRE(two < 0.01);   // two can, up to the 2^-12 and 1e-4 steps
   REQUIRE(error_after(0) == Approx(1.0));
+}
+
+TEST_CASE("the fit's remaining energy is the squared residual its quantised modes leave", "[modes]") {
+  // Random residuals on a mesh strip, a few vertices fixed, so that the prediction, the dead zone
+  // and the fixed rows all take part.
+  const uint32_t vertices = 300, frames = 9;
+  uint64_t state = 7;
+  auto uniform = [&] { return double(splitmix64_next(state) >> 11) * 0x1.0p-53; };
+  std::vector<std::vector<double>> residuals(frames, std::vector<double>(vertices * 3));
+  for (uint32_t m = 0; m < frames; ++m)
+    for (uint32_t v = 0; v < vertices; ++v)
+      for (int k = 0; k < 3; ++k)
+        residuals[m][3 * v + k] = 0.02 * std::sin(0.07 * v + k) * std::cos(0.5 * m) + 1e-3 * (uniform() - 0.5);
+  std::vector<uint32_t> faces;
+  for (uint32_t v = 0; v + 2 < vertices; ++v) faces.insert(faces.end(), {v, v + 1, v + 2});
+  const LowerNeighbours neighbours = LowerNeighbours::of(faces, vertices);
+  const std::vector<uint32_t> fixed = {0, 150, 299};
+  ModeFitOptions options;
+  options.modes = 12;
+  options.coefficient_step = 1e-4;
+  options.mode_step_log2 = 9;
+  options.dead_zone = 0.3;
+  ResidualModeFit fit;
+  REQUIRE(fit.fit(residuals, fixed, vertices, options));
+  REQUIRE(fit.modes() >= 4);
+  for (uint32_t r : {0u, 1u, 3u, fit.modes()}) {
+    QuantisedModes modes;
+    REQUIRE(fit.quantise(r, neighbours, options, modes));
+    // Directly: each vertex's residual trajectory minus Σᵢ cᵢ(v)·bᵢ(t), over the vertices not fixed.
+    double direct = 0;
+    for (uint32_t m = 0; m < frames; ++m)
+      for (uint32_t v = 0; v < vertices; ++v) {
+        if (std::find(fixed.begin(), fixed.end(), v) != fixed.end()) continue;
+        for (int k = 0; k < 3; ++k) {
+          double corrected = residuals[m][3 * v + k];
+          for (uint32_t i = 0; i < modes.modes; ++i)
+            corrected -= double(modes.coefficients[size_t(v) * modes.modes + i]) * options.coefficient_step *
+                         std::ldexp(double(modes.values[(m * modes.modes + i) * 3 + k]), -options.mode_step_log2);
+          direct += corrected * corrected;
+        }
+      }
+    REQUIRE(fit.remaining_energy(modes, options.coefficient_step) == Approx(direct).epsilon(1e-9));
+    if (r == 0) REQUIRE(fit.energy() == Approx(direct).epsilon(1e-12));
+  }
 }
 
 TEST_CASE("residual modes cut the sample's error, and cost bytes only when enabled", "[modes]") {

@@ -67,8 +67,8 @@ struct EncoderOptions {
   bool keep_face_order = false;
   float frames_per_second = 30;
   // kNone: the settings above. Otherwise they are chosen per GOP (clusters, mode coefficient
-  // step, residual modes, and the key frame's qp within a few steps of key_frame_qp: 10 to 18);
-  // the other settings, such as the matrix step, stay.
+  // step, residual modes, the key frame's qp within two steps of key_frame_qp, and extra_anchors
+  // or three times it); the other settings, such as the matrix step, stay.
   EncoderTarget target;
   // GOPs encoded at once. Every GOP depends only on its own frames, so the bytes are the same for
   // any number of threads.

@@ -469,11 +469,12 @@ constexpr TargetLevel kTargetLevels[] = {{4, {8}},          {8, {8}},        {16
                                          {64, {8, 9, 10}}, {128, {8, 10}}, {256, {10, 12}}};
 constexpr int kTargetLevelCount = int(sizeof kTargetLevels / sizeof kTargetLevels[0]);
 constexpr int kFirstTargetLevel = 3;  // 32 clusters: the defaults' count, at both steps, then 64
-// The key frame's qp a target may choose, around the asked one (--key-qp), and how many it tries
-// (each costs about a level): two steps reach most of the gain (crane at kg=0.5: 0.900 bpvf at
-// qp 14, 0.858 at 12, 0.853 at 11).
+// The key frame's qp a target may choose, around the asked one (--key-qp). It tries two (each
+// costs about a level), which reach most of the gain (crane at kg=0.5: 0.900 bpvf at qp 14, 0.858
+// at 12, 0.853 at 11).
 constexpr int kLowestTargetKeyQp = 10, kHighestTargetKeyQp = 18;
-constexpr int kMostKeyQpTrials = 2;
+// With a target, a GOP also tries kTargetAnchorFactor times the asked anchors.
+constexpr uint32_t kTargetAnchorFactor = 3;
 
 // One way to code the GOP: a level and a mode count, with what it gives.
 struct TargetCandidate {
@@ -661,41 +662,48 @@ bool encode_gop_for_target(const SequenceContext& sequence, uint32_t key, const 
     const bool still_missing = !best.met && (size_target ? direction < 0 : direction > 0);
     if (!*improved && !still_missing) break;
   }
-  // Then the key frame's qp, at the best level and step and on its labels: one step each way
-  // (finer first where more bits are wanted, a quality missed or a size not spent), and on while
-  // that keeps improving.
+  // Then the key frame's settings, at the best level and step and on its labels. Codes the GOP with
+  // its key frame at `qp` and with `extra_anchors`: whether that was better. A key frame whose
+  // coding fails, or (the first) whose Draco points come out otherwise, is not taken.
+  auto try_key_frame = [&](int qp, uint32_t extra_anchors) {
+    EncoderOptions key_options = best_options;
+    key_options.key_frame_qp = qp;
+    key_options.extra_anchors = extra_anchors;
+    const SequenceContext at_key = with_options(sequence, key_options);
+    std::optional<CodedKeyFrame> coded;
+    if (first_key) {
+      coded.emplace();
+      std::string ignored;
+      if (!encode_key_frame(frames[0], sequence.key_faces, qp, *coded, ignored) ||
+          coded->vertex_map != first_key->vertex_map || coded->point_vertices != first_key->point_vertices ||
+          coded->faces != first_key->faces)
+        return false;
+    }
+    auto key_basis = std::make_shared<GopBasis>();
+    const bool prepared = prepare_gop(at_key, key, frames, coded ? &*coded : nullptr, *key_basis, gop.error, false);
+    const bool improved =
+        prepared && key_basis->state.used == best_basis->state.used &&  // else the labels would not fit
+        try_level(best.level, key_options, key_basis, best_options.mode_coefficient_step_log2, best_draft.get(),
+                  best.modes)
+            .value_or(false);
+    gop.error.clear();  // what a failed trial said: the GOP keeps its best so far
+    return improved;
+  };
+  // The qp: a step one way (finer first where more bits are wanted, a quality missed or a size not
+  // spent), and a second one on if that improved, else a step the other way.
   const bool want_more = size_target ? best.met : !best.met;
   const int asked_qp = sequence.options.key_frame_qp;
-  int qp_trials = 0;
-  for (int direction : {want_more ? +1 : -1, want_more ? -1 : +1}) {
-    bool moved = false;
-    for (int qp = asked_qp + direction;
-         qp >= kLowestTargetKeyQp && qp <= kHighestTargetKeyQp && qp_trials < kMostKeyQpTrials; qp += direction) {
-      ++qp_trials;
-      EncoderOptions key_options = sequence.options;
-      key_options.key_frame_qp = qp;
-      const SequenceContext at_qp = with_options(sequence, key_options);
-      std::optional<CodedKeyFrame> coded;
-      if (first_key) {
-        coded.emplace();
-        std::string ignored;
-        if (!encode_key_frame(frames[0], sequence.key_faces, qp, *coded, ignored) ||
-            coded->vertex_map != first_key->vertex_map || coded->point_vertices != first_key->point_vertices ||
-            coded->faces != first_key->faces)
-          break;
-      }
-      auto qp_basis = std::make_shared<GopBasis>();
-      if (!prepare_gop(at_qp, key, frames, coded ? &*coded : nullptr, *qp_basis, gop.error, false)) return false;
-      if (qp_basis->state.used != best_basis->state.used) break;  // the labels would not fit
-      const std::optional<bool> improved =
-          try_level(best.level, key_options, qp_basis, best_options.mode_coefficient_step_log2, best_draft.get(),
-                    best.modes);
-      if (!improved.has_value()) return false;
-      if (!*improved) break;
-      moved = true;
-    }
-    if (moved) break;
+  const uint32_t asked_anchors = sequence.options.extra_anchors;
+  const int first_direction = want_more ? +1 : -1;
+  auto qp_allowed = [](int qp) { return qp >= kLowestTargetKeyQp && qp <= kHighestTargetKeyQp; };
+  if (qp_allowed(asked_qp + first_direction) && try_key_frame(asked_qp + first_direction, asked_anchors)) {
+    if (qp_allowed(asked_qp + 2 * first_direction)) try_key_frame(asked_qp + 2 * first_direction, asked_anchors);
+  } else if (qp_allowed(asked_qp - first_direction)) {
+    try_key_frame(asked_qp - first_direction, asked_anchors);
   }
+  // Then more anchors, which tie the solve closer to the original where the clusters follow the
+  // motion loosely (horse-gallop at kg=0.184: 3 % fewer bytes with 48 instead of 16).
+  if (asked_anchors > 0) try_key_frame(best_options.key_frame_qp, asked_anchors * kTargetAnchorFactor);
   const SequenceContext chosen_context = with_options(sequence, best_options);
   double figure = best.metric;
   if (sequence.measure_errors && !measure_normals) {

@@ -536,7 +536,7 @@ bool encode_gop_for_target(const SequenceContext& sequence, uint32_t key, const 
   std::unique_ptr<GopDraft> best_draft;
   std::shared_ptr<GopBasis> best_basis;
   EncoderOptions best_options;
-  // Codes the GOP at one level on `basis` (whose key frame has qp options.key_frame_qp) and keeps it
+  // Codes the GOP at one level on `basis` (its key frame coded with key_options) and keeps it
   // if it is better than the best so far: whether it was, or nothing on an error (in gop.error).
   // With `only_step`, at that one of the level's steps, with `labels_from`, on its labels, and with
   // a `modes_hint`, searching the mode count from there.
@@ -753,9 +753,9 @@ bool encode_gop(const SequenceContext& sequence, uint32_t key, const std::vector
 
 bool encode_gop_pieces(const SequenceContext& sequence, uint32_t key, const std::vector<std::vector<double>>& frames,
                        CodedKeyFrame* precoded, std::vector<CodedGop>& pieces) {
-  const EncoderTarget::Measure measure = sequence.options.target.measure;
-  const bool may_split = measure != EncoderTarget::Measure::kNone && measure != EncoderTarget::Measure::kBpvf &&
-                         frames.size() >= 2 * kShortestSplitGop;
+  const EncoderTarget& target = sequence.options.target;
+  const bool size_target = target.measure == EncoderTarget::Measure::kBpvf;
+  const bool may_split = target.measure != EncoderTarget::Measure::kNone && frames.size() >= 2 * kShortestSplitGop;
   std::optional<CodedKeyFrame> precoded_copy;  // the first half's key frame is the same frame
   if (may_split && precoded) precoded_copy = *precoded;
   CodedGop whole;
@@ -763,27 +763,46 @@ bool encode_gop_pieces(const SequenceContext& sequence, uint32_t key, const std:
     pieces.push_back(std::move(whole));
     return false;
   }
-  if (!may_split || whole.record.target_met) {
+  // A quality missed, or a size left far from spent, even at the finest setting.
+  const bool split = may_split && (size_target ? whole.target_figure < kUnspentSize * target.value && whole.errors
+                                               : !whole.record.target_met);
+  if (!split) {
     pieces.push_back(std::move(whole));
     return true;
   }
   const size_t half = frames.size() / 2;
   const std::vector<std::vector<double>> first(frames.begin(), frames.begin() + half);
   const std::vector<std::vector<double>> second(frames.begin() + half, frames.end());
-  std::vector<CodedGop> split;
-  if (!encode_gop_pieces(sequence, key, first, precoded_copy ? &*precoded_copy : nullptr, split) ||
-      !encode_gop_pieces(sequence, key + uint32_t(half), second, nullptr, split)) {
-    pieces.push_back(std::move(split.back()));
+  std::vector<CodedGop> halves;
+  if (!encode_gop_pieces(sequence, key, first, precoded_copy ? &*precoded_copy : nullptr, halves) ||
+      !encode_gop_pieces(sequence, key + uint32_t(half), second, nullptr, halves)) {
+    pieces.push_back(std::move(halves.back()));
     return false;
   }
-  bool all_met = true;
-  double farthest = 0;
-  for (const CodedGop& piece : split) {
-    all_met = all_met && piece.record.target_met;
-    farthest = std::max(farthest, piece.target_figure);
+  bool keep = false;
+  if (size_target) {
+    // Kept if the pieces together stay within the size and come nearer the original.
+    double bits = 0;
+    bool measured = true;
+    ErrorAccumulator errors(sequence.faces);
+    for (const CodedGop& piece : halves) {
+      bits += piece.target_figure * double(piece.record.frames);
+      if (piece.errors) errors.append(*piece.errors); else measured = false;
+    }
+    keep = measured && bits <= target.value * double(frames.size()) &&
+           errors.summary().kg_percent < whole.errors->summary().kg_percent;
+  } else {
+    // Kept if every piece meets the quality, or the farthest is nearer to it than the whole GOP.
+    bool all_met = true;
+    double farthest = 0;
+    for (const CodedGop& piece : halves) {
+      all_met = all_met && piece.record.target_met;
+      farthest = std::max(farthest, piece.target_figure);
+    }
+    keep = all_met || farthest < whole.target_figure;
   }
-  if (all_met || farthest < whole.target_figure) {
-    for (CodedGop& piece : split) pieces.push_back(std::move(piece));
+  if (keep) {
+    for (CodedGop& piece : halves) pieces.push_back(std::move(piece));
   } else {
     pieces.push_back(std::move(whole));
   }

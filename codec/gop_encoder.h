@@ -56,7 +56,10 @@ bool encode_gop(const SequenceContext& sequence, uint32_t key, const std::vector
 // clusters and modes follow fewer frames: the GOP is then split in two halves, each coded for the
 // target and split again if it still misses, down to kShortestSplitGop frames. The split is kept
 // if every piece meets the target, or if the farthest piece is nearer to it than the whole GOP.
+// Likewise a size target of which even the finest setting spends under kUnspentSize: the split is
+// kept if the pieces stay within the size and have the lower KG.
 constexpr uint32_t kShortestSplitGop = 8;
+constexpr double kUnspentSize = 0.9;
 
 // encode_gop, and with a quality target the split above: one CodedGop per piece, in frame order,
 // appended to `pieces`. False with the error in the last piece.

@@ -645,3 +645,38 @@ TEST_CASE("a quality target out of one GOP's reach is met by splitting it", "[co
   REQUIRE(decoder.open());
   CHECK(decoded_errors(decoder, sequence, 0, frames).kg_percent <= 0.07 * 1.1);
 }
+
+TEST_CASE("a size that one GOP cannot spend is spent by splitting it, for a lower KG", "[codec]") {
+  // At 14 bpvf the sample's 40 frames as one GOP spend 11 at most (256 clusters, 64 modes at 2^-12,
+  // key qp 16, 48 anchors: 10.96); as two GOPs of 20 (two key frames, two sets of modes) they spend
+  // nearly all of it.
+  app::MeshSequence sequence = app::open_mesh_sequence(LTMC_SAMPLE_DIR);
+  const uint32_t frames = uint32_t(sequence.files.size());
+  EncoderOptions options;
+  options.target = {EncoderTarget::Measure::kBpvf, 14.0};
+  options.threads = 2;
+  std::vector<GopRecord> gops;
+  const std::vector<uint8_t> bytes = encode_with_gop_records(options, sequence, gops);
+  REQUIRE(gops.size() >= 2);
+  uint64_t gop_bytes = 0;
+  for (const GopRecord& g : gops) {
+    CHECK(g.frames >= kShortestSplitGop);
+    gop_bytes += g.bytes.total();
+  }
+  const double bits_per_vertex_frame = 8.0 / (double(sequence.vertex_count) * frames);
+  CHECK(double(gop_bytes) * bits_per_vertex_frame <= 14.0);
+  CHECK(double(bytes.size()) * bits_per_vertex_frame >= 14.0 * 0.9);
+  // One GOP, its finest setting: the KG the split must beat.
+  options.target = {};
+  options.clusters = 256;
+  options.residual_modes = 64;
+  options.mode_coefficient_step_log2 = 12;
+  options.gop_length = 40;
+  std::vector<GopRecord> one;
+  encode_with_gop_records(options, sequence, one);
+  REQUIRE(one.size() == 1);
+  MemorySource source(bytes.data(), bytes.size());
+  SequenceDecoder decoder(source);
+  REQUIRE(decoder.open());
+  CHECK(decoded_errors(decoder, sequence, 0, frames).kg_percent < one[0].errors.kg_percent);
+}

@@ -529,9 +529,6 @@ bool encode_gop_for_target(const SequenceContext& sequence, uint32_t key, const 
   // The candidates are measured for what the target needs; the chosen one for everything below.
   const bool measure_normals = target.measure == EncoderTarget::Measure::kNormal;
   const bool measure_positions = measure_normals || target.measure == EncoderTarget::Measure::kVertex;
-  auto bpvf = [&](uint64_t bytes) {
-    return 8.0 * double(bytes) / (double(sequence.vertex_count) * double(frames.size()));
-  };
   TargetCandidate best;
   std::unique_ptr<GopDraft> best_draft;
   std::shared_ptr<GopBasis> best_basis;
@@ -554,23 +551,27 @@ bool encode_gop_for_target(const SequenceContext& sequence, uint32_t key, const 
     for (int8_t step : setting.mode_coefficient_step_log2)
       if (step != 0) options.mode_coefficient_step_log2 = step;
     auto draft = std::make_unique<GopDraft>();
-    if (!code_gop_frames(with_options(sequence, options), key, frames, *basis, true, *draft, gop.error, labels_from))
-      return std::nullopt;
     ResidualModeFit fit;
     {
-      const ModeFitOptions fit_options =
-          mode_fit_options(with_options(sequence, options), intermediate_count, options.residual_modes);
+      const SequenceContext at_finest = with_options(sequence, options);
+      if (!code_gop_frames(at_finest, key, frames, *basis, true, *draft, gop.error, labels_from)) return std::nullopt;
+      const ModeFitOptions fit_options = mode_fit_options(at_finest, intermediate_count, options.residual_modes);
       if (intermediate_count > 0 && fit_options.modes > 0 &&
           !fit.fit(draft->residuals, basis->key_chunk.anchors, sequence.vertex_count, fit_options))
         fit = ResidualModeFit{};
     }
     const uint64_t fixed_bytes = key_bytes + intermediate_chunk_bytes(*draft);
-    // The GOP's KG sums without modes, which the fit's remaining energy then corrects.
-    const ErrorAccumulator without_modes =
-        measure_gop(sequence, frames, basis->state.decoded, draft->residuals, nullptr, {}, false);
+    // For KG from the fit: the GOP's KG sums without modes, which the fit's remaining energy then
+    // corrects (a normal or vertex target measures every candidate instead).
+    std::optional<ErrorAccumulator> without_modes;
+    double fitted_energy = 0;
+    if (!measure_positions) {
+      without_modes = measure_gop(sequence, frames, basis->state.decoded, draft->residuals, nullptr, {}, false);
+      fitted_energy = fit.energy();
+    }
     auto kg_with = [&](double remaining_energy) {
-      const double error2 = without_modes.squared_error() - fit.energy() + remaining_energy;
-      const double spread2 = without_modes.squared_spread();
+      const double error2 = without_modes->squared_error() - fitted_energy + remaining_energy;
+      const double spread2 = without_modes->squared_spread();
       return spread2 > 0 ? 100.0 * std::sqrt(std::max(0.0, error2) / spread2) : 0.0;
     };
     bool improved = false;
@@ -593,7 +594,7 @@ bool encode_gop_for_target(const SequenceContext& sequence, uint32_t key, const 
           c.kg_percent = c.errors->summary().kg_percent;
         } else {
           c.kg_percent =
-              kg_with(c.modes > 0 ? fit.remaining_energy(c.quantised, fit_options.coefficient_step) : fit.energy());
+              kg_with(c.modes > 0 ? fit.remaining_energy(c.quantised, fit_options.coefficient_step) : fitted_energy);
         }
       };
       // Its fields and bytes, which a quality target needs only for a step's choice.
@@ -606,10 +607,9 @@ bool encode_gop_for_target(const SequenceContext& sequence, uint32_t key, const 
         c.bytes = fixed_bytes + modes_chunk_bytes(key, c.fields);
       };
       auto judge = [&](TargetCandidate& c) {
-        c.metric = c.errors ? target_figure(target, c.errors->summary(), c.bytes, sequence.vertex_count,
-                                            uint32_t(frames.size()))
-                 : size_target ? bpvf(c.bytes)
-                               : c.kg_percent;
+        ErrorSummary summary;
+        if (c.errors) summary = c.errors->summary(); else summary.kg_percent = c.kg_percent;
+        c.metric = target_figure(target, summary, c.bytes, sequence.vertex_count, uint32_t(frames.size()));
         c.met = c.metric <= target.value;
       };
       auto at = [&](uint32_t r) -> TargetCandidate& {

@@ -671,7 +671,9 @@ bool encode_gop_for_target(const SequenceContext& sequence, uint32_t key, const 
     key_options.extra_anchors = extra_anchors;
     const SequenceContext at_key = with_options(sequence, key_options);
     std::optional<CodedKeyFrame> coded;
-    if (first_key) {
+    if (first_key && qp == sequence.options.key_frame_qp) {
+      coded = *first_key;  // the first key frame as the file began with it
+    } else if (first_key) {
       coded.emplace();
       std::string ignored;
       if (!encode_key_frame(frames[0], sequence.key_faces, qp, *coded, ignored) ||

@@ -4,7 +4,7 @@ add_subdirectory(meshio)
 add_library(ltmc_app_common STATIC app_common.cpp error_heatmap.cpp decoded_error.cpp encode_report.cpp
             raw_frame_reader.cpp)
 target_include_directories(ltmc_app_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(ltmc_app_common PUBLIC ltmc_codec ltmc_join ltmc_meshio)
+target_link_libraries(ltmc_app_common PUBLIC ltmc_codec_encoder ltmc_codec_decoder ltmc_join ltmc_meshio)
 
 foreach(tool ltmc-enc ltmc-dec ltmc-eval ltmc-info ltmc-cat)
   string(REPLACE "-" "_" source ${tool})

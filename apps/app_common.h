@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "codec/encoder.h"
+#include "codec/encoder/sequence_encoder.h"
 
 namespace ltmc::meshio {
 class PointCacheReader;

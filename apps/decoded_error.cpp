@@ -3,7 +3,7 @@
 #include <stdexcept>
 
 #include "bitstream/byte_source.h"
-#include "codec/decoder.h"
+#include "codec/decoder/sequence_decoder.h"
 
 namespace ltmc::app {
 

@@ -5,8 +5,8 @@
 #include <string>
 #include <vector>
 
-#include "codec/encoder.h"
-#include "codec/error_measures.h"
+#include "codec/encoder/error_measures.h"
+#include "codec/encoder/sequence_encoder.h"
 
 namespace ltmc::app {
 

@@ -4,7 +4,7 @@
 #include <filesystem>
 
 #include "app_common.h"
-#include "codec/key_frame_coding.h"
+#include "codec/common/key_frame_decoding.h"
 #include "format/sequence_join.h"
 
 int main(int argc, char** argv) {

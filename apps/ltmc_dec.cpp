@@ -8,7 +8,7 @@
 
 #include "app_common.h"
 #include "bitstream/byte_source.h"
-#include "codec/decoder.h"
+#include "codec/decoder/sequence_decoder.h"
 #include "mesh_file.h"
 #include "point_cache.h"
 

@@ -13,12 +13,12 @@
 #include <thread>
 
 #include "app_common.h"
+#include "codec/encoder/live_encoder.h"
+#include "codec/encoder/sequence_encoder.h"
 #include "decoded_error.h"
 #include "encode_report.h"
 #include "mesh_file.h"
 #include "raw_frame_reader.h"
-#include "codec/encoder.h"
-#include "codec/live_encoder.h"
 
 namespace {
 

@@ -4,11 +4,11 @@
 #include <cstdio>
 
 #include "app_common.h"
-#include "decoded_error.h"
 #include "bitstream/byte_source.h"
-#include "codec/decoder.h"
+#include "codec/decoder/sequence_decoder.h"
+#include "codec/encoder/error_measures.h"
+#include "decoded_error.h"
 #include "error_heatmap.h"
-#include "codec/error_measures.h"
 #include "mesh_file.h"
 
 namespace {

@@ -19,10 +19,10 @@ if(LTMC_FUZZ_LIBFUZZER)
   # coverage-instrumented build of the libraries (-fsanitize=fuzzer-no-link). The real libraries,
   # and everything built from them (tools, tests, libltmc), stay uninstrumented: they need no
   # libFuzzer runtime, and a fuzz build directory produces the same tools as any other.
-  # Every library the targets reach: a library left out (as ltmc_decoding was once it was split off
-  # ltmc_codec) is linked uninstrumented and pulls in uninstrumented copies of the layers below it,
+  # Every library the targets reach: a library left out (as the decoder's part once was, when it
+  # was first split off the encoder's) is linked uninstrumented and pulls in uninstrumented copies of the layers below it,
   # so that libFuzzer sees no coverage of it.
-  set(ltmc_fuzz_libraries ltmc_bitstream ltmc_format ltmc_decoding ltmc_codec)
+  set(ltmc_fuzz_libraries ltmc_bitstream ltmc_format ltmc_codec_common ltmc_codec_decoder ltmc_codec_encoder)
   set(ltmc_fuzz_sources)
   set(ltmc_fuzz_dependencies)
   foreach(library ${ltmc_fuzz_libraries})
@@ -67,7 +67,7 @@ foreach(name ${LTMC_FUZZ_TARGETS})
   else()
     set(binary fuzz_${name}_replay)
     add_executable(${binary} fuzz_${name}.cpp replay_main.cpp)
-    target_link_libraries(${binary} PRIVATE ltmc_codec)
+    target_link_libraries(${binary} PRIVATE ltmc_codec_encoder ltmc_codec_decoder)
     set(replay_command $<TARGET_FILE:${binary}>)
   endif()
   add_test(NAME fuzz_replay_${name}
@@ -78,4 +78,4 @@ endforeach()
 # Writes the seed corpora (corpus/*): built on demand only, e.g.
 #   cmake --build build --target fuzz_make_seed_corpus && build/fuzz/fuzz_make_seed_corpus fuzz/corpus
 add_executable(fuzz_make_seed_corpus EXCLUDE_FROM_ALL make_seed_corpus.cpp)
-target_link_libraries(fuzz_make_seed_corpus PRIVATE ltmc_codec)
+target_link_libraries(fuzz_make_seed_corpus PRIVATE ltmc_codec_encoder ltmc_codec_decoder)

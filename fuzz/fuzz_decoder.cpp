@@ -19,10 +19,10 @@
 #include <vector>
 
 #include "bitstream/byte_source.h"
-#include "codec/decoder.h"
+#include "codec/decoder/sequence_decoder.h"
+#include "codec/encoder/splitmix64.h"
 #include "format/decode_error.h"
 #include "format/sequence_header.h"
-#include "codec/splitmix64.h"
 #include "fuzz/chunk_crc_repair.h"
 #ifdef LTMC_FUZZ_STRUCTURE_MUTATOR
 #include "fuzz/structure_mutator.h"

@@ -20,10 +20,10 @@
 #include <vector>
 
 #include "bitstream/byte_source.h"
-#include "codec/decoder.h"
-#include "codec/encoder.h"
-#include "codec/key_frame_coding.h"
-#include "codec/splitmix64.h"
+#include "codec/common/key_frame_decoding.h"
+#include "codec/decoder/sequence_decoder.h"
+#include "codec/encoder/sequence_encoder.h"
+#include "codec/encoder/splitmix64.h"
 #include "format/chunk_reader.h"
 #include "format/container.h"
 #include "format/key_frame_chunk.h"

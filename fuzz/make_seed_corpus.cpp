@@ -10,8 +10,8 @@
 #include <string>
 #include <vector>
 
-#include "codec/encoder.h"
-#include "codec/splitmix64.h"
+#include "codec/encoder/sequence_encoder.h"
+#include "codec/encoder/splitmix64.h"
 
 namespace {
 

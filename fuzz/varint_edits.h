@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "bitstream/byte_writer.h"
-#include "codec/splitmix64.h"
+#include "codec/encoder/splitmix64.h"
 
 namespace ltmc::fuzz {
 

@@ -82,3 +82,7 @@ if(NOT LTMC_SANITIZE)
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/memory_test.sh $<TARGET_FILE_DIR:ltmc-enc>
                    ${LTMC_SAMPLE_ROOT}/pcow-excerpt)
 endif()
+
+# The layers' include rule: nothing in codec/common or codec/decoder includes from codec/encoder,
+# decoder and encoder never include each other, and no layer includes one above it.
+add_test(NAME layers_include_only_downwards COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/layer_includes.sh ${CMAKE_SOURCE_DIR})

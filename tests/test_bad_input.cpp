@@ -6,7 +6,7 @@
 #include "bitstream/byte_source.h"
 #include "bitstream/byte_writer.h"
 #include "bitstream/crc32c.h"
-#include "codec/decoder.h"
+#include "codec/decoder/sequence_decoder.h"
 #include "format/container.h"
 #include "format/sequence_header.h"
 #include "test_files.h"

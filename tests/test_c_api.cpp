@@ -5,7 +5,7 @@
 
 #include "app_common.h"
 #include "chunk_edit.h"
-#include "codec/key_frame_coding.h"
+#include "codec/common/key_frame_decoding.h"
 #include "format/container.h"
 #include "format/sequence_header.h"
 #include "ltmc/ltmc.h"

@@ -4,11 +4,11 @@
 #include "app_common.h"
 #include "bitstream/byte_reader.h"
 #include "bitstream/byte_source.h"
-#include "codec/decoder.h"
-#include "codec/encoder.h"
-#include "codec/gop_encoder.h"  // kShortestSplitGop
-#include "codec/key_frame_coding.h"
-#include "codec/error_measures.h"
+#include "codec/common/key_frame_decoding.h"
+#include "codec/decoder/sequence_decoder.h"
+#include "codec/encoder/error_measures.h"
+#include "codec/encoder/gop_encoder.h"  // kShortestSplitGop
+#include "codec/encoder/sequence_encoder.h"
 #include "format/chunk_reader.h"
 #include "format/seek_index_chunk.h"
 #include "mesh_file.h"

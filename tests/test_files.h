@@ -8,8 +8,8 @@
 
 #include "app_common.h"
 #include "bitstream/byte_source.h"
-#include "codec/decoder.h"
-#include "codec/encoder.h"
+#include "codec/decoder/sequence_decoder.h"
+#include "codec/encoder/sequence_encoder.h"
 #include "mesh_file.h"
 
 namespace ltmc::test {

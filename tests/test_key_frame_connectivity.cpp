@@ -5,12 +5,12 @@
 #include "app_common.h"
 #include "bitstream/byte_source.h"
 #include "chunk_edit.h"
-#include "test_files.h"
-#include "codec/decoder.h"
-#include "codec/encoder.h"
-#include "codec/key_frame_coding.h"
+#include "codec/common/key_frame_decoding.h"
+#include "codec/decoder/sequence_decoder.h"
+#include "codec/encoder/sequence_encoder.h"
 #include "format/connectivity_chunk.h"
 #include "mesh_file.h"
+#include "test_files.h"
 
 using namespace ltmc;
 

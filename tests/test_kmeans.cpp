@@ -1,8 +1,8 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 
-#include "codec/kmeans.h"
-#include "codec/principal_components.h"
+#include "codec/encoder/kmeans.h"
+#include "codec/encoder/principal_components.h"
 
 using namespace ltmc;
 

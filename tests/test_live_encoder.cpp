@@ -7,11 +7,11 @@
 #include <thread>
 
 #include "chunk_edit.h"
-#include "test_files.h"
-#include "codec/gop_placement.h"
-#include "codec/live_encoder.h"
+#include "codec/encoder/gop_placement.h"
+#include "codec/encoder/live_encoder.h"
 #include "format/container.h"
 #include "format/sequence_header.h"
+#include "test_files.h"
 
 using namespace ltmc;
 

@@ -1,9 +1,9 @@
-// The mode count searches of a target (codec/mode_count_search.h), against every monotonic
+// The mode count searches of a target (codec/encoder/mode_count_search.h), against every monotonic
 // outcome on small ranges.
 #include <catch2/catch.hpp>
 #include <set>
 
-#include "codec/mode_count_search.h"
+#include "codec/encoder/mode_count_search.h"
 
 using namespace ltmc;
 

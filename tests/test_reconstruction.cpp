@@ -2,10 +2,10 @@
 #include <cmath>
 
 #include "app_common.h"
-#include "codec/anchors.h"
-#include "codec/local_frame.h"
-#include "codec/reconstruction.h"
-#include "codec/sparse_cholesky.h"
+#include "codec/common/local_frame.h"
+#include "codec/common/reconstruction.h"
+#include "codec/common/sparse_cholesky.h"
+#include "codec/encoder/anchors.h"
 #include "mesh_file.h"
 
 using namespace ltmc;

@@ -1,5 +1,5 @@
-// Residual modes (codec/residual_modes.h): the integer predictions both sides share, the fit, and
-// what they do to a real file's error.
+// Residual modes (codec/common/residual_modes.h, codec/encoder/residual_mode_fit.h): the integer
+// predictions both sides share, the fit, and what they do to a real file's error.
 #include <catch2/catch.hpp>
 #include <algorithm>
 #include <cmath>
@@ -7,15 +7,15 @@
 #include "app_common.h"
 #include "bitstream/byte_source.h"
 #include "chunk_edit.h"
-#include "test_files.h"
-#include "codec/decoder.h"
-#include "codec/encoder.h"
-#include "codec/residual_modes.h"
-#include "codec/splitmix64.h"
+#include "codec/decoder/sequence_decoder.h"
+#include "codec/encoder/residual_mode_fit.h"
+#include "codec/encoder/sequence_encoder.h"
+#include "codec/encoder/splitmix64.h"
 #include "decoded_error.h"
 #include "format/key_frame_chunk.h"
 #include "format/residual_modes_chunk.h"
 #include "mesh_file.h"
+#include "test_files.h"
 
 using namespace ltmc;
 

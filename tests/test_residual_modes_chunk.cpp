@@ -4,8 +4,8 @@
 
 #include "bitstream/byte_source.h"
 #include "bitstream/byte_writer.h"
-#include "codec/decoder.h"
-#include "codec/encoder.h"
+#include "codec/decoder/sequence_decoder.h"
+#include "codec/encoder/sequence_encoder.h"
 #include "format/chunk_reader.h"
 #include "format/container.h"
 #include "format/residual_modes_chunk.h"

@@ -4,8 +4,8 @@
 
 #include "bitstream/byte_source.h"
 #include "chunk_edit.h"
-#include "codec/decoder.h"
-#include "codec/encoder.h"
+#include "codec/decoder/sequence_decoder.h"
+#include "codec/encoder/sequence_encoder.h"
 #include "format/container.h"
 #include "format/seek_index_chunk.h"
 #include "test_files.h"

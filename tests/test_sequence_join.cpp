@@ -3,12 +3,12 @@
 #include <functional>
 
 #include "app_common.h"
-#include "chunk_edit.h"
 #include "bitstream/byte_source.h"
 #include "bitstream/byte_writer.h"
-#include "codec/decoder.h"
-#include "codec/encoder.h"
-#include "codec/key_frame_coding.h"
+#include "chunk_edit.h"
+#include "codec/common/key_frame_decoding.h"
+#include "codec/decoder/sequence_decoder.h"
+#include "codec/encoder/sequence_encoder.h"
 #include "format/chunk_reader.h"
 #include "format/connectivity_chunk.h"
 #include "format/container.h"

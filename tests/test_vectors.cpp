@@ -10,7 +10,7 @@
 #include "app_common.h"
 #include "bitstream/byte_source.h"
 #include "bitstream/zstd_block.h"
-#include "codec/decoder.h"
+#include "codec/decoder/sequence_decoder.h"
 #include <cmath>
 
 using namespace ltmc;

@@ -3,7 +3,7 @@
 #include <Eigen/Dense>
 #include <algorithm>
 
-#include "codec/kmeans.h"
+#include "codec/encoder/kmeans.h"
 #include "paper_rate.h"
 #include "run_timer.h"
 

@@ -7,7 +7,7 @@
 #include <utility>
 #include <vector>
 
-#include "codec/error_measures.h"
+#include "codec/encoder/error_measures.h"
 
 namespace ltmc::bench {
 

@@ -9,7 +9,7 @@
 #include <limits>
 #include <stdexcept>
 
-#include "codec/point_matching.h"
+#include "codec/encoder/point_matching.h"
 #include "decoder_memory.h"
 #include "run_timer.h"
 

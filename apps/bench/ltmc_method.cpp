@@ -3,7 +3,7 @@
 #include <stdexcept>
 
 #include "bitstream/byte_source.h"
-#include "codec/decoder.h"
+#include "codec/decoder/sequence_decoder.h"
 #include "decoded_error.h"
 #include "decoder_memory.h"
 #include "paper_rate.h"

@@ -2,7 +2,7 @@
 // LTMC in the bench: encode the frames in memory (timed), decode the bytes from memory with
 // SequenceDecoder (timed), measure the error, and set the paper's Eq. 11 rate beside the file's.
 #include "bench_types.h"
-#include "codec/encoder.h"
+#include "codec/encoder/sequence_encoder.h"
 
 namespace ltmc::bench {
 

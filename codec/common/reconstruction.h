@@ -1,0 +1,72 @@
+#pragma once
+// The decoder's least-squares reconstruction (paper Eq. 5–9). Given a key frame, find positions x
+// minimising Σⱼ ‖Tⱼ(x) − Sⱼ‖²_F, where Tⱼ(x) is face j's transform from the key frame to x and Sⱼ
+// the matrix it should have. Tⱼ(x) = Xⱼ C Vⱼ⁻¹ with Xⱼ the face's three corners and its fourth
+// vertex. Each fourth vertex appears in one face only, so it is eliminated exactly (a 4×4 Schur
+// complement per face). What remains is an n×n symmetric matrix that depends on the key frame only:
+// it is factored once, and every frame of the GOP costs one right-hand side and a solve.
+// Its null space is one translation per connected component; anchors, held at given positions,
+// remove it.
+#include <Eigen/Dense>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "codec/common/sparse_cholesky.h"
+
+namespace ltmc {
+
+class ReconstructionSystem {
+ public:
+  explicit ReconstructionSystem(SolverBackend backend = SolverBackend::kDefault) : backend_(backend) {}
+
+  // key_positions: 3 per vertex. face_used[j] == 0 leaves face j out (degenerate in the key frame).
+  // anchors: ascending vertex indices. Every vertex that no used face touches must be an anchor, and
+  // every connected component of the used faces must hold one; otherwise this fails.
+  bool build(const std::vector<double>& key_positions, const std::vector<uint32_t>& faces,
+             const std::vector<uint8_t>& face_used, const std::vector<uint32_t>& anchors);
+
+  // One target frame: face j should have the transform cluster_matrices[labels[j]]. anchor_positions
+  // holds x y z per anchor. Writes 3 positions per vertex. Never produces NaN: a non-finite result fails.
+  bool solve(const std::vector<uint32_t>& labels, const std::vector<Eigen::Matrix3d>& cluster_matrices,
+             const std::vector<double>& anchor_positions, std::vector<double>& positions);
+  // The same with a matrix per face (used to check the exact reconstruction).
+  bool solve_per_face(const std::vector<Eigen::Matrix3d>& face_matrices, const std::vector<double>& anchor_positions,
+                      std::vector<double>& positions);
+
+  const std::string& error() const { return error_; }
+
+ private:
+  // Each free row's right-hand side is Σ over its faces of S_label · aᵀ, with a the face's
+  // rhs-map row for that corner. Faces of one row that share a label share S, so their a are
+  // summed once per labelling: the frame then costs one 3×3 product per (row, distinct label).
+  struct LabelTerm {
+    uint32_t label;
+    double a[3];
+  };
+  void group_by_label(const std::vector<uint32_t>& labels);
+  bool finish_solve(const std::vector<double>& anchor_positions, std::vector<double>& positions);
+  bool fail(const std::string& message) {
+    error_ = message;
+    return false;
+  }
+
+  uint32_t vertex_count_ = 0;
+  std::vector<uint32_t> faces_;
+  std::vector<uint32_t> used_faces_;        // indices of the faces in the system
+  std::vector<Eigen::Matrix3d> rhs_maps_;   // per used face: its corners' right-hand side is E Sᵀ
+  std::vector<int32_t> free_index_;         // vertex -> row in the system, or -1 for an anchor
+  std::vector<uint32_t> anchors_;
+  std::vector<MatrixEntry> anchor_coupling_;  // (free row, anchor slot, value): moves anchors to the rhs
+  LdltFactor factor_;
+  SolverBackend backend_;
+  std::vector<uint32_t> grouped_labels_;       // the labelling the terms below were summed for
+  std::vector<uint32_t> row_term_start_;       // per free row, into label_terms_
+  std::vector<LabelTerm> label_terms_;
+  std::vector<double> rhs_, scratch_;          // 3 per free row, reused from frame to frame
+  uint32_t free_count_ = 0;
+  std::string error_;
+};
+
+}  // namespace ltmc

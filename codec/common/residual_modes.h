@@ -1,0 +1,65 @@
+#pragma once
+// Residual modes: a low-rank correction of a GOP's reconstructions. What K cluster matrices cannot
+// follow (the motion inside a cluster, and the low-frequency drift it integrates into) is strongly
+// correlated over a GOP, so a few temporal modes recover most of it: vertex v of intermediate
+// frame t gets Σᵢ cᵢ(v) · bᵢ(t) added, with the coefficients cᵢ(v) and the mode values bᵢ(t),
+// x y z per frame, both sent once per GOP. The modes are the leading right singular vectors of the
+// GOP's residual trajectories (a vertex's residuals over all its intermediate frames form one row),
+// so they are the best rank-r fit in the least-squares sense. Both sets travel in the RMOD chunk
+// after the GOP's KEYF (spec §3.3a; inside the KEYF in format 1.2): the encoder has the whole GOP
+// before it writes it.
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+namespace ltmc {
+
+// For each vertex, its neighbours (vertices sharing a face with it) of lower index, which the
+// decoder has decoded before it: a coefficient is predicted from theirs (spec §3.3).
+struct LowerNeighbours {
+  std::vector<uint32_t> start;  // vertex_count + 1 offsets into index
+  std::vector<uint32_t> index;  // ascending within each vertex
+  static LowerNeighbours of(const std::vector<uint32_t>& faces, uint32_t vertex_count);
+};
+
+// A coefficient's prediction (spec §3.3): the mean of its lower neighbours' quantised coefficients
+// of mode i (q vertex by vertex, `modes` each), rounded half away from zero, in integers.
+int64_t predicted_coefficient(const std::vector<int64_t>& q, uint32_t modes, const LowerNeighbours& n, uint32_t v,
+                              uint32_t i);
+
+// Decoder side: coefficient residuals (as sent: mode by mode, vertex by vertex) to quantised
+// coefficients (vertex by vertex, `modes` each). False if a coefficient leaves ±2^40.
+bool reconstruct_coefficients(const std::vector<int32_t>& residuals, uint32_t modes, const LowerNeighbours& neighbours,
+                              std::vector<int64_t>& coefficients);
+// Encoder side, the inverse. False if a residual leaves the signed 32-bit range.
+bool coefficient_residuals(const std::vector<int64_t>& coefficients, uint32_t modes,
+                           const LowerNeighbours& neighbours, std::vector<int32_t>& residuals);
+
+// Mode values, 3 per mode per frame, are predicted by constant velocity from the two frames before
+// (zero before the first). Decoder side: residuals to values (same layout, frame by frame); false
+// if a value leaves ±2^40. Encoder side: the inverse; false if a residual leaves 32 bits.
+bool reconstruct_mode_values(const std::vector<int32_t>& residuals, uint32_t modes, std::vector<int64_t>& values);
+bool mode_value_residuals(const std::vector<int64_t>& values, uint32_t modes, std::vector<int32_t>& residuals);
+
+// The quantised coefficients as the decoder keeps them for a GOP: mode by mode, so that applying
+// one mode is one pass over the vertices, and in the narrowest integer type that holds them all
+// (int16, else int32, else double, exact since they lie within ±2^40): a frame reads every
+// coefficient once, so their size sets the speed.
+class ModeCoefficients {
+ public:
+  // vertex_major: vertex by vertex, `modes` each (reconstruct_coefficients' output).
+  void assign(const std::vector<int64_t>& vertex_major, uint32_t modes);
+  uint32_t modes() const { return modes_; }
+  // positions[3v + k] += Σᵢ coefficient(v, i) · scaled_values[3i + k], summed in mode order, where a
+  // scaled value is the mode value times the coefficient step. `scratch` is reused memory.
+  void add_to(const double* scaled_values, std::vector<double>& positions, std::vector<double>& scratch) const;
+
+ private:
+  uint32_t modes_ = 0;
+  size_t vertex_count_ = 0;
+  std::vector<int16_t> narrow_;
+  std::vector<int32_t> medium_;
+  std::vector<double> wide_;
+};
+
+}  // namespace ltmc

@@ -1,0 +1,58 @@
+// Eigen backend of SparseCholesky: simplicial LDLᵀ with Eigen's AMD ordering (MPL-2.0), for builds
+// that must not link CHOLMOD (a permissive licence, WebAssembly). Chosen with -DLTMC_SOLVER=eigen.
+#include <Eigen/SparseCholesky>
+#include <Eigen/SparseCore>
+
+#include "codec/common/sparse_cholesky.h"
+
+namespace ltmc {
+namespace {
+
+class EigenCholesky : public SparseCholesky {
+ public:
+  bool factor(uint32_t n, const std::vector<MatrixEntry>& lower, LdltFactor& out) override {
+    std::vector<Eigen::Triplet<double>> triplets;
+    triplets.reserve(lower.size());
+    for (const auto& e : lower) triplets.emplace_back(int(e.row), int(e.col), e.value);
+    Eigen::SparseMatrix<double> a(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(n));
+    a.setFromTriplets(triplets.begin(), triplets.end());  // sums duplicates
+    Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower, Eigen::AMDOrdering<int>> ldlt(a);
+    if (ldlt.info() != Eigen::Success) return fail("the reconstruction system is not positive definite");
+    out = LdltFactor{};
+    out.n = n;
+    // Eigen solves x = P⁻¹ L⁻ᵀ D⁻¹ L⁻¹ P b, with (P b)[P.indices()[i]] = b[i]: row k of the factored
+    // matrix is row i of A where P.indices()[i] = k, which is P⁻¹'s index k.
+    const auto& inverse = ldlt.permutationPinv().indices();
+    out.permutation.assign(inverse.data(), inverse.data() + n);
+    const Eigen::VectorXd d = ldlt.vectorD();  // returned by value
+    out.diagonal.assign(d.data(), d.data() + n);
+    const auto& l = ldlt.matrixL().nestedExpression();  // unit lower, diagonal not stored
+    out.column_start.push_back(0);
+    for (Eigen::Index j = 0; j < Eigen::Index(n); ++j) {
+      for (Eigen::SparseMatrix<double>::InnerIterator it(l, j); it; ++it)
+        if (it.row() > j) {
+          out.row_index.push_back(uint32_t(it.row()));
+          out.value.push_back(it.value());
+        }
+      out.column_start.push_back(uint32_t(out.row_index.size()));
+    }
+    for (double d : out.diagonal)
+      if (!(d > 0)) return fail("the reconstruction system is not positive definite");
+    return true;
+  }
+
+  const std::string& error() const override { return error_; }
+
+ private:
+  bool fail(const char* message) {
+    error_ = message;
+    return false;
+  }
+  std::string error_;
+};
+
+}  // namespace
+
+std::unique_ptr<SparseCholesky> make_eigen_cholesky() { return std::make_unique<EigenCholesky>(); }
+
+}  // namespace ltmc

@@ -1,0 +1,79 @@
+#include "codec/decoder/gop_decoder.h"
+
+#include <Eigen/Dense>
+#include <cmath>
+
+namespace ltmc {
+
+bool GopDecoder::start(const format::SequenceHeader& header, const std::vector<uint32_t>& faces,
+                       const std::vector<double>& key_positions, const std::vector<uint32_t>& skipped_faces,
+                       std::vector<uint32_t> anchors, std::string& error) {
+  header_ = &header;
+  faces_ = &faces;
+  std::vector<uint8_t> face_used(header.face_count, 1);
+  for (uint32_t j : skipped_faces) face_used[j] = 0;
+  anchors_ = std::move(anchors);
+  if (!system_.build(key_positions, faces, face_used, anchors_)) return error = system_.error(), false;
+  labels_.assign(header.face_count, 0);
+  matrix_track_ = {};
+  std::vector<int64_t> anchor_q;
+  if (!quantise_anchor_positions(key_positions, anchors_, header.anchor_step, anchor_q))
+    return error = "an anchor lies out of range for the anchor step", false;
+  anchor_track_.start(std::move(anchor_q));
+  mode_count_ = mode_frames_ = mode_frame_ = 0;
+  return true;
+}
+
+bool GopDecoder::start_residual_modes(const format::ResidualModeFields& modes, std::string& error) {
+  mode_count_ = modes.mode_count;
+  mode_frames_ = modes.mode_frames;
+  mode_frame_ = 0;
+  if (lower_neighbours_.start.empty()) lower_neighbours_ = LowerNeighbours::of(*faces_, header_->vertex_count);
+  std::vector<int64_t> coefficients;
+  if (!reconstruct_coefficients(modes.coefficient_residuals, mode_count_, lower_neighbours_, coefficients))
+    return error = "a mode coefficient leaves the quantised range", false;
+  mode_coefficients_.assign(coefficients, mode_count_);
+  std::vector<int64_t> values;
+  if (!reconstruct_mode_values(modes.mode_value_residuals, mode_count_, values))
+    return error = "a mode value leaves the quantised range", false;
+  const double scale = std::ldexp(header_->anchor_step, modes.coefficient_step_shift - modes.mode_step_log2);
+  scaled_mode_values_.resize(values.size());
+  for (size_t i = 0; i < values.size(); ++i) scaled_mode_values_[i] = double(values[i]) * scale;
+  return true;
+}
+
+bool GopDecoder::decode_intermediate(const format::IntermediateFrameChunk& frame, std::vector<double>& positions,
+                                     std::string& error) {
+  const uint32_t k = frame.cluster_count;
+  for (size_t i = 0; i < frame.changed_faces.size(); ++i) labels_[frame.changed_faces[i]] = frame.new_labels[i];
+  for (uint32_t label : labels_)
+    if (label >= k) return error = "a face keeps a label past this frame's cluster count", false;
+  const int matrix_step_log2 = header_->matrix_step_log2;
+  if (matrix_track_.previous.size() != size_t(k) * 9) matrix_track_.start(quantised_identity(k, matrix_step_log2));
+  std::vector<int64_t> matrices(size_t(k) * 9);
+  std::vector<Eigen::Matrix3d> clusters(k);
+  for (uint32_t c = 0; c < k; ++c) {
+    for (int i = 0; i < 9; ++i)
+      if (!matrix_track_.reconstruct(9 * c + i, frame.matrix_residuals[9 * c + i], matrices[9 * c + i]))
+        return error = "a cluster matrix leaves the quantised range", false;
+    clusters[c] = dequantise_matrix(&matrices[9 * c], matrix_step_log2);
+  }
+  matrix_track_.push(std::move(matrices));
+  std::vector<int64_t> anchor_q(frame.anchor_residuals.size());
+  std::vector<double> anchor_positions(anchor_q.size());
+  for (size_t i = 0; i < anchor_q.size(); ++i) {
+    if (!anchor_track_.reconstruct(i, frame.anchor_residuals[i], anchor_q[i]))
+      return error = "an anchor leaves the quantised range", false;
+    anchor_positions[i] = double(anchor_q[i]) * header_->anchor_step;
+    if (!std::isfinite(anchor_positions[i])) return error = "an anchor position is not finite", false;
+  }
+  anchor_track_.push(std::move(anchor_q));
+  if (!system_.solve(labels_, clusters, anchor_positions, positions)) return error = system_.error(), false;
+  if (mode_count_ > 0) {
+    mode_coefficients_.add_to(&scaled_mode_values_[size_t(mode_frame_) * mode_count_ * 3], positions, mode_scratch_);
+    ++mode_frame_;
+  }
+  return true;
+}
+
+}  // namespace ltmc

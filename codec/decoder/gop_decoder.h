@@ -1,0 +1,58 @@
+#pragma once
+// The decoder's state for the GOP being decoded (spec §3.3 to §3.5): the solver factored on its key
+// frame, the anchors and labels in force, the predictions of the cluster matrices and anchor
+// positions, and its residual modes. Each call checks what the bytes say against the ranges the
+// spec allows and fails with a message (no frame or byte position: the sequence decoder adds it).
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "codec/common/frame_prediction.h"
+#include "codec/common/reconstruction.h"
+#include "codec/common/residual_modes.h"
+#include "format/intermediate_frame_chunk.h"
+#include "format/residual_modes_chunk.h"
+#include "format/sequence_header.h"
+
+namespace ltmc {
+
+class GopDecoder {
+ public:
+  // A new GOP on its decoded key frame (3 per vertex, input order), with the faces its KEYF skips
+  // and its anchors (ascending). `faces` are the sequence's, which must outlive the decoder.
+  bool start(const format::SequenceHeader& header, const std::vector<uint32_t>& faces,
+             const std::vector<double>& key_positions, const std::vector<uint32_t>& skipped_faces,
+             std::vector<uint32_t> anchors, std::string& error);
+  // The GOP's residual modes, from its KEYF (1.2) or the RMOD after it (1.3).
+  bool start_residual_modes(const format::ResidualModeFields& modes, std::string& error);
+  // The next intermediate frame's positions (3 per vertex), from its parsed INTF.
+  bool decode_intermediate(const format::IntermediateFrameChunk& frame, std::vector<double>& positions,
+                           std::string& error);
+
+  uint32_t anchor_count() const { return uint32_t(anchors_.size()); }
+  // True while the GOP's residual modes cover frames not decoded yet: it may not end there.
+  bool modes_pending() const { return mode_frame_ < mode_frames_; }
+  // True when its residual modes cover no further intermediate frame.
+  bool modes_used_up() const { return mode_count_ > 0 && mode_frame_ == mode_frames_; }
+  // A seek leaves the GOP: what its modes covered no longer matters.
+  void leave() { mode_frames_ = mode_frame_ = 0; }
+
+ private:
+  const format::SequenceHeader* header_ = nullptr;
+  const std::vector<uint32_t>* faces_ = nullptr;
+  std::vector<uint32_t> anchors_;
+  ReconstructionSystem system_;
+  std::vector<uint32_t> labels_;         // per face, as the INTFs' label changes leave them
+  ConstantVelocityTrack matrix_track_;   // quantised cluster matrices, 9 per cluster
+  ConstantVelocityTrack anchor_track_;
+  // The residual modes (format 1.2); mode_count_ 0 when the GOP has none.
+  uint32_t mode_count_ = 0;
+  uint32_t mode_frames_ = 0;                // the intermediate frames they cover
+  ModeCoefficients mode_coefficients_;
+  std::vector<double> mode_scratch_;
+  std::vector<double> scaled_mode_values_;  // frame by frame, 3 per mode: value · coefficient step
+  uint32_t mode_frame_ = 0;                 // the next intermediate frame's row in scaled_mode_values_
+  LowerNeighbours lower_neighbours_;        // from the faces, built at the first GOP with modes
+};
+
+}  // namespace ltmc

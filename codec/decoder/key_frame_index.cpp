@@ -1,0 +1,65 @@
+#include "codec/decoder/key_frame_index.h"
+
+#include "bitstream/byte_reader.h"
+#include "format/container.h"
+#include "format/seek_index_chunk.h"
+
+namespace ltmc {
+
+bool KeyFrameIndex::read_seek_index(ByteSource& source, uint32_t frame_count, uint64_t frames_start) {
+  uint64_t size = 0;
+  std::vector<format::SeekEntry> entries;
+  if (!source.size(size) || !format::find_seek_index(source, size, frame_count, frames_start, entries)) return false;
+  entries_.clear();
+  for (const format::SeekEntry& e : entries) entries_.push_back({e.frame_index, e.offset, Entry::Map::kUnknown});
+  from_seek_index_ = true;
+  return true;
+}
+
+bool KeyFrameIndex::walk(format::ChunkReader& reader, uint64_t frames_start, std::string& error,
+                         format::DecodeErrorKind& kind) {
+  entries_.clear();
+  from_seek_index_ = false;
+  kind = format::DecodeErrorKind::kMalformed;
+  if (!reader.seek(frames_start)) return error = "the input cannot seek", kind = format::DecodeErrorKind::kIo, false;
+  format::Chunk chunk;
+  while (reader.next(chunk)) {
+    if (chunk.type == format::kFinalChunk) break;
+    if (chunk.type != format::kKeyFrameChunk) continue;
+    if (chunk.payload.size() < 5)
+      return error = "key frame chunk at byte " + std::to_string(chunk.offset) + " is too short", false;
+    ByteReader fields(chunk.payload.data(), chunk.payload.size());
+    const uint32_t frame = fields.u32();
+    const bool has_map = (fields.u8() & 1) != 0;
+    if (!entries_.empty() && frame <= entries_.back().frame)
+      return error = "key frames out of order at byte " + std::to_string(chunk.offset), false;
+    entries_.push_back({frame, chunk.offset, has_map ? Entry::Map::kYes : Entry::Map::kNo});
+  }
+  if (!reader.error().empty()) return error = reader.error(), kind = reader.error_kind(), false;
+  if (entries_.empty() || entries_[0].frame != 0 || entries_[0].vertex_map != Entry::Map::kYes)
+    return error = "the file has no usable first key frame", false;
+  return true;
+}
+
+bool KeyFrameIndex::read_key_frame(size_t k, ByteSource& source, format::ChunkReader& reader, format::Chunk& chunk) {
+  Entry& entry = entries_[k];
+  // The chunk's header first: a stale or hostile index must not make the reader allocate for a
+  // length that is not a KEYF's.
+  uint8_t head[8];
+  uint64_t size = 0;
+  if (!source.size(size) || entry.offset + sizeof head > size || !source.seek(entry.offset) ||
+      source.read(head, sizeof head) != sizeof head)
+    return false;
+  ByteReader fields(head, sizeof head);
+  const uint32_t type = fields.u32(), length = fields.u32();
+  if (type != format::kKeyFrameChunk || length < 5 || size - entry.offset < format::kChunkOverhead ||
+      length > size - entry.offset - format::kChunkOverhead)
+    return false;
+  if (!reader.seek(entry.offset) || !reader.next(chunk)) return false;
+  ByteReader payload(chunk.payload.data(), chunk.payload.size());
+  if (payload.u32() != entry.frame) return false;
+  entry.vertex_map = (payload.u8() & 1) ? Entry::Map::kYes : Entry::Map::kNo;
+  return true;
+}
+
+}  // namespace ltmc

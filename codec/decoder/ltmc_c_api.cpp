@@ -1,0 +1,329 @@
+// The C API (include/ltmc/ltmc.h) over SequenceDecoder. No exception crosses it: each function
+// turns failures into a status.
+#include <cstdio>
+#include <cstring>
+#include <memory>
+#include <new>
+#include <string>
+
+#include "bitstream/byte_source.h"
+#include "codec/decoder/sequence_decoder.h"
+#include "format/container.h"
+#include "ltmc/ltmc.h"
+
+struct ltmc_decoder {
+  std::FILE* file = nullptr;
+  std::unique_ptr<ltmc::ByteSource> source;
+  std::unique_ptr<ltmc::SequenceDecoder> decoder;
+  std::vector<float> frame;
+  std::string message;
+  int sticky_status = LTMC_OK;
+  bool push_mode = false;
+
+  ~ltmc_decoder() {
+    decoder.reset();
+    if (file) std::fclose(file);
+  }
+};
+
+namespace {
+
+using ltmc::format::DecodeErrorKind;
+
+// Settings as the header promises them: 0 takes the default, reserved bytes must be zero, and no
+// limit may pass its LTMC_MAX_*_LIMIT. An empty message means the settings are good.
+std::string limits_from(const ltmc_settings* settings, ltmc::format::DecodeLimits& limits) {
+  limits = {};
+  if (!settings) return {};
+  for (uint8_t byte : settings->reserved)
+    if (byte != 0) return "settings: a reserved byte is not zero";
+  if (settings->max_vertices > LTMC_MAX_VERTICES_LIMIT)
+    return "settings: max_vertices " + std::to_string(settings->max_vertices) + " is over the largest, " +
+           std::to_string(LTMC_MAX_VERTICES_LIMIT);
+  if (settings->max_faces > LTMC_MAX_FACES_LIMIT)
+    return "settings: max_faces " + std::to_string(settings->max_faces) + " is over the largest, " +
+           std::to_string(LTMC_MAX_FACES_LIMIT);
+  if (settings->max_memory_bytes) limits.max_memory_bytes = settings->max_memory_bytes;
+  if (settings->max_vertices) limits.max_vertices = settings->max_vertices;
+  if (settings->max_faces) limits.max_faces = settings->max_faces;
+  if (settings->max_frames) limits.max_frames = settings->max_frames;
+  return {};
+}
+
+int status_of(DecodeErrorKind kind) {
+  switch (kind) {
+    case DecodeErrorKind::kNone:
+      return LTMC_OK;
+    case DecodeErrorKind::kNotLtmc:
+      return LTMC_ERROR_NOT_LTMC;
+    case DecodeErrorKind::kUnsupportedVersion:
+      return LTMC_ERROR_VERSION;
+    case DecodeErrorKind::kTruncated:
+      return LTMC_ERROR_TRUNCATED;
+    case DecodeErrorKind::kDamaged:
+      return LTMC_ERROR_DAMAGED;
+    case DecodeErrorKind::kLimit:
+      return LTMC_ERROR_LIMIT;
+    case DecodeErrorKind::kMalformed:
+      return LTMC_ERROR_MALFORMED;
+    case DecodeErrorKind::kIo:
+      return LTMC_ERROR_IO;
+  }
+  return LTMC_ERROR_MALFORMED;
+}
+
+// Records the decoder's error as the handle's sticky status.
+int fail_from_decoder(ltmc_decoder* d) {
+  d->message = d->decoder->error();
+  d->sticky_status = status_of(d->decoder->error_kind());
+  if (d->sticky_status == LTMC_OK) d->sticky_status = LTMC_ERROR_MALFORMED;
+  return d->sticky_status;
+}
+
+// Runs `body`, mapping exceptions (allocation failure is the only one expected) to a status.
+template <typename Body>
+int guarded(ltmc_decoder* d, Body body) {
+  try {
+    return body();
+  } catch (const std::bad_alloc&) {
+    if (d) d->message = "out of memory", d->sticky_status = LTMC_ERROR_OUT_OF_MEMORY;
+    return LTMC_ERROR_OUT_OF_MEMORY;
+  } catch (...) {
+    if (d) d->message = "internal error", d->sticky_status = LTMC_ERROR_MALFORMED;
+    return LTMC_ERROR_MALFORMED;
+  }
+}
+
+// Marks d failed with `status` and `message`: every later call returns the status.
+int fail_with(ltmc_decoder* d, int status, std::string message) {
+  d->message = std::move(message);
+  d->sticky_status = status;
+  return status;
+}
+
+// Hands d out, failed or not (the header's open contract), with the status of its open.
+int hand_out(std::unique_ptr<ltmc_decoder>& d, int status, ltmc_decoder** out) {
+  *out = d.release();
+  return status;
+}
+
+int finish_open(std::unique_ptr<ltmc_decoder>& d, ltmc_decoder** out) {
+  int status = d->decoder->open() ? LTMC_OK : fail_from_decoder(d.get());
+  return hand_out(d, status, out);
+}
+
+// Creates the handle with checked settings; false (with d failed) when they are refused.
+bool start_handle(const ltmc_settings* settings, std::unique_ptr<ltmc_decoder>& d, ltmc::format::DecodeLimits& limits) {
+  d = std::make_unique<ltmc_decoder>();
+  std::string problem = limits_from(settings, limits);
+  if (problem.empty()) return true;
+  fail_with(d.get(), LTMC_ERROR_INVALID_ARGUMENT, problem);
+  return false;
+}
+
+// A caller's buffer too small for what it asked: refused, with a message, and the decoder usable.
+int too_small(ltmc_decoder* d, const char* call, size_t needed, size_t capacity) {
+  d->message = std::string(call) + ": the buffer holds " + std::to_string(capacity) + " elements, " +
+               std::to_string(needed) + " are needed";
+  return LTMC_ERROR_INVALID_ARGUMENT;
+}
+
+// Push mode: reads the header if its bytes are in, else LTMC_NEED_DATA.
+int ensure_header(ltmc_decoder* d) {
+  if (d->sticky_status < 0) return d->sticky_status;
+  if (d->decoder->header_ready()) return LTMC_OK;
+  if (d->decoder->open()) return LTMC_OK;
+  if (!d->decoder->error().empty()) return fail_from_decoder(d);
+  return LTMC_NEED_DATA;
+}
+
+}  // namespace
+
+extern "C" {
+
+void ltmc_default_settings(ltmc_settings* settings) {
+  if (!settings) return;
+  std::memset(settings, 0, sizeof *settings);
+  ltmc::format::DecodeLimits limits;
+  settings->max_memory_bytes = limits.max_memory_bytes;
+  settings->max_vertices = limits.max_vertices;
+  settings->max_faces = limits.max_faces;
+  settings->max_frames = limits.max_frames;
+}
+
+uint32_t ltmc_version(void) {
+  return uint32_t(LTMC_VERSION_MAJOR) << 16 | uint32_t(LTMC_VERSION_MINOR) << 8 | uint32_t(LTMC_VERSION_PATCH);
+}
+
+int ltmc_decoder_open_file_with(const char* path, const ltmc_settings* settings, ltmc_decoder** out) {
+  if (!out) return LTMC_ERROR_INVALID_ARGUMENT;
+  *out = nullptr;
+  return guarded(nullptr, [&] {
+    std::unique_ptr<ltmc_decoder> d;
+    ltmc::format::DecodeLimits limits;
+    if (!start_handle(settings, d, limits)) return hand_out(d, d->sticky_status, out);
+    if (!path) return hand_out(d, fail_with(d.get(), LTMC_ERROR_INVALID_ARGUMENT, "the path is NULL"), out);
+    d->file = std::fopen(path, "rb");
+    if (!d->file)
+      return hand_out(d, fail_with(d.get(), LTMC_ERROR_IO, std::string(path) + ": cannot open"), out);
+    d->source = std::make_unique<ltmc::StdioSource>(d->file);
+    d->decoder = std::make_unique<ltmc::SequenceDecoder>(*d->source, limits);
+    return finish_open(d, out);
+  });
+}
+
+int ltmc_decoder_open_file(const char* path, ltmc_decoder** out) {
+  return ltmc_decoder_open_file_with(path, nullptr, out);
+}
+
+int ltmc_decoder_open_memory_with(const void* data, size_t size, const ltmc_settings* settings, ltmc_decoder** out) {
+  if (!out) return LTMC_ERROR_INVALID_ARGUMENT;
+  *out = nullptr;
+  return guarded(nullptr, [&] {
+    std::unique_ptr<ltmc_decoder> d;
+    ltmc::format::DecodeLimits limits;
+    if (!start_handle(settings, d, limits)) return hand_out(d, d->sticky_status, out);
+    if (!data && size > 0)
+      return hand_out(d, fail_with(d.get(), LTMC_ERROR_INVALID_ARGUMENT, "the data is NULL"), out);
+    d->source = std::make_unique<ltmc::MemorySource>(static_cast<const uint8_t*>(data), size);
+    d->decoder = std::make_unique<ltmc::SequenceDecoder>(*d->source, limits);
+    return finish_open(d, out);
+  });
+}
+
+int ltmc_decoder_open_memory(const void* data, size_t size, ltmc_decoder** out) {
+  return ltmc_decoder_open_memory_with(data, size, nullptr, out);
+}
+
+int ltmc_decoder_open_push(const ltmc_settings* settings, ltmc_decoder** out) {
+  if (!out) return LTMC_ERROR_INVALID_ARGUMENT;
+  *out = nullptr;
+  return guarded(nullptr, [&] {
+    std::unique_ptr<ltmc_decoder> d;
+    ltmc::format::DecodeLimits limits;
+    if (!start_handle(settings, d, limits)) return hand_out(d, d->sticky_status, out);
+    d->push_mode = true;
+    d->decoder = std::make_unique<ltmc::SequenceDecoder>(limits);
+    return hand_out(d, LTMC_OK, out);
+  });
+}
+
+int ltmc_decoder_push(ltmc_decoder* d, const void* data, size_t size) {
+  if (!d || (!data && size > 0)) return LTMC_ERROR_INVALID_ARGUMENT;
+  if (d->sticky_status < 0) return d->sticky_status;
+  if (!d->push_mode) return LTMC_ERROR_STATE;
+  return guarded(d, [&] {
+    d->decoder->push(static_cast<const uint8_t*>(data), size);
+    return LTMC_OK;
+  });
+}
+
+int ltmc_decoder_push_end(ltmc_decoder* d) {
+  if (!d) return LTMC_ERROR_INVALID_ARGUMENT;
+  if (d->sticky_status < 0) return d->sticky_status;
+  if (!d->push_mode) return LTMC_ERROR_STATE;
+  d->decoder->finish_input();
+  return LTMC_OK;
+}
+
+int ltmc_decoder_get_info(ltmc_decoder* d, ltmc_info* info) {
+  if (!d || !info) return LTMC_ERROR_INVALID_ARGUMENT;
+  return guarded(d, [&] {
+    int status = ensure_header(d);
+    if (status != LTMC_OK) return status;
+    const auto& h = d->decoder->header();
+    std::memset(info, 0, sizeof *info);
+    info->vertex_count = h.vertex_count;
+    info->face_count = h.face_count;
+    info->frame_count = h.frame_count;
+    info->fps = h.frames_per_second;
+    info->gop_length = h.gop_length;
+    info->version_major = ltmc::format::kVersionMajor;
+    info->version_minor = d->decoder->minor_version();
+    info->face_order = d->decoder->faces_in_key_frame_order() ? LTMC_FACE_ORDER_KEY_FRAME : LTMC_FACE_ORDER_INPUT;
+    return LTMC_OK;
+  });
+}
+
+int ltmc_decoder_get_faces(ltmc_decoder* d, uint32_t* indices, size_t capacity) {
+  if (!d || !indices) return LTMC_ERROR_INVALID_ARGUMENT;
+  return guarded(d, [&] {
+    int status = ensure_header(d);
+    if (status != LTMC_OK) return status;
+    const auto& faces = d->decoder->faces();
+    if (capacity < faces.size()) return too_small(d, "get_faces", faces.size(), capacity);
+    std::memcpy(indices, faces.data(), faces.size() * sizeof(uint32_t));
+    return LTMC_OK;
+  });
+}
+
+int ltmc_decoder_next_frame(ltmc_decoder* d, float* xyz, size_t capacity) {
+  if (!d || !xyz) return LTMC_ERROR_INVALID_ARGUMENT;
+  if (d->sticky_status < 0) return d->sticky_status;
+  return guarded(d, [&] {
+    // The buffer is checked before anything is decoded, so a call with too small a buffer leaves
+    // the decoder where it was.
+    int status = ensure_header(d);
+    if (status != LTMC_OK) return status;
+    const size_t needed = size_t(d->decoder->header().vertex_count) * 3;
+    if (capacity < needed) return too_small(d, "next_frame", needed, capacity);
+    switch (d->decoder->next_frame(d->frame)) {
+      case ltmc::SequenceDecoder::Status::kFrame:
+        std::memcpy(xyz, d->frame.data(), d->frame.size() * sizeof(float));
+        return LTMC_OK;
+      case ltmc::SequenceDecoder::Status::kEnd:
+        return LTMC_END;
+      case ltmc::SequenceDecoder::Status::kNeedData:
+        return LTMC_NEED_DATA;
+      case ltmc::SequenceDecoder::Status::kError:
+        break;
+    }
+    return fail_from_decoder(d);
+  });
+}
+
+int ltmc_decoder_seek(ltmc_decoder* d, uint32_t frame) {
+  if (!d) return LTMC_ERROR_INVALID_ARGUMENT;
+  if (d->sticky_status < 0) return d->sticky_status;
+  if (d->push_mode) return LTMC_ERROR_STATE;
+  if (frame >= d->decoder->header().frame_count) return LTMC_ERROR_INVALID_ARGUMENT;
+  return guarded(d, [&] { return d->decoder->seek(frame) ? LTMC_OK : fail_from_decoder(d); });
+}
+
+const char* ltmc_decoder_error_message(const ltmc_decoder* d) { return d ? d->message.c_str() : ""; }
+
+void ltmc_decoder_close(ltmc_decoder* d) { delete d; }
+
+const char* ltmc_status_string(int status) {
+  switch (status) {
+    case LTMC_OK:
+      return "ok";
+    case LTMC_END:
+      return "end of the frames";
+    case LTMC_NEED_DATA:
+      return "more data needed";
+    case LTMC_ERROR_INVALID_ARGUMENT:
+      return "invalid argument";
+    case LTMC_ERROR_IO:
+      return "input/output error";
+    case LTMC_ERROR_NOT_LTMC:
+      return "not an .ltmc file";
+    case LTMC_ERROR_VERSION:
+      return "unsupported format version";
+    case LTMC_ERROR_TRUNCATED:
+      return "the data is cut short";
+    case LTMC_ERROR_DAMAGED:
+      return "damaged data (checksum mismatch)";
+    case LTMC_ERROR_LIMIT:
+      return "the file exceeds a decoder limit";
+    case LTMC_ERROR_MALFORMED:
+      return "malformed data";
+    case LTMC_ERROR_OUT_OF_MEMORY:
+      return "out of memory";
+    case LTMC_ERROR_STATE:
+      return "call not valid in this decoder state";
+  }
+  return "unknown status";
+}
+
+}  // extern "C"

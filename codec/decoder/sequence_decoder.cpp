@@ -1,0 +1,390 @@
+#include "codec/decoder/sequence_decoder.h"
+
+#include <cmath>
+#include <limits>
+
+#include "codec/common/key_frame_decoding.h"
+#include "codec/decoder/chunk_input.h"
+#include "codec/decoder/gop_decoder.h"
+#include "codec/decoder/key_frame_index.h"
+#include "format/connectivity_chunk.h"
+#include "format/container.h"
+#include "format/intermediate_frame_chunk.h"
+#include "format/key_frame_chunk.h"
+#include "format/residual_modes_chunk.h"
+
+namespace ltmc {
+
+struct SequenceDecoder::State {
+  State(ByteSource* source, const format::DecodeLimits& l) : limits(l), input(source, l.max_chunk_size) {}
+
+  // Where the decoder is in the file, following §2 and R9: each chunk moves it on. The end and a
+  // failure are final (a seek goes back to kKeyFrameDue). In pull mode the file header is read
+  // first (ChunkInput), in push mode by the assembler.
+  enum class Stage : uint8_t {
+    kSequenceHeader,     // SEQH must come
+    kConnectivity,       // CONN or CONK must come
+    kFacesFromKeyFrame,  // after CONK: the first KEYF must come at once, and gives the faces
+    kKeyFrameDue,        // the faces are known, and a KEYF must come before any INTF
+    kModesMayFollow,     // right after a KEYF without residual modes: its RMOD may come (1.3)
+    kInGop,              // INTFs of the GOP, the next KEYF, or FEND
+    kEnded,              // FEND was read
+    kFailed,             // error says why
+  };
+  Stage stage = Stage::kSequenceHeader;
+
+  format::DecodeLimits limits;
+  ChunkInput input;
+  // SEQH as read, except that an open-ended file's frame_count (0, since 1.4) is filled in once it
+  // is known: when the file is opened, from the FEND that ends a seekable input, or else when FEND
+  // arrives.
+  format::SequenceHeader header;
+  // What each chunk is checked against: an unknown frame count taken as the limit's.
+  format::SequenceHeader bounds() const { return format::chunk_bounds(header, limits); }
+  bool learn_frame_count_from_end(uint64_t resume_at);
+  std::vector<uint32_t> faces;
+  std::string error;
+  uint32_t next_index = 0;
+  // The file has CONK: its faces come with the first KEYF, so open() decodes it, and keeps frame 0
+  // in pending_frame (empty when there is none) for next_frame().
+  bool faces_from_key_frame = false;
+  std::vector<uint32_t> point_vertices;  // CONK's, for the first KEYF
+  std::vector<float> pending_frame;
+  uint64_t frames_start = 0;       // offset of the first chunk after CONN or CONK
+  KeyFrameIndex key_frame_index;   // for seek(), built on the first one
+  std::vector<uint32_t> vertex_map;  // the latest key frame's that carried one
+  GopDecoder gop;
+  std::vector<double> positions;  // the frame being decoded, kept to reuse its memory
+
+  format::DecodeErrorKind error_kind = format::DecodeErrorKind::kNone;
+
+  bool fail(const std::string& message, format::DecodeErrorKind kind = format::DecodeErrorKind::kMalformed) {
+    if (error.empty()) error = message, error_kind = kind;
+    stage = Stage::kFailed;
+    return false;
+  }
+  std::string where(const format::Chunk& chunk) const {
+    return "frame " + std::to_string(next_index) + " (" + format::chunk_name(chunk.type) + " chunk at byte " +
+           std::to_string(chunk.offset) + "): ";
+  }
+
+  ChunkInput::Next next_chunk(format::Chunk& chunk);
+  // kFrame: xyz holds a frame; kNeedData: the chunk held no frame, go on; kEnd, kError.
+  Status handle_chunk(const format::Chunk& chunk, std::vector<float>& xyz);
+  Status read_sequence_header(const format::Chunk& chunk);
+  Status read_connectivity(const format::Chunk& chunk);
+  Status read_final_chunk(const format::Chunk& chunk);
+  bool decode_key_frame_chunk(const format::Chunk& chunk, std::vector<float>& xyz);
+  bool decode_intermediate_chunk(const format::Chunk& chunk, std::vector<float>& xyz);
+  bool decode_residual_modes_chunk(const format::Chunk& chunk);
+  bool build_key_frame_index();
+};
+
+SequenceDecoder::SequenceDecoder(ByteSource& source, const format::DecodeLimits& limits)
+    : state_(std::make_unique<State>(&source, limits)) {}
+SequenceDecoder::SequenceDecoder(const format::DecodeLimits& limits)
+    : state_(std::make_unique<State>(nullptr, limits)) {}
+SequenceDecoder::~SequenceDecoder() = default;
+
+const format::SequenceHeader& SequenceDecoder::header() const { return state_->header; }
+const std::vector<uint32_t>& SequenceDecoder::faces() const { return state_->faces; }
+bool SequenceDecoder::faces_in_key_frame_order() const { return state_->faces_from_key_frame; }
+uint32_t SequenceDecoder::frames_decoded() const {
+  return state_->next_index - (state_->pending_frame.empty() ? 0 : 1);
+}
+uint16_t SequenceDecoder::minor_version() const { return state_->input.minor_version(); }
+const std::string& SequenceDecoder::error() const { return state_->error; }
+format::DecodeErrorKind SequenceDecoder::error_kind() const { return state_->error_kind; }
+
+ChunkInput::Next SequenceDecoder::State::next_chunk(format::Chunk& chunk) {
+  const ChunkInput::Next next = input.next(chunk);
+  if (next == ChunkInput::Next::kError) fail(input.error(), input.error_kind());
+  return next;
+}
+
+SequenceDecoder::Status SequenceDecoder::State::read_sequence_header(const format::Chunk& chunk) {
+  if (chunk.type != format::kSequenceHeaderChunk) return fail("the first chunk is not the sequence header"), Status::kError;
+  std::string message;
+  format::DecodeErrorKind kind = format::DecodeErrorKind::kMalformed;
+  if (!format::parse(chunk.payload, limits, header, message, &kind)) return fail(message, kind), Status::kError;
+  if (header.frame_count == 0 && input.reader() &&
+      !learn_frame_count_from_end(chunk.offset + format::kChunkOverhead + chunk.payload.size()))
+    return Status::kError;
+  stage = Stage::kConnectivity;
+  return Status::kNeedData;
+}
+
+// An open-ended file read from a seekable input: its FEND, if the input ends in a sound one, gives
+// the frame count before any frame is decoded (for seeking and for players' timelines); the FEND
+// is checked again when the decoder reaches it. An input that cannot seek, or does not end in
+// FEND yet, leaves the count unknown (0).
+bool SequenceDecoder::State::learn_frame_count_from_end(uint64_t resume_at) {
+  uint64_t size = 0;
+  uint32_t count = 0;
+  if (!input.source()->size(size)) return true;
+  if (format::read_final_chunk_at_end(*input.source(), size, count) && count <= limits.max_frames)
+    header.frame_count = count;
+  return input.reader()->seek(resume_at) || fail("the input cannot seek back", format::DecodeErrorKind::kIo);
+}
+
+SequenceDecoder::Status SequenceDecoder::State::read_connectivity(const format::Chunk& chunk) {
+  std::string message;
+  if (chunk.type == format::kKeyFrameConnectivityChunk) {
+    if (!format::parse_key_frame_connectivity(chunk.payload, header.vertex_count, header.face_count, point_vertices,
+                                              message))
+      return fail(message), Status::kError;
+    faces_from_key_frame = true;
+    stage = Stage::kFacesFromKeyFrame;
+  } else if (chunk.type == format::kConnectivityChunk) {
+    std::vector<uint32_t> parsed;  // faces stays empty until it is whole: header_ready() reads it
+    if (!format::parse_connectivity(chunk.payload, header.vertex_count, header.face_count, parsed, message))
+      return fail(message), Status::kError;
+    faces = std::move(parsed);
+    stage = Stage::kKeyFrameDue;
+  } else {
+    return fail("the second chunk is not the connectivity"), Status::kError;
+  }
+  frames_start = chunk.offset + format::kChunkOverhead + chunk.payload.size();
+  return Status::kNeedData;
+}
+
+SequenceDecoder::Status SequenceDecoder::State::handle_chunk(const format::Chunk& chunk, std::vector<float>& xyz) {
+  switch (stage) {
+    case Stage::kSequenceHeader:
+      return read_sequence_header(chunk);
+    case Stage::kConnectivity:
+      return read_connectivity(chunk);
+    case Stage::kFacesFromKeyFrame:
+      if (chunk.type != format::kKeyFrameChunk)
+        return fail(where(chunk) + "the faces come from the first key frame, but the third chunk is not one"),
+               Status::kError;
+      break;
+    case Stage::kModesMayFollow:
+      if (chunk.type != format::kResidualModesChunk && format::is_critical(chunk.type))
+        stage = Stage::kInGop;  // its RMOD comes next or not at all
+      break;
+    default:
+      break;
+  }
+  if (chunk.type == format::kResidualModesChunk) return decode_residual_modes_chunk(chunk) ? Status::kNeedData : Status::kError;
+  if (chunk.type == format::kKeyFrameChunk || chunk.type == format::kIntermediateFrameChunk) {
+    bool ok = chunk.type == format::kKeyFrameChunk ? decode_key_frame_chunk(chunk, xyz)
+                                                   : decode_intermediate_chunk(chunk, xyz);
+    if (!ok) return Status::kError;
+    ++next_index;
+    return Status::kFrame;
+  }
+  if (chunk.type == format::kFinalChunk) return read_final_chunk(chunk);
+  if (chunk.type == format::kSequenceHeaderChunk || chunk.type == format::kConnectivityChunk ||
+      chunk.type == format::kKeyFrameConnectivityChunk)
+    return fail(where(chunk) + "the chunk appears a second time"), Status::kError;
+  if (format::is_critical(chunk.type))
+    return fail("unknown critical chunk " + format::chunk_name(chunk.type) + " at byte " +
+                std::to_string(chunk.offset)),
+           Status::kError;
+  return Status::kNeedData;  // an unknown ancillary chunk: skipped
+}
+
+SequenceDecoder::Status SequenceDecoder::State::read_final_chunk(const format::Chunk& chunk) {
+  if (gop.modes_pending())
+    return fail(where(chunk) + "the GOP ends before the frames its residual modes cover"), Status::kError;
+  uint32_t count = 0;
+  if (!format::parse_final(chunk.payload, count) || count != next_index || next_index == 0 ||
+      (header.frame_count != 0 && count != header.frame_count))
+    return fail(where(chunk) + "the final chunk's frame count does not match the frames in the file"), Status::kError;
+  header.frame_count = count;
+  if (!input.at_end()) return fail("bytes after the final chunk"), Status::kError;
+  stage = Stage::kEnded;
+  return Status::kEnd;
+}
+
+// The key frames from the seek index if the file ends in a sound one, else from a walk.
+bool SequenceDecoder::State::build_key_frame_index() {
+  std::string message;
+  format::DecodeErrorKind kind = format::DecodeErrorKind::kMalformed;
+  return key_frame_index.walk(*input.reader(), frames_start, message, kind) || fail(message, kind);
+}
+
+bool SequenceDecoder::seek(uint32_t frame) {
+  State& s = *state_;
+  format::ChunkReader* reader = s.input.reader();
+  if (!reader) return s.fail("seeking needs a file or memory input", format::DecodeErrorKind::kIo);
+  if (s.stage == State::Stage::kFailed || (!header_ready() && !open())) return false;
+  if (s.header.frame_count == 0)
+    return s.fail("seek: the file is open-ended and does not end in its final chunk yet, so its frame count is unknown",
+                  format::DecodeErrorKind::kTruncated);
+  if (frame >= s.header.frame_count) return s.fail("seek past the last frame", format::DecodeErrorKind::kLimit);
+  KeyFrameIndex& index = s.key_frame_index;
+  if (index.empty() && !index.read_seek_index(*s.input.source(), s.header.frame_count, s.frames_start) &&
+      !s.build_key_frame_index())
+    return false;
+  size_t k = 0;
+  while (k + 1 < index.size() && index[k + 1].frame <= frame) ++k;
+  // The vertex map in force at key frame k comes from the latest key frame up to k that has one.
+  format::Chunk chunk;
+  size_t with_map = k;
+  for (;;) {
+    KeyFrameIndex::Entry& entry = index[with_map];
+    if (entry.vertex_map != KeyFrameIndex::Entry::Map::kNo) {
+      const bool read = index.from_seek_index() ? index.read_key_frame(with_map, *s.input.source(), *reader, chunk)
+                                                : reader->seek(entry.offset) && reader->next(chunk);
+      if (!read && index.from_seek_index()) {
+        // The seek index does not describe this file: walk its chunks instead, and start again.
+        if (!s.build_key_frame_index()) return false;
+        return seek(frame);
+      }
+      if (!read)
+        return s.fail("cannot read the key frame at byte " + std::to_string(entry.offset), format::DecodeErrorKind::kIo);
+      if (entry.vertex_map == KeyFrameIndex::Entry::Map::kYes) break;
+    }
+    if (with_map == 0) return s.fail("the file has no usable first key frame");
+    --with_map;
+  }
+  format::KeyFrameChunk key;
+  std::string message;
+  format::DecodeErrorKind kind = format::DecodeErrorKind::kMalformed;
+  if (!format::parse(chunk.payload, s.bounds(), s.limits, key, message, &kind)) return s.fail(message, kind);
+  s.vertex_map = std::move(key.vertex_map);
+  if (!reader->seek(index[k].offset)) return s.fail("the input cannot seek", format::DecodeErrorKind::kIo);
+  s.next_index = index[k].frame;
+  s.stage = State::Stage::kKeyFrameDue;
+  s.pending_frame.clear();
+  s.gop.leave();  // the GOP left behind need not be complete
+  std::vector<float> skipped;
+  while (s.next_index < frame)
+    if (next_frame(skipped) != Status::kFrame) return s.fail(s.error.empty() ? "seek: the GOP ends early" : s.error);
+  return true;
+}
+
+bool SequenceDecoder::open() {
+  State& s = *state_;
+  format::Chunk chunk;
+  while (!header_ready()) {
+    if (s.stage == State::Stage::kFailed) return false;
+    switch (s.next_chunk(chunk)) {
+      case ChunkInput::Next::kChunk: {
+        Status status = s.handle_chunk(chunk, s.pending_frame);
+        if (status == Status::kError) return false;
+        // kFrame: frame 0, decoded for its faces, is now in pending_frame.
+        break;
+      }
+      case ChunkInput::Next::kNeedData:
+        return false;  // push mode: not enough bytes yet (error() stays empty)
+      case ChunkInput::Next::kEnd:
+        return s.fail(s.stage > State::Stage::kSequenceHeader ? "no connectivity chunk" : "no sequence header",
+                      format::DecodeErrorKind::kTruncated);
+      case ChunkInput::Next::kError:
+        return false;
+    }
+  }
+  return true;
+}
+
+void SequenceDecoder::push(const uint8_t* data, size_t size) {
+  State& s = *state_;
+  if (s.stage == State::Stage::kEnded && size > 0) {
+    s.fail("bytes after the final chunk");
+    return;
+  }
+  s.input.assembler().push(data, size);
+}
+
+void SequenceDecoder::finish_input() { state_->input.assembler().finish(); }
+
+// The faces are known once CONN, or CONK's first KEYF, is read (and kept if a later chunk fails).
+bool SequenceDecoder::header_ready() const { return !state_->faces.empty(); }
+
+SequenceDecoder::Status SequenceDecoder::next_frame(std::vector<float>& xyz) {
+  State& s = *state_;
+  if (s.stage == State::Stage::kFailed) return Status::kError;
+  if (s.stage == State::Stage::kEnded) return Status::kEnd;
+  if (!s.pending_frame.empty()) {
+    xyz.swap(s.pending_frame);
+    s.pending_frame.clear();
+    return Status::kFrame;
+  }
+  format::Chunk chunk;
+  while (true) {
+    switch (s.next_chunk(chunk)) {
+      case ChunkInput::Next::kChunk: {
+        Status status = s.handle_chunk(chunk, xyz);
+        if (status != Status::kNeedData) return status;
+        break;
+      }
+      case ChunkInput::Next::kNeedData:
+        return Status::kNeedData;
+      case ChunkInput::Next::kEnd:
+        s.fail("the stream ends at byte " + std::to_string(s.input.offset()) + ", after " +
+                   std::to_string(s.next_index) + " frames, without its final chunk",
+               format::DecodeErrorKind::kTruncated);
+        return Status::kError;
+      case ChunkInput::Next::kError:
+        return Status::kError;
+    }
+  }
+}
+
+// Frames leave the decoder as float32; a finite double beyond float's range would become Inf.
+static bool to_float(const std::vector<double>& positions, std::vector<float>& xyz) {
+  xyz.resize(positions.size());
+  for (size_t i = 0; i < positions.size(); ++i) {
+    if (!(std::fabs(positions[i]) <= double(std::numeric_limits<float>::max()))) return false;
+    xyz[i] = float(positions[i]);
+  }
+  return true;
+}
+
+bool SequenceDecoder::State::decode_key_frame_chunk(const format::Chunk& chunk, std::vector<float>& xyz) {
+  if (gop.modes_pending()) return fail(where(chunk) + "the GOP ends before the frames its residual modes cover");
+  format::KeyFrameChunk key;
+  std::string message;
+  format::DecodeErrorKind kind = format::DecodeErrorKind::kMalformed;
+  if (!format::parse(chunk.payload, bounds(), limits, key, message, &kind)) return fail(where(chunk) + message, kind);
+  if (key.frame_index != next_index) return fail(where(chunk) + "frame index out of order");
+  if (key.has_vertex_map)
+    vertex_map = std::move(key.vertex_map);
+  else if (vertex_map.empty())
+    return fail(where(chunk) + "the first key frame has no vertex map");
+  std::vector<double> key_positions;
+  // CONK: the first key frame also gives the faces, from the same Draco decode.
+  const bool gives_faces = stage == Stage::kFacesFromKeyFrame;
+  std::vector<uint32_t> key_faces;
+  if (!decode_key_frame(key.draco_mesh.data(), key.draco_mesh.size(), header.face_count, vertex_map,
+                        key.loose_positions, key_positions, message, &point_vertices,
+                        gives_faces ? &key_faces : nullptr))
+    return fail(where(chunk) + message);
+  if (gives_faces) faces = std::move(key_faces);
+  if (!gop.start(header, faces, key_positions, key.skipped_faces, std::move(key.anchors), message))
+    return fail(where(chunk) + message);
+  if (key.modes.mode_count > 0 && !gop.start_residual_modes(key.modes, message)) return fail(where(chunk) + message);
+  stage = key.modes.mode_count == 0 ? Stage::kModesMayFollow : Stage::kInGop;  // 1.3: RMOD may come next
+  if (!to_float(key_positions, xyz)) return fail(where(chunk) + "a key-frame position leaves the float range");
+  return true;
+}
+
+bool SequenceDecoder::State::decode_residual_modes_chunk(const format::Chunk& chunk) {
+  if (stage != Stage::kModesMayFollow)
+    return fail(where(chunk) + "residual modes that do not follow a key frame without them");
+  stage = Stage::kInGop;
+  format::ResidualModesChunk modes;
+  std::string message;
+  format::DecodeErrorKind kind = format::DecodeErrorKind::kMalformed;
+  if (!format::parse(chunk.payload, bounds(), limits, modes, message, &kind)) return fail(where(chunk) + message, kind);
+  if (modes.frame_index + 1 != next_index) return fail(where(chunk) + "not the frame index of its key frame");
+  return gop.start_residual_modes(modes.modes, message) || fail(where(chunk) + message);
+}
+
+bool SequenceDecoder::State::decode_intermediate_chunk(const format::Chunk& chunk, std::vector<float>& xyz) {
+  if (stage == Stage::kKeyFrameDue) return fail(where(chunk) + "intermediate frame before any key frame");
+  if (gop.modes_used_up())
+    return fail(where(chunk) + "more intermediate frames than the key frame's residual modes cover");
+  format::IntermediateFrameChunk frame;
+  std::string message;
+  if (!format::parse(chunk.payload, bounds(), gop.anchor_count(), frame, message)) return fail(where(chunk) + message);
+  if (frame.frame_index != next_index) return fail(where(chunk) + "frame index out of order");
+  if (!gop.decode_intermediate(frame, positions, message)) return fail(where(chunk) + message);
+  if (!to_float(positions, xyz)) return fail(where(chunk) + "the reconstruction leaves the float range");
+  return true;
+}
+
+}  // namespace ltmc

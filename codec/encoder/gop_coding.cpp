@@ -1,0 +1,365 @@
+#include "codec/encoder/gop_coding.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "codec/common/frame_prediction.h"
+#include "codec/common/local_frame.h"
+#include "codec/encoder/anchors.h"
+#include "codec/encoder/cluster_matrices.h"
+#include "codec/encoder/kmeans.h"
+#include "codec/encoder/principal_components.h"
+#include "format/container.h"
+
+namespace ltmc {
+namespace {
+
+constexpr uint64_t kKMeansSeed = 0x4C544D43u;  // "LTMC"
+
+std::string at_frame(uint32_t t, const std::string& what) { return "frame " + std::to_string(t) + ": " + what; }
+
+// A key-frame face whose local frame's condition number is above this is skipped, though the
+// decoder could use it: coarse quantisation (a low Draco qp) makes slivers whose frames reach 10⁷,
+// and one such face makes the solve so ill-conditioned that two correct decoders (CHOLMOD's and
+// Eigen's factorisations, say) part by more than the spec's tolerance (§4). Faces of real meshes
+// stay far below it (the sample's largest is 280).
+constexpr double kMaxFrameCondition = 1e4;
+
+bool well_conditioned(const Eigen::Matrix3d& frame) {
+  const Eigen::Vector3d sigma = Eigen::JacobiSVD<Eigen::Matrix3d>(frame).singularValues();  // descending
+  return sigma(2) > 0 && sigma(0) <= kMaxFrameCondition * sigma(2);
+}
+
+// Step 1, the key frame: Draco, then what the solver needs from the decoded positions: which
+// faces it can use (a degenerate or ill-conditioned one is skipped), the anchors, every face's
+// local frame, and the system itself, whose building here checks that the decoder will be able to
+// build it.
+bool code_key_frame(const SequenceContext& sequence, uint32_t key, const std::vector<double>& positions,
+                    CodedKeyFrame* precoded, KeyFrameState& state, format::KeyFrameChunk& chunk, std::string& error) {
+  const std::vector<uint32_t>& faces = sequence.faces;
+  CodedKeyFrame coded;
+  if (precoded)
+    coded = std::move(*precoded);
+  else if (!encode_key_frame(positions, sequence.key_faces, sequence.options.key_frame_qp, coded, error))
+    return error = at_frame(key, error), false;
+  state.decoded = std::move(coded.decoded);
+  const double* p = state.decoded.data();
+  chunk.frame_index = key;
+  state.face_used.assign(sequence.face_count, 0);
+  for (uint32_t j = 0; j < sequence.face_count; ++j) {
+    const uint32_t* f = &faces[3 * size_t(j)];
+    if (frame_is_usable(p + 3 * f[0], p + 3 * f[1], p + 3 * f[2]) &&
+        well_conditioned(local_frame(p + 3 * f[0], p + 3 * f[1], p + 3 * f[2]))) {
+      state.face_used[j] = 1;
+      state.used.push_back(j);
+    } else {
+      chunk.skipped_faces.push_back(j);
+    }
+  }
+  state.anchors = choose_anchors(state.decoded, faces, state.face_used, sequence.options.extra_anchors);
+  for (uint32_t j = 0; j < sequence.face_count; ++j) {
+    const uint32_t* f = &faces[3 * size_t(j)];
+    Eigen::Matrix3d v = Eigen::Matrix3d::Identity();
+    if (state.face_used[j]) v = local_frame(p + 3 * f[0], p + 3 * f[1], p + 3 * f[2]);
+    state.frame.push_back(v);
+    state.frame_inverse.push_back(state.face_used[j] ? Eigen::Matrix3d(v.inverse()) : v);
+  }
+  if (!state.system.build(state.decoded, faces, state.face_used, state.anchors))
+    return error = at_frame(key, state.system.error()), false;
+  chunk.draco_mesh = std::move(coded.draco_mesh);
+  chunk.has_vertex_map = true;
+  chunk.vertex_map = std::move(coded.vertex_map);
+  chunk.loose_positions = std::move(coded.loose_positions);
+  chunk.anchors = state.anchors;
+  return true;
+}
+
+// Step 2, the transforms (the paper's Eq. 4): for each intermediate frame m (frames[m + 1]), 9
+// floats per used face, its local frame there times its inverse one in the decoded key frame.
+std::vector<std::vector<float>> face_transforms(const SequenceContext& sequence, const KeyFrameState& state,
+                                                const std::vector<std::vector<double>>& frames) {
+  std::vector<std::vector<float>> transforms(frames.size() - 1);
+  for (size_t m = 0; m < transforms.size(); ++m) {
+    const std::vector<double>& frame = frames[m + 1];
+    transforms[m].resize(state.used.size() * 9);
+    for (size_t u = 0; u < state.used.size(); ++u) {
+      const uint32_t* f = &sequence.faces[3 * size_t(state.used[u])];
+      const Eigen::Matrix3d q =
+          local_frame(&frame[3 * f[0]], &frame[3 * f[1]], &frame[3 * f[2]]) * state.frame_inverse[state.used[u]];
+      for (int i = 0; i < 9; ++i) transforms[m][9 * u + i] = float(q(i / 3, i % 3));
+    }
+  }
+  return transforms;
+}
+
+Trajectories face_trajectories(const EncoderOptions& options, const std::vector<std::vector<float>>& transforms,
+                               size_t used_faces) {
+  const size_t frames = transforms.size();
+  Trajectories t;
+  t.dim = 9 * frames;
+  t.points.resize(used_faces * t.dim);
+  for (size_t u = 0; u < used_faces; ++u)
+    for (size_t m = 0; m < frames; ++m) std::copy_n(&transforms[m][9 * u], 9, &t.points[u * t.dim + 9 * m]);
+  if (options.trajectory_components > 0 && options.trajectory_components < t.dim) {
+    t.points = project_on_principal_components(t.points, t.dim, options.trajectory_components);
+    t.dim = options.trajectory_components;
+  }
+  return t;
+}
+
+Labelling cluster_trajectories(const EncoderOptions& options, const Trajectories& trajectories, uint32_t key) {
+  KMeansResult clusters = kmeans(trajectories.points, trajectories.dim, options.clusters, nullptr,
+                                 options.kmeans_iterations, kKMeansSeed + key);
+  return {std::move(clusters.labels), std::max<uint32_t>(clusters.k, 1)};
+}
+
+// Labels for frame t alone (the paper's setting), the clustering started from the previous
+// frame's centroids, which it then replaces.
+Labelling cluster_frame(const EncoderOptions& options, const std::vector<float>& transforms, uint32_t t,
+                        std::vector<float>& centroids) {
+  KMeansResult clusters = kmeans(transforms, 9, options.clusters, centroids.empty() ? nullptr : &centroids,
+                                 options.kmeans_iterations, kKMeansSeed + t);
+  centroids = std::move(clusters.centroids);
+  return {std::move(clusters.labels), std::max<uint32_t>(clusters.k, 1)};
+}
+
+// The labels as sent: the faces whose label differs from the one they hold (`labels`, per face,
+// all 0 at the key frame), which then take it.
+void code_label_changes(const std::vector<uint32_t>& used, const std::vector<uint32_t>& frame_labels,
+                        std::vector<uint32_t>& labels, format::IntermediateFrameChunk& intermediate) {
+  for (size_t u = 0; u < used.size(); ++u) {
+    const uint32_t j = used[u];
+    if (frame_labels[u] != labels[j]) {
+      intermediate.changed_faces.push_back(j);
+      intermediate.new_labels.push_back(frame_labels[u]);
+      labels[j] = frame_labels[u];
+    }
+  }
+  intermediate.has_label_changes = !intermediate.changed_faces.empty();
+}
+
+// Step 5, the anchors: their positions on the anchor step, frame after frame, sent as residuals
+// against the constant-velocity prediction from the two frames before (the key frame's at first).
+class AnchorCoder {
+ public:
+  AnchorCoder(const std::vector<uint32_t>& anchors, double step) : anchors_(anchors), step_(step) {}
+  bool start(const std::vector<double>& key_positions) {
+    std::vector<int64_t> q;
+    if (!quantise_anchor_positions(key_positions, anchors_, step_, q)) return false;
+    track_.start(std::move(q));
+    return true;
+  }
+  // Appends 3 residuals per anchor, and gives the positions the decoder will form.
+  bool code(const std::vector<double>& target, std::vector<int32_t>& residuals, std::vector<double>& positions,
+            std::string& error) {
+    std::vector<int64_t> q;
+    if (!quantise_anchor_positions(target, anchors_, step_, q))
+      return error = "an anchor lies too far from the origin", false;
+    positions.resize(q.size());
+    for (size_t i = 0; i < q.size(); ++i) {
+      const int64_t residual = q[i] - track_.predict(i);
+      if (residual < INT32_MIN || residual > INT32_MAX) return error = "an anchor moved too far to code", false;
+      residuals.push_back(int32_t(residual));
+      positions[i] = double(q[i]) * step_;
+    }
+    track_.push(std::move(q));
+    return true;
+  }
+
+ private:
+  const std::vector<uint32_t>& anchors_;
+  double step_;
+  ConstantVelocityTrack track_;
+};
+
+// The intermediate frames' payloads, and their bytes per part for reports.
+void serialize_intermediates(const std::vector<format::IntermediateFrameChunk>& intermediates, uint32_t face_count,
+                             std::vector<std::vector<uint8_t>>& payloads, std::vector<FrameRecord>& records) {
+  for (const format::IntermediateFrameChunk& intermediate : intermediates) {
+    format::IntermediateFrameLayout layout;
+    payloads.push_back(format::serialize(intermediate, face_count, &layout));
+    FrameRecord record;
+    record.frame = intermediate.frame_index;
+    record.clusters = intermediate.cluster_count;
+    record.bytes.labels = layout.label_bytes;
+    record.bytes.matrices = layout.matrix_bytes;
+    record.bytes.anchors = layout.anchor_bytes;
+    record.bytes.container = layout.header_bytes + format::kChunkOverhead;
+    records.push_back(record);
+  }
+}
+
+}  // namespace
+
+ModeFitOptions mode_fit_options(const SequenceContext& sequence, size_t intermediate_frames, uint32_t wanted) {
+  const EncoderOptions& options = sequence.options;
+  const format::DecodeLimits limits;
+  const uint64_t frames = intermediate_frames;
+  const uint64_t base = format::estimated_decoder_memory(sequence.vertex_count, sequence.face_count, options.clusters);
+  const uint64_t per_mode = (uint64_t(sequence.vertex_count) + 3 * frames) * format::kBytesPerModeNumber;
+  uint64_t affordable = base < limits.max_memory_bytes ? (limits.max_memory_bytes - base) / per_mode : 0;
+  affordable = std::min(affordable, format::kMaxModeValues / (3 * frames));
+  ModeFitOptions fit;
+  fit.modes = uint32_t(std::min<uint64_t>(wanted, affordable));
+  fit.coefficient_step = std::ldexp(sequence.anchor_step, sequence.coefficient_step_shift());
+  fit.mode_step_log2 = options.mode_value_step_log2;
+  fit.dead_zone = options.mode_dead_zone;
+  fit.min_energy_per_vertex = options.mode_min_energy;
+  return fit;
+}
+
+bool code_modes(const SequenceContext& sequence, const QuantisedModes& modes, size_t intermediate_frames,
+                format::ResidualModeFields& fields) {
+  fields = format::ResidualModeFields{};
+  if (modes.modes == 0) return false;
+  fields.mode_count = modes.modes;
+  fields.coefficient_step_shift = sequence.coefficient_step_shift();
+  fields.mode_step_log2 = sequence.options.mode_value_step_log2;
+  fields.mode_frames = uint32_t(intermediate_frames);
+  if (!mode_value_residuals(modes.values, modes.modes, fields.mode_value_residuals) ||
+      !coefficient_residuals(modes.coefficients, modes.modes, sequence.lower_neighbours, fields.coefficient_residuals)) {
+    fields = format::ResidualModeFields{};
+    return false;
+  }
+  return true;
+}
+
+ErrorAccumulator measure_gop(const SequenceContext& sequence, const std::vector<std::vector<double>>& frames,
+                             const std::vector<double>& decoded_key, const std::vector<std::vector<double>>& residuals,
+                             const QuantisedModes* modes, const format::ResidualModeFields& fields,
+                             bool with_normals) {
+  ErrorAccumulator errors(sequence.faces, with_normals);
+  auto as_output = [](std::vector<double>& positions) {
+    for (double& v : positions) v = double(float(v));
+  };
+  std::vector<double> decoded = decoded_key;
+  as_output(decoded);
+  errors.add_frame(frames[0], decoded);
+  ModeCoefficients coefficients;
+  std::vector<double> scaled_values, scratch;
+  if (modes) {
+    coefficients.assign(modes->coefficients, modes->modes);
+    const double scale = std::ldexp(sequence.anchor_step, fields.coefficient_step_shift - fields.mode_step_log2);
+    for (int64_t value : modes->values) scaled_values.push_back(double(value) * scale);
+  }
+  for (size_t m = 0; m < residuals.size(); ++m) {
+    const std::vector<double>& target = frames[m + 1];
+    for (size_t i = 0; i < target.size(); ++i) decoded[i] = target[i] - residuals[m][i];
+    if (modes) coefficients.add_to(&scaled_values[m * modes->modes * 3], decoded, scratch);
+    as_output(decoded);
+    errors.add_frame(target, decoded);
+  }
+  return errors;
+}
+
+bool prepare_gop(const SequenceContext& sequence, uint32_t key, const std::vector<std::vector<double>>& frames,
+                 CodedKeyFrame* precoded, GopBasis& basis, std::string& error, bool with_trajectories) {
+  if (!code_key_frame(sequence, key, frames[0], precoded, basis.state, basis.key_chunk, error)) return false;
+  basis.transforms = face_transforms(sequence, basis.state, frames);
+  if (with_trajectories && sequence.options.labels_per_gop && frames.size() > 1)
+    basis.trajectories = face_trajectories(sequence.options, basis.transforms, basis.state.used.size());
+  return true;
+}
+
+bool code_gop_frames(const SequenceContext& sequence, uint32_t key, const std::vector<std::vector<double>>& frames,
+                     GopBasis& basis, bool reconstruct, GopDraft& draft, std::string& error,
+                     const GopDraft* labels_from) {
+  const EncoderOptions& options = sequence.options;
+  KeyFrameState& state = basis.state;
+  AnchorCoder anchor_coder(state.anchors, sequence.anchor_step);
+  if (!anchor_coder.start(state.decoded))
+    return error = at_frame(key, "the mesh lies too far from the origin for its size"), false;
+
+  const uint32_t intermediate_count = uint32_t(frames.size() - 1);
+  const bool reuse = labels_from && !labels_from->labellings.empty() &&
+                     labels_from->labellings[0].labels.size() == state.used.size();
+  if (reuse) {
+    draft.labellings = labels_from->labellings;
+  } else if (options.labels_per_gop && intermediate_count > 0) {
+    draft.labellings.push_back(cluster_trajectories(options, basis.trajectories, key));
+  }
+
+  ClusterMatrixCoder matrix_coder(options.matrix_step_log2, options.matrix_dead_zone);
+  std::vector<uint32_t> labels(sequence.face_count, 0);  // per face, as the decoder holds them
+  std::vector<float> centroids;                          // per-frame clustering: the previous frame's
+  // What the decoder's solve misses in each frame (original minus reconstruction): for the
+  // residual modes, and for measuring the errors.
+  draft.residuals.assign(reconstruct ? intermediate_count : 0, {});
+  draft.intermediates.assign(intermediate_count, {});
+  for (uint32_t m = 0; m < intermediate_count; ++m) {
+    const uint32_t t = key + 1 + m;
+    const std::vector<double>& target = frames[m + 1];
+    format::IntermediateFrameChunk& intermediate = draft.intermediates[m];
+    intermediate.frame_index = t;
+    // Step 3.
+    if (!reuse && !options.labels_per_gop)
+      draft.labellings.push_back(cluster_frame(options, basis.transforms[m], t, centroids));
+    const Labelling& frame_labelling = draft.labellings[draft.labellings.size() == 1 ? 0 : m];
+    intermediate.cluster_count = frame_labelling.clusters;
+    code_label_changes(state.used, frame_labelling.labels, labels, intermediate);
+    // Step 4, one matrix per cluster (Eq. 10), coded on the matrix step.
+    const std::vector<Eigen::Matrix3d> matrices = fit_cluster_matrices(
+        frame_labelling.clusters, frame_labelling.labels, state.used, sequence.faces, state.frame, target);
+    std::vector<Eigen::Matrix3d> decoded_matrices;
+    if (!matrix_coder.code(matrices, intermediate.matrix_residuals, &decoded_matrices, error))
+      return error = at_frame(t, error), false;
+    // Step 5.
+    std::vector<double> anchor_positions;
+    if (!anchor_coder.code(target, intermediate.anchor_residuals, anchor_positions, error))
+      return error = at_frame(t, error), false;
+    // Step 6, the decoder's reconstruction of this frame, exactly as it will form it.
+    if (reconstruct) {
+      std::vector<double>& residual = draft.residuals[m];
+      if (!state.system.solve(labels, decoded_matrices, anchor_positions, residual))
+        return error = at_frame(t, state.system.error()), false;
+      for (size_t i = 0; i < residual.size(); ++i) residual[i] = target[i] - residual[i];
+    }
+  }
+  serialize_intermediates(draft.intermediates, sequence.face_count, draft.payloads, draft.records);
+  return true;
+}
+
+uint64_t key_chunk_bytes(const GopBasis& basis) {
+  format::KeyFrameChunk key = basis.key_chunk;
+  if (key.frame_index != 0) {
+    key.has_vertex_map = false;
+    key.vertex_map.clear();
+  }
+  return format::serialize(key).size() + format::kChunkOverhead;
+}
+
+uint64_t intermediate_chunk_bytes(const GopDraft& draft) {
+  uint64_t bytes = 0;
+  for (const std::vector<uint8_t>& payload : draft.payloads) bytes += payload.size() + format::kChunkOverhead;
+  return bytes;
+}
+
+uint64_t modes_chunk_bytes(uint32_t key, const format::ResidualModeFields& fields) {
+  if (fields.mode_count == 0) return 0;
+  return format::serialize(format::ResidualModesChunk{key, fields}).size() + format::kChunkOverhead;
+}
+
+void finish_gop(const SequenceContext& sequence, uint32_t key, const std::vector<std::vector<double>>& frames,
+                GopBasis& basis, GopDraft& draft, const format::ResidualModeFields& fields,
+                std::optional<ErrorAccumulator> errors, CodedGop& gop) {
+  const EncoderOptions& options = sequence.options;
+  gop.key_chunk = std::move(basis.key_chunk);
+  gop.key_chunk.modes = fields;
+  gop.errors = std::move(errors);
+  gop.intermediate_payloads = std::move(draft.payloads);
+  gop.intermediate_records = std::move(draft.records);
+  GopRecord& record = gop.record;
+  record.first_frame = key;
+  record.frames = uint32_t(frames.size());
+  for (const format::IntermediateFrameChunk& intermediate : draft.intermediates)
+    record.max_clusters = std::max(record.max_clusters, intermediate.cluster_count);
+  record.key_frame_qp = options.key_frame_qp;
+  record.matrix_step_log2 = options.matrix_step_log2;
+  if (fields.mode_count > 0) {
+    record.residual_modes = fields.mode_count;
+    record.mode_coefficient_step_log2 = options.mode_coefficient_step_log2;
+    record.mode_value_step_log2 = fields.mode_step_log2;
+  }
+}
+
+}  // namespace ltmc

@@ -1,0 +1,54 @@
+#pragma once
+// The live encoder (ltmc-enc -): frames arrive one at a time, their number unknown, and each GOP's
+// chunks are sent as soon as the GOP is coded, so that a decoder at the other end of a pipe plays
+// with a bounded delay. The file is open-ended (format 1.4: SEQH's frame_count is 0), and its
+// FEND, after the seek index, gives the count.
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "codec/encoder/sequence_encoder.h"
+
+namespace ltmc {
+
+class LiveEncoder {
+ public:
+  // Takes bytes of the file in order; false (a write error) stops the encoder.
+  using Sink = std::function<bool(const uint8_t* data, size_t size)>;
+
+  // At most max_delay frames are held before the first of them go to a GOP, so a frame's chunk
+  // goes to `sink` at most max_delay − 1 frames after the frame came (plus the time to code its
+  // GOP). GOPs are placed as the whole-file encoder places them, every min(gop_length, max_delay)
+  // frames and at cuts (options.key_frames_at_cuts, judged against the frames so far), except
+  // that a short last GOP can join the one before only while that one is still held: with
+  // max_delay at least 1.5 gop_length, always. Up to options.threads GOPs are coded at once while
+  // the next frames arrive; the bytes are the same for any number of threads. Frame 0 decides the
+  // header, which is sent with it.
+  LiveEncoder(const EncoderOptions& options, std::vector<uint32_t> faces, uint32_t vertex_count, uint32_t max_delay,
+              Sink sink);
+  ~LiveEncoder();
+
+  // The next frame, 3 coordinates per vertex in the faces' vertex order. False with error() if the
+  // frame is unusable (wrong size, not finite) or the encoder has stopped (a GOP failed, the sink
+  // failed); the frames added before a bad frame are kept, and finish() still ends the file.
+  bool add_frame(std::vector<double> frame);
+  // Codes the frames still held, waits for every GOP, and sends the seek index and FEND. The file
+  // then holds every frame added (up to the first GOP that failed to code). False with error() if
+  // any GOP or the sink failed, or no frame was added.
+  bool finish();
+
+  uint32_t frames_added() const;
+  uint32_t frames_sent() const;  // frames whose chunks have gone to the sink
+  const PartSizes& sizes() const;
+  // One record per GOP sent, in order (with a target, its errors are measured).
+  const std::vector<GopRecord>& gop_records() const;
+  const std::string& error() const;
+
+ private:
+  struct State;
+  std::unique_ptr<State> state_;
+};
+
+}  // namespace ltmc

@@ -1,0 +1,138 @@
+// The encoder's side of residual modes: the fit of a GOP's residual trajectories and its
+// quantisation in the decoder's order.
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+
+#include "codec/common/frame_prediction.h"
+#include "codec/encoder/residual_mode_fit.h"
+
+namespace ltmc {
+
+namespace {
+
+// E: a row per vertex, its residual trajectory (frame by frame, x y z); the fixed vertices' zero.
+Eigen::MatrixXd residual_trajectories(const std::vector<std::vector<double>>& residuals,
+                                      const std::vector<uint32_t>& fixed, uint32_t vertex_count) {
+  Eigen::MatrixXd e(vertex_count, Eigen::Index(residuals.size()) * 3);
+  for (size_t m = 0; m < residuals.size(); ++m)
+    for (uint32_t v = 0; v < vertex_count; ++v)
+      for (int k = 0; k < 3; ++k) e(v, Eigen::Index(3 * m + k)) = residuals[m][3 * size_t(v) + k];
+  for (uint32_t v : fixed) e.row(v).setZero();
+  return e;
+}
+
+}  // namespace
+
+bool ResidualModeFit::fit(const std::vector<std::vector<double>>& residuals, const std::vector<uint32_t>& fixed,
+                          uint32_t vertex_count, const ModeFitOptions& options) {
+  *this = ResidualModeFit{};
+  frames_ = residuals.size();
+  fixed_ = fixed;
+  const uint32_t modes = options.modes;
+  const Eigen::Index columns = Eigen::Index(residuals.size()) * 3;
+  if (modes == 0 || columns == 0 || vertex_count == 0) return true;
+  e_ = residual_trajectories(residuals, fixed, vertex_count);
+  // The temporal modes: leading eigenvectors of EᵀE (columns × columns, small beside E itself).
+  Eigen::MatrixXd gram = Eigen::MatrixXd::Zero(columns, columns);
+  gram.selfadjointView<Eigen::Lower>().rankUpdate(e_.transpose());
+  gram = gram.selfadjointView<Eigen::Lower>();
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(gram);
+  if (eigen.info() != Eigen::Success) return true;  // no correction rather than a wrong one
+  const Eigen::VectorXd& energy = eigen.eigenvalues();  // ascending
+  const double total = std::max(energy.sum(), 0.0);
+  uint32_t r = 0;
+  // A mode is worth its coefficients while they carry more than min_energy_per_vertex (in
+  // squared coefficient steps) per vertex: below that most of them would round to nothing.
+  const double floor = std::max(1e-12 * total,
+                                options.min_energy_per_vertex * options.coefficient_step * options.coefficient_step *
+                                    double(vertex_count));
+  while (r < modes && r < columns && energy(columns - 1 - r) > floor && total > 0) ++r;
+  modes_.resize(columns, r);
+  for (uint32_t i = 0; i < r; ++i) modes_.col(i) = eigen.eigenvectors().col(columns - 1 - i);
+  return true;
+}
+
+void ResidualModeFit::prepare(const ModeFitOptions& options) {
+  if (prepared_step_log2_ == options.mode_step_log2) return;
+  prepared_step_log2_ = options.mode_step_log2;
+  // Quantised basis B (a row per mode), and B·Eᵀ, which every mode count reads the leading rows
+  // of. A mode whose values all round to zero carries nothing, and neither do the weaker ones
+  // after it.
+  const double scale = std::ldexp(1.0, options.mode_step_log2);
+  const Eigen::Index columns = e_.cols();
+  Eigen::Index r = modes_.cols();
+  basis_.resize(r, columns);
+  for (Eigen::Index i = 0; i < r; ++i) {
+    for (Eigen::Index c = 0; c < columns; ++c) basis_(i, c) = std::round(modes_(c, i) * scale) / scale;
+    if (basis_.row(i).isZero(0.0)) {
+      r = i;
+      break;
+    }
+  }
+  basis_.conservativeResize(r, columns);
+  basis_e_ = basis_ * e_.transpose();
+}
+
+bool ResidualModeFit::quantise(uint32_t modes, const LowerNeighbours& neighbours, const ModeFitOptions& options,
+                               QuantisedModes& out) {
+  out = QuantisedModes{};
+  if (modes_.cols() == 0 || modes == 0) return true;
+  prepare(options);
+  const uint32_t r = std::min<uint32_t>(modes, uint32_t(basis_.rows()));
+  if (r == 0) return true;
+  const uint32_t vertex_count = uint32_t(e_.rows());
+  const double scale = std::ldexp(1.0, options.mode_step_log2);
+  // The coefficients that fit E best with the leading r rows of the basis.
+  const auto basis = basis_.topRows(r);
+  Eigen::MatrixXd normal = basis * basis.transpose();
+  Eigen::LDLT<Eigen::MatrixXd> normal_factor(normal);
+  if (normal_factor.info() != Eigen::Success) return true;
+  Eigen::MatrixXd coefficients = normal_factor.solve(basis_e_.topRows(r)).transpose();  // V × r
+  out.modes = r;
+  out.coefficients.assign(size_t(vertex_count) * r, 0);
+  std::vector<uint8_t> is_fixed(vertex_count, 0);
+  for (uint32_t v : fixed_) is_fixed[v] = 1;
+  // In the decoder's order, so that each prediction is formed from coefficients already rounded.
+  for (uint32_t i = 0; i < r; ++i)
+    for (uint32_t v = 0; v < vertex_count; ++v) {
+      if (is_fixed[v]) continue;
+      const double scaled = coefficients(v, i) / options.coefficient_step;
+      if (!std::isfinite(scaled) || !quantised_in_range(scaled)) return false;
+      const int64_t predicted = predicted_coefficient(out.coefficients, r, neighbours, v, i);
+      const double offset = scaled - double(predicted);
+      const double magnitude = std::floor(std::fabs(offset) + 0.5 - options.dead_zone);
+      out.coefficients[size_t(v) * r + i] = predicted + (magnitude > 0 ? int64_t(std::copysign(magnitude, offset)) : 0);
+    }
+  out.values.resize(frames_ * r * 3);
+  for (size_t m = 0; m < frames_; ++m)
+    for (uint32_t i = 0; i < r; ++i)
+      for (int k = 0; k < 3; ++k)
+        out.values[(m * r + i) * 3 + k] = std::llround(basis(i, Eigen::Index(3 * m + k)) * scale);
+  return true;
+}
+
+double ResidualModeFit::remaining_energy(const QuantisedModes& modes, double coefficient_step) const {
+  const uint32_t r = modes.modes;
+  if (r == 0) return energy();
+  const Eigen::Index vertex_count = e_.rows();
+  // C, V × r, in position units (the coefficients are laid out vertex by vertex, r each).
+  Eigen::MatrixXd c(vertex_count, r);
+  for (Eigen::Index v = 0; v < vertex_count; ++v)
+    for (uint32_t i = 0; i < r; ++i) c(v, i) = double(modes.coefficients[size_t(v) * r + i]) * coefficient_step;
+  const auto basis = basis_.topRows(r);
+  const Eigen::MatrixXd gram = basis * basis.transpose();
+  const double cross = (c.transpose().cwiseProduct(basis_e_.topRows(r))).sum();
+  const double square = ((c * gram).cwiseProduct(c)).sum();
+  return std::max(0.0, energy() - 2.0 * cross + square);
+}
+
+bool fit_residual_modes(const std::vector<std::vector<double>>& residuals, const LowerNeighbours& neighbours,
+                        const std::vector<uint32_t>& fixed, const ModeFitOptions& options, QuantisedModes& out) {
+  ResidualModeFit fit;
+  return fit.fit(residuals, fixed, uint32_t(neighbours.start.size() - 1), options) &&
+         fit.quantise(options.modes, neighbours, options, out);
+}
+
+}  // namespace ltmc

@@ -1,0 +1,168 @@
+#include "codec/encoder/sequence_encoder.h"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <mutex>
+#include <thread>
+
+#include "codec/encoder/bounding_box.h"
+#include "codec/encoder/gop_encoder.h"
+#include "codec/encoder/gop_placement.h"
+#include "codec/encoder/sequence_start.h"
+#include "codec/encoder/sequence_writer.h"
+
+namespace ltmc {
+namespace {
+
+// Reads frames from the source, checks them, and reports progress. Threads read their frames
+// themselves (parsing them is a good part of the work); progress is reported one call at a time.
+class FrameReader {
+ public:
+  FrameReader(const FrameSource& source, uint32_t vertex_count, const ProgressCallback& progress)
+      : source_(source), vertex_count_(vertex_count), progress_(progress) {}
+
+  bool read(uint32_t index, std::vector<double>& frame, std::string& error) const {
+    return source_(index, frame, error) && check_frame(index, frame, vertex_count_, error);
+  }
+  void finished(uint32_t frames) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    frames_done_ += frames;
+    if (progress_) progress_(frames_done_);
+  }
+
+ private:
+  const FrameSource& source_;
+  uint32_t vertex_count_;
+  const ProgressCallback& progress_;
+  std::mutex mutex_;
+  uint32_t frames_done_ = 0;
+};
+
+// The cuts of the input, in ascending order, from one pass over its frames (frame t - 1 and t
+// read by the same thread, each thread a run of frames).
+bool find_cuts(const FrameReader& reader, uint32_t frame_count, const std::vector<uint32_t>& faces,
+               const std::vector<double>& first_frame, uint32_t threads, std::vector<uint32_t>& cuts,
+               std::string& error) {
+  cuts.clear();
+  if (frame_count < 3) return true;
+  std::vector<double> displacement(frame_count, 0);  // [t]: from frame t - 1
+  const uint32_t thread_count = std::max<uint32_t>(1, std::min<uint32_t>(threads, frame_count - 1));
+  std::vector<std::string> errors(thread_count);
+  auto run = [&](uint32_t i) {
+    const uint32_t first = 1 + uint32_t(uint64_t(frame_count - 1) * i / thread_count);
+    const uint32_t last = 1 + uint32_t(uint64_t(frame_count - 1) * (i + 1) / thread_count);
+    std::vector<double> previous, current;
+    if (first == 1)
+      previous = first_frame;
+    else if (!reader.read(first - 1, previous, errors[i]))
+      return;
+    for (uint32_t t = first; t < last; ++t) {
+      if (!reader.read(t, current, errors[i])) return;
+      displacement[t] = mean_displacement(previous, current);
+      previous.swap(current);
+    }
+  };
+  std::vector<std::thread> pool;
+  for (uint32_t i = 1; i < thread_count; ++i) pool.emplace_back(run, i);
+  run(0);
+  for (std::thread& thread : pool) thread.join();
+  for (const std::string& e : errors)
+    if (!e.empty()) return error = e, false;
+  std::vector<double> sorted(displacement.begin() + 1, displacement.end());
+  std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
+  const double median = sorted[sorted.size() / 2];
+  const double edge = mean_edge_length(first_frame, faces);
+  for (uint32_t t = 1; t < frame_count; ++t)
+    if (is_cut(displacement[t], displacement[t - 1], median, edge)) cuts.push_back(t);
+  return true;
+}
+
+// Codes the GOPs between `boundaries`, handed out in order to `threads` threads; each one's
+// result waits in its slot. A failure stops further GOPs from starting, and every GOP before it
+// still finishes, so the error reported is always the earliest GOP's, as with one thread.
+// Frame 0 (`first_frame`, already read and checked) and its coded key frame go to GOP 0.
+bool encode_gops(const SequenceContext& context, const std::vector<uint32_t>& boundaries, FrameReader& reader,
+                 std::vector<double>& first_frame, CodedKeyFrame& first_key, uint32_t threads,
+                 std::vector<std::vector<CodedGop>>& gops, std::string& error) {
+  const uint32_t gop_count = uint32_t(boundaries.size() - 1);
+  gops.assign(gop_count, {});  // a GOP missing a quality target may come back as several
+  std::vector<std::string> errors(gop_count);
+  std::vector<uint8_t> gop_ok(gop_count, 0);
+  std::atomic<uint32_t> next_gop{0};
+  std::atomic<bool> failed{false};
+  auto worker = [&]() {
+    for (;;) {
+      if (failed.load()) return;
+      const uint32_t g = next_gop.fetch_add(1);
+      if (g >= gop_count) return;
+      const uint32_t key = boundaries[g], end = boundaries[g + 1];
+      std::vector<std::vector<double>> frames(end - key);
+      bool ok = true;
+      if (key == 0) frames[0] = std::move(first_frame);
+      for (uint32_t t = key == 0 ? 1 : key; t < end && ok; ++t) ok = reader.read(t, frames[t - key], errors[g]);
+      if (ok && !encode_gop_pieces(context, key, frames, key == 0 ? &first_key : nullptr, gops[g])) {
+        errors[g] = gops[g].back().error;
+        ok = false;
+      }
+      gop_ok[g] = ok;
+      if (!ok) {
+        failed = true;
+        return;
+      }
+      reader.finished(end - key);
+    }
+  };
+  const uint32_t thread_count = std::max<uint32_t>(1, std::min(threads, gop_count));
+  std::vector<std::thread> pool;
+  for (uint32_t i = 1; i < thread_count; ++i) pool.emplace_back(worker);
+  worker();
+  for (std::thread& thread : pool) thread.join();
+  for (uint32_t g = 0; g < gop_count; ++g)
+    if (!gop_ok[g]) return error = errors[g].empty() ? "encoding stopped" : errors[g], false;
+  return true;
+}
+
+}  // namespace
+
+double default_anchor_step(const std::vector<double>& first_frame, int anchor_step_log2) {
+  return std::ldexp(std::max(BoundingBox::of(first_frame).diagonal(), 1e-9), -anchor_step_log2);
+}
+
+bool encode_sequence(const EncoderOptions& options, const std::vector<uint32_t>& input_faces, uint32_t vertex_count,
+                     uint32_t frame_count, const FrameSource& source, std::vector<uint8_t>& out, PartSizes& sizes,
+                     std::string& error, const ProgressCallback& progress, std::vector<FrameRecord>* frame_records,
+                     std::vector<GopRecord>* gop_records) {
+  if (gop_records) gop_records->clear();
+  SequenceWriter writer(sizes, frame_records);
+  const uint32_t face_count = uint32_t(input_faces.size() / 3);
+  if (frame_count == 0 || vertex_count == 0 || face_count == 0) return error = "nothing to encode", false;
+  if (!check_options(options, error)) return false;
+  FrameReader reader(source, vertex_count, progress);
+  std::vector<double> first_frame;
+  if (!reader.read(0, first_frame, error)) return false;
+
+  SequenceStart start;
+  if (!start_sequence(options, input_faces, vertex_count, frame_count, first_frame, start, error)) return false;
+  const SequenceContext context{options,          start.faces, input_faces, vertex_count, face_count,
+                                start.header.anchor_step, start.lower_neighbours, gop_records != nullptr};
+  std::vector<uint32_t> cuts;
+  if (options.key_frames_at_cuts &&
+      !find_cuts(reader, frame_count, input_faces, first_frame, options.threads, cuts, error))
+    return false;
+  std::vector<std::vector<CodedGop>> gops;
+  if (!encode_gops(context, gop_boundaries(frame_count, options.gop_length, cuts), reader, first_frame,
+                   start.first_key, options.threads, gops, error))
+    return false;
+
+  writer.begin(start.header, start.connectivity_type, start.connectivity);
+  for (std::vector<CodedGop>& pieces : gops)
+    for (CodedGop& gop : pieces) {
+      GopRecord record = writer.add_gop(gop);
+      if (gop_records) gop_records->push_back(std::move(record));
+    }
+  out = writer.finish(frame_count);
+  return true;
+}
+
+}  // namespace ltmc

@@ -1,0 +1,417 @@
+// The target search (EncoderOptions::target): the settings with which one GOP meets a quality or
+// a size, found in stages. First the cluster count and the residual modes' coefficient step
+// (search_levels: each level's frames coded and its modes fitted once, try_level), with the mode
+// count searched at each step (ModeStepSearch); then, at the best of them and on its labels, the
+// key frame's Draco qp (search_key_frame_qp) and more anchors (search_anchors). Splitting a GOP
+// that even its finest setting leaves short of the target is encode_gop_pieces' (gop_splitting.cpp).
+#include "codec/encoder/target_search.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <memory>
+#include <optional>
+
+#include "codec/encoder/gop_coding.h"
+#include "codec/encoder/mode_count_search.h"
+#include "format/container.h"
+
+namespace ltmc {
+namespace {
+
+// With a target (EncoderOptions::target), the settings a GOP steps through, coarse to fine: its
+// cluster count, and at each count one or more mode coefficient steps. A count's frames are coded
+// and its residual modes fitted once, for all its steps; within each step the residual mode count
+// is searched. The matrix step is the file's (SEQH holds it for every frame) and stays as given;
+// the key frame's qp and the anchors are tried after the levels. The steps follow the best fixed settings at
+// equal KG on the shared sequences (tests/bench/targets.sh), which pair 2^-8 with 32 to 128
+// clusters and finer steps with 128 to 256.
+struct TargetLevel {
+  uint32_t clusters;
+  std::array<int8_t, 3> mode_coefficient_step_log2;  // coarse to fine; 0 ends the list
+};
+constexpr TargetLevel kTargetLevels[] = {{4, {8}},          {8, {8}},        {16, {8, 9}},   {32, {8, 9, 10}},
+                                         {64, {8, 9, 10}}, {128, {8, 10}}, {256, {10, 12}}};
+constexpr int kTargetLevelCount = int(sizeof kTargetLevels / sizeof kTargetLevels[0]);
+constexpr int kFirstTargetLevel = 3;  // 32 clusters: the defaults' count, at both steps, then 64
+// The key frame's qp a target may choose, around the asked one (--key-qp). It tries two (each
+// costs about a level), which reach most of the gain (crane at kg=0.5: 0.900 bpvf at qp 14, 0.858
+// at 12, 0.853 at 11).
+constexpr int kLowestTargetKeyQp = 10, kHighestTargetKeyQp = 18;
+// With a target, a GOP also tries kTargetAnchorFactor times the asked anchors.
+constexpr uint32_t kTargetAnchorFactor = 3;
+
+// One way to code the GOP: a level and a mode count, with what it gives.
+struct TargetCandidate {
+  int level = -1;
+  uint32_t modes = 0;
+  QuantisedModes quantised;  // the modes as fields hold them, if coded
+  format::ResidualModeFields fields;
+  // Measured only for a normal or vertex target (the normals only for the first); a KG or size
+  // target reads the KG from the modes' fit (kg_percent).
+  std::optional<ErrorAccumulator> errors;
+  double kg_percent = 0;
+  uint64_t bytes = 0;  // for a quality target, only once it is a level's choice
+  double metric = 0;  // the target's measure: KG %, normal °, vertex error in L̄, or bpvf
+  bool met = false;
+};
+
+// Which of two candidates to keep: one that meets the target before one that does not; among those
+// that meet it, the smaller (or for bpvf, the one with the lower KG); among those that do not,
+// the nearer.
+bool better(const EncoderTarget& target, const TargetCandidate& a, const TargetCandidate& b) {
+  if (b.level < 0) return true;
+  if (a.met != b.met) return a.met;
+  if (!a.met) return a.metric < b.metric;  // both above the target: the nearer
+  if (target.measure == EncoderTarget::Measure::kBpvf) return a.kg_percent < b.kg_percent;
+  return a.bytes < b.bytes;
+}
+
+// The context of one level's options, which must outlive it.
+SequenceContext with_options(const SequenceContext& sequence, const EncoderOptions& options) {
+  return SequenceContext{options,
+                         sequence.faces,
+                         sequence.key_faces,
+                         sequence.vertex_count,
+                         sequence.face_count,
+                         sequence.anchor_step,
+                         sequence.lower_neighbours,
+                         sequence.measure_errors};
+}
+
+// What every stage of one GOP's search reads.
+struct SearchInput {
+  const SequenceContext& sequence;
+  uint32_t key;
+  const std::vector<std::vector<double>>& frames;
+  const EncoderTarget& target;
+  bool size_target;
+  // The candidates are measured for what the target needs (the chosen one for everything): the
+  // normals only for a normal target, the positions frame by frame also for a vertex target. A KG
+  // or size target reads the KG from the modes' fit instead.
+  bool measure_normals;
+  bool measure_positions;
+  size_t intermediate_count;
+};
+
+// One level coded: its frames (steps 3 to 6) and its residual modes fitted once for all its mode
+// steps, at the finest of them, which finds the most modes (a coarser step's mode count search
+// then takes fewer if that is cheaper).
+struct LevelCoding {
+  std::unique_ptr<GopDraft> draft;
+  ResidualModeFit fit;
+  uint64_t fixed_bytes = 0;  // its KEYF and INTF chunks
+  // For KG from the fit: the GOP's KG sums without modes, which the fit's remaining energy then
+  // corrects (a normal or vertex target measures every candidate instead).
+  std::optional<ErrorAccumulator> without_modes;
+  double fitted_energy = 0;
+  double kg_with(double remaining_energy) const {
+    const double error2 = without_modes->squared_error() - fitted_energy + remaining_energy;
+    const double spread2 = without_modes->squared_spread();
+    return spread2 > 0 ? 100.0 * std::sqrt(std::max(0.0, error2) / spread2) : 0.0;
+  }
+};
+
+// The residual mode count at one mode step of a coded level: each count tried is measured once,
+// and coded (its fields and bytes) only where the target needs it, a size target for every count
+// and a quality target for the step's choice.
+class ModeStepSearch {
+ public:
+  ModeStepSearch(const SearchInput& input, int level, const SequenceContext& at_step, const GopBasis& basis,
+                 LevelCoding& coding)
+      : in_(input),
+        level_(level),
+        at_step_(at_step),
+        basis_(basis),
+        coding_(coding),
+        fit_options_(mode_fit_options(at_step, input.intermediate_count, at_step.options.residual_modes)),
+        tried_(coding.fit.modes() + 1) {
+    steps_.coefficient_step_shift = at_step.coefficient_step_shift();
+    steps_.mode_step_log2 = at_step.options.mode_value_step_log2;
+  }
+
+  // The step's candidate: the fewest modes that meet a quality, the most that fit a size (searched
+  // from `hint`, another draft's choice, if given), coded and judged.
+  TargetCandidate choose(std::optional<uint32_t> hint) {
+    auto meets = [&](uint32_t r) { return at(r).met; };
+    const uint32_t most = coding_.fit.modes();
+    const uint32_t chosen = hint ? choose_mode_count_near(in_.size_target, most, *hint, meets)
+                                 : choose_mode_count(in_.size_target, most, meets);
+    TargetCandidate& candidate = at(chosen);
+    if (!in_.size_target) {
+      code(candidate);
+      judge(candidate);
+    }
+    return std::move(candidate);
+  }
+
+ private:
+  // The candidate with r modes (0 .. fit.modes()), tried once.
+  TargetCandidate& at(uint32_t r) {
+    if (!tried_[r]) {
+      TargetCandidate c;
+      c.level = level_;
+      const bool quantised =
+          r > 0 && coding_.fit.quantise(r, in_.sequence.lower_neighbours, fit_options_, c.quantised);
+      c.modes = quantised ? c.quantised.modes : 0;
+      if (!quantised) c.quantised = QuantisedModes{};
+      measure(c);
+      if (in_.size_target) code(c);
+      judge(c);
+      tried_[r] = std::move(c);
+    }
+    return *tried_[r];
+  }
+
+  // Its quality, from its quantised modes.
+  void measure(TargetCandidate& c) {
+    if (in_.measure_positions) {
+      c.errors = measure_gop(at_step_, in_.frames, basis_.state.decoded, coding_.draft->residuals,
+                             c.modes > 0 ? &c.quantised : nullptr, steps_, in_.measure_normals);
+      c.kg_percent = c.errors->summary().kg_percent;
+    } else {
+      c.kg_percent = coding_.kg_with(c.modes > 0 ? coding_.fit.remaining_energy(c.quantised, fit_options_.coefficient_step)
+                                                 : coding_.fitted_energy);
+    }
+  }
+
+  // Its fields and bytes.
+  void code(TargetCandidate& c) {
+    if (c.modes > 0 && !code_modes(at_step_, c.quantised, in_.intermediate_count, c.fields)) {
+      c.modes = 0;  // a coefficient too far from its prediction to send: no modes
+      c.quantised = QuantisedModes{};
+      measure(c);
+    }
+    c.bytes = coding_.fixed_bytes + modes_chunk_bytes(in_.key, c.fields);
+  }
+
+  void judge(TargetCandidate& c) const {
+    ErrorSummary summary;
+    if (c.errors) summary = c.errors->summary(); else summary.kg_percent = c.kg_percent;
+    c.metric = target_figure(in_.target, summary, c.bytes, in_.sequence.vertex_count, uint32_t(in_.frames.size()));
+    c.met = c.metric <= in_.target.value;
+  }
+
+  const SearchInput& in_;
+  int level_;
+  const SequenceContext& at_step_;
+  const GopBasis& basis_;
+  LevelCoding& coding_;
+  const ModeFitOptions fit_options_;
+  std::vector<std::optional<TargetCandidate>> tried_;
+  format::ResidualModeFields steps_;  // the modes' steps, for measuring before their fields are coded
+};
+
+class TargetSearch {
+ public:
+  TargetSearch(const SearchInput& input, CodedGop& gop) : in_(input), gop_(gop) {}
+
+  bool run(CodedKeyFrame* precoded) {
+    // The first key frame fixed the file's connectivity (CONK): at another qp, it must come out of
+    // Draco with the same map, points and faces.
+    if (precoded) first_key_ = *precoded;
+    // The key frame, the transforms and the trajectories are the same at every level.
+    basis_ = std::make_shared<GopBasis>();
+    if (!prepare_gop(in_.sequence, in_.key, in_.frames, precoded, *basis_, gop_.error)) return false;
+    if (!search_levels()) return false;
+    search_key_frame_qp();
+    search_anchors();
+    finish();
+    return true;
+  }
+
+ private:
+  // The defaults' cluster count at both steps and the next finer level first, since the cost
+  // need not fall steadily either way; then on from the best of them (coarser from the first,
+  // finer from the others) while that keeps improving. A quality target not met yet: finer until
+  // it is. A size target over budget: coarser until it fits. False on an error (in gop.error).
+  bool search_levels() {
+    constexpr int kFirstProbes = 2;
+    auto at_asked_qp = [&](int level) { return try_level(level, in_.sequence.options, basis_); };
+    for (int level = kFirstTargetLevel; level < kFirstTargetLevel + kFirstProbes; ++level)
+      if (!at_asked_qp(level).has_value()) return false;
+    int direction = best_.level > kFirstTargetLevel ? +1 : -1;
+    if (!best_.met) direction = in_.size_target ? -1 : +1;
+    for (int level = direction > 0 ? kFirstTargetLevel + kFirstProbes : kFirstTargetLevel - 1;
+         level >= 0 && level < kTargetLevelCount; level += direction) {
+      const std::optional<bool> improved = at_asked_qp(level);
+      if (!improved.has_value()) return false;
+      const bool still_missing = !best_.met && (in_.size_target ? direction < 0 : direction > 0);
+      if (!*improved && !still_missing) break;
+    }
+    return true;
+  }
+
+  // Codes the GOP at one level on `basis` (its key frame coded with key_options) and keeps it
+  // if it is better than the best so far: whether it was, or nothing on an error (in gop.error).
+  // With `only_step`, at that one of the level's steps, with `labels_from`, on its labels, and with
+  // a `modes_hint`, searching the mode count from there.
+  std::optional<bool> try_level(int level, const EncoderOptions& key_options, const std::shared_ptr<GopBasis>& basis,
+                                int only_step = 0, const GopDraft* labels_from = nullptr,
+                                std::optional<uint32_t> modes_hint = std::nullopt) {
+    TargetLevel setting = kTargetLevels[level];
+    if (only_step != 0) setting.mode_coefficient_step_log2 = {int8_t(only_step)};
+    EncoderOptions options = key_options;
+    options.clusters = setting.clusters;
+    options.residual_modes = format::kMaxResidualModes;
+    for (int8_t step : setting.mode_coefficient_step_log2)
+      if (step != 0) options.mode_coefficient_step_log2 = step;  // the finest
+    LevelCoding coding;
+    if (!code_level(options, *basis, labels_from, coding)) return std::nullopt;
+    bool improved = false;
+    for (int8_t step : setting.mode_coefficient_step_log2) {
+      if (step == 0) break;
+      options.mode_coefficient_step_log2 = step;
+      const SequenceContext at_step = with_options(in_.sequence, options);
+      TargetCandidate candidate = ModeStepSearch(in_, level, at_step, *basis, coding).choose(modes_hint);
+      if (!better(in_.target, candidate, best_)) continue;
+      best_ = std::move(candidate);
+      best_options_ = options;
+      improved = true;
+    }
+    if (improved) {
+      best_draft_ = std::move(coding.draft);
+      best_basis_ = basis;
+    }
+    return improved;
+  }
+
+  // A level's frames at `options` (its finest mode step) and the fit of its modes.
+  bool code_level(const EncoderOptions& options, GopBasis& basis, const GopDraft* labels_from, LevelCoding& coding) {
+    coding.draft = std::make_unique<GopDraft>();
+    const SequenceContext at_finest = with_options(in_.sequence, options);
+    if (!code_gop_frames(at_finest, in_.key, in_.frames, basis, true, *coding.draft, gop_.error, labels_from))
+      return false;
+    const ModeFitOptions fit_options = mode_fit_options(at_finest, in_.intermediate_count, options.residual_modes);
+    if (in_.intermediate_count > 0 && fit_options.modes > 0 &&
+        !coding.fit.fit(coding.draft->residuals, basis.key_chunk.anchors, in_.sequence.vertex_count, fit_options))
+      coding.fit = ResidualModeFit{};
+    coding.fixed_bytes = key_chunk_bytes(basis) + intermediate_chunk_bytes(*coding.draft);
+    if (!in_.measure_positions) {
+      coding.without_modes =
+          measure_gop(in_.sequence, in_.frames, basis.state.decoded, coding.draft->residuals, nullptr, {}, false);
+      coding.fitted_energy = coding.fit.energy();
+    }
+    return true;
+  }
+
+  // The key frame's qp: a step one way (finer first where more bits are wanted, a quality missed
+  // or a size not spent), and a second one on if that improved, else a step the other way.
+  void search_key_frame_qp() {
+    const bool want_more = in_.size_target ? best_.met : !best_.met;
+    const int asked_qp = in_.sequence.options.key_frame_qp;
+    const uint32_t asked_anchors = in_.sequence.options.extra_anchors;
+    const int first_direction = want_more ? +1 : -1;
+    auto qp_allowed = [](int qp) { return qp >= kLowestTargetKeyQp && qp <= kHighestTargetKeyQp; };
+    if (qp_allowed(asked_qp + first_direction) && try_key_frame(asked_qp + first_direction, asked_anchors)) {
+      if (qp_allowed(asked_qp + 2 * first_direction)) try_key_frame(asked_qp + 2 * first_direction, asked_anchors);
+    } else if (qp_allowed(asked_qp - first_direction)) {
+      try_key_frame(asked_qp - first_direction, asked_anchors);
+    }
+  }
+
+  // Then more anchors, which tie the solve closer to the original where the clusters follow the
+  // motion loosely (horse-gallop at kg=0.184: 3 % fewer bytes with 48 instead of 16).
+  void search_anchors() {
+    const uint32_t asked_anchors = in_.sequence.options.extra_anchors;
+    if (asked_anchors > 0) try_key_frame(best_options_.key_frame_qp, asked_anchors * kTargetAnchorFactor);
+  }
+
+  // Codes the GOP with its key frame at `qp` and with `extra_anchors`, at the best level and step
+  // and on its labels: whether that was better. A key frame whose coding fails, or (the first)
+  // whose Draco points come out otherwise, is not taken.
+  bool try_key_frame(int qp, uint32_t extra_anchors) {
+    EncoderOptions key_options = best_options_;
+    key_options.key_frame_qp = qp;
+    key_options.extra_anchors = extra_anchors;
+    const SequenceContext at_key = with_options(in_.sequence, key_options);
+    std::optional<CodedKeyFrame> coded;
+    if (first_key_ && qp == in_.sequence.options.key_frame_qp) {
+      coded = *first_key_;  // the first key frame as the file began with it
+    } else if (first_key_) {
+      coded.emplace();
+      std::string ignored;
+      if (!encode_key_frame(in_.frames[0], in_.sequence.key_faces, qp, *coded, ignored) ||
+          coded->vertex_map != first_key_->vertex_map || coded->point_vertices != first_key_->point_vertices ||
+          coded->faces != first_key_->faces)
+        return false;
+    }
+    auto key_basis = std::make_shared<GopBasis>();
+    const bool prepared =
+        prepare_gop(at_key, in_.key, in_.frames, coded ? &*coded : nullptr, *key_basis, gop_.error, false);
+    const bool improved =
+        prepared && key_basis->state.used == best_basis_->state.used &&  // else the labels would not fit
+        try_level(best_.level, key_options, key_basis, best_options_.mode_coefficient_step_log2, best_draft_.get(),
+                  best_.modes)
+            .value_or(false);
+    gop_.error.clear();  // what a failed trial said: the GOP keeps its best so far
+    return improved;
+  }
+
+  // The best setting's chunks, measured in full as the decoder will give them where the encoder
+  // measures errors: the figure the GOP is said to reach.
+  void finish() {
+    const SequenceContext chosen_context = with_options(in_.sequence, best_options_);
+    double figure = best_.metric;
+    if (in_.sequence.measure_errors && !in_.measure_normals) {
+      best_.errors = measure_gop(chosen_context, in_.frames, best_basis_->state.decoded, best_draft_->residuals,
+                                 best_.modes > 0 ? &best_.quantised : nullptr, best_.fields);
+      figure = target_figure(in_.target, best_.errors->summary(), best_.bytes, in_.sequence.vertex_count,
+                             uint32_t(in_.frames.size()));
+    }
+    finish_gop(chosen_context, in_.key, in_.frames, *best_basis_, *best_draft_, best_.fields,
+               in_.sequence.measure_errors ? std::move(best_.errors) : std::nullopt, gop_);
+    gop_.record.target_met = figure <= in_.target.value;
+    gop_.target_figure = figure;
+  }
+
+  const SearchInput& in_;
+  CodedGop& gop_;
+  std::optional<CodedKeyFrame> first_key_;
+  std::shared_ptr<GopBasis> basis_;  // the GOP's key frame at the asked qp and anchors
+  TargetCandidate best_;
+  std::unique_ptr<GopDraft> best_draft_;
+  std::shared_ptr<GopBasis> best_basis_;
+  EncoderOptions best_options_;
+};
+
+}  // namespace
+
+double target_figure(const EncoderTarget& target, const ErrorSummary& errors, uint64_t bytes, uint32_t vertex_count,
+                     uint32_t frames) {
+  switch (target.measure) {
+    case EncoderTarget::Measure::kKg:
+      return errors.kg_percent;
+    case EncoderTarget::Measure::kNormal:
+      return errors.normal_error_deg;
+    case EncoderTarget::Measure::kVertex:
+      return errors.max_vertex_error;
+    case EncoderTarget::Measure::kBpvf:
+    case EncoderTarget::Measure::kNone:
+      break;
+  }
+  return 8.0 * double(bytes) / (double(vertex_count) * double(frames));
+}
+
+uint32_t most_target_clusters() {
+  uint32_t most = 0;
+  for (const TargetLevel& level : kTargetLevels) most = std::max(most, level.clusters);
+  return most;
+}
+
+bool encode_gop_for_target(const SequenceContext& sequence, uint32_t key, const std::vector<std::vector<double>>& frames,
+                           CodedKeyFrame* precoded, CodedGop& gop) {
+  const EncoderTarget& target = sequence.options.target;
+  const bool measure_normals = target.measure == EncoderTarget::Measure::kNormal;
+  const SearchInput input{sequence,
+                          key,
+                          frames,
+                          target,
+                          target.measure == EncoderTarget::Measure::kBpvf,
+                          measure_normals,
+                          measure_normals || target.measure == EncoderTarget::Measure::kVertex,
+                          frames.size() - 1};
+  return TargetSearch(input, gop).run(precoded);
+}
+
+}  // namespace ltmc

@@ -1,0 +1,21 @@
+#pragma once
+// With a target (EncoderOptions::target): the search for the settings with which one GOP meets it
+// (target_search.cpp, its stages described there).
+#include <cstdint>
+#include <vector>
+
+#include "codec/encoder/gop_encoder.h"
+
+namespace ltmc {
+
+// Codes the GOP whose key frame is frames[0] (frames[m] is frame key + m; `precoded`, if given,
+// is its key frame, already coded, and taken) with the cheapest setting that meets the target (for
+// a size, the most accurate within it), or the nearest if none does: gop.record.target_met and
+// gop.target_figure say which. False with gop.error naming the frame.
+bool encode_gop_for_target(const SequenceContext& sequence, uint32_t key, const std::vector<std::vector<double>>& frames,
+                           CodedKeyFrame* precoded, CodedGop& gop);
+
+// The most clusters a target's settings can choose.
+uint32_t most_target_clusters();
+
+}  // namespace ltmc

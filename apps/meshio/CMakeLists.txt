@@ -1,6 +1,14 @@
 add_library(ltmc_meshio STATIC
   mesh_file.cpp
   mesh_file.h
+  mesh_file_common.cpp
+  mesh_file_common.h
+  obj_file.cpp
+  obj_file.h
+  ply_file.cpp
+  ply_file.h
+  text_scan.cpp
+  text_scan.h
   frame_list.cpp
   frame_list.h
   point_cache.cpp

@@ -1,0 +1,61 @@
+#include "mesh_file_common.h"
+
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+
+namespace ltmc::meshio::detail {
+
+[[noreturn]] void fail(const std::string& path, const std::string& msg) {
+  throw MeshFileError(path + ": " + msg);
+}
+
+[[noreturn]] void fail_line(const std::string& path, size_t line, const std::string& msg) {
+  throw MeshFileError(path + ": line " + std::to_string(line) + ": " + msg);
+}
+
+std::string read_whole_file(const std::string& path) {
+  FilePtr f(std::fopen(path.c_str(), "rb"), &std::fclose);
+  if (!f) fail(path, std::string("cannot open: ") + std::strerror(errno));
+  std::string data;
+  // Size hint only; the read loop below is what counts (the file may be a pipe or change).
+  if (std::fseek(f.get(), 0, SEEK_END) == 0) {
+    const long size = std::ftell(f.get());
+    if (size > 0) data.reserve(static_cast<size_t>(size) + 1);
+    std::rewind(f.get());
+  }
+  char buf[1 << 16];
+  for (;;) {
+    const size_t n = std::fread(buf, 1, sizeof buf, f.get());
+    data.append(buf, n);
+    if (n < sizeof buf) break;
+  }
+  if (std::ferror(f.get())) fail(path, std::string("read error: ") + std::strerror(errno));
+  return data;
+}
+
+void add_polygon(std::vector<uint32_t>& faces, const std::vector<uint32_t>& poly) {
+  for (size_t i = 1; i + 1 < poly.size(); ++i) {
+    faces.push_back(poly[0]);
+    faces.push_back(poly[i]);
+    faces.push_back(poly[i + 1]);
+  }
+}
+
+void check_frame(const std::string& path, const float* xyz, size_t vertex_count,
+                 const std::vector<uint32_t>& faces) {
+  if (faces.size() % 3 != 0)
+    fail(path, "face list length " + std::to_string(faces.size()) + " is not a multiple of 3");
+  if (vertex_count > 0 && !xyz) fail(path, "no vertex data");
+  for (size_t i = 0; i < 3 * vertex_count; ++i) {
+    if (!std::isfinite(xyz[i]))
+      fail(path, "vertex " + std::to_string(i / 3) + " has a non-finite coordinate");
+  }
+  for (uint32_t f : faces) {
+    if (f >= vertex_count)
+      fail(path, "face index " + std::to_string(f) + " is past the " + std::to_string(vertex_count) +
+                     " vertices");
+  }
+}
+
+}  // namespace ltmc::meshio::detail

@@ -436,6 +436,14 @@ TEST_CASE("error: missing file", "[meshio]") {
   check_read_error(dir.file("missing.ply"), "cannot open");
 }
 
+TEST_CASE("error: a folder named like a mesh file", "[meshio]") {
+  TempDir dir;
+  fs::create_directory(dir.file("frame.obj"));
+  fs::create_directory(dir.file("frame.ply"));
+  check_read_error(dir.file("frame.obj"), "is a folder, not a mesh file");
+  check_read_error(dir.file("frame.ply"), "is a folder, not a mesh file");
+}
+
 TEST_CASE("error: unknown extension", "[meshio]") {
   TempDir dir;
   const std::string p = dir.file("mesh.stl");

@@ -3,6 +3,8 @@
 #include <cerrno>
 #include <cmath>
 #include <cstring>
+#include <filesystem>
+#include <system_error>
 
 namespace ltmc::meshio::detail {
 
@@ -15,6 +17,9 @@ namespace ltmc::meshio::detail {
 }
 
 std::string read_whole_file(const std::string& path) {
+  // fopen opens a folder on Linux, and its size is then nonsense: say what it is instead.
+  std::error_code ignored;
+  if (std::filesystem::is_directory(path, ignored)) fail(path, "is a folder, not a mesh file");
   FilePtr f(std::fopen(path.c_str(), "rb"), &std::fclose);
   if (!f) fail(path, std::string("cannot open: ") + std::strerror(errno));
   std::string data;

@@ -37,3 +37,5 @@ if(LTMC_SANITIZE)
   # The sanitizer runtimes that libltmc needs are C++ ones; the C driver would leave them out.
   set_target_properties(ltmc-play PROPERTIES LINKER_LANGUAGE CXX)
 endif()
+# The Python module ltmc (ctypes over libltmc and libltmc_enc), put into BUILD/python.
+add_subdirectory(python)

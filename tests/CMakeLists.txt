@@ -66,6 +66,16 @@ if(NOT LTMC_SANITIZE)  # Python's speed is the same there, and ltmc-dec is check
                    ${LTMC_SAMPLE_ROOT}/pcow-excerpt ${LTMC_SYSTEM_PYTHON3} ${ltmc_not_reference})
 endif()
 
+# The Python module (apps/python), through pytest against ltmc-dec and ltmc-enc. Not in sanitizer
+# builds: ctypes dlopens libltmc into a Python without the ASan runtime.
+if(NOT LTMC_SANITIZE)
+  add_test(NAME python_module
+           COMMAND ${CMAKE_COMMAND} -E env PYTHONPATH=${CMAKE_BINARY_DIR}/python PYTHONDONTWRITEBYTECODE=1
+                   LTMC_TOOLS=$<TARGET_FILE_DIR:ltmc-dec> LTMC_SAMPLE=${LTMC_SAMPLE_ROOT}/pcow-excerpt
+                   LTMC_VECTORS=${CMAKE_CURRENT_SOURCE_DIR}/vectors
+                   ${LTMC_SYSTEM_PYTHON3} -m pytest -q -p no:cacheprovider ${CMAKE_SOURCE_DIR}/apps/python/tests)
+endif()
+
 # Live encoding: producer | ltmc-enc - | ltmc-dec --stream -, with a bounded delay (the producer
 # is Python's standard library only).
 add_test(NAME live_pipe_plays_with_bounded_delay

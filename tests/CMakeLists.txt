@@ -72,7 +72,7 @@ if(NOT LTMC_SANITIZE)
   add_test(NAME python_module
            COMMAND ${CMAKE_COMMAND} -E env PYTHONPATH=${CMAKE_BINARY_DIR}/python PYTHONDONTWRITEBYTECODE=1
                    LTMC_TOOLS=$<TARGET_FILE_DIR:ltmc-dec> LTMC_SAMPLE=${LTMC_SAMPLE_ROOT}/pcow-excerpt
-                   LTMC_VECTORS=${CMAKE_CURRENT_SOURCE_DIR}/vectors
+                   LTMC_VECTORS=${CMAKE_CURRENT_SOURCE_DIR}/vectors LTMC_INCLUDE=${PROJECT_SOURCE_DIR}/codec/include
                    ${LTMC_SYSTEM_PYTHON3} -m pytest -q -p no:cacheprovider ${CMAKE_SOURCE_DIR}/apps/python/tests)
 endif()
 

@@ -4,11 +4,13 @@
     with ltmc.open("crane.ltmc") as reader:       # reader.faces: (M, 3) uint32
         for frame in reader:                      # (V, 3) float32, one frame at a time
             ...
+    ltmc.encode("out.ltmc", frames, faces, target="kg=0.5")   # frames: (F, V, 3) or an iterable
 
 The module is ctypes over the two C APIs: the decoder library libltmc (ltmc/ltmc.h) and the
 encoder library libltmc_enc (ltmc/ltmc_encoder.h). Errors from them raise ltmc.Error, with the
 status code and the library's message.
 """
+from .encoder import Encoder, EncoderStats, encode
 from .errors import (END, ERROR_DAMAGED, ERROR_ENCODING, ERROR_INVALID_ARGUMENT, ERROR_IO, ERROR_LIMIT,
                      ERROR_MALFORMED, ERROR_NOT_LTMC, ERROR_OUT_OF_MEMORY, ERROR_STATE, ERROR_TRUNCATED,
                      ERROR_VERSION, NEED_DATA, OK, Error)
@@ -23,7 +25,7 @@ def library_version():
     return (v >> 16, (v >> 8) & 255, v & 255)
 
 
-__all__ = ["open", "Reader", "Error", "encoder_available", "library_version",
+__all__ = ["open", "Reader", "encode", "Encoder", "EncoderStats", "Error", "encoder_available", "library_version",
            "OK", "END", "NEED_DATA", "ERROR_INVALID_ARGUMENT", "ERROR_IO", "ERROR_NOT_LTMC", "ERROR_VERSION",
            "ERROR_TRUNCATED", "ERROR_DAMAGED", "ERROR_LIMIT", "ERROR_MALFORMED", "ERROR_OUT_OF_MEMORY",
            "ERROR_STATE", "ERROR_ENCODING"]

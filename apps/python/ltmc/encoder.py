@@ -135,7 +135,7 @@ class Encoder:
         """
         if not self._handle:
             if self.stats is None:
-                raise ValueError("ltmc: the Encoder was abandoned")
+                raise ValueError("ltmc: the Encoder is closed (abandoned, or its close failed)")
             return self.stats
         try:
             status = self._lib.ltmc_encoder_finish(self._handle)

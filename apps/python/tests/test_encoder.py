@@ -201,3 +201,13 @@ def test_a_file_that_cannot_be_written_raises_error(sample, tmp_path):
     with pytest.raises(ltmc.Error) as failure:
         ltmc.encode(tmp_path / "missing-folder" / "x.ltmc", sample["frames"][:2], sample["faces"])
     assert failure.value.status == ltmc.ERROR_IO and failure.value.message
+
+
+def test_closing_without_frames_raises_error_and_writes_nothing(sample, tmp_path):
+    encoder = ltmc.Encoder(tmp_path / "none.ltmc", sample["faces"], 2904)
+    with pytest.raises(ltmc.Error) as failure:
+        encoder.close()
+    assert failure.value.status < 0 and failure.value.message
+    assert not os.path.exists(tmp_path / "none.ltmc")
+    with pytest.raises(ValueError):
+        encoder.push(sample["frames"][0])

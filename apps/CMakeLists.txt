@@ -32,6 +32,9 @@ add_executable(ltmc-play ltmc_play.c)
 target_link_libraries(ltmc-play PRIVATE ltmc)
 
 include(GNUInstallDirs)
+# ltmc-enc's live input goes through the encoder's C API.
+target_link_libraries(ltmc-enc PRIVATE ltmc_encoder_c_api)
+
 install(TARGETS ltmc-enc ltmc-dec ltmc-eval ltmc-info ltmc-cat ltmc-bench ltmc-play RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 if(LTMC_SANITIZE)
   # The sanitizer runtimes that libltmc needs are C++ ones; the C driver would leave them out.

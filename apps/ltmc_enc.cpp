@@ -13,10 +13,10 @@
 #include <thread>
 
 #include "app_common.h"
-#include "codec/encoder/live_encoder.h"
 #include "codec/encoder/sequence_encoder.h"
 #include "decoded_error.h"
 #include "encode_report.h"
+#include "ltmc/ltmc_encoder.h"
 #include "mesh_file.h"
 #include "raw_frame_reader.h"
 
@@ -42,25 +42,88 @@ void print_summary(std::FILE* out, const std::string& output, uint32_t frames, u
   line("total", sizes.total());
 }
 
+// A GOP that missed a target: where it starts, and the figure it reached at its nearest.
+struct MissedGop {
+  uint32_t first_frame;
+  double figure;
+};
+
 // A target that some GOP cannot reach: it took the nearest, its finest setting. One line says so.
-void report_missed_target(const std::string& target_text, const ltmc::EncoderTarget& target,
-                          const std::vector<ltmc::GopRecord>& gops, uint32_t vertex_count) {
+void report_missed_target(const std::string& target_text, const std::vector<MissedGop>& missed_gops) {
+  if (missed_gops.empty()) return;
   std::string missed;
   double nearest = 0;  // the farthest of the missed GOPs' figures
-  for (const ltmc::GopRecord& g : gops) {
-    if (g.target_met) continue;
+  for (const MissedGop& g : missed_gops) {
     missed += (missed.empty() ? "" : ", ") + std::to_string(g.first_frame);
-    nearest = std::max(nearest, ltmc::target_figure(target, g.errors, g.bytes.total(), vertex_count, g.frames));
+    nearest = std::max(nearest, g.figure);
   }
-  if (!missed.empty())
-    std::fprintf(stderr,
-                 "ltmc-enc: --target %s is out of reach for the GOPs at frames %s, which reach %.4g at their nearest\n",
-                 target_text.c_str(), missed.c_str(), nearest);
+  std::fprintf(stderr,
+               "ltmc-enc: --target %s is out of reach for the GOPs at frames %s, which reach %.4g at their nearest\n",
+               target_text.c_str(), missed.c_str(), nearest);
 }
 
+std::vector<MissedGop> missed_gops(const ltmc::EncoderTarget& target, const std::vector<ltmc::GopRecord>& gops,
+                                   uint32_t vertex_count) {
+  std::vector<MissedGop> missed;
+  for (const ltmc::GopRecord& g : gops)
+    if (!g.target_met)
+      missed.push_back({g.first_frame, ltmc::target_figure(target, g.errors, g.bytes.total(), vertex_count, g.frames)});
+  return missed;
+}
+
+// The encoder API's settings for the options ltmc-enc parsed (every field given, zero as LTMC_NONE
+// or a negative dead zone). With a target, what it chooses is left to it.
+ltmc_encoder_settings encoder_settings(const ltmc::EncoderOptions& options, uint32_t max_delay) {
+  ltmc_encoder_settings s;
+  ltmc_encoder_default_settings(&s);
+  auto or_none = [](int value) { return value == 0 ? int32_t(LTMC_NONE) : int32_t(value); };
+  using Measure = ltmc::EncoderTarget::Measure;
+  const bool with_target = options.target.measure != Measure::kNone;
+  s.target = options.target.measure == Measure::kKg       ? LTMC_TARGET_KG
+             : options.target.measure == Measure::kNormal ? LTMC_TARGET_NORMAL
+             : options.target.measure == Measure::kVertex ? LTMC_TARGET_VERTEX
+             : options.target.measure == Measure::kBpvf   ? LTMC_TARGET_BPVF
+                                                          : LTMC_TARGET_NONE;
+  s.target_value = with_target ? options.target.value : 0;
+  s.gop_length = options.gop_length;
+  s.max_delay = max_delay;
+  s.threads = options.threads;
+  if (!with_target) {
+    s.clusters = options.clusters;
+    s.residual_modes = or_none(int(options.residual_modes));
+    s.mode_bits = options.mode_coefficient_step_log2;
+  }
+  s.key_frame_qp = options.key_frame_qp;
+  s.extra_anchors = or_none(int(options.extra_anchors));
+  s.anchor_bits = options.anchor_step_log2;
+  s.matrix_bits = or_none(options.matrix_step_log2);
+  s.matrix_dead_zone = options.matrix_dead_zone == 0 ? -1 : options.matrix_dead_zone;
+  s.mode_dead_zone = options.mode_dead_zone == 0 ? -1 : options.mode_dead_zone;
+  s.mode_min_energy = options.mode_min_energy;
+  s.fps = options.frames_per_second;
+  s.labels = options.labels_per_gop ? LTMC_LABELS_GOP : LTMC_LABELS_FRAME;
+  s.flags = (options.key_frames_at_cuts ? 0u : LTMC_ENCODE_NO_CUTS) |
+            (options.keep_face_order ? LTMC_ENCODE_KEEP_FACE_ORDER : 0u);
+  return s;
+}
+
+// The file's bytes go to `out`, flushed at each GOP; a write error is remembered.
+struct LiveOutput {
+  std::FILE* out;
+  bool failed = false;
+  static int write(void* user, const void* data, size_t size) {
+    LiveOutput& o = *static_cast<LiveOutput*>(user);
+    o.failed = o.failed || std::fwrite(data, 1, size, o.out) != size || std::fflush(o.out) != 0;
+    return o.failed ? 1 : 0;
+  }
+};
+
+using EncoderHandle = std::unique_ptr<ltmc_encoder, void (*)(ltmc_encoder*)>;
+
 // ltmc-enc -: frames from standard input as a live producer writes them, each GOP's chunks
-// written (and flushed) as soon as it is coded. When the input stops early (inside a frame, or at
-// a bad frame) the file still ends properly with the frames before, and the run fails with one line.
+// written (and flushed) as soon as it is coded, through the encoder's C API (ltmc/ltmc_encoder.h).
+// When the input stops early (inside a frame, or at a bad frame) the file still ends properly with
+// the frames before, and the run fails with one line.
 int encode_live(const ltmc::EncoderOptions& options, const std::string& rest, const std::string& output,
                 bool overwrite, uint32_t max_delay, const std::string& target_text) {
   if (rest.empty()) throw std::runtime_error("live input (-) needs --rest MESH.obj for the faces and vertex count");
@@ -71,22 +134,24 @@ int encode_live(const ltmc::EncoderOptions& options, const std::string& rest, co
   if (!to_stdout && !overwrite && std::filesystem::exists(output))
     throw std::runtime_error(output + ": exists (use -y to overwrite)");
   std::optional<ltmc::app::PendingOutput> pending;
-  std::FILE* out = stdout;
+  LiveOutput sink{stdout};
   if (!to_stdout) {
     pending.emplace(output);
-    out = std::fopen(pending->temporary_path().c_str(), "wb");
-    if (!out) throw std::runtime_error(output + ": cannot open for writing");
+    sink.out = std::fopen(pending->temporary_path().c_str(), "wb");
+    if (!sink.out) throw std::runtime_error(output + ": cannot open for writing");
   }
-  bool write_failed = false;
-  ltmc::LiveEncoder encoder(options, mesh.faces, vertex_count, max_delay, [&](const uint8_t* data, size_t size) {
-    write_failed = std::fwrite(data, 1, size, out) != size || std::fflush(out) != 0;
-    return !write_failed;
-  });
+  const ltmc_encoder_settings settings = encoder_settings(options, max_delay);
+  ltmc_encoder* opened = nullptr;
+  const int open_status = ltmc_encoder_open(vertex_count, mesh.faces.data(), mesh.face_count(), &settings,
+                                            &LiveOutput::write, &sink, &opened);
+  EncoderHandle encoder(opened, &ltmc_encoder_close);
+  if (open_status != LTMC_OK)
+    throw std::runtime_error(encoder ? ltmc_encoder_error_message(encoder.get()) : "out of memory");
   ltmc::app::RawFrameReader reader(stdin, vertex_count);
   std::string stopped;  // why the input stopped early
   std::vector<double> xyz;
-  for (;;) {
-    const uint32_t t = encoder.frames_added();
+  std::vector<float> frame;
+  for (uint32_t t = 0;; ++t) {
     const ltmc::app::RawFrameReader::Result result = reader.next(xyz);
     if (result == ltmc::app::RawFrameReader::Result::kEnd) break;
     if (result == ltmc::app::RawFrameReader::Result::kPartial) {
@@ -98,28 +163,47 @@ int encode_live(const ltmc::EncoderOptions& options, const std::string& rest, co
       stopped = "standard input: read error in frame " + std::to_string(t);
       break;
     }
-    if (!encoder.add_frame(std::move(xyz))) {
-      stopped = encoder.error();
+    frame.assign(xyz.begin(), xyz.end());  // the float32 values read, exactly
+    if (ltmc_encoder_push_frame(encoder.get(), frame.data(), frame.size()) != LTMC_OK) {
+      stopped = ltmc_encoder_error_message(encoder.get());
       break;
     }
   }
-  const bool finished = encoder.finish();
-  if (!to_stdout && std::fclose(out) != 0) write_failed = true;
+  const int finish_status = ltmc_encoder_finish(encoder.get());
+  const std::string finish_error = ltmc_encoder_error_message(encoder.get());
+  ltmc_encoder_stats stats;
+  ltmc_encoder_get_stats(encoder.get(), &stats);
+  if (!to_stdout && std::fclose(sink.out) != 0) sink.failed = true;
   const std::string name = to_stdout ? "stdout" : output;
-  if (write_failed) throw std::runtime_error(name + ": write error");
-  if (encoder.frames_sent() == 0)
-    throw std::runtime_error(!stopped.empty()                ? stopped
-                             : encoder.frames_added() == 0 ? std::string("standard input held no frame")
-                                                             : encoder.error());
+  if (sink.failed) throw std::runtime_error(name + ": write error");
+  if (stats.frames_written == 0)
+    throw std::runtime_error(!stopped.empty()             ? stopped
+                             : stats.frames_pushed == 0 ? std::string("standard input held no frame")
+                                                          : finish_error);
   if (pending) pending->commit(overwrite);
-  if (!stopped.empty() || !finished) {
-    std::fprintf(stderr, "ltmc-enc: %s; %s ends after frame %u\n", (stopped.empty() ? encoder.error() : stopped).c_str(),
-                 name.c_str(), encoder.frames_sent() - 1);
+  if (!stopped.empty() || finish_status != LTMC_OK) {
+    std::fprintf(stderr, "ltmc-enc: %s; %s ends after frame %u\n", (stopped.empty() ? finish_error : stopped).c_str(),
+                 name.c_str(), stats.frames_written - 1);
     return 1;
   }
-  if (!target_text.empty()) report_missed_target(target_text, options.target, encoder.gop_records(), vertex_count);
-  print_summary(to_stdout ? stderr : stdout, output, encoder.frames_sent(), vertex_count, mesh.face_count(),
-                encoder.sizes());
+  if (!target_text.empty()) {
+    std::vector<MissedGop> missed;
+    for (uint32_t g = 0; g < stats.gops_written; ++g) {
+      ltmc_encoder_gop gop;
+      if (ltmc_encoder_get_gop(encoder.get(), g, &gop) == LTMC_OK && !gop.target_met)
+        missed.push_back({gop.first_frame, gop.figure});
+    }
+    report_missed_target(target_text, missed);
+  }
+  ltmc::PartSizes sizes;
+  sizes.key_frames = stats.key_frame_bytes;
+  sizes.connectivity = stats.connectivity_bytes;
+  sizes.labels = stats.label_bytes;
+  sizes.matrices = stats.matrix_bytes;
+  sizes.anchors = stats.anchor_bytes;
+  sizes.modes = stats.mode_bytes;
+  sizes.container = stats.container_bytes;
+  print_summary(to_stdout ? stderr : stdout, output, stats.frames_written, vertex_count, mesh.face_count(), sizes);
   return 0;
 }
 
@@ -294,7 +378,7 @@ int main(int argc, char** argv) {
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
     if (show_progress) std::fprintf(stderr, "\n");
     if (!ok) throw std::runtime_error(error);
-    if (!target.empty()) report_missed_target(target, options.target, gops, sequence.vertex_count);
+    if (!target.empty()) report_missed_target(target, missed_gops(options.target, gops, sequence.vertex_count));
     std::string report_json;
     if (!report.empty()) {
       ltmc::app::EncodeReportInput r;

@@ -19,6 +19,7 @@ add_executable(ltmc_tests
   test_vectors.cpp
   test_bad_input.cpp
   test_c_api.cpp
+  test_encoder_c_api.cpp
   test_point_cache.cpp
   test_sequence_join.cpp
   test_error_heatmap.cpp
@@ -28,7 +29,7 @@ add_executable(ltmc_tests
   test_key_frame_connectivity.cpp
   test_live_encoder.cpp
   test_bench.cpp)
-target_link_libraries(ltmc_tests PRIVATE ltmc_app_common ltmc_bench_methods ltmc Catch2::Catch2)
+target_link_libraries(ltmc_tests PRIVATE ltmc_app_common ltmc_bench_methods ltmc ltmc_enc Catch2::Catch2)
 target_compile_definitions(ltmc_tests PRIVATE LTMC_SAMPLE_DIR="${LTMC_SAMPLE_ROOT}/pcow-excerpt"
                                               LTMC_VECTORS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/vectors"
                                               LTMC_SOLVER_IS_CHOLMOD=$<STREQUAL:${LTMC_SOLVER},cholmod>)
@@ -77,7 +78,7 @@ add_test(NAME live_pipe_plays_with_bounded_delay
 if(NOT LTMC_SANITIZE)
   # The installed package, used from outside as a player would.
   add_test(NAME install_package COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${CMAKE_BINARY_DIR}
-                                        ${CMAKE_SOURCE_DIR})
+                                        ${CMAKE_SOURCE_DIR} ${LTMC_SAMPLE_ROOT}/pcow-excerpt ${LTMC_SYSTEM_PYTHON3})
   add_test(NAME decoder_memory_does_not_grow_with_frames
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/memory_test.sh $<TARGET_FILE_DIR:ltmc-enc>
                    ${LTMC_SAMPLE_ROOT}/pcow-excerpt)

@@ -12,8 +12,8 @@ declare -A allowed=(
   [format]="bitstream/ format/"
   [codec/common]="bitstream/ format/ codec/common/"
   [codec/decoder]="bitstream/ format/ codec/common/ codec/decoder/ ltmc/"
-  [codec/encoder]="bitstream/ format/ codec/common/ codec/encoder/"
-  [codec/include]=""
+  [codec/encoder]="bitstream/ format/ codec/common/ codec/encoder/ ltmc/"
+  [codec/include]="ltmc/"
 )
 bad=0
 for folder in "${!allowed[@]}"; do

@@ -321,7 +321,9 @@ const char* ltmc_status_string(int status) {
     case LTMC_ERROR_OUT_OF_MEMORY:
       return "out of memory";
     case LTMC_ERROR_STATE:
-      return "call not valid in this decoder state";
+      return "call not valid in this state";
+    case LTMC_ERROR_ENCODING:
+      return "a group of frames could not be encoded";
   }
   return "unknown status";
 }

@@ -70,9 +70,17 @@ struct LiveEncoder::State {
   uint32_t frames_sent = 0;
   std::vector<std::thread> workers;
 
+  // The first failure's message. Both the caller's thread and the coding threads fail, so it has
+  // a lock of its own (fail is also called under `mutex`).
+  mutable std::mutex error_mutex;
   bool fail(const std::string& message) {
+    std::lock_guard<std::mutex> lock(error_mutex);
     if (error.empty()) error = message;
     return false;
+  }
+  std::string first_error() const {
+    std::lock_guard<std::mutex> lock(error_mutex);
+    return error;
   }
   bool send_written() {  // under mutex
     const std::vector<uint8_t> bytes = writer.take_written();
@@ -256,8 +264,14 @@ uint32_t LiveEncoder::frames_sent() const {
   std::lock_guard<std::mutex> lock(state_->mutex);
   return state_->frames_sent;
 }
-const PartSizes& LiveEncoder::sizes() const { return state_->sizes; }
-const std::vector<GopRecord>& LiveEncoder::gop_records() const { return state_->records; }
-const std::string& LiveEncoder::error() const { return state_->error; }
+PartSizes LiveEncoder::sizes() const {
+  std::lock_guard<std::mutex> lock(state_->mutex);
+  return state_->sizes;
+}
+std::vector<GopRecord> LiveEncoder::gop_records() const {
+  std::lock_guard<std::mutex> lock(state_->mutex);
+  return state_->records;
+}
+std::string LiveEncoder::error() const { return state_->first_error(); }
 
 }  // namespace ltmc

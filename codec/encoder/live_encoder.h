@@ -40,11 +40,12 @@ class LiveEncoder {
   bool finish();
 
   uint32_t frames_added() const;
+  // What has gone to the sink so far (the coding threads add to it, so these are copies).
   uint32_t frames_sent() const;  // frames whose chunks have gone to the sink
-  const PartSizes& sizes() const;
+  PartSizes sizes() const;
   // One record per GOP sent, in order (with a target, its errors are measured).
-  const std::vector<GopRecord>& gop_records() const;
-  const std::string& error() const;
+  std::vector<GopRecord> gop_records() const;
+  std::string error() const;
 
  private:
   struct State;

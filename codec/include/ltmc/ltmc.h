@@ -59,7 +59,8 @@ LTMC_API uint32_t ltmc_version(void);
 #define LTMC_ERROR_LIMIT (-7)         /* the file needs more memory or larger counts than allowed */
 #define LTMC_ERROR_MALFORMED (-8)     /* any other violation of the format */
 #define LTMC_ERROR_OUT_OF_MEMORY (-9)
-#define LTMC_ERROR_STATE (-10)        /* the call does not fit the decoder's mode or state */
+#define LTMC_ERROR_STATE (-10)        /* the call does not fit the decoder's (or encoder's) mode or state */
+#define LTMC_ERROR_ENCODING (-11)     /* the encoder (ltmc_encoder.h) could not code a group of frames */
 
 typedef struct ltmc_decoder ltmc_decoder;
 

@@ -120,8 +120,10 @@ class ltmc_encoder_gop(ctypes.Structure):
 ltmc_write_fn = ctypes.CFUNCTYPE(ctypes.c_int, ctypes.c_void_p, ctypes.c_void_p, ctypes.c_size_t)
 
 _handle_out = ctypes.POINTER(ctypes.c_void_p)
-_u32_p = ctypes.POINTER(ctypes.c_uint32)
-_float_p = ctypes.POINTER(ctypes.c_float)
+# Buffers (uint32_t *, float *) are passed as addresses, a NumPy array's .ctypes.data: data_as()
+# would make a reference cycle per call, holding each frame until the garbage collector runs.
+_u32_p = ctypes.c_void_p
+_float_p = ctypes.c_void_p
 
 # name: (return type, argument types); handles are void pointers.
 _DECODER_FUNCTIONS = {

@@ -88,7 +88,7 @@ class Encoder:
         self.path = path
         self.stats = None
         self._refused = None  # the status of a frame the library refused
-        status = lib.ltmc_encoder_open_file(os.fsencode(path), vertex_count, faces.ctypes.data_as(_native._u32_p),
+        status = lib.ltmc_encoder_open_file(os.fsencode(path), vertex_count, faces.ctypes.data,
                                             faces.shape[0], ctypes.byref(settings), ctypes.byref(self._handle))
         try:
             self._check(status)
@@ -119,7 +119,7 @@ class Encoder:
         xyz = np.ascontiguousarray(frame, dtype=np.float32)
         if xyz.shape != (self.vertex_count, 3):
             raise ValueError("ltmc: a frame must be a (%d, 3) array, not shape %s" % (self.vertex_count, xyz.shape))
-        status = self._lib.ltmc_encoder_push_frame(self._handle, xyz.ctypes.data_as(_native._float_p), xyz.size)
+        status = self._lib.ltmc_encoder_push_frame(self._handle, xyz.ctypes.data, xyz.size)
         if status == ERROR_INVALID_ARGUMENT:
             self._refused = status
         self._check(status)

@@ -34,7 +34,7 @@ class Reader:
         if isinstance(source, (bytes, bytearray, memoryview)):
             self._data = np.frombuffer(source, dtype=np.uint8)
             status = lib.ltmc_decoder_open_memory_with(
-                self._data.ctypes.data_as(ctypes.c_void_p), self._data.size, ctypes.byref(settings),
+                self._data.ctypes.data, self._data.size, ctypes.byref(settings),
                 ctypes.byref(self._handle))
         else:
             status = lib.ltmc_decoder_open_file_with(os.fsencode(source), ctypes.byref(settings),
@@ -50,7 +50,7 @@ class Reader:
             self.frame_count = raw.frame_count
             self.fps = raw.fps
             faces = np.empty((raw.face_count, 3), dtype=np.uint32)
-            self._check(lib.ltmc_decoder_get_faces(self._handle, faces.ctypes.data_as(_native._u32_p), faces.size))
+            self._check(lib.ltmc_decoder_get_faces(self._handle, faces.ctypes.data, faces.size))
             faces.flags.writeable = False
             self.faces = faces
         except BaseException:
@@ -84,7 +84,7 @@ class Reader:
               or not out.flags.writeable or out.size != 3 * self.vertex_count):
             raise ValueError("ltmc: out must be a writable C-contiguous float32 array of %d x 3 elements"
                              % self.vertex_count)
-        status = self._check(self._lib.ltmc_decoder_next_frame(self._handle, out.ctypes.data_as(_native._float_p),
+        status = self._check(self._lib.ltmc_decoder_next_frame(self._handle, out.ctypes.data,
                                                                out.size))
         if status == END:
             return None

@@ -1,4 +1,5 @@
 """ltmc.open and its Reader against ltmc-dec --stream: same floats bit for bit, same errors."""
+import gc
 import glob
 import os
 import tracemalloc
@@ -213,7 +214,9 @@ def test_reading_200_frames_holds_at_most_a_few_frames(files):
     frame_bytes = 2904 * 3 * 4
     with ltmc.open(files["long"]) as reader:
         assert reader.frame_count == 200
-        # Python's allocations, NumPy's arrays included: at most a few frames at any time.
+        # Python's allocations, NumPy's arrays included: the frame held and the one being decoded.
+        # With the garbage collector off, a reference cycle per frame would hold every frame.
+        gc.disable()
         tracemalloc.start()
         checksum, count = 0.0, 0
         rss_after_20 = None
@@ -224,9 +227,10 @@ def test_reading_200_frames_holds_at_most_a_few_frames(files):
                 rss_after_20 = current_rss_bytes()
         _, peak = tracemalloc.get_traced_memory()
         tracemalloc.stop()
+        gc.enable()
         rss_after_200 = current_rss_bytes()
     assert count == 200 and np.isfinite(checksum)
-    assert peak < 4 * frame_bytes, "iterating held %d bytes, %.1f frames" % (peak, peak / frame_bytes)
+    assert peak < 3 * frame_bytes, "iterating held %d bytes, %.1f frames" % (peak, peak / frame_bytes)
     # The whole process, the C decoder included: 180 more frames are 6 MB; allow 2 MB of noise.
     assert rss_after_200 - rss_after_20 < 2 << 20
 

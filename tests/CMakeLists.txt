@@ -97,3 +97,13 @@ endif()
 # The layers' include rule: nothing in codec/common or codec/decoder includes from codec/encoder,
 # decoder and encoder never include each other, and no layer includes one above it.
 add_test(NAME layers_include_only_downwards COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/layer_includes.sh ${CMAKE_SOURCE_DIR})
+
+# The Blender add-on (apps/blender), in Blender itself, headless: its zip is made from this build's
+# libraries, which must be on Eigen's solver (as the zip carries no SuiteSparse), so in that build
+# only, where Blender is installed (.ci/install-deps --blender).
+find_program(LTMC_BLENDER blender)
+if(LTMC_BLENDER AND LTMC_SOLVER STREQUAL "eigen" AND NOT LTMC_SANITIZE)
+  add_test(NAME blender_addon_exports_and_plays
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/blender/run.sh ${CMAKE_SOURCE_DIR} $<TARGET_FILE_DIR:ltmc-enc>
+                   ${LTMC_SAMPLE_ROOT}/pcow-excerpt ${CMAKE_BINARY_DIR})
+endif()

@@ -209,8 +209,8 @@ TEST_CASE("encoder C API: a frame with NaN is refused, and the file ends after t
   CHECK(stats.frames_pushed == 7);
   CHECK(stats.frames_written == 7);
   CHECK(stats.bytes_written == out.bytes.size());
-  CHECK(stats.key_frame_bytes + stats.connectivity_bytes + stats.label_bytes + stats.matrix_bytes +
-            stats.anchor_bytes + stats.mode_bytes + stats.container_bytes ==
+  CHECK(stats.key_frame_bytes + stats.connectivity_bytes + stats.label_bytes + stats.matrix_bytes + stats.anchor_bytes +
+            stats.mode_bytes + stats.container_bytes ==
         out.bytes.size());
   CHECK(stats.gops_written == 3);  // 0-2, 3-5, 6
   ltmc_encoder_gop gop;
@@ -261,8 +261,7 @@ TEST_CASE("encoder C API: bad settings and meshes fail at open, and the encoder 
       {[](ltmc_encoder_settings& s) { s.residual_modes = 65; },
        "settings: residual_modes 65 is out of range (1 to 64, or LTMC_NONE)"},
       {[](ltmc_encoder_settings& s) { s.mode_dead_zone = 0.7; }, "settings: mode_dead_zone must be at most 0.5"},
-      {[](ltmc_encoder_settings& s) { s.labels = 2; },
-       "settings: labels must be LTMC_LABELS_GOP or LTMC_LABELS_FRAME"},
+      {[](ltmc_encoder_settings& s) { s.labels = 2; }, "settings: labels must be LTMC_LABELS_GOP or LTMC_LABELS_FRAME"},
   };
   for (const auto& [change, expected] : cases) {
     ltmc_encoder_settings s;

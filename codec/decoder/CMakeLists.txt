@@ -38,6 +38,8 @@ if(EMSCRIPTEN)
 endif()
 # LTMC_API (ltmc.h): dllexport while building the DLL; users of the static library get LTMC_STATIC.
 set_target_properties(ltmc PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
+# Libraries it needs that are copied beside it (the Blender add-on carries Draco's) are found there.
+set_target_properties(ltmc PROPERTIES BUILD_RPATH "\$ORIGIN")
 target_compile_definitions(ltmc PRIVATE LTMC_BUILDING_SHARED)
 # Only the C API leaves the shared library: the layers' objects are not built with hidden
 # visibility, so a GNU linker version script hides them, where the linker takes one.

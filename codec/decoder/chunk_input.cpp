@@ -30,9 +30,7 @@ ChunkInput::Next ChunkInput::next(format::Chunk& chunk) {
 
 bool ChunkInput::at_end() { return reader_ ? reader_->at_end() : !assembler_.has_pending_bytes(); }
 uint64_t ChunkInput::offset() const { return reader_ ? reader_->offset() : assembler_.offset(); }
-uint16_t ChunkInput::minor_version() const {
-  return reader_ ? reader_->minor_version() : assembler_.minor_version();
-}
+uint16_t ChunkInput::minor_version() const { return reader_ ? reader_->minor_version() : assembler_.minor_version(); }
 const std::string& ChunkInput::error() const { return reader_ ? reader_->error() : assembler_.error(); }
 format::DecodeErrorKind ChunkInput::error_kind() const {
   return reader_ ? reader_->error_kind() : assembler_.error_kind();

@@ -31,7 +31,7 @@ class ChunkInput {
 
   ByteSource* source() const { return source_; }                 // pull mode; else null
   format::ChunkReader* reader() const { return reader_.get(); }  // pull mode; else null
-  format::ChunkAssembler& assembler() { return assembler_; }    // push mode
+  format::ChunkAssembler& assembler() { return assembler_; }     // push mode
 
  private:
   ByteSource* source_;

@@ -42,12 +42,12 @@ class GopDecoder {
   const std::vector<uint32_t>* faces_ = nullptr;
   std::vector<uint32_t> anchors_;
   ReconstructionSystem system_;
-  std::vector<uint32_t> labels_;         // per face, as the INTFs' label changes leave them
-  ConstantVelocityTrack matrix_track_;   // quantised cluster matrices, 9 per cluster
+  std::vector<uint32_t> labels_;        // per face, as the INTFs' label changes leave them
+  ConstantVelocityTrack matrix_track_;  // quantised cluster matrices, 9 per cluster
   ConstantVelocityTrack anchor_track_;
   // The residual modes (format 1.2); mode_count_ 0 when the GOP has none.
   uint32_t mode_count_ = 0;
-  uint32_t mode_frames_ = 0;                // the intermediate frames they cover
+  uint32_t mode_frames_ = 0;  // the intermediate frames they cover
   ModeCoefficients mode_coefficients_;
   std::vector<double> mode_scratch_;
   std::vector<double> scaled_mode_values_;  // frame by frame, 3 per mode: value · coefficient step

@@ -50,8 +50,8 @@ struct SequenceDecoder::State {
   bool faces_from_key_frame = false;
   std::vector<uint32_t> point_vertices;  // CONK's, for the first KEYF
   std::vector<float> pending_frame;
-  uint64_t frames_start = 0;       // offset of the first chunk after CONN or CONK
-  KeyFrameIndex key_frame_index;   // for seek(), built on the first one
+  uint64_t frames_start = 0;         // offset of the first chunk after CONN or CONK
+  KeyFrameIndex key_frame_index;     // for seek(), built on the first one
   std::vector<uint32_t> vertex_map;  // the latest key frame's that carried one
   GopDecoder gop;
   std::vector<double> positions;  // the frame being decoded, kept to reuse its memory
@@ -198,7 +198,8 @@ SequenceDecoder::Status SequenceDecoder::State::read_final_chunk(const format::C
   return Status::kEnd;
 }
 
-// The key frames from the seek index if the file ends in a sound one, else from a walk.
+// The key frames from a walk over the chunks: a file without a seek index, or whose index does not
+// describe it.
 bool SequenceDecoder::State::build_key_frame_index() {
   std::string message;
   format::DecodeErrorKind kind = format::DecodeErrorKind::kMalformed;

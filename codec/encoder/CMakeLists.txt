@@ -47,6 +47,8 @@ foreach(kind SHARED STATIC)
 endforeach()
 target_compile_definitions(ltmc_enc_static PUBLIC LTMC_STATIC)
 set_target_properties(ltmc_enc PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
+# Libraries it needs that are copied beside it (the Blender add-on carries Draco's) are found there.
+set_target_properties(ltmc_enc PROPERTIES BUILD_RPATH "\$ORIGIN")
 target_compile_definitions(ltmc_enc PRIVATE LTMC_BUILDING_SHARED)
 if(LTMC_LINKER_HAS_VERSION_SCRIPT)
   target_link_options(ltmc_enc PRIVATE -Wl,--version-script=${CMAKE_CURRENT_SOURCE_DIR}/ltmc_enc.map)

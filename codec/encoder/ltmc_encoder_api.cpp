@@ -20,7 +20,7 @@ struct ltmc_encoder {
   uint32_t vertex_count = 0;
   ltmc::EncoderTarget target;
   std::string message;
-  int sticky_status = LTMC_OK;  // a failed open or a failed encoder: every call returns it
+  int sticky_status = LTMC_OK;   // a failed open or a failed encoder: every call returns it
   int refused_status = LTMC_OK;  // a frame was refused: no more are taken, finish still ends the file
   bool finished = false;
   // Output: a callback, or a file written under a temporary name.
@@ -57,8 +57,7 @@ std::string temporary_name(const std::string& path) {
 
 // Settings as the header promises them: 0 takes the default, LTMC_NONE (or a negative dead zone)
 // means zero, and anything out of range is refused. An empty message means the settings are good.
-std::string options_from(const ltmc_encoder_settings* settings, ltmc::EncoderOptions& options,
-                         uint32_t& max_delay) {
+std::string options_from(const ltmc_encoder_settings* settings, ltmc::EncoderOptions& options, uint32_t& max_delay) {
   options = {};
   max_delay = 0;
   options.threads = std::max(1u, std::thread::hardware_concurrency());
@@ -125,8 +124,7 @@ std::string options_from(const ltmc_encoder_settings* settings, ltmc::EncoderOpt
   options.key_frames_at_cuts = (s.flags & LTMC_ENCODE_NO_CUTS) == 0;
   options.keep_face_order = (s.flags & LTMC_ENCODE_KEEP_FACE_ORDER) != 0;
   using Measure = ltmc::EncoderTarget::Measure;
-  static const Measure kMeasures[] = {Measure::kNone, Measure::kKg, Measure::kNormal, Measure::kVertex,
-                                      Measure::kBpvf};
+  static const Measure kMeasures[] = {Measure::kNone, Measure::kKg, Measure::kNormal, Measure::kVertex, Measure::kBpvf};
   if (s.target > LTMC_TARGET_BPVF) return "settings: target must be one of LTMC_TARGET_*";
   options.target.measure = kMeasures[s.target];
   if (s.target != LTMC_TARGET_NONE) {
@@ -162,13 +160,13 @@ int open_encoder(uint32_t vertex_count, const uint32_t* faces, size_t face_count
   if (!problem.empty()) return e->fail(LTMC_ERROR_INVALID_ARGUMENT, problem);
   e->vertex_count = vertex_count;
   e->target = options.target;
-  e->live = std::make_unique<ltmc::LiveEncoder>(
-      options, std::move(face_list), vertex_count, max_delay, [e](const uint8_t* data, size_t size) {
-        if (e->write_failed) return false;
-        e->write_failed = e->write(e->user, data, size) != 0;
-        if (!e->write_failed) e->bytes_written += size;
-        return !e->write_failed;
-      });
+  e->live = std::make_unique<ltmc::LiveEncoder>(options, std::move(face_list), vertex_count, max_delay,
+                                                [e](const uint8_t* data, size_t size) {
+                                                  if (e->write_failed) return false;
+                                                  e->write_failed = e->write(e->user, data, size) != 0;
+                                                  if (!e->write_failed) e->bytes_written += size;
+                                                  return !e->write_failed;
+                                                });
   if (!e->live->error().empty()) return e->fail(LTMC_ERROR_INVALID_ARGUMENT, e->live->error());
   return LTMC_OK;
 }

@@ -30,7 +30,7 @@ struct TargetLevel {
   uint32_t clusters;
   std::array<int8_t, 3> mode_coefficient_step_log2;  // coarse to fine; 0 ends the list
 };
-constexpr TargetLevel kTargetLevels[] = {{4, {8}},          {8, {8}},        {16, {8, 9}},   {32, {8, 9, 10}},
+constexpr TargetLevel kTargetLevels[] = {{4, {8}},         {8, {8}},       {16, {8, 9}},   {32, {8, 9, 10}},
                                          {64, {8, 9, 10}}, {128, {8, 10}}, {256, {10, 12}}};
 constexpr int kTargetLevelCount = int(sizeof kTargetLevels / sizeof kTargetLevels[0]);
 constexpr int kFirstTargetLevel = 3;  // 32 clusters: the defaults' count, at both steps, then 64
@@ -52,7 +52,7 @@ struct TargetCandidate {
   std::optional<ErrorAccumulator> errors;
   double kg_percent = 0;
   uint64_t bytes = 0;  // for a quality target, only once it is a level's choice
-  double metric = 0;  // the target's measure: KG %, normal °, vertex error in L̄, or bpvf
+  double metric = 0;   // the target's measure: KG %, normal °, vertex error in L̄, or bpvf
   bool met = false;
 };
 
@@ -151,8 +151,7 @@ class ModeStepSearch {
     if (!tried_[r]) {
       TargetCandidate c;
       c.level = level_;
-      const bool quantised =
-          r > 0 && coding_.fit.quantise(r, in_.sequence.lower_neighbours, fit_options_, c.quantised);
+      const bool quantised = r > 0 && coding_.fit.quantise(r, in_.sequence.lower_neighbours, fit_options_, c.quantised);
       c.modes = quantised ? c.quantised.modes : 0;
       if (!quantised) c.quantised = QuantisedModes{};
       measure(c);
@@ -170,8 +169,9 @@ class ModeStepSearch {
                              c.modes > 0 ? &c.quantised : nullptr, steps_, in_.measure_normals);
       c.kg_percent = c.errors->summary().kg_percent;
     } else {
-      c.kg_percent = coding_.kg_with(c.modes > 0 ? coding_.fit.remaining_energy(c.quantised, fit_options_.coefficient_step)
-                                                 : coding_.fitted_energy);
+      c.kg_percent =
+          coding_.kg_with(c.modes > 0 ? coding_.fit.remaining_energy(c.quantised, fit_options_.coefficient_step)
+                                      : coding_.fitted_energy);
     }
   }
 
@@ -187,7 +187,10 @@ class ModeStepSearch {
 
   void judge(TargetCandidate& c) const {
     ErrorSummary summary;
-    if (c.errors) summary = c.errors->summary(); else summary.kg_percent = c.kg_percent;
+    if (c.errors)
+      summary = c.errors->summary();
+    else
+      summary.kg_percent = c.kg_percent;
     c.metric = target_figure(in_.target, summary, c.bytes, in_.sequence.vertex_count, uint32_t(in_.frames.size()));
     c.met = c.metric <= in_.target.value;
   }
@@ -339,11 +342,11 @@ class TargetSearch {
     auto key_basis = std::make_shared<GopBasis>();
     const bool prepared =
         prepare_gop(at_key, in_.key, in_.frames, coded ? &*coded : nullptr, *key_basis, gop_.error, false);
-    const bool improved =
-        prepared && key_basis->state.used == best_basis_->state.used &&  // else the labels would not fit
-        try_level(best_.level, key_options, key_basis, best_options_.mode_coefficient_step_log2, best_draft_.get(),
-                  best_.modes)
-            .value_or(false);
+    const bool improved = prepared &&
+                          key_basis->state.used == best_basis_->state.used &&  // else the labels would not fit
+                          try_level(best_.level, key_options, key_basis, best_options_.mode_coefficient_step_log2,
+                                    best_draft_.get(), best_.modes)
+                              .value_or(false);
     gop_.error.clear();  // what a failed trial said: the GOP keeps its best so far
     return improved;
   }
@@ -399,8 +402,8 @@ uint32_t most_target_clusters() {
   return most;
 }
 
-bool encode_gop_for_target(const SequenceContext& sequence, uint32_t key, const std::vector<std::vector<double>>& frames,
-                           CodedKeyFrame* precoded, CodedGop& gop) {
+bool encode_gop_for_target(const SequenceContext& sequence, uint32_t key,
+                           const std::vector<std::vector<double>>& frames, CodedKeyFrame* precoded, CodedGop& gop) {
   const EncoderTarget& target = sequence.options.target;
   const bool measure_normals = target.measure == EncoderTarget::Measure::kNormal;
   const SearchInput input{sequence,

@@ -12,8 +12,8 @@ namespace ltmc {
 // is its key frame, already coded, and taken) with the cheapest setting that meets the target (for
 // a size, the most accurate within it), or the nearest if none does: gop.record.target_met and
 // gop.target_figure say which. False with gop.error naming the frame.
-bool encode_gop_for_target(const SequenceContext& sequence, uint32_t key, const std::vector<std::vector<double>>& frames,
-                           CodedKeyFrame* precoded, CodedGop& gop);
+bool encode_gop_for_target(const SequenceContext& sequence, uint32_t key,
+                           const std::vector<std::vector<double>>& frames, CodedKeyFrame* precoded, CodedGop& gop);
 
 // The most clusters a target's settings can choose.
 uint32_t most_target_clusters();

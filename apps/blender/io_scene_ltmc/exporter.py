@@ -1,0 +1,113 @@
+"""Export: the active object's evaluated mesh over a frame range, in its object coordinates (so
+modifiers, armatures, shape keys, cloth and soft body all count), encoded in this process through
+the encoder library as the frames are evaluated."""
+import bpy
+import numpy as np
+from bpy.props import IntProperty, StringProperty
+from bpy_extras.io_utils import ExportHelper
+
+from . import ltmc
+
+
+class TopologyChanged(ValueError):
+    pass
+
+
+def _triangles(mesh):
+    mesh.calc_loop_triangles()
+    triangles = np.empty(len(mesh.loop_triangles) * 3, dtype=np.int32)
+    mesh.loop_triangles.foreach_get("vertices", triangles)
+    return triangles.reshape(-1, 3)
+
+
+def evaluated_frames(context, obj, frame_start, frame_end, progress=None):
+    """Yields (faces, positions) for each scene frame of the range: the evaluated mesh's triangles
+    ((M, 3), the same every frame) and vertex positions ((V, 3) float32, object coordinates).
+    Raises TopologyChanged naming the frame where the vertices or triangles differ from the first."""
+    scene = context.scene
+    first_triangles = None
+    for k, frame in enumerate(range(frame_start, frame_end + 1)):
+        scene.frame_set(frame)
+        evaluated = obj.evaluated_get(context.evaluated_depsgraph_get())
+        mesh = evaluated.to_mesh()
+        try:
+            triangles = _triangles(mesh)
+            positions = np.empty(len(mesh.vertices) * 3, dtype=np.float32)
+            mesh.vertices.foreach_get("co", positions)
+        finally:
+            evaluated.to_mesh_clear()
+        if first_triangles is None:
+            if len(triangles) == 0:
+                raise TopologyChanged("%s has no faces at frame %d" % (obj.name, frame))
+            first_triangles, vertex_count = triangles, len(positions) // 3
+        elif len(positions) // 3 != vertex_count or not np.array_equal(triangles, first_triangles):
+            raise TopologyChanged("%s changes its topology at frame %d (%d vertices, %d triangles; at frame %d: "
+                                  "%d, %d): LTMC needs the same mesh in every frame"
+                                  % (obj.name, frame, len(positions) // 3, len(triangles), frame_start,
+                                     vertex_count, len(first_triangles)))
+        if progress:
+            progress(k)
+        yield first_triangles, positions.reshape(-1, 3)
+
+
+def export_ltmc(context, filepath, obj, frame_start, frame_end, target=None, **options):
+    """Encodes obj over the scene frames frame_start..frame_end into `filepath`, which takes the
+    file only once it is whole. Returns the encoder's stats. Raises TopologyChanged, ltmc.Error,
+    ValueError for bad options, OSError if the encoder library cannot be loaded."""
+    scene = context.scene
+    if frame_end < frame_start:
+        raise ValueError("the frame range %d..%d is empty" % (frame_start, frame_end))
+    fps = scene.render.fps / scene.render.fps_base
+    window_manager = context.window_manager
+    window_manager.progress_begin(0, frame_end - frame_start + 1)
+    current = scene.frame_current
+    encoder = None
+    try:
+        for faces, positions in evaluated_frames(context, obj, frame_start, frame_end, window_manager.progress_update):
+            if encoder is None:
+                encoder = ltmc.Encoder(filepath, faces, len(positions), fps=fps, target=target or None, **options)
+            encoder.push(positions)
+        return encoder.close()
+    except BaseException:
+        if encoder is not None:
+            encoder.abandon()  # filepath is left as it was
+        raise
+    finally:
+        window_manager.progress_end()
+        scene.frame_set(current)
+
+
+class ExportLTMC(bpy.types.Operator, ExportHelper):
+    """Export the active object's animated mesh as an LTMC file"""
+
+    bl_idname = "export_scene.ltmc"
+    bl_label = "Export LTMC"
+    filename_ext = ".ltmc"
+    filter_glob: StringProperty(default="*.ltmc", options={"HIDDEN"})
+    target: StringProperty(
+        name="Target",
+        description="The quality or size to meet: kg=P (KG error, percent), normal=D (degrees), vertex=E "
+                    "(mean edges) or bpvf=B; empty for the fixed default settings",
+        default="kg=0.5")
+    frame_start: IntProperty(name="Start", description="First frame (default: the scene's)")
+    frame_end: IntProperty(name="End", description="Last frame (default: the scene's)")
+
+    def invoke(self, context, event):
+        self.frame_start, self.frame_end = context.scene.frame_start, context.scene.frame_end
+        return ExportHelper.invoke(self, context, event)
+
+    def execute(self, context):
+        obj = context.active_object
+        if obj is None or obj.type not in {"MESH", "CURVE", "SURFACE", "META", "FONT"}:
+            self.report({"ERROR"}, "LTMC export: the active object is not a mesh")
+            return {"CANCELLED"}
+        scene = context.scene
+        start = self.frame_start if self.properties.is_property_set("frame_start") else scene.frame_start
+        end = self.frame_end if self.properties.is_property_set("frame_end") else scene.frame_end
+        try:
+            stats = export_ltmc(context, self.filepath, obj, start, end, self.target)
+        except (TopologyChanged, ltmc.Error, ValueError, TypeError, OSError) as e:
+            self.report({"ERROR"}, "LTMC export: %s" % e)
+            return {"CANCELLED"}
+        self.report({"INFO"}, "LTMC export: %d frames, %d bytes" % (end - start + 1, stats.bytes))
+        return {"FINISHED"}

@@ -1,0 +1,150 @@
+"""Import: a mesh object with the file's faces whose vertices follow the file frame by frame.
+
+The frames are not expanded into memory or shape keys: a frame-change handler decodes the frame
+due at the scene's current frame from the file (the next one in order, or by seeking to its key
+frame when the timeline jumps) and writes it into the mesh. The object keeps the file's path and
+its mapping to the scene in custom properties, so a saved .blend plays again when reopened.
+"""
+import os
+
+import bpy
+import numpy as np
+from bpy.app.handlers import persistent
+from bpy.props import BoolProperty, StringProperty
+from bpy_extras.io_utils import ImportHelper
+
+from . import ltmc
+
+PATH_KEY = "ltmc_filepath"
+START_KEY = "ltmc_frame_start"  # the scene frame of the file's frame 0
+MATCH_KEY = "ltmc_match_scene"  # 1: file frame i is scene frame start + i; 0: mapped by time
+
+# Open readers by object name: (path, reader, buffer). Reopened when the path changes.
+_readers = {}
+
+
+def import_ltmc(context, filepath, match_scene=True):
+    """Creates the object for `filepath` in the active collection, showing the frame due now.
+    Returns the object. Raises ltmc.Error for a file that cannot be read, OSError if the codec's
+    library cannot be loaded."""
+    filepath = os.path.abspath(bpy.path.abspath(filepath))
+    scene = context.scene
+    with ltmc.open(filepath) as reader:
+        faces = reader.faces
+        first = reader.read(0)
+        fps, frame_count = reader.fps, reader.frame_count
+    name = os.path.splitext(os.path.basename(filepath))[0] or "ltmc"
+    mesh = bpy.data.meshes.new(name)
+    mesh.vertices.add(len(first))
+    mesh.vertices.foreach_set("co", first.ravel())
+    mesh.loops.add(faces.size)
+    mesh.loops.foreach_set("vertex_index", faces.ravel().astype(np.int32))
+    mesh.polygons.add(len(faces))
+    mesh.polygons.foreach_set("loop_start", np.arange(0, faces.size, 3, dtype=np.int32))
+    mesh.polygons.foreach_set("loop_total", np.full(len(faces), 3, dtype=np.int32))
+    mesh.update(calc_edges=True)
+    obj = bpy.data.objects.new(name, mesh)
+    context.collection.objects.link(obj)
+    obj[PATH_KEY] = filepath
+    obj[START_KEY] = scene.frame_start
+    obj[MATCH_KEY] = 1 if match_scene else 0
+    if match_scene:
+        whole = max(1, round(fps))
+        scene.render.fps = whole
+        scene.render.fps_base = whole / fps
+        scene.frame_end = scene.frame_start + frame_count - 1
+    for other in context.view_layer.objects:
+        other.select_set(False)
+    obj.select_set(True)
+    context.view_layer.objects.active = obj
+    show_frame(scene, obj)
+    return obj
+
+
+def file_frame(scene, obj, frame_count, file_fps):
+    """The file's frame that `obj` shows at the scene's current frame, held at the first and last."""
+    offset = scene.frame_current - obj.get(START_KEY, scene.frame_start)
+    if not obj.get(MATCH_KEY, 1):
+        scene_fps = scene.render.fps / scene.render.fps_base
+        offset = round(offset * file_fps / scene_fps)
+    return min(max(int(offset), 0), frame_count - 1)
+
+
+def _reader_for(obj):
+    path = obj[PATH_KEY]
+    cached = _readers.get(obj.name)
+    if cached and cached[0] == path and not cached[1].closed:
+        return cached
+    if cached:
+        cached[1].close()
+    reader = ltmc.open(path)
+    cached = (path, reader, np.empty((reader.vertex_count, 3), dtype=np.float32))
+    _readers[obj.name] = cached
+    return cached
+
+
+def show_frame(scene, obj):
+    """Writes the file's frame due now into obj's mesh. A file that went missing or is damaged
+    leaves the mesh as it was and says so once in the console."""
+    try:
+        _, reader, buffer = _reader_for(obj)
+        if reader.vertex_count != len(obj.data.vertices):
+            return
+        i = file_frame(scene, obj, reader.frame_count, reader.fps)
+        frame = reader.next_frame(buffer) if reader.tell() == i else reader.read(i, buffer)
+    except (ltmc.Error, OSError, IndexError) as e:
+        _readers.pop(obj.name, None)
+        print("LTMC: %s: %s" % (obj.name, e))
+        return
+    obj.data.vertices.foreach_set("co", frame.ravel())
+    obj.data.update()
+
+
+@persistent
+def _on_frame_change(scene, depsgraph=None):
+    for obj in scene.objects:
+        if obj.type == "MESH" and PATH_KEY in obj:
+            show_frame(scene, obj)
+
+
+@persistent
+def _on_load(*args):
+    for _, reader, _ in _readers.values():
+        reader.close()
+    _readers.clear()
+
+
+def register_handlers():
+    bpy.app.handlers.frame_change_pre.append(_on_frame_change)
+    bpy.app.handlers.load_post.append(_on_load)
+
+
+def unregister_handlers():
+    for handlers, handler in ((bpy.app.handlers.frame_change_pre, _on_frame_change),
+                              (bpy.app.handlers.load_post, _on_load)):
+        if handler in handlers:
+            handlers.remove(handler)
+    _on_load()
+
+
+class ImportLTMC(bpy.types.Operator, ImportHelper):
+    """Import an LTMC file: a mesh that plays the file's frames on the timeline"""
+
+    bl_idname = "import_scene.ltmc"
+    bl_label = "Import LTMC"
+    bl_options = {"REGISTER", "UNDO"}
+    filename_ext = ".ltmc"
+    filter_glob: StringProperty(default="*.ltmc", options={"HIDDEN"})
+    match_scene: BoolProperty(
+        name="Match Scene",
+        description="Set the scene's frame rate and frame range to the file's (file frame i at scene frame "
+                    "start + i); otherwise map the scene's time onto the file's",
+        default=True)
+
+    def execute(self, context):
+        try:
+            import_ltmc(context, self.filepath, self.match_scene)
+        except (ltmc.Error, OSError, ValueError) as e:
+            self.report({"ERROR"}, "LTMC import: %s" % e)
+            return {"CANCELLED"}
+        return {"FINISHED"}

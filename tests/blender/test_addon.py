@@ -1,0 +1,203 @@
+"""The Blender add-on as a user runs it, in Blender itself (run by tests/blender/run.sh):
+  blender -b --factory-startup --python-exit-code 1 -P test_addon.py -- ADDON.zip LTMC_DEC SAMPLE.ltmc WORK
+It installs the add-on from its zip, exports objects animated here (a keyframed Wave modifier, an
+armature) and checks the file's frames, decoded by ltmc-dec, against Blender's evaluated vertices;
+then imports a .ltmc and checks Blender's evaluated vertices, at frames in and out of order,
+against ltmc-dec --stream, bit for bit."""
+import json
+import math
+import os
+import subprocess
+import sys
+import time
+
+import bpy
+import numpy as np
+
+zip_path, ltmc_dec, sample_ltmc, work = sys.argv[sys.argv.index("--") + 1:]
+failures = []
+
+
+def check(condition, what):
+    print(("ok   " if condition else "FAIL ") + what)
+    if not condition:
+        failures.append(what)
+
+
+def decoded(path):
+    """The file's frames by ltmc-dec --stream: (F, V, 3) float32."""
+    raw = subprocess.run([ltmc_dec, "--stream", path], check=True, capture_output=True).stdout
+    frames = np.frombuffer(raw, dtype="<f4")
+    info = subprocess.run([os.path.join(os.path.dirname(ltmc_dec), "ltmc-info"), "--json", path], check=True,
+                          capture_output=True, text=True).stdout
+    vertices = json.loads(info)["vertices"]
+    return frames.reshape(-1, vertices, 3)
+
+
+def evaluated_positions(obj):
+    evaluated = obj.evaluated_get(bpy.context.evaluated_depsgraph_get())
+    mesh = evaluated.to_mesh()
+    co = np.empty(len(mesh.vertices) * 3, dtype=np.float32)
+    mesh.vertices.foreach_get("co", co)
+    evaluated.to_mesh_clear()
+    return co.reshape(-1, 3)
+
+
+def kg_percent(original, decoded_frames):
+    """KG error (NOTES.md): 100 * |A - Â| / |A - E(A)|, E(A) each frame's centroid."""
+    a = original.astype(np.float64)
+    centred = a - a.mean(axis=1, keepdims=True)
+    return 100 * np.linalg.norm(a - decoded_frames) / np.linalg.norm(centred)
+
+
+# --- Install from the zip, as Preferences > Add-ons > Install does. ---
+bpy.ops.preferences.addon_install(filepath=zip_path)
+bpy.ops.preferences.addon_enable(module="io_scene_ltmc")
+check("io_scene_ltmc" in bpy.context.preferences.addons, "the add-on installs from its zip and enables")
+scene = bpy.context.scene
+
+
+def fresh_scene():
+    """The scene emptied of objects, at frames 1..40 and 30 fps (reloading the factory settings
+    would disable the add-on again)."""
+    for collection in (bpy.data.objects, bpy.data.meshes, bpy.data.armatures, bpy.data.actions):
+        for item in list(collection):
+            collection.remove(item)
+    s = bpy.context.scene
+    s.frame_start, s.frame_end = 1, 40
+    s.render.fps, s.render.fps_base = 30, 1
+    s.frame_set(1)
+    return s
+
+
+def export_and_check(obj, name, frames=(1, 40), target="kg=0.5"):
+    """Exports obj over `frames`, then compares the file with Blender's evaluated vertices."""
+    scene = bpy.context.scene
+    expected = []
+    for f in range(frames[0], frames[1] + 1):
+        scene.frame_set(f)
+        expected.append(evaluated_positions(obj))
+    expected = np.stack(expected)
+    bpy.context.view_layer.objects.active = obj
+    path = os.path.join(work, name + ".ltmc")
+    started = time.perf_counter()
+    result = bpy.ops.export_scene.ltmc(filepath=path, target=target, frame_start=frames[0], frame_end=frames[1])
+    seconds = time.perf_counter() - started
+    check(result == {"FINISHED"}, "%s: export finishes" % name)
+    got = decoded(path)
+    check(got.shape == expected.shape, "%s: the file holds %d frames of %d vertices" % (name, *expected.shape[:2]))
+    if got.shape == expected.shape:
+        kg = kg_percent(expected, got)
+        bpvf = 8 * os.path.getsize(path) / (expected.shape[0] * expected.shape[1])
+        print("     %s: %d frames x %d vertices in %.2f s, %.3f bpvf, KG %.3f %%" % (name, *expected.shape[:2], seconds,
+                                                                                  bpvf, kg))
+        check(kg <= 0.5 * 1.05, "%s: Blender's evaluated vertices come back within the target (KG %.3f %%)" % (name, kg))
+    return path
+
+
+# --- Export: a grid under a Wave modifier whose height is keyframed. ---
+scene = fresh_scene()
+bpy.ops.mesh.primitive_grid_add(x_subdivisions=48, y_subdivisions=48, size=2)
+grid = bpy.context.active_object
+wave = grid.modifiers.new("Wave", "WAVE")
+wave.height = 0.05
+wave.keyframe_insert("height", frame=1)
+wave.height = 0.3
+wave.keyframe_insert("height", frame=40)
+grid.location = (3, 0, 0)  # object coordinates are what is exported, not the world's
+export_and_check(grid, "wave")
+
+# --- Export: a cylinder bent by an armature whose bone is keyframed. ---
+scene = fresh_scene()
+rings, around = 21, 32  # a tube of radius 0.2 from z = 0 to 2, in quads
+vertices = [(0.2 * math.cos(2 * math.pi * k / around), 0.2 * math.sin(2 * math.pi * k / around), 2 * r / (rings - 1))
+            for r in range(rings) for k in range(around)]
+quads = [(r * around + k, r * around + (k + 1) % around, (r + 1) * around + (k + 1) % around, (r + 1) * around + k)
+         for r in range(rings - 1) for k in range(around)]
+tube_mesh = bpy.data.meshes.new("tube")
+tube_mesh.from_pydata(vertices, [], quads)
+tube = bpy.data.objects.new("tube", tube_mesh)
+bpy.context.collection.objects.link(tube)
+bpy.ops.object.armature_add(location=(0, 0, 0))
+armature = bpy.context.active_object
+bpy.ops.object.mode_set(mode="EDIT")
+armature.data.edit_bones[0].tail = (0, 0, 1)
+second = armature.data.edit_bones.new("Bone.001")
+second.head, second.tail, second.parent = (0, 0, 1), (0, 0, 2), armature.data.edit_bones[0]
+bpy.ops.object.mode_set(mode="OBJECT")
+tube.select_set(True)
+armature.select_set(True)
+bpy.context.view_layer.objects.active = armature
+bpy.ops.object.parent_set(type="ARMATURE_AUTO")
+bone = armature.pose.bones["Bone.001"]
+bone.rotation_mode = "XYZ"
+bone.rotation_euler = (0, 0, 0)
+bone.keyframe_insert("rotation_euler", frame=1)
+bone.rotation_euler = (math.radians(80), 0, 0)
+bone.keyframe_insert("rotation_euler", frame=40)
+export_and_check(tube, "armature")
+
+# A mesh whose topology changes is refused, naming the frame, and no file is left.
+scene = fresh_scene()
+bpy.ops.mesh.primitive_uv_sphere_add()
+sphere = bpy.context.active_object
+decimate = sphere.modifiers.new("Decimate", "DECIMATE")
+decimate.ratio = 1.0
+decimate.keyframe_insert("ratio", frame=1)
+decimate.ratio = 0.3
+decimate.keyframe_insert("ratio", frame=10)
+bad = os.path.join(work, "changing.ltmc")
+try:
+    bpy.ops.export_scene.ltmc(filepath=bad, frame_start=1, frame_end=10)
+    refused = None
+except RuntimeError as e:  # an operator that reports an error raises it in a script
+    refused = str(e)
+check(refused is not None and "topology" in refused and "at frame" in refused,
+      "a mesh that changes its topology is refused, naming the frame (%s)" % (refused or "").strip())
+check(not os.path.exists(bad), "and no file is left")
+
+# --- Import: the sample's file, played on the timeline. ---
+scene = fresh_scene()
+expected = decoded(sample_ltmc)
+started = time.perf_counter()
+check(bpy.ops.import_scene.ltmc(filepath=sample_ltmc) == {"FINISHED"}, "import finishes")
+print("     import: %.3f s to the first frame" % (time.perf_counter() - started))
+obj = bpy.context.active_object
+check(obj is not None and len(obj.data.vertices) == expected.shape[1], "the object has the file's vertices")
+check(tuple(obj.location) == (0, 0, 0) and tuple(obj.rotation_euler) == (0, 0, 0) and tuple(obj.scale) == (1, 1, 1),
+      "at the origin, with no rotation or scale")
+check(scene.frame_end - scene.frame_start + 1 == expected.shape[0], "the scene's range is the file's frames")
+check(obj.data.shape_keys is None, "the frames are not expanded into shape keys")
+for f in [0, 1, 2, 17, 5, 39, 38, 0, 20, 21, 22]:
+    scene.frame_set(scene.frame_start + f)
+    got = evaluated_positions(obj)
+    check(np.array_equal(got, expected[f]), "scene frame %d shows file frame %d, bit for bit" % (scene.frame_start + f, f))
+started = time.perf_counter()
+for f in range(scene.frame_start, scene.frame_end + 1):
+    scene.frame_set(f)
+print("     scrub: %.1f frames per second" % (expected.shape[0] / (time.perf_counter() - started)))
+
+# Not matching the scene: the scene's time maps onto the file's (a 60 fps scene shows file frame
+# round(offset * fps_file / 60)).
+scene = fresh_scene()
+scene.render.fps, scene.render.fps_base = 60, 1
+bpy.ops.import_scene.ltmc(filepath=sample_ltmc, match_scene=False)
+obj = bpy.context.active_object
+check(scene.render.fps == 60 and scene.frame_end == 40, "match_scene=False leaves the scene's rate and range")
+scene.frame_set(scene.frame_start + 20)
+check(np.array_equal(evaluated_positions(obj), expected[10]), "scene frame 21 at 60 fps shows file frame 10 (30 fps)")
+
+# A damaged file is refused with a message.
+damaged = os.path.join(work, "damaged.ltmc")
+data = bytearray(open(sample_ltmc, "rb").read())
+data[8:12] = b"\xff\xff\xff\xff"
+open(damaged, "wb").write(bytes(data))
+try:
+    bpy.ops.import_scene.ltmc(filepath=damaged)
+    message = None
+except RuntimeError as e:
+    message = str(e)
+check(message is not None and "LTMC import" in message, "a damaged file is refused with a message (%s)" % (message or "").strip())
+
+print("%d failures" % len(failures))
+sys.exit(1 if failures else 0)

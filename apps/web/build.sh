@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # Builds the web player into OUTDIR: index.html, player.js, the decoder module (ltmc.js, ltmc.d.ts,
-# ltmc_wasm.js, ltmc_wasm.wasm) and three.js, so that any static HTTP server can serve OUTDIR.
+# ltmc_wasm.js, ltmc_wasm.wasm), the three.js loader (ltmc_three.js, ltmc_three.d.ts, ltmc_worker.js)
+# and three.js, so that any static HTTP server can serve OUTDIR; and the npm package `ltmc` of
+# package.json as OUTDIR/ltmc-VERSION.tgz (npm pack), VERSION being the library's.
 # Usage: bash apps/web/build.sh OUTDIR
 #   LTMC_WEB_DEPS_DIR  where build-deps.sh keeps Draco and zstd for WebAssembly (~/.cache/ltmc-web-deps)
 #   LTMC_WASM_BUILD    the CMake build folder of the WebAssembly decoder (build-wasm in the repository)
@@ -43,10 +45,11 @@ emmake cmake --build "$build" -j"$(nproc)" --target ltmc_wasm >>"$log" 2>&1 ||
 
 # Assembled in a temporary folder and moved into place, so that a failed build leaves no half OUTDIR.
 mkdir -p "$(dirname "$out")"
-staging=$(mktemp -d "$(dirname "$out")/.web-build.XXXXXX")
+staging=$(mktemp -d "$(cd "$(dirname "$out")" && pwd)/.web-build.XXXXXX")
 trap 'rm -rf "$staging"' EXIT
 cp "$build/apps/web/ltmc_wasm.js" "$build/apps/web/ltmc_wasm.wasm" "$staging/"
-cp "$web/src/index.html" "$web/src/player.js" "$web/src/ltmc.js" "$web/src/ltmc.d.ts" "$staging/"
+package_files=(ltmc.js ltmc.d.ts ltmc_three.js ltmc_three.d.ts ltmc_worker.js)
+cp "$web/src/index.html" "$web/src/player.js" "${package_files[@]/#/$web/src/}" "$staging/"
 cp "$web/node_modules/three/build/three.module.js" "$web/node_modules/three/examples/jsm/controls/OrbitControls.js" \
   "$staging/"
 cp "$web/node_modules/three/LICENSE" "$staging/three.LICENSE"
@@ -55,10 +58,24 @@ cp "$web/node_modules/three/LICENSE" "$staging/three.LICENSE"
   echo "ltmc $(git -C "$repo" describe --always --dirty 2>/dev/null || echo unknown)"
   sed -n 's/^built /sources: /p' "$deps/prefix/build-deps.stamp"
   sed -n 's/^key [0-9a-f]* /wanted:  /p' "$deps/prefix/build-deps.stamp"
-  echo "emscripten $(emcc --version | head -1 | awk '{print $(NF-1)}')"
+  echo "emscripten $(emcc --version 2>/dev/null | head -1 | awk '{print $(NF-1)}')"
 } >"$staging/BUILD-INFO.txt"
+
+# The npm package: its version must be the library's (CMake's, from ltmc.h's version macros).
+version=$(sed -n 's/^CMAKE_PROJECT_VERSION:STATIC=//p' "$build/CMakeCache.txt")
+package_version=$(node -p "require('$web/package.json').version")
+[ -n "$version" ] && [ "$package_version" = "$version" ] ||
+  die "apps/web/package.json has version $package_version, the library ${version:-?}: make them equal"
+package=$staging/.package && mkdir "$package"
+cp "$web/package.json" "$web/README.md" "$repo/LICENSE" "$package/"
+(cd "$staging" && cp "${package_files[@]}" ltmc_wasm.js ltmc_wasm.wasm BUILD-INFO.txt "$package/")
+(cd "$package" && npm pack --pack-destination "$staging" --loglevel=error >/dev/null) || die "npm pack failed"
+rm -rf "$package"
+[ -f "$staging/ltmc-$version.tgz" ] || die "npm pack wrote no ltmc-$version.tgz"
+
 rm -rf "$out"
 chmod 755 "$staging"  # mktemp makes it private; a web server may run as another user
 mv "$staging" "$out"
 trap - EXIT
 echo "build.sh: the player is in $out ($(du -sh "$out" | cut -f1)); serve it, e.g. python3 -m http.server -d $out"
+echo "build.sh: the npm package is $out/ltmc-$version.tgz ($(du -k "$out/ltmc-$version.tgz" | cut -f1) KB)"

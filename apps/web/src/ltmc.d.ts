@@ -12,6 +12,8 @@ export declare const FaceOrder: Readonly<{ INPUT: 0; KEY_FRAME: 1 }>;
 export interface LtmcOptions {
   /** Where ltmc_wasm.wasm is; by default beside ltmc.js. */
   wasmUrl?: string;
+  /** A module compiled already (compileLtmc), instantiated instead of fetching and compiling again. */
+  wasmModule?: WebAssembly.Module | Promise<WebAssembly.Module>;
 }
 
 export interface LtmcInfo {
@@ -35,6 +37,12 @@ export declare class LtmcError extends Error {
   /** Frames handed out before the error. */
   readonly framesDecoded: number;
 }
+
+/** The address of ltmc_wasm.wasm beside ltmc.js (a bundler rewrites it to the copy it emits). */
+export declare function defaultWasmUrl(): string;
+
+/** Compiles ltmc_wasm.wasm while it downloads (WebAssembly.compileStreaming where the server sends application/wasm). */
+export declare function compileLtmc(url?: string, fetchOptions?: RequestInit): Promise<WebAssembly.Module>;
 
 /** Loads the WebAssembly module (once). */
 export declare function loadLtmc(options?: LtmcOptions): Promise<unknown>;

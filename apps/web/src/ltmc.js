@@ -28,11 +28,49 @@ export class LtmcError extends Error {
 
 let modulePromise = null;
 
-// Loads the WebAssembly module once. `wasmUrl` defaults to ltmc_wasm.wasm beside this file.
+// Where ltmc_wasm.wasm is by default: beside this file. Written as `new URL(..., import.meta.url)`
+// so that bundlers (Vite, webpack, Rollup) copy the file into their build and rewrite the address.
+export function defaultWasmUrl() {
+  return new URL('./ltmc_wasm.wasm', import.meta.url).href;
+}
+
+// Compiles the WebAssembly module from `url` while it downloads (compileStreaming), falling back to
+// a whole download where the server does not send application/wasm. The result can be posted to
+// Web Workers, which then instantiate it without compiling again.
+export async function compileLtmc(url = defaultWasmUrl(), fetchOptions = {}) {
+  if (WebAssembly.compileStreaming) {
+    try {
+      return await WebAssembly.compileStreaming(fetch(url, fetchOptions));
+    } catch (error) {
+      if (!(error instanceof TypeError)) throw error;  // TypeError: wrong MIME type; try again below
+    }
+  }
+  const response = await fetch(url, fetchOptions);
+  if (!response.ok) throw new Error(`${url}: HTTP ${response.status}`);
+  return WebAssembly.compile(await response.arrayBuffer());
+}
+
+// Loads the WebAssembly module once. `wasmUrl` defaults to ltmc_wasm.wasm beside this file;
+// `wasmModule` (a WebAssembly.Module, or a Promise of one, from compileLtmc) is instantiated instead
+// of fetching and compiling again.
 export function loadLtmc(options = {}) {
   if (!modulePromise) {
-    const wasmUrl = options.wasmUrl ?? new URL('./ltmc_wasm.wasm', import.meta.url).href;
-    modulePromise = createLtmcWasm({ locateFile: () => wasmUrl });
+    const wasmUrl = options.wasmUrl ?? defaultWasmUrl();
+    const settings = { locateFile: () => wasmUrl };
+    // Emscripten waits for ever when instantiateWasm fails: the race rejects instead.
+    let failure = new Promise(() => {});
+    if (options.wasmModule) {
+      failure = new Promise((resolve, reject) => {
+        settings.instantiateWasm = (imports, receive) => {
+          Promise.resolve(options.wasmModule)
+            .then((module) => WebAssembly.instantiate(module, imports).then((instance) => receive(instance, module)))
+            .catch(reject);
+          return {};  // the exports come through receive()
+        };
+      });
+    }
+    modulePromise = Promise.race([createLtmcWasm(settings), failure]);
+    modulePromise.catch(() => (modulePromise = null));  // a failed load may be tried again
   }
   return modulePromise;
 }

@@ -145,18 +145,29 @@ try {
     const nativeFrames = native.bytes.length / frameBytes;
     const url = serve(path.basename(file), file);
     const player = await openPlayer(`?src=${encodeURIComponent(url)}`);
-    const shown = await player.waitForFunction(() => window.ltmcPlayer.state.error, { timeout: 30000 })
-      .then(() => true, () => false);
+    // The error comes when the worker reaches the damage; the frames before it that were handed
+    // over still play, then the player stops.
+    const shown = await player.waitForFunction(() => window.ltmcPlayer.state.error && !window.ltmcPlayer.state.playing,
+                                               { timeout: 30000 }).then(() => true, () => false);
     const state = await player.evaluate(() => ({
-      error: window.ltmcPlayer.state.error, framesShown: window.ltmcPlayer.state.framesShown,
+      error: window.ltmcPlayer.state.error, framesReceived: window.ltmcPlayer.state.framesReceived,
+      lastFrame: window.ltmcPlayer.state.frame,
       visible: getComputedStyle(document.getElementById('error')).display !== 'none',
       text: document.getElementById('error').textContent,
     }));
     check(native.failed && nativeFrames > 0, `${name}: ltmc-dec gives ${nativeFrames} frames, then fails`,
           native.message);
     check(shown && state.visible && state.text.length > 0, `${name}: the player shows the error`, state.text);
-    check(state.framesShown === nativeFrames, `${name}: the player shows the frames before the damage`,
-          `${state.framesShown} shown, ${nativeFrames} expected`);
+    check(state.framesReceived === nativeFrames && state.error.framesDecoded === nativeFrames &&
+          state.lastFrame === nativeFrames - 1,
+          `${name}: the player gets the frames before the damage, plays them, and stops at the last`,
+          `${state.framesReceived} received, error after ${state.error.framesDecoded}, stopped at frame ` +
+          `${state.lastFrame + 1}; ${nativeFrames} expected`);
+    // Puppeteer lists the page's dedicated workers; the loader's count must agree.
+    await new Promise((done) => setTimeout(done, 200));
+    const workers = { listed: player.workers().length, loader: await player.evaluate(() => window.ltmcPlayer.loader.workerCount) };
+    check(workers.listed === 0 && workers.loader === 0, `${name}: no worker is left running after the error`,
+          `${workers.listed} listed, ${workers.loader} in the loader`);
     const rejected = await player.evaluate(async (u) => {
       try {
         await window.ltmcDecodeAll(u);
@@ -176,14 +187,15 @@ try {
   const openEnded = decodeCases.find((c) => c.name.includes('-live-'));
   if (openEnded) {
     const live = await openPlayer(`?src=${encodeURIComponent(openEnded.url)}`);
-    await live.waitForFunction(() => window.ltmcPlayer.state.finished || window.ltmcPlayer.state.error,
-                               { timeout: 30000 });
+    await live.waitForFunction(() => (window.ltmcPlayer.state.finished &&
+                                      window.ltmcPlayer.state.frame + 1 === window.ltmcPlayer.state.info.frameCount) ||
+                               window.ltmcPlayer.state.error, { timeout: 30000 });
     const liveState = await live.evaluate(() => ({
       error: window.ltmcPlayer.state.error, frames: window.ltmcPlayer.state.info.frameCount,
       shown: window.ltmcPlayer.state.framesShown, label: document.getElementById('frame-label').textContent,
     }));
     const expected = nativeStream(openEnded.file).bytes.length / (12 * sampleVertices);
-    check(!liveState.error && liveState.frames === expected && liveState.shown >= expected &&
+    check(!liveState.error && liveState.frames === expected && liveState.shown > 0 &&
           liveState.label.endsWith(`/ ${expected}`),
           `${openEnded.name}: the player plays an open-ended file and learns its count at the end`,
           `${liveState.shown} frames shown, count ${liveState.frames} (${expected} expected), label "${liveState.label}"`);
@@ -237,6 +249,37 @@ try {
     await player.close();
   }
   check(pageErrors.length === 0, 'no uncaught error or crash in any page', pageErrors.join('; '));
+
+  // ---- no WebGL (Chromium with --disable-gpu, as with a blocklisted GPU): a message in words, and
+  // decoding still works ----
+  const noGl = await launchBrowser({ webgl: false });
+  try {
+    const page = await noGl.browser.newPage();
+    const errors = [];
+    page.on('pageerror', (error) => errors.push(error.message));
+    await page.goto(`${server.url}/index.html`);
+    await page.waitForFunction(() => window.ltmcPlayer !== undefined, { timeout: 30000 });
+    const shown = await page.evaluate(() => {
+      const box = document.getElementById('no-webgl');
+      return { visible: getComputedStyle(box).display !== 'none', text: box.textContent,
+               webgl: window.ltmcPlayer.state.webgl };
+    });
+    check(shown.visible && shown.webgl === false && /needs WebGL/.test(shown.text) && errors.length === 0,
+          'without WebGL the page says so in words, with no uncaught error', `"${shown.text.slice(0, 90)}…"`);
+    const sample = decodeCases.find((c) => c.name === 'sample.ltmc');
+    const decoded = await page.evaluate(async ({ url, refUrl }) => {
+      const all = new Float32Array(await window.ltmcDecodeAll(url));
+      const ref = new Float32Array(await (await fetch(refUrl)).arrayBuffer());
+      let largest = 0;
+      for (let i = 0; i < ref.length; ++i) largest = Math.max(largest, Math.abs(all[i] - ref[i]));
+      return { floats: all.length, refFloats: ref.length, largest };
+    }, sample);
+    check(decoded.floats === decoded.refFloats && decoded.largest < 1e-4,
+          'without WebGL window.ltmcDecodeAll decodes the sample as ltmc-dec does',
+          `${decoded.floats / (3 * sampleVertices)} frames, largest coordinate difference ${decoded.largest.toExponential(2)}`);
+  } finally {
+    await noGl.close();
+  }
 } finally {
   await close();
   await server.close();

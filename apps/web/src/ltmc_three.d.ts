@@ -1,0 +1,76 @@
+// Type declarations of ltmc_three.js (`ltmc/three`): LTMCLoader and LTMCSequence for three.js.
+import { BufferGeometry, EventDispatcher, Loader, LoadingManager, Mesh, MeshStandardMaterial } from 'three';
+import { LtmcError, LtmcInfo } from './ltmc.js';
+
+export { LtmcError };
+
+export interface LTMCSequenceEventMap {
+  /** A frame has been put into the geometry. */
+  frame: { frame: number };
+  /** The worker has decoded the last frame (then, with loop, it starts again from frame 0). */
+  end: {};
+  /** The file cannot be decoded further; the frames before stay playable until dispose(). */
+  error: { error: LtmcError | Error };
+}
+
+/** One animated mesh. Its positions and normals change in `mesh.geometry` as it plays. */
+export declare class LTMCSequence extends EventDispatcher<LTMCSequenceEventMap> {
+  /** An indexed BufferGeometry (position, normal), with a default MeshStandardMaterial; frustumCulled is off. */
+  readonly mesh: Mesh<BufferGeometry, MeshStandardMaterial>;
+  readonly geometry: BufferGeometry;
+  readonly info: LtmcInfo | null;
+  /** 0 for an open-ended (live) file until its end has arrived. */
+  readonly frameCount: number;
+  readonly fps: number;
+  readonly vertexCount: number;
+  readonly faceCount: number;
+  /** The frame now in the geometry. */
+  readonly currentFrame: number;
+  readonly playing: boolean;
+  /** Start again from frame 0 after the last frame (default true); set with setLoop. */
+  readonly loop: boolean;
+  readonly error: LtmcError | Error | null;
+  /** Frames handed over by the worker, and frames put into the geometry. */
+  readonly framesReceived: number;
+  readonly framesShown: number;
+  /** Bytes of the file downloaded so far, and its size once known (0 before, and for parse()). */
+  readonly bytesReceived: number;
+  readonly byteLength: number;
+  /** The worker's milliseconds for the latest frame: decoding (with any wait for its bytes), then normals. */
+  readonly lastDecodeMs: number;
+  readonly lastNormalsMs: number;
+
+  play(): this;
+  pause(): this;
+  setLoop(loop: boolean): this;
+  /** Call from the render loop: shows the frame due at the file's rate after `deltaSeconds` more. */
+  update(deltaSeconds: number): this;
+  /** Resolves once `frame`'s positions and normals are in the geometry. */
+  seek(frame: number): Promise<this>;
+  /** Ends decoding (the worker session) and frees the geometry and the default material. */
+  dispose(): void;
+}
+
+export declare class LTMCLoader extends Loader<LTMCSequence> {
+  constructor(manager?: LoadingManager);
+  /** A folder serving ltmc_worker.js, ltmc.js, ltmc_wasm.js and ltmc_wasm.wasm (default: beside ltmc_three.js). */
+  setDecoderPath(path: string): this;
+  /** At most this many Web Workers (default 4); sequences beyond share them. */
+  setWorkerLimit(limit: number): this;
+  /** Frames decoded ahead of the one shown, per sequence (default 4). */
+  setRingSize(frames: number): this;
+  /** Starts compiling the WebAssembly decoder now (load() does it too). */
+  preload(): this;
+  /**
+   * `onLoad` once the first frame is in the geometry (the rest is still downloading). `onError` gets
+   * an LtmcError for a damaged file, also after onLoad, once the frames before the damage are in.
+   */
+  load(url: string, onLoad?: (sequence: LTMCSequence) => void, onProgress?: (event: ProgressEvent) => void,
+       onError?: (error: unknown) => void): LTMCSequence;
+  /** A whole file in memory; the buffer is transferred to a worker. */
+  parse(buffer: ArrayBuffer, onLoad?: (sequence: LTMCSequence) => void, onError?: (error: unknown) => void): Promise<LTMCSequence>;
+  /** Ends every worker; sequences keep the frame they show and stop. */
+  dispose(): this;
+  /** Web Workers running now. */
+  readonly workerCount: number;
+}

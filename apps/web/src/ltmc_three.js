@@ -1,0 +1,385 @@
+// LTMCLoader: .ltmc files in three.js, with three.js's loader conventions (as DRACOLoader's).
+//
+//   const loader = new LTMCLoader();
+//   loader.load('crane.ltmc', (sequence) => { scene.add(sequence.mesh); sequence.play(); });
+//   // in the render loop: sequence.update(clock.getDelta());
+//
+// Decoding runs in Web Workers (ltmc_worker.js): a worker fetches the file, decodes it as its bytes
+// arrive, computes each frame's normals, and transfers positions and normals to the main thread,
+// which only copies them into the geometry. onLoad is called as soon as the first frame is in the
+// geometry, while the rest of the file is still downloading.
+import { BufferAttribute, BufferGeometry, DoubleSide, DynamicDrawUsage, EventDispatcher, Loader, Mesh,
+         MeshStandardMaterial } from 'three';
+import { LtmcError, compileLtmc, defaultWasmUrl } from './ltmc.js';
+
+const DEFAULT_WORKER_LIMIT = 4;
+const DEFAULT_RING = 4;  // frames decoded ahead of the one shown, per sequence
+
+// Web Workers shared by one loader's sequences: up to `limit` of them, each running the sequences
+// given to it in turn. A worker with no sequence left is ended, so that none keeps running (or
+// holds a file's bytes) after its sequences are disposed or have failed.
+class WorkerPool {
+  constructor() {
+    this.limit = DEFAULT_WORKER_LIMIT;
+    this.decoderPath = '';
+    this.workers = [];  // { worker, sessions: Map(id -> LTMCSequence) }
+    this.module = null;
+  }
+
+  wasmUrl() {
+    return this.decoderPath ? new URL('ltmc_wasm.wasm', new URL(this.decoderPath, baseUrl())).href : defaultWasmUrl();
+  }
+
+  // Starts compiling the WebAssembly module while it downloads (once); the workers instantiate it.
+  compile() {
+    if (!this.module) {
+      this.module = compileLtmc(this.wasmUrl());
+      this.module.catch(() => {});  // reported by the workers, which then try on their own
+    }
+    return this.module;
+  }
+
+  createWorker() {
+    // Written out in full so that bundlers (Vite, webpack) see the worker and emit it as a file.
+    const worker = this.decoderPath
+      ? new Worker(new URL('ltmc_worker.js', new URL(this.decoderPath, baseUrl())), { type: 'module' })
+      : new Worker(new URL('./ltmc_worker.js', import.meta.url), { type: 'module' });
+    const record = { worker, sessions: new Map() };
+    worker.onmessage = ({ data }) => record.sessions.get(data.id)?.receive(data);
+    worker.onerror = (event) => {
+      event.preventDefault?.();
+      const error = new Error(`the LTMC worker failed: ${event.message ?? 'it could not be loaded'}`);
+      for (const sequence of [...record.sessions.values()]) sequence.fail(error);
+      this.end(record);
+    };
+    const wasmUrl = this.wasmUrl();
+    this.compile().then((module) => worker.postMessage({ type: 'init', module, wasmUrl }),
+                        () => worker.postMessage({ type: 'init', module: null, wasmUrl }));
+    this.workers.push(record);
+    return record;
+  }
+
+  // The worker for a new sequence: a new one while under the limit, else the least busy.
+  acquire(sequence) {
+    const idle = this.workers.find((r) => r.sessions.size === 0);
+    const record = idle ?? (this.workers.length < this.limit ? this.createWorker()
+      : this.workers.reduce((a, b) => (b.sessions.size < a.sessions.size ? b : a)));
+    record.sessions.set(sequence.id, sequence);
+    return record;
+  }
+
+  release(record, id) {
+    if (!record.sessions.delete(id)) return;
+    record.worker.postMessage({ type: 'close', id });
+    if (record.sessions.size === 0) this.end(record);
+  }
+
+  end(record) {
+    record.worker.terminate();
+    this.workers = this.workers.filter((r) => r !== record);
+  }
+
+  get workerCount() {
+    return this.workers.length;
+  }
+
+  dispose() {
+    for (const record of this.workers) {
+      for (const sequence of record.sessions.values()) sequence.detach();
+      record.worker.terminate();
+    }
+    this.workers = [];
+  }
+}
+
+let nextId = 1;
+
+function baseUrl() {
+  return globalThis.document?.baseURI ?? globalThis.location?.href;
+}
+
+// One animated mesh, as LTMCLoader gives it. `mesh` is in the scene's hands; the sequence puts each
+// frame's positions and normals into mesh.geometry. Events: 'frame' {frame}, 'end', 'error' {error}.
+export class LTMCSequence extends EventDispatcher {
+  constructor(pool, callbacks, ring) {
+    super();
+    this.id = nextId++;
+    this.pool = pool;
+    this.callbacks = callbacks;
+    this.ring = ring;
+    this.geometry = new BufferGeometry();
+    this.defaultMaterial = new MeshStandardMaterial({ color: 0xc9c2b8, roughness: 0.55, metalness: 0, side: DoubleSide });
+    this.mesh = new Mesh(this.geometry, this.defaultMaterial);
+    this.mesh.name = 'LTMCSequence';
+    // The positions change every frame, so bounds computed from one frame would go stale.
+    this.mesh.frustumCulled = false;
+    this.info = null;
+    this.frameCount = 0;      // 0 for an open-ended (live) file until its end has arrived
+    this.fps = 0;
+    this.vertexCount = 0;
+    this.faceCount = 0;
+    this.currentFrame = -1;   // the frame in the geometry
+    this.playing = false;
+    this.loop = true;
+    this.error = null;
+    this.framesReceived = 0;  // frames the worker has handed over (the first one, then what play needs)
+    this.framesShown = 0;
+    this.bytesReceived = 0;
+    this.byteLength = 0;      // the file's size, once known
+    this.lastDecodeMs = 0;    // the worker's time for the latest frame: decoding, then normals
+    this.lastNormalsMs = 0;
+    this.queue = [];          // decoded frames not yet shown, in order
+    this.token = 0;           // the latest seek's; frames from before it are given back unshown
+    this.awaitingShow = true; // the next frame of this token goes straight into the geometry
+    this.clock = 0;           // frames due but not yet shown (fractional)
+    this.seeks = [];          // pending seek() promises
+    this.loaded = false;
+    this.record = null;
+  }
+
+  open(message, transfer = []) {
+    this.record = this.pool.acquire(this);
+    this.record.worker.postMessage({ type: 'open', id: this.id, ring: this.ring, loop: this.loop, ...message }, transfer);
+  }
+
+  post(message, transfer = []) {
+    if (this.record) this.record.worker.postMessage({ id: this.id, ...message }, transfer);
+  }
+
+  play() {
+    if (this.error) return this;
+    if (!this.playing) this.clock = 0;
+    this.playing = true;
+    return this;
+  }
+
+  pause() {
+    this.playing = false;
+    return this;
+  }
+
+  setLoop(loop) {
+    this.loop = loop;
+    this.post({ type: 'loop', loop });
+    return this;
+  }
+
+  // Call from the render loop with the seconds since the last call: shows the frame due at the
+  // file's rate. A frame that is not decoded yet holds the picture (no catching up in a rush); a
+  // main thread that fell behind skips to the latest frame due.
+  update(deltaSeconds) {
+    if (!this.playing || this.awaitingShow) return this;
+    if (this.error && !this.queue.length) return this.pause();
+    this.clock += deltaSeconds * (this.fps || 30);
+    let next = null;
+    while (this.clock >= 1 && this.queue.length) {
+      if (next) this.give(next);
+      next = this.queue.shift();
+      this.clock -= 1;
+    }
+    if (this.clock > 1) this.clock = 1;
+    if (next) this.show(next);
+    return this;
+  }
+
+  // Resolves once `frame` is in mesh.geometry (positions and normals). A later seek supersedes it:
+  // then it resolves with the later one.
+  seek(frame) {
+    if (this.error) return Promise.reject(this.error);
+    if (!this.record) return Promise.reject(new Error('the sequence has been disposed'));
+    if (!Number.isInteger(frame) || frame < 0 || (this.frameCount && frame >= this.frameCount))
+      return Promise.reject(new RangeError(`frame ${frame} is not in 0 … ${this.frameCount - 1}`));
+    this.token++;
+    for (const queued of this.queue) this.give(queued);
+    this.queue = [];
+    this.awaitingShow = true;
+    this.clock = 0;
+    this.post({ type: 'seek', frame, token: this.token });
+    return new Promise((resolve, reject) => this.seeks.push({ resolve, reject }));
+  }
+
+  dispose() {
+    this.detach();
+    for (const { reject } of this.seeks) reject(new Error('the sequence has been disposed'));
+    this.seeks = [];
+    this.geometry.dispose();
+    this.defaultMaterial.dispose();
+  }
+
+  // ---- internals ----
+
+  // Ends decoding: the worker session is closed, the frame in the geometry stays.
+  detach() {
+    this.playing = false;
+    this.queue = [];
+    if (this.record) this.pool.release(this.record, this.id);
+    this.record = null;
+  }
+
+  give(frame) {
+    this.post({ type: 'give', positions: frame.positions, normals: frame.normals },
+              [frame.positions.buffer, frame.normals.buffer]);
+  }
+
+  show(frame) {
+    const position = this.geometry.getAttribute('position');
+    const normal = this.geometry.getAttribute('normal');
+    position.array.set(frame.positions);
+    normal.array.set(frame.normals);
+    position.needsUpdate = normal.needsUpdate = true;
+    this.currentFrame = frame.index;
+    this.framesShown++;
+    this.give(frame);
+    if (this.framesShown === 1) {
+      this.geometry.computeBoundingBox();
+      this.geometry.computeBoundingSphere();
+    }
+    this.dispatchEvent({ type: 'frame', frame: frame.index });
+  }
+
+  receive(message) {
+    if (this.error) return;
+    switch (message.type) {
+      case 'progress':
+        this.bytesReceived = message.loaded;
+        this.byteLength = message.total;
+        this.callbacks.onProgress?.(new ProgressEvent('progress', { loaded: message.loaded, total: message.total,
+                                                                    lengthComputable: message.total > 0 }));
+        break;
+      case 'info': {
+        const { info, faces } = message;
+        this.info = info;
+        Object.assign(this, { frameCount: info.frameCount, fps: info.fps, vertexCount: info.vertexCount,
+                              faceCount: info.faceCount });
+        const floats = 3 * info.vertexCount;
+        this.geometry.setIndex(new BufferAttribute(faces, 1));
+        this.geometry.setAttribute('position', new BufferAttribute(new Float32Array(floats), 3).setUsage(DynamicDrawUsage));
+        this.geometry.setAttribute('normal', new BufferAttribute(new Float32Array(floats), 3).setUsage(DynamicDrawUsage));
+        break;
+      }
+      case 'frame':
+        this.framesReceived++;
+        this.lastDecodeMs = message.decodeMs;
+        this.lastNormalsMs = message.normalsMs;
+        this.bytesReceived = Math.max(this.bytesReceived, message.bytesReceived);
+        if (message.token !== this.token) return this.give(message);
+        if (!this.awaitingShow) return void this.queue.push(message);
+        this.awaitingShow = false;
+        this.show(message);
+        if (!this.loaded) {
+          this.loaded = true;
+          this.callbacks.onLoad?.(this);
+        }
+        for (const { resolve } of this.seeks.splice(0)) resolve(this);
+        break;
+      case 'end':
+        if (message.frameCount) this.frameCount = message.frameCount;
+        this.dispatchEvent({ type: 'end' });
+        break;
+      case 'error': {
+        const e = message.error;
+        this.fail(Object.assign(new LtmcError(e.status, e.statusName, e.decoderMessage, e.framesDecoded),
+                                { message: e.message }));
+        break;
+      }
+    }
+  }
+
+  // The file cannot be decoded further: the worker session ends, and the error goes to onError, also
+  // when onLoad has been called already (damage after the start). Frames received before it still
+  // play (update), then playing stops.
+  fail(error) {
+    if (this.error) return;
+    this.error = error;
+    if (this.record) this.pool.release(this.record, this.id);
+    this.record = null;
+    for (const { reject } of this.seeks.splice(0)) reject(error);
+    this.callbacks.onError?.(error);
+    this.dispatchEvent({ type: 'error', error });
+  }
+}
+
+export class LTMCLoader extends Loader {
+  constructor(manager) {
+    super(manager);
+    this.pool = new WorkerPool();
+    this.ring = DEFAULT_RING;
+  }
+
+  // A folder that holds ltmc_worker.js, ltmc.js, ltmc_wasm.js and ltmc_wasm.wasm, for apps that serve
+  // them themselves; by default they are found beside this file.
+  setDecoderPath(path) {
+    this.pool.decoderPath = path;
+    return this;
+  }
+
+  setWorkerLimit(limit) {
+    this.pool.limit = Math.max(1, limit);
+    return this;
+  }
+
+  // Frames decoded ahead of the one shown, per sequence (default 4).
+  setRingSize(frames) {
+    this.ring = Math.max(1, frames);
+    return this;
+  }
+
+  // Starts compiling the decoder now, before the first load().
+  preload() {
+    this.pool.compile();
+    return this;
+  }
+
+  // onLoad(sequence) once the first frame is in sequence.mesh.geometry; onProgress(ProgressEvent) as
+  // bytes arrive; onError(error) with an LtmcError when the file is damaged (also after onLoad, once
+  // the frames before the damage have been handed over) or an Error when it cannot be fetched.
+  load(url, onLoad, onProgress, onError) {
+    let resolved = this.path !== undefined ? this.path + url : url;
+    resolved = this.manager.resolveURL(resolved);
+    this.manager.itemStart(resolved);
+    const sequence = this.start({ onLoad, onProgress, onError }, resolved);
+    sequence.open({ url: new URL(resolved, baseUrl()).href, headers: { ...this.requestHeader },
+                    credentials: this.withCredentials ? 'include' : 'same-origin' });
+    return sequence;
+  }
+
+  // Decodes a whole file held in memory (the buffer is transferred to the worker). Resolves with the
+  // sequence once its first frame is in the geometry.
+  parse(buffer, onLoad, onError) {
+    return new Promise((resolve, reject) => {
+      const sequence = this.start({ onLoad: (s) => (onLoad?.(s), resolve(s)),
+                                    onError: (e) => (onError?.(e), reject(e)) });
+      sequence.bytesReceived = sequence.byteLength = buffer.byteLength;
+      sequence.open({ buffer }, [buffer]);
+    });
+  }
+
+  dispose() {
+    this.pool.dispose();
+    this.pool = Object.assign(new WorkerPool(), { limit: this.pool.limit, decoderPath: this.pool.decoderPath });
+    return this;
+  }
+
+  get workerCount() {
+    return this.pool.workerCount;
+  }
+
+  start(callbacks, item = null) {
+    this.preload();
+    let settled = false;
+    const manager = this.manager;
+    const done = () => !settled && item !== null && ((settled = true), manager.itemEnd(item));
+    return new LTMCSequence(this.pool, {
+      onLoad: (s) => (done(), callbacks.onLoad?.(s)),
+      onProgress: callbacks.onProgress,
+      onError: (e) => {
+        if (!settled && item !== null) manager.itemError(item);
+        done();
+        if (callbacks.onError) callbacks.onError(e);
+        else console.error(e);
+      },
+    }, this.ring);
+  }
+}
+
+export { LtmcError };

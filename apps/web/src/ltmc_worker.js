@@ -1,0 +1,188 @@
+// LTMC's decoding worker, used by ltmc_three.js (LTMCLoader). It fetches and decodes a file, computes
+// each frame's normals, and hands frames to the main thread as transferred buffers: positions and
+// normals, float32 x y z per vertex. It imports nothing but the decoder, so it runs unbundled (no
+// import map reaches a worker) as well as bundled.
+//
+// Flow control: each sequence owns a small ring of buffer pairs. The worker decodes only into a
+// free pair; the main thread gives a pair back once it has copied the frame into its geometry. So
+// at most `ring` frames are decoded ahead, and memory does not grow with the sequence.
+//
+// Messages in: init {module?, wasmUrl?}; open {id, url | buffer, headers, credentials, ring, loop};
+// give {id, positions, normals}; seek {id, frame, token}; loop {id, loop}; close {id}.
+// Messages out: progress {id, loaded, total}; info {id, info, faces}; frame {id, index, token,
+// positions, normals}; end {id, frameCount}; error {id, error}; closed {id}.
+import { LtmcDecoder, LtmcError, Status, loadLtmc } from './ltmc.js';
+
+// The WebAssembly module, once 'init' has brought it (compiled on the main thread); sessions that
+// open before then start their download and wait for it.
+let initialise;
+const wasmReady = new Promise((resolve) => (initialise = resolve));
+const sessions = new Map();
+
+// Area-weighted vertex normals, as three.js's BufferGeometry.computeVertexNormals forms them: each
+// face adds its unnormalised normal (cb × ab, twice its area) to its three vertices.
+export function computeNormals(positions, faces, normals) {
+  normals.fill(0);
+  const p = positions;
+  for (let t = 0; t < faces.length; t += 3) {
+    const a = 3 * faces[t], b = 3 * faces[t + 1], c = 3 * faces[t + 2];
+    const cbx = p[c] - p[b], cby = p[c + 1] - p[b + 1], cbz = p[c + 2] - p[b + 2];
+    const abx = p[a] - p[b], aby = p[a + 1] - p[b + 1], abz = p[a + 2] - p[b + 2];
+    const nx = cby * abz - cbz * aby, ny = cbz * abx - cbx * abz, nz = cbx * aby - cby * abx;
+    normals[a] += nx, normals[a + 1] += ny, normals[a + 2] += nz;
+    normals[b] += nx, normals[b + 1] += ny, normals[b + 2] += nz;
+    normals[c] += nx, normals[c + 1] += ny, normals[c + 2] += nz;
+  }
+  for (let i = 0; i < normals.length; i += 3) {
+    const length = Math.hypot(normals[i], normals[i + 1], normals[i + 2]) || 1;
+    normals[i] /= length, normals[i + 1] /= length, normals[i + 2] /= length;
+  }
+}
+
+function errorMessage(error, framesDecoded) {
+  if (error instanceof LtmcError)
+    return { status: error.status, statusName: error.statusName, decoderMessage: error.decoderMessage,
+             framesDecoded: error.framesDecoded, message: error.message };
+  return { status: Status.IO, statusName: 'input/output error', decoderMessage: String(error?.message ?? error),
+           framesDecoded, message: `input/output error: ${error?.message ?? error}` };
+}
+
+class Session {
+  constructor(message) {
+    this.id = message.id;
+    this.loop = message.loop !== false;
+    this.ringSize = Math.max(1, message.ring ?? 4);
+    this.free = [];         // buffer pairs the main thread has given back
+    this.seekTo = null;     // {frame, token}: the latest seek asked for
+    this.token = 0;         // frames carry the token of the seek they follow
+    this.closed = false;
+    this.wake = null;       // resolves the run loop's wait for a pair, a seek or a close
+    this.decoder = null;
+    this.loaded = 0;        // bytes downloaded so far
+  }
+
+  post(message, transfer = []) {
+    if (!this.closed) self.postMessage({ id: this.id, ...message }, transfer);
+  }
+
+  notify() {
+    if (this.wake) this.wake(), (this.wake = null);
+  }
+
+  wait() {
+    return new Promise((resolve) => (this.wake = resolve));
+  }
+
+  async open(message) {
+    if (message.buffer) {
+      await wasmReady;
+      return LtmcDecoder.fromArrayBuffer(message.buffer);
+    }
+    const response = await fetch(message.url, { headers: message.headers, credentials: message.credentials });
+    if (!response.ok)
+      throw new LtmcError(Status.IO, 'input/output error', `${message.url}: HTTP ${response.status}`, 0);
+    const total = Number(response.headers.get('Content-Length')) || 0;
+    // Progress as the bytes arrive, for the loader's onProgress.
+    let lastPost = 0;
+    const counted = response.body.pipeThrough(new TransformStream({
+      transform: (chunk, controller) => {
+        const loaded = (this.loaded += chunk.length);
+        const now = performance.now();
+        if (now - lastPost > 50 || loaded === total) this.post({ type: 'progress', loaded, total }), (lastPost = now);
+        controller.enqueue(chunk);
+      },
+    }));
+    await wasmReady;
+    const decoder = await LtmcDecoder.fromStream(counted);
+    if (total) decoder.byteLength = total;
+    return decoder;
+  }
+
+  async run(message) {
+    let decoder;
+    try {
+      decoder = this.decoder = await this.open(message);
+      if (this.closed) return decoder.close();
+      const info = decoder.getInfo();
+      const faces = decoder.getFaces();
+      this.faces = faces.slice();  // the main thread gets the original
+      this.post({ type: 'info', info, faces }, [faces.buffer]);
+      const floats = info.vertexCount * 3;
+      for (let i = 0; i < this.ringSize; ++i)
+        this.free.push({ positions: new Float32Array(floats), normals: new Float32Array(floats) });
+      let index = 0, ended = false;
+      while (!this.closed) {
+        if (this.seekTo) {
+          const { frame, token } = this.seekTo;
+          this.seekTo = null;
+          await decoder.seek(frame);
+          index = frame, (this.token = token), (ended = false);
+          continue;
+        }
+        if (ended || !this.free.length) {
+          await this.wait();
+          continue;
+        }
+        const pair = this.free.pop();
+        const start = performance.now();
+        if (!(await decoder.nextFrame(pair.positions))) {
+          this.free.push(pair);
+          if (!info.frameCount) info.frameCount = decoder.getInfo().frameCount;  // open-ended: known now
+          this.post({ type: 'end', frameCount: decoder.getInfo().frameCount });
+          if (this.loop && index > 0 && !this.seekTo) this.seekTo = { frame: 0, token: this.token };
+          else ended = true;
+          continue;
+        }
+        if (this.seekTo) {  // asked for while this frame was waiting for its bytes
+          this.free.push(pair);
+          continue;
+        }
+        const decoded = performance.now();
+        computeNormals(pair.positions, this.faces, pair.normals);
+        // decodeMs includes any wait for the frame's bytes.
+        this.post({ type: 'frame', index: index++, token: this.token, positions: pair.positions, normals: pair.normals,
+                    decodeMs: decoded - start, normalsMs: performance.now() - decoded, bytesReceived: this.loaded },
+                  [pair.positions.buffer, pair.normals.buffer]);
+      }
+    } catch (error) {
+      this.post({ type: 'error', error: errorMessage(error, decoder?.framesDecoded ?? 0) });
+    } finally {
+      decoder?.close();
+      this.decoder = null;
+      sessions.delete(this.id);
+      this.closed = true;
+    }
+  }
+}
+
+self.onmessage = ({ data: message }) => {
+  const session = sessions.get(message.id);
+  switch (message.type) {
+    case 'init':
+      initialise(loadLtmc({ wasmModule: message.module ?? undefined, wasmUrl: message.wasmUrl }));
+      break;
+    case 'open': {
+      const created = new Session(message);
+      sessions.set(message.id, created);
+      created.run(message);
+      break;
+    }
+    case 'give':
+      if (session) session.free.push({ positions: message.positions, normals: message.normals }), session.notify();
+      break;
+    case 'seek':
+      if (session) (session.seekTo = { frame: message.frame, token: message.token }), session.notify();
+      break;
+    case 'loop':
+      if (session) (session.loop = message.loop), session.notify();
+      break;
+    case 'close':
+      if (session) {
+        session.closed = true;
+        session.decoder?.close();  // also cancels a download in progress
+        session.notify();
+      }
+      self.postMessage({ type: 'closed', id: message.id });
+      break;
+  }
+};

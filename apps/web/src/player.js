@@ -207,11 +207,13 @@ function startPlayer(renderer) {
       state.framesReceived = s.framesReceived;
       state.decodeMs.push(s.lastDecodeMs);
       state.normalsMs.push(s.lastNormalsMs);
+      frameLabel.textContent = `${frame + 1} / ${s.frameCount || '?'}`;
     });
     s.addEventListener('end', () => {
       if (id !== loadId) return;
       state.finished = true;
       if (!state.info?.frameCount && s.frameCount) setFrameCount(s.frameCount);  // an open-ended file's, at its end
+      updateHud();
     });
     s.addEventListener('error', () => id === loadId && (state.framesReceived = s.framesReceived));
   }

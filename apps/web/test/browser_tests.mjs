@@ -1,6 +1,6 @@
 // The web player's tests, in Debian's Chromium against a server on 127.0.0.1 that this script
 // starts and stops. Usage:
-//   node apps/web/test/browser_tests.mjs WEB_DIR NATIVE_BUILD_DIR [--screenshot PNG]
+//   node apps/web/test/browser_tests.mjs WEB_DIR NATIVE_BUILD_DIR [--screenshot PNG] [--no-consumer]
 // WEB_DIR is what apps/web/build.sh built; NATIVE_BUILD_DIR holds ltmc-enc and ltmc-dec (the
 // CHOLMOD build), whose `ltmc-dec --stream` is the reference. Crane comes from ../shared/data
 // (or $LTMC_DATA); without it the crane tests are skipped, and say so.
@@ -12,13 +12,18 @@
 //    frames ltmc-dec gives before the damage, ltmcDecodeAll rejects with the decoder's message, and
 //    the page neither crashes nor hangs;
 //  - served at a throttled rate, the first frame is drawn before the last byte has arrived;
-//  - the player playing crane is not blank (pixel variance) and shows the mesh (pixel coverage).
+//  - the player playing crane is not blank (pixel variance) and shows the mesh (pixel coverage);
+//  - without WebGL the page says so in words, and ltmcDecodeAll still decodes;
+//  - the npm package in a three.js app outside the repository, bundled by Vite and unbundled
+//    (consumer_tests.mjs; --no-consumer skips it, as it installs three and Vite from npm).
+// With --screenshot PNG, pictures are written to PNG and beside it (PNG without .png, then -NAME.png).
 import { execFileSync } from 'node:child_process';
 import fs from 'node:fs';
 import os from 'node:os';
 import path from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { launchBrowser } from './browser.mjs';
+import { runConsumerTests } from './consumer_tests.mjs';
 import { startServer } from './static_server.mjs';
 
 const repo = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '../../..');
@@ -250,6 +255,18 @@ try {
   }
   check(pageErrors.length === 0, 'no uncaught error or crash in any page', pageErrors.join('; '));
 
+  // ---- the npm package in an app of its own ----
+  if (!args.includes('--no-consumer')) {
+    const damaged = [['truncated', truncated], ['one changed byte', flipped]].map(([name, file]) => ({
+      name, url: serve(path.basename(file), file), nativeFrames: nativeStream(file).bytes.length / (12 * sampleVertices) }));
+    const screenshot = option('--screenshot');
+    await runConsumerTests({
+      webDir: path.resolve(webDir), browser, check, files, damaged,
+      crane: crane && { url: serve('crane.ltmc', crane), reference: nativeStream(crane).bytes },
+      screenshotPrefix: screenshot && screenshot.replace(/\.png$/, ''),
+    });
+  }
+
   // ---- no WebGL (Chromium with --disable-gpu, as with a blocklisted GPU): a message in words, and
   // decoding still works ----
   const noGl = await launchBrowser({ webgl: false });
@@ -266,6 +283,11 @@ try {
     });
     check(shown.visible && shown.webgl === false && /needs WebGL/.test(shown.text) && errors.length === 0,
           'without WebGL the page says so in words, with no uncaught error', `"${shown.text.slice(0, 90)}…"`);
+    if (option('--screenshot')) {
+      const file = option('--screenshot').replace(/\.png$/, '') + '-no-webgl.png';
+      await page.screenshot({ path: file });
+      console.log(`screenshot: ${file}`);
+    }
     const sample = decodeCases.find((c) => c.name === 'sample.ltmc');
     const decoded = await page.evaluate(async ({ url, refUrl }) => {
       const all = new Float32Array(await window.ltmcDecodeAll(url));

@@ -1,0 +1,125 @@
+// The npm package as a user meets it: a three.js app outside the repository (test/consumer, copied
+// to a temporary folder) installs the packed ltmc-VERSION.tgz beside three and Vite from npm, and
+// runs twice: built by `vite build`, and unbundled with an import map. In each:
+//  - LTMCLoader loads crane; seeks to frames 0, 100 and 174 each match ltmc-dec --stream within
+//    1e-5 of the mean edge length, with normals as three.js's computeVertexNormals gives them;
+//  - it plays for a second, and the picture is not blank;
+//  - a damaged file calls onError with an LtmcError after the frames before the damage, the page
+//    keeps answering, and no worker is left running.
+// Called by browser_tests.mjs, which owns the browser, the files and the reference decodes.
+import { execFileSync } from 'node:child_process';
+import fs from 'node:fs';
+import os from 'node:os';
+import path from 'node:path';
+import { fileURLToPath } from 'node:url';
+import { startServer } from './static_server.mjs';
+
+const here = path.dirname(fileURLToPath(import.meta.url));
+const TOLERANCE = 1e-5;  // of the mean edge length
+
+// Eq. 12's L̄: the mean length of the faces' edges over all frames of `frames` (float32 x y z).
+function meanEdgeLength(frames, faces, vertexCount) {
+  let sum = 0, count = 0;
+  for (let base = 0; base < frames.length; base += 3 * vertexCount)
+    for (let t = 0; t < faces.length; t += 3)
+      for (let k = 0; k < 3; ++k) {
+        const a = base + 3 * faces[t + k], b = base + 3 * faces[t + (k + 1) % 3];
+        sum += Math.hypot(frames[a] - frames[b], frames[a + 1] - frames[b + 1], frames[a + 2] - frames[b + 2]);
+        count++;
+      }
+  return sum / count;
+}
+
+// Sets up the app: copies it, installs from npm, builds it with Vite. Returns its folder.
+export function buildConsumerApp(webDir) {
+  const tgz = fs.readdirSync(webDir).find((f) => /^ltmc-\d+\.\d+\.\d+.*\.tgz$/.test(f));
+  if (!tgz) throw new Error(`no ltmc-VERSION.tgz in ${webDir} (apps/web/build.sh writes it)`);
+  const dir = fs.mkdtempSync(path.join(os.tmpdir(), 'ltmc-consumer-'));
+  for (const f of fs.readdirSync(path.join(here, 'consumer'))) fs.copyFileSync(path.join(here, 'consumer', f), path.join(dir, f));
+  const npm = (...a) => execFileSync('npm', [...a, '--no-audit', '--no-fund', '--loglevel=error'],
+                                     { cwd: dir, stdio: ['ignore', 'ignore', 'inherit'] });
+  npm('ci');
+  npm('install', '--no-save', path.resolve(webDir, tgz));
+  execFileSync(path.join(dir, 'node_modules/.bin/vite'), ['build', '--logLevel', 'warn'], { cwd: dir, stdio: ['ignore', 'ignore', 'inherit'] });
+  return { dir, tgz };
+}
+
+export async function runConsumerTests({ webDir, browser, check, files, crane, damaged, screenshotPrefix }) {
+  const started = Date.now();
+  const { dir, tgz } = buildConsumerApp(webDir);
+  console.log(`consumer app: ${tgz} installed with three and Vite from npm, built in ${((Date.now() - started) / 1000).toFixed(1)} s`);
+  const craneRef = crane ? new Float32Array(new Uint8Array(crane.reference).buffer.slice(0)) : null;
+  let meanEdge = null;
+  try {
+    for (const [mode, root, pagePath] of [['bundled by Vite', path.join(dir, 'dist'), '/index.html'],
+                                          ['unbundled, import map', dir, '/unbundled.html']]) {
+      const server = await startServer(root, files);
+      const page = await browser.newPage();
+      const errors = [];
+      page.on('pageerror', (error) => errors.push(error.message));
+      page.on('error', (error) => errors.push(`crash: ${error.message}`));
+      try {
+        await page.setViewport({ width: 640, height: 480 });
+        await page.goto(`${server.url}${pagePath}`);
+        await page.waitForFunction(() => window.app !== undefined, { timeout: 30000 });
+        if (crane) {
+          const info = await page.evaluate((url) => window.app.load(url), crane.url);
+          check(info.isMesh && info.indexed && info.frameCount === 175 && info.currentFrame === 0 &&
+                info.material === 'MeshStandardMaterial',
+                `${mode}: LTMCLoader loads crane; onLoad comes with frame 0 in an indexed mesh`,
+                `${info.frameCount} frames at ${info.fps} fps, ${info.vertexCount} vertices, onLoad after ` +
+                `${info.firstFrameMs.toFixed(0)} ms and ${info.bytesReceived} of ${info.byteLength} bytes`);
+          const vertexCount = info.vertexCount;
+          meanEdge ??= meanEdgeLength(craneRef, info.faces, vertexCount);
+          for (const frame of [0, 100, 174]) {
+            const got = await page.evaluate((f) => window.app.seek(f), frame);
+            const ref = craneRef.subarray(frame * 3 * vertexCount, (frame + 1) * 3 * vertexCount);
+            let largest = 0;
+            for (let i = 0; i < ref.length; i += 3)
+              largest = Math.max(largest, Math.hypot(got.positions[i] - ref[i], got.positions[i + 1] - ref[i + 1],
+                                                     got.positions[i + 2] - ref[i + 2]));
+            check(got.currentFrame === frame && got.positions.length === ref.length && largest / meanEdge <= TOLERANCE &&
+                  got.largestNormalDegrees < 0.01,
+                  `${mode}: seek(${frame}) puts ltmc-dec's frame ${frame} into the geometry, with three.js's normals`,
+                  `largest vertex difference ${(largest / meanEdge).toExponential(2)} of the mean edge, ` +
+                  `normals within ${got.largestNormalDegrees.toExponential(2)}°`);
+          }
+          const played = await page.evaluate(() => window.app.play(1));
+          check(played.framesShown >= 5 && played.to !== played.from,
+                `${mode}: crane plays for a second`, `${played.framesShown} frames shown, frame ${played.from} to ${played.to}`);
+          const picture = await page.evaluate(() => window.app.picture());
+          check(picture.variance > 100 && picture.coverage > 0.03 && picture.coverage < 0.8,
+                `${mode}: the picture is not blank and shows the mesh`,
+                `luminance variance ${picture.variance.toFixed(0)}, mesh on ${(100 * picture.coverage).toFixed(1)} % of the pixels`);
+          if (screenshotPrefix) {
+            const file = `${screenshotPrefix}-${mode.split(/[ ,]/)[0]}.png`;
+            await page.screenshot({ path: file });
+            console.log(`screenshot: ${file}`);
+          }
+          const left = await page.evaluate(() => window.app.disposeAll());
+          check(left === 0, `${mode}: no worker runs after dispose()`, `${left} in the loader`);
+        }
+        for (const d of damaged) {
+          const got = await page.evaluate((url) => window.app.loadDamaged(url), d.url);
+          check(got.isLtmcError && got.sameClass && got.status < 0 && got.loaded &&
+                got.framesDecoded === d.nativeFrames && got.framesReceived === d.nativeFrames,
+                `${mode}, ${d.name}: onError gets an LtmcError after the ${d.nativeFrames} frames before the damage`,
+                `${got.name} status ${got.status} after ${got.framesDecoded} decoded, ${got.framesReceived} handed over: ${got.message}`);
+          await new Promise((done) => setTimeout(done, 200));
+          const workers = { listed: page.workers().length, loader: await page.evaluate(() => window.app.workerCount) };
+          check(workers.listed === 0 && workers.loader === 0 && (await page.evaluate(() => 6 * 7)) === 42,
+                `${mode}, ${d.name}: the page keeps answering and no worker is left running`,
+                `${workers.listed} workers listed, ${workers.loader} in the loader`);
+          await page.evaluate(() => window.app.disposeAll());
+        }
+        check(errors.length === 0, `${mode}: no uncaught error in the page`, errors.join('; '));
+      } finally {
+        await page.close();
+        await server.close();
+      }
+    }
+  } finally {
+    fs.rmSync(dir, { recursive: true, force: true });
+  }
+  console.log(`consumer app tests: ${((Date.now() - started) / 1000).toFixed(1)} s`);
+}

@@ -143,6 +143,58 @@ try {
   }
   await page.close();
 
+  // ---- LTMCLoader's three.js conventions, in the player's page (its import map gives 'three') ----
+  {
+    const sample = decodeCases.find((c) => c.name === 'sample.ltmc');
+    const page = await openPlayer();
+    const got = await page.evaluate(async (dir) => {
+      const THREE = await import('three');
+      const { LTMCLoader } = await import('./ltmc_three.js');
+      const { LtmcError, Status } = await import('./ltmc.js');
+      const events = { start: 0, progress: 0, error: 0, onProgress: 0 };
+      const manager = new THREE.LoadingManager();
+      manager.onStart = () => events.start++;
+      manager.onProgress = () => events.progress++;
+      manager.onError = () => events.error++;
+      const loader = new LTMCLoader(manager).setPath(dir).setRequestHeader({ 'X-Ltmc-Test': 'header-1' })
+        .setWithCredentials(true).setWorkerLimit(1);
+      const streamed = await loader.loadAsync('sample.ltmc', () => events.onProgress++);
+      const parsed = await loader.parse(await (await fetch(`${dir}sample.ltmc`)).arrayBuffer());
+      const sharedWorkers = loader.workerCount;  // the limit is 1: both sequences in one worker
+      await Promise.all([streamed.seek(7), parsed.seek(7)]);
+      const a = streamed.geometry.getAttribute('position').array, b = parsed.geometry.getAttribute('position').array;
+      const same = a.length === b.length && a.every((v, i) => v === b[i]);
+      let missing = null;
+      try {
+        await loader.loadAsync('no-such-file.ltmc');
+      } catch (error) {
+        missing = { ltmc: error instanceof LtmcError, status: error.status, message: error.message };
+      }
+      streamed.dispose(), parsed.dispose();
+      const afterDispose = loader.workerCount;
+      // Served from a folder of its own: here the page's folder, which holds the decoder's files.
+      const elsewhere = new LTMCLoader().setDecoderPath('./');
+      const fromPath = await elsewhere.loadAsync(`${dir}sample.ltmc`);
+      const fromPathOk = fromPath.frameCount > 0 && fromPath.currentFrame === 0;
+      elsewhere.dispose();
+      return { events, sharedWorkers, same, missing, afterDispose, fromPathOk, afterLoaderDispose: elsewhere.workerCount,
+               io: Status.IO, frames: [streamed.frameCount, parsed.frameCount] };
+    }, '/f/');
+    const sent = server.requests.filter((r) => r.path === '/f/sample.ltmc' && r.headers['x-ltmc-test'] === 'header-1');
+    check(sent.length === 1, 'LTMCLoader: setPath and setRequestHeader reach the request', `${sent.length} request(s) with the header`);
+    check(got.events.start >= 1 && got.events.progress === 2 && got.events.error === 1 && got.events.onProgress >= 1,
+          'LTMCLoader: the loading manager and onProgress see the loads', JSON.stringify(got.events));
+    check(got.sharedWorkers === 1 && got.afterDispose === 0 && got.afterLoaderDispose === 0,
+          'LTMCLoader: setWorkerLimit(1) runs two sequences in one worker; dispose() leaves none',
+          `${got.sharedWorkers} worker(s) for two, ${got.afterDispose} after dispose`);
+    check(got.same && got.frames[0] === got.frames[1] && got.frames[0] > 7,
+          'LTMCLoader: loadAsync (streamed) and parse (in memory) give the same frame 7', `${got.frames[0]} frames`);
+    check(got.missing?.ltmc && got.missing.status === got.io, 'LTMCLoader: a missing file rejects with an LtmcError',
+          got.missing?.message);
+    check(got.fromPathOk, 'LTMCLoader: setDecoderPath serves the worker and the .wasm from the folder given');
+    await page.close();
+  }
+
   // ---- damaged files: an error shown after the frames before the damage; no crash, no hang ----
   for (const [name, file] of [['truncated', truncated], ['one changed byte', flipped]]) {
     const native = nativeStream(file);

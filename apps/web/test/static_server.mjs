@@ -12,9 +12,12 @@ const TYPES = {
 };
 
 // root: the folder served at /; files: { '/name': '/absolute/path' } served as well.
+// The returned `requests` lists each request's path and headers, for tests of what a client sent.
 export function startServer(root, files = {}) {
+  const requests = [];
   const server = http.createServer((request, response) => {
     const url = new URL(request.url, 'http://127.0.0.1');
+    requests.push({ path: url.pathname, headers: request.headers });
     const name = decodeURIComponent(url.pathname);
     const file = files[name] ?? path.join(root, path.normalize(name === '/' ? '/index.html' : name));
     if (!(name in files) && !file.startsWith(root)) return response.writeHead(403).end();
@@ -38,7 +41,7 @@ export function startServer(root, files = {}) {
   return new Promise((resolve) => {
     server.listen(0, '127.0.0.1', () => {
       const { port } = server.address();
-      resolve({ url: `http://127.0.0.1:${port}`, server,
+      resolve({ url: `http://127.0.0.1:${port}`, server, requests,
                 close: () => new Promise((done) => (server.close(done), server.closeAllConnections())) });
     });
   });

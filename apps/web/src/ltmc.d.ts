@@ -67,6 +67,8 @@ export declare class LtmcDecoder {
   nextFrame(xyz: Float32Array): Promise<boolean>;
   /** The next nextFrame gives `frame`. A stream is read to its end first. */
   seek(frame: number): Promise<void>;
+  /** A copy of the whole file; a stream is read to its end first. */
+  fileBytes(): Promise<Uint8Array>;
   close(): void;
 }
 

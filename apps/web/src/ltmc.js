@@ -91,6 +91,7 @@ export class LtmcDecoder {
     this.frameBuffer = 0;
     this.frameCapacity = 0;
     this.failed = null;
+    this.pumping = null;   // push mode: the read in progress
   }
 
   // Opens a complete file held in memory. Seek works at once.
@@ -177,6 +178,19 @@ export class LtmcDecoder {
     this.framesDecoded = frame;
   }
 
+  // A copy of the whole file's bytes; a stream is read to its end first (without disturbing
+  // nextFrame, which reads from what has been pushed).
+  async fileBytes() {
+    if (this.reader) {
+      while (!this.streamDone) await this.pump();
+      const whole = new Uint8Array(this.bytesReceived);
+      let offset = 0;
+      for (const chunk of this.chunks) whole.set(chunk, offset), (offset += chunk.length);
+      return whole;
+    }
+    return this.wasm.HEAPU8.slice(this.memory, this.memory + this.byteLength);
+  }
+
   close() {
     if (this.reader && !this.streamDone) this.reader.cancel().catch(() => {});
     this.releaseHandle();
@@ -257,8 +271,14 @@ export class LtmcDecoder {
     return Status.OK;
   }
 
-  // Push mode: hands the next piece of the stream to the decoder, or tells it the end.
-  async pump() {
+  // Push mode: hands the next piece of the stream to the decoder, or tells it the end. One read at
+  // a time: a second caller waits for the read in progress (its caller then looks again).
+  pump() {
+    if (!this.pumping) this.pumping = this.pumpOnce().finally(() => (this.pumping = null));
+    return this.pumping;
+  }
+
+  async pumpOnce() {
     if (!this.reader || this.streamDone)
       throw new LtmcError(Status.STATE, 'call not valid in this decoder state', 'no more data to wait for',
                           this.framesDecoded);

@@ -1,5 +1,6 @@
 // Type declarations of ltmc_three.js (`ltmc/three`): LTMCLoader and LTMCSequence for three.js.
-import { BufferGeometry, EventDispatcher, Loader, LoadingManager, Mesh, MeshStandardMaterial } from 'three';
+import { AnimationClip, BufferAttribute, BufferGeometry, EventDispatcher, Loader, LoadingManager, Mesh,
+         MeshStandardMaterial } from 'three';
 import { LtmcError, LtmcInfo } from './ltmc.js';
 
 export { LtmcError };
@@ -47,6 +48,13 @@ export declare class LTMCSequence extends EventDispatcher<LTMCSequenceEventMap> 
   update(deltaSeconds: number): this;
   /** Resolves once `frame`'s positions and normals are in the geometry. */
   seek(frame: number): Promise<this>;
+  /**
+   * For short clips, what three.js's MDDLoader gives: every frame as a morph target (and its normals)
+   * and a clip for an AnimationMixer (frame i at i / fps). Rejects with a RangeError, saying so, when
+   * that would take more than `maxBytes` (default 256 MiB).
+   */
+  toMorphAnimation(options?: { maxBytes?: number; normals?: boolean }):
+    Promise<{ morphTargets: BufferAttribute[]; morphNormals: BufferAttribute[] | null; clip: AnimationClip }>;
   /** Ends decoding (the worker session) and frees the geometry and the default material. */
   dispose(): void;
 }

@@ -8,12 +8,13 @@
 // arrive, computes each frame's normals, and transfers positions and normals to the main thread,
 // which only copies them into the geometry. onLoad is called as soon as the first frame is in the
 // geometry, while the rest of the file is still downloading.
-import { BufferAttribute, BufferGeometry, DoubleSide, DynamicDrawUsage, EventDispatcher, Loader, Mesh,
-         MeshStandardMaterial } from 'three';
+import { AnimationClip, BufferAttribute, BufferGeometry, DoubleSide, DynamicDrawUsage, EventDispatcher, Loader, Mesh,
+         MeshStandardMaterial, NumberKeyframeTrack } from 'three';
 import { LtmcError, compileLtmc, defaultWasmUrl } from './ltmc.js';
 
 const DEFAULT_WORKER_LIMIT = 4;
 const DEFAULT_RING = 4;  // frames decoded ahead of the one shown, per sequence
+const DEFAULT_MORPH_BYTES = 256 * 1024 * 1024;
 
 // Web Workers shared by one loader's sequences: up to `limit` of them, each running the sequences
 // given to it in turn. A worker with no sequence left is ended, so that none keeps running (or
@@ -198,10 +199,58 @@ export class LTMCSequence extends EventDispatcher {
     return new Promise((resolve, reject) => this.seeks.push({ resolve, reject }));
   }
 
+  // For short clips: every frame as a morph target, as three.js's MDDLoader gives them, and a clip
+  // that shows frame i at i / fps, for an AnimationMixer:
+  //   geometry.morphAttributes.position = morphTargets; mesh.updateMorphTargets();
+  //   mixer.clipAction(clip).play();
+  // Resolves to { morphTargets, morphNormals, clip } (morphNormals null with { normals: false }).
+  // Refuses, with a message, when it would take more than `maxBytes` (default 256 MiB).
+  toMorphAnimation({ maxBytes = DEFAULT_MORPH_BYTES, normals = true } = {}) {
+    if (this.error) return Promise.reject(this.error);
+    if (!this.record || !this.info) return Promise.reject(new Error('toMorphAnimation: the sequence is not open'));
+    const frames = this.frameCount, name = this.mesh.name;
+    if (!frames)
+      return Promise.reject(new Error('toMorphAnimation: the frame count is not known before the end of an open-ended file'));
+    const bytes = frames * this.vertexCount * 12 * (normals ? 2 : 1) + frames * frames * 4 + frames * 4;
+    if (bytes > maxBytes)
+      return Promise.reject(new RangeError(
+        `toMorphAnimation: ${frames} frames of ${this.vertexCount} vertices would take ${bytes} bytes as morph targets, ` +
+        `more than maxBytes (${maxBytes}); play the sequence with update() instead, or allow more`));
+    const request = (this.morphRequests = (this.morphRequests ?? 0) + 1);
+    this.post({ type: 'morph', request, normals });
+    return new Promise((resolve, reject) => {
+      (this.morphs ??= new Map()).set(request, { resolve, reject, name });
+    });
+  }
+
+  morphDone(message) {
+    const pending = this.morphs?.get(message.request);
+    if (!pending) return;
+    this.morphs.delete(message.request);
+    if (message.error) {
+      const e = message.error;
+      return pending.reject(Object.assign(new LtmcError(e.status, e.statusName, e.decoderMessage, e.framesDecoded),
+                                          { message: e.message }));
+    }
+    const { frameCount: frames } = message, floats = 3 * this.vertexCount;
+    const split = (all, prefix) => Array.from({ length: frames }, (_, i) => {
+      const attribute = new BufferAttribute(all.subarray(i * floats, (i + 1) * floats), 3);
+      attribute.name = `${prefix}_${i}`;
+      return attribute;
+    });
+    // As MDDLoader's: one track over all influences, frame i's key giving influence i alone.
+    const times = new Float32Array(frames), values = new Float32Array(frames * frames);
+    for (let i = 0; i < frames; ++i) (times[i] = i / (this.fps || 30)), (values[frames * i + i] = 1);
+    const clip = new AnimationClip(pending.name, times[frames - 1], [new NumberKeyframeTrack('.morphTargetInfluences', times, values)]);
+    pending.resolve({ morphTargets: split(message.positions, 'morph'),
+                      morphNormals: message.normals ? split(message.normals, 'morphNormal') : null, clip });
+  }
+
   dispose() {
     this.detach();
-    for (const { reject } of this.seeks) reject(new Error('the sequence has been disposed'));
+    for (const { reject } of [...this.seeks, ...(this.morphs?.values() ?? [])]) reject(new Error('the sequence has been disposed'));
     this.seeks = [];
+    this.morphs?.clear();
     this.geometry.dispose();
     this.defaultMaterial.dispose();
   }
@@ -272,6 +321,9 @@ export class LTMCSequence extends EventDispatcher {
         }
         for (const { resolve } of this.seeks.splice(0)) resolve(this);
         break;
+      case 'morph':
+        this.morphDone(message);
+        break;
       case 'end':
         if (message.frameCount) this.frameCount = message.frameCount;
         this.dispatchEvent({ type: 'end' });
@@ -293,7 +345,8 @@ export class LTMCSequence extends EventDispatcher {
     this.error = error;
     if (this.record) this.pool.release(this.record, this.id);
     this.record = null;
-    for (const { reject } of this.seeks.splice(0)) reject(error);
+    for (const { reject } of [...this.seeks.splice(0), ...(this.morphs?.values() ?? [])]) reject(error);
+    this.morphs?.clear();
     this.callbacks.onError?.(error);
     this.dispatchEvent({ type: 'error', error });
   }

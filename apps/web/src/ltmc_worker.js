@@ -8,9 +8,11 @@
 // at most `ring` frames are decoded ahead, and memory does not grow with the sequence.
 //
 // Messages in: init {module?, wasmUrl?}; open {id, url | buffer, headers, credentials, ring, loop};
-// give {id, positions, normals}; seek {id, frame, token}; loop {id, loop}; close {id}.
+// give {id, positions, normals}; seek {id, frame, token}; loop {id, loop}; morph {id, request,
+// normals}; close {id}.
 // Messages out: progress {id, loaded, total}; info {id, info, faces}; frame {id, index, token,
-// positions, normals}; end {id, frameCount}; error {id, error}; closed {id}.
+// positions, normals}; end {id, frameCount}; morph {id, request, frameCount, positions, normals |
+// error}; error {id, error}; closed {id}.
 import { LtmcDecoder, LtmcError, Status, loadLtmc } from './ltmc.js';
 
 // The WebAssembly module, once 'init' has brought it (compiled on the main thread); sessions that
@@ -155,6 +157,33 @@ class Session {
   }
 }
 
+// Every frame, for toMorphAnimation: decoded by a second decoder over the whole file, so that
+// playback goes on meanwhile. Positions (and normals), frames back to back.
+async function decodeMorph(session, request, withNormals) {
+  let decoder = null;
+  try {
+    if (!session.decoder) throw new LtmcError(Status.STATE, 'call not valid in this decoder state', 'not open yet', 0);
+    const bytes = await session.decoder.fileBytes();
+    decoder = await LtmcDecoder.fromArrayBuffer(bytes.buffer);
+    const { vertexCount, frameCount } = decoder.getInfo();
+    const floats = 3 * vertexCount;
+    const positions = new Float32Array(frameCount * floats);
+    const normals = withNormals ? new Float32Array(frameCount * floats) : null;
+    for (let f = 0; f < frameCount; ++f) {
+      const frame = positions.subarray(f * floats, (f + 1) * floats);
+      if (!(await decoder.nextFrame(frame)))
+        throw new LtmcError(Status.TRUNCATED, 'the data is cut short', `the file ends after ${f} frames`, f);
+      if (normals) computeNormals(frame, session.faces, normals.subarray(f * floats, (f + 1) * floats));
+    }
+    session.post({ type: 'morph', request, frameCount, positions, normals },
+                 normals ? [positions.buffer, normals.buffer] : [positions.buffer]);
+  } catch (error) {
+    session.post({ type: 'morph', request, error: errorMessage(error, 0) });
+  } finally {
+    decoder?.close();
+  }
+}
+
 self.onmessage = ({ data: message }) => {
   const session = sessions.get(message.id);
   switch (message.type) {
@@ -172,6 +201,9 @@ self.onmessage = ({ data: message }) => {
       break;
     case 'seek':
       if (session) (session.seekTo = { frame: message.frame, token: message.token }), session.notify();
+      break;
+    case 'morph':
+      if (session) decodeMorph(session, message.request, message.normals);
       break;
     case 'loop':
       if (session) (session.loop = message.loop), session.notify();

@@ -95,7 +95,7 @@ function startPlayer(renderer) {
     error: null, firstFrameTime: null, firstFrameBytes: null, startTime: null, finished: false,
     decodeMs: [],  // per frame shown: the worker's decoding time (with any wait for bytes)
     normalsMs: [], // the worker's normals
-    drawMs: [],    // the main thread's part: the sequence's update, which copies a frame into the geometry
+    drawMs: [],    // the main thread's part, per frame shown: the sequence's update, which copies it into the geometry
     ticks: 0,      // animation frames rendered since the page opened
   };
   let sequence = null;
@@ -158,9 +158,9 @@ function startPlayer(renderer) {
     const delta = (now - last) / 1000;
     last = now;
     if (sequence) {
-      const start = performance.now();
+      const start = performance.now(), shown = sequence.framesShown;
       sequence.update(fpsMax ? 1 / (sequence.fps || 30) : delta);
-      if (sequence.playing) state.drawMs.push(performance.now() - start);
+      if (sequence.framesShown !== shown) state.drawMs.push(performance.now() - start);
       if (state.playing && !sequence.playing) setPlaying(false);  // stopped: the frames before an error have played
     }
     controls.update();

@@ -192,6 +192,54 @@ try {
     check(got.missing?.ltmc && got.missing.status === got.io, 'LTMCLoader: a missing file rejects with an LtmcError',
           got.missing?.message);
     check(got.fromPathOk, 'LTMCLoader: setDecoderPath serves the worker and the .wasm from the folder given');
+
+    // toMorphAnimation, played by an AnimationMixer: at frame 10's time the mesh's vertices (with
+    // its morph targets applied, as three.js's getVertexPosition does) are ltmc-dec's frame 10.
+    const morph = await page.evaluate(async ({ url, refUrl }) => {
+      const THREE = await import('three');
+      const { LTMCLoader } = await import('./ltmc_three.js');
+      const loader = new LTMCLoader();
+      const sequence = await loader.loadAsync(url);
+      const { morphTargets, morphNormals, clip } = await sequence.toMorphAnimation();
+      const ref = new Float32Array(await (await fetch(refUrl)).arrayBuffer());
+      const geometry = sequence.geometry.clone();
+      geometry.morphAttributes.position = morphTargets;
+      geometry.morphAttributes.normal = morphNormals;
+      const mesh = new THREE.Mesh(geometry, new THREE.MeshStandardMaterial());
+      mesh.updateMorphTargets();
+      const mixer = new THREE.AnimationMixer(mesh);
+      mixer.clipAction(clip).play();
+      const frame = 10, floats = 3 * sequence.vertexCount;
+      mixer.setTime(frame / sequence.fps);
+      const influences = Array.from(mesh.morphTargetInfluences);
+      const v = new THREE.Vector3();
+      let largest = 0;
+      for (let i = 0; i < sequence.vertexCount; ++i) {
+        mesh.getVertexPosition(i, v);
+        const r = frame * floats + 3 * i;
+        largest = Math.max(largest, Math.hypot(v.x - ref[r], v.y - ref[r + 1], v.z - ref[r + 2]));
+      }
+      let refused = null;
+      try {
+        await sequence.toMorphAnimation({ maxBytes: 100000 });
+      } catch (error) {
+        refused = { range: error instanceof RangeError, message: error.message };
+      }
+      const result = { targets: morphTargets.length, normals: morphNormals.length, frames: sequence.frameCount,
+                       duration: clip.duration, fps: sequence.fps, largest, refused,
+                       influence: influences[frame], others: influences.reduce((a, b) => a + b, 0) - influences[frame] };
+      sequence.dispose();
+      loader.dispose();
+      return result;
+    }, sample);
+    check(morph.targets === morph.frames && morph.normals === morph.frames &&
+          Math.abs(morph.duration - (morph.frames - 1) / morph.fps) < 1e-6 &&
+          Math.abs(morph.influence - 1) < 1e-6 && Math.abs(morph.others) < 1e-6 && morph.largest < 1e-6,
+          'toMorphAnimation: an AnimationMixer at frame 10\'s time shows ltmc-dec\'s frame 10',
+          `${morph.targets} morph targets, clip ${morph.duration.toFixed(3)} s, influence ${morph.influence}, ` +
+          `largest vertex difference ${morph.largest.toExponential(2)}`);
+    check(morph.refused?.range && /maxBytes/.test(morph.refused.message),
+          'toMorphAnimation refuses, with a message, beyond maxBytes', morph.refused?.message);
     await page.close();
   }
 

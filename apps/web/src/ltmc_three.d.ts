@@ -67,6 +67,12 @@ export declare class LTMCLoader extends Loader<LTMCSequence> {
   setWorkerLimit(limit: number): this;
   /** Frames decoded ahead of the one shown, per sequence (default 4). */
   setRingSize(frames: number): this;
+  /**
+   * Whether seek() may use HTTP range requests (default true): a seek past what the stream has brought
+   * fetches the seek index from the file's end and then that frame's GOP, where the server answers
+   * range requests; elsewhere it waits for the whole file.
+   */
+  setRangeRequests(enabled: boolean): this;
   /** Starts compiling the WebAssembly decoder now (load() does it too). */
   preload(): this;
   /**

@@ -357,6 +357,7 @@ export class LTMCLoader extends Loader {
     super(manager);
     this.pool = new WorkerPool();
     this.ring = DEFAULT_RING;
+    this.rangeRequests = true;
   }
 
   // A folder that holds ltmc_worker.js, ltmc.js, ltmc_wasm.js and ltmc_wasm.wasm, for apps that serve
@@ -377,6 +378,13 @@ export class LTMCLoader extends Loader {
     return this;
   }
 
+  // Whether seek() may use HTTP range requests (default true): a seek past what a stream has brought
+  // fetches the file's seek index and that frame's GOP instead of waiting for the whole file.
+  setRangeRequests(enabled) {
+    this.rangeRequests = enabled;
+    return this;
+  }
+
   // Starts compiling the decoder now, before the first load().
   preload() {
     this.pool.compile();
@@ -392,7 +400,7 @@ export class LTMCLoader extends Loader {
     this.manager.itemStart(resolved);
     const sequence = this.start({ onLoad, onProgress, onError }, resolved);
     sequence.open({ url: new URL(resolved, baseUrl()).href, headers: { ...this.requestHeader },
-                    credentials: this.withCredentials ? 'include' : 'same-origin' });
+                    credentials: this.withCredentials ? 'include' : 'same-origin', ranges: this.rangeRequests });
     return sequence;
   }
 

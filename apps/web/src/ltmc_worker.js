@@ -7,13 +7,15 @@
 // free pair; the main thread gives a pair back once it has copied the frame into its geometry. So
 // at most `ring` frames are decoded ahead, and memory does not grow with the sequence.
 //
-// Messages in: init {module?, wasmUrl?}; open {id, url | buffer, headers, credentials, ring, loop};
+// Messages in: init {module?, wasmUrl?}; open {id, url | buffer, headers, credentials, ring, loop,
+// ranges};
 // give {id, positions, normals}; seek {id, frame, token}; loop {id, loop}; morph {id, request,
 // normals}; close {id}.
 // Messages out: progress {id, loaded, total}; info {id, info, faces}; frame {id, index, token,
 // positions, normals}; end {id, frameCount}; morph {id, request, frameCount, positions, normals |
 // error}; error {id, error}; closed {id}.
 import { LtmcDecoder, LtmcError, Status, loadLtmc } from './ltmc.js';
+import { NoRangeSupport, RangeFile } from './ltmc_range.js';
 
 // The WebAssembly module, once 'init' has brought it (compiled on the main thread); sessions that
 // open before then start their download and wait for it.
@@ -60,7 +62,51 @@ class Session {
     this.closed = false;
     this.wake = null;       // resolves the run loop's wait for a pair, a seek or a close
     this.decoder = null;
-    this.loaded = 0;        // bytes downloaded so far
+    this.loaded = 0;        // bytes downloaded so far, by the stream and by range requests
+    this.ranges = message.ranges !== false;  // may seek by range requests (LTMCLoader.setRangeRequests)
+    this.range = null;      // the RangeFile, once a seek has switched to range requests
+    this.source = null;     // {url, headers, credentials, size} of a fetched file
+  }
+
+  // Seeks `decoder` to `frame`; returns the decoder to go on with. A stream still downloading is
+  // left for range requests where the server answers them (the seek index, then the GOP that holds
+  // the frame); otherwise it is read to its end first.
+  async seekIn(decoder, frame) {
+    if (this.range) {
+      await this.range.ensure(frame);
+      await decoder.seek(frame);
+      return decoder;
+    }
+    if (this.ranges && this.source?.size && decoder.reader && !decoder.streamDone) {
+      const prefix = new Uint8Array(decoder.bytesReceived);
+      let offset = 0;
+      for (const chunk of decoder.chunks) prefix.set(chunk, offset), (offset += chunk.length);
+      let range;
+      try {
+        range = await RangeFile.open({ ...this.source, prefix });
+      } catch (error) {
+        if (!(error instanceof NoRangeSupport)) throw error;
+        this.ranges = false;  // read on to the end, as without range requests
+      }
+      if (range) {
+        // The server answers range requests: the stream's download ends here, so as not to share
+        // the link with the GOP asked for.
+        const streamed = decoder.bytesReceived;
+        decoder.close();
+        this.range = range;
+        this.loaded = streamed;
+        await range.ensure(frame);
+        const ranged = (this.decoder = await range.openDecoder());
+        await ranged.seek(frame);
+        return ranged;
+      }
+    }
+    await decoder.seek(frame);
+    return decoder;
+  }
+
+  progressBytes() {
+    return this.loaded + (this.range?.fetchedBytes ?? 0);
   }
 
   post(message, transfer = []) {
@@ -84,6 +130,10 @@ class Session {
     if (!response.ok)
       throw new LtmcError(Status.IO, 'input/output error', `${message.url}: HTTP ${response.status}`, 0);
     const total = Number(response.headers.get('Content-Length')) || 0;
+    // Range requests address the bytes as stored: not with a Content-Encoding.
+    const encoding = response.headers.get('Content-Encoding');
+    this.source = { url: message.url, headers: message.headers, credentials: message.credentials,
+                    size: !encoding || encoding === 'identity' ? total : 0 };
     // Progress as the bytes arrive, for the loader's onProgress.
     let lastPost = 0;
     const counted = response.body.pipeThrough(new TransformStream({
@@ -117,14 +167,16 @@ class Session {
         if (this.seekTo) {
           const { frame, token } = this.seekTo;
           this.seekTo = null;
-          await decoder.seek(frame);
+          decoder = await this.seekIn(decoder, frame);
           index = frame, (this.token = token), (ended = false);
+          if (this.range) this.post({ type: 'progress', loaded: this.progressBytes(), total: this.source.size });
           continue;
         }
         if (ended || !this.free.length) {
           await this.wait();
           continue;
         }
+        if (this.range) await this.range.ensure(index);
         const pair = this.free.pop();
         const start = performance.now();
         if (!(await decoder.nextFrame(pair.positions))) {
@@ -143,13 +195,14 @@ class Session {
         computeNormals(pair.positions, this.faces, pair.normals);
         // decodeMs includes any wait for the frame's bytes.
         this.post({ type: 'frame', index: index++, token: this.token, positions: pair.positions, normals: pair.normals,
-                    decodeMs: decoded - start, normalsMs: performance.now() - decoded, bytesReceived: this.loaded },
+                    decodeMs: decoded - start, normalsMs: performance.now() - decoded, bytesReceived: this.progressBytes() },
                   [pair.positions.buffer, pair.normals.buffer]);
       }
     } catch (error) {
       this.post({ type: 'error', error: errorMessage(error, decoder?.framesDecoded ?? 0) });
     } finally {
       decoder?.close();
+      if (this.decoder !== decoder) this.decoder?.close();  // a seek's new decoder, if it failed on the way
       this.decoder = null;
       sessions.delete(this.id);
       this.closed = true;
@@ -163,6 +216,7 @@ async function decodeMorph(session, request, withNormals) {
   let decoder = null;
   try {
     if (!session.decoder) throw new LtmcError(Status.STATE, 'call not valid in this decoder state', 'not open yet', 0);
+    await session.range?.loadAll();  // range requests have brought only some GOPs
     const bytes = await session.decoder.fileBytes();
     decoder = await LtmcDecoder.fromArrayBuffer(bytes.buffer);
     const { vertexCount, frameCount } = decoder.getInfo();

@@ -14,6 +14,7 @@
 //  - served at a throttled rate, the first frame is drawn before the last byte has arrived;
 //  - the player playing crane is not blank (pixel variance) and shows the mesh (pixel coverage);
 //  - without WebGL the page says so in words, and ltmcDecodeAll still decodes;
+//  - LTMCLoader's conventions, toMorphAnimation, and seeking by range requests (range_tests.mjs);
 //  - the npm package in a three.js app outside the repository, bundled by Vite and unbundled
 //    (consumer_tests.mjs; --no-consumer skips it, as it installs three and Vite from npm).
 // With --screenshot PNG, pictures are written to PNG and beside it (PNG without .png, then -NAME.png).
@@ -24,6 +25,7 @@ import path from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { launchBrowser } from './browser.mjs';
 import { runConsumerTests } from './consumer_tests.mjs';
+import { runRangeTests } from './range_tests.mjs';
 import { startServer } from './static_server.mjs';
 
 const repo = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '../../..');
@@ -147,6 +149,7 @@ try {
   {
     const sample = decodeCases.find((c) => c.name === 'sample.ltmc');
     const page = await openPlayer();
+    const requestsBefore = server.requests.length;
     const got = await page.evaluate(async (dir) => {
       const THREE = await import('three');
       const { LTMCLoader } = await import('./ltmc_three.js');
@@ -180,8 +183,11 @@ try {
       return { events, sharedWorkers, same, missing, afterDispose, fromPathOk, afterLoaderDispose: elsewhere.workerCount,
                io: Status.IO, frames: [streamed.frameCount, parsed.frameCount] };
     }, '/f/');
-    const sent = server.requests.filter((r) => r.path === '/f/sample.ltmc' && r.headers['x-ltmc-test'] === 'header-1');
-    check(sent.length === 1, 'LTMCLoader: setPath and setRequestHeader reach the request', `${sent.length} request(s) with the header`);
+    // The stream's request, and the range requests of the seek to frame 7 if it came before the end.
+    const sent = server.requests.slice(requestsBefore).filter((r) => r.path === '/f/sample.ltmc');
+    const withHeader = sent.filter((r) => r.headers['x-ltmc-test'] === 'header-1').length;
+    check(withHeader >= 1 && sent.length - withHeader === 2, 'LTMCLoader: setPath and setRequestHeader reach the requests',
+          `${withHeader} request(s) with the header, the page's fetch for parse() and setDecoderPath's loader without: ${sent.map((r) => `${r.headers.range ?? "whole"} ${r.headers["x-ltmc-test"] ?? "-"}`).join(", ")}`);
     check(got.events.start >= 1 && got.events.progress === 2 && got.events.error === 1 && got.events.onProgress >= 1,
           'LTMCLoader: the loading manager and onProgress see the loads', JSON.stringify(got.events));
     check(got.sharedWorkers === 1 && got.afterDispose === 0 && got.afterLoaderDispose === 0,
@@ -354,6 +360,9 @@ try {
     await player.close();
   }
   check(pageErrors.length === 0, 'no uncaught error or crash in any page', pageErrors.join('; '));
+
+  // ---- seeking by range requests, and without them ----
+  if (crane) await runRangeTests({ browser, server, serve, check, nativeDir, crane, work, rate: 2000000 });
 
   // ---- the npm package in an app of its own ----
   if (!args.includes('--no-consumer')) {

@@ -10,7 +10,7 @@
 // geometry, while the rest of the file is still downloading.
 import { AnimationClip, BufferAttribute, BufferGeometry, DoubleSide, DynamicDrawUsage, EventDispatcher, Loader, Mesh,
          MeshStandardMaterial, NumberKeyframeTrack } from 'three';
-import { LtmcError, compileLtmc, defaultWasmUrl } from './ltmc.js';
+import { LtmcError, Status, compileLtmc, defaultWasmUrl } from './ltmc.js';
 
 const DEFAULT_WORKER_LIMIT = 4;
 const DEFAULT_RING = 4;  // frames decoded ahead of the one shown, per sequence
@@ -35,7 +35,7 @@ class WorkerPool {
   compile() {
     if (!this.module) {
       this.module = compileLtmc(this.wasmUrl());
-      this.module.catch(() => {});  // reported by the workers, which then try on their own
+      this.module.then(() => (this.compiledAt = performance.now()), () => {});  // failures: the workers report them
     }
     return this.module;
   }
@@ -45,7 +45,7 @@ class WorkerPool {
     const worker = this.decoderPath
       ? new Worker(new URL('ltmc_worker.js', new URL(this.decoderPath, baseUrl())), { type: 'module' })
       : new Worker(new URL('./ltmc_worker.js', import.meta.url), { type: 'module' });
-    const record = { worker, sessions: new Map() };
+    const record = { worker, sessions: new Map(), createdAt: performance.now() };
     worker.onmessage = ({ data }) => record.sessions.get(data.id)?.receive(data);
     worker.onerror = (event) => {
       event.preventDefault?.();
@@ -129,6 +129,9 @@ export class LTMCSequence extends EventDispatcher {
     this.byteLength = 0;      // the file's size, once known
     this.lastDecodeMs = 0;    // the worker's time for the latest frame: decoding, then normals
     this.lastNormalsMs = 0;
+    // When the first frame's steps ended, in ms of the page's clock: loader start (compile), worker
+    // open, response headers, WebAssembly ready, header and key frame decoded, first frame.
+    this.timings = { start: performance.now() };
     this.queue = [];          // decoded frames not yet shown, in order
     this.token = 0;           // the latest seek's; frames from before it are given back unshown
     this.awaitingShow = true; // the next frame of this token goes straight into the geometry
@@ -140,7 +143,26 @@ export class LTMCSequence extends EventDispatcher {
 
   open(message, transfer = []) {
     this.record = this.pool.acquire(this);
+    this.timings.worker = this.record.createdAt;
     this.record.worker.postMessage({ type: 'open', id: this.id, ring: this.ring, loop: this.loop, ...message }, transfer);
+  }
+
+  // Starts the download here, while the worker starts, and hands its body over to the worker.
+  openUrl(message) {
+    this.record = this.pool.acquire(this);
+    this.timings.worker = this.record.createdAt;
+    const opening = { type: 'open', id: this.id, ring: this.ring, loop: this.loop, ...message };
+    fetch(message.url, { headers: message.headers, credentials: message.credentials }).then((response) => {
+      if (!this.record) return void response.body?.cancel().catch(() => {});  // disposed meanwhile
+      const started = { ...opening, status: response.status, total: Number(response.headers.get('Content-Length')) || 0,
+                        encoding: response.headers.get('Content-Encoding') };
+      try {
+        this.record.worker.postMessage({ ...started, body: response.body }, [response.body]);
+      } catch {
+        response.body?.cancel().catch(() => {});  // no transferable streams here: the worker fetches
+        this.record.worker.postMessage(opening);
+      }
+    }, (error) => this.fail(new LtmcError(Status.IO, 'input/output error', `${message.url}: ${error.message}`, 0)));
   }
 
   post(message, transfer = []) {
@@ -311,6 +333,9 @@ export class LTMCSequence extends EventDispatcher {
         this.lastDecodeMs = message.decodeMs;
         this.lastNormalsMs = message.normalsMs;
         this.bytesReceived = Math.max(this.bytesReceived, message.bytesReceived);
+        if (message.timings)  // the worker's clock: since the page's time origin
+          for (const [k, t] of Object.entries({ ...message.timings, compiled: this.pool.compiledAt + performance.timeOrigin }))
+            this.timings[k] = t - performance.timeOrigin;
         if (message.token !== this.token) return this.give(message);
         if (!this.awaitingShow) return void this.queue.push(message);
         this.awaitingShow = false;
@@ -399,7 +424,7 @@ export class LTMCLoader extends Loader {
     resolved = this.manager.resolveURL(resolved);
     this.manager.itemStart(resolved);
     const sequence = this.start({ onLoad, onProgress, onError }, resolved);
-    sequence.open({ url: new URL(resolved, baseUrl()).href, headers: { ...this.requestHeader },
+    sequence.openUrl({ url: new URL(resolved, baseUrl()).href, headers: { ...this.requestHeader },
                     credentials: this.withCredentials ? 'include' : 'same-origin', ranges: this.rangeRequests });
     return sequence;
   }

@@ -8,7 +8,7 @@
 // at most `ring` frames are decoded ahead, and memory does not grow with the sequence.
 //
 // Messages in: init {module?, wasmUrl?}; open {id, url | buffer, headers, credentials, ring, loop,
-// ranges};
+// ranges, and the download begun: body, status, total, encoding};
 // give {id, positions, normals}; seek {id, frame, token}; loop {id, loop}; morph {id, request,
 // normals}; close {id}.
 // Messages out: progress {id, loaded, total}; info {id, info, faces}; frame {id, index, token,
@@ -66,6 +66,7 @@ class Session {
     this.ranges = message.ranges !== false;  // may seek by range requests (LTMCLoader.setRangeRequests)
     this.range = null;      // the RangeFile, once a seek has switched to range requests
     this.source = null;     // {url, headers, credentials, size} of a fetched file
+    this.timings = {};      // when the first frame's steps ended (performance.timeOrigin-based ms)
   }
 
   // Seeks `decoder` to `frame`; returns the decoder to go on with. A stream still downloading is
@@ -121,22 +122,38 @@ class Session {
     return new Promise((resolve) => (this.wake = resolve));
   }
 
+  // Milliseconds since the page's time origin (the worker's clock starts later), for the timings of
+  // the first frame that the first frame message carries.
+  mark(name) {
+    this.timings[name] = performance.timeOrigin + performance.now();
+  }
+
   async open(message) {
+    this.mark('open');
     if (message.buffer) {
       await wasmReady;
       return LtmcDecoder.fromArrayBuffer(message.buffer);
     }
-    const response = await fetch(message.url, { headers: message.headers, credentials: message.credentials });
-    if (!response.ok)
-      throw new LtmcError(Status.IO, 'input/output error', `${message.url}: HTTP ${response.status}`, 0);
-    const total = Number(response.headers.get('Content-Length')) || 0;
+    // The main thread starts the download and hands over its body (a transferred stream), so that
+    // it runs while this worker starts; where streams cannot be transferred, the worker fetches.
+    let { body, status, total, encoding } = message;
+    if (!body) {
+      const response = await fetch(message.url, { headers: message.headers, credentials: message.credentials });
+      ({ body, status } = response);
+      total = Number(response.headers.get('Content-Length')) || 0;
+      encoding = response.headers.get('Content-Encoding');
+    }
+    this.mark('response');
+    if (status < 200 || status > 299) {
+      body?.cancel().catch(() => {});
+      throw new LtmcError(Status.IO, 'input/output error', `${message.url}: HTTP ${status}`, 0);
+    }
     // Range requests address the bytes as stored: not with a Content-Encoding.
-    const encoding = response.headers.get('Content-Encoding');
     this.source = { url: message.url, headers: message.headers, credentials: message.credentials,
                     size: !encoding || encoding === 'identity' ? total : 0 };
     // Progress as the bytes arrive, for the loader's onProgress.
     let lastPost = 0;
-    const counted = response.body.pipeThrough(new TransformStream({
+    const counted = body.pipeThrough(new TransformStream({
       transform: (chunk, controller) => {
         const loaded = (this.loaded += chunk.length);
         const now = performance.now();
@@ -145,6 +162,7 @@ class Session {
       },
     }));
     await wasmReady;
+    this.mark('wasm');
     const decoder = await LtmcDecoder.fromStream(counted);
     if (total) decoder.byteLength = total;
     return decoder;
@@ -155,6 +173,7 @@ class Session {
     try {
       decoder = this.decoder = await this.open(message);
       if (this.closed) return decoder.close();
+      this.mark('info');  // the header and the first key frame are decoded by now
       const info = decoder.getInfo();
       const faces = decoder.getFaces();
       this.faces = faces.slice();  // the main thread gets the original
@@ -193,9 +212,13 @@ class Session {
         }
         const decoded = performance.now();
         computeNormals(pair.positions, this.faces, pair.normals);
+        if (index === 0 && !this.timingsSent) this.mark('frame');
         // decodeMs includes any wait for the frame's bytes.
+        const first = index === 0 && this.timings.frame !== undefined && !this.timingsSent;
+        this.timingsSent ||= first;
         this.post({ type: 'frame', index: index++, token: this.token, positions: pair.positions, normals: pair.normals,
-                    decodeMs: decoded - start, normalsMs: performance.now() - decoded, bytesReceived: this.progressBytes() },
+                    decodeMs: decoded - start, normalsMs: performance.now() - decoded, bytesReceived: this.progressBytes(),
+                    timings: first ? this.timings : undefined },
                   [pair.positions.buffer, pair.normals.buffer]);
       }
     } catch (error) {

@@ -185,6 +185,7 @@ function startPlayer(renderer) {
       if (id !== loadId) return s.dispose();
       state.firstFrameTime = performance.now() - state.startTime;
       state.firstFrameBytes = s.bytesReceived;
+    state.firstFrameTimings = Object.fromEntries(Object.entries(s.timings).map(([k, t]) => [k, t - state.startTime]));
       state.info = { ...s.info };
       setFrameCount(s.frameCount);
       fitCamera(s.geometry);

@@ -17,32 +17,39 @@ export function joinCrane(nativeDir, crane, work) {
   return out;
 }
 
-// Frame `frame` of ltmc-dec --stream, read from its output as it goes (the whole is 420 MB).
-export function nativeFrame(dec, file, frame, vertexCount) {
-  const frameBytes = 12 * vertexCount, start = frame * frameBytes;
+// Frames of ltmc-dec --stream, read from its output as it goes (the whole is 420 MB): a Map from
+// frame to positions, or one frame's positions when `frames` is a number.
+export function nativeFrame(dec, file, frames, vertexCount) {
+  const wanted = [].concat(frames).sort((a, b) => a - b), frameBytes = 12 * vertexCount;
+  const last = (wanted.at(-1) + 1) * frameBytes;
   return new Promise((resolve, reject) => {
     const child = spawn(dec, ['--stream', file], { stdio: ['ignore', 'pipe', 'inherit'] });
-    const parts = [];
+    const kept = new Map(wanted.map((f) => [f, []]));
     let offset = 0, done = false;
     child.stdout.on('data', (data) => {
       if (done) return;
-      const from = Math.max(start - offset, 0), to = Math.min(start + frameBytes - offset, data.length);
-      if (to > from) parts.push(data.subarray(from, to));
-      offset += data.length;
-      if (offset >= start + frameBytes) {
-        done = true;
-        child.kill();
-        const bytes = Buffer.concat(parts);
-        resolve(new Float32Array(bytes.buffer, bytes.byteOffset, vertexCount * 3));
+      for (const [f, parts] of kept) {
+        const from = Math.max(f * frameBytes - offset, 0), to = Math.min((f + 1) * frameBytes - offset, data.length);
+        if (to > from) parts.push(data.subarray(from, to));
       }
+      offset += data.length;
+      if (offset < last) return;
+      done = true;
+      child.kill();
+      const out = new Map([...kept].map(([f, parts]) => {
+        const bytes = Buffer.concat(parts);
+        return [f, new Float32Array(bytes.buffer, bytes.byteOffset, vertexCount * 3)];
+      }));
+      resolve(typeof frames === 'number' ? out.get(frames) : out);
     });
-    child.on('exit', () => done || reject(new Error(`ltmc-dec ended before frame ${frame}`)));
+    child.on('exit', () => done || reject(new Error(`ltmc-dec ended before frame ${last / frameBytes - 1}`)));
   });
 }
 
 // In a page beside ltmc_three.js: load, seek, read the frame; then play on for a moment.
-export async function seekInPage(page, url, frame) {
-  return page.evaluate(async (url, frame) => {
+// `more`: [[seek to, play to], ...] after that, whose frames are returned in `more` by number.
+export async function seekInPage(page, url, frame, more = []) {
+  return page.evaluate(async (url, frame, more_) => {
     const { LTMCLoader } = await import('./ltmc_three.js');
     const loader = new LTMCLoader();
     const start = performance.now();
@@ -50,6 +57,7 @@ export async function seekInPage(page, url, frame) {
     const loaded = performance.now();
     await sequence.seek(frame);
     const sought = performance.now();
+    if (window.__seekDone) await window.__seekDone();  // the test counts the bytes up to here
     const positions = Array.from(sequence.geometry.getAttribute('position').array);
     const faces = Array.from(sequence.geometry.getIndex().array);
     sequence.play();
@@ -58,10 +66,22 @@ export async function seekInPage(page, url, frame) {
       sequence.update(1 / sequence.fps);
     }
     const after = sequence.currentFrame;
+    // Then: back to an earlier GOP, and across a GOP boundary from the frame before a key frame.
+    const more = {};
+    for (const [target, playTo] of more_ ?? []) {
+      await sequence.seek(target);
+      more[target] = Array.from(sequence.geometry.getAttribute('position').array);
+      while (sequence.currentFrame < playTo) {  // every frame shown on the way (update may skip one)
+        await new Promise((done) => setTimeout(done, 20));
+        const before = sequence.currentFrame;
+        sequence.update(1 / sequence.fps);
+        if (sequence.currentFrame !== before) more[sequence.currentFrame] = Array.from(sequence.geometry.getAttribute('position').array);
+      }
+    }
     sequence.dispose();
     loader.dispose();
-    return { loadMs: loaded - start, seekMs: sought - start, positions, faces, after, frameCount: sequence.frameCount };
-  }, url, frame);
+    return { loadMs: loaded - start, seekMs: sought - start, positions, faces, after, frameCount: sequence.frameCount, more };
+  }, url, frame, more);
 }
 
 export function compareFrame(got, ref) {
@@ -82,18 +102,23 @@ export async function runRangeTests({ browser, server, serve, check, nativeDir, 
   const joined = joinCrane(nativeDir, crane, work);
   const urlPath = serve('crane-x20.ltmc', joined);
   const size = (await import('node:fs')).statSync(joined).size;
-  const ref = await nativeFrame(path.resolve(nativeDir, 'apps/ltmc-dec'), joined, SEEK_FRAME, 10002);
+  // After the seek: back to frame 1 000 (GOP 5), then from 3 323 across the key frame at 3 325.
+  const MORE = [[1000, 1000], [3323, 3326]];
+  const refs = await nativeFrame(path.resolve(nativeDir, 'apps/ltmc-dec'), joined, [SEEK_FRAME, 1000, 3323, 3324, 3325, 3326, 3327], 10002);
+  const ref = refs.get(SEEK_FRAME);
   const page = await browser.newPage();
   const errors = [];
   page.on('pageerror', (error) => errors.push(error.message));
   await page.goto(`${server.url}/index.html`);
   await page.waitForFunction(() => window.ltmcPlayer !== undefined);
   const results = {};
+  let atSeek = [];
+  await page.exposeFunction('__seekDone', () => (atSeek = [...server.requests]));
   for (const [mode, query] of [['with range requests', `rate=${rate}`], ['without (the server answers none)', `rate=${rate}&ranges=0`]]) {
     const before = server.requests.length;
-    const got = await seekInPage(page, `${urlPath}?${query}`, SEEK_FRAME);
+    const got = await seekInPage(page, `${urlPath}?${query}`, SEEK_FRAME, MORE);
     await new Promise((done) => setTimeout(done, 300));  // the cancelled stream's last pieces
-    const requests = server.requests.slice(before).filter((r) => r.path === urlPath);
+    const requests = atSeek.slice(before).filter((r) => r.path === urlPath);  // those up to the seek's end
     const bytes = requests.reduce((n, r) => n + r.bytes, 0);
     const rangeBytes = requests.filter((r) => r.headers.range).reduce((n, r) => n + r.bytes, 0);
     const cmp = compareFrame(got, ref);
@@ -102,6 +127,12 @@ export async function runRangeTests({ browser, server, serve, check, nativeDir, 
           `3 500 frames ${mode}: seek(${SEEK_FRAME}) right after onLoad gives ltmc-dec's frame, and playback goes on`,
           `${cmp.relative.toExponential(2)} of the mean edge; at ${got.seekMs.toFixed(0)} ms, then frame ${got.after}; ` +
           `${requests.length} requests, ${bytes} of ${size} bytes sent`);
+    const shown = Object.keys(got.more).map(Number).filter((f) => refs.has(f));
+    const others = shown.map((f) => ({ f, ...compareFrame({ positions: got.more[f], faces: got.faces }, refs.get(f)) }));
+    check(others.every((o) => o.sameLength && o.relative <= 1e-5) && shown.includes(1000) && shown.includes(3323) &&
+          shown.filter((f) => f > 3323).length >= 2 && Object.keys(got.more).every((f) => refs.has(Number(f))),
+          `3 500 frames ${mode}: then seek(1000) back, and seek(3323) playing on across the key frame at 3325, give ltmc-dec's frames`,
+          others.map((o) => `${o.f}: ${o.sameLength ? o.relative.toExponential(1) : 'missing'}`).join(', '));
   }
   const withRanges = results['with range requests'], without = results['without (the server answers none)'];
   // Without: the stream, and the one range request that got the whole file (200) and was cancelled.

@@ -39,61 +39,66 @@ const median = (xs) => [...xs].sort((a, b) => a - b)[xs.length >> 1];
 const mean = (xs) => xs.reduce((a, b) => a + b, 0) / xs.length;
 const results = [];
 const { browser, close } = await launchBrowser();
+const servers = [];
 try {
-  for (const site of sites) {
-    const server = await startServer(site.dir, files);
-    const open = async (query) => {
-      const page = await browser.newPage();
-      await page.evaluateOnNewDocument(() => {
-        window.__longTasks = [];
-        new PerformanceObserver((list) => window.__longTasks.push(...list.getEntries().map((e) => ({ start: e.startTime, ms: e.duration }))))
-          .observe({ type: 'longtask', buffered: true });
-      });
-      await page.setViewport({ width: 960, height: 640 });
-      await page.goto(`${server.url}/index.html?${query}`);
-      await page.waitForFunction(() => window.ltmcPlayer?.state && (window.ltmcPlayer.state.framesShown > 0 || window.ltmcPlayer.state.error),
-                                 { timeout: 120000 });
-      return page;
-    };
-    // The first frame at 10 Mbit/s, each in a fresh page.
-    const first = [];
-    for (let r = 0; r < runs; ++r) {
-      const page = await open(`src=${encodeURIComponent(`/f/crane.ltmc?rate=${RATE}`)}`);
-      first.push(await page.evaluate(() => ({ ms: window.ltmcPlayer.state.firstFrameTime, bytes: window.ltmcPlayer.state.firstFrameBytes })));
+  for (const site of sites) servers.push(await startServer(site.dir, files));
+  const open = async (server, query) => {
+    const page = await browser.newPage();
+    await page.evaluateOnNewDocument(() => {
+      window.__longTasks = [];
+      new PerformanceObserver((list) => window.__longTasks.push(...list.getEntries().map((e) => ({ start: e.startTime, ms: e.duration }))))
+        .observe({ type: 'longtask', buffered: true });
+    });
+    await page.setViewport({ width: 960, height: 640 });
+    await page.goto(`${server.url}/index.html?${query}`);
+    await page.waitForFunction(() => window.ltmcPlayer?.state && (window.ltmcPlayer.state.framesShown > 0 || window.ltmcPlayer.state.error),
+                               { timeout: 120000 });
+    return page;
+  };
+  // Runs interleaved between the builds, so that a change in the machine's load touches both alike.
+  // The first frame at 10 Mbit/s, each in a fresh page.
+  const first = sites.map(() => []);
+  for (let r = 0; r < runs; ++r)
+    for (const [i, server] of servers.entries()) {
+      const page = await open(server, `src=${encodeURIComponent(`/f/crane.ltmc?rate=${RATE}`)}`);
+      first[i].push(await page.evaluate(() => ({ ms: window.ltmcPlayer.state.firstFrameTime, bytes: window.ltmcPlayer.state.firstFrameBytes })));
       await page.close();
     }
-    results.push({ site: site.label, what: 'crane first frame at 10 Mbit/s', firstMs: median(first.map((f) => f.ms)),
-                   firstMsAll: first.map((f) => Math.round(f.ms)), bytes: median(first.map((f) => f.bytes)) });
-    for (const name of ['crane', 'elephant-gallop']) {
-      const perRun = [];
-      for (let r = 0; r < runs; ++r) {
-        const page = await open(`src=${encodeURIComponent(`/f/${name}.ltmc`)}`);
-        perRun.push(await page.evaluate(async (seconds) => {
+  for (const [i, site] of sites.entries())
+    results.push({ site: site.label, what: 'crane first frame at 10 Mbit/s', firstMs: median(first[i].map((f) => f.ms)),
+                   firstMsAll: first[i].map((f) => Math.round(f.ms)), bytes: median(first[i].map((f) => f.bytes)) });
+  for (const name of ['crane', 'elephant-gallop']) {
+    const perRun = sites.map(() => []);
+    for (let r = 0; r < runs; ++r)
+      for (const [i, server] of servers.entries()) {
+        const page = await open(server, `src=${encodeURIComponent(`/f/${name}.ltmc`)}`);
+        perRun[i].push(await page.evaluate(async (seconds) => {
           const s = window.ltmcPlayer.state;
           const from = s.drawMs.length, t0 = performance.now(), shown0 = s.framesShown;
           await new Promise((done) => setTimeout(done, seconds * 1000));
           const draw = s.drawMs.slice(from), decode = s.decodeMs.slice(from);
           // The old player decodes on the main thread: its time per frame is decode + draw.
           const mainThreadDecode = !s.normalsMs;
-          const perFrame = draw.map((d, i) => d + (mainThreadDecode ? decode[i] ?? 0 : 0));
+          const perFrame = draw.map((d, k) => d + (mainThreadDecode ? decode[k] ?? 0 : 0));
           const tasks = window.__longTasks.filter((t) => t.start >= t0);
           return { perFrame, fps: (s.framesShown - shown0) * 1000 / (performance.now() - t0), longest: Math.max(0, ...tasks.map((t) => t.ms)),
                    over50: tasks.length, workerDecode: mainThreadDecode ? null : decode, error: s.error };
         }, seconds));
         await page.close();
       }
-      const all = perRun.flatMap((r) => r.perFrame);
-      results.push({ site: site.label, what: name, mainMsMedian: median(perRun.map((r) => median(r.perFrame))),
-                     mainMsMean: median(perRun.map((r) => mean(r.perFrame))), frames: all.length,
-                     fps: median(perRun.map((r) => r.fps)), longestTaskMs: median(perRun.map((r) => r.longest)),
-                     longestTaskMax: Math.max(...perRun.map((r) => r.longest)), longTasks: perRun.map((r) => r.over50),
-                     workerDecodeMs: perRun[0].workerDecode ? median(perRun.map((r) => median(r.workerDecode))) : null,
-                     errors: perRun.map((r) => r.error).filter(Boolean).length });
+    for (const [i, site] of sites.entries()) {
+      const runsOf = perRun[i];
+      results.push({ site: site.label, what: name, mainMsMedian: median(runsOf.map((r) => median(r.perFrame))),
+                     mainMsMean: median(runsOf.map((r) => mean(r.perFrame))), frames: runsOf.reduce((n, r) => n + r.perFrame.length, 0),
+                     fps: median(runsOf.map((r) => r.fps)), longestTaskMs: median(runsOf.map((r) => r.longest)),
+                     longestTaskMax: Math.max(...runsOf.map((r) => r.longest)), longTasks: runsOf.map((r) => r.over50),
+                     workerDecodeMs: runsOf[0].workerDecode ? median(runsOf.map((r) => median(r.workerDecode))) : null,
+                     errors: runsOf.map((r) => r.error).filter(Boolean).length });
     }
-    await server.close();
   }
 } finally {
   await close();
+  for (const server of servers) await server.close();
   fs.rmSync(work, { recursive: true, force: true });
 }
 console.log(`${runs} runs, ${seconds} s of play each; ${os.cpus().length} × ${os.cpus()[0].model}; ${execFileSync('uptime', { encoding: 'utf8' }).trim()}`);

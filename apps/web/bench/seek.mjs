@@ -1,5 +1,5 @@
 // Issue 21's seek figure: crane joined to itself 20 times (ltmc-cat, 3 500 frames) served at
-// 10 Mbit/s; in a fresh page, LTMCLoader.load then seek(3400) at once. The time from load() until
+// 10 Mbit/s; in a fresh page, LTMCLoader.load then seek(3400). The time from load() until
 // frame 3 400 is in the geometry, and the bytes the server sent, with range requests and with the
 // server's range support off. Medians of RUNS runs (interleaved), each checked against ltmc-dec.
 // Usage: node apps/web/bench/seek.mjs WEB_DIR NATIVE_BUILD_DIR [--runs N] [--rate BYTES_PER_SECOND]
@@ -26,16 +26,19 @@ const size = fs.statSync(joined).size;
 const ref = await nativeFrame(path.join(nativeDir, 'apps/ltmc-dec'), joined, SEEK_FRAME, 10002);
 const server = await startServer(path.resolve(webDir), { '/f/crane-x20.ltmc': joined });
 const { browser, close } = await launchBrowser();
-const modes = { ranges: `rate=${rate}`, 'no ranges': `rate=${rate}&ranges=0` };
+// 'at once': seek(3400) right after load(), before onLoad (an app opening the file at a frame);
+// the others seek right after onLoad.
+const modes = { ranges: [`rate=${rate}`, false], 'no ranges': [`rate=${rate}&ranges=0`, false],
+                'ranges, at once': [`rate=${rate}`, true], 'no ranges, at once': [`rate=${rate}&ranges=0`, true] };
 const samples = Object.fromEntries(Object.keys(modes).map((m) => [m, []]));
 try {
   for (let r = 0; r < runs; ++r)
-    for (const [mode, query] of Object.entries(modes)) {
+    for (const [mode, [query, immediate]] of Object.entries(modes)) {
       const page = await browser.newPage();
       await page.goto(`${server.url}/index.html`);  // its import map gives ltmc_three.js its three
       await page.waitForFunction(() => window.ltmcPlayer !== undefined);
       const before = server.requests.length;
-      const got = await seekInPage(page, `/f/crane-x20.ltmc?${query}`, SEEK_FRAME);
+      const got = await seekInPage(page, `/f/crane-x20.ltmc?${query}`, SEEK_FRAME, [], immediate);
       await new Promise((done) => setTimeout(done, 500));  // the cancelled stream's last pieces
       const sent = server.requests.slice(before).filter((q) => q.path === '/f/crane-x20.ltmc');
       const cmp = compareFrame(got, ref);

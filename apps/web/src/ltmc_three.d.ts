@@ -40,6 +40,11 @@ export declare class LTMCSequence extends EventDispatcher<LTMCSequenceEventMap> 
   /** The worker's milliseconds for the latest frame: decoding (with any wait for its bytes), then normals. */
   readonly lastDecodeMs: number;
   readonly lastNormalsMs: number;
+  /**
+   * When the first frame's steps ended, in performance.now() milliseconds: start (load() called),
+   * worker, compiled, open, response, wasm, info (header and key frame decoded), frame.
+   */
+  readonly timings: Record<string, number>;
 
   play(): this;
   pause(): this;
@@ -61,7 +66,7 @@ export declare class LTMCSequence extends EventDispatcher<LTMCSequenceEventMap> 
 
 export declare class LTMCLoader extends Loader<LTMCSequence> {
   constructor(manager?: LoadingManager);
-  /** A folder serving ltmc_worker.js, ltmc.js, ltmc_wasm.js and ltmc_wasm.wasm (default: beside ltmc_three.js). */
+  /** A folder serving ltmc_worker.js, ltmc_range.js, ltmc.js, ltmc_wasm.js and ltmc_wasm.wasm (default: beside ltmc_three.js). */
   setDecoderPath(path: string): this;
   /** At most this many Web Workers (default 4); sequences beyond share them. */
   setWorkerLimit(limit: number): this;

@@ -139,6 +139,7 @@ export class LTMCSequence extends EventDispatcher {
     this.seeks = [];          // pending seek() promises
     this.loaded = false;
     this.record = null;
+    this.waiting = null;
   }
 
   open(message, transfer = []) {
@@ -152,6 +153,7 @@ export class LTMCSequence extends EventDispatcher {
     this.record = this.pool.acquire(this);
     this.timings.worker = this.record.createdAt;
     const opening = { type: 'open', id: this.id, ring: this.ring, loop: this.loop, ...message };
+    this.waiting = [];  // messages (a seek) given before the worker has the session: sent after it
     fetch(message.url, { headers: message.headers, credentials: message.credentials }).then((response) => {
       if (!this.record) return void response.body?.cancel().catch(() => {});  // disposed meanwhile
       const started = { ...opening, status: response.status, total: Number(response.headers.get('Content-Length')) || 0,
@@ -162,11 +164,15 @@ export class LTMCSequence extends EventDispatcher {
         response.body?.cancel().catch(() => {});  // no transferable streams here: the worker fetches
         this.record.worker.postMessage(opening);
       }
+      for (const [queued, transfer] of this.waiting.splice(0)) this.record.worker.postMessage(queued, transfer);
+      this.waiting = null;
     }, (error) => this.fail(new LtmcError(Status.IO, 'input/output error', `${message.url}: ${error.message}`, 0)));
   }
 
   post(message, transfer = []) {
-    if (this.record) this.record.worker.postMessage({ id: this.id, ...message }, transfer);
+    if (!this.record) return;
+    if (this.waiting) this.waiting.push([{ id: this.id, ...message }, transfer]);
+    else this.record.worker.postMessage({ id: this.id, ...message }, transfer);
   }
 
   play() {
@@ -385,7 +391,7 @@ export class LTMCLoader extends Loader {
     this.rangeRequests = true;
   }
 
-  // A folder that holds ltmc_worker.js, ltmc.js, ltmc_wasm.js and ltmc_wasm.wasm, for apps that serve
+  // A folder that holds ltmc_worker.js, ltmc_range.js, ltmc.js, ltmc_wasm.js and ltmc_wasm.wasm, for apps that serve
   // them themselves; by default they are found beside this file.
   setDecoderPath(path) {
     this.pool.decoderPath = path;

@@ -199,6 +199,18 @@ try {
           got.missing?.message);
     check(got.fromPathOk, 'LTMCLoader: setDecoderPath serves the worker and the .wasm from the folder given');
 
+    // A file chosen or dropped on the page: read into memory and given to parse().
+    const dropped = await page.evaluate(async (url) => {
+      const file = new File([await (await fetch(url)).arrayBuffer()], 'dropped.ltmc');
+      await window.ltmcPlayer.load(file);
+      const s = window.ltmcPlayer.state;
+      const start = performance.now();
+      while (s.framesShown < 3 && !s.error && performance.now() - start < 20000) await new Promise((done) => setTimeout(done, 50));
+      return { shown: s.framesShown, error: s.error, src: s.src, frames: s.info?.frameCount };
+    }, '/f/sample.ltmc');
+    check(!dropped.error && dropped.shown >= 3 && dropped.src === 'dropped.ltmc' && dropped.frames === got.frames[0],
+          'the player plays a dropped file (parse)', `${dropped.shown} frames shown of ${dropped.frames}`);
+
     // toMorphAnimation, played by an AnimationMixer: at frame 10's time the mesh's vertices (with
     // its morph targets applied, as three.js's getVertexPosition does) are ltmc-dec's frame 10.
     const morph = await page.evaluate(async ({ url, refUrl }) => {

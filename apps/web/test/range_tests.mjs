@@ -48,14 +48,25 @@ export function nativeFrame(dec, file, frames, vertexCount) {
 
 // In a page beside ltmc_three.js: load, seek, read the frame; then play on for a moment.
 // `more`: [[seek to, play to], ...] after that, whose frames are returned in `more` by number.
-export async function seekInPage(page, url, frame, more = []) {
-  return page.evaluate(async (url, frame, more_) => {
+// `immediate`: seek(frame) at once after load(), before onLoad, as an app opening a file at a
+// frame does (onLoad then comes with that frame).
+export async function seekInPage(page, url, frame, more = [], immediate = false) {
+  return page.evaluate(async (url, frame, more_, immediate) => {
     const { LTMCLoader } = await import('./ltmc_three.js');
     const loader = new LTMCLoader();
     const start = performance.now();
-    const sequence = await loader.loadAsync(url);
-    const loaded = performance.now();
-    await sequence.seek(frame);
+    let loaded, sequence, firstShown;
+    if (immediate) {
+      const onLoad = new Promise((resolve, reject) => {
+        sequence = loader.load(url, (s) => ((loaded = performance.now()), (firstShown = s.currentFrame), resolve()), undefined, reject);
+      });
+      await Promise.all([sequence.seek(frame), onLoad]);
+    } else {
+      sequence = await loader.loadAsync(url);
+      loaded = performance.now();
+      firstShown = sequence.currentFrame;
+      await sequence.seek(frame);
+    }
     const sought = performance.now();
     if (window.__seekDone) await window.__seekDone();  // the test counts the bytes up to here
     const positions = Array.from(sequence.geometry.getAttribute('position').array);
@@ -80,8 +91,9 @@ export async function seekInPage(page, url, frame, more = []) {
     }
     sequence.dispose();
     loader.dispose();
-    return { loadMs: loaded - start, seekMs: sought - start, positions, faces, after, frameCount: sequence.frameCount, more };
-  }, url, frame, more);
+    return { loadMs: loaded - start, seekMs: sought - start, positions, faces, after, frameCount: sequence.frameCount, more,
+             firstShown };
+  }, url, frame, more, immediate);
 }
 
 export function compareFrame(got, ref) {
@@ -114,9 +126,11 @@ export async function runRangeTests({ browser, server, serve, check, nativeDir, 
   const results = {};
   let atSeek = [];
   await page.exposeFunction('__seekDone', () => (atSeek = [...server.requests]));
-  for (const [mode, query] of [['with range requests', `rate=${rate}`], ['without (the server answers none)', `rate=${rate}&ranges=0`]]) {
+  for (const [mode, query, immediate] of [['with range requests', `rate=${rate}`, false],
+                                          ['without (the server answers none)', `rate=${rate}&ranges=0`, false],
+                                          ['with range requests, seek(3400) at once after load()', `rate=${rate}`, true]]) {
     const before = server.requests.length;
-    const got = await seekInPage(page, `${urlPath}?${query}`, SEEK_FRAME, MORE);
+    const got = await seekInPage(page, `${urlPath}?${query}`, SEEK_FRAME, immediate ? [] : MORE, immediate);
     await new Promise((done) => setTimeout(done, 300));  // the cancelled stream's last pieces
     const requests = atSeek.slice(before).filter((r) => r.path === urlPath);  // those up to the seek's end
     const bytes = requests.reduce((n, r) => n + r.bytes, 0);
@@ -125,8 +139,16 @@ export async function runRangeTests({ browser, server, serve, check, nativeDir, 
     results[mode] = { ...got, bytes, rangeBytes, streamBytes: bytes - rangeBytes, requests: requests.length };
     check(cmp.sameLength && cmp.relative <= 1e-5 && got.after > SEEK_FRAME && got.frameCount === 3500,
           `3 500 frames ${mode}: seek(${SEEK_FRAME}) right after onLoad gives ltmc-dec's frame, and playback goes on`,
-          `${cmp.relative.toExponential(2)} of the mean edge; at ${got.seekMs.toFixed(0)} ms, then frame ${got.after}; ` +
+          `${cmp.relative.toExponential(2)} of the mean edge; at ${got.seekMs.toFixed(0)} ms (onLoad at ${got.loadMs.toFixed(0)}), ` +
+          `then frame ${got.after}; ` +
           `${requests.length} requests, ${bytes} of ${size} bytes sent`);
+    if (immediate) {
+      check(got.firstShown === SEEK_FRAME && results[mode].rangeBytes < 0.25 * size && results[mode].streamBytes < size,
+            `3 500 frames ${mode}: onLoad comes with frame ${SEEK_FRAME}; the stream stops`,
+            `onLoad with frame ${got.firstShown}; ${results[mode].rangeBytes} bytes by range requests after ` +
+            `${results[mode].streamBytes} streamed`);
+      continue;
+    }
     const shown = Object.keys(got.more).map(Number).filter((f) => refs.has(f));
     const others = shown.map((f) => ({ f, ...compareFrame({ positions: got.more[f], faces: got.faces }, refs.get(f)) }));
     check(others.every((o) => o.sameLength && o.relative <= 1e-5) && shown.includes(1000) && shown.includes(3323) &&

@@ -90,6 +90,7 @@ try {
       const runsOf = perRun[i];
       results.push({ site: site.label, what: name, mainMsMedian: median(runsOf.map((r) => median(r.perFrame))),
                      mainMsMean: median(runsOf.map((r) => mean(r.perFrame))), frames: runsOf.reduce((n, r) => n + r.perFrame.length, 0),
+                     mainMsMax: Math.max(...runsOf.flatMap((r) => r.perFrame)),  // LTMC's longest main-thread step
                      fps: median(runsOf.map((r) => r.fps)), longestTaskMs: median(runsOf.map((r) => r.longest)),
                      longestTaskMax: Math.max(...runsOf.map((r) => r.longest)), longTasks: runsOf.map((r) => r.over50),
                      workerDecodeMs: runsOf[0].workerDecode ? median(runsOf.map((r) => median(r.workerDecode))) : null,

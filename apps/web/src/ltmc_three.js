@@ -7,7 +7,8 @@
 // Decoding runs in Web Workers (ltmc_worker.js): a worker fetches the file, decodes it as its bytes
 // arrive, computes each frame's normals, and transfers positions and normals to the main thread,
 // which only copies them into the geometry. onLoad is called as soon as the first frame is in the
-// geometry, while the rest of the file is still downloading.
+// geometry, while the rest of the file is still downloading. A seek past what has arrived uses
+// range requests where the server answers them (ltmc_range.js).
 import { AnimationClip, BufferAttribute, BufferGeometry, DoubleSide, DynamicDrawUsage, EventDispatcher, Loader, Mesh,
          MeshStandardMaterial, NumberKeyframeTrack } from 'three';
 import { LtmcError, Status, compileLtmc, defaultWasmUrl } from './ltmc.js';

@@ -1,6 +1,7 @@
 // The npm package as a user meets it: a three.js app outside the repository (test/consumer, copied
-// to a temporary folder) installs the packed ltmc-VERSION.tgz beside three and Vite from npm, and
-// runs twice: built by `vite build`, and unbundled with an import map. In each:
+// to a temporary folder) installs the packed ltmc-VERSION.tgz beside three, Vite and TypeScript
+// from npm; its types.ts type-checks (tsc); and it runs twice: built by `vite build`, and
+// unbundled with an import map. In each:
 //  - LTMCLoader loads crane; seeks to frames 0, 100 and 174 each match ltmc-dec --stream within
 //    1e-5 of the mean edge length, with normals as three.js's computeVertexNormals gives them;
 //  - it plays for a second, and the picture is not blank;
@@ -48,6 +49,16 @@ export async function runConsumerTests({ webDir, browser, check, files, crane, d
   const started = Date.now();
   const { dir, tgz } = buildConsumerApp(webDir);
   console.log(`consumer app: ${tgz} installed with three and Vite from npm, built in ${((Date.now() - started) / 1000).toFixed(1)} s`);
+  // The package's types: an app using its API (types.ts) type-checks under tsc --strict against
+  // @types/three, the .d.ts files included (skipLibCheck off).
+  let tsc = '';
+  try {
+    execFileSync(path.join(dir, 'node_modules/.bin/tsc'), ['-p', 'tsconfig.json'], { cwd: dir, encoding: 'utf8', stdio: 'pipe' });
+  } catch (error) {
+    tsc = `${error.stdout ?? ''}${error.stderr ?? ''}`.trim() || error.message;
+  }
+  check(tsc === '', 'the package\'s TypeScript declarations type-check an app that uses them (tsc --strict, @types/three)',
+        tsc.split('\n').slice(0, 3).join(' | '));
   const craneRef = crane ? new Float32Array(new Uint8Array(crane.reference).buffer.slice(0)) : null;
   let meanEdge = null;
   try {

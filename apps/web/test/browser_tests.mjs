@@ -180,14 +180,21 @@ try {
       const fromPath = await elsewhere.loadAsync(`${dir}sample.ltmc`);
       const fromPathOk = fromPath.frameCount > 0 && fromPath.currentFrame === 0;
       elsewhere.dispose();
+      // A folder without them: the worker cannot start, and load() says so instead of waiting.
+      const nowhere = new LTMCLoader().setDecoderPath('./no-such-folder/');
+      const noWorker = await Promise.race([
+        nowhere.loadAsync(`${dir}sample.ltmc`).then(() => 'loaded', (error) => `rejected: ${error.message}`),
+        new Promise((done) => setTimeout(() => done('no answer in 20 s'), 20000))]);
+      const noWorkerLeft = nowhere.workerCount;
       return { events, sharedWorkers, same, missing, afterDispose, fromPathOk, afterLoaderDispose: elsewhere.workerCount,
+               noWorker, noWorkerLeft,
                io: Status.IO, frames: [streamed.frameCount, parsed.frameCount] };
     }, '/f/');
     // The stream's request, and the range requests of the seek to frame 7 if it came before the end.
     const sent = server.requests.slice(requestsBefore).filter((r) => r.path === '/f/sample.ltmc');
     const withHeader = sent.filter((r) => r.headers['x-ltmc-test'] === 'header-1').length;
-    check(withHeader >= 1 && sent.length - withHeader === 2, 'LTMCLoader: setPath and setRequestHeader reach the requests',
-          `${withHeader} request(s) with the header, the page's fetch for parse() and setDecoderPath's loader without: ${sent.map((r) => `${r.headers.range ?? "whole"} ${r.headers["x-ltmc-test"] ?? "-"}`).join(", ")}`);
+    check(withHeader >= 1 && sent.length - withHeader === 3, 'LTMCLoader: setPath and setRequestHeader reach the requests',
+          `${withHeader} request(s) with the header, the page's fetch for parse() and the two setDecoderPath loaders without: ${sent.map((r) => `${r.headers.range ?? "whole"} ${r.headers["x-ltmc-test"] ?? "-"}`).join(", ")}`);
     check(got.events.start >= 1 && got.events.progress === 2 && got.events.error === 1 && got.events.onProgress >= 1,
           'LTMCLoader: the loading manager and onProgress see the loads', JSON.stringify(got.events));
     check(got.sharedWorkers === 1 && got.afterDispose === 0 && got.afterLoaderDispose === 0,
@@ -198,6 +205,33 @@ try {
     check(got.missing?.ltmc && got.missing.status === got.io, 'LTMCLoader: a missing file rejects with an LtmcError',
           got.missing?.message);
     check(got.fromPathOk, 'LTMCLoader: setDecoderPath serves the worker and the .wasm from the folder given');
+    check(got.noWorker.startsWith('rejected') && got.noWorkerLeft === 0,
+          'LTMCLoader: a decoder path without the worker rejects the load, leaving no worker', got.noWorker);
+
+    // ltmcPlayer.showFrame (docs/web's comparison pictures): a frame given from outside is drawn.
+    const still = await page.evaluate(async ({ url, refUrl }) => {
+      const { LtmcDecoder } = await import('./ltmc.js');
+      const decoder = await LtmcDecoder.fromUrl(url);
+      const faces = decoder.getFaces();
+      decoder.close();
+      const ref = await (await fetch(refUrl)).arrayBuffer();
+      const n = faces.length && new Float32Array(ref).length / 40;  // frame 0 of the sample's 40
+      const xyz = new Float32Array(ref.slice(0, 4 * n));
+      window.ltmcPlayer.showFrame(xyz.buffer.slice(0), faces.buffer);
+      // A view as compare_pictures.mjs sets one: from the frame's centre, 3 bounding-box diagonals away.
+      const low = [Infinity, Infinity, Infinity], high = [-Infinity, -Infinity, -Infinity];
+      for (let i = 0; i < xyz.length; ++i) low[i % 3] = Math.min(low[i % 3], xyz[i]), (high[i % 3] = Math.max(high[i % 3], xyz[i]));
+      const centre = low.map((l, k) => (l + high[k]) / 2), diagonal = Math.hypot(...low.map((l, k) => high[k] - l));
+      window.ltmcPlayer.setView([centre[0], centre[1], centre[2] + 3 * diagonal], centre);
+      await new Promise((done) => requestAnimationFrame(() => requestAnimationFrame(done)));
+      const copy = window.ltmcPlayer.snapshot();
+      const pixels = copy.getContext('2d').getImageData(0, 0, copy.width, copy.height).data;
+      let mesh = 0;
+      for (let i = 0; i < pixels.length; i += 4)
+        if (Math.abs(pixels[i] - 0x1d) + Math.abs(pixels[i + 1] - 0x1f) + Math.abs(pixels[i + 2] - 0x24) > 40) mesh++;
+      return mesh / (pixels.length / 4);
+    }, decodeCases.find((c) => c.name === 'sample.ltmc'));
+    check(still > 0.005, 'the player draws a frame given to showFrame', `mesh on ${(100 * still).toFixed(1)} % of the pixels`);
 
     // A file chosen or dropped on the page: read into memory and given to parse().
     const dropped = await page.evaluate(async (url) => {

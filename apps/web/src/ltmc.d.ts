@@ -12,6 +12,8 @@ export declare const FaceOrder: Readonly<{ INPUT: 0; KEY_FRAME: 1 }>;
 export interface LtmcOptions {
   /** Where ltmc_wasm.wasm is; by default beside ltmc.js. */
   wasmUrl?: string;
+  /** A module compiled already (compileLtmc), instantiated instead of fetching and compiling again. */
+  wasmModule?: WebAssembly.Module | Promise<WebAssembly.Module>;
 }
 
 export interface LtmcInfo {
@@ -36,6 +38,12 @@ export declare class LtmcError extends Error {
   readonly framesDecoded: number;
 }
 
+/** The address of ltmc_wasm.wasm beside ltmc.js (a bundler rewrites it to the copy it emits). */
+export declare function defaultWasmUrl(): string;
+
+/** Compiles ltmc_wasm.wasm while it downloads (WebAssembly.compileStreaming where the server sends application/wasm). */
+export declare function compileLtmc(url?: string, fetchOptions?: RequestInit): Promise<WebAssembly.Module>;
+
 /** Loads the WebAssembly module (once). */
 export declare function loadLtmc(options?: LtmcOptions): Promise<unknown>;
 
@@ -59,6 +67,8 @@ export declare class LtmcDecoder {
   nextFrame(xyz: Float32Array): Promise<boolean>;
   /** The next nextFrame gives `frame`. A stream is read to its end first. */
   seek(frame: number): Promise<void>;
+  /** A copy of the whole file; a stream is read to its end first. */
+  fileBytes(): Promise<Uint8Array>;
   close(): void;
 }
 

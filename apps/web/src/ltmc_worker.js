@@ -1,0 +1,297 @@
+// LTMC's decoding worker, used by ltmc_three.js (LTMCLoader). It fetches and decodes a file, computes
+// each frame's normals, and hands frames to the main thread as transferred buffers: positions and
+// normals, float32 x y z per vertex. It imports nothing but the decoder, so it runs unbundled (no
+// import map reaches a worker) as well as bundled.
+//
+// Flow control: each sequence owns a small ring of buffer pairs. The worker decodes only into a
+// free pair; the main thread gives a pair back once it has copied the frame into its geometry. So
+// at most `ring` frames are decoded ahead, and memory does not grow with the sequence.
+//
+// Messages in: init {module?, wasmUrl?}; open {id, url | buffer, headers, credentials, ring, loop,
+// ranges, and the download begun: body, status, total, encoding};
+// give {id, positions, normals}; seek {id, frame, token}; loop {id, loop}; morph {id, request,
+// normals}; close {id}.
+// Messages out: progress {id, loaded, total}; info {id, info, faces}; frame {id, index, token,
+// positions, normals}; end {id, frameCount}; morph {id, request, frameCount, positions, normals |
+// error}; error {id, error}; closed {id}.
+import { LtmcDecoder, LtmcError, Status, loadLtmc } from './ltmc.js';
+import { NoRangeSupport, RangeFile } from './ltmc_range.js';
+
+// The WebAssembly module, once 'init' has brought it (compiled on the main thread); sessions that
+// open before then start their download and wait for it.
+let initialise;
+const wasmReady = new Promise((resolve) => (initialise = resolve));
+const sessions = new Map();
+
+// Area-weighted vertex normals, as three.js's BufferGeometry.computeVertexNormals forms them: each
+// face adds its unnormalised normal (cb × ab, twice its area) to its three vertices.
+export function computeNormals(positions, faces, normals) {
+  normals.fill(0);
+  const p = positions;
+  for (let t = 0; t < faces.length; t += 3) {
+    const a = 3 * faces[t], b = 3 * faces[t + 1], c = 3 * faces[t + 2];
+    const cbx = p[c] - p[b], cby = p[c + 1] - p[b + 1], cbz = p[c + 2] - p[b + 2];
+    const abx = p[a] - p[b], aby = p[a + 1] - p[b + 1], abz = p[a + 2] - p[b + 2];
+    const nx = cby * abz - cbz * aby, ny = cbz * abx - cbx * abz, nz = cbx * aby - cby * abx;
+    normals[a] += nx, normals[a + 1] += ny, normals[a + 2] += nz;
+    normals[b] += nx, normals[b + 1] += ny, normals[b + 2] += nz;
+    normals[c] += nx, normals[c + 1] += ny, normals[c + 2] += nz;
+  }
+  for (let i = 0; i < normals.length; i += 3) {
+    const length = Math.hypot(normals[i], normals[i + 1], normals[i + 2]) || 1;
+    normals[i] /= length, normals[i + 1] /= length, normals[i + 2] /= length;
+  }
+}
+
+function errorMessage(error, framesDecoded) {
+  if (error instanceof LtmcError)
+    return { status: error.status, statusName: error.statusName, decoderMessage: error.decoderMessage,
+             framesDecoded: error.framesDecoded, message: error.message };
+  return { status: Status.IO, statusName: 'input/output error', decoderMessage: String(error?.message ?? error),
+           framesDecoded, message: `input/output error: ${error?.message ?? error}` };
+}
+
+class Session {
+  constructor(message) {
+    this.id = message.id;
+    this.loop = message.loop !== false;
+    this.ringSize = Math.max(1, message.ring ?? 4);
+    this.free = [];         // buffer pairs the main thread has given back
+    this.seekTo = null;     // {frame, token}: the latest seek asked for
+    this.token = 0;         // frames carry the token of the seek they follow
+    this.closed = false;
+    this.wake = null;       // resolves the run loop's wait for a pair, a seek or a close
+    this.decoder = null;
+    this.loaded = 0;        // bytes downloaded so far, by the stream and by range requests
+    this.ranges = message.ranges !== false;  // may seek by range requests (LTMCLoader.setRangeRequests)
+    this.range = null;      // the RangeFile, once a seek has switched to range requests
+    this.source = null;     // {url, headers, credentials, size} of a fetched file
+    this.timings = {};      // when the first frame's steps ended (performance.timeOrigin-based ms)
+  }
+
+  // Seeks `decoder` to `frame`; returns the decoder to go on with. A stream still downloading is
+  // left for range requests where the server answers them (the seek index, then the GOP that holds
+  // the frame); otherwise it is read to its end first.
+  async seekIn(decoder, frame) {
+    if (this.range) {
+      await this.range.ensure(frame);
+      await decoder.seek(frame);
+      return decoder;
+    }
+    if (this.ranges && this.source?.size && decoder.reader && !decoder.streamDone) {
+      const prefix = new Uint8Array(decoder.bytesReceived);
+      let offset = 0;
+      for (const chunk of decoder.chunks) prefix.set(chunk, offset), (offset += chunk.length);
+      let range;
+      try {
+        range = await RangeFile.open({ ...this.source, prefix });
+      } catch (error) {
+        if (!(error instanceof NoRangeSupport)) throw error;
+        this.ranges = false;  // read on to the end, as without range requests
+      }
+      if (range) {
+        // The server answers range requests: the stream's download ends here, so as not to share
+        // the link with the GOP asked for.
+        const streamed = decoder.bytesReceived;
+        decoder.close();
+        this.range = range;
+        this.loaded = streamed;
+        await range.ensure(frame);
+        const ranged = (this.decoder = await range.openDecoder());
+        await ranged.seek(frame);
+        return ranged;
+      }
+    }
+    await decoder.seek(frame);
+    return decoder;
+  }
+
+  progressBytes() {
+    return this.loaded + (this.range?.fetchedBytes ?? 0);
+  }
+
+  post(message, transfer = []) {
+    if (!this.closed) self.postMessage({ id: this.id, ...message }, transfer);
+  }
+
+  notify() {
+    if (this.wake) this.wake(), (this.wake = null);
+  }
+
+  wait() {
+    return new Promise((resolve) => (this.wake = resolve));
+  }
+
+  // Milliseconds since the page's time origin (the worker's clock starts later), for the timings of
+  // the first frame that the first frame message carries.
+  mark(name) {
+    this.timings[name] = performance.timeOrigin + performance.now();
+  }
+
+  async open(message) {
+    this.mark('open');
+    if (message.buffer) {
+      await wasmReady;
+      return LtmcDecoder.fromArrayBuffer(message.buffer);
+    }
+    // The main thread starts the download and hands over its body (a transferred stream), so that
+    // it runs while this worker starts; where streams cannot be transferred, the worker fetches.
+    let { body, status, total, encoding } = message;
+    if (!body) {
+      const response = await fetch(message.url, { headers: message.headers, credentials: message.credentials });
+      ({ body, status } = response);
+      total = Number(response.headers.get('Content-Length')) || 0;
+      encoding = response.headers.get('Content-Encoding');
+    }
+    this.mark('response');
+    if (status < 200 || status > 299) {
+      body?.cancel().catch(() => {});
+      throw new LtmcError(Status.IO, 'input/output error', `${message.url}: HTTP ${status}`, 0);
+    }
+    // Range requests address the bytes as stored: not with a Content-Encoding.
+    this.source = { url: message.url, headers: message.headers, credentials: message.credentials,
+                    size: !encoding || encoding === 'identity' ? total : 0 };
+    // Progress as the bytes arrive, for the loader's onProgress.
+    let lastPost = 0;
+    const counted = body.pipeThrough(new TransformStream({
+      transform: (chunk, controller) => {
+        const loaded = (this.loaded += chunk.length);
+        const now = performance.now();
+        if (now - lastPost > 50 || loaded === total) this.post({ type: 'progress', loaded, total }), (lastPost = now);
+        controller.enqueue(chunk);
+      },
+    }));
+    await wasmReady;
+    this.mark('wasm');
+    const decoder = await LtmcDecoder.fromStream(counted);
+    if (total) decoder.byteLength = total;
+    return decoder;
+  }
+
+  async run(message) {
+    let decoder;
+    try {
+      decoder = this.decoder = await this.open(message);
+      if (this.closed) return decoder.close();
+      this.mark('info');  // the header and the first key frame are decoded by now
+      const info = decoder.getInfo();
+      const faces = decoder.getFaces();
+      this.faces = faces.slice();  // the main thread gets the original
+      this.post({ type: 'info', info, faces }, [faces.buffer]);
+      const floats = info.vertexCount * 3;
+      for (let i = 0; i < this.ringSize; ++i)
+        this.free.push({ positions: new Float32Array(floats), normals: new Float32Array(floats) });
+      let index = 0, ended = false;
+      while (!this.closed) {
+        if (this.seekTo) {
+          const { frame, token } = this.seekTo;
+          this.seekTo = null;
+          decoder = await this.seekIn(decoder, frame);
+          index = frame, (this.token = token), (ended = false);
+          if (this.range) this.post({ type: 'progress', loaded: this.progressBytes(), total: this.source.size });
+          continue;
+        }
+        if (ended || !this.free.length) {
+          await this.wait();
+          continue;
+        }
+        if (this.range) await this.range.ensure(index);
+        const pair = this.free.pop();
+        const start = performance.now();
+        if (!(await decoder.nextFrame(pair.positions))) {
+          this.free.push(pair);
+          if (!info.frameCount) info.frameCount = decoder.getInfo().frameCount;  // open-ended: known now
+          this.post({ type: 'end', frameCount: decoder.getInfo().frameCount });
+          if (this.loop && index > 0 && !this.seekTo) this.seekTo = { frame: 0, token: this.token };
+          else ended = true;
+          continue;
+        }
+        if (this.seekTo) {  // asked for while this frame was waiting for its bytes
+          this.free.push(pair);
+          continue;
+        }
+        const decoded = performance.now();
+        computeNormals(pair.positions, this.faces, pair.normals);
+        if (index === 0 && !this.timingsSent) this.mark('frame');
+        // decodeMs includes any wait for the frame's bytes.
+        const first = index === 0 && this.timings.frame !== undefined && !this.timingsSent;
+        this.timingsSent ||= first;
+        this.post({ type: 'frame', index: index++, token: this.token, positions: pair.positions, normals: pair.normals,
+                    decodeMs: decoded - start, normalsMs: performance.now() - decoded, bytesReceived: this.progressBytes(),
+                    timings: first ? this.timings : undefined },
+                  [pair.positions.buffer, pair.normals.buffer]);
+      }
+    } catch (error) {
+      this.post({ type: 'error', error: errorMessage(error, decoder?.framesDecoded ?? 0) });
+    } finally {
+      decoder?.close();
+      if (this.decoder !== decoder) this.decoder?.close();  // a seek's new decoder, if it failed on the way
+      this.decoder = null;
+      sessions.delete(this.id);
+      this.closed = true;
+    }
+  }
+}
+
+// Every frame, for toMorphAnimation: decoded by a second decoder over the whole file, so that
+// playback goes on meanwhile. Positions (and normals), frames back to back.
+async function decodeMorph(session, request, withNormals) {
+  let decoder = null;
+  try {
+    if (!session.decoder) throw new LtmcError(Status.STATE, 'call not valid in this decoder state', 'not open yet', 0);
+    await session.range?.loadAll();  // range requests have brought only some GOPs
+    const bytes = await session.decoder.fileBytes();
+    decoder = await LtmcDecoder.fromArrayBuffer(bytes.buffer);
+    const { vertexCount, frameCount } = decoder.getInfo();
+    const floats = 3 * vertexCount;
+    const positions = new Float32Array(frameCount * floats);
+    const normals = withNormals ? new Float32Array(frameCount * floats) : null;
+    for (let f = 0; f < frameCount; ++f) {
+      const frame = positions.subarray(f * floats, (f + 1) * floats);
+      if (!(await decoder.nextFrame(frame)))
+        throw new LtmcError(Status.TRUNCATED, 'the data is cut short', `the file ends after ${f} frames`, f);
+      if (normals) computeNormals(frame, session.faces, normals.subarray(f * floats, (f + 1) * floats));
+    }
+    session.post({ type: 'morph', request, frameCount, positions, normals },
+                 normals ? [positions.buffer, normals.buffer] : [positions.buffer]);
+  } catch (error) {
+    session.post({ type: 'morph', request, error: errorMessage(error, 0) });
+  } finally {
+    decoder?.close();
+  }
+}
+
+self.onmessage = ({ data: message }) => {
+  const session = sessions.get(message.id);
+  switch (message.type) {
+    case 'init':
+      initialise(loadLtmc({ wasmModule: message.module ?? undefined, wasmUrl: message.wasmUrl }));
+      break;
+    case 'open': {
+      const created = new Session(message);
+      sessions.set(message.id, created);
+      created.run(message);
+      break;
+    }
+    case 'give':
+      if (session) session.free.push({ positions: message.positions, normals: message.normals }), session.notify();
+      break;
+    case 'seek':
+      if (session) (session.seekTo = { frame: message.frame, token: message.token }), session.notify();
+      break;
+    case 'morph':
+      if (session) decodeMorph(session, message.request, message.normals);
+      break;
+    case 'loop':
+      if (session) (session.loop = message.loop), session.notify();
+      break;
+    case 'close':
+      if (session) {
+        session.closed = true;
+        session.decoder?.close();  // also cancels a download in progress
+        session.notify();
+      }
+      self.postMessage({ type: 'closed', id: message.id });
+      break;
+  }
+};

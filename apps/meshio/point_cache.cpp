@@ -141,105 +141,110 @@ PointCacheReader::PointCacheReader(const std::string& path) : path_(path) {
   const uintmax_t fsize = std::filesystem::file_size(path_, ec);
   if (ec) fail(path_, "cannot determine the file size: " + ec.message());
   const uint64_t size = fsize;
-  std::FILE* const f = file_.get();
 
-  uint64_t data_bytes = 0;  // bytes of frame data after the header (and MDD frame times)
   int32_t nverts = 0, nframes = 0;
-  if (kind == Kind::pc2) {
-    if (size < kPc2HeaderSize)
-      fail(path_, "file is truncated: " + count_str(size, "byte", "bytes") +
-                      ", a PC2 header needs 32");
-    unsigned char h[kPc2HeaderSize];
-    read_at(path_, f, 0, h, sizeof h, "the PC2 header");
-    if (std::memcmp(h, kPc2Magic, sizeof kPc2Magic) != 0)
-      fail(path_, "not a PC2 file (it does not start with \"POINTCACHE2\")");
-    const int32_t version = bits_to_int(load32(h + 12, false));
-    if (version != 1) fail(path_, "unsupported PC2 version " + std::to_string(version) + " (expected 1)");
-    nverts = bits_to_int(load32(h + 16, false));
-    info_.start_frame = bits_to_float(load32(h + 20, false));
-    info_.sampling = bits_to_float(load32(h + 24, false));
-    nframes = bits_to_int(load32(h + 28, false));
-    if (!std::isfinite(info_.start_frame)) fail(path_, "PC2 start frame is not finite");
-    if (!std::isfinite(info_.sampling) || !(info_.sampling > 0))
-      fail(path_, "PC2 sampling " + std::to_string(info_.sampling) + " is not a positive number");
-    data_offset_ = kPc2HeaderSize;
-  } else {
-    if (size < kMddHeaderSize)
-      fail(path_, "file is truncated: " + count_str(size, "byte", "bytes") +
-                      ", an MDD header needs 8");
-    unsigned char h[kMddHeaderSize];
-    read_at(path_, f, 0, h, sizeof h, "the MDD header");
-    nframes = bits_to_int(load32(h, true));
-    nverts = bits_to_int(load32(h + 4, true));
-    data_offset_ = kMddHeaderSize;
-  }
-
+  if (kind == Kind::pc2)
+    read_pc2_header(size, nverts, nframes);
+  else
+    read_mdd_header(size, nverts, nframes);
   if (nverts < 0) fail(path_, "vertex count " + std::to_string(nverts) + " is negative");
   if (nframes < 0) fail(path_, "frame count " + std::to_string(nframes) + " is negative");
   if (nverts == 0) fail(path_, "the header says there are no vertices");
   if (nframes == 0) fail(path_, "the header says there are no frames");
   info_.vertex_count = static_cast<uint32_t>(nverts);
   info_.frame_count = static_cast<uint32_t>(nframes);
-  const uint64_t V = info_.vertex_count, F = info_.frame_count;  // both < 2^31
-  if (3 * V > std::vector<double>().max_size())
-    fail(path_, "too many vertices for this platform (" + std::to_string(V) + ")");
+  if (3 * uint64_t(info_.vertex_count) > std::vector<double>().max_size())
+    fail(path_, "too many vertices for this platform (" + std::to_string(info_.vertex_count) + ")");
+  check_frames_fit(kind == Kind::mdd, size);
+  if (kind == Kind::mdd && info_.frame_count >= 2) read_mdd_frame_rate();
+}
 
-  if (kind == Kind::mdd) {
+void PointCacheReader::read_pc2_header(uint64_t size, int32_t& nverts, int32_t& nframes) {
+  if (size < kPc2HeaderSize)
+    fail(path_, "file is truncated: " + count_str(size, "byte", "bytes") + ", a PC2 header needs 32");
+  unsigned char h[kPc2HeaderSize];
+  read_at(path_, file_.get(), 0, h, sizeof h, "the PC2 header");
+  if (std::memcmp(h, kPc2Magic, sizeof kPc2Magic) != 0)
+    fail(path_, "not a PC2 file (it does not start with \"POINTCACHE2\")");
+  const int32_t version = bits_to_int(load32(h + 12, false));
+  if (version != 1) fail(path_, "unsupported PC2 version " + std::to_string(version) + " (expected 1)");
+  nverts = bits_to_int(load32(h + 16, false));
+  info_.start_frame = bits_to_float(load32(h + 20, false));
+  info_.sampling = bits_to_float(load32(h + 24, false));
+  nframes = bits_to_int(load32(h + 28, false));
+  if (!std::isfinite(info_.start_frame)) fail(path_, "PC2 start frame is not finite");
+  if (!std::isfinite(info_.sampling) || !(info_.sampling > 0))
+    fail(path_, "PC2 sampling " + std::to_string(info_.sampling) + " is not a positive number");
+  data_offset_ = kPc2HeaderSize;
+}
+
+void PointCacheReader::read_mdd_header(uint64_t size, int32_t& nverts, int32_t& nframes) {
+  if (size < kMddHeaderSize)
+    fail(path_, "file is truncated: " + count_str(size, "byte", "bytes") + ", an MDD header needs 8");
+  unsigned char h[kMddHeaderSize];
+  read_at(path_, file_.get(), 0, h, sizeof h, "the MDD header");
+  nframes = bits_to_int(load32(h, true));
+  nverts = bits_to_int(load32(h + 4, true));
+  data_offset_ = kMddHeaderSize;
+}
+
+void PointCacheReader::check_frames_fit(bool mdd, uint64_t size) {
+  const uint64_t V = info_.vertex_count, F = info_.frame_count;  // both < 2^31
+  if (mdd) {
     if (4 * F > size - data_offset_)
-      fail(path_, "file is truncated or its header is wrong: it claims " +
-                      count_str(F, "frame", "frames") + " but has no room for their " +
-                      std::to_string(4 * F) + " bytes of frame times (file size " +
+      fail(path_, "file is truncated or its header is wrong: it claims " + count_str(F, "frame", "frames") +
+                      " but has no room for their " + std::to_string(4 * F) + " bytes of frame times (file size " +
                       std::to_string(size) + ")");
     data_offset_ += 4 * F;
   }
-  data_bytes = size - data_offset_;
+  const uint64_t data_bytes = size - data_offset_;  // frame data after the header (and MDD frame times)
 
   // Count the frames the size allows; nothing here can overflow (12·V < 2^35, F < 2^31).
   const uint64_t frame_bytes = 12 * V;
   if (data_bytes % frame_bytes != 0)
-    fail(path_, "file size " + std::to_string(size) + " fits no frame count: " +
-                    std::to_string(data_offset_) + " header bytes + frames of " +
-                    count_str(V, "vertex", "vertices") + " (" + std::to_string(frame_bytes) +
-                    " bytes each) cannot make it");
+    fail(path_, "file size " + std::to_string(size) + " fits no frame count: " + std::to_string(data_offset_) +
+                    " header bytes + frames of " + count_str(V, "vertex", "vertices") + " (" +
+                    std::to_string(frame_bytes) + " bytes each) cannot make it");
   const uint64_t held = data_bytes / frame_bytes;
-  if (kind == Kind::mdd && held == F + 1) {
+  if (mdd && held == F + 1) {
     info_.had_rest_frame = true;
     data_offset_ += frame_bytes;
   } else if (held != F) {
-    fail(path_, std::string(held < F ? "file is truncated or its header is wrong: " : "") +
-                    "the header says " + count_str(F, "frame", "frames") + " of " +
-                    count_str(V, "vertex", "vertices") +
-                    (kind == Kind::mdd ? " (or F+1 with a rest frame)" : "") + " but the file size " +
-                    std::to_string(size) + " holds " + (held < F ? "only " : "") +
-                    std::to_string(held) + " (" + std::to_string(data_offset_) + " header bytes + " +
-                    std::to_string(frame_bytes) + " bytes per frame)");
+    fail(path_, std::string(held < F ? "file is truncated or its header is wrong: " : "") + "the header says " +
+                    count_str(F, "frame", "frames") + " of " + count_str(V, "vertex", "vertices") +
+                    (mdd ? " (or F+1 with a rest frame)" : "") + " but the file size " + std::to_string(size) +
+                    " holds " + (held < F ? "only " : "") + std::to_string(held) + " (" +
+                    std::to_string(data_offset_) + " header bytes + " + std::to_string(frame_bytes) +
+                    " bytes per frame)");
   }
+}
 
-  if (kind == Kind::mdd && F >= 2) {
-    // Frame times, streamed in chunks (only their first, last and order matter).
-    const uint64_t times_offset = kMddHeaderSize;
-    std::vector<unsigned char> tb(4 * std::min<uint64_t>(F, 1 << 14));
-    float first = 0, prev = 0;
-    bool increasing = true;
-    seek_or_fail(path_, f, times_offset, "the MDD frame times");
-    for (uint64_t i = 0; i < F && increasing;) {
-      const uint64_t n = std::min<uint64_t>(F - i, tb.size() / 4);
-      read_exact(path_, f, tb.data(), static_cast<size_t>(4 * n), "the MDD frame times");
-      for (uint64_t k = 0; k < n; ++k, ++i) {
-        const float t = bits_to_float(load32(tb.data() + 4 * k, true));
-        if (!std::isfinite(t) || (i > 0 && !(t > prev))) {
-          increasing = false;
-          break;
-        }
-        if (i == 0) first = t;
-        prev = t;
+// The frame times, streamed in chunks (only their first, last and order matter): evenly
+// increasing ones give the frame rate.
+void PointCacheReader::read_mdd_frame_rate() {
+  const uint64_t F = info_.frame_count;
+  std::FILE* const f = file_.get();
+  std::vector<unsigned char> tb(4 * std::min<uint64_t>(F, 1 << 14));
+  float first = 0, prev = 0;
+  bool increasing = true;
+  seek_or_fail(path_, f, kMddHeaderSize, "the MDD frame times");
+  for (uint64_t i = 0; i < F && increasing;) {
+    const uint64_t n = std::min<uint64_t>(F - i, tb.size() / 4);
+    read_exact(path_, f, tb.data(), static_cast<size_t>(4 * n), "the MDD frame times");
+    for (uint64_t k = 0; k < n; ++k, ++i) {
+      const float t = bits_to_float(load32(tb.data() + 4 * k, true));
+      if (!std::isfinite(t) || (i > 0 && !(t > prev))) {
+        increasing = false;
+        break;
       }
+      if (i == 0) first = t;
+      prev = t;
     }
-    if (increasing) {
-      const double fps = static_cast<double>(F - 1) / (static_cast<double>(prev) - first);
-      const auto fps_f = static_cast<float>(fps);
-      if (std::isfinite(fps_f)) info_.frames_per_second = fps_f;
-    }
+  }
+  if (increasing) {
+    const double fps = static_cast<double>(F - 1) / (static_cast<double>(prev) - first);
+    const auto fps_f = static_cast<float>(fps);
+    if (std::isfinite(fps_f)) info_.frames_per_second = fps_f;
   }
 }
 

@@ -63,6 +63,13 @@ class PointCacheReader {
   struct Closer {
     void operator()(std::FILE* f) const;
   };
+  // The constructor's steps: the header's counts (and PC2's timing) with data_offset_ after it; the
+  // counts checked against the file's size, which may also hold MDD's frame times and rest frame;
+  // and MDD's frame rate from its frame times.
+  void read_pc2_header(uint64_t size, int32_t& vertices, int32_t& frames);
+  void read_mdd_header(uint64_t size, int32_t& vertices, int32_t& frames);
+  void check_frames_fit(bool mdd, uint64_t size);
+  void read_mdd_frame_rate();
   std::string path_;
   std::unique_ptr<std::FILE, Closer> file_;
   PointCacheInfo info_;
@@ -101,6 +108,13 @@ class PointCacheWriter {
     void operator()(std::FILE* f) const;
   };
   void flush();
+  // The constructor's steps: the header's counts (and PC2's timing) with data_offset_ after it; the
+  // counts checked against the file's size, which may also hold MDD's frame times and rest frame;
+  // and MDD's frame rate from its frame times.
+  void read_pc2_header(uint64_t size, int32_t& vertices, int32_t& frames);
+  void read_mdd_header(uint64_t size, int32_t& vertices, int32_t& frames);
+  void check_frames_fit(bool mdd, uint64_t size);
+  void read_mdd_frame_rate();
   std::string path_;
   std::unique_ptr<std::FILE, Closer> file_;
   bool big_endian_ = false;

@@ -29,10 +29,14 @@ def import_ltmc(context, filepath, match_scene=True):
     library cannot be loaded."""
     filepath = os.path.abspath(bpy.path.abspath(filepath))
     scene = context.scene
-    with ltmc.open(filepath) as reader:
+    reader = ltmc.open(filepath)
+    try:
         faces = reader.faces
         first = reader.read(0)
-        fps, frame_count = reader.fps, reader.frame_count
+    except BaseException:
+        reader.close()
+        raise
+    fps, frame_count = reader.fps, reader.frame_count
     name = os.path.splitext(os.path.basename(filepath))[0] or "ltmc"
     mesh = bpy.data.meshes.new(name)
     mesh.vertices.add(len(first))
@@ -57,7 +61,13 @@ def import_ltmc(context, filepath, match_scene=True):
         other.select_set(False)
     obj.select_set(True)
     context.view_layer.objects.active = obj
-    show_frame(scene, obj)
+    # The reader goes on to play the object (it has decoded frame 0, which the mesh holds).
+    cached = _readers.pop(obj.name, None)
+    if cached:
+        cached[1].close()
+    _readers[obj.name] = (filepath, reader, np.empty((reader.vertex_count, 3), dtype=np.float32))
+    if file_frame(scene, obj, frame_count, fps) != 0:
+        show_frame(scene, obj)
     return obj
 
 

@@ -183,20 +183,25 @@ function startPlayer(renderer) {
     updateHud();
     const opened = (s) => {
       if (id !== loadId) return s.dispose();
-      state.firstFrameTime = performance.now() - state.startTime;
       state.firstFrameBytes = s.bytesReceived;
-    state.firstFrameTimings = Object.fromEntries(Object.entries(s.timings).map(([k, t]) => [k, t - state.startTime]));
-      state.info = { ...s.info };
-      setFrameCount(s.frameCount);
-      fitCamera(s.geometry);
-      scene.add(s.mesh);
-      playButton.disabled = false;
-      setPlaying(true);
+      state.firstFrameTimings = Object.fromEntries(Object.entries(s.timings).map(([k, t]) => [k, t - state.startTime]));
+      showFirstFrame(s);
       updateHud();
     };
     const failed = (error) => id === loadId && showError(error);
     sequence = loader.load(source, opened, undefined, failed);
     watch(sequence, id);
+  }
+
+  // A sequence whose first frame is in: it goes into the scene, framed by the camera, and plays.
+  function showFirstFrame(s) {
+    state.firstFrameTime = performance.now() - state.startTime;
+    state.info = { ...s.info };
+    setFrameCount(s.frameCount);
+    fitCamera(s.geometry);
+    scene.add(s.mesh);
+    playButton.disabled = false;
+    setPlaying(true);
   }
 
   // Follows a sequence's frames and end into the state.
@@ -244,13 +249,7 @@ function startPlayer(renderer) {
       sequence = s;
       watch(s, id);
       state.framesShown = 1, (state.frame = 0);
-      state.firstFrameTime = performance.now() - state.startTime;
-      state.info = { ...s.info };
-      setFrameCount(s.frameCount);
-      fitCamera(s.geometry);
-      scene.add(s.mesh);
-      playButton.disabled = false;
-      setPlaying(true);
+      showFirstFrame(s);
       s.addEventListener('error', ({ error }) => id === loadId && showError(error));
     } catch (error) {
       if (id === loadId) showError(error);

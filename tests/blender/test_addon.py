@@ -43,6 +43,15 @@ def evaluated_positions(obj):
     return co.reshape(-1, 3)
 
 
+def refusal(operator, **arguments):
+    """The message of an operator that reports an error (which raises it in a script), or None."""
+    try:
+        operator(**arguments)
+    except RuntimeError as e:
+        return str(e)
+    return None
+
+
 def kg_percent(original, decoded_frames):
     """KG error (NOTES.md): 100 * |A - Â| / |A - E(A)|, E(A) each frame's centroid."""
     a = original.astype(np.float64)
@@ -147,11 +156,7 @@ decimate.keyframe_insert("ratio", frame=1)
 decimate.ratio = 0.3
 decimate.keyframe_insert("ratio", frame=10)
 bad = os.path.join(work, "changing.ltmc")
-try:
-    bpy.ops.export_scene.ltmc(filepath=bad, frame_start=1, frame_end=10)
-    refused = None
-except RuntimeError as e:  # an operator that reports an error raises it in a script
-    refused = str(e)
+refused = refusal(bpy.ops.export_scene.ltmc, filepath=bad, frame_start=1, frame_end=10)
 check(refused is not None and "topology" in refused and "at frame" in refused,
       "a mesh that changes its topology is refused, naming the frame (%s)" % (refused or "").strip())
 check(not os.path.exists(bad), "and no file is left")
@@ -192,11 +197,7 @@ damaged = os.path.join(work, "damaged.ltmc")
 data = bytearray(open(sample_ltmc, "rb").read())
 data[8:12] = b"\xff\xff\xff\xff"
 open(damaged, "wb").write(bytes(data))
-try:
-    bpy.ops.import_scene.ltmc(filepath=damaged)
-    message = None
-except RuntimeError as e:
-    message = str(e)
+message = refusal(bpy.ops.import_scene.ltmc, filepath=damaged)
 check(message is not None and "LTMC import" in message, "a damaged file is refused with a message (%s)" % (message or "").strip())
 
 print("%d failures" % len(failures))

@@ -83,9 +83,18 @@ bool ReconstructionSystem::build(const std::vector<double>& key, const std::vect
   row_term_start_.clear();
   label_terms_.clear();
   factor_ = LdltFactor{};
+  lower_ = std::move(lower);
+  factored_ = false;
+  return true;
+}
+
+bool ReconstructionSystem::factor() {
+  if (factored_) return true;
   std::unique_ptr<SparseCholesky> solver = make_sparse_cholesky(backend_);
   if (!solver) return fail("this build has no such solver backend");
-  if (free_count_ > 0 && !solver->factor(free_count_, lower, factor_)) return fail(solver->error());
+  if (free_count_ > 0 && !solver->factor(free_count_, lower_, factor_)) return fail(solver->error());
+  lower_ = {};  // the factor holds it now
+  factored_ = true;
   return true;
 }
 
@@ -164,6 +173,7 @@ bool ReconstructionSystem::solve_per_face(const std::vector<Eigen::Matrix3d>& fa
 }
 
 bool ReconstructionSystem::finish_solve(const std::vector<double>& anchor_positions, std::vector<double>& positions) {
+  if (!factor()) return false;
   for (const auto& e : anchor_coupling_)
     for (int k = 0; k < 3; ++k) rhs_[3 * size_t(e.row) + k] -= e.value * anchor_positions[3 * e.col + k];
   if (free_count_ > 0) factor_.solve3(rhs_.data(), scratch_);

@@ -4,7 +4,9 @@
 // the matrix it should have. Tⱼ(x) = Xⱼ C Vⱼ⁻¹ with Xⱼ the face's three corners and its fourth
 // vertex. Each fourth vertex appears in one face only, so it is eliminated exactly (a 4×4 Schur
 // complement per face). What remains is an n×n symmetric matrix that depends on the key frame only:
-// it is factored once, and every frame of the GOP costs one right-hand side and a solve.
+// it is factored once, and every frame of the GOP costs one right-hand side and a solve. The
+// factorisation waits for the first solve, so that a decoder hands out a GOP's key frame without
+// it: a player's first frame (and a seek to a key frame) does not wait for work it does not need.
 // Its null space is one translation per connected component; anchors, held at given positions,
 // remove it.
 #include <Eigen/Dense>
@@ -23,9 +25,13 @@ class ReconstructionSystem {
 
   // key_positions: 3 per vertex. face_used[j] == 0 leaves face j out (degenerate in the key frame).
   // anchors: ascending vertex indices. Every vertex that no used face touches must be an anchor, and
-  // every connected component of the used faces must hold one; otherwise this fails.
+  // every connected component of the used faces must hold one; otherwise this fails. Assembles the
+  // system; factor() (or the first solve) factors it.
   bool build(const std::vector<double>& key_positions, const std::vector<uint32_t>& faces,
              const std::vector<uint8_t>& face_used, const std::vector<uint32_t>& anchors);
+  // Factors the system built, once; false (with error()) when it is not numerically positive
+  // definite. Callers that share the system between threads call it before they solve.
+  bool factor();
 
   // One target frame: face j should have the transform cluster_matrices[labels[j]]. anchor_positions
   // holds x y z per anchor. Writes 3 positions per vertex. Never produces NaN: a non-finite result fails.
@@ -59,6 +65,8 @@ class ReconstructionSystem {
   std::vector<int32_t> free_index_;         // vertex -> row in the system, or -1 for an anchor
   std::vector<uint32_t> anchors_;
   std::vector<MatrixEntry> anchor_coupling_;  // (free row, anchor slot, value): moves anchors to the rhs
+  std::vector<MatrixEntry> lower_;            // the system's lower triangle, until it is factored
+  bool factored_ = false;
   LdltFactor factor_;
   SolverBackend backend_;
   std::vector<uint32_t> grouped_labels_;       // the labelling the terms below were summed for

@@ -64,7 +64,8 @@ bool code_key_frame(const SequenceContext& sequence, uint32_t key, const std::ve
     state.frame.push_back(v);
     state.frame_inverse.push_back(state.face_used[j] ? Eigen::Matrix3d(v.inverse()) : v);
   }
-  if (!state.system.build(state.decoded, faces, state.face_used, state.anchors))
+  // Factored here, not at its first solve: the GOP's candidates solve with it.
+  if (!state.system.build(state.decoded, faces, state.face_used, state.anchors) || !state.system.factor())
     return error = at_frame(key, state.system.error()), false;
   chunk.draco_mesh = std::move(coded.draco_mesh);
   chunk.has_vertex_map = true;

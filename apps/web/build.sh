@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Builds the web player into OUTDIR: index.html, player.js, the decoder module (ltmc.js, ltmc.d.ts,
 # ltmc_wasm.js, ltmc_wasm.wasm), the three.js loader (ltmc_three.js, ltmc_three.d.ts, ltmc_worker.js,
-# ltmc_range.js) and three.js, so that any static HTTP server can serve OUTDIR; and the npm package `ltmc` of
+# ltmc_range.js, ltmc_warmup.js) and three.js, so that any static HTTP server can serve OUTDIR; and the npm package `ltmc` of
 # package.json as OUTDIR/ltmc-VERSION.tgz (npm pack), VERSION being the library's.
 # Usage: bash apps/web/build.sh OUTDIR
 #   LTMC_WEB_DEPS_DIR  where build-deps.sh keeps Draco and zstd for WebAssembly (~/.cache/ltmc-web-deps)
@@ -48,7 +48,7 @@ mkdir -p "$(dirname "$out")"
 staging=$(mktemp -d "$(cd "$(dirname "$out")" && pwd)/.web-build.XXXXXX")
 trap 'rm -rf "$staging"' EXIT
 cp "$build/apps/web/ltmc_wasm.js" "$build/apps/web/ltmc_wasm.wasm" "$staging/"
-package_files=(ltmc.js ltmc.d.ts ltmc_three.js ltmc_three.d.ts ltmc_worker.js ltmc_range.js)
+package_files=(ltmc.js ltmc.d.ts ltmc_three.js ltmc_three.d.ts ltmc_worker.js ltmc_range.js ltmc_warmup.js)
 cp "$web/src/index.html" "$web/src/player.js" "${package_files[@]/#/$web/src/}" "$staging/"
 cp "$web/node_modules/three/build/three.module.js" "$web/node_modules/three/examples/jsm/controls/OrbitControls.js" \
   "$staging/"

@@ -78,7 +78,11 @@ export declare class LTMCLoader extends Loader<LTMCSequence> {
    * range requests; elsewhere it waits for the whole file.
    */
   setRangeRequests(enabled: boolean): this;
-  /** Starts compiling the WebAssembly decoder now (load() does it too). */
+  /**
+   * Gets the decoder ready before the first load() (load() does it too): compiles the WebAssembly
+   * and starts a worker that runs it once on a tiny built-in file, so that the first frame does not
+   * wait for the code to compile. The worker ends with dispose(), or with the first sequence it decodes.
+   */
   preload(): this;
   /**
    * `onLoad` once the first frame is in the geometry (the rest is still downloading). `onError` gets

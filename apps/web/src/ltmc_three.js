@@ -9,9 +9,9 @@
 // which only copies them into the geometry. onLoad is called as soon as the first frame is in the
 // geometry, while the rest of the file is still downloading. A seek past what has arrived uses
 // range requests where the server answers them (ltmc_range.js).
-import { AnimationClip, BufferAttribute, BufferGeometry, DoubleSide, DynamicDrawUsage, EventDispatcher, Loader, Mesh,
-         MeshStandardMaterial, NumberKeyframeTrack } from 'three';
-import { LtmcError, Status, compileLtmc, defaultWasmUrl } from './ltmc.js';
+import { AnimationClip, Box3, BufferAttribute, BufferGeometry, DoubleSide, DynamicDrawUsage, EventDispatcher, Loader, Mesh,
+         MeshStandardMaterial, NumberKeyframeTrack, Sphere, Vector3 } from 'three';
+import { LtmcError, Status, defaultWasmUrl } from './ltmc.js';
 
 const DEFAULT_WORKER_LIMIT = 4;
 const DEFAULT_RING = 4;  // frames decoded ahead of the one shown, per sequence
@@ -25,20 +25,23 @@ class WorkerPool {
     this.limit = DEFAULT_WORKER_LIMIT;
     this.decoderPath = '';
     this.workers = [];  // { worker, sessions: Map(id -> LTMCSequence) }
-    this.module = null;
   }
 
   wasmUrl() {
     return this.decoderPath ? new URL('ltmc_wasm.wasm', new URL(this.decoderPath, baseUrl())).href : defaultWasmUrl();
   }
 
-  // Starts compiling the WebAssembly module while it downloads (once); the workers instantiate it.
-  compile() {
-    if (!this.module) {
-      this.module = compileLtmc(this.wasmUrl());
-      this.module.then(() => (this.compiledAt = performance.now()), () => {});  // failures: the workers report them
-    }
-    return this.module;
+  // Starts a worker, which compiles and instantiates the module and warms its code up: the first
+  // load() then waits for none of it.
+  preload() {
+    if (!this.workers.length) this.createWorker();
+  }
+
+  // Another decoder path: the workers started from the old one are not used again.
+  setDecoderPath(path) {
+    if (path === this.decoderPath) return;
+    this.decoderPath = path;
+    for (const record of this.workers.filter((r) => r.sessions.size === 0)) this.end(record);
   }
 
   createWorker() {
@@ -54,9 +57,9 @@ class WorkerPool {
       for (const sequence of [...record.sessions.values()]) sequence.fail(error);
       this.end(record);
     };
-    const wasmUrl = this.wasmUrl();
-    this.compile().then((module) => worker.postMessage({ type: 'init', module, wasmUrl }),
-                        () => worker.postMessage({ type: 'init', module: null, wasmUrl }));
+    // The worker compiles the module itself (compileStreaming, as it downloads): on the main thread
+    // the compile's end would wait for whatever the page runs meanwhile (three.js's start, say).
+    worker.postMessage({ type: 'init', wasmUrl: this.wasmUrl() });
     this.workers.push(record);
     return record;
   }
@@ -130,8 +133,11 @@ export class LTMCSequence extends EventDispatcher {
     this.byteLength = 0;      // the file's size, once known
     this.lastDecodeMs = 0;    // the worker's time for the latest frame: decoding, then normals
     this.lastNormalsMs = 0;
-    // When the first frame's steps ended, in ms of the page's clock: loader start (compile), worker
-    // open, response headers, WebAssembly ready, header and key frame decoded, first frame.
+    // When the first frame's steps ended, in ms of the page's clock: load() (start), the worker
+    // created (worker; before start if preloaded), the module instantiated in it (compiled) and its
+    // warm-up done (warm), the session opened there (open), the response's headers (response), the
+    // session going on with the module (wasm), the header and first key frame decoded (info), the
+    // first frame handed over (frame).
     this.timings = { start: performance.now() };
     this.queue = [];          // decoded frames not yet shown, in order
     this.token = 0;           // the latest seek's; frames from before it are given back unshown
@@ -309,8 +315,16 @@ export class LTMCSequence extends EventDispatcher {
     this.framesShown++;
     this.give(frame);
     if (this.framesShown === 1) {
-      this.geometry.computeBoundingBox();
-      this.geometry.computeBoundingSphere();
+      // Bounds for culling and framing, from the first frame the worker decoded (it has gone over
+      // its vertices already, and on the main thread that would take tens of ms for a large mesh).
+      const b = this.firstBounds;
+      if (b) {
+        this.geometry.boundingBox = new Box3(new Vector3(b[0], b[1], b[2]), new Vector3(b[3], b[4], b[5]));
+        this.geometry.boundingSphere = new Sphere(this.geometry.boundingBox.getCenter(new Vector3()), b[6]);
+      } else {
+        this.geometry.computeBoundingBox();
+        this.geometry.computeBoundingSphere();
+      }
     }
     this.dispatchEvent({ type: 'frame', frame: frame.index });
   }
@@ -340,8 +354,9 @@ export class LTMCSequence extends EventDispatcher {
         this.lastDecodeMs = message.decodeMs;
         this.lastNormalsMs = message.normalsMs;
         this.bytesReceived = Math.max(this.bytesReceived, message.bytesReceived);
+        this.firstBounds ??= message.bounds;
         if (message.timings)  // the worker's clock: since the page's time origin
-          for (const [k, t] of Object.entries({ ...message.timings, compiled: this.pool.compiledAt + performance.timeOrigin }))
+          for (const [k, t] of Object.entries(message.timings))
             this.timings[k] = t - performance.timeOrigin;
         if (message.token !== this.token) return this.give(message);
         if (!this.awaitingShow) return void this.queue.push(message);
@@ -392,10 +407,10 @@ export class LTMCLoader extends Loader {
     this.rangeRequests = true;
   }
 
-  // A folder that holds ltmc_worker.js, ltmc_range.js, ltmc.js, ltmc_wasm.js and ltmc_wasm.wasm, for apps that serve
+  // A folder that holds ltmc_worker.js, ltmc_range.js, ltmc_warmup.js, ltmc.js, ltmc_wasm.js and ltmc_wasm.wasm, for apps that serve
   // them themselves; by default they are found beside this file.
   setDecoderPath(path) {
-    this.pool.decoderPath = path;
+    this.pool.setDecoderPath(path);
     return this;
   }
 
@@ -417,9 +432,11 @@ export class LTMCLoader extends Loader {
     return this;
   }
 
-  // Starts compiling the decoder now, before the first load().
+  // Gets the decoder ready now, before the first load(): starts a worker that compiles and
+  // instantiates the WebAssembly and runs it once on a tiny built-in file, so that the code a first
+  // frame needs is compiled. The worker ends with dispose(), or with the first sequence it decodes.
   preload() {
-    this.pool.compile();
+    this.pool.preload();
     return this;
   }
 

@@ -7,21 +7,73 @@
 // free pair; the main thread gives a pair back once it has copied the frame into its geometry. So
 // at most `ring` frames are decoded ahead, and memory does not grow with the sequence.
 //
-// Messages in: init {module?, wasmUrl?}; open {id, url | buffer, headers, credentials, ring, loop,
+// Messages in: init {wasmUrl, module? (compiled already)}; open {id, url | buffer, headers, credentials, ring, loop,
 // ranges, and the download begun: body, status, total, encoding};
 // give {id, positions, normals}; seek {id, frame, token}; loop {id, loop}; morph {id, request,
 // normals}; close {id}.
 // Messages out: progress {id, loaded, total}; info {id, info, faces}; frame {id, index, token,
-// positions, normals}; end {id, frameCount}; morph {id, request, frameCount, positions, normals |
-// error}; error {id, error}; closed {id}.
+// positions, normals, bounds (with the first)}; end {id, frameCount}; morph {id, request,
+// frameCount, positions, normals | error}; error {id, error}; closed {id}.
 import { LtmcDecoder, LtmcError, Status, loadLtmc } from './ltmc.js';
 import { NoRangeSupport, RangeFile } from './ltmc_range.js';
+import { warmupFile } from './ltmc_warmup.js';
 
-// The WebAssembly module, once 'init' has brought it (compiled on the main thread); sessions that
-// open before then start their download and wait for it.
+// The WebAssembly module, once 'init' has said where it is, it has been compiled and instantiated
+// here, and the warm-up below has run; sessions that open before then start their download and
+// wait for it.
 let initialise;
 const wasmReady = new Promise((resolve) => (initialise = resolve));
 const sessions = new Map();
+// For the first frame's timings, in ms since the page's time origin: when the module was
+// instantiated, and when the warm-up ended (null: it failed, or a session came first).
+let compiledAt = null;
+let warmedAt = null;
+
+// Decodes a tiny built-in file (ltmc_warmup.js: 81 vertices, 8 frames) once, with its normals, while
+// no file is open. The browser compiles a WebAssembly function when it is first called, and the
+// first frame of a file calls hundreds (Draco's decoder, the key frame, the reconstruction):
+// compiled here, before a file's bytes arrive (LTMCLoader.preload), they are ready when they do.
+// It stops as soon as a session opens (checked between its steps), as that session's own decode
+// then compiles the same code; a failure only loses the time.
+async function warmUp() {
+  const idle = async () => (await new Promise((resolve) => setTimeout(resolve, 0)), sessions.size === 0);
+  let decoder = null;
+  try {
+    if (!(await idle())) return;
+    decoder = await LtmcDecoder.fromArrayBuffer(Uint8Array.from(atob(warmupFile), (c) => c.charCodeAt(0)).buffer);
+    const { vertexCount } = decoder.getInfo();
+    const faces = decoder.getFaces();
+    const positions = new Float32Array(3 * vertexCount), normals = new Float32Array(3 * vertexCount);
+    while ((await idle()) && (await decoder.nextFrame(positions))) computeNormals(positions, faces, normals);
+    warmedAt = performance.timeOrigin + performance.now();
+  } catch {
+    warmedAt = null;
+  } finally {
+    decoder?.close();
+  }
+}
+
+// The axis-aligned box of 3 × n positions, and the sphere about its centre that holds them all, as
+// three.js's computeBoundingBox and computeBoundingSphere form them: [minX, minY, minZ, maxX, maxY,
+// maxZ, radius]. Sent with a sequence's first frame, so that the main thread need not go over its
+// vertices (tens of ms of cold JavaScript for 42k of them).
+export function computeBounds(positions) {
+  const b = [Infinity, Infinity, Infinity, -Infinity, -Infinity, -Infinity, 0];
+  for (let i = 0; i < positions.length; i += 3)
+    for (let k = 0; k < 3; ++k) {
+      const v = positions[i + k];
+      if (v < b[k]) b[k] = v;
+      if (v > b[3 + k]) b[3 + k] = v;
+    }
+  const cx = (b[0] + b[3]) / 2, cy = (b[1] + b[4]) / 2, cz = (b[2] + b[5]) / 2;
+  let r2 = 0;
+  for (let i = 0; i < positions.length; i += 3) {
+    const dx = positions[i] - cx, dy = positions[i + 1] - cy, dz = positions[i + 2] - cz;
+    r2 = Math.max(r2, dx * dx + dy * dy + dz * dz);
+  }
+  b[6] = Math.sqrt(r2);
+  return b;
+}
 
 // Area-weighted vertex normals, as three.js's BufferGeometry.computeVertexNormals forms them: each
 // face adds its unnormalised normal (cb × ab, twice its area) to its three vertices.
@@ -163,6 +215,9 @@ class Session {
     }));
     await wasmReady;
     this.mark('wasm');
+    // Both perhaps before load() (preload); 'wasm' is when this session could go on.
+    this.timings.compiled = compiledAt;
+    if (warmedAt !== null) this.timings.warm = warmedAt;
     const decoder = await LtmcDecoder.fromStream(counted);
     if (total) decoder.byteLength = total;
     return decoder;
@@ -216,9 +271,11 @@ class Session {
         // decodeMs includes any wait for the frame's bytes.
         const first = index === 0 && this.timings.frame !== undefined && !this.timingsSent;
         this.timingsSent ||= first;
+        const bounds = this.boundsSent ? undefined : computeBounds(pair.positions);
+        this.boundsSent = true;
         this.post({ type: 'frame', index: index++, token: this.token, positions: pair.positions, normals: pair.normals,
                     decodeMs: decoded - start, normalsMs: performance.now() - decoded, bytesReceived: this.progressBytes(),
-                    timings: first ? this.timings : undefined },
+                    timings: first ? this.timings : undefined, bounds },
                   [pair.positions.buffer, pair.normals.buffer]);
       }
     } catch (error) {
@@ -264,9 +321,12 @@ async function decodeMorph(session, request, withNormals) {
 self.onmessage = ({ data: message }) => {
   const session = sessions.get(message.id);
   switch (message.type) {
-    case 'init':
-      initialise(loadLtmc({ wasmModule: message.module ?? undefined, wasmUrl: message.wasmUrl }));
+    case 'init': {
+      const loaded = loadLtmc({ wasmModule: message.module ?? undefined, wasmUrl: message.wasmUrl });
+      loaded.then(() => (compiledAt = performance.timeOrigin + performance.now()), () => {});
+      initialise(loaded.then(warmUp).then(() => loaded, () => loaded));  // a failed load: the sessions report it
       break;
+    }
     case 'open': {
       const created = new Session(message);
       sessions.set(message.id, created);

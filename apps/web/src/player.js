@@ -71,7 +71,7 @@ function startPlayer(renderer) {
   // Frames a geometry's bounding sphere in a three-quarter view (35° from +z towards −x, 10° up),
   // which shows the shading of a surface better than a view straight on.
   function fitCamera(geometry) {
-    geometry.computeBoundingSphere();
+    if (!geometry.boundingSphere) geometry.computeBoundingSphere();  // a sequence's comes with its first frame
     const { center, radius } = geometry.boundingSphere;
     const distance = radius / Math.sin(THREE.MathUtils.degToRad(camera.fov / 2)) * 1.05;
     const azimuth = THREE.MathUtils.degToRad(-35), elevation = THREE.MathUtils.degToRad(10);

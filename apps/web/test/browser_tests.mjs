@@ -15,6 +15,8 @@
 //  - the player playing crane is not blank (pixel variance) and shows the mesh (pixel coverage);
 //  - without WebGL the page says so in words, and ltmcDecodeAll still decodes;
 //  - LTMCLoader's conventions, toMorphAnimation, and seeking by range requests (range_tests.mjs);
+//  - while elephant-gallop plays, no main-thread task over 50 ms after the first frame, by the Long
+//    Tasks API on a page that runs only LTMC (main_thread_tests.mjs);
 //  - the npm package in a three.js app outside the repository, bundled by Vite and unbundled
 //    (consumer_tests.mjs; --no-consumer skips it, as it installs three and Vite from npm).
 // With --screenshot PNG, pictures are written to PNG and beside it (PNG without .png, then -NAME.png).
@@ -25,6 +27,7 @@ import path from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { launchBrowser } from './browser.mjs';
 import { runConsumerTests } from './consumer_tests.mjs';
+import { runMainThreadTests } from './main_thread_tests.mjs';
 import { runRangeTests } from './range_tests.mjs';
 import { startServer } from './static_server.mjs';
 
@@ -86,6 +89,13 @@ try {
   crane = encode(path.join(dataDir, 'crane'), path.join(work, 'crane.ltmc'));
 } catch (error) {
   console.log(`SKIP crane tests: no crane sequence (${String(error.message).split('\n')[0]})`);
+}
+let elephant = null;
+try {
+  const dataDir = execFileSync(path.join(repo, '../shared/data/unpack'), ['elephant-gallop'], { encoding: 'utf8' }).trim();
+  elephant = encode(path.join(dataDir, 'elephant-gallop'), path.join(work, 'elephant-gallop.ltmc'));
+} catch (error) {
+  console.log(`SKIP the main-thread test on elephant-gallop: no such sequence (${String(error.message).split('\n')[0]})`);
 }
 
 for (const c of decodeCases) {
@@ -406,6 +416,9 @@ try {
     await player.close();
   }
   check(pageErrors.length === 0, 'no uncaught error or crash in any page', pageErrors.join('; '));
+
+  // ---- the main thread while a large mesh plays: no long task from LTMC ----
+  if (elephant) await runMainThreadTests({ browser, server, serve, check, sequences: [{ name: 'elephant-gallop', file: elephant }] });
 
   // ---- seeking by range requests, and without them ----
   if (crane) await runRangeTests({ browser, server, serve, check, nativeDir, crane, work, rate: 2000000 });

@@ -1,5 +1,7 @@
 #include <catch2/catch.hpp>
+#include <algorithm>
 #include <cmath>
+#include <functional>
 
 #include "app_common.h"
 #include "bitstream/byte_reader.h"
@@ -7,6 +9,7 @@
 #include "codec/common/key_frame_decoding.h"
 #include "codec/decoder/sequence_decoder.h"
 #include "codec/encoder/error_measures.h"
+#include "codec/encoder/gop_placement.h"
 #include "codec/encoder/gop_encoder.h"  // kShortestSplitGop
 #include "codec/encoder/sequence_encoder.h"
 #include "format/chunk_reader.h"
@@ -619,6 +622,40 @@ TEST_CASE("a cut to another pose gets a key frame, and natural motion none", "[c
   CHECK(key_frames(with_cut, true) == std::vector<uint32_t>{0, 20});
   CHECK(key_frames(with_cut, false) == std::vector<uint32_t>{0});
   CHECK(key_frames(in_order, true) == std::vector<uint32_t>{0});
+}
+
+TEST_CASE("a sequence that starts in fast motion gets no key frame at frame 1, a jump at frame 1 does", "[codec]") {
+  // The sample's first frame moved along x: 2 mean edges per frame over frames 1..6 (a fast start,
+  // as a piece cut out of a fast part of a capture has), then 0.02 per frame; or a jump of 20 edges
+  // at frame 1, then the same slow drift.
+  app::MeshSequence sequence = app::open_mesh_sequence(LTMC_SAMPLE_DIR);
+  const uint32_t frames = 40;
+  const std::vector<double> rest = meshio::read_mesh(sequence.files[0]).positions;
+  const double edge = mean_edge_length(rest, sequence.faces);
+  auto moved_by = [&](std::function<double(uint32_t)> offset) {
+    return FrameSource([&rest, offset](uint32_t t, std::vector<double>& xyz, std::string&) {
+      xyz = rest;
+      for (size_t i = 0; i < xyz.size(); i += 3) xyz[i] += offset(t);
+      return true;
+    });
+  };
+  FrameSource fast_start = moved_by([edge](uint32_t t) { return edge * (2.0 * std::min(t, 6u) + 0.02 * (t > 6 ? t - 6 : 0)); });
+  FrameSource jump_at_1 = moved_by([edge](uint32_t t) { return t == 0 ? 0.0 : edge * (20 + 0.02 * t); });
+  auto key_frames = [&](const FrameSource& source) {
+    EncoderOptions options;
+    std::vector<uint8_t> bytes;
+    PartSizes sizes;
+    std::vector<FrameRecord> records;
+    std::string error;
+    REQUIRE(encode_sequence(options, sequence.faces, sequence.vertex_count, frames, source, bytes, sizes, error, {},
+                            &records));
+    std::vector<uint32_t> keys;
+    for (const FrameRecord& r : records)
+      if (r.key_frame) keys.push_back(r.frame);
+    return keys;
+  };
+  CHECK(key_frames(fast_start) == std::vector<uint32_t>{0});
+  CHECK(key_frames(jump_at_1) == std::vector<uint32_t>{0, 1});
 }
 
 TEST_CASE("a quality target out of one GOP's reach is met by splitting it", "[codec]") {

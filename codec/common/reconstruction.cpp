@@ -39,6 +39,8 @@ bool ReconstructionSystem::build(const std::vector<double>& key, const std::vect
   const Eigen::Matrix<double, 4, 3> c = corner_to_edge();
   std::vector<MatrixEntry> lower, coupling;
   lower.reserve(face_count * 6);
+  rhs_maps_.reserve(face_count);  // exactly, for a mesh with no degenerate face
+  used_faces_.reserve(face_count);
   for (size_t j = 0; j < face_count; ++j) {
     if (!face_used[j]) continue;
     const uint32_t* f = &faces[3 * j];
@@ -92,8 +94,8 @@ bool ReconstructionSystem::factor() {
   if (factored_) return true;
   std::unique_ptr<SparseCholesky> solver = make_sparse_cholesky(backend_);
   if (!solver) return fail("this build has no such solver backend");
-  if (free_count_ > 0 && !solver->factor(free_count_, lower_, factor_)) return fail(solver->error());
-  lower_ = {};  // the factor holds it now
+  if (free_count_ > 0 && !solver->factor(free_count_, std::move(lower_), factor_)) return fail(solver->error());
+  lower_ = {};
   factored_ = true;
   return true;
 }

@@ -21,8 +21,10 @@ class SparseCholesky {
  public:
   virtual ~SparseCholesky() = default;
   // Factors the n×n matrix given by its lower-triangle entries, with a fill-reducing ordering.
-  // False (with error()) if it is not numerically positive definite.
-  virtual bool factor(uint32_t n, const std::vector<MatrixEntry>& lower, LdltFactor& out) = 0;
+  // False (with error()) if it is not numerically positive definite. The entries are taken by value
+  // and freed once the library holds the matrix, before the factorisation, which needs the most
+  // memory of all the decoder does (the library's factor and its copy into `out`).
+  virtual bool factor(uint32_t n, std::vector<MatrixEntry> lower, LdltFactor& out) = 0;
   virtual const std::string& error() const = 0;
 };
 

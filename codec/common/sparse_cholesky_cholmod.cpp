@@ -21,7 +21,7 @@ class CholmodCholesky : public SparseCholesky {
   }
   ~CholmodCholesky() override { cholmod_finish(&common_); }
 
-  bool factor(uint32_t n, const std::vector<MatrixEntry>& lower, LdltFactor& out) override {
+  bool factor(uint32_t n, std::vector<MatrixEntry> lower, LdltFactor& out) override {
     cholmod_triplet* t = cholmod_allocate_triplet(n, n, lower.size(), -1, CHOLMOD_REAL, &common_);
     if (!t) return fail("out of memory for the system matrix");
     auto* ri = static_cast<int*>(t->i);
@@ -33,7 +33,8 @@ class CholmodCholesky : public SparseCholesky {
       x[k] = lower[k].value;
     }
     t->nnz = lower.size();
-    cholmod_sparse* a = cholmod_triplet_to_sparse(t, lower.size(), &common_);
+    std::vector<MatrixEntry>().swap(lower);
+    cholmod_sparse* a = cholmod_triplet_to_sparse(t, t->nnz, &common_);
     cholmod_free_triplet(&t, &common_);
     if (!a) return fail("out of memory for the system matrix");
     cholmod_factor* f = cholmod_analyze(a, &common_);
@@ -64,6 +65,10 @@ class CholmodCholesky : public SparseCholesky {
     out.permutation.assign(perm, perm + n);
     out.column_start.reserve(size_t(n) + 1);
     out.diagonal.resize(n);
+    size_t below_diagonal = 0;  // reserved exactly: grown by doubling, L's copy took up to twice its size
+    for (uint32_t j = 0; j < n; ++j) below_diagonal += size_t(nz[j] - 1);
+    out.row_index.reserve(below_diagonal);
+    out.value.reserve(below_diagonal);
     out.column_start.push_back(0);
     for (uint32_t j = 0; j < n; ++j) {
       out.diagonal[j] = x[p[j]];

@@ -10,12 +10,15 @@ namespace {
 
 class EigenCholesky : public SparseCholesky {
  public:
-  bool factor(uint32_t n, const std::vector<MatrixEntry>& lower, LdltFactor& out) override {
-    std::vector<Eigen::Triplet<double>> triplets;
-    triplets.reserve(lower.size());
-    for (const auto& e : lower) triplets.emplace_back(int(e.row), int(e.col), e.value);
+  bool factor(uint32_t n, std::vector<MatrixEntry> lower, LdltFactor& out) override {
     Eigen::SparseMatrix<double> a(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(n));
-    a.setFromTriplets(triplets.begin(), triplets.end());  // sums duplicates
+    {
+      std::vector<Eigen::Triplet<double>> triplets;
+      triplets.reserve(lower.size());
+      for (const auto& e : lower) triplets.emplace_back(int(e.row), int(e.col), e.value);
+      std::vector<MatrixEntry>().swap(lower);
+      a.setFromTriplets(triplets.begin(), triplets.end());  // sums duplicates
+    }
     Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower, Eigen::AMDOrdering<int>> ldlt(a);
     if (ldlt.info() != Eigen::Success) return fail("the reconstruction system is not positive definite");
     out = LdltFactor{};
@@ -27,6 +30,9 @@ class EigenCholesky : public SparseCholesky {
     const Eigen::VectorXd d = ldlt.vectorD();  // returned by value
     out.diagonal.assign(d.data(), d.data() + n);
     const auto& l = ldlt.matrixL().nestedExpression();  // unit lower, diagonal not stored
+    out.column_start.reserve(size_t(n) + 1);
+    out.row_index.reserve(size_t(l.nonZeros()));  // exactly, not grown by doubling
+    out.value.reserve(size_t(l.nonZeros()));
     out.column_start.push_back(0);
     for (Eigen::Index j = 0; j < Eigen::Index(n); ++j) {
       for (Eigen::SparseMatrix<double>::InnerIterator it(l, j); it; ++it)

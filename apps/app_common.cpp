@@ -30,6 +30,7 @@ MeshSequence open_mesh_sequence(const std::string& input, const std::string& res
                                std::to_string(rest.vertex_count()));
     sequence.files = {input};
     sequence.faces = std::move(rest.faces);
+    sequence.corner_uvs = std::move(rest.corner_uvs);
     sequence.vertex_count = sequence.cache->info().vertex_count;
     sequence.frame_count = sequence.cache->info().frame_count;
     sequence.frames_per_second = sequence.cache->info().frames_per_second;
@@ -40,6 +41,7 @@ MeshSequence open_mesh_sequence(const std::string& input, const std::string& res
   meshio::MeshData first = meshio::read_mesh(sequence.files[0]);
   if (first.face_count() == 0) throw std::runtime_error(sequence.files[0] + ": the mesh has no faces");
   sequence.faces = first.faces;
+  sequence.corner_uvs = std::move(first.corner_uvs);
   sequence.vertex_count = uint32_t(first.vertex_count());
   return sequence;
 }
@@ -69,6 +71,11 @@ FrameSource mesh_frame_source(const MeshSequence& sequence) {
       }
       if (mesh.faces != sequence.faces) {
         error = file + ": its faces differ from the first frame's";
+        return false;
+      }
+      if (sequence.texture_coordinates_checked && !mesh.corner_uvs.empty() && mesh.corner_uvs != sequence.corner_uvs) {
+        error = file + " (frame " + std::to_string(index) + "): its texture coordinates differ from the first frame's" +
+                " (ltmc-enc --uv first takes the first frame's)";
         return false;
       }
       positions = std::move(mesh.positions);

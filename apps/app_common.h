@@ -23,12 +23,17 @@ struct MeshSequence {
   uint32_t vertex_count = 0;
   uint32_t frame_count = 0;
   float frames_per_second = 0;  // from an MDD's frame times, else 0 (unknown)
+  // The first frame's (or the rest mesh's) texture coordinates, 2 per corner of `faces`; empty if
+  // none. With texture_coordinates_checked, every later frame that has any must carry the same.
+  std::vector<double> corner_uvs;
+  bool texture_coordinates_checked = true;
 };
 
 // Lists the frames (folder or printf pattern) and reads the first, or opens a .pc2/.mdd with the
 // faces of `rest_mesh` (required for point caches, which store none). Throws std::runtime_error.
 MeshSequence open_mesh_sequence(const std::string& input, const std::string& rest_mesh = {});
-// A FrameSource over the files that checks each frame against the first one's connectivity.
+// A FrameSource over the files that checks each frame against the first one's connectivity (and
+// texture coordinates, unless the sequence says not to).
 FrameSource mesh_frame_source(const MeshSequence& sequence);
 
 // Frames first..last (inclusive, 0-based) of a sequence: what ltmc-enc --frames A:B encodes.

@@ -5,6 +5,7 @@
 #include <cstring>
 #include <filesystem>
 #include <memory>
+#include <optional>
 
 #include "app_common.h"
 #include "bitstream/byte_source.h"
@@ -138,6 +139,24 @@ int main(int argc, char** argv) {
         return 0;
       }
       std::filesystem::create_directories(pending.temporary_path());
+      // Texture coordinates (1.5) go into every frame file: OBJ takes them per corner; PLY per
+      // vertex, so a file with seams (a vertex with two coordinates) writes PLY frames without them.
+      std::optional<ltmc::meshio::TextureCoordinates> uvs;
+      std::vector<float> uv_per_vertex;
+      if (const ltmc::format::TextureCoordinatesChunk* chunk = decoder.texture_coordinates()) {
+        uvs.emplace();
+        for (uint32_t e = 0; e < chunk->entry_count(); ++e) uvs->uv.insert(uvs->uv.end(), {chunk->u(e), chunk->v(e)});
+        uvs->corners = chunk->corners;
+        if (file_format == "ply" &&
+            !ltmc::meshio::texture_coordinates_per_vertex(*uvs, decoder.faces(), decoder.header().vertex_count,
+                                                          uv_per_vertex)) {
+          std::fprintf(stderr,
+                       "ltmc-dec: warning: %s: the texture coordinates have seams (a vertex with two), which PLY's "
+                       "per-vertex s t cannot hold; the PLY frames are written without them (--format obj keeps them)\n",
+                       name.c_str());
+          uv_per_vertex.clear();
+        }
+      }
       while (true) {
         auto status = decoder.next_frame(xyz);
         if (status == ltmc::SequenceDecoder::Status::kEnd) break;
@@ -145,9 +164,10 @@ int main(int argc, char** argv) {
         uint32_t index = decoder.frames_decoded() - 1;
         std::string path = (std::filesystem::path(pending.temporary_path()) / frame_name(index, count, file_format)).string();
         if (file_format == "obj")
-          ltmc::meshio::write_obj(path, xyz.data(), xyz.size() / 3, decoder.faces());
+          ltmc::meshio::write_obj(path, xyz.data(), xyz.size() / 3, decoder.faces(), uvs ? &*uvs : nullptr);
         else
-          ltmc::meshio::write_ply(path, xyz.data(), xyz.size() / 3, decoder.faces());
+          ltmc::meshio::write_ply(path, xyz.data(), xyz.size() / 3, decoder.faces(), nullptr,
+                                  uv_per_vertex.empty() ? nullptr : uv_per_vertex.data());
       }
       pending.commit(overwrite);
     }

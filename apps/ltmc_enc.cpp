@@ -39,6 +39,7 @@ void print_summary(std::FILE* out, const std::string& output, uint32_t frames, u
   line("anchors", sizes.anchors);
   line("modes", sizes.modes);
   line("container", sizes.container);
+  if (sizes.texture_coordinates > 0) line("uvs", sizes.texture_coordinates);
   line("total", sizes.total());
 }
 
@@ -310,6 +311,18 @@ int main(int argc, char** argv) {
                  "kg=P (KG error in percent), normal=D (mean normal error in degrees), vertex=E (largest vertex "
                  "error in mean edge lengths) or bpvf=B: each GOP chooses its clusters, mode step and residual modes "
                  "to meet it (instead of --clusters, --mode-bits, --modes)");
+  std::string uv_policy = "check";
+  cli.add_option("--uv", uv_policy,
+                 "texture coordinates (OBJ vt, PLY texcoord / s t / u v), sent once: check: the first frame's, "
+                 "and any later frame that has some must carry the same; first: the first frame's, later ones "
+                 "unread; none: leave them out")
+      ->check(CLI::IsMember({"check", "first", "none"}))
+      ->capture_default_str();
+  cli.add_option("--uv-bits", options.texture_coordinate_bits,
+                 "texture coordinates are quantised to 2^B - 1 steps over their range in u and in v "
+                 "(12: 1/4095 of the unit square)")
+      ->check(CLI::Range(1, 24))
+      ->capture_default_str();
   cli.add_flag("-y,--overwrite", overwrite, "replace OUT if it exists");
   CLI11_PARSE(cli, argc, argv);
   if (!target.empty()) {
@@ -345,6 +358,10 @@ int main(int argc, char** argv) {
     if (output != "-" && !overwrite && std::filesystem::exists(output))
       throw std::runtime_error(output + ": exists (use -y to overwrite)");
     ltmc::app::MeshSequence sequence = ltmc::app::open_mesh_sequence(input, rest);
+    if (uv_policy == "none") sequence.corner_uvs.clear();
+    sequence.texture_coordinates_checked = uv_policy == "check";
+    if (!sequence.corner_uvs.empty())
+      options.texture_coordinates = std::make_shared<const std::vector<double>>(sequence.corner_uvs);
     const bool piece_only = frames_option->count() > 0;
     const ltmc::app::FrameRange range = piece_only ? ltmc::app::parse_frame_range(frame_range, sequence.frame_count)
                                                    : ltmc::app::FrameRange{0, sequence.frame_count - 1};

@@ -9,6 +9,7 @@ add_library(ltmc_format STATIC
   residual_modes_chunk.cpp
   intermediate_frame_chunk.cpp
   seek_index_chunk.cpp
+  texture_coordinates_chunk.cpp
   chunk_assembler.cpp)
 target_include_directories(ltmc_format PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(ltmc_format PUBLIC ltmc_bitstream)

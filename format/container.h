@@ -12,7 +12,10 @@ namespace ltmc::format {
 
 constexpr uint8_t kMagic[8] = {0x89, 'L', 'T', 'M', 'C', '\r', '\n', 0x1A};
 constexpr uint16_t kVersionMajor = 1;
-constexpr uint16_t kVersionMinor = 4;  // 1.4: open-ended files, and vertex maps as deltas (spec §7)
+constexpr uint16_t kVersionMinor = 5;  // 1.5: texture coordinates (TEXC); 1.4: open-ended files, map deltas (spec §7)
+// The minor version a writer puts in a file: 5 only when the file carries texture coordinates, so
+// that a file without them stays a 1.4 file byte for byte, readable by 1.4 decoders.
+constexpr uint16_t minor_version_for(bool has_texture_coordinates) { return has_texture_coordinates ? 5 : 4; }
 constexpr size_t kFileHeaderSize = 12;
 constexpr size_t kChunkOverhead = 12;  // type, length, CRC
 
@@ -38,7 +41,7 @@ inline bool is_critical(uint32_t type) {
 }
 std::string chunk_name(uint32_t type);  // "KEYF", or hex for unprintable bytes
 
-// Writers write kVersionMinor; a tool that copies a file's chunks keeps its minor version.
+// Writers write minor_version_for(...); a tool that copies a file's chunks keeps its minor version.
 void write_file_header(ByteWriter& out, uint16_t minor_version);
 
 // Checks a whole 12-byte file header (R4, R5). Returns the minor version, or false with `error`.

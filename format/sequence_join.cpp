@@ -198,7 +198,7 @@ bool join_sequences(const std::vector<JoinPiece>& pieces, std::vector<uint8_t>& 
   SequenceHeader header = state.first_header;
   header.frame_count = state.frames_before;
   ByteWriter file;
-  write_file_header(file, kVersionMinor);
+  write_file_header(file, minor_version_for(false));
   write_chunk(file, kSequenceHeaderChunk, serialize(header));
   write_chunk(file, state.connectivity_type, state.connectivity_payload);
   const uint64_t frames_start = file.size();

@@ -63,4 +63,35 @@ void check_frame(const std::string& path, const float* xyz, size_t vertex_count,
   }
 }
 
+void check_texture_coordinates(const std::string& path, const TextureCoordinates& uvs, size_t corner_count) {
+  if (uvs.corners.size() != corner_count || uvs.uv.size() % 2 != 0)
+    fail(path, "texture coordinates: not one table entry per face corner");
+  for (float value : uvs.uv)
+    if (!std::isfinite(value)) fail(path, "a texture coordinate is not finite");
+  for (uint32_t entry : uvs.corners)
+    if (entry >= uvs.uv.size() / 2)
+      fail(path, "texture coordinate entry " + std::to_string(entry) + " is past the " +
+                     std::to_string(uvs.uv.size() / 2) + " entries");
+}
+
 }  // namespace ltmc::meshio::detail
+
+namespace ltmc::meshio {
+
+bool texture_coordinates_per_vertex(const TextureCoordinates& uvs, const std::vector<uint32_t>& faces,
+                                    size_t vertex_count, std::vector<float>& per_vertex) {
+  per_vertex.assign(2 * vertex_count, 0.0f);
+  std::vector<uint8_t> seen(vertex_count, 0);
+  for (size_t c = 0; c < faces.size() && c < uvs.corners.size(); ++c) {
+    const uint32_t v = faces[c], e = uvs.corners[c];
+    if (v >= vertex_count || size_t(e) * 2 + 1 >= uvs.uv.size()) return false;
+    const float u = uvs.uv[2 * size_t(e)], w = uvs.uv[2 * size_t(e) + 1];
+    if (seen[v] && (per_vertex[2 * v] != u || per_vertex[2 * v + 1] != w)) return false;
+    seen[v] = 1;
+    per_vertex[2 * v] = u;
+    per_vertex[2 * v + 1] = w;
+  }
+  return true;
+}
+
+}  // namespace ltmc::meshio

@@ -31,6 +31,9 @@ void add_polygon(std::vector<uint32_t>& faces, const std::vector<uint32_t>& poly
 // Throws MeshFileError for a frame that read_mesh would reject once written: a face list whose
 // length is not a multiple of 3 or whose indices are out of range, or NaN/Inf coordinates.
 void check_frame(const std::string& path, const float* xyz, size_t vertex_count, const std::vector<uint32_t>& faces);
+// Throws MeshFileError for texture coordinates that are not one entry per corner, name an entry
+// past the table or hold NaN/Inf.
+void check_texture_coordinates(const std::string& path, const TextureCoordinates& uvs, size_t corner_count);
 
 // Writes a file through a buffer the caller appends to, flushed about every MiB. Throws
 // MeshFileError on any I/O failure; finish() reports errors that only closing reveals.

@@ -511,15 +511,19 @@ using detail::fail;
 using detail::Writer;
 
 void write_ply(const std::string& path, const float* xyz, size_t vertex_count,
-               const std::vector<uint32_t>& faces, const uint8_t* rgb) {
+               const std::vector<uint32_t>& faces, const uint8_t* rgb, const float* uv_per_vertex) {
   check_frame(path, xyz, vertex_count, faces);
+  if (uv_per_vertex)
+    for (size_t i = 0; i < 2 * vertex_count; ++i)
+      if (!std::isfinite(uv_per_vertex[i])) fail(path, "a texture coordinate is not finite");
   if (vertex_count > static_cast<size_t>(std::numeric_limits<int32_t>::max()))
     fail(path, "too many vertices for int face indices");
   Writer w(path);
   std::string& out = w.buf();
   out += "ply\nformat binary_little_endian 1.0\nelement vertex " + std::to_string(vertex_count) +
          "\nproperty float x\nproperty float y\nproperty float z\n" +
-         (rgb ? "property uchar red\nproperty uchar green\nproperty uchar blue\n" : "") + "element face " +
+         (rgb ? "property uchar red\nproperty uchar green\nproperty uchar blue\n" : "") +
+         (uv_per_vertex ? "property float s\nproperty float t\n" : "") + "element face " +
          std::to_string(faces.size() / 3) + "\nproperty list uchar int vertex_indices\nend_header\n";
   for (size_t i = 0; i < 3 * vertex_count; ++i) {
     uint32_t bits;
@@ -527,6 +531,11 @@ void write_ply(const std::string& path, const float* xyz, size_t vertex_count,
     append_le32(out, bits);
     if (i % 3 == 2) {
       if (rgb) out.append(reinterpret_cast<const char*>(rgb + i - 2), 3);
+      if (uv_per_vertex)
+        for (size_t k = 0; k < 2; ++k) {
+          std::memcpy(&bits, &uv_per_vertex[2 * (i / 3) + k], sizeof bits);
+          append_le32(out, bits);
+        }
       w.maybe_flush();
     }
   }

@@ -241,6 +241,8 @@ int ltmc_decoder_get_info(ltmc_decoder* d, ltmc_info* info) {
     info->version_major = ltmc::format::kVersionMajor;
     info->version_minor = d->decoder->minor_version();
     info->face_order = d->decoder->faces_in_key_frame_order() ? LTMC_FACE_ORDER_KEY_FRAME : LTMC_FACE_ORDER_INPUT;
+    const ltmc::format::TextureCoordinatesChunk* uvs = d->decoder->texture_coordinates();
+    info->uv_count = uvs ? uvs->entry_count() : 0;
     return LTMC_OK;
   });
 }
@@ -253,6 +255,42 @@ int ltmc_decoder_get_faces(ltmc_decoder* d, uint32_t* indices, size_t capacity) 
     const auto& faces = d->decoder->faces();
     if (capacity < faces.size()) return too_small(d, "get_faces", faces.size(), capacity);
     std::memcpy(indices, faces.data(), faces.size() * sizeof(uint32_t));
+    return LTMC_OK;
+  });
+}
+
+// Not an error of the file: the call asks for what it does not carry; the decoder stays usable.
+static int no_texture_coordinates(ltmc_decoder* d, const char* call) {
+  d->message = std::string(call) + ": the file has no texture coordinates";
+  return LTMC_ERROR_STATE;
+}
+
+int ltmc_decoder_get_uvs(ltmc_decoder* d, float* uv, size_t capacity) {
+  if (!d || !uv) return LTMC_ERROR_INVALID_ARGUMENT;
+  return guarded(d, [&] {
+    int status = ensure_header(d);
+    if (status != LTMC_OK) return status;
+    const ltmc::format::TextureCoordinatesChunk* uvs = d->decoder->texture_coordinates();
+    if (!uvs) return no_texture_coordinates(d, "get_uvs");
+    const size_t needed = size_t(uvs->entry_count()) * 2;
+    if (capacity < needed) return too_small(d, "get_uvs", needed, capacity);
+    for (uint32_t e = 0; e < uvs->entry_count(); ++e) {
+      uv[2 * e] = uvs->u(e);
+      uv[2 * e + 1] = uvs->v(e);
+    }
+    return LTMC_OK;
+  });
+}
+
+int ltmc_decoder_get_uv_indices(ltmc_decoder* d, uint32_t* indices, size_t capacity) {
+  if (!d || !indices) return LTMC_ERROR_INVALID_ARGUMENT;
+  return guarded(d, [&] {
+    int status = ensure_header(d);
+    if (status != LTMC_OK) return status;
+    const ltmc::format::TextureCoordinatesChunk* uvs = d->decoder->texture_coordinates();
+    if (!uvs) return no_texture_coordinates(d, "get_uv_indices");
+    if (capacity < uvs->corners.size()) return too_small(d, "get_uv_indices", uvs->corners.size(), capacity);
+    std::memcpy(indices, uvs->corners.data(), uvs->corners.size() * sizeof(uint32_t));
     return LTMC_OK;
   });
 }

@@ -12,6 +12,7 @@
 #include "format/intermediate_frame_chunk.h"
 #include "format/key_frame_chunk.h"
 #include "format/residual_modes_chunk.h"
+#include "format/texture_coordinates_chunk.h"
 
 namespace ltmc {
 
@@ -23,7 +24,7 @@ struct SequenceDecoder::State {
   // first (ChunkInput), in push mode by the assembler.
   enum class Stage : uint8_t {
     kSequenceHeader,     // SEQH must come
-    kConnectivity,       // CONN or CONK must come
+    kConnectivity,       // CONN or CONK must come, or before them TEXC (1.5)
     kFacesFromKeyFrame,  // after CONK: the first KEYF must come at once, and gives the faces
     kKeyFrameDue,        // the faces are known, and a KEYF must come before any INTF
     kModesMayFollow,     // right after a KEYF without residual modes: its RMOD may come (1.3)
@@ -43,6 +44,14 @@ struct SequenceDecoder::State {
   format::SequenceHeader bounds() const { return format::chunk_bounds(header, limits); }
   bool learn_frame_count_from_end(uint64_t resume_at);
   std::vector<uint32_t> faces;
+  // TEXC's texture coordinates (format 1.5). The chunk comes before the connectivity, and its
+  // corner codes need the faces, so its payload waits in texture_payload until they are known.
+  bool has_texture_coordinates = false;
+  format::TextureCoordinatesChunk texture_coordinates;
+  std::vector<uint8_t> texture_payload;
+  bool texture_seen = false;
+  uint64_t texture_offset = 0;
+  bool read_texture_coordinates_for_faces(const std::vector<uint32_t>& file_faces);
   std::string error;
   uint32_t next_index = 0;
   // The file has CONK: its faces come with the first KEYF, so open() decodes it, and keeps frame 0
@@ -73,6 +82,7 @@ struct SequenceDecoder::State {
   Status handle_chunk(const format::Chunk& chunk, std::vector<float>& xyz);
   Status read_sequence_header(const format::Chunk& chunk);
   Status read_connectivity(const format::Chunk& chunk);
+  Status read_texture_coordinates(const format::Chunk& chunk);
   Status read_final_chunk(const format::Chunk& chunk);
   bool decode_key_frame_chunk(const format::Chunk& chunk, std::vector<float>& xyz);
   bool decode_intermediate_chunk(const format::Chunk& chunk, std::vector<float>& xyz);
@@ -89,6 +99,9 @@ SequenceDecoder::~SequenceDecoder() = default;
 const format::SequenceHeader& SequenceDecoder::header() const { return state_->header; }
 const std::vector<uint32_t>& SequenceDecoder::faces() const { return state_->faces; }
 bool SequenceDecoder::faces_in_key_frame_order() const { return state_->faces_from_key_frame; }
+const format::TextureCoordinatesChunk* SequenceDecoder::texture_coordinates() const {
+  return state_->has_texture_coordinates ? &state_->texture_coordinates : nullptr;
+}
 uint32_t SequenceDecoder::frames_decoded() const {
   return state_->next_index - (state_->pending_frame.empty() ? 0 : 1);
 }
@@ -127,8 +140,29 @@ bool SequenceDecoder::State::learn_frame_count_from_end(uint64_t resume_at) {
   return input.reader()->seek(resume_at) || fail("the input cannot seek back", format::DecodeErrorKind::kIo);
 }
 
+// TEXC (1.5) comes at most once, between SEQH and the connectivity (R20); it is read once the
+// faces are known.
+SequenceDecoder::Status SequenceDecoder::State::read_texture_coordinates(const format::Chunk& chunk) {
+  if (texture_seen) return fail(where(chunk) + "the chunk appears a second time"), Status::kError;
+  texture_seen = true;
+  texture_offset = chunk.offset;
+  texture_payload = chunk.payload;
+  return Status::kNeedData;
+}
+
+bool SequenceDecoder::State::read_texture_coordinates_for_faces(const std::vector<uint32_t>& file_faces) {
+  if (!texture_seen || has_texture_coordinates) return true;
+  std::string message;
+  if (!format::parse_texture_coordinates(texture_payload, file_faces, header.vertex_count, texture_coordinates, message))
+    return fail("TEXC chunk at byte " + std::to_string(texture_offset) + ": " + message);
+  has_texture_coordinates = true;
+  texture_payload = {};
+  return true;
+}
+
 SequenceDecoder::Status SequenceDecoder::State::read_connectivity(const format::Chunk& chunk) {
   std::string message;
+  if (chunk.type == format::kTextureCoordinatesChunk) return read_texture_coordinates(chunk);
   if (chunk.type == format::kKeyFrameConnectivityChunk) {
     if (!format::parse_key_frame_connectivity(chunk.payload, header.vertex_count, header.face_count, point_vertices,
                                               message))
@@ -139,6 +173,7 @@ SequenceDecoder::Status SequenceDecoder::State::read_connectivity(const format::
     std::vector<uint32_t> parsed;  // faces stays empty until it is whole: header_ready() reads it
     if (!format::parse_connectivity(chunk.payload, header.vertex_count, header.face_count, parsed, message))
       return fail(message), Status::kError;
+    if (!read_texture_coordinates_for_faces(parsed)) return Status::kError;
     faces = std::move(parsed);
     stage = Stage::kKeyFrameDue;
   } else {
@@ -178,6 +213,8 @@ SequenceDecoder::Status SequenceDecoder::State::handle_chunk(const format::Chunk
   if (chunk.type == format::kSequenceHeaderChunk || chunk.type == format::kConnectivityChunk ||
       chunk.type == format::kKeyFrameConnectivityChunk)
     return fail(where(chunk) + "the chunk appears a second time"), Status::kError;
+  if (chunk.type == format::kTextureCoordinatesChunk)
+    return fail(where(chunk) + "texture coordinates after the connectivity (they come before it)"), Status::kError;
   if (format::is_critical(chunk.type))
     return fail("unknown critical chunk " + format::chunk_name(chunk.type) + " at byte " +
                 std::to_string(chunk.offset)),
@@ -354,7 +391,10 @@ bool SequenceDecoder::State::decode_key_frame_chunk(const format::Chunk& chunk, 
                         key.loose_positions, key_positions, message, &point_vertices,
                         gives_faces ? &key_faces : nullptr))
     return fail(where(chunk) + message);
-  if (gives_faces) faces = std::move(key_faces);
+  if (gives_faces) {
+    if (!read_texture_coordinates_for_faces(key_faces)) return false;
+    faces = std::move(key_faces);
+  }
   if (!gop.start(header, faces, key_positions, key.skipped_faces, std::move(key.anchors), message))
     return fail(where(chunk) + message);
   if (key.modes.mode_count > 0 && !gop.start_residual_modes(key.modes, message)) return fail(where(chunk) + message);

@@ -10,6 +10,7 @@
 #include "bitstream/byte_source.h"
 #include "format/decode_error.h"
 #include "format/sequence_header.h"
+#include "format/texture_coordinates_chunk.h"
 
 namespace ltmc {
 
@@ -39,6 +40,9 @@ class SequenceDecoder {
   const std::vector<uint32_t>& faces() const;
   // True when faces() is in the first key frame's order (CONK), false for the input's (CONN).
   bool faces_in_key_frame_order() const;
+  // The file's texture coordinates (TEXC, format 1.5), per corner of faces(); null if it has none.
+  // Known once open() has returned true.
+  const format::TextureCoordinatesChunk* texture_coordinates() const;
 
   // Decodes the next frame into xyz (3 floats per vertex). kEnd after the final chunk (and only if
   // no bytes follow it); kError with error() set on any damage; kNeedData in push mode when the

@@ -15,6 +15,7 @@ add_library(ltmc_codec_encoder STATIC
   gop_encoder.cpp
   target_search.cpp
   gop_splitting.cpp
+  texture_coordinate_coding.cpp
   sequence_writer.cpp
   sequence_start.cpp
   gop_placement.cpp

@@ -11,6 +11,7 @@
 #include "codec/encoder/gop_placement.h"
 #include "codec/encoder/sequence_start.h"
 #include "codec/encoder/sequence_writer.h"
+#include "codec/encoder/texture_coordinate_coding.h"
 
 namespace ltmc {
 namespace {
@@ -146,6 +147,14 @@ bool encode_sequence(const EncoderOptions& options, const std::vector<uint32_t>&
   if (!start_sequence(options, input_faces, vertex_count, frame_count, first_frame, start, error)) return false;
   const SequenceContext context{options,          start.faces, input_faces, vertex_count, face_count,
                                 start.header.anchor_step, start.lower_neighbours, gop_records != nullptr};
+  std::vector<uint8_t> texture_coordinates;  // TEXC's payload, empty without them
+  if (options.texture_coordinates && !options.texture_coordinates->empty()) {
+    format::TextureCoordinatesChunk chunk;
+    if (!code_texture_coordinates(input_faces, *options.texture_coordinates, start.faces,
+                                  options.texture_coordinate_bits, chunk, error))
+      return false;
+    texture_coordinates = format::serialize(chunk, start.faces);
+  }
   std::vector<uint32_t> cuts;
   if (options.key_frames_at_cuts &&
       !find_cuts(reader, frame_count, input_faces, first_frame, options.threads, cuts, error))
@@ -155,7 +164,7 @@ bool encode_sequence(const EncoderOptions& options, const std::vector<uint32_t>&
                    start.first_key, options.threads, gops, error))
     return false;
 
-  writer.begin(start.header, start.connectivity_type, start.connectivity);
+  writer.begin(start.header, start.connectivity_type, start.connectivity, texture_coordinates);
   for (std::vector<CodedGop>& pieces : gops)
     for (CodedGop& gop : pieces) {
       GopRecord record = writer.add_gop(gop);

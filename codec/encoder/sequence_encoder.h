@@ -2,6 +2,7 @@
 // The LTMC encoder: a sequence of frames with one connectivity in, one .ltmc byte stream out.
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -65,6 +66,11 @@ struct EncoderOptions {
   // come out in the first key frame's Draco order (CONK), the same triangles, for the few bytes of
   // CONK's listed points (crane: 2); vertex order is kept either way.
   bool keep_face_order = false;
+  // Texture coordinates (format 1.5): 2 values (u, v) per corner of the input's faces, sent once
+  // in a TEXC chunk; null or empty for none (the file is then a 1.4 file, as without this field).
+  // Each axis is quantised to 2^texture_coordinate_bits − 1 steps over its range.
+  std::shared_ptr<const std::vector<double>> texture_coordinates;
+  int texture_coordinate_bits = 12;
   float frames_per_second = 30;
   // kNone: the settings above. Otherwise they are chosen per GOP (clusters, mode coefficient
   // step, residual modes, the key frame's qp within two steps of key_frame_qp, and extra_anchors
@@ -91,7 +97,10 @@ struct PartSizes {
   uint64_t anchors = 0;       // anchor indices in key frames, anchor positions in intermediate frames
   uint64_t modes = 0;         // residual modes: coefficients and mode values, in each GOP's RMOD
   uint64_t container = 0;     // file header, chunk headers and CRCs, sequence header, frame fields, seek index, final chunk
-  uint64_t total() const { return key_frames + connectivity + labels + matrices + anchors + modes + container; }
+  uint64_t texture_coordinates = 0;  // TEXC's payload (format 1.5), 0 without texture coordinates
+  uint64_t total() const {
+    return key_frames + connectivity + labels + matrices + anchors + modes + container + texture_coordinates;
+  }
 };
 
 // The anchor step the encoder derives from a sequence's first frame: its bounding-box diagonal · 2^-log2.

@@ -3,6 +3,7 @@
 #include "format/container.h"
 #include "format/key_frame_chunk.h"
 #include "format/residual_modes_chunk.h"
+#include "format/texture_coordinates_chunk.h"
 
 namespace ltmc {
 
@@ -18,12 +19,17 @@ void SequenceWriter::add_chunk(uint32_t type, const std::vector<uint8_t>& payloa
 }
 
 void SequenceWriter::begin(const format::SequenceHeader& header, uint32_t connectivity_type,
-                           const std::vector<uint8_t>& connectivity_payload) {
-  format::write_file_header(file_, format::kVersionMinor);
+                           const std::vector<uint8_t>& connectivity_payload,
+                           const std::vector<uint8_t>& texture_coordinates) {
+  format::write_file_header(file_, format::minor_version_for(!texture_coordinates.empty()));
   sizes_.container += format::kFileHeaderSize;
   const std::vector<uint8_t> payload = format::serialize(header);
   sizes_.container += payload.size();
   add_chunk(format::kSequenceHeaderChunk, payload);
+  if (!texture_coordinates.empty()) {
+    sizes_.texture_coordinates += texture_coordinates.size();
+    add_chunk(format::kTextureCoordinatesChunk, texture_coordinates);
+  }
   sizes_.connectivity += connectivity_payload.size();
   add_chunk(connectivity_type, connectivity_payload);
 }

@@ -17,9 +17,10 @@ class SequenceWriter {
   // `sizes` is reset; `records`, if given, is cleared and gets one record per frame.
   SequenceWriter(PartSizes& sizes, std::vector<FrameRecord>* records);
 
-  // The file header, SEQH and the connectivity chunk (CONN or CONK, with its payload).
+  // The file header, SEQH, TEXC if `texture_coordinates` is not empty (then the file is 1.5), and
+  // the connectivity chunk (CONN or CONK, with its payload).
   void begin(const format::SequenceHeader& header, uint32_t connectivity_type,
-             const std::vector<uint8_t>& connectivity_payload);
+             const std::vector<uint8_t>& connectivity_payload, const std::vector<uint8_t>& texture_coordinates = {});
   // The next GOP's chunks; returns its record with its bytes per part and its errors (if measured)
   // filled in. `gop` is emptied.
   GopRecord add_gop(CodedGop& gop);

@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""An independent LTMC decoder, written from spec/ltmc-format.md (version 1.3) alone.
+"""An independent LTMC decoder, written from spec/ltmc-format.md (version 1.5) alone.
 
     /usr/bin/python3 spec/reference/ltmc_decode.py IN.ltmc > OUT.raw
     /usr/bin/python3 spec/reference/ltmc_decode.py - < IN.ltmc > OUT.raw
@@ -313,6 +313,81 @@ class SequenceHeader:
 
 
 # ----------------------------------------------------------------------------------------------
+# §3.2a TEXC (since 1.5)
+# ---------------------------------------------------------------------------------------------
+
+def parse_texc(payload, faces, seq):
+    """§3.2a: the texture coordinates, per corner of the decoder's faces. Returns (uv, corners):
+    uv an (T, 2) float32 array of the table in first-use order, corners (3F,) table entries."""
+    rd = Reader(payload, "TEXC", "R20")
+    if rd.u8() != 0:
+        fail("R3", "TEXC reserved flag bits set")
+    bits = rd.u8()
+    if not 1 <= bits <= 24:
+        fail("R20", f"TEXC bits {bits} outside 1 ... 24")
+    mn = struct.unpack("<2d", rd.bytes(16))
+    st = struct.unpack("<2d", rd.bytes(16))
+    if not all(math.isfinite(x) for x in mn + st) or not all(x > 0 for x in st):
+        fail("R20", "TEXC minimum or step not finite, or a step not above 0")
+    T = rd.varint()
+    C = 3 * seq.F
+    if not 1 <= T <= C:
+        fail("R20", f"TEXC table size {T} outside 1 ... 3F")
+    codes = decode_varints(read_block(rd, 10 * C, "TEXC corner block"), "TEXC corner block", signed=False)
+    res = decode_varints(read_block(rd, 20 * T, "TEXC value block"), "TEXC value block", signed=True)
+    rd.done()
+    largest = (1 << bits) - 1
+    flat = faces.reshape(-1).tolist()
+    codes, res = codes.tolist(), res.tolist()
+    made = {}                   # vertex -> the entries it made, in order
+    values = []                 # per entry: [qu, qv]
+    corner_q = []               # per corner: (qu, qv)
+    corners = []
+    ci = ri = 0
+    for c, v in enumerate(flat):
+        mine = made.get(v)
+        code = 0
+        if mine is not None:
+            if ci == len(codes):
+                fail("R20", "TEXC corner block has the wrong length")
+            code = codes[ci]
+            ci += 1
+        if code == 0:
+            if len(values) == T:
+                fail("R20", "TEXC corners make more table entries than the table holds")
+            k = c % 3           # prediction: the face's earlier corners, else the corner before
+            if k == 2:
+                pred = [(corner_q[c - 2][a] + corner_q[c - 1][a]) >> 1 for a in range(2)]
+            elif c > 0:
+                pred = list(corner_q[c - 1])
+            else:
+                pred = [0, 0]
+            if ri + 2 > len(res):
+                fail("R20", "TEXC value block has the wrong length")
+            q = [pred[a] + res[ri + a] for a in range(2)]
+            ri += 2
+            if not all(0 <= x <= largest for x in q):
+                fail("R20", "TEXC value out of range")
+            entry = len(values)
+            values.append(q)
+            made.setdefault(v, []).append(entry)
+        else:
+            if code > len(mine):
+                fail("R20", "TEXC corner names an entry its vertex does not have")
+            entry = mine[code - 1]
+        corners.append(entry)
+        corner_q.append(tuple(values[entry]))
+    if ci != len(codes):
+        fail("R20", "TEXC corner block has the wrong length")
+    if ri != len(res):
+        fail("R20", "TEXC value block has the wrong length")
+    if len(values) != T:
+        fail("R20", "TEXC corners make fewer table entries than the table holds")
+    q = np.array(values, np.float64).reshape(-1, 2)
+    uv = (np.array(mn) + q * np.array(st)).astype(np.float32)   # binary64, then binary32
+    return uv, np.array(corners, np.int64)
+
+
 # §3.2 CONN, §3.2b CONK
 # ----------------------------------------------------------------------------------------------
 
@@ -747,6 +822,8 @@ class Decoder:
         self.seq = None
         self.faces = None           # (F, 3) input vertex indices, §3.2 / §3.2b
         self.conk = None            # listed points, until the first KEYF completes the faces
+        self.texc = None            # TEXC's payload (§3.2a), until the faces are known
+        self.uvs = None             # (uv table, per-corner entries) once read
         self.lower = None
         self.vmap = None
         self.next_frame = 0
@@ -793,6 +870,11 @@ class Decoder:
                 if state in ("SEQH", "CONN") or (state == "KEYF1" and self.conk is not None):
                     fail("R9", f"ancillary chunk {name!r} at offset {off} before the connectivity is complete")
                 continue        # R8: skip an unknown ancillary chunk (sidx is ignored, §3.5)
+            if name == "TEXC":
+                if state != "CONN" or self.texc is not None:
+                    fail("R20", f"TEXC at offset {off} not between SEQH and the connectivity, or again")
+                self.texc = payload
+                continue
             if name == "SEQH":
                 if state != "SEQH":
                     fail("R9", "SEQH again")
@@ -804,6 +886,7 @@ class Decoder:
                 if name == "CONN":
                     self.faces = parse_conn(payload, self.seq)
                     self.lower = lower_neighbours(self.faces, self.seq.V)
+                    self.read_texc()
                 else:
                     self.conk = parse_conk(payload, self.seq)
                 state = "KEYF1"
@@ -837,6 +920,10 @@ class Decoder:
                 fail("R8", f"unknown critical chunk {name!r} at offset {off}")
             after_keyf = False
 
+    def read_texc(self):
+        if self.texc is not None:
+            self.uvs = parse_texc(self.texc, np.asarray(self.faces), self.seq)
+
     def end_gop(self, what):
         g = self.gop
         if g is not None and g["modes"] is not None and g["m"] < g["modes"].L:
@@ -851,6 +938,7 @@ class Decoder:
             self.faces = faces_from_conk(self.conk, kf.draco_faces, kf.draco_points.shape[0],
                                          kf.vmap, seq)
             self.lower = lower_neighbours(self.faces, seq.V)
+            self.read_texc()
         modes = None
         if kf.modes_fields is not None:
             modes = ResidualModes(kf.rd, seq, kf.frame_index, self.lower, "KEYF", "R13",
@@ -980,9 +1068,14 @@ def _llround(x):
 
 def main(argv):
     prog = "ltmc_decode.py"
+    corner_uvs = len(argv) == 3 and argv[1] == "--corner-uvs"
+    if corner_uvs:
+        argv = argv[:1] + argv[2:]
     if len(argv) != 2 or argv[1] in ("-h", "--help"):
         sys.stderr.write(f"usage: {prog} IN.ltmc|- > OUT.raw  (float32 x y z per vertex, frames "
-                         "back to back, as ltmc-dec --stream)\n")
+                         "back to back, as ltmc-dec --stream)\n"
+                         f"       {prog} --corner-uvs IN.ltmc > OUT.txt  (per corner of the faces, in "
+                         "their order: u v as %.9g, from TEXC; nothing without it)\n")
         return 2
     try:
         if argv[1] == "-":
@@ -999,7 +1092,11 @@ def main(argv):
         out.write(b)
         out.flush()
     try:
-        Decoder(data, write).run()
+        d = Decoder(data, write if not corner_uvs else (lambda b: None))
+        d.run()
+        if corner_uvs and d.uvs is not None:
+            uv, corners = d.uvs
+            out.write("".join("%.9g %.9g\n" % (float(uv[e, 0]), float(uv[e, 1])) for e in corners).encode())
     except LtmcError as e:
         sys.stderr.write(f"{prog}: error: {argv[1]}: {e}\n")
         return 1

@@ -81,7 +81,9 @@ typedef struct ltmc_info {
   uint32_t version_major;    /* of the file's format */
   uint32_t version_minor;
   uint32_t face_order;       /* LTMC_FACE_ORDER_INPUT or LTMC_FACE_ORDER_KEY_FRAME */
-  uint8_t reserved[32];      /* zero; room to grow without breaking the layout */
+  uint32_t uv_count;         /* texture coordinate pairs (u, v) the file carries (format 1.5),
+                                for ltmc_decoder_get_uvs; 0: the file has none */
+  uint8_t reserved[28];      /* zero; room to grow without breaking the layout */
 } ltmc_info;
 
 /* The largest limits a decoder accepts in ltmc_settings (larger counts could not be addressed on
@@ -131,6 +133,15 @@ LTMC_API int ltmc_decoder_get_info(ltmc_decoder *decoder, ltmc_info *info);
  * names, into `indices`, which holds `capacity` elements. LTMC_ERROR_INVALID_ARGUMENT, and nothing
  * written, if capacity < 3 × face_count; the decoder stays usable. */
 LTMC_API int ltmc_decoder_get_faces(ltmc_decoder *decoder, uint32_t *indices, size_t capacity);
+
+/* Texture coordinates (format 1.5), the same for every frame. get_uvs writes the 2 × uv_count
+ * floats of the table (u v per entry) into `uv`, which holds `capacity` elements; get_uv_indices
+ * writes 3 × face_count table entries, one per corner of the triangles of get_faces, in the same
+ * order (corner k of triangle j at 3j + k). A vertex on a seam has corners on different entries.
+ * LTMC_ERROR_INVALID_ARGUMENT, and nothing written, if the capacity is too small; LTMC_ERROR_STATE
+ * if the file has no texture coordinates (uv_count 0). The decoder stays usable either way. */
+LTMC_API int ltmc_decoder_get_uvs(ltmc_decoder *decoder, float *uv, size_t capacity);
+LTMC_API int ltmc_decoder_get_uv_indices(ltmc_decoder *decoder, uint32_t *indices, size_t capacity);
 
 /* Decodes the next frame into `xyz`, which holds `capacity` floats: 3 × vertex_count are written
  * (x y z per vertex, the input's vertex order). LTMC_OK, LTMC_END after the last frame,

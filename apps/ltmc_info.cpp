@@ -13,6 +13,7 @@
 #include "format/key_frame_chunk.h"
 #include "format/residual_modes_chunk.h"
 #include "format/seek_index_chunk.h"
+#include "format/texture_coordinates_chunk.h"
 #include "format/sequence_header.h"
 
 namespace {
@@ -50,6 +51,9 @@ int main(int argc, char** argv) {
   std::vector<std::pair<uint32_t, uint64_t>> key_frames;          // frame, offset
   std::vector<GopInfo> gops;
   bool has_header = false, has_index = false, has_final = false;
+  uint32_t uv_count = 0;  // TEXC's table entries (format 1.5), 0 without texture coordinates
+  uint8_t uv_bits = 0;
+  uint64_t uv_bytes = 0;  // the TEXC chunk, header and CRC included
   std::string error;
   ltmc::format::Chunk chunk;
   bool ok = reader.read_file_header();
@@ -85,6 +89,9 @@ int main(int argc, char** argv) {
       gops.back().max_clusters = std::max(gops.back().max_clusters, frame.cluster_count);
       gops.back().frames += 1;
       gops.back().bytes += chunk.payload.size() + ltmc::format::kChunkOverhead;
+    } else if (chunk.type == ltmc::format::kTextureCoordinatesChunk) {
+      if (!ltmc::format::read_texture_coordinates_summary(chunk.payload, uv_bits, uv_count, error)) break;
+      uv_bytes = chunk.payload.size() + ltmc::format::kChunkOverhead;
     } else if (chunk.type == ltmc::format::kSeekIndexChunk) {
       std::vector<ltmc::format::SeekEntry> entries;
       // In an open-ended file the index follows the last frame: the frames seen bound it.
@@ -110,12 +117,14 @@ int main(int argc, char** argv) {
   if (json) {
     std::printf("{\"file\": \"%s\", \"version\": \"%u.%u\", \"bytes\": %llu, \"bpvf\": %.6g, \"vertices\": %u, "
                 "\"faces\": %u, \"frames\": %u, \"fps\": %g, \"gop\": %u, \"max_clusters\": %u, \"key_frame_qp\": %u, "
-                "\"open_ended\": %s, \"seek_index\": %s, \"complete\": %s, \"key_frames\": [",
+                "\"open_ended\": %s, \"seek_index\": %s, \"complete\": %s, \"uv_count\": %u, \"uv_bits\": %u, "
+                "\"uv_bytes\": %llu, \"uv_bpvf\": %.6g, \"key_frames\": [",
                 input.c_str(), ltmc::format::kVersionMajor, reader.minor_version(),
                 static_cast<unsigned long long>(file_bytes), bpvf(file_bytes), header.vertex_count, header.face_count,
                 frame_count, header.frames_per_second, header.gop_length, header.max_clusters, header.key_frame_qp,
                 open_ended ? "true" : "false", has_index ? "true" : "false",
-                has_final && error.empty() ? "true" : "false");
+                has_final && error.empty() ? "true" : "false", uv_count, unsigned(uv_bits),
+                static_cast<unsigned long long>(uv_bytes), bpvf(uv_bytes));
     for (size_t i = 0; i < key_frames.size(); ++i)
       std::printf("%s{\"frame\": %u, \"offset\": %llu}", i ? ", " : "", key_frames[i].first,
                   static_cast<unsigned long long>(key_frames[i].second));
@@ -147,6 +156,11 @@ int main(int argc, char** argv) {
     std::printf("  key frames at:");
     for (const auto& k : key_frames) std::printf(" %u", k.first);
     std::printf("\n  seek index: %s\n", has_index ? "yes" : "no");
+    if (uv_count > 0)
+      std::printf("  texture coordinates: %u pairs at %u bits, %llu bytes, %.3f bpvf\n", uv_count, unsigned(uv_bits),
+                  static_cast<unsigned long long>(uv_bytes), bpvf(uv_bytes));
+    else
+      std::printf("  texture coordinates: none\n");
     for (const auto& [name, stats] : per_type)
       std::printf("  %-5s %6llu chunks %10llu bytes %8.3f bpvf\n", name.c_str(),
                   static_cast<unsigned long long>(stats.first), static_cast<unsigned long long>(stats.second),

@@ -11,6 +11,7 @@
 #include "format/key_frame_chunk.h"
 #include "format/residual_modes_chunk.h"
 #include "format/seek_index_chunk.h"
+#include "format/texture_coordinates_chunk.h"
 
 namespace ltmc::format {
 namespace {
@@ -60,7 +61,24 @@ struct JoinState {
   std::vector<SeekEntry> seek_index;  // offsets within `frames`, moved on once the prefix is known
   uint32_t frames_before = 0;         // frames of the pieces already joined
   JoinSummary summary;
+  // The first piece's TEXC (format 1.5), kept as it is, and its coordinates per corner, which
+  // every other piece must give too (empty: no texture coordinates).
+  std::vector<uint8_t> texture_payload;
+  std::vector<float> corner_uvs;
 };
+
+// The coordinates of each corner of `faces` that a TEXC payload gives, u v per corner.
+bool corner_uvs_of(const std::vector<uint8_t>& payload, const std::vector<uint32_t>& faces, uint32_t vertex_count,
+                   std::vector<float>& corner_uvs, std::string& error) {
+  TextureCoordinatesChunk chunk;
+  if (!parse_texture_coordinates(payload, faces, vertex_count, chunk, error)) return false;
+  corner_uvs.resize(2 * chunk.corners.size());
+  for (size_t c = 0; c < chunk.corners.size(); ++c) {
+    corner_uvs[2 * c] = chunk.u(chunk.corners[c]);
+    corner_uvs[2 * c + 1] = chunk.v(chunk.corners[c]);
+  }
+  return true;
+}
 
 bool append_piece(const JoinPiece& piece, bool is_first, JoinState& s, std::string& error) {
   auto fail = [&](const std::string& message) {
@@ -84,6 +102,12 @@ bool append_piece(const JoinPiece& piece, bool is_first, JoinState& s, std::stri
   if (chunk.type != kSequenceHeaderChunk) return fail("the first chunk is not the sequence header");
   if (!parse(chunk.payload, s.limits, header, message)) return fail(message);
   if (!next()) return false;
+  std::vector<uint8_t> texture_payload;  // TEXC, read once the faces are known
+  const bool has_texture_coordinates = chunk.type == kTextureCoordinatesChunk;
+  if (has_texture_coordinates) {
+    texture_payload = std::move(chunk.payload);
+    if (!next()) return false;
+  }
   if (chunk.type != kConnectivityChunk && chunk.type != kKeyFrameConnectivityChunk)
     return fail("the second chunk is not the connectivity");
   // With CONK the faces are known at the piece's first key frame; they are compared there.
@@ -170,8 +194,8 @@ bool append_piece(const JoinPiece& piece, bool is_first, JoinState& s, std::stri
       if (!reader.at_end()) return fail("bytes after the final chunk");
       break;
     } else if (chunk.type == kSequenceHeaderChunk || chunk.type == kConnectivityChunk ||
-               chunk.type == kKeyFrameConnectivityChunk) {
-      return fail(where + "the chunk appears a second time");
+               chunk.type == kKeyFrameConnectivityChunk || chunk.type == kTextureCoordinatesChunk) {
+      return fail(where + "the chunk appears a second time, or out of place");
     } else if (is_critical(chunk.type)) {
       return fail("unknown critical chunk " + chunk_name(chunk.type) + " at byte " + std::to_string(chunk.offset));
     } else {
@@ -182,6 +206,19 @@ bool append_piece(const JoinPiece& piece, bool is_first, JoinState& s, std::stri
   }
   if (uint64_t(s.frames_before) + frame > s.limits.max_frames)
     return fail("the joined file would have more frames than the limit of " + std::to_string(s.limits.max_frames));
+  // The texture coordinates, now that the faces are known (CONK's come with the first KEYF).
+  std::vector<float> corner_uvs;
+  if (has_texture_coordinates && !corner_uvs_of(texture_payload, s.faces, header.vertex_count, corner_uvs, message))
+    return fail(message);
+  if (is_first) {
+    s.texture_payload = std::move(texture_payload);
+    s.corner_uvs = std::move(corner_uvs);
+  } else if (corner_uvs != s.corner_uvs) {
+    return fail("not the same mesh as " + s.first_name + ": " +
+                (s.corner_uvs.empty()  ? std::string("it has texture coordinates, which the first has not")
+                 : corner_uvs.empty() ? std::string("it has no texture coordinates, which the first has")
+                                      : std::string("the texture coordinates differ")));
+  }
   s.frames_before += frame;
   return true;
 }
@@ -191,15 +228,16 @@ bool append_piece(const JoinPiece& piece, bool is_first, JoinState& s, std::stri
 bool join_sequences(const std::vector<JoinPiece>& pieces, std::vector<uint8_t>& out, JoinSummary& summary,
                     std::string& error, const KeyFrameFaces& key_frame_faces, const DecodeLimits& limits) {
   if (pieces.empty()) return error = "no files to join", false;
-  JoinState state{limits, key_frame_faces, {}, {}, {}, 0, {}, {}, {}, {}, 0, {}};
+  JoinState state{limits, key_frame_faces, {}, {}, {}, 0, {}, {}, {}, {}, 0, {}, {}, {}};
   for (size_t i = 0; i < pieces.size(); ++i)
     if (!append_piece(pieces[i], i == 0, state, error)) return false;
 
   SequenceHeader header = state.first_header;
   header.frame_count = state.frames_before;
   ByteWriter file;
-  write_file_header(file, minor_version_for(false));
+  write_file_header(file, minor_version_for(!state.texture_payload.empty()));
   write_chunk(file, kSequenceHeaderChunk, serialize(header));
+  if (!state.texture_payload.empty()) write_chunk(file, kTextureCoordinatesChunk, state.texture_payload);
   write_chunk(file, state.connectivity_type, state.connectivity_payload);
   const uint64_t frames_start = file.size();
   file.bytes(state.frames.data());

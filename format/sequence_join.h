@@ -44,6 +44,9 @@ struct JoinSummary {
 // A piece whose faces come from its first key frame (CONK, format 1.2) needs `key_frame_faces`,
 // which gives them from that KEYF (the codec's Draco decode; this layer has none). The joined file
 // keeps the first piece's CONN or CONK.
+//
+// Texture coordinates (TEXC, format 1.5): every piece must give each corner the same coordinates
+// as the first piece (or none, like it); the joined file keeps the first piece's TEXC.
 using KeyFrameFaces = std::function<bool(const KeyFrameChunk& key, const std::vector<uint32_t>& point_vertices,
                                          uint32_t face_count, std::vector<uint32_t>& faces, std::string& error)>;
 bool join_sequences(const std::vector<JoinPiece>& pieces, std::vector<uint8_t>& out, JoinSummary& summary,

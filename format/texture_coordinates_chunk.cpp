@@ -73,6 +73,19 @@ std::vector<uint8_t> serialize(const TextureCoordinatesChunk& chunk, const std::
   return w.take();
 }
 
+bool read_texture_coordinates_summary(const std::vector<uint8_t>& payload, uint8_t& bits, uint32_t& entry_count,
+                                      std::string& error) {
+  ByteReader r(payload.data(), payload.size());
+  r.u8();
+  bits = r.u8();
+  for (int i = 0; i < 4; ++i) r.f64();
+  const uint64_t count = r.varint();
+  if (!r.ok() || bits < 1 || bits > kMaxTextureCoordinateBits || count == 0 || count > UINT32_MAX)
+    return error = std::string(kChunkName) + ": fields cut short or out of range", false;
+  entry_count = uint32_t(count);
+  return true;
+}
+
 bool parse_texture_coordinates(const std::vector<uint8_t>& payload, const std::vector<uint32_t>& faces,
                                uint32_t vertex_count, TextureCoordinatesChunk& chunk, std::string& error) {
   auto fail = [&](const std::string& message) { return error = std::string(kChunkName) + ": " + message, false; };

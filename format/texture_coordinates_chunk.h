@@ -28,6 +28,11 @@ struct TextureCoordinatesChunk {
   float v(uint32_t e) const { return float(minimum[1] + double(values[2 * e + 1]) * step[1]); }
 };
 
+// TEXC's fixed fields, readable without the faces (for tools that describe a file): its bits and
+// table size. False with `error` if they are cut short or out of range.
+bool read_texture_coordinates_summary(const std::vector<uint8_t>& payload, uint8_t& bits, uint32_t& entry_count,
+                                      std::string& error);
+
 // The payload, for the decoder's faces `faces` (3 vertex indices per face; the corners of
 // `chunk` are theirs). The table is written in the order its entries are first used by the
 // corners, one entry per vertex and coordinate pair: an entry that corners of two vertices share

@@ -33,7 +33,8 @@ class ltmc_info(ctypes.Structure):
         ("version_major", ctypes.c_uint32),
         ("version_minor", ctypes.c_uint32),
         ("face_order", ctypes.c_uint32),
-        ("reserved", ctypes.c_uint8 * 32),
+        ("uv_count", ctypes.c_uint32),
+        ("reserved", ctypes.c_uint8 * 28),
     ]
 
 

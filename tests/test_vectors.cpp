@@ -71,3 +71,40 @@ TEST_CASE("conformance vectors decode to their recorded frames", "[vectors]") {
   }
   REQUIRE(checked >= 6);
 }
+
+// Texture coordinates are exact (spec §3.2a): a vector with reference/NAME.uv.raw.zst must give
+// those u v per corner of its faces, bit for bit; every other vector has none.
+TEST_CASE("conformance vectors give their recorded texture coordinates, or none", "[vectors][uv]") {
+  std::ifstream manifest(std::string(LTMC_VECTORS_DIR) + "/MANIFEST");
+  REQUIRE(manifest);
+  std::string line;
+  int with_uvs = 0;
+  while (std::getline(manifest, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    const std::string name = line.substr(0, line.find(' '));
+    INFO(name);
+    std::vector<uint8_t> bytes = app::read_whole_file(std::string(LTMC_VECTORS_DIR) + "/" + name);
+    MemorySource source(bytes.data(), bytes.size());
+    SequenceDecoder decoder(source);
+    REQUIRE(decoder.open());
+    const std::string uv_path =
+        std::string(LTMC_VECTORS_DIR) + "/reference/" + name.substr(0, name.size() - 5) + ".uv.raw.zst";
+    std::ifstream probe(uv_path);
+    if (!probe) {
+      CHECK(decoder.texture_coordinates() == nullptr);
+      continue;
+    }
+    std::vector<uint8_t> packed = app::read_whole_file(uv_path), expected;
+    std::string error;
+    REQUIRE(zstd_decompress_block(packed.data(), packed.size(), size_t(1) << 30, expected, error));
+    const format::TextureCoordinatesChunk* uvs = decoder.texture_coordinates();
+    REQUIRE(uvs != nullptr);
+    REQUIRE(uvs->corners.size() == decoder.faces().size());
+    std::vector<float> per_corner;
+    for (uint32_t e : uvs->corners) per_corner.insert(per_corner.end(), {uvs->u(e), uvs->v(e)});
+    REQUIRE(expected.size() == per_corner.size() * 4);
+    CHECK(std::memcmp(expected.data(), per_corner.data(), expected.size()) == 0);  // little-endian hosts
+    ++with_uvs;
+  }
+  REQUIRE(with_uvs >= 1);
+}

@@ -68,6 +68,12 @@ if(NOT LTMC_SANITIZE)  # Python's speed is the same there, and ltmc-dec is check
                    ${LTMC_SAMPLE_ROOT}/pcow-excerpt ${LTMC_SYSTEM_PYTHON3} ${ltmc_not_reference})
 endif()
 
+# Texture coordinates (format 1.5) through the tools: OBJ and PLY out, ltmc-info, ltmc-cat, bad
+# texture coordinates refused, a file without them unchanged.
+add_test(NAME uv_contract
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/uv/uv_contract.sh $<TARGET_FILE_DIR:ltmc-enc>
+                 ${LTMC_SAMPLE_ROOT}/pcow-excerpt ${LTMC_SYSTEM_PYTHON3})
+
 # The Python module (apps/python), through pytest against ltmc-dec and ltmc-enc. Not in sanitizer
 # builds: ctypes dlopens libltmc into a Python without the ASan runtime.
 if(NOT LTMC_SANITIZE)

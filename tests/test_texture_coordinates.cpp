@@ -446,3 +446,40 @@ TEST_CASE("R20: a TEXC after the connectivity, or a second one, is rejected", "[
   CHECK_FALSE(o.ended);
   CHECK(o.error.find("texture coordinates: bits") != std::string::npos);
 }
+
+TEST_CASE("PLY: texture coordinates per vertex (s t, u v) or per face corner (texcoord), fanned", "[uv][meshio]") {
+  TempDir dir;
+  const std::string header = "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\nproperty float z\n";
+  write_text(dir.file("st.ply"), header + "property float s\nproperty float t\nelement face 1\n"
+                                          "property list uchar int vertex_indices\nend_header\n"
+                                          "0 0 0 0 0\n1 0 0 1 0\n1 1 0 1 1\n0 1 0 0 1\n4 0 1 2 3\n");
+  meshio::MeshData m = meshio::read_mesh(dir.file("st.ply"));
+  CHECK(m.corner_uvs == std::vector<double>{0, 0, 1, 0, 1, 1, 0, 0, 1, 1, 0, 1});
+  write_text(dir.file("uv.ply"), header + "property float u\nproperty float v\nelement face 1\n"
+                                          "property list uchar int vertex_indices\nend_header\n"
+                                          "0 0 0 0.5 0\n1 0 0 1 0\n1 1 0 1 1\n0 1 0 0 1\n3 0 1 2\n");
+  m = meshio::read_mesh(dir.file("uv.ply"));
+  CHECK(m.corner_uvs == std::vector<double>{0.5, 0, 1, 0, 1, 1});
+  write_text(dir.file("tc.ply"), header + "element face 1\nproperty list uchar int vertex_indices\n"
+                                          "property list uchar float texcoord\nend_header\n"
+                                          "0 0 0\n1 0 0\n1 1 0\n0 1 0\n4 0 1 2 3 8 0 0 0.25 0 0.25 1 0 1\n");
+  m = meshio::read_mesh(dir.file("tc.ply"));
+  CHECK(m.corner_uvs == std::vector<double>{0, 0, 0.25, 0, 0.25, 1, 0, 0, 0.25, 1, 0, 1});
+  write_text(dir.file("short.ply"), header + "element face 1\nproperty list uchar int vertex_indices\n"
+                                             "property list uchar float texcoord\nend_header\n"
+                                             "0 0 0\n1 0 0\n1 1 0\n0 1 0\n3 0 1 2 4 0 0 1 0\n");
+  REQUIRE_THROWS_WITH(meshio::read_mesh(dir.file("short.ply")), Catch::Contains("texcoord holds 4 values for 3 corners"));
+  write_text(dir.file("nan.ply"), header + "property float s\nproperty float t\nelement face 1\n"
+                                           "property list uchar int vertex_indices\nend_header\n"
+                                           "0 0 0 0 0\n1 0 0 nan 0\n1 1 0 1 1\n0 1 0 0 1\n3 0 1 2\n");
+  REQUIRE_THROWS_WITH(meshio::read_mesh(dir.file("nan.ply")), Catch::Contains("texture coordinate is not finite"));
+}
+
+TEST_CASE("PLY: per-vertex s t written by write_ply read back the same", "[uv][meshio]") {
+  TempDir dir;
+  const std::vector<float> xyz = {0, 0, 0, 1, 0, 0, 1, 1, 0};
+  const std::vector<float> st = {0.125f, 0.5f, 1, 0, 0.75f, 1};
+  meshio::write_ply(dir.file("st.ply"), xyz.data(), 3, {0, 1, 2}, nullptr, st.data());
+  const meshio::MeshData m = meshio::read_mesh(dir.file("st.ply"));
+  CHECK(m.corner_uvs == std::vector<double>{0.125, 0.5, 1, 0, 0.75, 1});
+}

@@ -43,7 +43,9 @@ struct MeshData {
 // PLY: ascii, binary_little_endian, binary_big_endian. Element `vertex` needs scalar x, y, z
 // (any scalar type); element `face` (optional) needs an integer list `vertex_indices` or
 // `vertex_index`. Vertex colours are read when red, green and blue are all present (integer
-// types clamped to 0..255, float types scaled from 0..1). Other properties and elements are skipped. Element counts are checked against
+// types clamped to 0..255, float types scaled from 0..1). Texture coordinates are read per vertex
+// (scalar s and t, or u and v, or texture_u and texture_v) or per face corner (a list `texcoord`
+// on the face, u v per corner, which wins over per-vertex ones); they must be finite. Other properties and elements are skipped. Element counts are checked against
 // the file size before anything is allocated.
 MeshData read_mesh(const std::string& path);
 

@@ -136,6 +136,7 @@ class PlyReader {
       if (format_ == Format::ascii) fail_line(path_, max_index_where_, msg);
       fail(path_, "face " + std::to_string(max_index_where_) + ": " + msg);
     }
+    finish_texture_coordinates();
     return std::move(mesh_);
   }
 
@@ -149,6 +150,13 @@ class PlyReader {
   size_t vertex_elem_ = SIZE_MAX, face_elem_ = SIZE_MAX;
   size_t px_ = 0, py_ = 0, pz_ = 0, pf_ = 0;  // property positions within their elements
   size_t pr_ = SIZE_MAX, pg_ = SIZE_MAX, pb_ = SIZE_MAX;  // colour, if all three are present
+  // Texture coordinates: per vertex (s t, or u v) or per face corner (a float list "texcoord",
+  // u v per corner); the face list wins when a file has both.
+  size_t ps_ = SIZE_MAX, pt_ = SIZE_MAX, ptc_ = SIZE_MAX;
+  double vertex_uv_[2] = {0, 0};    // the vertex being read
+  std::vector<double> vertex_uvs_;  // 2 per vertex
+  std::vector<double> poly_uvs_;    // the face being read: 2 per corner
+  std::vector<double> face_corner_uvs_;  // 2 per corner of the fanned faces
   MeshData mesh_;
   std::vector<uint32_t> poly_;
   // Faces may come before vertices, so indices are checked at the end.
@@ -264,6 +272,16 @@ class PlyReader {
       if (ve.props[j].name == "blue") pb_ = j;
     }
     if (pr_ == SIZE_MAX || pg_ == SIZE_MAX || pb_ == SIZE_MAX) pr_ = pg_ = pb_ = SIZE_MAX;
+    static const char* const kNames[][2] = {{"s", "t"}, {"u", "v"}, {"texture_u", "texture_v"}};
+    for (const auto& pair : kNames) {
+      size_t s = SIZE_MAX, t = SIZE_MAX;
+      for (size_t j = 0; j < ve.props.size(); ++j) {
+        if (ve.props[j].is_list) continue;
+        if (ve.props[j].name == pair[0]) s = j;
+        if (ve.props[j].name == pair[1]) t = j;
+      }
+      if (s != SIZE_MAX && t != SIZE_MAX && ps_ == SIZE_MAX) ps_ = s, pt_ = t;
+    }
   }
 
   void find_face_indices() {
@@ -274,6 +292,8 @@ class PlyReader {
     if (!fe.props[j].is_list || !is_integer(fe.props[j].type))
       fail(path_, "face vertex_indices must be a list of integers");
     pf_ = j;
+    for (size_t k = 0; k < fe.props.size(); ++k)
+      if (fe.props[k].is_list && fe.props[k].name == "texcoord") ptc_ = k;
   }
 
   // Lower bound of the body size (each binary value takes its size, each ascii value at least
@@ -307,6 +327,15 @@ class PlyReader {
       }
       mesh_.positions.push_back(v);
     }
+    if (ps_ != SIZE_MAX) {
+      for (double v : vertex_uv_) {
+        if (!std::isfinite(v)) {
+          if (format_ == Format::ascii) fail_line(path_, line_, "texture coordinate is not finite");
+          fail(path_, "vertex " + std::to_string(k) + ": texture coordinate is not finite");
+        }
+        vertex_uvs_.push_back(v);
+      }
+    }
     if (pr_ == SIZE_MAX) return;
     const Element& ve = elems_[vertex_elem_];
     const size_t slots[3] = {pr_, pg_, pb_};
@@ -316,8 +345,11 @@ class PlyReader {
     }
   }
 
-  // Where vertex property j goes: 0..2 a coordinate, 3..5 a colour channel, -1 nowhere.
+  // Where vertex property j goes: 0..2 a coordinate, 3..5 a colour channel, 6..7 a texture
+  // coordinate, -1 nowhere.
   int vertex_slot(size_t j) const {
+    if (j == ps_) return 6;
+    if (j == pt_) return 7;
     if (j == px_) return 0;
     if (j == py_) return 1;
     if (j == pz_) return 2;
@@ -335,6 +367,33 @@ class PlyReader {
       fail(path_, "face " + std::to_string(k) + ": " + msg);
     }
     add_polygon(mesh_.faces, poly_);
+    if (ptc_ == SIZE_MAX) return;
+    if (poly_uvs_.size() != 2 * poly_.size()) {
+      const std::string msg = "texcoord holds " + std::to_string(poly_uvs_.size()) + " values for " +
+                              std::to_string(poly_.size()) + " corners (2 per corner)";
+      if (format_ == Format::ascii) fail_line(path_, line_, msg);
+      fail(path_, "face " + std::to_string(k) + ": " + msg);
+    }
+    for (double v : poly_uvs_)
+      if (!std::isfinite(v)) {
+        if (format_ == Format::ascii) fail_line(path_, line_, "texture coordinate is not finite");
+        fail(path_, "face " + std::to_string(k) + ": texture coordinate is not finite");
+      }
+    for (size_t i = 1; i + 1 < poly_.size(); ++i)  // fanned as add_polygon fans the corners
+      for (size_t corner : {size_t(0), i, i + 1})
+        face_corner_uvs_.insert(face_corner_uvs_.end(), {poly_uvs_[2 * corner], poly_uvs_[2 * corner + 1]});
+  }
+
+  void finish_texture_coordinates() {
+    if (ptc_ != SIZE_MAX) {
+      mesh_.corner_uvs = std::move(face_corner_uvs_);
+    } else if (ps_ != SIZE_MAX) {
+      mesh_.corner_uvs.resize(2 * mesh_.faces.size());
+      for (size_t c = 0; c < mesh_.faces.size(); ++c) {
+        mesh_.corner_uvs[2 * c] = vertex_uvs_[2 * size_t(mesh_.faces[c])];
+        mesh_.corner_uvs[2 * c + 1] = vertex_uvs_[2 * size_t(mesh_.faces[c]) + 1];
+      }
+    }
   }
 
   void add_corner(int64_t idx, uint64_t k) {
@@ -409,7 +468,7 @@ class PlyReader {
         double v;
         const char* r = parse_real(w.data(), w.data() + w.size(), v);
         if (!r || r != w.data() + w.size()) fail_line(path_, line_, "malformed number " + excerpt(w));
-        (slot < 3 ? c[slot] : rgb[slot - 3]) = v;
+        (slot < 3 ? c[slot] : slot < 6 ? rgb[slot - 3] : vertex_uv_[slot - 6]) = v;
       }
     }
     add_vertex(c, rgb, k);
@@ -424,9 +483,16 @@ class PlyReader {
       if (!prop.is_list) continue;
       const int64_t n = ascii_count(w);
       if (j == pf_) poly_.clear();
+      if (j == ptc_) poly_uvs_.clear();
       for (int64_t c = 0; c < n; ++c) {
         const std::string_view iw = word(q, end, e);
         if (j == pf_) add_corner(ascii_int(iw), k);
+        if (j == ptc_) {
+          double v;
+          const char* r = parse_real(iw.data(), iw.data() + iw.size(), v);
+          if (!r || r != iw.data() + iw.size()) fail_line(path_, line_, "malformed number " + excerpt(iw));
+          poly_uvs_.push_back(v);
+        }
       }
     }
     add_face(k);
@@ -470,7 +536,9 @@ class PlyReader {
         const size_t sz = type_size(prop.type);
         need(sz, e, k);
         const int slot = is_vertex ? vertex_slot(j) : -1;
-        if (slot >= 0) (slot < 3 ? c[slot] : rgb[slot - 3]) = bits_to_double(prop.type, load_bits(p_, sz, big));
+        if (slot >= 0)
+          (slot < 3 ? c[slot] : slot < 6 ? rgb[slot - 3] : vertex_uv_[slot - 6]) =
+              bits_to_double(prop.type, load_bits(p_, sz, big));
         p_ += sz;
         continue;
       }
@@ -483,6 +551,9 @@ class PlyReader {
       if (static_cast<uint64_t>(n) > static_cast<uint64_t>(end_ - p_) / isz) need(UINT64_MAX, e, k);
       if (is_face && j == pf_) {
         for (int64_t m = 0; m < n; ++m, p_ += isz) add_corner(bits_to_int(prop.type, load_bits(p_, isz, big)), k);
+      } else if (is_face && j == ptc_) {
+        poly_uvs_.clear();
+        for (int64_t m = 0; m < n; ++m, p_ += isz) poly_uvs_.push_back(bits_to_double(prop.type, load_bits(p_, isz, big)));
       } else {
         p_ += static_cast<uint64_t>(n) * isz;
       }

@@ -1,7 +1,9 @@
 #include "format/texture_coordinates_chunk.h"
 
 #include <cmath>
+#include <algorithm>
 #include <map>
+#include <unordered_map>
 #include <stdexcept>
 
 #include "bitstream/byte_reader.h"
@@ -13,20 +15,47 @@ namespace {
 
 constexpr const char* kChunkName = "texture coordinates";
 
-// The prediction of a table entry made at corner c = 3j + k (spec §3.2a): the face's earlier
-// corner (k = 1) or the floored mean of its two earlier corners (k = 2), else the corner before
-// it in order (0 0 for the first). Those corners' values are known there, in encoder and decoder.
-void predict(const std::vector<uint32_t>& corner_values, size_t c, int64_t prediction[2]) {
-  const size_t k = c % 3;
-  for (int axis = 0; axis < 2; ++axis) {
-    if (k == 2)
-      prediction[axis] = (int64_t(corner_values[2 * (c - 2) + axis]) + corner_values[2 * (c - 1) + axis]) >> 1;
-    else if (c > 0)
-      prediction[axis] = corner_values[2 * (c - 1) + axis];
-    else
-      prediction[axis] = 0;
+// The prediction of a table entry made at corner c = 3j + k (spec §3.2a). Across the edge
+// opposite the corner, the latest earlier face that has that edge gives a parallelogram: the
+// values of its two corners on the edge, less the value of its third. Without one: the face's
+// earlier corner (k = 1), the floored mean of its two earlier corners (k = 2), else the corner
+// before it in order (0 0 for the first). Encoder and decoder see the same values there.
+class Predictor {
+ public:
+  Predictor(const std::vector<uint32_t>& faces, const std::vector<uint32_t>& corner_values, int bits)
+      : faces_(faces), values_(corner_values), largest_((int64_t(1) << bits) - 1) {}
+
+  void predict(size_t c, int64_t prediction[2]) const {
+    const size_t j = c / 3, k = c % 3;
+    const auto across = opposite_.find(edge(faces_[3 * j + (k + 1) % 3], faces_[3 * j + (k + 2) % 3]));
+    for (int axis = 0; axis < 2; ++axis) {
+      if (across != opposite_.end()) {
+        const size_t o = across->second, first = o - o % 3;
+        const int64_t p = int64_t(values_[2 * (first + (o + 1) % 3) + axis]) +
+                          values_[2 * (first + (o + 2) % 3) + axis] - values_[2 * o + axis];
+        prediction[axis] = std::clamp<int64_t>(p, 0, largest_);
+      } else if (k == 2) {
+        prediction[axis] = (int64_t(values_[2 * (c - 2) + axis]) + values_[2 * (c - 1) + axis]) >> 1;
+      } else if (c > 0) {
+        prediction[axis] = values_[2 * (c - 1) + axis];
+      } else {
+        prediction[axis] = 0;
+      }
+    }
   }
-}
+  // After the last corner of face j: its edges, each with the corner opposite it.
+  void face_done(size_t j) {
+    for (size_t k = 0; k < 3; ++k)
+      opposite_[edge(faces_[3 * j + (k + 1) % 3], faces_[3 * j + (k + 2) % 3])] = uint32_t(3 * j + k);
+  }
+
+ private:
+  static uint64_t edge(uint32_t a, uint32_t b) { return a < b ? uint64_t(a) << 32 | b : uint64_t(b) << 32 | a; }
+  const std::vector<uint32_t>& faces_;
+  const std::vector<uint32_t>& values_;  // 2 per corner, filled up to the corner being coded
+  const int64_t largest_;
+  std::unordered_map<uint64_t, uint32_t> opposite_;  // looked up only; its order never matters
+};
 
 }  // namespace
 
@@ -40,6 +69,7 @@ std::vector<uint8_t> serialize(const TextureCoordinatesChunk& chunk, const std::
   ByteWriter codes, residuals;
   std::vector<std::vector<uint32_t>> vertex_entries;  // per vertex: the chunk entries it made, in order
   std::vector<uint32_t> corner_values(2 * chunk.corners.size());
+  Predictor predictor(faces, corner_values, chunk.bits);
   uint32_t entry_count = 0;
   for (size_t c = 0; c < chunk.corners.size(); ++c) {
     const uint32_t v = faces[c], entry = chunk.corners[c];
@@ -55,10 +85,11 @@ std::vector<uint8_t> serialize(const TextureCoordinatesChunk& chunk, const std::
       made.push_back(entry);
       ++entry_count;
       int64_t prediction[2];
-      predict(corner_values, c, prediction);
+      predictor.predict(c, prediction);
       residuals.svarint(int64_t(corner_values[2 * c]) - prediction[0]);
       residuals.svarint(int64_t(corner_values[2 * c + 1]) - prediction[1]);
     }
+    if (c % 3 == 2) predictor.face_done(c / 3);
   }
   ByteWriter w;
   w.u8(0);  // flags: all reserved
@@ -117,6 +148,7 @@ bool parse_texture_coordinates(const std::vector<uint8_t>& payload, const std::v
   chunk.corners.assign(corner_count, 0);
   chunk.values.assign(size_t(2 * entry_count), 0);
   std::vector<uint32_t> corner_values(2 * corner_count);
+  Predictor predictor(faces, corner_values, chunk.bits);
   const int64_t largest = (int64_t(1) << chunk.bits) - 1;
   uint32_t next_entry = 0;
   for (size_t c = 0; c < corner_count; ++c) {
@@ -132,7 +164,7 @@ bool parse_texture_coordinates(const std::vector<uint8_t>& payload, const std::v
       if (next_entry == entry_count) return fail("the corners make more table entries than the table holds");
       entry = next_entry++;
       int64_t prediction[2];
-      predict(corner_values, c, prediction);
+      predictor.predict(c, prediction);
       for (int axis = 0; axis < 2; ++axis) {
         const int64_t residual = residuals.svarint();
         if (!residuals.ok()) return fail("value block has the wrong length");
@@ -154,6 +186,7 @@ bool parse_texture_coordinates(const std::vector<uint8_t>& payload, const std::v
     chunk.corners[c] = entry;
     corner_values[2 * c] = chunk.values[2 * size_t(entry)];
     corner_values[2 * c + 1] = chunk.values[2 * size_t(entry) + 1];
+    if (c % 3 == 2) predictor.face_done(c / 3);
   }
   if (!codes.at_end()) return fail("corner block has the wrong length");
   if (!residuals.at_end()) return fail("value block has the wrong length");

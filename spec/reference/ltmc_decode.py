@@ -342,6 +342,7 @@ def parse_texc(payload, faces, seq):
     made = {}                   # vertex -> the entries it made, in order
     values = []                 # per entry: [qu, qv]
     corner_q = []               # per corner: (qu, qv)
+    opposite = {}               # edge (as a vertex set) -> the corner opposite it in the latest face
     corners = []
     ci = ri = 0
     for c, v in enumerate(flat):
@@ -355,8 +356,13 @@ def parse_texc(payload, faces, seq):
         if code == 0:
             if len(values) == T:
                 fail("R20", "TEXC corners make more table entries than the table holds")
-            k = c % 3           # prediction: the face's earlier corners, else the corner before
-            if k == 2:
+            j, k = divmod(c, 3)
+            o = opposite.get(frozenset((flat[3 * j + (k + 1) % 3], flat[3 * j + (k + 2) % 3])))
+            if o is not None:   # parallelogram across the edge opposite the corner
+                f0 = o - o % 3
+                p1, p2 = corner_q[f0 + (o + 1) % 3], corner_q[f0 + (o + 2) % 3]
+                pred = [min(max(p1[a] + p2[a] - corner_q[o][a], 0), largest) for a in range(2)]
+            elif k == 2:        # else the face's earlier corners, else the corner before
                 pred = [(corner_q[c - 2][a] + corner_q[c - 1][a]) >> 1 for a in range(2)]
             elif c > 0:
                 pred = list(corner_q[c - 1])
@@ -377,6 +383,10 @@ def parse_texc(payload, faces, seq):
             entry = mine[code - 1]
         corners.append(entry)
         corner_q.append(tuple(values[entry]))
+        if c % 3 == 2:          # the face is done: its edges, each with the corner opposite it
+            j = c // 3
+            for k in range(3):
+                opposite[frozenset((flat[3 * j + (k + 1) % 3], flat[3 * j + (k + 2) % 3]))] = 3 * j + k
     if ci != len(codes):
         fail("R20", "TEXC corner block has the wrong length")
     if ri != len(res):

@@ -126,7 +126,7 @@ using EncoderHandle = std::unique_ptr<ltmc_encoder, void (*)(ltmc_encoder*)>;
 // When the input stops early (inside a frame, or at a bad frame) the file still ends properly with
 // the frames before, and the run fails with one line.
 int encode_live(const ltmc::EncoderOptions& options, const std::string& rest, const std::string& output,
-                bool overwrite, uint32_t max_delay, const std::string& target_text) {
+                bool overwrite, uint32_t max_delay, const std::string& target_text, bool with_texture_coordinates) {
   if (rest.empty()) throw std::runtime_error("live input (-) needs --rest MESH.obj for the faces and vertex count");
   ltmc::meshio::MeshData mesh = ltmc::meshio::read_mesh(rest);
   if (mesh.face_count() == 0) throw std::runtime_error(rest + ": the mesh has no faces");
@@ -148,6 +148,12 @@ int encode_live(const ltmc::EncoderOptions& options, const std::string& rest, co
   EncoderHandle encoder(opened, &ltmc_encoder_close);
   if (open_status != LTMC_OK)
     throw std::runtime_error(encoder ? ltmc_encoder_error_message(encoder.get()) : "out of memory");
+  if (with_texture_coordinates && !mesh.corner_uvs.empty()) {  // the rest mesh's, sent with frame 0
+    const std::vector<float> uvs(mesh.corner_uvs.begin(), mesh.corner_uvs.end());
+    if (ltmc_encoder_set_uvs(encoder.get(), uvs.data(), uvs.size(), uint32_t(options.texture_coordinate_bits)) !=
+        LTMC_OK)
+      throw std::runtime_error(ltmc_encoder_error_message(encoder.get()));
+  }
   ltmc::app::RawFrameReader reader(stdin, vertex_count);
   std::string stopped;  // why the input stopped early
   std::vector<double> xyz;
@@ -204,6 +210,7 @@ int encode_live(const ltmc::EncoderOptions& options, const std::string& rest, co
   sizes.anchors = stats.anchor_bytes;
   sizes.modes = stats.mode_bytes;
   sizes.container = stats.container_bytes;
+  sizes.texture_coordinates = stats.uv_bytes;
   print_summary(to_stdout ? stderr : stdout, output, stats.frames_written, vertex_count, mesh.face_count(), sizes);
   return 0;
 }
@@ -352,7 +359,7 @@ int main(int argc, char** argv) {
         if (cli.get_option(whole_input_only)->count() > 0)
           throw std::runtime_error(std::string(whole_input_only) + " needs a whole input, not live input (-)");
       return encode_live(options, rest, output, overwrite,
-                         max_delay_option->count() > 0 ? max_delay : options.gop_length, target);
+                         max_delay_option->count() > 0 ? max_delay : options.gop_length, target, uv_policy != "none");
     }
     if (max_delay_option->count() > 0) throw std::runtime_error("--max-delay is for live input (-)");
     if (output != "-" && !overwrite && std::filesystem::exists(output))

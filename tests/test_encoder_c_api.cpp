@@ -8,6 +8,7 @@
 #include <fstream>
 #include <functional>
 #include <limits>
+#include <map>
 #include <mutex>
 
 #include "app_common.h"
@@ -351,4 +352,67 @@ TEST_CASE("encoder C API: a file path is written whole or left as it was", "[enc
   CHECK(ltmc_encoder_open_file((dir / "missing" / "x.ltmc").c_str(), sample().vertex_count, faces.data(),
                                faces.size() / 3, nullptr, &nowhere.e) == LTMC_ERROR_IO);
   fs::remove_all(dir);
+}
+
+TEST_CASE("encoder C API: set_uvs before the first frame gives the file texture coordinates", "[encoder-c-api][uv]") {
+  const Sample& s = sample();
+  // u v per corner: a projection, u + 0.5 on faces with a high vertex 0 index (a seam between them).
+  std::vector<float> uvs;
+  for (size_t c = 0; c < s.faces.size(); ++c) {
+    const float* p = &s.frames[0][3 * size_t(s.faces[c])];
+    uvs.push_back(0.25f * (p[0] + 1) + (s.faces[c - c % 3] > s.vertex_count / 2 ? 0.5f : 0.0f));
+    uvs.push_back(0.5f * (p[1] + 1));
+  }
+  ltmc_encoder_settings settings;
+  ltmc_encoder_default_settings(&settings);
+  settings.gop_length = 3;
+  settings.clusters = 8;
+  Collected out;
+  ltmc_encoder* e = nullptr;
+  REQUIRE(ltmc_encoder_open(s.vertex_count, s.faces.data(), s.faces.size() / 3, &settings, &Collected::write, &out,
+                            &e) == LTMC_OK);
+  CHECK(ltmc_encoder_set_uvs(e, uvs.data(), uvs.size() - 1, 0) == LTMC_ERROR_INVALID_ARGUMENT);
+  CHECK(ltmc_encoder_set_uvs(e, uvs.data(), uvs.size(), 25) == LTMC_ERROR_INVALID_ARGUMENT);
+  std::vector<float> bad = uvs;
+  bad[7] = std::numeric_limits<float>::quiet_NaN();
+  CHECK(ltmc_encoder_set_uvs(e, bad.data(), bad.size(), 0) == LTMC_ERROR_INVALID_ARGUMENT);
+  CHECK(std::string(ltmc_encoder_error_message(e)).find("not finite") != std::string::npos);
+  REQUIRE(ltmc_encoder_set_uvs(e, uvs.data(), uvs.size(), 0) == LTMC_OK);
+  for (int t = 0; t < 4; ++t) REQUIRE(ltmc_encoder_push_frame(e, s.frames[t].data(), s.frames[t].size()) == LTMC_OK);
+  CHECK(ltmc_encoder_set_uvs(e, uvs.data(), uvs.size(), 0) == LTMC_ERROR_STATE);  // too late, and still usable
+  REQUIRE(ltmc_encoder_push_frame(e, s.frames[4].data(), s.frames[4].size()) == LTMC_OK);
+  REQUIRE(ltmc_encoder_finish(e) == LTMC_OK);
+  ltmc_encoder_stats stats;
+  REQUIRE(ltmc_encoder_get_stats(e, &stats) == LTMC_OK);
+  CHECK(stats.uv_bytes > 0);
+  CHECK(stats.key_frame_bytes + stats.connectivity_bytes + stats.label_bytes + stats.matrix_bytes +
+            stats.anchor_bytes + stats.mode_bytes + stats.container_bytes + stats.uv_bytes ==
+        stats.bytes_written);
+  ltmc_encoder_close(e);
+
+  ltmc_decoder* d = nullptr;
+  REQUIRE(ltmc_decoder_open_memory(out.bytes.data(), out.bytes.size(), &d) == LTMC_OK);
+  ltmc_info info;
+  REQUIRE(ltmc_decoder_get_info(d, &info) == LTMC_OK);
+  REQUIRE(info.uv_count > 0);
+  REQUIRE(info.version_minor == 5);
+  std::vector<uint32_t> faces(3 * size_t(info.face_count)), corners(faces.size());
+  std::vector<float> table(2 * size_t(info.uv_count));
+  REQUIRE(ltmc_decoder_get_faces(d, faces.data(), faces.size()) == LTMC_OK);
+  REQUIRE(ltmc_decoder_get_uvs(d, table.data(), table.size()) == LTMC_OK);
+  REQUIRE(ltmc_decoder_get_uv_indices(d, corners.data(), corners.size()) == LTMC_OK);
+  ltmc_decoder_close(d);
+  // Each decoded corner's coordinates are an input corner's on the same vertex, within half a step.
+  std::multimap<uint32_t, std::pair<float, float>> by_vertex;
+  for (size_t c = 0; c < s.faces.size(); ++c) by_vertex.emplace(s.faces[c], std::make_pair(uvs[2 * c], uvs[2 * c + 1]));
+  double worst = 0;
+  for (size_t c = 0; c < faces.size(); ++c) {
+    double nearest = 1e9;
+    auto range = by_vertex.equal_range(faces[c]);
+    for (auto it = range.first; it != range.second; ++it)
+      nearest = std::min(nearest, (double)std::max(std::fabs(it->second.first - table[2 * corners[c]]),
+                                           std::fabs(it->second.second - table[2 * corners[c] + 1])));
+    worst = std::max(worst, nearest);
+  }
+  CHECK(worst <= 1.0 / 4095 / 2 + 1e-6);  // both axes span at most 1
 }

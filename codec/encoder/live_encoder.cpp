@@ -12,6 +12,7 @@
 #include "codec/encoder/gop_placement.h"
 #include "codec/encoder/sequence_start.h"
 #include "codec/encoder/sequence_writer.h"
+#include "codec/encoder/texture_coordinate_coding.h"
 
 namespace ltmc {
 
@@ -31,6 +32,10 @@ struct LiveEncoder::State {
   const uint32_t hold_limit;  // max_delay: the most frames held before some must be coded
   const uint32_t gop_limit;   // the GOP spacing: gop_length, or max_delay if that is shorter
   const Sink sink;
+
+  // Texture coordinates (set_texture_coordinates), coded with frame 0's header.
+  std::vector<double> texture_coordinates;
+  int texture_coordinate_bits = 12;
 
   // Decided by frame 0.
   SequenceStart start;
@@ -150,8 +155,16 @@ bool LiveEncoder::State::begin(const std::vector<double>& first_frame) {
                                   start.header.anchor_step, start.lower_neighbours,
                                   options.target.measure != EncoderTarget::Measure::kNone});
   mean_edge = mean_edge_length(first_frame, input_faces);
+  std::vector<uint8_t> texture_payload;
+  if (!texture_coordinates.empty()) {
+    format::TextureCoordinatesChunk chunk;
+    if (!code_texture_coordinates(input_faces, texture_coordinates, start.faces, texture_coordinate_bits, chunk,
+                                  message))
+      return fail(message);
+    texture_payload = format::serialize(chunk, start.faces);
+  }
   std::lock_guard<std::mutex> lock(mutex);
-  writer.begin(start.header, start.connectivity_type, start.connectivity);
+  writer.begin(start.header, start.connectivity_type, start.connectivity, texture_payload);
   if (!send_written()) return false;
   const uint32_t threads = std::max<uint32_t>(1, options.threads);
   for (uint32_t i = 0; i < threads; ++i) workers.emplace_back([this] { work(); });
@@ -203,6 +216,18 @@ LiveEncoder::~LiveEncoder() {
   }
   s.changed.notify_all();
   for (std::thread& worker : s.workers) worker.join();
+}
+
+bool LiveEncoder::set_texture_coordinates(std::vector<double> corner_uvs, int bits) {
+  State& s = *state_;
+  if (s.frames_added > 0) {
+    std::lock_guard<std::mutex> lock(s.error_mutex);
+    s.error = "texture coordinates must come before the first frame";
+    return false;
+  }
+  s.texture_coordinates = std::move(corner_uvs);
+  s.texture_coordinate_bits = bits;
+  return true;
 }
 
 bool LiveEncoder::add_frame(std::vector<double> frame) {

@@ -34,6 +34,10 @@ class LiveEncoder {
   // frame is unusable (wrong size, not finite) or the encoder has stopped (a GOP failed, the sink
   // failed); the frames added before a bad frame are kept, and finish() still ends the file.
   bool add_frame(std::vector<double> frame);
+  // Texture coordinates (format 1.5), 2 per corner of the faces, sent once with frame 0's header:
+  // only before the first frame (false with error() after it; the encoder goes on). They are
+  // checked, and quantised to 2^bits − 1 steps, when frame 0 comes (a failure there stops it).
+  bool set_texture_coordinates(std::vector<double> corner_uvs, int bits);
   // Codes the frames still held, waits for every GOP, and sends the seek index and FEND. The file
   // then holds every frame added (up to the first GOP that failed to code). False with error() if
   // any GOP or the sink failed, or no frame was added.

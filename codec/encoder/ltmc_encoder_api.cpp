@@ -13,11 +13,13 @@
 
 #include "codec/encoder/live_encoder.h"
 #include "codec/encoder/target_search.h"
+#include "format/texture_coordinates_chunk.h"
 #include "ltmc/ltmc_encoder.h"
 
 struct ltmc_encoder {
   std::unique_ptr<ltmc::LiveEncoder> live;
   uint32_t vertex_count = 0;
+  size_t face_count = 0;
   ltmc::EncoderTarget target;
   std::string message;
   int sticky_status = LTMC_OK;   // a failed open or a failed encoder: every call returns it
@@ -159,6 +161,7 @@ int open_encoder(uint32_t vertex_count, const uint32_t* faces, size_t face_count
   const std::string problem = options_from(settings, options, max_delay);
   if (!problem.empty()) return e->fail(LTMC_ERROR_INVALID_ARGUMENT, problem);
   e->vertex_count = vertex_count;
+  e->face_count = face_count;
   e->target = options.target;
   e->live = std::make_unique<ltmc::LiveEncoder>(options, std::move(face_list), vertex_count, max_delay,
                                                 [e](const uint8_t* data, size_t size) {
@@ -243,6 +246,35 @@ int ltmc_encoder_open_file(const char* path, uint32_t vertex_count, const uint32
   });
 }
 
+int ltmc_encoder_set_uvs(ltmc_encoder* e, const float* uv, size_t count, uint32_t bits) {
+  if (!e) return LTMC_ERROR_INVALID_ARGUMENT;
+  if (e->sticky_status != LTMC_OK) return e->sticky_status;
+  if (e->finished || e->live->frames_added() > 0) {
+    e->message = "set_uvs: texture coordinates must come before the first frame";
+    return LTMC_ERROR_STATE;
+  }
+  return guarded(e, [&] {
+    const size_t needed = 6 * e->face_count;
+    if (!uv || count != needed) {
+      e->message = "set_uvs: " + std::to_string(count) + " values, not " + std::to_string(needed) +
+                   " (u v per corner of the faces)";
+      return LTMC_ERROR_INVALID_ARGUMENT;
+    }
+    if (bits > uint32_t(ltmc::format::kMaxTextureCoordinateBits)) {
+      e->message = "set_uvs: bits " + std::to_string(bits) + " above " +
+                   std::to_string(ltmc::format::kMaxTextureCoordinateBits);
+      return LTMC_ERROR_INVALID_ARGUMENT;
+    }
+    for (size_t i = 0; i < count; ++i)
+      if (!std::isfinite(uv[i])) {
+        e->message = "set_uvs: the value for corner " + std::to_string(i / 2) + " is not finite";
+        return LTMC_ERROR_INVALID_ARGUMENT;
+      }
+    e->live->set_texture_coordinates(std::vector<double>(uv, uv + count), bits == 0 ? 12 : int(bits));
+    return LTMC_OK;
+  });
+}
+
 int ltmc_encoder_push_frame(ltmc_encoder* e, const float* xyz, size_t count) {
   if (!e) return LTMC_ERROR_INVALID_ARGUMENT;
   if (e->sticky_status != LTMC_OK) return e->sticky_status;
@@ -309,6 +341,7 @@ int ltmc_encoder_get_stats(const ltmc_encoder* e, ltmc_encoder_stats* stats) {
     stats->anchor_bytes = sizes.anchors;
     stats->mode_bytes = sizes.modes;
     stats->container_bytes = sizes.container;
+    stats->uv_bytes = sizes.texture_coordinates;
     stats->frames_pushed = e->live->frames_added();
     stats->frames_written = e->live->frames_sent();
     const std::vector<ltmc::GopRecord> gops = e->live->gop_records();

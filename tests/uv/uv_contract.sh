@@ -61,4 +61,6 @@ cp -r "$work/tex" "$work/differ" && sed -i 's/^vt [^ ]* /vt 0.123 /' "$work/diff
 check "a frame whose texture coordinates differ is refused, naming the frame" refused "$work/differ" "5.obj (frame 4): its texture coordinates differ"
 check "  ... unless --uv first" "$tools/ltmc-enc" "$work/differ" -o "$work/first.ltmc" "${fast[@]}" --uv first
 check "  ... which keeps the first frame's" bash -c "'$tools/ltmc-dec' --stream '$work/first.ltmc' >/dev/null && '$tools/ltmc-info' '$work/first.ltmc' --json | cmp -s <('$tools/ltmc-info' '$work/tex.ltmc' --json | sed 's/tex.ltmc/first.ltmc/') -"
+check "live input (-) takes the rest mesh's texture coordinates" bash -c \
+  "'$tools/ltmc-dec' --stream '$work/tex.ltmc' | '$tools/ltmc-enc' - --rest '$work/tex/1.obj' -o '$work/live.ltmc' --gop 4 >/dev/null && '$tools/ltmc-dec' '$work/live.ltmc' -o '$work/liveobj' >/dev/null && '$python' '$here/uv_error.py' '$work/tex/1.obj' '$work/liveobj/frame_0000.obj' --max-texels 0.5 >/dev/null"
 finish "texture coordinate"

@@ -102,7 +102,8 @@ class ltmc_encoder_stats(ctypes.Structure):
         ("gops_written", ctypes.c_uint32),
         ("gops_missing_target", ctypes.c_uint32),
         ("farthest_figure", ctypes.c_double),
-        ("reserved", ctypes.c_uint8 * 32),
+        ("uv_bytes", ctypes.c_uint64),
+        ("reserved", ctypes.c_uint8 * 24),
     ]
 
 

@@ -103,6 +103,14 @@ LTMC_API int ltmc_encoder_open(uint32_t vertex_count, const uint32_t *faces, siz
 LTMC_API int ltmc_encoder_open_file(const char *path, uint32_t vertex_count, const uint32_t *faces,
                                     size_t face_count, const ltmc_encoder_settings *settings, ltmc_encoder **out);
 
+/* Texture coordinates (format 1.5), sent once in the file: `uv` holds `count` floats, which must
+ * be 6 * face_count (u v per corner of the faces given to open, in their order: corner k of face j
+ * at 2 * (3j + k)). Each axis is quantised to 2^bits - 1 steps over its range (`bits` 1 ... 24; 0
+ * takes 12, 1/4095 of the range). Only before the first push_frame (else LTMC_ERROR_STATE); a wrong
+ * count, bits out of range or a value that is not finite gives LTMC_ERROR_INVALID_ARGUMENT. Either
+ * way the encoder stays usable and takes frames as before. Without this call the file has none. */
+LTMC_API int ltmc_encoder_set_uvs(ltmc_encoder *encoder, const float *uv, size_t count, uint32_t bits);
+
 /* The next frame: `xyz` holds `count` floats, which must be 3 * vertex_count (x y z per vertex, in
  * the faces' vertex order). LTMC_OK once it is taken; the GOPs it completes may be coded and
  * written before it returns, or while the next frames come, but a frame is written at most
@@ -135,7 +143,8 @@ typedef struct ltmc_encoder_stats {
   uint32_t gops_written;
   uint32_t gops_missing_target; /* with a target: GOPs that even at their finest setting miss it */
   double farthest_figure;      /* the figure the farthest of those reaches (0 if none) */
-  uint8_t reserved[32];
+  uint64_t uv_bytes;           /* texture coordinates (TEXC, format 1.5; ltmc_encoder_set_uvs), 0 without */
+  uint8_t reserved[24];
 } ltmc_encoder_stats;
 
 LTMC_API int ltmc_encoder_get_stats(const ltmc_encoder *encoder, ltmc_encoder_stats *stats);

@@ -33,6 +33,7 @@ std::string parts_json(const PartSizes& p) {
          ", \"labels\": " + std::to_string(p.labels) + ", \"matrices\": " + std::to_string(p.matrices) +
          ", \"anchors\": " + std::to_string(p.anchors) + ", \"modes\": " + std::to_string(p.modes) +
          ", \"container\": " + std::to_string(p.container) +
+         (p.texture_coordinates > 0 ? ", \"uvs\": " + std::to_string(p.texture_coordinates) : std::string()) +
          ", \"total\": " + std::to_string(p.total()) + "}";
 }
 

@@ -136,6 +136,8 @@ _DECODER_FUNCTIONS = {
         ctypes.c_int, [ctypes.c_void_p, ctypes.c_size_t, ctypes.POINTER(ltmc_settings), _handle_out]),
     "ltmc_decoder_get_info": (ctypes.c_int, [ctypes.c_void_p, ctypes.POINTER(ltmc_info)]),
     "ltmc_decoder_get_faces": (ctypes.c_int, [ctypes.c_void_p, _u32_p, ctypes.c_size_t]),
+    "ltmc_decoder_get_uvs": (ctypes.c_int, [ctypes.c_void_p, _float_p, ctypes.c_size_t]),
+    "ltmc_decoder_get_uv_indices": (ctypes.c_int, [ctypes.c_void_p, _u32_p, ctypes.c_size_t]),
     "ltmc_decoder_next_frame": (ctypes.c_int, [ctypes.c_void_p, _float_p, ctypes.c_size_t]),
     "ltmc_decoder_seek": (ctypes.c_int, [ctypes.c_void_p, ctypes.c_uint32]),
     "ltmc_decoder_error_message": (ctypes.c_char_p, [ctypes.c_void_p]),

@@ -20,7 +20,10 @@ class Reader:
 
     Attributes: `faces` ((M, 3) uint32, read-only), `vertex_count`, `face_count`, `frame_count`,
     `fps`, and `info` (a dict of the file's ltmc_info fields: vertex_count, face_count, frame_count,
-    fps, gop_length, version_major, version_minor, face_order as "input" or "key_frame").
+    fps, gop_length, version_major, version_minor, face_order as "input" or "key_frame", uv_count).
+    Texture coordinates (format 1.5): `uvs`, a (T, 2) float32 table of u v, and `uv_indices`, its
+    (M, 3) uint32 entry per corner of `faces` (a vertex on a seam has corners on different
+    entries); both None for a file without them.
     Iterating gives the frames from the current position (frame 0 once opened) as new (V, 3)
     float32 arrays, and len() is the frame count.
     """
@@ -53,6 +56,14 @@ class Reader:
             self._check(lib.ltmc_decoder_get_faces(self._handle, faces.ctypes.data, faces.size))
             faces.flags.writeable = False
             self.faces = faces
+            self.uvs = self.uv_indices = None
+            if raw.uv_count > 0:
+                uvs = np.empty((raw.uv_count, 2), dtype=np.float32)
+                self._check(lib.ltmc_decoder_get_uvs(self._handle, uvs.ctypes.data, uvs.size))
+                corners = np.empty((raw.face_count, 3), dtype=np.uint32)
+                self._check(lib.ltmc_decoder_get_uv_indices(self._handle, corners.ctypes.data, corners.size))
+                uvs.flags.writeable = corners.flags.writeable = False
+                self.uvs, self.uv_indices = uvs, corners
         except BaseException:
             self.close()
             raise

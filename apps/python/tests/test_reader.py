@@ -241,3 +241,19 @@ def test_200_frame_file_reads_whole_as_its_pieces(tools, files):
     assert frames.shape == (200, 2904, 3)
     piece = stream_frames(tools, files["gop10"], 2904)
     assert all(frames[40 * i:40 * (i + 1)].tobytes() == piece.tobytes() for i in range(5))
+
+
+def test_texture_coordinates_are_the_vectors_reference_ones(vectors_dir):
+    """The 1.5 vector's uvs per corner are its reference u v (tests/vectors/reference), bit for bit;
+    a file without texture coordinates has none."""
+    import subprocess
+    name = "pcow-5frames-gop3-k8-uv-seam-v1.5"
+    with ltmc.open(os.path.join(vectors_dir, name + ".ltmc")) as reader:
+        assert reader.info["uv_count"] == reader.uvs.shape[0] > 2904  # seam vertices have two
+        assert reader.uv_indices.shape == reader.faces.shape
+        per_corner = reader.uvs[reader.uv_indices.reshape(-1)]
+    packed = os.path.join(vectors_dir, "reference", name + ".uv.raw.zst")
+    raw = subprocess.run(["zstd", "-dc", packed], check=True, capture_output=True).stdout
+    assert per_corner.astype("<f4").tobytes() == raw
+    with ltmc.open(os.path.join(vectors_dir, "pcow-5frames-gop3-k8-mapdeltas-v1.4.ltmc")) as reader:
+        assert reader.uvs is None and reader.uv_indices is None and reader.info["uv_count"] == 0

@@ -156,6 +156,7 @@ _ENCODER_FUNCTIONS = {
         [ctypes.c_char_p, ctypes.c_uint32, _u32_p, ctypes.c_size_t, ctypes.POINTER(ltmc_encoder_settings),
          _handle_out]),
     "ltmc_encoder_push_frame": (ctypes.c_int, [ctypes.c_void_p, _float_p, ctypes.c_size_t]),
+    "ltmc_encoder_set_uvs": (ctypes.c_int, [ctypes.c_void_p, _float_p, ctypes.c_size_t, ctypes.c_uint32]),
     "ltmc_encoder_finish": (ctypes.c_int, [ctypes.c_void_p]),
     "ltmc_encoder_get_stats": (ctypes.c_int, [ctypes.c_void_p, ctypes.POINTER(ltmc_encoder_stats)]),
     "ltmc_encoder_get_gop": (ctypes.c_int, [ctypes.c_void_p, ctypes.c_uint32, ctypes.POINTER(ltmc_encoder_gop)]),

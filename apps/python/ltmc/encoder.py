@@ -15,14 +15,14 @@ from .encoder_settings import make_settings
 from .errors import ERROR_INVALID_ARGUMENT, Error
 
 _PARTS = ("key_frame_bytes", "connectivity_bytes", "label_bytes", "matrix_bytes", "anchor_bytes", "mode_bytes",
-          "container_bytes")
+          "container_bytes", "uv_bytes")
 
 
 class EncoderStats:
     """What an encoder wrote: `bytes` (the file's size once closed), `frames` (frames written),
     `bpvf` (bits per vertex and frame), `gops` (a list of dicts: first_frame, frames, bytes,
     target_met, figure), `parts` (a dict of bytes by part: key_frame_bytes, connectivity_bytes,
-    label_bytes, matrix_bytes, anchor_bytes, mode_bytes, container_bytes), `frames_pushed`,
+    label_bytes, matrix_bytes, anchor_bytes, mode_bytes, container_bytes, uv_bytes), `frames_pushed`,
     `gops_missing_target` and `farthest_figure` (with a target: the GOPs that missed it even at
     their finest setting, and the figure the farthest of them reached)."""
 
@@ -63,7 +63,10 @@ class Encoder:
     "vertex=0.5", "bpvf=2") and `options` (gop, clusters, key_qp, anchors, anchor_bits,
     matrix_bits, matrix_dead_zone, modes, mode_bits, mode_dead_zone, mode_min_energy, no_cuts,
     keep_face_order, labels ('gop' or 'frame'), mode ('paper'), threads, max_delay, anchor_step)
-    mean what ltmc-enc's options of those names mean.
+    mean what ltmc-enc's options of those names mean. `uvs`, if given, are texture coordinates sent
+    once (format 1.5): u v per corner of `faces`, an (M, 3, 2) or (3M, 2) array, quantised to
+    2^uv_bits - 1 steps over their range (0: 12 bits); ltmc.Reader gives them back as uvs and
+    uv_indices.
 
     push(frame) each frame, then close() to finish the file. `path` only takes the file once it
     is finished (the library writes a temporary file beside it): an encoder closed unfinished, by
@@ -74,7 +77,7 @@ class Encoder:
     library refuses the settings or cannot open the file, OSError if libltmc_enc cannot be loaded.
     """
 
-    def __init__(self, path, faces, vertex_count, fps=30, target=None, **options):
+    def __init__(self, path, faces, vertex_count, fps=30, target=None, uvs=None, uv_bits=0, **options):
         self._lib = None
         self._handle = ctypes.c_void_p()
         vertex_count = int(vertex_count)
@@ -82,6 +85,11 @@ class Encoder:
             raise ValueError("ltmc: vertex_count=%d must be positive" % vertex_count)
         settings = make_settings(fps, target, options)
         faces = _faces_array(faces, vertex_count)
+        if uvs is not None:
+            uvs = np.ascontiguousarray(uvs, dtype=np.float32)
+            if uvs.size != 6 * faces.shape[0] or uvs.shape[-1] != 2:
+                raise ValueError("ltmc: uvs must hold u v per corner of the faces, (%d, 3, 2), not shape %s"
+                                 % (faces.shape[0], uvs.shape))
         lib = _native.encoder_library()
         self._lib = lib
         self.vertex_count = vertex_count
@@ -92,6 +100,8 @@ class Encoder:
                                             faces.shape[0], ctypes.byref(settings), ctypes.byref(self._handle))
         try:
             self._check(status)
+            if uvs is not None:
+                self._check(lib.ltmc_encoder_set_uvs(self._handle, uvs.ctypes.data, uvs.size, int(uv_bits)))
         except BaseException:
             self.abandon()
             raise
@@ -185,12 +195,12 @@ class Encoder:
             self.abandon()
 
 
-def encode(path, frames, faces, fps=30, target=None, **options):
+def encode(path, frames, faces, fps=30, target=None, uvs=None, uv_bits=0, **options):
     """Encodes `frames` into the file `path` and returns the EncoderStats.
 
     `frames` is an (F, V, 3) array or any iterable of (V, 3) arrays (taken one at a time, so a
     generator is never held whole); `faces` an (M, 3) array of 0-based vertex indices; `fps`,
-    `target` and `options` as for Encoder. The bytes are those `ltmc-enc -` writes for the same
+    `target`, `uvs`, `uv_bits` and `options` as for Encoder. The bytes are those `ltmc-enc -` writes for the same
     float32 frames and options.
 
     If a frame is bad (a shape other than the first frame's (V, 3), a value that is not finite),
@@ -206,7 +216,7 @@ def encode(path, frames, faces, fps=30, target=None, **options):
     if first.ndim != 2 or first.shape[1] != 3:
         raise ValueError("ltmc.encode: a frame must be a (V, 3) array, not shape %s "
                          "(frames: an (F, V, 3) array or an iterable of (V, 3) arrays)" % (first.shape,))
-    encoder = Encoder(path, faces, first.shape[0], fps=fps, target=target, **options)
+    encoder = Encoder(path, faces, first.shape[0], fps=fps, target=target, uvs=uvs, uv_bits=uv_bits, **options)
     try:
         frame = first
         while frame is not None:

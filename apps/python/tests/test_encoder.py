@@ -211,3 +211,35 @@ def test_closing_without_frames_raises_error_and_writes_nothing(sample, tmp_path
     assert not os.path.exists(tmp_path / "none.ltmc")
     with pytest.raises(ValueError):
         encoder.push(sample["frames"][0])
+
+
+def test_uvs_are_sent_once_and_read_back_within_half_a_step(sample, tmp_path):
+    faces, first = sample["faces"], sample["frames"][0]
+    corners = first[faces][:, :, :2]                       # (M, 3, 2): a projection onto x y
+    corners = (corners - corners.min(axis=(0, 1))) / np.ptp(corners.reshape(-1, 2), axis=0)
+    corners[faces[:, 0] > 1452, :, 0] += 1.0               # a second island: a seam between them
+    stats = ltmc.encode(tmp_path / "uv.ltmc", sample["frames"][:6], faces, gop=3, uvs=corners)
+    assert stats.parts["uv_bytes"] > 0 and sum(stats.parts.values()) == stats.bytes
+    plain = ltmc.encode(tmp_path / "plain.ltmc", sample["frames"][:6], faces, gop=3)
+    assert plain.parts["uv_bytes"] == 0
+    with ltmc.open(tmp_path / "uv.ltmc") as reader:
+        assert reader.info["version_minor"] == 5
+        decoded = reader.uvs[reader.uv_indices]            # (M, 3, 2) in the file's face order
+        file_faces = reader.faces
+    # Match the file's faces (another order, another first corner) to the input's.
+    def key(face):
+        r = int(np.argmin(face))
+        return tuple(np.roll(face, -r)), r
+    position = {}
+    for j, face in enumerate(faces):
+        k, r = key(face)
+        position.setdefault(k, []).append((j, r))
+    step = np.ptp(corners.reshape(-1, 2), axis=0) / 4095
+    worst = np.zeros(2)
+    for j, face in enumerate(file_faces):
+        k, r = key(face)
+        i, ri = position[k].pop()
+        worst = np.maximum(worst, np.abs(np.roll(decoded[j], -r, axis=0) - np.roll(corners[i], -ri, axis=0)).max(axis=0))
+    assert np.all(worst <= step / 2 * 1.001 + 1e-7)
+    with pytest.raises(ValueError):
+        ltmc.encode(tmp_path / "bad.ltmc", sample["frames"][:3], faces, uvs=corners[:-1])

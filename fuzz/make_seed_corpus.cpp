@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <memory>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -115,7 +116,26 @@ struct Seed {
   uint32_t frames, gop, clusters;
   bool labels_per_gop;
   uint64_t piece_seed;  // the decoder target's first 8 bytes; the top bit picks its push order
+  bool textured = false;  // texture coordinates (format 1.5): a planar projection with a seam
 };
+
+// u v per corner: x and y of the rest pose, u moved by 1 on the faces right of the middle, so
+// that the vertices between the halves are on a seam.
+std::vector<double> projected_with_seam(const Mesh& mesh) {
+  double middle = 0;
+  for (size_t i = 0; i < mesh.vertex_count(); ++i) middle += mesh.positions[3 * i] / double(mesh.vertex_count());
+  std::vector<double> uvs;
+  for (size_t f = 0; f < mesh.faces.size() / 3; ++f) {
+    double centroid = 0;
+    for (int k = 0; k < 3; ++k) centroid += mesh.positions[3 * mesh.faces[3 * f + k]] / 3;
+    for (int k = 0; k < 3; ++k) {
+      const uint32_t v = mesh.faces[3 * f + k];
+      uvs.push_back(mesh.positions[3 * v] + (centroid > middle ? 1.0 : 0.0));
+      uvs.push_back(mesh.positions[3 * v + 1]);
+    }
+  }
+  return uvs;
+}
 
 }  // namespace
 
@@ -144,6 +164,7 @@ int main(int argc, char** argv) {
       {"awkward_faces_gop2", awkward, bend_and_slide, 4, 2, 3, true, 0xFFFFFFFFFFFFFFFFull},
       {"two_parts_all_key_frames", two_parts, wave, 3, 1, 2, true, 0x1111111111111111ull},
       {"grid_single_frame", grid(5, 1.0), wave, 1, 1, 1, true, 0x8000000000000001ull},
+      {"grid_wave_uv_seam", grid(6, 3.0), wave, 5, 3, 4, true, 0x2222222222222222ull, true},
   };
   bool ok = true;
   for (const Seed& seed : seeds) {
@@ -153,6 +174,7 @@ int main(int argc, char** argv) {
     options.labels_per_gop = seed.labels_per_gop;
     options.key_frame_qp = 11;
     options.extra_anchors = 2;
+    if (seed.textured) options.texture_coordinates = std::make_shared<const std::vector<double>>(projected_with_seam(seed.mesh));
     const Seed* s = &seed;
     FrameSource source = [s](uint32_t index, std::vector<double>& positions, std::string&) {
       s->deform(s->mesh.positions, index, positions);
@@ -168,7 +190,7 @@ int main(int argc, char** argv) {
     }
     // Named after the format version they were written in, so that regenerating adds the new
     // layout's seeds and keeps the older ones (their decoders' paths stay fuzzed).
-    const std::string file_name = std::string(seed.name) + kSeedSuffix + ".bin";
+    const std::string file_name = std::string(seed.name) + (seed.textured ? "_v1_5" : kSeedSuffix) + ".bin";
     ok &= write_file(root / "chunk_reader" / file_name, file);
     std::vector<uint8_t> prefixed;
     for (int i = 0; i < 8; ++i) prefixed.push_back(uint8_t(seed.piece_seed >> (8 * i)));

@@ -194,6 +194,7 @@ class StructureMutator {
                                           format::kResidualModesChunk,
                                           format::kIntermediateFrameChunk,
                                           format::kFinalChunk,
+                                          format::fourcc('T', 'E', 'X', 'C'),  // texture coordinates (1.5)
                                           format::fourcc('s', 'i', 'd', 'x'),
                                           format::fourcc('Z', 'Z', 'Z', 'Z'),
                                           format::fourcc('z', 'z', 'z', 'z')};

@@ -483,3 +483,30 @@ TEST_CASE("PLY: per-vertex s t written by write_ply read back the same", "[uv][m
   const meshio::MeshData m = meshio::read_mesh(dir.file("st.ply"));
   CHECK(m.corner_uvs == std::vector<double>{0.125, 0.5, 1, 0, 0.75, 1});
 }
+
+TEST_CASE("TEXC's parser never crashes on damaged payloads, and takes only whole ones", "[uv][format]") {
+  std::vector<uint32_t> faces;
+  for (uint32_t j = 0; j < 40; ++j) faces.insert(faces.end(), {j % 13, (j * 7 + 1) % 13, (j * 5 + 2) % 13});
+  format::TextureCoordinatesChunk chunk;
+  chunk.bits = 8;
+  for (uint32_t c = 0; c < faces.size(); ++c) {
+    chunk.corners.push_back(c % 17);
+  }
+  for (uint32_t e = 0; e < 17; ++e) chunk.values.insert(chunk.values.end(), {e * 13 % 256, e * 29 % 256});
+  const std::vector<uint8_t> good = format::serialize(chunk, faces);
+  format::TextureCoordinatesChunk back;
+  std::string error;
+  REQUIRE(format::parse_texture_coordinates(good, faces, 13, back, error));
+  std::mt19937 random(25);
+  for (int trial = 0; trial < 3000; ++trial) {
+    std::vector<uint8_t> bad = good;
+    for (int edits = 1 + int(random() % 4); edits > 0; --edits) bad[random() % bad.size()] = uint8_t(random());
+    if (format::parse_texture_coordinates(bad, faces, 13, back, error)) {
+      // What parses is whole: every corner on an entry of the table, every value in range.
+      for (uint32_t e : back.corners) REQUIRE(e < back.entry_count());
+      for (uint32_t q : back.values) REQUIRE(q < (1u << back.bits));
+    } else {
+      REQUIRE_FALSE(error.empty());
+    }
+  }
+}

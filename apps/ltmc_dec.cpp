@@ -59,7 +59,10 @@ int main(int argc, char** argv) {
   cli.add_option("IN", input, "the .ltmc file, or - for stdin with --stream")->required();
   auto* out_option = cli.add_option("-o,--output", output_dir,
                                     "a folder to write one file per frame into, or one .pc2 or .mdd point cache");
-  auto* format_option = cli.add_option("--format", file_format, "frame files (obj, ply) with -o; raw or pc2 with --stream")
+  auto* format_option = cli.add_option("--format", file_format,
+                                       "frame files (obj, ply) with -o, with the file's texture coordinates (obj: vt and "
+                                       "f v/vt; ply: s t when no vertex is on a seam, else none, with a warning); raw "
+                                       "or pc2 with --stream")
                             ->check(CLI::IsMember({"obj", "ply", "raw", "pc2"}));
   auto* stream_flag = cli.add_flag("--stream", stream, "write raw float32 frames to stdout as they are decoded");
   cli.add_flag("-y,--overwrite", overwrite, "replace OUTDIR if it exists");

@@ -1,10 +1,10 @@
 #include "format/texture_coordinates_chunk.h"
 
-#include <cmath>
 #include <algorithm>
+#include <cmath>
 #include <map>
-#include <unordered_map>
 #include <stdexcept>
+#include <unordered_map>
 
 #include "bitstream/byte_reader.h"
 #include "bitstream/byte_writer.h"
@@ -65,7 +65,8 @@ class Predictor {
 // which zstd codes in a few bytes; the values of new entries are residuals of a prediction from
 // the face's corners before them.
 std::vector<uint8_t> serialize(const TextureCoordinatesChunk& chunk, const std::vector<uint32_t>& faces) {
-  if (faces.size() != chunk.corners.size()) throw std::invalid_argument("texture coordinates: not one entry per corner");
+  if (faces.size() != chunk.corners.size())
+    throw std::invalid_argument("texture coordinates: not one entry per corner");
   ByteWriter codes, residuals;
   std::vector<std::vector<uint32_t>> vertex_entries;  // per vertex: the chunk entries it made, in order
   std::vector<uint32_t> corner_values(2 * chunk.corners.size());
@@ -137,8 +138,7 @@ bool parse_texture_coordinates(const std::vector<uint8_t>& payload, const std::v
 
   std::vector<uint8_t> raw_codes, raw_residuals;
   if (!read_block_field(r, kChunkName, "corner", "corner codes", 10 * corner_count, raw_codes, error)) return false;
-  if (!read_block_field(r, kChunkName, "value", "values", size_t(20 * entry_count), raw_residuals, error))
-    return false;
+  if (!read_block_field(r, kChunkName, "value", "values", size_t(20 * entry_count), raw_residuals, error)) return false;
   if (!r.at_end()) return fail("bytes after the last field");
   ByteReader codes(raw_codes.data(), raw_codes.size()), residuals(raw_residuals.data(), raw_residuals.size());
   // Each vertex's entries: the first in first_entry, any more (seams) in more_entries.

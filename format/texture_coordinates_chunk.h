@@ -16,11 +16,11 @@ constexpr uint32_t kTextureCoordinatesChunk = fourcc('T', 'E', 'X', 'C');
 constexpr int kMaxTextureCoordinateBits = 24;  // a binary32 coordinate has no more to give
 
 struct TextureCoordinatesChunk {
-  uint8_t bits = 12;                // quantised values lie in 0 … 2^bits − 1
-  double minimum[2] = {0, 0};       // u, v of quantised value 0
-  double step[2] = {1, 1};          // u, v per quantisation step, finite and above 0
-  std::vector<uint32_t> values;     // 2 per table entry: quantised u, v
-  std::vector<uint32_t> corners;    // 3 per face, the decoder's face order: the table entry of each corner
+  uint8_t bits = 12;              // quantised values lie in 0 … 2^bits − 1
+  double minimum[2] = {0, 0};     // u, v of quantised value 0
+  double step[2] = {1, 1};        // u, v per quantisation step, finite and above 0
+  std::vector<uint32_t> values;   // 2 per table entry: quantised u, v
+  std::vector<uint32_t> corners;  // 3 per face, the decoder's face order: the table entry of each corner
 
   uint32_t entry_count() const { return uint32_t(values.size() / 2); }
   // The coordinates of table entry `e`: minimum + value · step in binary64, handed out as binary32.

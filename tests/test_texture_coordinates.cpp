@@ -1,8 +1,7 @@
 // Texture coordinates (format 1.5, TEXC): the chunk, OBJ input and output, the encoder's checks,
 // the decoder's C API, on a textured sequence made from the bundled sample.
-#include <catch2/catch.hpp>
-
 #include <array>
+#include <catch2/catch.hpp>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -53,7 +52,8 @@ std::vector<double> projected_with_seam(const std::vector<double>& positions, co
                                         size_t* seam_vertices = nullptr) {
   double low[2] = {1e300, 1e300}, high[2] = {-1e300, -1e300};
   for (size_t i = 0; i < positions.size() / 3; ++i)
-    for (int a = 0; a < 2; ++a) low[a] = std::min(low[a], positions[3 * i + a]), high[a] = std::max(high[a], positions[3 * i + a]);
+    for (int a = 0; a < 2; ++a)
+      low[a] = std::min(low[a], positions[3 * i + a]), high[a] = std::max(high[a], positions[3 * i + a]);
   const double span = std::max(high[0] - low[0], high[1] - low[1]);
   std::vector<double> uvs;
   std::vector<uint8_t> side(positions.size() / 3, 0);
@@ -291,7 +291,8 @@ TEST_CASE("a textured sample with a seam decodes within half a quantisation step
     double range[2] = {0, 0};
     for (int a = 0; a < 2; ++a) {
       double lo = 1e300, hi = -1e300;
-      for (size_t i = a; i < corner_uvs.size(); i += 2) lo = std::min(lo, corner_uvs[i]), hi = std::max(hi, corner_uvs[i]);
+      for (size_t i = a; i < corner_uvs.size(); i += 2)
+        lo = std::min(lo, corner_uvs[i]), hi = std::max(hi, corner_uvs[i]);
       range[a] = hi - lo;
     }
     const double half_step = std::max(range[0], range[1]) / 4095 / 2;
@@ -310,9 +311,11 @@ TEST_CASE("finer --uv-bits give a smaller texture coordinate error", "[uv][codec
   options.clusters = 8;
   std::vector<uint32_t> faces;
   std::vector<double> corner_uvs;
-  const double coarse = largest_uv_error(faces, corner_uvs, decode_uvs(encode_textured_sample(options, 3, faces, corner_uvs)));
+  const double coarse =
+      largest_uv_error(faces, corner_uvs, decode_uvs(encode_textured_sample(options, 3, faces, corner_uvs)));
   options.texture_coordinate_bits = 16;
-  const double fine = largest_uv_error(faces, corner_uvs, decode_uvs(encode_textured_sample(options, 3, faces, corner_uvs)));
+  const double fine =
+      largest_uv_error(faces, corner_uvs, decode_uvs(encode_textured_sample(options, 3, faces, corner_uvs)));
   CHECK(fine < coarse / 8);
 }
 
@@ -330,7 +333,8 @@ TEST_CASE("texture coordinates give the same bytes for any number of threads", "
 
 TEST_CASE("a frame whose texture coordinates differ from the first frame's is refused, naming it", "[uv][app]") {
   TempDir dir;
-  const std::string mesh = "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1/1 3/2 2/3\nf 1/1 2/3 4/4\nf 2/3 3/2 4/4\nf 3/2 1/1 4/4\n";
+  const std::string mesh =
+      "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1/1 3/2 2/3\nf 1/1 2/3 4/4\nf 2/3 3/2 4/4\nf 3/2 1/1 4/4\n";
   write_text(dir.file("1.obj"), "vt 0 0\nvt 1 0\nvt 0 1\nvt 1 1\n" + mesh);
   write_text(dir.file("2.obj"), "vt 0 0\nvt 1 0\nvt 0 1\nvt 1 1\n" + mesh);
   write_text(dir.file("3.obj"), "vt 0 0\nvt 1 0\nvt 0 1\nvt 0.5 1\n" + mesh);
@@ -449,29 +453,36 @@ TEST_CASE("R20: a TEXC after the connectivity, or a second one, is rejected", "[
 
 TEST_CASE("PLY: texture coordinates per vertex (s t, u v) or per face corner (texcoord), fanned", "[uv][meshio]") {
   TempDir dir;
-  const std::string header = "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\nproperty float z\n";
-  write_text(dir.file("st.ply"), header + "property float s\nproperty float t\nelement face 1\n"
-                                          "property list uchar int vertex_indices\nend_header\n"
-                                          "0 0 0 0 0\n1 0 0 1 0\n1 1 0 1 1\n0 1 0 0 1\n4 0 1 2 3\n");
+  const std::string header =
+      "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\nproperty float z\n";
+  write_text(dir.file("st.ply"), header +
+                                     "property float s\nproperty float t\nelement face 1\n"
+                                     "property list uchar int vertex_indices\nend_header\n"
+                                     "0 0 0 0 0\n1 0 0 1 0\n1 1 0 1 1\n0 1 0 0 1\n4 0 1 2 3\n");
   meshio::MeshData m = meshio::read_mesh(dir.file("st.ply"));
   CHECK(m.corner_uvs == std::vector<double>{0, 0, 1, 0, 1, 1, 0, 0, 1, 1, 0, 1});
-  write_text(dir.file("uv.ply"), header + "property float u\nproperty float v\nelement face 1\n"
-                                          "property list uchar int vertex_indices\nend_header\n"
-                                          "0 0 0 0.5 0\n1 0 0 1 0\n1 1 0 1 1\n0 1 0 0 1\n3 0 1 2\n");
+  write_text(dir.file("uv.ply"), header +
+                                     "property float u\nproperty float v\nelement face 1\n"
+                                     "property list uchar int vertex_indices\nend_header\n"
+                                     "0 0 0 0.5 0\n1 0 0 1 0\n1 1 0 1 1\n0 1 0 0 1\n3 0 1 2\n");
   m = meshio::read_mesh(dir.file("uv.ply"));
   CHECK(m.corner_uvs == std::vector<double>{0.5, 0, 1, 0, 1, 1});
-  write_text(dir.file("tc.ply"), header + "element face 1\nproperty list uchar int vertex_indices\n"
-                                          "property list uchar float texcoord\nend_header\n"
-                                          "0 0 0\n1 0 0\n1 1 0\n0 1 0\n4 0 1 2 3 8 0 0 0.25 0 0.25 1 0 1\n");
+  write_text(dir.file("tc.ply"), header +
+                                     "element face 1\nproperty list uchar int vertex_indices\n"
+                                     "property list uchar float texcoord\nend_header\n"
+                                     "0 0 0\n1 0 0\n1 1 0\n0 1 0\n4 0 1 2 3 8 0 0 0.25 0 0.25 1 0 1\n");
   m = meshio::read_mesh(dir.file("tc.ply"));
   CHECK(m.corner_uvs == std::vector<double>{0, 0, 0.25, 0, 0.25, 1, 0, 0, 0.25, 1, 0, 1});
-  write_text(dir.file("short.ply"), header + "element face 1\nproperty list uchar int vertex_indices\n"
-                                             "property list uchar float texcoord\nend_header\n"
-                                             "0 0 0\n1 0 0\n1 1 0\n0 1 0\n3 0 1 2 4 0 0 1 0\n");
-  REQUIRE_THROWS_WITH(meshio::read_mesh(dir.file("short.ply")), Catch::Contains("texcoord holds 4 values for 3 corners"));
-  write_text(dir.file("nan.ply"), header + "property float s\nproperty float t\nelement face 1\n"
-                                           "property list uchar int vertex_indices\nend_header\n"
-                                           "0 0 0 0 0\n1 0 0 nan 0\n1 1 0 1 1\n0 1 0 0 1\n3 0 1 2\n");
+  write_text(dir.file("short.ply"), header +
+                                        "element face 1\nproperty list uchar int vertex_indices\n"
+                                        "property list uchar float texcoord\nend_header\n"
+                                        "0 0 0\n1 0 0\n1 1 0\n0 1 0\n3 0 1 2 4 0 0 1 0\n");
+  REQUIRE_THROWS_WITH(meshio::read_mesh(dir.file("short.ply")),
+                      Catch::Contains("texcoord holds 4 values for 3 corners"));
+  write_text(dir.file("nan.ply"), header +
+                                      "property float s\nproperty float t\nelement face 1\n"
+                                      "property list uchar int vertex_indices\nend_header\n"
+                                      "0 0 0 0 0\n1 0 0 nan 0\n1 1 0 1 1\n0 1 0 0 1\n3 0 1 2\n");
   REQUIRE_THROWS_WITH(meshio::read_mesh(dir.file("nan.ply")), Catch::Contains("texture coordinate is not finite"));
 }
 

@@ -18,8 +18,8 @@ std::array<uint32_t, 3> cyclic_key(const uint32_t* face) {
 }  // namespace
 
 bool code_texture_coordinates(const std::vector<uint32_t>& input_faces, const std::vector<double>& corner_uvs,
-                              const std::vector<uint32_t>& file_faces, int bits,
-                              format::TextureCoordinatesChunk& chunk, std::string& error) {
+                              const std::vector<uint32_t>& file_faces, int bits, format::TextureCoordinatesChunk& chunk,
+                              std::string& error) {
   const size_t corners = input_faces.size();
   if (corner_uvs.size() != 2 * corners || file_faces.size() != corners)
     return error = "texture coordinates: not one (u, v) per face corner", false;
@@ -52,21 +52,20 @@ bool code_texture_coordinates(const std::vector<uint32_t>& input_faces, const st
     const uint32_t* face = &file_faces[3 * j];
     auto found = faces_by_key.find(cyclic_key(face));
     if (found == faces_by_key.end() || found->second.empty())
-      return error = "texture coordinates: face " + std::to_string(j) + " of the file is not one of the input's",
-             false;
+      return error = "texture coordinates: face " + std::to_string(j) + " of the file is not one of the input's", false;
     const uint32_t f = found->second.back();  // the lowest input face left of that key
     found->second.pop_back();
     int rotation = 0;
-    while (rotation < 2 && !(input_faces[3 * f + rotation] == face[0] &&
-                             input_faces[3 * f + (rotation + 1) % 3] == face[1]))
+    while (rotation < 2 &&
+           !(input_faces[3 * f + rotation] == face[0] && input_faces[3 * f + (rotation + 1) % 3] == face[1]))
       ++rotation;
     for (int k = 0; k < 3; ++k) {
       const size_t corner = 3 * size_t(f) + (rotation + k) % 3;
       uint32_t q[2];
       for (int axis = 0; axis < 2; ++axis)
-        q[axis] = uint32_t(std::clamp(std::llround((corner_uvs[2 * corner + axis] - chunk.minimum[axis]) /
-                                                   chunk.step[axis]),
-                                      0LL, (long long)largest));
+        q[axis] =
+            uint32_t(std::clamp(std::llround((corner_uvs[2 * corner + axis] - chunk.minimum[axis]) / chunk.step[axis]),
+                                0LL, (long long)largest));
       const uint64_t key = uint64_t(q[0]) << 32 | q[1];
       auto [it, added] = entry_of.emplace(std::make_pair(face[k], key), chunk.entry_count());
       if (added) chunk.values.insert(chunk.values.end(), {q[0], q[1]});

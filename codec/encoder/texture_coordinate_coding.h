@@ -18,7 +18,7 @@ namespace ltmc {
 // False with `error` for a non-finite coordinate, a size mismatch or a face of `file_faces` that
 // is not one of the input's.
 bool code_texture_coordinates(const std::vector<uint32_t>& input_faces, const std::vector<double>& corner_uvs,
-                              const std::vector<uint32_t>& file_faces, int bits,
-                              format::TextureCoordinatesChunk& chunk, std::string& error);
+                              const std::vector<uint32_t>& file_faces, int bits, format::TextureCoordinatesChunk& chunk,
+                              std::string& error);
 
 }  // namespace ltmc

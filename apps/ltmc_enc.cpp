@@ -39,6 +39,7 @@ void print_summary(std::FILE* out, const std::string& output, uint32_t frames, u
   line("anchors", sizes.anchors);
   line("modes", sizes.modes);
   line("container", sizes.container);
+  if (sizes.texture_coordinates > 0) line("uvs", sizes.texture_coordinates);
   line("total", sizes.total());
 }
 
@@ -125,7 +126,7 @@ using EncoderHandle = std::unique_ptr<ltmc_encoder, void (*)(ltmc_encoder*)>;
 // When the input stops early (inside a frame, or at a bad frame) the file still ends properly with
 // the frames before, and the run fails with one line.
 int encode_live(const ltmc::EncoderOptions& options, const std::string& rest, const std::string& output,
-                bool overwrite, uint32_t max_delay, const std::string& target_text) {
+                bool overwrite, uint32_t max_delay, const std::string& target_text, bool with_texture_coordinates) {
   if (rest.empty()) throw std::runtime_error("live input (-) needs --rest MESH.obj for the faces and vertex count");
   ltmc::meshio::MeshData mesh = ltmc::meshio::read_mesh(rest);
   if (mesh.face_count() == 0) throw std::runtime_error(rest + ": the mesh has no faces");
@@ -147,6 +148,12 @@ int encode_live(const ltmc::EncoderOptions& options, const std::string& rest, co
   EncoderHandle encoder(opened, &ltmc_encoder_close);
   if (open_status != LTMC_OK)
     throw std::runtime_error(encoder ? ltmc_encoder_error_message(encoder.get()) : "out of memory");
+  if (with_texture_coordinates && !mesh.corner_uvs.empty()) {  // the rest mesh's, sent with frame 0
+    const std::vector<float> uvs(mesh.corner_uvs.begin(), mesh.corner_uvs.end());
+    if (ltmc_encoder_set_uvs(encoder.get(), uvs.data(), uvs.size(), uint32_t(options.texture_coordinate_bits)) !=
+        LTMC_OK)
+      throw std::runtime_error(ltmc_encoder_error_message(encoder.get()));
+  }
   ltmc::app::RawFrameReader reader(stdin, vertex_count);
   std::string stopped;  // why the input stopped early
   std::vector<double> xyz;
@@ -203,6 +210,7 @@ int encode_live(const ltmc::EncoderOptions& options, const std::string& rest, co
   sizes.anchors = stats.anchor_bytes;
   sizes.modes = stats.mode_bytes;
   sizes.container = stats.container_bytes;
+  sizes.texture_coordinates = stats.uv_bytes;
   print_summary(to_stdout ? stderr : stdout, output, stats.frames_written, vertex_count, mesh.face_count(), sizes);
   return 0;
 }
@@ -310,6 +318,18 @@ int main(int argc, char** argv) {
                  "kg=P (KG error in percent), normal=D (mean normal error in degrees), vertex=E (largest vertex "
                  "error in mean edge lengths) or bpvf=B: each GOP chooses its clusters, mode step and residual modes "
                  "to meet it (instead of --clusters, --mode-bits, --modes)");
+  std::string uv_policy = "check";
+  cli.add_option("--uv", uv_policy,
+                 "texture coordinates (OBJ vt, PLY texcoord / s t / u v), sent once: check: the first frame's, "
+                 "and any later frame that has some must carry the same; first: the first frame's, later ones "
+                 "unread; none: leave them out")
+      ->check(CLI::IsMember({"check", "first", "none"}))
+      ->capture_default_str();
+  cli.add_option("--uv-bits", options.texture_coordinate_bits,
+                 "texture coordinates are quantised to 2^B - 1 steps over their range in u and in v "
+                 "(12: 1/4095 of the unit square)")
+      ->check(CLI::Range(1, 24))
+      ->capture_default_str();
   cli.add_flag("-y,--overwrite", overwrite, "replace OUT if it exists");
   CLI11_PARSE(cli, argc, argv);
   if (!target.empty()) {
@@ -339,12 +359,16 @@ int main(int argc, char** argv) {
         if (cli.get_option(whole_input_only)->count() > 0)
           throw std::runtime_error(std::string(whole_input_only) + " needs a whole input, not live input (-)");
       return encode_live(options, rest, output, overwrite,
-                         max_delay_option->count() > 0 ? max_delay : options.gop_length, target);
+                         max_delay_option->count() > 0 ? max_delay : options.gop_length, target, uv_policy != "none");
     }
     if (max_delay_option->count() > 0) throw std::runtime_error("--max-delay is for live input (-)");
     if (output != "-" && !overwrite && std::filesystem::exists(output))
       throw std::runtime_error(output + ": exists (use -y to overwrite)");
     ltmc::app::MeshSequence sequence = ltmc::app::open_mesh_sequence(input, rest);
+    if (uv_policy == "none") sequence.corner_uvs.clear();
+    sequence.texture_coordinates_checked = uv_policy == "check";
+    if (!sequence.corner_uvs.empty())
+      options.texture_coordinates = std::make_shared<const std::vector<double>>(sequence.corner_uvs);
     const bool piece_only = frames_option->count() > 0;
     const ltmc::app::FrameRange range = piece_only ? ltmc::app::parse_frame_range(frame_range, sequence.frame_count)
                                                    : ltmc::app::FrameRange{0, sequence.frame_count - 1};

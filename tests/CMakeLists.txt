@@ -28,7 +28,8 @@ add_executable(ltmc_tests
   test_seek_index.cpp
   test_key_frame_connectivity.cpp
   test_live_encoder.cpp
-  test_bench.cpp)
+  test_bench.cpp
+  test_texture_coordinates.cpp)
 target_link_libraries(ltmc_tests PRIVATE ltmc_app_common ltmc_bench_methods ltmc ltmc_enc Catch2::Catch2)
 target_compile_definitions(ltmc_tests PRIVATE LTMC_SAMPLE_DIR="${LTMC_SAMPLE_ROOT}/pcow-excerpt"
                                               LTMC_VECTORS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/vectors"
@@ -66,6 +67,12 @@ if(NOT LTMC_SANITIZE)  # Python's speed is the same there, and ltmc-dec is check
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/second_decoder.sh $<TARGET_FILE_DIR:ltmc-enc>
                    ${LTMC_SAMPLE_ROOT}/pcow-excerpt ${LTMC_SYSTEM_PYTHON3} ${ltmc_not_reference})
 endif()
+
+# Texture coordinates (format 1.5) through the tools: OBJ and PLY out, ltmc-info, ltmc-cat, bad
+# texture coordinates refused, a file without them unchanged.
+add_test(NAME uv_contract
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/uv/uv_contract.sh $<TARGET_FILE_DIR:ltmc-enc>
+                 ${LTMC_SAMPLE_ROOT}/pcow-excerpt ${LTMC_SYSTEM_PYTHON3})
 
 # The Python module (apps/python), through pytest against ltmc-dec and ltmc-enc. Not in sanitizer
 # builds: ctypes dlopens libltmc into a Python without the ASan runtime.

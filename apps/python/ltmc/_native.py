@@ -33,7 +33,8 @@ class ltmc_info(ctypes.Structure):
         ("version_major", ctypes.c_uint32),
         ("version_minor", ctypes.c_uint32),
         ("face_order", ctypes.c_uint32),
-        ("reserved", ctypes.c_uint8 * 32),
+        ("uv_count", ctypes.c_uint32),
+        ("reserved", ctypes.c_uint8 * 28),
     ]
 
 
@@ -101,7 +102,8 @@ class ltmc_encoder_stats(ctypes.Structure):
         ("gops_written", ctypes.c_uint32),
         ("gops_missing_target", ctypes.c_uint32),
         ("farthest_figure", ctypes.c_double),
-        ("reserved", ctypes.c_uint8 * 32),
+        ("uv_bytes", ctypes.c_uint64),
+        ("reserved", ctypes.c_uint8 * 24),
     ]
 
 
@@ -134,6 +136,8 @@ _DECODER_FUNCTIONS = {
         ctypes.c_int, [ctypes.c_void_p, ctypes.c_size_t, ctypes.POINTER(ltmc_settings), _handle_out]),
     "ltmc_decoder_get_info": (ctypes.c_int, [ctypes.c_void_p, ctypes.POINTER(ltmc_info)]),
     "ltmc_decoder_get_faces": (ctypes.c_int, [ctypes.c_void_p, _u32_p, ctypes.c_size_t]),
+    "ltmc_decoder_get_uvs": (ctypes.c_int, [ctypes.c_void_p, _float_p, ctypes.c_size_t]),
+    "ltmc_decoder_get_uv_indices": (ctypes.c_int, [ctypes.c_void_p, _u32_p, ctypes.c_size_t]),
     "ltmc_decoder_next_frame": (ctypes.c_int, [ctypes.c_void_p, _float_p, ctypes.c_size_t]),
     "ltmc_decoder_seek": (ctypes.c_int, [ctypes.c_void_p, ctypes.c_uint32]),
     "ltmc_decoder_error_message": (ctypes.c_char_p, [ctypes.c_void_p]),
@@ -152,6 +156,7 @@ _ENCODER_FUNCTIONS = {
         [ctypes.c_char_p, ctypes.c_uint32, _u32_p, ctypes.c_size_t, ctypes.POINTER(ltmc_encoder_settings),
          _handle_out]),
     "ltmc_encoder_push_frame": (ctypes.c_int, [ctypes.c_void_p, _float_p, ctypes.c_size_t]),
+    "ltmc_encoder_set_uvs": (ctypes.c_int, [ctypes.c_void_p, _float_p, ctypes.c_size_t, ctypes.c_uint32]),
     "ltmc_encoder_finish": (ctypes.c_int, [ctypes.c_void_p]),
     "ltmc_encoder_get_stats": (ctypes.c_int, [ctypes.c_void_p, ctypes.POINTER(ltmc_encoder_stats)]),
     "ltmc_encoder_get_gop": (ctypes.c_int, [ctypes.c_void_p, ctypes.c_uint32, ctypes.POINTER(ltmc_encoder_gop)]),

@@ -26,6 +26,8 @@ export interface LtmcInfo {
   versionMajor: number;
   versionMinor: number;
   faceOrder: 0 | 1;
+  /** Texture coordinate pairs in the file's table (format 1.5); 0: it has none. */
+  uvCount: number;
 }
 
 /** Thrown by every failing call: the C status, its name and the decoder's message. */
@@ -63,6 +65,12 @@ export declare class LtmcDecoder {
   getInfo(): LtmcInfo;
   /** 3 × faceCount vertex indices (0-based), in the order info.faceOrder names. */
   getFaces(): Uint32Array;
+  /**
+   * The texture coordinates (format 1.5), the same for every frame, or null for a file without
+   * them: `uvs`, u v per table entry (2 × uvCount), and `indices`, the table entry of each corner of
+   * getFaces() (3 × faceCount). A vertex on a seam has corners with different entries.
+   */
+  getUvs(): { uvs: Float32Array; indices: Uint32Array } | null;
   /** Writes the next frame (x y z per vertex, the input's vertex order); false after the last one. */
   nextFrame(xyz: Float32Array): Promise<boolean>;
   /** The next nextFrame gives `frame`. A stream is read to its end first. */

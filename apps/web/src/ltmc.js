@@ -12,7 +12,7 @@ export const Status = Object.freeze({
 });
 export const FaceOrder = Object.freeze({ INPUT: 0, KEY_FRAME: 1 });
 
-// ltmc_info's layout (ltmc.h): eight 32-bit fields, then reserved bytes; 64 bytes in all.
+// ltmc_info's layout (ltmc.h): nine 32-bit fields, then reserved bytes; 64 bytes in all.
 const INFO_SIZE = 64;
 
 export class LtmcError extends Error {
@@ -128,11 +128,29 @@ export class LtmcDecoder {
 
   // 3 × faceCount vertex indices, in the order info.faceOrder names.
   getFaces() {
-    const count = this.info.faceCount * 3;
-    const pointer = this.allocate(count * 4);
+    return this.copyOut(Uint32Array, this.info.faceCount * 3,
+                        (pointer, n) => this.wasm._ltmc_decoder_get_faces(this.handle, pointer, n));
+  }
+
+  // The texture coordinates (format 1.5; null for a file without them), the same for every frame:
+  // `uvs`, u v per table entry (2 × info.uvCount), and `indices`, one table entry per corner of
+  // getFaces() (3 × faceCount). A vertex on a seam has corners with different entries.
+  getUvs() {
+    if (!this.info.uvCount) return null;
+    const uvs = this.copyOut(Float32Array, 2 * this.info.uvCount,
+                             (pointer, n) => this.wasm._ltmc_decoder_get_uvs(this.handle, pointer, n));
+    const indices = this.copyOut(Uint32Array, 3 * this.info.faceCount,
+                                 (pointer, n) => this.wasm._ltmc_decoder_get_uv_indices(this.handle, pointer, n));
+    return { uvs, indices };
+  }
+
+  // Runs `get(pointer, count)`, which fills `count` elements of a scratch buffer in the module's
+  // heap, and gives them back as a `Type` array of their own.
+  copyOut(Type, count, get) {
+    const pointer = this.allocate(Math.max(count, 1) * Type.BYTES_PER_ELEMENT);
     try {
-      this.check(this.wasm._ltmc_decoder_get_faces(this.handle, pointer, count));
-      return new Uint32Array(this.wasm.HEAPU8.buffer, pointer, count).slice();
+      this.check(this.guard(() => get(pointer, count)));
+      return new Type(this.wasm.HEAPU8.buffer, pointer, count).slice();
     } finally {
       this.wasm._free(pointer);
     }
@@ -257,11 +275,11 @@ export class LtmcDecoder {
     try {
       const status = this.guard(() => this.wasm._ltmc_decoder_get_info(this.handle, pointer));
       if (status !== Status.OK) return status;
-      const u32 = new Uint32Array(this.wasm.HEAPU8.buffer, pointer, 8);
-      const f32 = new Float32Array(this.wasm.HEAPU8.buffer, pointer, 8);
+      const u32 = new Uint32Array(this.wasm.HEAPU8.buffer, pointer, 9);
+      const f32 = new Float32Array(this.wasm.HEAPU8.buffer, pointer, 9);
       this.info = {
         vertexCount: u32[0], faceCount: u32[1], frameCount: u32[2], fps: f32[3], gopLength: u32[4],
-        versionMajor: u32[5], versionMinor: u32[6], faceOrder: u32[7],
+        versionMajor: u32[5], versionMinor: u32[6], faceOrder: u32[7], uvCount: u32[8],
       };
     } finally {
       this.wasm._free(pointer);

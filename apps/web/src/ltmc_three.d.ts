@@ -16,14 +16,20 @@ export interface LTMCSequenceEventMap {
 
 /** One animated mesh. Its positions and normals change in `mesh.geometry` as it plays. */
 export declare class LTMCSequence extends EventDispatcher<LTMCSequenceEventMap> {
-  /** An indexed BufferGeometry (position, normal), with a default MeshStandardMaterial; frustumCulled is off. */
+  /**
+   * An indexed BufferGeometry (position, normal, and uv for a file with texture coordinates), with a
+   * default MeshStandardMaterial; frustumCulled is off.
+   */
   readonly mesh: Mesh<BufferGeometry, MeshStandardMaterial>;
   readonly geometry: BufferGeometry;
   readonly info: LtmcInfo | null;
   /** 0 for an open-ended (live) file until its end has arrived. */
   readonly frameCount: number;
   readonly fps: number;
+  /** The file's vertices. */
   readonly vertexCount: number;
+  /** The geometry's: more than the file's where texture coordinates have seams (a copy per further uv). */
+  readonly geometryVertexCount: number;
   readonly faceCount: number;
   /** The frame now in the geometry. */
   readonly currentFrame: number;

@@ -121,7 +121,8 @@ export class LTMCSequence extends EventDispatcher {
     this.info = null;
     this.frameCount = 0;      // 0 for an open-ended (live) file until its end has arrived
     this.fps = 0;
-    this.vertexCount = 0;
+    this.vertexCount = 0;       // the file's; the geometry has more where texture coordinates have seams
+    this.geometryVertexCount = 0;
     this.faceCount = 0;
     this.currentFrame = -1;   // the frame in the geometry
     this.playing = false;
@@ -246,7 +247,7 @@ export class LTMCSequence extends EventDispatcher {
     const frames = this.frameCount, name = this.mesh.name;
     if (!frames)
       return Promise.reject(new Error('toMorphAnimation: the frame count is not known before the end of an open-ended file'));
-    const bytes = frames * this.vertexCount * 12 * (normals ? 2 : 1) + frames * frames * 4 + frames * 4;
+    const bytes = frames * this.geometryVertexCount * 12 * (normals ? 2 : 1) + frames * frames * 4 + frames * 4;
     if (bytes > maxBytes)
       return Promise.reject(new RangeError(
         `toMorphAnimation: ${frames} frames of ${this.vertexCount} vertices would take ${bytes} bytes as morph targets, ` +
@@ -267,7 +268,7 @@ export class LTMCSequence extends EventDispatcher {
       return pending.reject(Object.assign(new LtmcError(e.status, e.statusName, e.decoderMessage, e.framesDecoded),
                                           { message: e.message }));
     }
-    const { frameCount: frames } = message, floats = 3 * this.vertexCount;
+    const { frameCount: frames } = message, floats = 3 * this.geometryVertexCount;
     const split = (all, prefix) => Array.from({ length: frames }, (_, i) => {
       const attribute = new BufferAttribute(all.subarray(i * floats, (i + 1) * floats), 3);
       attribute.name = `${prefix}_${i}`;
@@ -339,12 +340,13 @@ export class LTMCSequence extends EventDispatcher {
                                                                     lengthComputable: message.total > 0 }));
         break;
       case 'info': {
-        const { info, faces } = message;
+        const { info, faces, uv, geometryVertexCount } = message;
         this.info = info;
         Object.assign(this, { frameCount: info.frameCount, fps: info.fps, vertexCount: info.vertexCount,
-                              faceCount: info.faceCount });
-        const floats = 3 * info.vertexCount;
+                              faceCount: info.faceCount, geometryVertexCount });
+        const floats = 3 * geometryVertexCount;
         this.geometry.setIndex(new BufferAttribute(faces, 1));
+        if (uv) this.geometry.setAttribute('uv', new BufferAttribute(uv, 2));
         this.geometry.setAttribute('position', new BufferAttribute(new Float32Array(floats), 3).setUsage(DynamicDrawUsage));
         this.geometry.setAttribute('normal', new BufferAttribute(new Float32Array(floats), 3).setUsage(DynamicDrawUsage));
         break;

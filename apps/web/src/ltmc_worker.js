@@ -11,7 +11,8 @@
 // ranges, and the download begun: body, status, total, encoding};
 // give {id, positions, normals}; seek {id, frame, token}; loop {id, loop}; morph {id, request,
 // normals}; close {id}.
-// Messages out: progress {id, loaded, total}; info {id, info, faces}; frame {id, index, token,
+// Messages out: progress {id, loaded, total}; info {id, info, faces, uv, geometryVertexCount};
+// frame {id, index, token,
 // positions, normals, bounds (with the first)}; end {id, frameCount}; morph {id, request,
 // frameCount, positions, normals | error}; error {id, error}; closed {id}.
 import { LtmcDecoder, LtmcError, Status, loadLtmc } from './ltmc.js';
@@ -92,6 +93,44 @@ export function computeNormals(positions, faces, normals) {
   for (let i = 0; i < normals.length; i += 3) {
     const length = Math.hypot(normals[i], normals[i + 1], normals[i + 2]) || 1;
     normals[i] /= length, normals[i + 1] /= length, normals[i + 2] /= length;
+  }
+}
+
+// A geometry for three.js, whose attributes are per vertex, from a file whose texture coordinates
+// are per corner: a vertex whose corners name one table entry keeps its index, and each further
+// entry of a vertex on a seam becomes a copy of it, appended after the file's vertices. Gives the
+// copies' source vertices, the faces on the geometry's vertices and its uv attribute (u v per
+// vertex; a vertex in no face gets 0 0).
+export function splitAtSeams(faces, vertexCount, { uvs, indices }) {
+  const entryOf = new Int32Array(vertexCount).fill(-1);  // the entry a file vertex keeps
+  const copies = new Map();  // "vertex entry" -> the geometry vertex of that pair
+  const sources = [];
+  const geometryFaces = new Uint32Array(faces.length);
+  for (let c = 0; c < faces.length; ++c) {
+    const v = faces[c], e = indices[c];
+    if (entryOf[v] < 0) entryOf[v] = e;
+    let g = v;
+    if (entryOf[v] !== e) {
+      const key = `${v} ${e}`;
+      g = copies.get(key);
+      if (g === undefined) copies.set(key, (g = vertexCount + sources.length)), sources.push(v);
+    }
+    geometryFaces[c] = g;
+  }
+  const uv = new Float32Array(2 * (vertexCount + sources.length));
+  for (let c = 0; c < faces.length; ++c) {
+    const g = geometryFaces[c], e = indices[c];
+    uv[2 * g] = uvs[2 * e], uv[2 * g + 1] = uvs[2 * e + 1];
+  }
+  return { sources: Uint32Array.from(sources), faces: geometryFaces, uv };
+}
+
+// Fills the seam copies (splitAtSeams' sources) of a frame's positions and normals, whose first
+// 3 × vertexCount values are the file's vertices.
+function fillSeamCopies(sources, vertexCount, positions, normals) {
+  for (let k = 0; k < sources.length; ++k) {
+    const from = 3 * sources[k], to = 3 * (vertexCount + k);
+    for (let i = 0; i < 3; ++i) (positions[to + i] = positions[from + i]), normals && (normals[to + i] = normals[from + i]);
   }
 }
 
@@ -231,9 +270,16 @@ class Session {
       this.mark('info');  // the header and the first key frame are decoded by now
       const info = decoder.getInfo();
       const faces = decoder.getFaces();
-      this.faces = faces.slice();  // the main thread gets the original
-      this.post({ type: 'info', info, faces }, [faces.buffer]);
-      const floats = info.vertexCount * 3;
+      this.faces = faces.slice();  // normals are formed on the file's vertices: smooth across seams
+      // With texture coordinates, the geometry's vertices are split where there are seams.
+      const uvs = decoder.getUvs();
+      const split = uvs ? splitAtSeams(faces, info.vertexCount, uvs) : null;
+      this.seamSources = split?.sources ?? null;
+      this.geometryVertexCount = info.vertexCount + (split?.sources.length ?? 0);
+      const geometryFaces = split ? split.faces : faces;
+      this.post({ type: 'info', info, faces: geometryFaces, uv: split?.uv ?? null, geometryVertexCount: this.geometryVertexCount },
+                split ? [geometryFaces.buffer, split.uv.buffer] : [faces.buffer]);
+      const floats = this.geometryVertexCount * 3;
       for (let i = 0; i < this.ringSize; ++i)
         this.free.push({ positions: new Float32Array(floats), normals: new Float32Array(floats) });
       let index = 0, ended = false;
@@ -267,6 +313,7 @@ class Session {
         }
         const decoded = performance.now();
         computeNormals(pair.positions, this.faces, pair.normals);
+        if (this.seamSources) fillSeamCopies(this.seamSources, info.vertexCount, pair.positions, pair.normals);
         if (index === 0 && !this.timingsSent) this.mark('frame');
         // decodeMs includes any wait for the frame's bytes.
         const first = index === 0 && this.timings.frame !== undefined && !this.timingsSent;
@@ -300,14 +347,16 @@ async function decodeMorph(session, request, withNormals) {
     const bytes = await session.decoder.fileBytes();
     decoder = await LtmcDecoder.fromArrayBuffer(bytes.buffer);
     const { vertexCount, frameCount } = decoder.getInfo();
-    const floats = 3 * vertexCount;
+    const floats = 3 * session.geometryVertexCount;  // with the seam copies, as the geometry has them
     const positions = new Float32Array(frameCount * floats);
     const normals = withNormals ? new Float32Array(frameCount * floats) : null;
     for (let f = 0; f < frameCount; ++f) {
       const frame = positions.subarray(f * floats, (f + 1) * floats);
+      const frameNormals = normals?.subarray(f * floats, (f + 1) * floats);
       if (!(await decoder.nextFrame(frame)))
         throw new LtmcError(Status.TRUNCATED, 'the data is cut short', `the file ends after ${f} frames`, f);
-      if (normals) computeNormals(frame, session.faces, normals.subarray(f * floats, (f + 1) * floats));
+      if (normals) computeNormals(frame, session.faces, frameNormals);
+      if (session.seamSources) fillSeamCopies(session.seamSources, vertexCount, frame, frameNormals);
     }
     session.post({ type: 'morph', request, frameCount, positions, normals },
                  normals ? [positions.buffer, normals.buffer] : [positions.buffer]);

@@ -1,6 +1,7 @@
 // The LTMC player: plays an .ltmc file (?src=URL, a chosen or dropped file) at its frame rate with
 // three.js, as LTMCLoader's first user. The loader decodes in a Web Worker while the file
 // downloads, so the first frame shows before the last byte arrives; this page only draws.
+// ?texture=checker draws a file's texture coordinates with a checker texture.
 //
 // For tests and scripts: window.ltmcDecodeAll(url) resolves to every frame as ltmc-dec --stream
 // writes them (also where WebGL is unavailable); window.ltmcPlayer exposes the state (frames shown,
@@ -103,6 +104,24 @@ function startPlayer(renderer) {
   // ?fps=max: a new frame on every animation frame the decoder has one ready for, not at the file's
   // rate, so that frames shown per second measure what decoding and drawing allow (apps/web/bench).
   const fpsMax = new URLSearchParams(location.search).get('fps') === 'max';
+  // ?texture=checker: a sequence with texture coordinates is drawn with a checker texture (8 × 8
+  // squares over the unit square), which shows the coordinates and any seam.
+  const checker = new URLSearchParams(location.search).get('texture') === 'checker' ? checkerMaterial() : null;
+
+  function checkerMaterial() {
+    const canvas = document.createElement('canvas');
+    canvas.width = canvas.height = 512;
+    const context = canvas.getContext('2d');
+    for (let i = 0; i < 8; ++i)
+      for (let j = 0; j < 8; ++j) {
+        context.fillStyle = (i + j) % 2 ? '#2c5d8a' : '#e8dcc4';
+        context.fillRect(64 * i, 64 * j, 64, 64);
+      }
+    const map = new THREE.CanvasTexture(canvas);
+    map.colorSpace = THREE.SRGBColorSpace;
+    map.anisotropy = 4;
+    return new THREE.MeshStandardMaterial({ map, roughness: 0.6, metalness: 0, side: THREE.DoubleSide });
+  }
 
   function showError(error) {
     state.error = { message: error.message, status: error.status ?? null, framesDecoded: error.framesDecoded ?? 0 };
@@ -197,6 +216,8 @@ function startPlayer(renderer) {
   function showFirstFrame(s) {
     state.firstFrameTime = performance.now() - state.startTime;
     state.info = { ...s.info };
+    state.textured = Boolean(checker && s.geometry.getAttribute('uv'));
+    if (state.textured) s.mesh.material = checker;
     setFrameCount(s.frameCount);
     fitCamera(s.geometry);
     scene.add(s.mesh);

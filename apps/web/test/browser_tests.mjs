@@ -15,6 +15,8 @@
 //  - the player playing crane is not blank (pixel variance) and shows the mesh (pixel coverage);
 //  - without WebGL the page says so in words, and ltmcDecodeAll still decodes;
 //  - LTMCLoader's conventions, toMorphAnimation, and seeking by range requests (range_tests.mjs);
+//  - a textured sample (a seam in its texture coordinates): the geometry's uv attribute split at the
+//    seam, against ltmc-dec's OBJ, and the player's checker texture in the picture (texture_tests.mjs);
 //  - while elephant-gallop plays, no main-thread task over 50 ms after the first frame, by the Long
 //    Tasks API on a page that runs only LTMC (main_thread_tests.mjs);
 //  - the npm package in a three.js app outside the repository, bundled by Vite and unbundled
@@ -29,6 +31,7 @@ import { launchBrowser } from './browser.mjs';
 import { runConsumerTests } from './consumer_tests.mjs';
 import { runMainThreadTests } from './main_thread_tests.mjs';
 import { runRangeTests } from './range_tests.mjs';
+import { runTextureTests } from './texture_tests.mjs';
 import { startServer } from './static_server.mjs';
 
 const repo = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '../../..');
@@ -416,6 +419,11 @@ try {
     await player.close();
   }
   check(pageErrors.length === 0, 'no uncaught error or crash in any page', pageErrors.join('; '));
+
+  // ---- texture coordinates: the uv attribute, split at the seam, and a checker texture ----
+  const screenshotOption = option('--screenshot');
+  await runTextureTests({ openPlayer, serve, check, repo, nativeDir, sampleDir, work,
+                          screenshotPrefix: screenshotOption && screenshotOption.replace(/\.png$/, '') });
 
   // ---- the main thread while a large mesh plays: no long task from LTMC ----
   if (elephant) await runMainThreadTests({ browser, server, serve, check, sequences: [{ name: 'elephant-gallop', file: elephant }] });

@@ -1,5 +1,6 @@
 // ltmc-enc INPUT -o OUT.ltmc [--gop N] [--clusters K] [--key-qp B] [--frames A:B] [--threads N] [--report R.json] [-y]
 // ltmc-enc - --rest MESH.obj -o OUT.ltmc|- [--max-delay N] ...   raw float32 frames from stdin, coded as they come
+// ltmc-enc INPUT --count-frames [--rest MESH.obj]                      the input's frame count, for scripts cutting pieces
 #include <unistd.h>
 #if defined(__GLIBC__)
 #include <malloc.h>
@@ -229,7 +230,12 @@ int main(int argc, char** argv) {
       ->required();
   cli.add_option("--rest", rest,
                  "for a point cache or live input (-): the mesh (.obj/.ply) giving the faces, same vertex order");
-  cli.add_option("-o,--output", output, "the .ltmc file to write, or - for stdout")->required();
+  auto* output_option = cli.add_option("-o,--output", output, "the .ltmc file to write, or - for stdout");
+  bool count_frames = false;
+  cli.add_flag("--count-frames", count_frames,
+               "print the input's frame count (what --frames A:B counts in) and exit, encoding nothing; for scripts "
+               "that cut the input into pieces")
+      ->excludes(output_option);
   uint32_t max_delay = 0;
   auto* max_delay_option =
       cli.add_option("--max-delay", max_delay,
@@ -312,6 +318,10 @@ int main(int argc, char** argv) {
                  "to meet it (instead of --clusters, --mode-bits, --modes)");
   cli.add_flag("-y,--overwrite", overwrite, "replace OUT if it exists");
   CLI11_PARSE(cli, argc, argv);
+  if (output.empty() && !count_frames) {
+    std::fprintf(stderr, "ltmc-enc: give -o OUT.ltmc (or - for stdout)\n");
+    return 2;
+  }
   if (!target.empty()) {
     std::string problem = ltmc::app::parse_target(target, options.target);
     for (const char* chosen : {"--clusters", "--mode-bits", "--modes", "--mode"})
@@ -335,16 +345,20 @@ int main(int argc, char** argv) {
 
   try {
     if (input == "-") {
-      for (const char* whole_input_only : {"--report", "--frames"})
+      for (const char* whole_input_only : {"--report", "--frames", "--count-frames"})
         if (cli.get_option(whole_input_only)->count() > 0)
           throw std::runtime_error(std::string(whole_input_only) + " needs a whole input, not live input (-)");
       return encode_live(options, rest, output, overwrite,
                          max_delay_option->count() > 0 ? max_delay : options.gop_length, target);
     }
     if (max_delay_option->count() > 0) throw std::runtime_error("--max-delay is for live input (-)");
-    if (output != "-" && !overwrite && std::filesystem::exists(output))
+    if (!count_frames && output != "-" && !overwrite && std::filesystem::exists(output))
       throw std::runtime_error(output + ": exists (use -y to overwrite)");
     ltmc::app::MeshSequence sequence = ltmc::app::open_mesh_sequence(input, rest);
+    if (count_frames) {
+      std::printf("%u\n", sequence.frame_count);
+      return 0;
+    }
     const bool piece_only = frames_option->count() > 0;
     const ltmc::app::FrameRange range = piece_only ? ltmc::app::parse_frame_range(frame_range, sequence.frame_count)
                                                    : ltmc::app::FrameRange{0, sequence.frame_count - 1};

@@ -23,6 +23,12 @@ check "the joined file decodes to the pieces' bytes, one after another" \
 check "  ... also when fed through stdin" bash -c "'$tools/ltmc-dec' --stream - < '$work/all.ltmc' | cmp -s - '$work/pieces.raw'"
 check "joining the joined file with nothing else changes nothing" \
   bash -c "'$tools/ltmc-cat' '$work/all.ltmc' -o '$work/again.ltmc' >/dev/null && cmp -s '$work/all.ltmc' '$work/again.ltmc'"
+check "--count-frames prints the input's frame count, what --frames counts in" \
+  bash -c "[ \"\$('$tools/ltmc-enc' '$sample' --count-frames)\" = 40 ]"
+check "  ... and writes nothing, so it takes no -o" \
+  bash -c "! '$tools/ltmc-enc' '$sample' --count-frames -o '$work/c.ltmc' 2>/dev/null >/dev/null && [ ! -e '$work/c.ltmc' ]"
+check "without -o (or --count-frames) ltmc-enc refuses in one line" \
+  bash -c "! '$tools/ltmc-enc' '$sample' 2>'$work/err' >/dev/null && [ \$(wc -l < '$work/err') -eq 1 ] && grep -q 'give -o' '$work/err'"
 
 mkdir "$work/ten"
 for i in $(seq 1 10); do cp "$sample/$i.obj" "$work/ten/"; done

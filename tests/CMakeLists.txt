@@ -45,6 +45,17 @@ add_test(NAME join_contract
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/join_contract.sh $<TARGET_FILE_DIR:ltmc-enc>
                  ${LTMC_SAMPLE_ROOT}/pcow-excerpt)
 
+# The Slurm recipe (apps/cluster/slurm-encode.sh) on a one-node cluster the test starts and stops
+# on 127.0.0.1; skipped where Slurm is not installed (.ci/install-deps --slurm). Only in the
+# release build on CHOLMOD: the recipe is a script, and the tools are checked in every build by the
+# tests above.
+if(NOT LTMC_SANITIZE AND LTMC_SOLVER STREQUAL "cholmod")
+  add_test(NAME slurm_recipe_joins_pieces_and_reports_a_failed_piece
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm_encode.sh $<TARGET_FILE_DIR:ltmc-enc>
+                   ${LTMC_SAMPLE_ROOT}/pcow-excerpt ${PROJECT_SOURCE_DIR}/apps/cluster/slurm-encode.sh)
+  set_tests_properties(slurm_recipe_joins_pieces_and_reports_a_failed_piece PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 180)
+endif()
+
 # ltmc-bench end to end on a few frames of the sample: its JSON has every method and sane values.
 add_test(NAME bench_json_has_every_method_and_sane_values
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bench_json.sh $<TARGET_FILE:ltmc-bench> ${LTMC_SAMPLE_ROOT}/pcow-excerpt)

@@ -35,6 +35,21 @@ target_compile_definitions(ltmc_tests PRIVATE LTMC_SAMPLE_DIR="${LTMC_SAMPLE_ROO
                                               LTMC_SOLVER_IS_CHOLMOD=$<STREQUAL:${LTMC_SOLVER},cholmod>)
 catch_discover_tests(ltmc_tests)
 
+# Decoders in many threads (issue 24): four threads over three files give a serial decode's frames.
+# Only libltmc's C API, so `cmake --build B --target test_decoder_threads` builds it alone; with
+# -DLTMC_SANITIZE=thread, ThreadSanitizer fails it on a race (.ci/tsan).
+add_executable(test_decoder_threads test_decoder_threads.c)
+target_link_libraries(test_decoder_threads PRIVATE ltmc Threads::Threads)
+if(LTMC_SANITIZE)  # the sanitizer runtimes that libltmc needs are C++ ones
+  set_target_properties(test_decoder_threads PROPERTIES LINKER_LANGUAGE CXX)
+endif()
+add_test(NAME decoders_in_four_threads_give_the_serial_frames
+         COMMAND test_decoder_threads ${CMAKE_CURRENT_SOURCE_DIR}/vectors/pcow-5frames-gop3-k8-rmod-v1.3.ltmc
+                 ${CMAKE_CURRENT_SOURCE_DIR}/vectors/pcow-5frames-live-gop3-k8-v1.4.ltmc
+                 ${CMAKE_CURRENT_SOURCE_DIR}/vectors/awkward-6frames-gop3-k4.ltmc)
+set_tests_properties(decoders_in_four_threads_give_the_serial_frames PROPERTIES
+                     ENVIRONMENT "TSAN_OPTIONS=halt_on_error=1:exitcode=66")
+
 # The command-line contract, end to end through the installed tools.
 add_test(NAME cli_contract
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_contract.sh $<TARGET_FILE_DIR:ltmc-enc>

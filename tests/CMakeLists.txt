@@ -50,6 +50,12 @@ add_test(NAME decoders_in_four_threads_give_the_serial_frames
 set_tests_properties(decoders_in_four_threads_give_the_serial_frames PROPERTIES
                      ENVIRONMENT "TSAN_OPTIONS=halt_on_error=1:exitcode=66")
 
+# The encoder's threads: the same bytes on 1 and 3 threads; small, so it also runs under TSan.
+add_test(NAME encoder_threads_give_the_same_bytes
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/encoder_threads.sh $<TARGET_FILE_DIR:ltmc-enc>
+                 ${LTMC_SAMPLE_ROOT}/pcow-excerpt)
+set_tests_properties(encoder_threads_give_the_same_bytes PROPERTIES ENVIRONMENT "TSAN_OPTIONS=halt_on_error=1:exitcode=66")
+
 # The command-line contract, end to end through the installed tools.
 add_test(NAME cli_contract
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_contract.sh $<TARGET_FILE_DIR:ltmc-enc>

@@ -5,7 +5,7 @@
 # with that piece's message, leaving no output. Skipped (77) where Slurm is not installed.
 # Usage: slurm_encode.sh TOOLS_DIR SAMPLE_DIR RECIPE
 set -u
-tools=$1
+tools=$(cd "$1" && pwd)
 sample=$2
 recipe=$3
 for daemon in slurmctld slurmd munged sbatch; do
@@ -60,6 +60,22 @@ check "a failing piece fails the recipe" \
 check "  ... with that piece's one-line message on its last line" \
   bash -c "tail -1 '$work/err' | grep -q '^slurm-encode: piece 2 (frames 24:39) failed: ltmc-enc: .*30.obj'"
 check "  ... and no output" test ! -e "$work/broken.ltmc"
-cat "$work/err"
+
+# A piece whose job dies before it can write its exit status (here its script is killed, as a lost
+# node or a time limit would end it): the recipe notices when the jobs have gone.
+mkdir "$work/dying"
+ln -s "$tools/ltmc-cat" "$work/dying/ltmc-cat"
+cat > "$work/dying/ltmc-enc" <<WRAPPER
+#!/usr/bin/env bash
+case " \$* " in *" 24:39 "*) echo "the node went away"; kill -KILL \$PPID; exit 9 ;; esac
+exec '$tools/ltmc-enc' "\$@"
+WRAPPER
+chmod +x "$work/dying/ltmc-enc"
+check "a piece that ends without an exit status fails the recipe" \
+  bash -c "! LTMC_SLURM_GRACE=1 '$recipe' '$sample' '$work/dying.ltmc' --pieces 3 --bin '$work/dying' ${fast[*]} 2>'$work/err2'"
+check "  ... saying which piece, with its log's last line" \
+  bash -c "tail -1 '$work/err2' | grep -q '^slurm-encode: piece 2 (frames 24:39) ended without finishing: the node went away'"
+check "  ... and no output" test ! -e "$work/dying.ltmc"
+cat "$work/err" "$work/err2"
 echo "the Slurm test took $((SECONDS - started)) s"
 finish slurm

@@ -22,7 +22,8 @@
 #   -y, --overwrite     replace OUT.ltmc if it exists
 # Every other option goes to ltmc-enc (the same for every piece, as ltmc-cat requires), except -o,
 # --frames and --report, which the recipe sets or which have no meaning for a piece.
-# Environment: LTMC_SLURM_POLL, the seconds between looks at the jobs (default 2).
+# Environment: LTMC_SLURM_POLL, the seconds between looks at the jobs (default 2); LTMC_SLURM_GRACE,
+# how long a job's exit status may take to appear on this host after the job has gone (default 30).
 set -uo pipefail
 me=slurm-encode
 
@@ -195,10 +196,14 @@ while :; do
     break
   fi
   # Jobs that ended without a status (cancelled, out of time, a node lost). A shared file system
-  # may show a status written on another node some seconds late, so allow 30 s for it.
-  if [ -z "$(squeue -h -j "$array_job,$join_job" -t PD,CF,R,CG,S,RQ,RS,RH,SE -o %i 2>/dev/null)" ]; then
+  # may show a status written on another node some seconds late, so allow 30 s for it (or
+  # LTMC_SLURM_GRACE).
+  # squeue failing for another reason (slurmctld busy) says nothing either way.
+  active=$(squeue -h -j "$array_job,$join_job" -t PD,CF,R,CG,S,RQ,RS,RH,SE -o %i 2>&1)
+  squeue_status=$?
+  if { [ $squeue_status -eq 0 ] && [ -z "$active" ]; } || [[ $active == *"Invalid job id"* ]]; then
     gone_since=${gone_since:-$SECONDS}
-    if [ $((SECONDS - gone_since)) -ge 30 ]; then
+    if [ $((SECONDS - gone_since)) -ge "${LTMC_SLURM_GRACE:-30}" ]; then
       for ((i = 0; i < pieces; i++)); do
         [ -f "$work/piece_$i.status" ] ||
           fail "piece $i (frames ${ranges[i]}) ended without finishing: $(job_message "$work/piece_$i.out" none) (log: $work/piece_$i.out)" 1

@@ -68,6 +68,9 @@ SchedulerType=sched/builtin
 NodeName=localhost NodeAddr=127.0.0.1 CPUs=2 State=UNKNOWN
 PartitionName=test Nodes=localhost Default=YES MaxTime=INFINITE State=UP
 EOF
+  # slurmd loads a cgroup plugin even with linuxproc and task/none; left to find one itself, it
+  # fails where /sys/fs/cgroup is not mounted (a chroot). The v1 plugin is loaded and never used.
+  echo "CgroupPlugin=cgroup/v1" > "$dir/cgroup.conf"
   export SLURM_CONF=$dir/slurm.conf
   slurmctld -D -i -f "$SLURM_CONF" >>"$dir/log/slurmctld.out" 2>&1 &
   slurm_cluster_pids+=($!)

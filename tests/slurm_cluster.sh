@@ -1,3 +1,4 @@
+# shellcheck shell=bash
 # A one-node Slurm cluster on 127.0.0.1 for tests (sourced, not run): munged with its own key and
 # socket, slurmctld and slurmd with a private slurm.conf, every file under one folder. No systemd,
 # no cgroups (proctrack/linuxproc, task/none), so it runs as root in a plain Debian root.
@@ -5,6 +6,7 @@
 #   slurm_cluster_stop        ends the daemons it started, by their pids (safe to call twice)
 # Debian's packages: munge, slurmctld, slurmd, slurm-client (.ci/install-deps --slurm).
 slurm_cluster_pids=()
+slurm_cluster_conf=""  # this cluster's slurm.conf, so that stop never talks to another cluster
 
 slurm_cluster_free_ports() {  # two TCP ports free on 127.0.0.1 now
   python3 -c 'import socket
@@ -15,17 +17,25 @@ print(*[x.getsockname()[1] for x in s])'
 
 slurm_cluster_stop() {
   local pid
+  # Jobs still running (a check that failed half-way) end first, so no slurmstepd outlives slurmd.
+  if [ -n "$slurm_cluster_conf" ] && [ -n "$(SLURM_CONF=$slurm_cluster_conf squeue -h -o %i 2>/dev/null)" ]; then
+    SLURM_CONF=$slurm_cluster_conf scancel --full --quiet --user="$(id -un)" 2>/dev/null
+    for _ in $(seq 50); do
+      [ -z "$(SLURM_CONF=$slurm_cluster_conf squeue -h -o %i 2>/dev/null)" ] && break
+      sleep 0.1
+    done
+  fi
   for pid in "${slurm_cluster_pids[@]}"; do kill "$pid" 2>/dev/null; done
   for pid in "${slurm_cluster_pids[@]}"; do
     for _ in $(seq 50); do kill -0 "$pid" 2>/dev/null || break; sleep 0.1; done
     kill -9 "$pid" 2>/dev/null
   done
-  # the job steps' slurmstepd processes belong to slurmd's work; any left over die with it
   slurm_cluster_pids=()
+  slurm_cluster_conf=""
 }
 
 slurm_cluster_start() {
-  local dir=$1 ports ctld_port slurmd_port
+  local dir=$1 ctld_port slurmd_port
   mkdir -p "$dir/state" "$dir/spool" "$dir/log" "$dir/munge"
   chmod 700 "$dir" "$dir/munge"
   # munge: a key of its own, its socket in this folder, so no system munged is needed or touched
@@ -71,7 +81,8 @@ EOF
   # slurmd loads a cgroup plugin even with linuxproc and task/none; left to find one itself, it
   # fails where /sys/fs/cgroup is not mounted (a chroot). The v1 plugin is loaded and never used.
   echo "CgroupPlugin=cgroup/v1" > "$dir/cgroup.conf"
-  export SLURM_CONF=$dir/slurm.conf
+  slurm_cluster_conf=$dir/slurm.conf
+  export SLURM_CONF=$slurm_cluster_conf
   slurmctld -D -i -f "$SLURM_CONF" >>"$dir/log/slurmctld.out" 2>&1 &
   slurm_cluster_pids+=($!)
   slurmd -D -N localhost -f "$SLURM_CONF" >>"$dir/log/slurmd.out" 2>&1 &

@@ -36,6 +36,8 @@ include(GNUInstallDirs)
 target_link_libraries(ltmc-enc PRIVATE ltmc_encoder_c_api)
 
 install(TARGETS ltmc-enc ltmc-dec ltmc-eval ltmc-info ltmc-cat ltmc-bench ltmc-play RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+# The Slurm recipe, beside the tools it runs (it finds them there).
+install(PROGRAMS cluster/slurm-encode.sh DESTINATION ${CMAKE_INSTALL_BINDIR} RENAME ltmc-slurm-encode)
 if(LTMC_SANITIZE)
   # The sanitizer runtimes that libltmc needs are C++ ones; the C driver would leave them out.
   set_target_properties(ltmc-play PROPERTIES LINKER_LANGUAGE CXX)

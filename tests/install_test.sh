@@ -13,6 +13,8 @@ trap 'rm -rf "$work"' EXIT
 prefix=$work/prefix
 cmake --install "$build" --prefix "$prefix" > /dev/null
 test -f "$prefix/include/ltmc/ltmc.h"
+# the Slurm recipe beside the tools it finds there (tests/slurm_encode.sh runs it)
+test -x "$prefix/bin/ltmc-slurm-encode" && test -x "$prefix/bin/ltmc-enc" && test -x "$prefix/bin/ltmc-cat"
 vector=$source/tests/vectors/pcow-5frames-gop2-k8.ltmc
 "$build/apps/ltmc-dec" --stream "$vector" > "$work/expected.raw"
 

@@ -48,8 +48,11 @@ check "a bad encoder option is refused before anything is submitted, in one line
   bash -c "! '$recipe' '$sample' '$work/bad.ltmc' --pieces 3 --bin '$tools' --clusters many 2>'$work/err' && [ \$(wc -l < '$work/err') -eq 1 ] && grep -q -- '--clusters' '$work/err' && [ ! -e '$work/bad.ltmc' ]"
 check "-y replaces the output, and the run's folder goes afterwards" \
   bash -c "'$recipe' '$sample' '$work/all.ltmc' --pieces 2 -y --bin '$tools' ${fast[*]} 2>'$work/err' && '$tools/ltmc-info' '$work/all.ltmc' | grep -q 'key frames at: 0 8 16 24 32$' && ! ls -a '$work' | grep -q slurm"
-check "more pieces than GOPs: one piece per GOP, and it says so" \
-  bash -c "'$recipe' '$sample' '$work/five.ltmc' --pieces 9 --bin '$tools' ${fast[*]} 2>'$work/err' && grep -q '5 pieces instead of 9' '$work/err' && '$tools/ltmc-info' '$work/five.ltmc' | grep -q 'key frames at: 0 8 16 24 32$' && [ \$('$tools/ltmc-dec' --stream '$work/five.ltmc' | wc -c) -eq \$(stat -c %s '$work/pieces.raw') ]"
+mkdir "$work/installed"  # as cmake --install lays it out: the recipe beside the tools
+ln -s "$tools/ltmc-enc" "$tools/ltmc-cat" "$work/installed/"
+cp "$recipe" "$work/installed/ltmc-slurm-encode"
+check "more pieces than GOPs: one piece per GOP, and it says so (installed, finding the tools beside it)" \
+  bash -c "env -u LTMC_BIN '$work/installed/ltmc-slurm-encode' '$sample' '$work/five.ltmc' --pieces 9 ${fast[*]} 2>'$work/err' && grep -q '5 pieces instead of 9' '$work/err' && '$tools/ltmc-info' '$work/five.ltmc' | grep -q 'key frames at: 0 8 16 24 32$' && [ \$('$tools/ltmc-dec' --stream '$work/five.ltmc' | wc -c) -eq \$(stat -c %s '$work/pieces.raw') ]"
 
 # A piece that fails: frame 29 (30.obj, in the third piece) is not a mesh the reader accepts.
 mkdir "$work/broken"

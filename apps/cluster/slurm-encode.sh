@@ -11,8 +11,8 @@
 #
 # Recipe options:
 #   --pieces N          the number of pieces (fewer if the input has fewer GOPs)
-#   --bin DIR           where ltmc-enc and ltmc-cat are on the nodes (default: $LTMC_BIN, else the
-#                       folder of the ltmc-enc on PATH)
+#   --bin DIR           where ltmc-enc and ltmc-cat are on the nodes (default: $LTMC_BIN, else this
+#                       script's folder if they are there, as installed, else the ltmc-enc on PATH)
 #   --work DIR          where the run's folder (pieces, job scripts, logs) is made (default: beside
 #                       OUT.ltmc); it is removed after a successful run unless --keep-work
 #   --keep-work         keep the run's folder
@@ -75,9 +75,14 @@ if [ -n "$cpus" ]; then
   [[ $cpus =~ ^[0-9]{1,4}$ ]] && [ "$cpus" -ge 1 ] || fail "--cpus-per-task $cpus: expected a whole number from 1"
   sbatch_args+=("--cpus-per-task=$cpus")
 fi
-if [ -z "$bin" ]; then
-  enc_path=$(command -v ltmc-enc) || fail "ltmc-enc is not on PATH: give --bin DIR or LTMC_BIN"
-  bin=$(dirname "$enc_path")
+if [ -z "$bin" ]; then  # installed, the recipe sits beside the tools (ltmc-slurm-encode)
+  here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
+  if [ -x "$here/ltmc-enc" ]; then
+    bin=$here
+  else
+    enc_path=$(command -v ltmc-enc) || fail "ltmc-enc is not on PATH: give --bin DIR or LTMC_BIN"
+    bin=$(dirname "$enc_path")
+  fi
 fi
 bin=$(absolute "$bin")
 for tool in ltmc-enc ltmc-cat; do

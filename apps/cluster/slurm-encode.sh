@@ -2,7 +2,8 @@
 # slurm-encode.sh INPUT OUT.ltmc --pieces N [recipe options] [ltmc-enc options]
 #
 # Encodes INPUT on a Slurm cluster: a job array encodes N pieces (ltmc-enc --frames A:B, cut at
-# multiples of the GOP, so the pieces' key frames fall where a whole-file encode puts them), and a
+# multiples of the GOP, so the pieces' key frames fall where a whole-file encode puts them unless
+# the encoder finds cuts in the input, which start the GOP spacing again), and a
 # join job that runs once every piece has succeeded (--dependency=afterok) joins them with
 # ltmc-cat into OUT.ltmc. It waits for the jobs. If a piece fails, the remaining jobs are
 # cancelled, the run fails with that piece's one-line message, and OUT.ltmc is not written (ltmc-cat

@@ -36,6 +36,27 @@ target_compile_definitions(ltmc_tests PRIVATE LTMC_SAMPLE_DIR="${LTMC_SAMPLE_ROO
                                               LTMC_SOLVER_IS_CHOLMOD=$<STREQUAL:${LTMC_SOLVER},cholmod>)
 catch_discover_tests(ltmc_tests)
 
+# Decoders in many threads (issue 24): four threads over three files give a serial decode's frames.
+# Only libltmc's C API, so `cmake --build B --target test_decoder_threads` builds it alone; with
+# -DLTMC_SANITIZE=thread, ThreadSanitizer fails it on a race (.ci/tsan).
+add_executable(test_decoder_threads test_decoder_threads.c)
+target_link_libraries(test_decoder_threads PRIVATE ltmc Threads::Threads)
+if(LTMC_SANITIZE)  # the sanitizer runtimes that libltmc needs are C++ ones
+  set_target_properties(test_decoder_threads PROPERTIES LINKER_LANGUAGE CXX)
+endif()
+add_test(NAME decoders_in_four_threads_give_the_serial_frames
+         COMMAND test_decoder_threads ${CMAKE_CURRENT_SOURCE_DIR}/vectors/pcow-5frames-gop3-k8-rmod-v1.3.ltmc
+                 ${CMAKE_CURRENT_SOURCE_DIR}/vectors/pcow-5frames-live-gop3-k8-v1.4.ltmc
+                 ${CMAKE_CURRENT_SOURCE_DIR}/vectors/awkward-6frames-gop3-k4.ltmc)
+set_tests_properties(decoders_in_four_threads_give_the_serial_frames PROPERTIES
+                     ENVIRONMENT "TSAN_OPTIONS=halt_on_error=1:exitcode=66")
+
+# The encoder's threads: the same bytes on 1 and 3 threads; small, so it also runs under TSan.
+add_test(NAME encoder_threads_give_the_same_bytes
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/encoder_threads.sh $<TARGET_FILE_DIR:ltmc-enc>
+                 ${LTMC_SAMPLE_ROOT}/pcow-excerpt)
+set_tests_properties(encoder_threads_give_the_same_bytes PROPERTIES ENVIRONMENT "TSAN_OPTIONS=halt_on_error=1:exitcode=66")
+
 # The command-line contract, end to end through the installed tools.
 add_test(NAME cli_contract
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_contract.sh $<TARGET_FILE_DIR:ltmc-enc>
@@ -45,6 +66,17 @@ add_test(NAME cli_contract
 add_test(NAME join_contract
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/join_contract.sh $<TARGET_FILE_DIR:ltmc-enc>
                  ${LTMC_SAMPLE_ROOT}/pcow-excerpt)
+
+# The Slurm recipe (apps/cluster/slurm-encode.sh) on a one-node cluster the test starts and stops
+# on 127.0.0.1; skipped where Slurm is not installed (.ci/install-deps --slurm). Only in the
+# release build on CHOLMOD: the recipe is a script, and the tools are checked in every build by the
+# tests above.
+if(NOT LTMC_SANITIZE AND LTMC_SOLVER STREQUAL "cholmod")
+  add_test(NAME slurm_recipe_joins_pieces_and_reports_a_failed_piece
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm_encode.sh $<TARGET_FILE_DIR:ltmc-enc>
+                   ${LTMC_SAMPLE_ROOT}/pcow-excerpt ${PROJECT_SOURCE_DIR}/apps/cluster/slurm-encode.sh)
+  set_tests_properties(slurm_recipe_joins_pieces_and_reports_a_failed_piece PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 180)
+endif()
 
 # ltmc-bench end to end on a few frames of the sample: its JSON has every method and sane values.
 add_test(NAME bench_json_has_every_method_and_sane_values

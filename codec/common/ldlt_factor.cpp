@@ -9,8 +9,8 @@ void LdltFactor::solve3(double* b, std::vector<double>& scratch) const {
   // Plain pointers, so that the compiler knows the stores into y cannot move the factor's arrays.
   double* __restrict y = scratch.data();
   const uint32_t* __restrict start = column_start.data();
-  const uint32_t* __restrict rows = row_index.data();
-  const double* __restrict values = value.data();
+  const uint32_t* __restrict rows = this->rows();
+  const double* __restrict values = this->values();
   for (uint32_t k = 0; k < n; ++k) {
     const double* from = b + 3 * size_t(permutation[k]);
     y[4 * k] = from[0], y[4 * k + 1] = from[1], y[4 * k + 2] = from[2], y[4 * k + 3] = 0;

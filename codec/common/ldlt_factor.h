@@ -6,6 +6,7 @@
 // x, y and z one after another.
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 namespace ltmc {
@@ -17,6 +18,15 @@ struct LdltFactor {
   std::vector<uint32_t> row_index;     // strictly below the diagonal, ascending within a column
   std::vector<double> value;           // L's entries (its diagonal is 1 and not stored)
   std::vector<double> diagonal;        // D
+
+  // A factor a library computed may be read in its own arrays instead of being copied into
+  // row_index and value: the copy beside the library's factor was the decoder's peak memory.
+  // `library_storage` keeps them alive; the two pointers then replace row_index and value.
+  std::shared_ptr<const void> library_storage;
+  const uint32_t* library_rows = nullptr;
+  const double* library_values = nullptr;
+  const uint32_t* rows() const { return library_storage ? library_rows : row_index.data(); }
+  const double* values() const { return library_storage ? library_values : value.data(); }
 
   // Solves A X = B in place. b holds 3·n values, row after row. scratch is resized as needed.
   void solve3(double* b, std::vector<double>& scratch) const;

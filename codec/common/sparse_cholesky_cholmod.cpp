@@ -1,28 +1,42 @@
 // CHOLMOD backend of SparseCholesky: CHOLMOD's fill-reducing ordering and its simplicial LDLᵀ,
-// copied into an LdltFactor. One cholmod_common per instance, so separate decoders share no state.
+// which the LdltFactor reads in place. One cholmod_common per factor, so separate decoders share
+// no state.
 #include <cholmod.h>
 
-#include <cstring>
+#include <memory>
 
 #include "codec/common/sparse_cholesky.h"
 
 namespace ltmc {
 namespace {
 
+// A cholmod_common and the factor computed with it, freed together: an LdltFactor reads the
+// factor's arrays in place (library_storage), so they live as long as it does.
+struct CholmodState {
+  cholmod_common common;
+  cholmod_factor* factor = nullptr;
+  CholmodState() {
+    cholmod_start(&common);
+    common.print = 0;
+    common.error_handler = nullptr;
+    // The per-frame solve reads a simplicial LDLᵀ (unit L and D apart); ask for that form directly.
+    common.supernodal = CHOLMOD_SIMPLICIAL;
+    common.final_ll = false;
+  }
+  ~CholmodState() {
+    if (factor) cholmod_free_factor(&factor, &common);
+    cholmod_finish(&common);
+  }
+  CholmodState(const CholmodState&) = delete;
+  CholmodState& operator=(const CholmodState&) = delete;
+};
+
 class CholmodCholesky : public SparseCholesky {
  public:
-  CholmodCholesky() {
-    cholmod_start(&common_);
-    common_.print = 0;
-    common_.error_handler = nullptr;
-    // The per-frame solve reads a simplicial LDLᵀ (unit L and D apart); ask for that form directly.
-    common_.supernodal = CHOLMOD_SIMPLICIAL;
-    common_.final_ll = false;
-  }
-  ~CholmodCholesky() override { cholmod_finish(&common_); }
-
   bool factor(uint32_t n, std::vector<MatrixEntry> lower, LdltFactor& out) override {
-    cholmod_triplet* t = cholmod_allocate_triplet(n, n, lower.size(), -1, CHOLMOD_REAL, &common_);
+    auto state = std::make_shared<CholmodState>();
+    cholmod_common* common = &state->common;
+    cholmod_triplet* t = cholmod_allocate_triplet(n, n, lower.size(), -1, CHOLMOD_REAL, common);
     if (!t) return fail("out of memory for the system matrix");
     auto* ri = static_cast<int*>(t->i);
     auto* ci = static_cast<int*>(t->j);
@@ -34,17 +48,17 @@ class CholmodCholesky : public SparseCholesky {
     }
     t->nnz = lower.size();
     std::vector<MatrixEntry>().swap(lower);
-    cholmod_sparse* a = cholmod_triplet_to_sparse(t, t->nnz, &common_);
-    cholmod_free_triplet(&t, &common_);
+    cholmod_sparse* a = cholmod_triplet_to_sparse(t, t->nnz, common);
+    cholmod_free_triplet(&t, common);
     if (!a) return fail("out of memory for the system matrix");
-    cholmod_factor* f = cholmod_analyze(a, &common_);
-    bool ok = f && cholmod_factorize(a, f, &common_) && common_.status == CHOLMOD_OK && f->minor >= n;
-    cholmod_free_sparse(&a, &common_);
+    cholmod_factor*& f = state->factor;
+    f = cholmod_analyze(a, common);
+    bool ok = f && cholmod_factorize(a, f, common) && common->status == CHOLMOD_OK && f->minor >= n;
+    cholmod_free_sparse(&a, common);
     // Make sure of the layout read below: simplicial, LDLᵀ, packed, columns in order.
-    ok = ok && cholmod_change_factor(CHOLMOD_REAL, false, false, true, true, f, &common_) && !f->is_ll && !f->is_super;
-    if (ok) copy(*f, n, out);
-    if (f) cholmod_free_factor(&f, &common_);
+    ok = ok && cholmod_change_factor(CHOLMOD_REAL, false, false, true, true, f, common) && !f->is_ll && !f->is_super;
     if (!ok) return fail("the reconstruction system is not positive definite");
+    adopt(state, n, out);
     for (double d : out.diagonal)
       if (!(d > 0)) return fail("the reconstruction system is not positive definite");
     return true;
@@ -53,37 +67,35 @@ class CholmodCholesky : public SparseCholesky {
   const std::string& error() const override { return error_; }
 
  private:
-  // Column j of a simplicial LDLᵀ holds D(j,j) first, then L's entries below the diagonal.
-  static void copy(const cholmod_factor& f, uint32_t n, LdltFactor& out) {
+  // Column j of a packed simplicial LDLᵀ holds D(j,j) first, then L's entries below the diagonal.
+  // D is taken out, and L's entries are moved down over the gaps it leaves, in place: the row
+  // indices and values are then LdltFactor's layout, read where CHOLMOD put them.
+  static void adopt(const std::shared_ptr<CholmodState>& state, uint32_t n, LdltFactor& out) {
+    const cholmod_factor& f = *state->factor;
     const int* p = static_cast<const int*>(f.p);
-    const int* i = static_cast<const int*>(f.i);
-    const int* nz = static_cast<const int*>(f.nz);
-    const double* x = static_cast<const double*>(f.x);
+    int* i = static_cast<int*>(f.i);
+    double* x = static_cast<double*>(f.x);
     const int* perm = static_cast<const int*>(f.Perm);
     out = LdltFactor{};
     out.n = n;
     out.permutation.assign(perm, perm + n);
-    out.column_start.reserve(size_t(n) + 1);
+    out.column_start.resize(size_t(n) + 1);
     out.diagonal.resize(n);
-    size_t below_diagonal = 0;  // reserved exactly: grown by doubling, L's copy took up to twice its size
-    for (uint32_t j = 0; j < n; ++j) below_diagonal += size_t(nz[j] - 1);
-    out.row_index.reserve(below_diagonal);
-    out.value.reserve(below_diagonal);
-    out.column_start.push_back(0);
+    uint32_t kept = 0;
     for (uint32_t j = 0; j < n; ++j) {
+      out.column_start[j] = kept;
       out.diagonal[j] = x[p[j]];
-      for (int k = p[j] + 1; k < p[j] + nz[j]; ++k) {
-        out.row_index.push_back(uint32_t(i[k]));
-        out.value.push_back(x[k]);
-      }
-      out.column_start.push_back(uint32_t(out.row_index.size()));
+      for (int k = p[j] + 1; k < p[j + 1]; ++k, ++kept) i[kept] = i[k], x[kept] = x[k];
     }
+    out.column_start[n] = kept;
+    out.library_rows = reinterpret_cast<const uint32_t*>(i);  // non-negative ints, read as their unsigned type
+    out.library_values = x;
+    out.library_storage = state;
   }
   bool fail(const char* message) {
     error_ = message;
     return false;
   }
-  cholmod_common common_;
   std::string error_;
 };
 

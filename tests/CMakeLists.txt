@@ -112,5 +112,5 @@ find_program(LTMC_BLENDER blender)
 if(LTMC_BLENDER AND LTMC_SOLVER STREQUAL "eigen" AND NOT LTMC_SANITIZE)
   add_test(NAME blender_addon_exports_and_plays
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/blender/run.sh ${CMAKE_SOURCE_DIR} $<TARGET_FILE_DIR:ltmc-enc>
-                   ${LTMC_SAMPLE_ROOT}/pcow-excerpt ${CMAKE_BINARY_DIR})
+                   ${LTMC_SAMPLE_ROOT}/pcow-excerpt ${CMAKE_BINARY_DIR} ${LTMC_SYSTEM_PYTHON3})
 endif()

@@ -1,9 +1,15 @@
 """The Blender add-on as a user runs it, in Blender itself (run by tests/blender/run.sh):
-  blender -b --factory-startup --python-exit-code 1 -P test_addon.py -- ADDON.zip LTMC_DEC SAMPLE.ltmc WORK
+  blender -b --factory-startup --python-exit-code 1 -P test_addon.py -- ADDON.zip LTMC_DEC SAMPLE.ltmc WORK \
+      TEXTURED.obj TEXTURED.ltmc VECTOR.ltmc VECTOR.uv.raw
 It installs the add-on from its zip, exports objects animated here (a keyframed Wave modifier, an
 armature) and checks the file's frames, decoded by ltmc-dec, against Blender's evaluated vertices;
 then imports a .ltmc and checks Blender's evaluated vertices, at frames in and out of order,
-against ltmc-dec --stream, bit for bit."""
+against ltmc-dec --stream, bit for bit.
+Texture coordinates: the grid's UV map is exported and comes back on import within half a
+quantisation step (12 bits over its range); a mesh without one, or exported with uvs=False, gives a
+1.4 file without them; the sample made textured (TEXTURED.obj, its first frame, and TEXTURED.ltmc)
+imports with a UV map within half a step of the OBJ's, and the 1.5 conformance vector with a seam
+with the reference UVs (VECTOR.uv.raw: u v float32 per corner of the decoder's faces), bit for bit."""
 import json
 import math
 import os
@@ -14,7 +20,8 @@ import time
 import bpy
 import numpy as np
 
-zip_path, ltmc_dec, sample_ltmc, work = sys.argv[sys.argv.index("--") + 1:]
+(zip_path, ltmc_dec, sample_ltmc, work, textured_obj, textured_ltmc, vector_ltmc,
+ vector_uv_raw) = sys.argv[sys.argv.index("--") + 1:]
 failures = []
 
 
@@ -32,6 +39,79 @@ def decoded(path):
                           capture_output=True, text=True).stdout
     vertices = json.loads(info)["vertices"]
     return frames.reshape(-1, vertices, 3)
+
+
+def file_info(path):
+    info = subprocess.run([os.path.join(os.path.dirname(ltmc_dec), "ltmc-info"), "--json", path], check=True,
+                          capture_output=True, text=True).stdout
+    return json.loads(info)
+
+
+def loop_uvs(mesh, uv_map=None):
+    """Per-loop u v of `uv_map` (the active one by default): (L, 2) float32."""
+    uv_map = uv_map or mesh.uv_layers.active
+    uv = np.empty(len(mesh.loops) * 2, dtype=np.float32)
+    uv_map.data.foreach_get("uv", uv)
+    return uv.reshape(-1, 2)
+
+
+def loop_vertices(mesh):
+    v = np.empty(len(mesh.loops), dtype=np.int32)
+    mesh.loops.foreach_get("vertex_index", v)
+    return v
+
+
+def corner_uvs(triangles, uvs):
+    """{(the triangle's vertices sorted, vertex): u v} for (M, 3) triangles and (M, 3, 2) UVs at
+    their corners: a corner named so that it does not depend on the order of the faces or of their
+    corners."""
+    table = {}
+    for triangle, uv in zip(triangles.tolist(), uvs.tolist()):
+        key = tuple(sorted(triangle))
+        for vertex, value in zip(triangle, uv):
+            table[key, vertex] = value
+    return table
+
+
+def compare_uvs(triangles, expected_uvs, obj, what):
+    """Checks that obj's mesh (triangles, as imported) has a UV map whose u v at each loop is the
+    expected one at the same corner (the same triangle's vertices and vertex) within half a step of
+    12 bits over the expected UVs' range, axis by axis."""
+    mesh = obj.data
+    check(len(mesh.uv_layers) == 1 and mesh.uv_layers.active is not None and mesh.uv_layers.active.name == "UVMap",
+          "%s: the imported mesh has a UV map, UVMap" % what)
+    if not mesh.uv_layers:
+        return
+    expected = corner_uvs(triangles, expected_uvs)
+    got_triangles = loop_vertices(mesh).reshape(-1, 3)
+    got_uvs = loop_uvs(mesh).reshape(-1, 3, 2)
+    got = corner_uvs(got_triangles, got_uvs)
+    check(got.keys() == expected.keys() and len(got) == expected_uvs.size // 2,
+          "%s: the imported triangles' corners are the original's" % what)
+    if got.keys() != expected.keys():
+        return
+    keys = sorted(expected)
+    a = np.array([expected[k] for k in keys], dtype=np.float64)
+    b = np.array([got[k] for k in keys], dtype=np.float64)
+    step = (a.max(axis=0) - a.min(axis=0)) / 4095
+    error = np.abs(a - b).max(axis=0)
+    print("     %s: UV error %.3g, %.3g (u, v; half a step: %.3g, %.3g)" % (what, *error, *(step / 2)))
+    check(np.all(error <= step / 2 + 1e-6 * np.abs(a).max()),
+          "%s: the UV map at every loop is the original's within half a step of 12 bits" % what)
+
+
+def obj_triangles_and_uvs(path):
+    """An OBJ's triangles ((M, 3), 0-based) and u v at their corners ((M, 3, 2)), from f v/vt."""
+    table, triangles, corners = [], [], []
+    for line in open(path):
+        w = line.split()
+        if w and w[0] == "vt":
+            table.append((float(w[1]), float(w[2])))
+        elif w and w[0] == "f":
+            assert len(w) == 4, "a triangle"
+            triangles.append([int(c.split("/")[0]) - 1 for c in w[1:]])
+            corners.append([int(c.split("/")[1]) - 1 for c in w[1:]])
+    return np.array(triangles), np.array(table, dtype=np.float32)[np.array(corners)]
 
 
 def evaluated_positions(obj):
@@ -114,7 +194,39 @@ wave.keyframe_insert("height", frame=1)
 wave.height = 0.3
 wave.keyframe_insert("height", frame=40)
 grid.location = (3, 0, 0)  # object coordinates are what is exported, not the world's
-export_and_check(grid, "wave")
+check(grid.data.uv_layers.active is not None, "the grid primitive has a UV map")
+scene.frame_set(1)
+evaluated = grid.evaluated_get(bpy.context.evaluated_depsgraph_get())
+grid_mesh = evaluated.to_mesh()
+grid_mesh.calc_loop_triangles()
+grid_loops = np.empty(len(grid_mesh.loop_triangles) * 3, dtype=np.int32)
+grid_mesh.loop_triangles.foreach_get("loops", grid_loops)
+grid_triangles = loop_vertices(grid_mesh)[grid_loops].reshape(-1, 3)
+grid_uvs = loop_uvs(grid_mesh)[grid_loops].reshape(-1, 3, 2)
+evaluated.to_mesh_clear()
+wave_path = export_and_check(grid, "wave")
+info = file_info(wave_path)
+check(info.get("uv_count", 0) > 0 and info["version"] == "1.5",
+      "wave: the file carries the grid's UVs (format %s, %d UVs)" % (info["version"], info.get("uv_count", 0)))
+scene = fresh_scene()
+check(bpy.ops.import_scene.ltmc(filepath=wave_path) == {"FINISHED"}, "wave: imports")
+compare_uvs(grid_triangles, grid_uvs, bpy.context.active_object, "wave")
+
+# Without UVs: exported with uvs=False, or a mesh without a UV map, the file is a 1.4 file without
+# them, the same bytes either way.
+scene = fresh_scene()
+bpy.ops.mesh.primitive_grid_add(x_subdivisions=16, y_subdivisions=16, size=2)
+small = bpy.context.active_object
+small.modifiers.new("Wave", "WAVE")
+no_uvs_path, no_map_path = os.path.join(work, "no-uvs.ltmc"), os.path.join(work, "no-map.ltmc")
+bpy.ops.export_scene.ltmc(filepath=no_uvs_path, frame_start=1, frame_end=8, uvs=False)
+small.data.uv_layers.remove(small.data.uv_layers[0])
+check(small.data.uv_layers.active is None, "a grid whose UV map is removed has none")
+bpy.ops.export_scene.ltmc(filepath=no_map_path, frame_start=1, frame_end=8)
+info = file_info(no_uvs_path)
+check(info.get("uv_count", 0) == 0 and info["version"] == "1.4", "uvs=False: a 1.4 file without UVs (%s)" % info["version"])
+check(open(no_uvs_path, "rb").read() == open(no_map_path, "rb").read(),
+      "a mesh without a UV map gives the same bytes as uvs=False")
 
 # --- Export: a cylinder bent by an armature whose bone is keyframed. ---
 scene = fresh_scene()
@@ -173,6 +285,7 @@ check(tuple(obj.location) == (0, 0, 0) and tuple(obj.rotation_euler) == (0, 0, 0
       "at the origin, with no rotation or scale")
 check(scene.frame_end - scene.frame_start + 1 == expected.shape[0], "the scene's range is the file's frames")
 check(obj.data.shape_keys is None, "the frames are not expanded into shape keys")
+check(len(obj.data.uv_layers) == 0, "a file without UVs gives no UV map")
 for f in [0, 1, 2, 17, 5, 39, 38, 0, 20, 21, 22]:
     scene.frame_set(scene.frame_start + f)
     got = evaluated_positions(obj)
@@ -199,6 +312,31 @@ data[8:12] = b"\xff\xff\xff\xff"
 open(damaged, "wb").write(bytes(data))
 message = refusal(bpy.ops.import_scene.ltmc, filepath=damaged)
 check(message is not None and "LTMC import" in message, "a damaged file is refused with a message (%s)" % (message or "").strip())
+
+# --- Import of texture coordinates: the sample made textured (a projection and a seam). ---
+scene = fresh_scene()
+check(bpy.ops.import_scene.ltmc(filepath=textured_ltmc) == {"FINISHED"}, "textured sample: imports")
+textured = bpy.context.active_object
+compare_uvs(*obj_triangles_and_uvs(textured_obj), textured, "textured sample")
+scene.frame_set(scene.frame_start + 5)
+check(textured.data.uv_layers.active is not None and len(textured.data.uv_layers) == 1,
+      "textured sample: the UV map stays when the frames play")
+if textured.data.uv_layers:
+    pairs = set(zip(loop_vertices(textured.data).tolist(), map(tuple, loop_uvs(textured.data).tolist())))
+    seams = len(pairs) - len({v for v, _ in pairs})
+    check(seams > 0, "textured sample: the UV map keeps the seam (%d vertices with two UVs)" % seams)
+
+# The 1.5 conformance vector with a seam: the reference UVs per corner, bit for bit.
+scene = fresh_scene()
+check(bpy.ops.import_scene.ltmc(filepath=vector_ltmc) == {"FINISHED"}, "1.5 vector: imports")
+vector = bpy.context.active_object
+reference = np.fromfile(vector_uv_raw, dtype="<f4").reshape(-1, 2)
+if vector.data.uv_layers:
+    got = loop_uvs(vector.data)
+    check(got.shape == reference.shape and np.array_equal(got, reference),
+          "1.5 vector: the UV map is the reference's at every loop (%d), bit for bit" % len(reference))
+else:
+    check(False, "1.5 vector: the imported mesh has a UV map")
 
 print("%d failures" % len(failures))
 sys.exit(1 if failures else 0)

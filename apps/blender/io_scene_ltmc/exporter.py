@@ -1,9 +1,10 @@
 """Export: the active object's evaluated mesh over a frame range, in its object coordinates (so
 modifiers, armatures, shape keys, cloth and soft body all count), encoded in this process through
-the encoder library as the frames are evaluated."""
+the encoder library as the frames are evaluated. The active UV map, if the mesh has one, goes into
+the file as its texture coordinates (format 1.5), taken from the first frame: they are sent once."""
 import bpy
 import numpy as np
-from bpy.props import IntProperty, StringProperty
+from bpy.props import BoolProperty, IntProperty, StringProperty
 from bpy_extras.io_utils import ExportHelper
 
 from . import ltmc
@@ -20,9 +21,24 @@ def _triangles(mesh):
     return triangles.reshape(-1, 3)
 
 
-def evaluated_frames(context, obj, frame_start, frame_end, progress=None):
+def _triangle_uvs(mesh):
+    """The active UV map's u v at each corner of mesh.loop_triangles (as _triangles gives them),
+    an (M, 3, 2) float32 array; None if the mesh has no UV map."""
+    uv_map = mesh.uv_layers.active
+    if uv_map is None:
+        return None
+    per_loop = np.empty(len(mesh.loops) * 2, dtype=np.float32)
+    uv_map.data.foreach_get("uv", per_loop)
+    loops = np.empty(len(mesh.loop_triangles) * 3, dtype=np.int32)
+    mesh.loop_triangles.foreach_get("loops", loops)  # the loops of "vertices", corner by corner
+    return per_loop.reshape(-1, 2)[loops].reshape(-1, 3, 2)
+
+
+def evaluated_frames(context, obj, frame_start, frame_end, progress=None, uvs=None):
     """Yields (faces, positions) for each scene frame of the range: the evaluated mesh's triangles
     ((M, 3), the same every frame) and vertex positions ((V, 3) float32, object coordinates).
+    If `uvs` is a list, the first frame's active UV map per corner of the triangles ((M, 3, 2)
+    float32, or None without a UV map) is appended to it before the first frame is yielded.
     Raises TopologyChanged naming the frame where the vertices or triangles differ from the first."""
     scene = context.scene
     first_triangles = None
@@ -32,6 +48,8 @@ def evaluated_frames(context, obj, frame_start, frame_end, progress=None):
         mesh = evaluated.to_mesh()
         try:
             triangles = _triangles(mesh)
+            if uvs is not None and first_triangles is None:
+                uvs.append(_triangle_uvs(mesh))
             positions = np.empty(len(mesh.vertices) * 3, dtype=np.float32)
             mesh.vertices.foreach_get("co", positions)
         finally:
@@ -50,9 +68,11 @@ def evaluated_frames(context, obj, frame_start, frame_end, progress=None):
         yield first_triangles, positions.reshape(-1, 3)
 
 
-def export_ltmc(context, filepath, obj, frame_start, frame_end, target=None, **options):
+def export_ltmc(context, filepath, obj, frame_start, frame_end, target=None, uvs=True, **options):
     """Encodes obj over the scene frames frame_start..frame_end into `filepath`, which takes the
-    file only once it is whole. Returns the encoder's stats. Raises TopologyChanged, ltmc.Error,
+    file only once it is whole; with `uvs`, the active UV map of the first frame's evaluated mesh
+    too, if it has one (a mesh without one gives the file it gave before UVs were carried).
+    `options` are ltmc.Encoder's (uv_bits among them). Returns the encoder's stats. Raises TopologyChanged, ltmc.Error,
     ValueError for bad options, OSError if the encoder library cannot be loaded."""
     scene = context.scene
     if frame_end < frame_start:
@@ -62,10 +82,13 @@ def export_ltmc(context, filepath, obj, frame_start, frame_end, target=None, **o
     window_manager.progress_begin(0, frame_end - frame_start + 1)
     current = scene.frame_current
     encoder = None
+    first_uvs = [] if uvs else None
     try:
-        for faces, positions in evaluated_frames(context, obj, frame_start, frame_end, window_manager.progress_update):
+        for faces, positions in evaluated_frames(context, obj, frame_start, frame_end, window_manager.progress_update,
+                                                 first_uvs):
             if encoder is None:
-                encoder = ltmc.Encoder(filepath, faces, len(positions), fps=fps, target=target or None, **options)
+                encoder = ltmc.Encoder(filepath, faces, len(positions), fps=fps, target=target or None,
+                                       uvs=first_uvs[0] if first_uvs else None, **options)
             encoder.push(positions)
         return encoder.close()
     except BaseException:
@@ -91,6 +114,11 @@ class ExportLTMC(bpy.types.Operator, ExportHelper):
         default="kg=0.5")
     frame_start: IntProperty(name="Start", description="First frame (default: the scene's)")
     frame_end: IntProperty(name="End", description="Last frame (default: the scene's)")
+    uvs: BoolProperty(
+        name="UVs",
+        description="Carry the active UV map (of the first frame) as the file's texture coordinates, "
+                    "12 bits over their range",
+        default=True)
 
     def invoke(self, context, event):
         self.frame_start, self.frame_end = context.scene.frame_start, context.scene.frame_end
@@ -105,9 +133,10 @@ class ExportLTMC(bpy.types.Operator, ExportHelper):
         start = self.frame_start if self.properties.is_property_set("frame_start") else scene.frame_start
         end = self.frame_end if self.properties.is_property_set("frame_end") else scene.frame_end
         try:
-            stats = export_ltmc(context, self.filepath, obj, start, end, self.target)
+            stats = export_ltmc(context, self.filepath, obj, start, end, self.target, uvs=self.uvs)
         except (TopologyChanged, ltmc.Error, ValueError, TypeError, OSError) as e:
             self.report({"ERROR"}, "LTMC export: %s" % e)
             return {"CANCELLED"}
-        self.report({"INFO"}, "LTMC export: %d frames, %d bytes" % (end - start + 1, stats.bytes))
+        self.report({"INFO"}, "LTMC export: %d frames, %d bytes%s" % (
+            end - start + 1, stats.bytes, " (UVs: %d bytes)" % stats.parts["uv_bytes"] if stats.parts["uv_bytes"] else ""))
         return {"FINISHED"}

@@ -4,6 +4,8 @@ The frames are not expanded into memory or shape keys: a frame-change handler de
 due at the scene's current frame from the file (the next one in order, or by seeking to its key
 frame when the timeline jumps) and writes it into the mesh. The object keeps the file's path and
 its mapping to the scene in custom properties, so a saved .blend plays again when reopened.
+A file with texture coordinates (format 1.5) gives the mesh a UV map, UV_MAP_NAME, which does not
+change from frame to frame.
 """
 import os
 
@@ -18,6 +20,7 @@ from . import ltmc
 PATH_KEY = "ltmc_filepath"
 START_KEY = "ltmc_frame_start"  # the scene frame of the file's frame 0
 MATCH_KEY = "ltmc_match_scene"  # 1: file frame i is scene frame start + i; 0: mapped by time
+UV_MAP_NAME = "UVMap"  # the UV map of a file with texture coordinates (Blender's default name)
 
 # Open readers by object name: (path, reader, buffer). Reopened when the path changes.
 _readers = {}
@@ -47,6 +50,10 @@ def import_ltmc(context, filepath, match_scene=True):
     mesh.polygons.foreach_set("loop_start", np.arange(0, faces.size, 3, dtype=np.int32))
     mesh.polygons.foreach_set("loop_total", np.full(len(faces), 3, dtype=np.int32))
     mesh.update(calc_edges=True)
+    if reader.uvs is not None:
+        # Loop 3j + k is corner k of face j in the reader's order, as uv_indices is.
+        uv_map = mesh.uv_layers.new(name=UV_MAP_NAME)
+        uv_map.data.foreach_set("uv", reader.uvs[reader.uv_indices.ravel()].ravel())
     obj = bpy.data.objects.new(name, mesh)
     context.collection.objects.link(obj)
     obj[PATH_KEY] = filepath

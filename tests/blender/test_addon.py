@@ -73,10 +73,10 @@ def corner_uvs(triangles, uvs):
     return table
 
 
-def compare_uvs(triangles, expected_uvs, obj, what):
+def compare_uvs(triangles, expected_uvs, obj, what, bits=12):
     """Checks that obj's mesh (triangles, as imported) has a UV map whose u v at each loop is the
     expected one at the same corner (the same triangle's vertices and vertex) within half a step of
-    12 bits over the expected UVs' range, axis by axis."""
+    `bits` bits over the expected UVs' range, axis by axis."""
     mesh = obj.data
     check(len(mesh.uv_layers) == 1 and mesh.uv_layers.active is not None and mesh.uv_layers.active.name == "UVMap",
           "%s: the imported mesh has a UV map, UVMap" % what)
@@ -93,11 +93,11 @@ def compare_uvs(triangles, expected_uvs, obj, what):
     keys = sorted(expected)
     a = np.array([expected[k] for k in keys], dtype=np.float64)
     b = np.array([got[k] for k in keys], dtype=np.float64)
-    step = (a.max(axis=0) - a.min(axis=0)) / 4095
+    step = (a.max(axis=0) - a.min(axis=0)) / ((1 << bits) - 1)
     error = np.abs(a - b).max(axis=0)
     print("     %s: UV error %.3g, %.3g (u, v; half a step: %.3g, %.3g)" % (what, *error, *(step / 2)))
     check(np.all(error <= step / 2 + 1e-6 * np.abs(a).max()),
-          "%s: the UV map at every loop is the original's within half a step of 12 bits" % what)
+          "%s: the UV map at every loop is the original's within half a step of %d bits" % (what, bits))
 
 
 def obj_triangles_and_uvs(path):
@@ -325,6 +325,20 @@ if textured.data.uv_layers:
     pairs = set(zip(loop_vertices(textured.data).tolist(), map(tuple, loop_uvs(textured.data).tolist())))
     seams = len(pairs) - len({v for v, _ in pairs})
     check(seams > 0, "textured sample: the UV map keeps the seam (%d vertices with two UVs)" % seams)
+
+# The imported textured sample exported again, at 16 bits: its seam and UVs come back within half a
+# 16-bit step of the imported ones.
+imported_triangles = loop_vertices(textured.data).reshape(-1, 3)
+imported_uvs = loop_uvs(textured.data).reshape(-1, 3, 2)
+again_path = os.path.join(work, "textured-again.ltmc")
+bpy.context.view_layer.objects.active = textured
+check(bpy.ops.export_scene.ltmc(filepath=again_path, frame_start=scene.frame_start, frame_end=scene.frame_end,
+                                uv_bits=16) == {"FINISHED"}, "textured sample: exports again, at uv_bits=16")
+info = file_info(again_path)
+check(info.get("uv_bits") == 16 and info.get("uv_count", 0) > 0, "textured sample: the file has 16-bit UVs")
+scene = fresh_scene()
+bpy.ops.import_scene.ltmc(filepath=again_path)
+compare_uvs(imported_triangles, imported_uvs, bpy.context.active_object, "textured sample again", bits=16)
 
 # The 1.5 conformance vector with a seam: the reference UVs per corner, bit for bit.
 scene = fresh_scene()

@@ -116,9 +116,12 @@ class ExportLTMC(bpy.types.Operator, ExportHelper):
     frame_end: IntProperty(name="End", description="Last frame (default: the scene's)")
     uvs: BoolProperty(
         name="UVs",
-        description="Carry the active UV map (of the first frame) as the file's texture coordinates, "
-                    "12 bits over their range",
+        description="Carry the active UV map (of the first frame) as the file's texture coordinates",
         default=True)
+    uv_bits: IntProperty(
+        name="UV Bits",
+        description="Bits per UV axis: each is quantised to 2^bits - 1 steps over its range",
+        default=12, min=1, max=24)
 
     def invoke(self, context, event):
         self.frame_start, self.frame_end = context.scene.frame_start, context.scene.frame_end
@@ -133,7 +136,8 @@ class ExportLTMC(bpy.types.Operator, ExportHelper):
         start = self.frame_start if self.properties.is_property_set("frame_start") else scene.frame_start
         end = self.frame_end if self.properties.is_property_set("frame_end") else scene.frame_end
         try:
-            stats = export_ltmc(context, self.filepath, obj, start, end, self.target, uvs=self.uvs)
+            stats = export_ltmc(context, self.filepath, obj, start, end, self.target, uvs=self.uvs,
+                                uv_bits=self.uv_bits)
         except (TopologyChanged, ltmc.Error, ValueError, TypeError, OSError) as e:
             self.report({"ERROR"}, "LTMC export: %s" % e)
             return {"CANCELLED"}

@@ -72,8 +72,9 @@ def export_ltmc(context, filepath, obj, frame_start, frame_end, target=None, uvs
     """Encodes obj over the scene frames frame_start..frame_end into `filepath`, which takes the
     file only once it is whole; with `uvs`, the active UV map of the first frame's evaluated mesh
     too, if it has one (a mesh without one gives the file it gave before UVs were carried).
-    `options` are ltmc.Encoder's (uv_bits among them). Returns the encoder's stats. Raises TopologyChanged, ltmc.Error,
-    ValueError for bad options, OSError if the encoder library cannot be loaded."""
+    `options` are ltmc.Encoder's (uv_bits among them). Returns the encoder's stats. Raises
+    TopologyChanged, ltmc.Error, ValueError for bad options, OSError if the encoder library cannot
+    be loaded."""
     scene = context.scene
     if frame_end < frame_start:
         raise ValueError("the frame range %d..%d is empty" % (frame_start, frame_end))
@@ -141,6 +142,7 @@ class ExportLTMC(bpy.types.Operator, ExportHelper):
         except (TopologyChanged, ltmc.Error, ValueError, TypeError, OSError) as e:
             self.report({"ERROR"}, "LTMC export: %s" % e)
             return {"CANCELLED"}
-        self.report({"INFO"}, "LTMC export: %d frames, %d bytes%s" % (
-            end - start + 1, stats.bytes, " (UVs: %d bytes)" % stats.parts["uv_bytes"] if stats.parts["uv_bytes"] else ""))
+        uv_bytes = stats.parts["uv_bytes"]
+        self.report({"INFO"}, "LTMC export: %d frames, %d bytes%s"
+                    % (end - start + 1, stats.bytes, " (UVs: %d bytes)" % uv_bytes if uv_bytes else ""))
         return {"FINISHED"}

@@ -224,7 +224,8 @@ small.data.uv_layers.remove(small.data.uv_layers[0])
 check(small.data.uv_layers.active is None, "a grid whose UV map is removed has none")
 bpy.ops.export_scene.ltmc(filepath=no_map_path, frame_start=1, frame_end=8)
 info = file_info(no_uvs_path)
-check(info.get("uv_count", 0) == 0 and info["version"] == "1.4", "uvs=False: a 1.4 file without UVs (%s)" % info["version"])
+check(info.get("uv_count", 0) == 0 and info["version"] == "1.4",
+      "uvs=False: a 1.4 file without UVs (%s)" % info["version"])
 check(open(no_uvs_path, "rb").read() == open(no_map_path, "rb").read(),
       "a mesh without a UV map gives the same bytes as uvs=False")
 

@@ -43,6 +43,28 @@ TEST_CASE("lower neighbours are the vertices sharing a face, of lower index, onc
   REQUIRE(of4 == std::vector<uint32_t>{0, 1, 3});  // 5, 7 and 8 are above it
 }
 
+TEST_CASE("the decoder's compact reconstruction of coefficients equals reconstruct_coefficients then assign", "[modes]") {
+  // In each of the three widths ModeCoefficients keeps (int16, int32, double).
+  const uint32_t vertices = 9, modes = 3;
+  LowerNeighbours n = LowerNeighbours::of(grid_faces(), vertices);
+  // Residuals of 1, 2^20 and 2^30 at every vertex: the coefficients add up along the lower
+  // neighbours to past 2^15, then past 2^31.
+  for (int32_t step : {1, 1 << 20, 1 << 30}) {
+    std::vector<int32_t> residuals(vertices * modes);
+    for (size_t k = 0; k < residuals.size(); ++k) residuals[k] = step - int32_t(k % 5);
+    ModeCoefficients assigned, reconstructed;
+    std::vector<int64_t> back;
+    REQUIRE(reconstruct_coefficients(residuals, modes, n, back));
+    assigned.assign(back, modes);
+    REQUIRE(reconstructed.reconstruct(residuals, modes, n));
+    const double values[9] = {0.5, -1.25, 2, 3, 0.125, -4, 1, 1, -1};
+    std::vector<double> a(3 * vertices, 1.0), b(3 * vertices, 1.0), scratch;
+    assigned.add_to(values, a, scratch);
+    reconstructed.add_to(values, b, scratch);
+    REQUIRE(a == b);
+  }
+}
+
 TEST_CASE("coefficients and mode values come back exactly from their residuals", "[modes]") {
   const uint32_t vertices = 9, modes = 3;
   LowerNeighbours n = LowerNeighbours::of(grid_faces(), vertices);

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <type_traits>
 
 #include "codec/common/frame_prediction.h"
 
@@ -44,16 +45,32 @@ LowerNeighbours LowerNeighbours::of(const std::vector<uint32_t>& faces, uint32_t
   return n;
 }
 
+namespace {
+
+// One mode's quantised coefficients, vertex by vertex, from its residuals (vertex_count of them):
+// a coefficient's prediction reads only its own mode's, so one mode needs no other.
+bool reconstruct_one_mode(const int32_t* residuals, const LowerNeighbours& neighbours, std::vector<int64_t>& q) {
+  const uint32_t vertex_count = uint32_t(neighbours.start.size() - 1);
+  q.assign(vertex_count, 0);
+  for (uint32_t v = 0; v < vertex_count; ++v) {
+    const int64_t value = predicted_coefficient(q, 1, neighbours, v, 0) + residuals[v];
+    if (value < -kMaxQuantised || value > kMaxQuantised) return false;
+    q[v] = value;
+  }
+  return true;
+}
+
+}  // namespace
+
 bool reconstruct_coefficients(const std::vector<int32_t>& residuals, uint32_t modes, const LowerNeighbours& neighbours,
                               std::vector<int64_t>& q) {
   const uint32_t vertex_count = uint32_t(neighbours.start.size() - 1);
   q.assign(residuals.size(), 0);
-  for (uint32_t i = 0; i < modes; ++i)
-    for (uint32_t v = 0; v < vertex_count; ++v) {
-      const int64_t value = predicted_coefficient(q, modes, neighbours, v, i) + residuals[size_t(i) * vertex_count + v];
-      if (value < -kMaxQuantised || value > kMaxQuantised) return false;
-      q[size_t(v) * modes + i] = value;
-    }
+  std::vector<int64_t> one;
+  for (uint32_t i = 0; i < modes; ++i) {
+    if (!reconstruct_one_mode(&residuals[size_t(i) * vertex_count], neighbours, one)) return false;
+    for (uint32_t v = 0; v < vertex_count; ++v) q[size_t(v) * modes + i] = one[v];
+  }
   return true;
 }
 
@@ -184,6 +201,40 @@ void ModeCoefficients::assign(const std::vector<int64_t>& vertex_major, uint32_t
   } else {
     wide_ = by_mode<double>(vertex_major, modes, vertex_count_);
   }
+}
+
+bool ModeCoefficients::reconstruct(const std::vector<int32_t>& residuals, uint32_t modes,
+                                   const LowerNeighbours& neighbours) {
+  const size_t vertex_count = neighbours.start.size() - 1;
+  // Two passes, so that no full copy of 64-bit coefficients is ever held (crane: 3.2 MB beside its
+  // 0.8 MB of int16): the first checks the range and finds the largest, the second stores each mode.
+  std::vector<int64_t> one;
+  int64_t largest = 0;
+  for (uint32_t i = 0; i < modes; ++i) {
+    if (!reconstruct_one_mode(&residuals[i * vertex_count], neighbours, one)) return false;
+    for (int64_t q : one) largest = std::max(largest, q < 0 ? -q : q);
+  }
+  modes_ = modes;
+  vertex_count_ = vertex_count;
+  narrow_.clear();
+  medium_.clear();
+  wide_.clear();
+  auto store = [&](auto& by_mode) {
+    using T = typename std::decay_t<decltype(by_mode)>::value_type;
+    by_mode.resize(size_t(modes) * vertex_count);
+    for (uint32_t i = 0; i < modes; ++i) {
+      reconstruct_one_mode(&residuals[i * vertex_count], neighbours, one);
+      std::transform(one.begin(), one.end(), by_mode.begin() + i * vertex_count, [](int64_t q) { return T(q); });
+    }
+  };
+  if (largest <= INT16_MAX) {
+    store(narrow_);
+  } else if (largest <= INT32_MAX) {
+    store(medium_);
+  } else {
+    store(wide_);
+  }
+  return true;
 }
 
 void ModeCoefficients::add_to(const double* values, std::vector<double>& positions,

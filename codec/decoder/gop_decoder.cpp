@@ -24,15 +24,14 @@ bool GopDecoder::start(const format::SequenceHeader& header, const std::vector<u
   return true;
 }
 
-bool GopDecoder::start_residual_modes(const format::ResidualModeFields& modes, std::string& error) {
+bool GopDecoder::start_residual_modes(format::ResidualModeFields modes, std::string& error) {
   mode_count_ = modes.mode_count;
   mode_frames_ = modes.mode_frames;
   mode_frame_ = 0;
   if (lower_neighbours_.start.empty()) lower_neighbours_ = LowerNeighbours::of(*faces_, header_->vertex_count);
-  std::vector<int64_t> coefficients;
-  if (!reconstruct_coefficients(modes.coefficient_residuals, mode_count_, lower_neighbours_, coefficients))
+  if (!mode_coefficients_.reconstruct(modes.coefficient_residuals, mode_count_, lower_neighbours_))
     return error = "a mode coefficient leaves the quantised range", false;
-  mode_coefficients_.assign(coefficients, mode_count_);
+  std::vector<int32_t>().swap(modes.coefficient_residuals);
   std::vector<int64_t> values;
   if (!reconstruct_mode_values(modes.mode_value_residuals, mode_count_, values))
     return error = "a mode value leaves the quantised range", false;

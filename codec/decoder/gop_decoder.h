@@ -23,8 +23,9 @@ class GopDecoder {
   bool start(const format::SequenceHeader& header, const std::vector<uint32_t>& faces,
              const std::vector<double>& key_positions, const std::vector<uint32_t>& skipped_faces,
              std::vector<uint32_t> anchors, std::string& error);
-  // The GOP's residual modes, from its KEYF (1.2) or the RMOD after it (1.3).
-  bool start_residual_modes(const format::ResidualModeFields& modes, std::string& error);
+  // The GOP's residual modes, from its KEYF (1.2) or the RMOD after it (1.3). Taken by value: the
+  // coefficients' residuals are freed as soon as they are spent.
+  bool start_residual_modes(format::ResidualModeFields modes, std::string& error);
   // The next intermediate frame's positions (3 per vertex), from its parsed INTF.
   bool decode_intermediate(const format::IntermediateFrameChunk& frame, std::vector<double>& positions,
                            std::string& error);

@@ -397,8 +397,10 @@ bool SequenceDecoder::State::decode_key_frame_chunk(const format::Chunk& chunk, 
   }
   if (!gop.start(header, faces, key_positions, key.skipped_faces, std::move(key.anchors), message))
     return fail(where(chunk) + message);
-  if (key.modes.mode_count > 0 && !gop.start_residual_modes(key.modes, message)) return fail(where(chunk) + message);
-  stage = key.modes.mode_count == 0 ? Stage::kModesMayFollow : Stage::kInGop;  // 1.3: RMOD may come next
+  const bool modes_in_key_frame = key.modes.mode_count > 0;  // 1.2; from 1.3 an RMOD may come next
+  if (modes_in_key_frame && !gop.start_residual_modes(std::move(key.modes), message))
+    return fail(where(chunk) + message);
+  stage = modes_in_key_frame ? Stage::kInGop : Stage::kModesMayFollow;
   if (!to_float(key_positions, xyz)) return fail(where(chunk) + "a key-frame position leaves the float range");
   return true;
 }
@@ -412,7 +414,7 @@ bool SequenceDecoder::State::decode_residual_modes_chunk(const format::Chunk& ch
   format::DecodeErrorKind kind = format::DecodeErrorKind::kMalformed;
   if (!format::parse(chunk.payload, bounds(), limits, modes, message, &kind)) return fail(where(chunk) + message, kind);
   if (modes.frame_index + 1 != next_index) return fail(where(chunk) + "not the frame index of its key frame");
-  return gop.start_residual_modes(modes.modes, message) || fail(where(chunk) + message);
+  return gop.start_residual_modes(std::move(modes.modes), message) || fail(where(chunk) + message);
 }
 
 bool SequenceDecoder::State::decode_intermediate_chunk(const format::Chunk& chunk, std::vector<float>& xyz) {

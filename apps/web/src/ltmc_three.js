@@ -409,8 +409,8 @@ export class LTMCLoader extends Loader {
     this.rangeRequests = true;
   }
 
-  // A folder that holds ltmc_worker.js, ltmc_range.js, ltmc_warmup.js, ltmc.js, ltmc_wasm.js and ltmc_wasm.wasm, for apps that serve
-  // them themselves; by default they are found beside this file.
+  // A folder that holds ltmc_worker.js, ltmc_range.js, ltmc_warmup.js, ltmc.js, ltmc_wasm.js and
+  // ltmc_wasm.wasm, for apps that serve them themselves; by default they are found beside this file.
   setDecoderPath(path) {
     this.pool.setDecoderPath(path);
     return this;

@@ -7,14 +7,13 @@
 // free pair; the main thread gives a pair back once it has copied the frame into its geometry. So
 // at most `ring` frames are decoded ahead, and memory does not grow with the sequence.
 //
-// Messages in: init {wasmUrl, module? (compiled already)}; open {id, url | buffer, headers, credentials, ring, loop,
-// ranges, and the download begun: body, status, total, encoding};
+// Messages in: init {wasmUrl, module? (compiled already)}; open {id, url | buffer, headers,
+// credentials, ring, loop, ranges, and the download begun: body, status, total, encoding};
 // give {id, positions, normals}; seek {id, frame, token}; loop {id, loop}; morph {id, request,
 // normals}; close {id}.
 // Messages out: progress {id, loaded, total}; info {id, info, faces, uv, geometryVertexCount};
-// frame {id, index, token,
-// positions, normals, bounds (with the first)}; end {id, frameCount}; morph {id, request,
-// frameCount, positions, normals | error}; error {id, error}; closed {id}.
+// frame {id, index, token, positions, normals, bounds (with the first)}; end {id, frameCount};
+// morph {id, request, frameCount, positions, normals | error}; error {id, error}; closed {id}.
 import { LtmcDecoder, LtmcError, Status, loadLtmc } from './ltmc.js';
 import { NoRangeSupport, RangeFile } from './ltmc_range.js';
 import { warmupFile } from './ltmc_warmup.js';

@@ -128,7 +128,7 @@ if(NOT LTMC_SANITIZE)
   # The installed package, used from outside as a player would.
   add_test(NAME install_package COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${CMAKE_BINARY_DIR}
                                         ${CMAKE_SOURCE_DIR} ${LTMC_SAMPLE_ROOT}/pcow-excerpt ${LTMC_SYSTEM_PYTHON3})
-  add_test(NAME decoder_memory_does_not_grow_with_frames
+  add_test(NAME decoder_memory_grows_with_vertices_not_frames
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/memory_test.sh $<TARGET_FILE_DIR:ltmc-enc>
                    ${LTMC_SAMPLE_ROOT}/pcow-excerpt)
 endif()

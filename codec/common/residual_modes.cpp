@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <type_traits>
 
 #include "codec/common/frame_prediction.h"
@@ -18,6 +19,10 @@ int64_t predicted_coefficient(const std::vector<int64_t>& q, uint32_t modes, con
   __int128 sum = 0;
   for (uint32_t e = begin; e < end; ++e) sum += q[size_t(n.index[e]) * modes + i];
   const __int128 count = end - begin;
+  if (sum > -(__int128(1) << 62) && sum < (__int128(1) << 62)) {  // as always in practice: a 64-bit division,
+    const int64_t s = int64_t(sum), c = int64_t(count);           // far cheaper than a 128-bit one, same result
+    return s >= 0 ? (s + c / 2) / c : -((-s + c / 2) / c);
+  }
   return int64_t(sum >= 0 ? (sum + count / 2) / count : -((-sum + count / 2) / count));
 }
 
@@ -203,38 +208,55 @@ void ModeCoefficients::assign(const std::vector<int64_t>& vertex_major, uint32_t
   }
 }
 
+namespace {
+
+enum class Stored { kAll, kTooWide, kOutOfRange };
+
+// Every mode's coefficients into `by_mode` (mode after mode) as T, while they fit in it.
+template <typename T>
+Stored reconstruct_as(const std::vector<int32_t>& residuals, uint32_t modes, const LowerNeighbours& neighbours,
+                      std::vector<T>& by_mode) {
+  const size_t vertex_count = neighbours.start.size() - 1;
+  by_mode.resize(size_t(modes) * vertex_count);
+  std::vector<int64_t> one;
+  for (uint32_t i = 0; i < modes; ++i) {
+    if (!reconstruct_one_mode(&residuals[i * vertex_count], neighbours, one)) return Stored::kOutOfRange;
+    for (size_t v = 0; v < vertex_count; ++v) {
+      if constexpr (std::is_integral_v<T>)
+        if (one[v] < std::numeric_limits<T>::min() || one[v] > std::numeric_limits<T>::max()) return Stored::kTooWide;
+      by_mode[i * vertex_count + v] = T(one[v]);  // a double holds ±2^40 exactly
+    }
+  }
+  return Stored::kAll;
+}
+
+}  // namespace
+
 bool ModeCoefficients::reconstruct(const std::vector<int32_t>& residuals, uint32_t modes,
                                    const LowerNeighbours& neighbours) {
-  const size_t vertex_count = neighbours.start.size() - 1;
-  // Two passes, so that no full copy of 64-bit coefficients is ever held (crane: 3.2 MB beside its
-  // 0.8 MB of int16): the first checks the range and finds the largest, the second stores each mode.
-  std::vector<int64_t> one;
-  int64_t largest = 0;
-  for (uint32_t i = 0; i < modes; ++i) {
-    if (!reconstruct_one_mode(&residuals[i * vertex_count], neighbours, one)) return false;
-    for (int64_t q : one) largest = std::max(largest, q < 0 ? -q : q);
-  }
+  // Stored as they come, in int16 first, and only if one does not fit, again in int32, then as
+  // doubles: so no full copy of 64-bit coefficients is ever held (crane: 3.2 MB beside its 0.8 MB
+  // of int16), and the common case takes one pass.
   modes_ = modes;
-  vertex_count_ = vertex_count;
+  vertex_count_ = neighbours.start.size() - 1;
+  medium_.clear();
+  wide_.clear();
+  Stored stored = reconstruct_as(residuals, modes, neighbours, narrow_);
+  if (stored == Stored::kTooWide) {
+    std::vector<int16_t>().swap(narrow_);
+    stored = reconstruct_as(residuals, modes, neighbours, medium_);
+  }
+  if (stored == Stored::kTooWide) {
+    std::vector<int32_t>().swap(medium_);
+    stored = reconstruct_as(residuals, modes, neighbours, wide_);
+  }
+  if (stored == Stored::kAll) return true;
+  modes_ = 0;
+  vertex_count_ = 0;
   narrow_.clear();
   medium_.clear();
   wide_.clear();
-  auto store = [&](auto& by_mode) {
-    using T = typename std::decay_t<decltype(by_mode)>::value_type;
-    by_mode.resize(size_t(modes) * vertex_count);
-    for (uint32_t i = 0; i < modes; ++i) {
-      reconstruct_one_mode(&residuals[i * vertex_count], neighbours, one);
-      std::transform(one.begin(), one.end(), by_mode.begin() + i * vertex_count, [](int64_t q) { return T(q); });
-    }
-  };
-  if (largest <= INT16_MAX) {
-    store(narrow_);
-  } else if (largest <= INT32_MAX) {
-    store(medium_);
-  } else {
-    store(wide_);
-  }
-  return true;
+  return false;
 }
 
 void ModeCoefficients::add_to(const double* values, std::vector<double>& positions,

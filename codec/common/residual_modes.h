@@ -50,7 +50,7 @@ class ModeCoefficients {
   // vertex_major: vertex by vertex, `modes` each (reconstruct_coefficients' output).
   void assign(const std::vector<int64_t>& vertex_major, uint32_t modes);
   // The decoder's way: reconstruct_coefficients and assign in one, holding no 64-bit copy of them
-  // all. False, leaving the coefficients as they were, if a coefficient leaves ±2^40.
+  // all. False, leaving no coefficients, if a coefficient leaves ±2^40.
   bool reconstruct(const std::vector<int32_t>& residuals, uint32_t modes, const LowerNeighbours& neighbours);
   uint32_t modes() const { return modes_; }
   // positions[3v + k] += Σᵢ coefficient(v, i) · scaled_values[3i + k], summed in mode order, where a

@@ -579,7 +579,7 @@ TEST_CASE("a target chooses each key frame's qp, and the decoder gives the error
   // bits than the modes it makes necessary.
   bool another_qp = false;
   for (const GopRecord& g : gops) {
-    CHECK(g.key_frame_qp >= 10);
+    CHECK(g.key_frame_qp >= 6);
     CHECK(g.key_frame_qp <= 18);
     another_qp = another_qp || g.key_frame_qp != options.key_frame_qp;
   }
@@ -594,6 +594,44 @@ TEST_CASE("a target chooses each key frame's qp, and the decoder gives the error
     CHECK(g.errors.kg_percent == Approx(d.kg_percent).epsilon(1e-4));
     CHECK(g.errors.normal_error_deg == Approx(d.normal_error_deg).epsilon(1e-4));
   }
+}
+
+TEST_CASE("a target codes the first key frame below --key-qp where that is cheaper, meets it, and its bytes do not "
+          "depend on the threads",
+          "[codec]") {
+  app::MeshSequence sequence = app::open_mesh_sequence(LTMC_SAMPLE_DIR);
+  EncoderOptions options;
+  options.gop_length = 20;
+  options.key_frame_qp = 14;
+  options.target = {EncoderTarget::Measure::kKg, 1.0};
+  std::vector<uint8_t> bytes[2];
+  std::vector<GopRecord> gops;
+  for (uint32_t threads : {1u, 2u}) {
+    options.threads = threads;
+    bytes[threads - 1] = encode_with_gop_records(options, sequence, gops);
+  }
+  REQUIRE(bytes[0] == bytes[1]);
+  REQUIRE(gops.size() == 2);
+  // At KG 1 % the first key frame (whose key frame decides CONK and the vertex map) goes more
+  // than the two steps below 14 that the search used to stop at.
+  REQUIRE(gops[0].first_frame == 0);
+  CHECK(gops[0].key_frame_qp < options.key_frame_qp - 2);
+  MemorySource source(bytes[0].data(), bytes[0].size());
+  SequenceDecoder decoder(source);
+  REQUIRE(decoder.open());
+  for (const GopRecord& g : gops) {
+    const ErrorSummary d = decoded_errors(decoder, sequence, g.first_frame, g.frames);
+    INFO("GOP at " << g.first_frame << ", key qp " << g.key_frame_qp);
+    CHECK(g.target_met);
+    CHECK(d.kg_percent <= options.target.value);
+    CHECK(g.errors.kg_percent == Approx(d.kg_percent).epsilon(1e-4));
+  }
+  MemorySource source_again(bytes[0].data(), bytes[0].size());
+  SequenceDecoder again(source_again);
+  REQUIRE(again.open());
+  const ErrorSummary whole = decoded_errors(again, sequence, 0, uint32_t(sequence.files.size()));
+  CHECK(whole.kg_percent <= options.target.value);
+  CHECK(whole.kg_percent >= 0.9 * options.target.value);
 }
 
 TEST_CASE("a cut to another pose gets a key frame, and natural motion none", "[codec]") {

@@ -43,6 +43,7 @@ bool code_key_frame(const SequenceContext& sequence, uint32_t key, const std::ve
   else if (!encode_key_frame(positions, sequence.key_faces, sequence.options.key_frame_qp, coded, error))
     return error = at_frame(key, error), false;
   state.decoded = std::move(coded.decoded);
+  state.point_vertices = std::move(coded.point_vertices);
   const double* p = state.decoded.data();
   chunk.frame_index = key;
   state.face_used.assign(sequence.face_count, 0);
@@ -320,6 +321,53 @@ bool code_gop_frames(const SequenceContext& sequence, uint32_t key, const std::v
   return true;
 }
 
+std::vector<Labelling> carry_labels(const std::vector<Labelling>& from, const std::vector<uint32_t>& from_used,
+                                    const GopBasis& basis) {
+  const std::vector<uint32_t>& used = basis.state.used;
+  const std::vector<std::vector<float>>& transforms = basis.transforms;
+  std::vector<Labelling> carried(from.size());
+  for (size_t l = 0; l < from.size(); ++l) {
+    // The frames this labelling covers: all of them, or frame l alone.
+    const size_t first_frame = from.size() == 1 ? 0 : l, end_frame = from.size() == 1 ? transforms.size() : l + 1;
+    const uint32_t clusters = from[l].clusters;
+    Labelling& out = carried[l];
+    out.clusters = clusters;
+    out.labels.assign(used.size(), UINT32_MAX);
+    for (size_t u = 0, v = 0; u < used.size(); ++u) {  // from_used and used both ascend
+      while (v < from_used.size() && from_used[v] < used[u]) ++v;
+      if (v < from_used.size() && from_used[v] == used[u]) out.labels[u] = from[l].labels[v];
+    }
+    // Each cluster's mean transform per frame, over the faces that kept their label.
+    const size_t dim = 9 * (end_frame - first_frame);
+    std::vector<double> mean(size_t(clusters) * dim, 0.0);
+    std::vector<uint32_t> members(clusters, 0);
+    for (size_t u = 0; u < used.size(); ++u) {
+      if (out.labels[u] == UINT32_MAX || out.labels[u] >= clusters) continue;
+      ++members[out.labels[u]];
+      for (size_t m = first_frame; m < end_frame; ++m)
+        for (int i = 0; i < 9; ++i) mean[out.labels[u] * dim + 9 * (m - first_frame) + i] += transforms[m][9 * u + i];
+    }
+    for (uint32_t c = 0; c < clusters; ++c)
+      for (size_t d = 0; d < dim && members[c] > 0; ++d) mean[c * dim + d] /= members[c];
+    for (size_t u = 0; u < used.size(); ++u) {
+      if (out.labels[u] != UINT32_MAX && out.labels[u] < clusters) continue;
+      double nearest = INFINITY;
+      out.labels[u] = 0;
+      for (uint32_t c = 0; c < clusters; ++c) {
+        if (members[c] == 0) continue;
+        double d2 = 0;
+        for (size_t m = first_frame; m < end_frame; ++m)
+          for (int i = 0; i < 9; ++i) {
+            const double d = double(transforms[m][9 * u + i]) - mean[c * dim + 9 * (m - first_frame) + i];
+            d2 += d * d;
+          }
+        if (d2 < nearest) nearest = d2, out.labels[u] = c;
+      }
+    }
+  }
+  return carried;
+}
+
 uint64_t key_chunk_bytes(const GopBasis& basis) {
   format::KeyFrameChunk key = basis.key_chunk;
   if (key.frame_index != 0) {
@@ -345,6 +393,7 @@ void finish_gop(const SequenceContext& sequence, uint32_t key, const std::vector
                 std::optional<ErrorAccumulator> errors, CodedGop& gop) {
   const EncoderOptions& options = sequence.options;
   gop.key_chunk = std::move(basis.key_chunk);
+  gop.key_point_vertices = basis.state.point_vertices;
   gop.key_chunk.modes = fields;
   gop.errors = std::move(errors);
   gop.intermediate_payloads = std::move(draft.payloads);

@@ -23,6 +23,7 @@ namespace ltmc {
 // Everything the encoder keeps about the GOP's key frame, as the decoder will see it.
 struct KeyFrameState {
   std::vector<double> decoded;
+  std::vector<uint32_t> point_vertices;  // the coded key frame's, which CONK lists for the first
   std::vector<uint8_t> face_used;
   std::vector<uint32_t> used;                  // the used faces, ascending
   std::vector<Eigen::Matrix3d> frame;          // V per face (identity for the unused)
@@ -75,6 +76,14 @@ bool prepare_gop(const SequenceContext& sequence, uint32_t key, const std::vecto
 bool code_gop_frames(const SequenceContext& sequence, uint32_t key, const std::vector<std::vector<double>>& frames,
                      GopBasis& basis, bool reconstruct, GopDraft& draft, std::string& error,
                      const GopDraft* labels_from = nullptr);
+
+// The labels of `from` (drafted on a key frame whose used faces were `from_used`), carried to the
+// used faces of `basis`, whose key frame is the same frame at another qp: a face used by both keeps
+// its label, and one that only `basis` uses (a sliver at the other qp) takes the cluster whose
+// mean transform, over the frames the labelling covers, is nearest its own. A face `basis` skips
+// drops out. For a draft's labels_from.
+std::vector<Labelling> carry_labels(const std::vector<Labelling>& from, const std::vector<uint32_t>& from_used,
+                                    const GopBasis& basis);
 
 // Step 7, the residual modes: fitted to the GOP's residuals (what the decoder's solves miss) and
 // coded into its key frame. Anchors keep their sent positions. The modes only refine the frames,

@@ -25,6 +25,10 @@ struct SequenceContext {
   double anchor_step;
   const LowerNeighbours& lower_neighbours;  // for the residual modes' coefficients
   bool measure_errors;                      // fill CodedGop::errors
+  // Whether the connectivity chunk is written after GOP 0 is coded, from the key frame it chose
+  // (a whole-file encode), rather than before (a live one): the first key frame at another qp
+  // then only has to keep the file's faces, not CONK's listed points too.
+  bool connectivity_from_chosen_key = false;
   // The modes' coefficient step is anchor_step · 2^this.
   int coefficient_step_shift() const { return options.anchor_step_log2 - options.mode_coefficient_step_log2; }
 };
@@ -36,9 +40,10 @@ struct CodedGop {
   format::KeyFrameChunk key_chunk;  // its residual modes included, which are written as RMOD
   std::vector<std::vector<uint8_t>> intermediate_payloads;
   std::vector<FrameRecord> intermediate_records;
-  GopRecord record;                        // its settings (its bytes and errors are filled later)
-  std::optional<ErrorAccumulator> errors;  // its frames as the decoder will give them, if measured
-  double target_figure = 0;                // with a target: the figure it reached (target_figure())
+  GopRecord record;                          // its settings (its bytes and errors are filled later)
+  std::optional<ErrorAccumulator> errors;    // its frames as the decoder will give them, if measured
+  double target_figure = 0;                  // with a target: the figure it reached (target_figure())
+  std::vector<uint32_t> key_point_vertices;  // its key frame's CodedKeyFrame::point_vertices (CONK's for GOP 0)
   std::string error;
 };
 

@@ -12,6 +12,8 @@
 #include "codec/encoder/sequence_start.h"
 #include "codec/encoder/sequence_writer.h"
 #include "codec/encoder/texture_coordinate_coding.h"
+#include "format/connectivity_chunk.h"
+#include "format/container.h"
 
 namespace ltmc {
 namespace {
@@ -148,8 +150,15 @@ bool encode_sequence(const EncoderOptions& options, const std::vector<uint32_t>&
 
   SequenceStart start;
   if (!start_sequence(options, input_faces, vertex_count, frame_count, first_frame, start, error)) return false;
-  const SequenceContext context{options,          start.faces, input_faces, vertex_count, face_count,
-                                start.header.anchor_step, start.lower_neighbours, gop_records != nullptr};
+  const SequenceContext context{options,
+                                start.faces,
+                                input_faces,
+                                vertex_count,
+                                face_count,
+                                start.header.anchor_step,
+                                start.lower_neighbours,
+                                gop_records != nullptr,
+                                /*connectivity_from_chosen_key=*/true};
   std::vector<uint8_t> texture_coordinates;  // TEXC's payload, empty without them
   if (options.texture_coordinates && !options.texture_coordinates->empty()) {
     format::TextureCoordinatesChunk chunk;
@@ -166,6 +175,10 @@ bool encode_sequence(const EncoderOptions& options, const std::vector<uint32_t>&
   if (!encode_gops(context, gop_boundaries(frame_count, options.gop_length, cuts), reader, first_frame,
                    start.first_key, options.threads, gops, error))
     return false;
+  // GOP 0 may have chosen its key frame at another qp (a target's search), with the same faces
+  // but, where the map does not tell them, other points to list: CONK is the chosen key frame's.
+  if (start.connectivity_type == format::kKeyFrameConnectivityChunk)
+    start.connectivity = format::serialize_key_frame_connectivity(gops[0].front().key_point_vertices);
 
   writer.begin(start.header, start.connectivity_type, start.connectivity, texture_coordinates);
   for (std::vector<CodedGop>& pieces : gops)

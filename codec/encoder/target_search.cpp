@@ -34,10 +34,9 @@ constexpr TargetLevel kTargetLevels[] = {{4, {8}},         {8, {8}},       {16, 
                                          {64, {8, 9, 10}}, {128, {8, 10}}, {256, {10, 12}}};
 constexpr int kTargetLevelCount = int(sizeof kTargetLevels / sizeof kTargetLevels[0]);
 constexpr int kFirstTargetLevel = 3;  // 32 clusters: the defaults' count, at both steps, then 64
-// The key frame's qp a target may choose, around the asked one (--key-qp). It tries two (each
-// costs about a level), which reach most of the gain (crane at kg=0.5: 0.900 bpvf at qp 14, 0.858
-// at 12, 0.853 at 11).
-constexpr int kLowestTargetKeyQp = 10, kHighestTargetKeyQp = 18;
+// The key frame's qp a target may choose, around the asked one (--key-qp). Each one tried costs
+// about a level.
+constexpr int kLowestTargetKeyQp = 6, kHighestTargetKeyQp = 18;
 // With a target, a GOP also tries kTargetAnchorFactor times the asked anchors.
 constexpr uint32_t kTargetAnchorFactor = 3;
 
@@ -76,7 +75,8 @@ SequenceContext with_options(const SequenceContext& sequence, const EncoderOptio
                          sequence.face_count,
                          sequence.anchor_step,
                          sequence.lower_neighbours,
-                         sequence.measure_errors};
+                         sequence.measure_errors,
+                         sequence.connectivity_from_chosen_key};
 }
 
 // What every stage of one GOP's search reads.
@@ -210,8 +210,8 @@ class TargetSearch {
   TargetSearch(const SearchInput& input, CodedGop& gop) : in_(input), gop_(gop) {}
 
   bool run(CodedKeyFrame* precoded) {
-    // The first key frame fixed the file's connectivity (CONK): at another qp, it must come out of
-    // Draco with the same map, points and faces.
+    // The first key frame fixed the file's faces: at another qp, it must come out of Draco with
+    // the same ones (try_key_frame).
     if (precoded) first_key_ = *precoded;
     // The key frame, the transforms and the trajectories are the same at every level.
     basis_ = std::make_shared<GopBasis>();
@@ -298,18 +298,20 @@ class TargetSearch {
     return true;
   }
 
-  // The key frame's qp: a step one way (finer first where more bits are wanted, a quality missed
-  // or a size not spent), and a second one on if that improved, else a step the other way.
+  // The key frame's qp: steps one way (finer first where more bits are wanted, a quality missed
+  // or a size not spent) for as long as each improves, else the other way likewise. At low rates
+  // the key frame is most of the GOP, and a coarser one costs fewer bits than the modes it makes
+  // necessary, several steps down (elephant-gallop at kg=0.84: qp 14 -> 9).
   void search_key_frame_qp() {
     const bool want_more = in_.size_target ? best_.met : !best_.met;
     const int asked_qp = in_.sequence.options.key_frame_qp;
     const uint32_t asked_anchors = in_.sequence.options.extra_anchors;
     const int first_direction = want_more ? +1 : -1;
     auto qp_allowed = [](int qp) { return qp >= kLowestTargetKeyQp && qp <= kHighestTargetKeyQp; };
-    if (qp_allowed(asked_qp + first_direction) && try_key_frame(asked_qp + first_direction, asked_anchors)) {
-      if (qp_allowed(asked_qp + 2 * first_direction)) try_key_frame(asked_qp + 2 * first_direction, asked_anchors);
-    } else if (qp_allowed(asked_qp - first_direction)) {
-      try_key_frame(asked_qp - first_direction, asked_anchors);
+    for (int direction : {first_direction, -first_direction}) {
+      int qp = asked_qp + direction;
+      while (qp_allowed(qp) && try_key_frame(qp, asked_anchors)) qp += direction;
+      if (qp != asked_qp + direction) break;  // that way improved
     }
   }
 
@@ -321,8 +323,11 @@ class TargetSearch {
   }
 
   // Codes the GOP with its key frame at `qp` and with `extra_anchors`, at the best level and step
-  // and on its labels: whether that was better. A key frame whose coding fails, or (the first)
-  // whose Draco points come out otherwise, is not taken.
+  // and on its labels: whether that was better. A key frame whose coding fails is not taken, nor
+  // a first one that would change the file's faces (its Draco faces in input vertices) or, if
+  // CONK is already written, the points CONK lists. Its vertex map may differ (at another qp,
+  // position matching pairs coincident or close vertices otherwise): KEYF carries it, and the
+  // decoder reads the faces through the first KEYF's map.
   bool try_key_frame(int qp, uint32_t extra_anchors) {
     EncoderOptions key_options = best_options_;
     key_options.key_frame_qp = qp;
@@ -335,18 +340,23 @@ class TargetSearch {
       coded.emplace();
       std::string ignored;
       if (!encode_key_frame(in_.frames[0], in_.sequence.key_faces, qp, *coded, ignored) ||
-          coded->vertex_map != first_key_->vertex_map || coded->point_vertices != first_key_->point_vertices ||
-          coded->faces != first_key_->faces)
+          coded->faces != first_key_->faces ||
+          (!in_.sequence.connectivity_from_chosen_key && coded->point_vertices != first_key_->point_vertices))
         return false;
     }
     auto key_basis = std::make_shared<GopBasis>();
     const bool prepared =
         prepare_gop(at_key, in_.key, in_.frames, coded ? &*coded : nullptr, *key_basis, gop_.error, false);
-    const bool improved = prepared &&
-                          key_basis->state.used == best_basis_->state.used &&  // else the labels would not fit
-                          try_level(best_.level, key_options, key_basis, best_options_.mode_coefficient_step_log2,
-                                    best_draft_.get(), best_.modes)
-                              .value_or(false);
+    // The best draft's labels, carried over if the key frame at this qp skips other faces.
+    GopDraft carried;
+    const GopDraft* labels = best_draft_.get();
+    if (prepared && key_basis->state.used != best_basis_->state.used) {
+      carried.labellings = carry_labels(best_draft_->labellings, best_basis_->state.used, *key_basis);
+      labels = &carried;
+    }
+    const bool improved = prepared && try_level(best_.level, key_options, key_basis,
+                                                best_options_.mode_coefficient_step_log2, labels, best_.modes)
+                                          .value_or(false);
     gop_.error.clear();  // what a failed trial said: the GOP keeps its best so far
     return improved;
   }

@@ -73,7 +73,7 @@ struct EncoderOptions {
   int texture_coordinate_bits = 12;
   float frames_per_second = 30;
   // kNone: the settings above. Otherwise they are chosen per GOP (clusters, mode coefficient
-  // step, residual modes, the key frame's qp within two steps of key_frame_qp, and extra_anchors
+  // step, residual modes, the key frame's qp stepped from key_frame_qp while it pays, and extra_anchors
   // or three times it); the other settings, such as the matrix step, stay.
   EncoderTarget target;
   // GOPs encoded at once. Every GOP depends only on its own frames, so the bytes are the same for

@@ -7,6 +7,7 @@
 #include <thread>
 
 #include "chunk_edit.h"
+#include "codec/encoder/error_measures.h"
 #include "codec/encoder/gop_placement.h"
 #include "codec/encoder/live_encoder.h"
 #include "format/container.h"
@@ -118,6 +119,28 @@ TEST_CASE("a live encode gives the same bytes for any number of threads", "[live
   CHECK(encode_live(options, 7, sample().frames) == one);
   options.threads = 5;
   CHECK(encode_live(options, 7, sample().frames) == one);
+}
+
+TEST_CASE("a live encode with a target chooses its first key frame's qp under the CONK it already sent", "[live]") {
+  EncoderOptions options;
+  options.gop_length = 20;
+  options.threads = 2;
+  options.target = {EncoderTarget::Measure::kKg, 1.0};
+  std::vector<GopRecord> gops;
+  const std::vector<uint8_t> live = encode_live(options, 20, sample().frames, &gops);
+  REQUIRE(!gops.empty());
+  // CONK went out before GOP 0 was coded, so its first key frame may only take a qp at which
+  // Draco lists the same points (the sample lists none): it still goes below --key-qp.
+  CHECK(gops[0].key_frame_qp < options.key_frame_qp);
+  uint32_t frames = 0;
+  const std::vector<float> decoded = decode_all(live, &frames);
+  REQUIRE(frames == sample().frames.size());
+  ErrorAccumulator errors(sample().faces);
+  const size_t n = size_t(sample().vertex_count) * 3;
+  for (uint32_t t = 0; t < frames; ++t)
+    errors.add_frame(sample().frames[t], std::vector<double>(decoded.begin() + t * n, decoded.begin() + (t + 1) * n));
+  CHECK(errors.summary().kg_percent <= options.target.value);
+  for (const GopRecord& g : gops) CHECK(g.target_met);
 }
 
 TEST_CASE("a live GOP is sent once its max_delay frames are in, without waiting for more", "[live]") {

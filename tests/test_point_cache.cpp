@@ -1,6 +1,5 @@
 #include <catch2/catch.hpp>
 
-#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -8,39 +7,18 @@
 #include <fstream>
 #include <iterator>
 #include <limits>
-#include <random>
 #include <string>
 #include <vector>
 
 #include "point_cache.h"
+#include "temp_dir.h"
 
 using namespace ltmc::meshio;
 namespace fs = std::filesystem;
+using ltmc::test::TempDir;
+using ltmc::test::write_file;
 
 namespace {
-
-// A fresh directory under the system temp dir, removed with everything in it.
-struct CacheTempDir {
-  fs::path path;
-  CacheTempDir() {
-    std::random_device rd;
-    const auto stamp = std::chrono::steady_clock::now().time_since_epoch().count();
-    path = fs::temp_directory_path() /
-           ("ltmc_point_cache_test_" + std::to_string(stamp) + "_" + std::to_string(rd()));
-    fs::create_directories(path);
-  }
-  ~CacheTempDir() {
-    std::error_code ec;
-    fs::remove_all(path, ec);
-  }
-  std::string file(const std::string& name) const { return (path / name).string(); }
-};
-
-void put_file(const std::string& path, const std::string& bytes) {
-  std::ofstream out(path, std::ios::binary);
-  out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-  REQUIRE(out.good());
-}
 
 std::string get_file(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
@@ -136,10 +114,10 @@ std::vector<float> random_frame(std::mt19937& rng, size_t vertices) {
 }  // namespace
 
 TEST_CASE("point cache: PC2 written byte by byte from the layout reads back exactly", "[point_cache]") {
-  CacheTempDir dir;
+  TempDir dir;
   const std::string path = dir.file("hand.pc2");
   // start frame 10, sampling 0.5
-  put_file(path, pc2_header(1, 3, kTen.bits, kHalf.bits, 2) + frame_bytes(kFrame0, false) +
+  write_file(path, pc2_header(1, 3, kTen.bits, kHalf.bits, 2) + frame_bytes(kFrame0, false) +
                      frame_bytes(kFrame1, false));
   REQUIRE(get_file(path).size() == 32 + 12 * 3 * 2);
 
@@ -161,9 +139,9 @@ TEST_CASE("point cache: PC2 written byte by byte from the layout reads back exac
 }
 
 TEST_CASE("point cache: MDD written byte by byte (big-endian) reads back exactly", "[point_cache]") {
-  CacheTempDir dir;
+  TempDir dir;
   const std::string path = dir.file("hand.MDD");  // extension case-insensitive
-  put_file(path, mdd_header(2, 3, {kT0, kT1}) + frame_bytes(kFrame0, true) + frame_bytes(kFrame1, true));
+  write_file(path, mdd_header(2, 3, {kT0, kT1}) + frame_bytes(kFrame0, true) + frame_bytes(kFrame1, true));
   REQUIRE(get_file(path).size() == 8 + 4 * 2 + 12 * 3 * 2);
 
   PointCacheReader r(path);
@@ -176,22 +154,22 @@ TEST_CASE("point cache: MDD written byte by byte (big-endian) reads back exactly
 }
 
 TEST_CASE("point cache: MDD frames per second is 0 unless the times increase", "[point_cache]") {
-  CacheTempDir dir;
+  TempDir dir;
   const std::string one = dir.file("one.mdd"), flat = dir.file("flat.mdd"), nan = dir.file("nan.mdd");
-  put_file(one, mdd_header(1, 3, {kT0}) + frame_bytes(kFrame0, true));
-  put_file(flat, mdd_header(2, 3, {kT1, kT1}) + frame_bytes(kFrame0, true) + frame_bytes(kFrame1, true));
-  put_file(nan, mdd_header(2, 3, {kT0, kNaN}) + frame_bytes(kFrame0, true) + frame_bytes(kFrame1, true));
+  write_file(one, mdd_header(1, 3, {kT0}) + frame_bytes(kFrame0, true));
+  write_file(flat, mdd_header(2, 3, {kT1, kT1}) + frame_bytes(kFrame0, true) + frame_bytes(kFrame1, true));
+  write_file(nan, mdd_header(2, 3, {kT0, kNaN}) + frame_bytes(kFrame0, true) + frame_bytes(kFrame1, true));
   CHECK(PointCacheReader(one).info().frames_per_second == 0.0f);
   CHECK(PointCacheReader(flat).info().frames_per_second == 0.0f);
   CHECK(PointCacheReader(nan).info().frames_per_second == 0.0f);
 }
 
 TEST_CASE("point cache: MDD holding F+1 frames skips the rest frame and says so", "[point_cache]") {
-  CacheTempDir dir;
+  TempDir dir;
   const std::string path = dir.file("blender.mdd");
   // Header counts 2 frames; the file holds a rest frame (frame 1's data reversed) plus 2 frames.
   std::vector<F32> rest(kFrame1.rbegin(), kFrame1.rend());
-  put_file(path, mdd_header(2, 3, {kT0, kT1}) + frame_bytes(rest, true) + frame_bytes(kFrame0, true) +
+  write_file(path, mdd_header(2, 3, {kT0, kT1}) + frame_bytes(rest, true) + frame_bytes(kFrame0, true) +
                      frame_bytes(kFrame1, true));
 
   PointCacheReader r(path);
@@ -203,7 +181,7 @@ TEST_CASE("point cache: MDD holding F+1 frames skips the rest frame and says so"
 }
 
 TEST_CASE("point cache: PC2 writer and reader round-trip float-exactly", "[point_cache]") {
-  CacheTempDir dir;
+  TempDir dir;
   const std::string path = dir.file("round.Pc2");
   std::mt19937 rng(7);
   const size_t V = 5000;  // more than one read chunk
@@ -230,7 +208,7 @@ TEST_CASE("point cache: PC2 writer and reader round-trip float-exactly", "[point
 }
 
 TEST_CASE("point cache: MDD writer and reader round-trip float-exactly", "[point_cache]") {
-  CacheTempDir dir;
+  TempDir dir;
   const std::string path = dir.file("round.mdd");
   std::mt19937 rng(11);
   const size_t V = 4097;
@@ -256,7 +234,7 @@ TEST_CASE("point cache: MDD writer and reader round-trip float-exactly", "[point
 }
 
 TEST_CASE("point cache: writer checks the frame count, coordinates and arguments", "[point_cache]") {
-  CacheTempDir dir;
+  TempDir dir;
   const std::vector<float> f = {1, 2, 3, 4, 5, 6};
 
   SECTION("finish with fewer frames than announced throws") {
@@ -301,53 +279,53 @@ TEST_CASE("point cache: is_point_cache_path accepts .pc2 and .mdd in any case", 
   CHECK_FALSE(is_point_cache_path("x.obj"));
   CHECK_FALSE(is_point_cache_path("pc2"));
   CHECK_FALSE(is_point_cache_path("x.pc2.gz"));
-  CacheTempDir dir;
-  put_file(dir.file("cache.obj"), "v 0 0 0\n");
+  TempDir dir;
+  write_file(dir.file("cache.obj"), "v 0 0 0\n");
   check_open_error(dir.file("cache.obj"), "extension");
 }
 
 TEST_CASE("point cache: wrong PC2 magic throws MeshFileError starting with the path", "[point_cache]") {
-  CacheTempDir dir;
+  TempDir dir;
   const std::string path = dir.file("magic.pc2");
   std::string bytes = pc2_header(1, 3, kZero.bits, kOne.bits, 1) + frame_bytes(kFrame0, false);
   bytes[10] = '3';  // POINTCACHE3
-  put_file(path, bytes);
+  write_file(path, bytes);
   check_open_error(path, "POINTCACHE2");
   bytes[10] = '2';
   bytes[11] = ' ';  // missing terminating NUL
-  put_file(path, bytes);
+  write_file(path, bytes);
   check_open_error(path, "POINTCACHE2");
 }
 
 TEST_CASE("point cache: wrong PC2 version throws MeshFileError starting with the path", "[point_cache]") {
-  CacheTempDir dir;
+  TempDir dir;
   const std::string path = dir.file("version.pc2");
-  put_file(path, pc2_header(2, 3, kZero.bits, kOne.bits, 1) + frame_bytes(kFrame0, false));
+  write_file(path, pc2_header(2, 3, kZero.bits, kOne.bits, 1) + frame_bytes(kFrame0, false));
   check_open_error(path, "version 2");
 }
 
 TEST_CASE("point cache: truncated file throws MeshFileError starting with the path", "[point_cache]") {
-  CacheTempDir dir;
+  TempDir dir;
   const std::string full_pc2 =
       pc2_header(1, 3, kZero.bits, kOne.bits, 2) + frame_bytes(kFrame0, false) + frame_bytes(kFrame1, false);
   const std::string full_mdd =
       mdd_header(2, 3, {kT0, kT1}) + frame_bytes(kFrame0, true) + frame_bytes(kFrame1, true);
   const std::string pc2 = dir.file("cut.pc2"), mdd = dir.file("cut.mdd");
 
-  put_file(pc2, "");
+  write_file(pc2, "");
   check_open_error(pc2, "truncated");
-  put_file(pc2, full_pc2.substr(0, 31));  // inside the header
+  write_file(pc2, full_pc2.substr(0, 31));  // inside the header
   check_open_error(pc2, "truncated");
-  put_file(pc2, full_pc2.substr(0, 32 + 36));  // a whole frame missing
+  write_file(pc2, full_pc2.substr(0, 32 + 36));  // a whole frame missing
   check_open_error(pc2, "truncated");
-  put_file(pc2, full_pc2.substr(0, full_pc2.size() - 1));  // inside the last frame
+  write_file(pc2, full_pc2.substr(0, full_pc2.size() - 1));  // inside the last frame
   check_open_error(pc2, "fits no frame count");
 
-  put_file(mdd, full_mdd.substr(0, 7));
+  write_file(mdd, full_mdd.substr(0, 7));
   check_open_error(mdd, "truncated");
-  put_file(mdd, full_mdd.substr(0, 10));  // inside the frame times
+  write_file(mdd, full_mdd.substr(0, 10));  // inside the frame times
   check_open_error(mdd, "truncated");
-  put_file(mdd, full_mdd.substr(0, 16 + 36));  // a whole frame missing
+  write_file(mdd, full_mdd.substr(0, 16 + 36));  // a whole frame missing
   check_open_error(mdd, "truncated");
 
   const std::string missing = dir.file("missing.pc2");
@@ -358,48 +336,48 @@ TEST_CASE("point cache: truncated file throws MeshFileError starting with the pa
 
 TEST_CASE("point cache: file size that fits no frame count throws MeshFileError starting with the path",
           "[point_cache]") {
-  CacheTempDir dir;
+  TempDir dir;
   const std::string pc2 = dir.file("odd.pc2"), mdd = dir.file("odd.mdd");
-  put_file(pc2, pc2_header(1, 3, kZero.bits, kOne.bits, 1) + frame_bytes(kFrame0, false) + "\x01\x02\x03\x04");
+  write_file(pc2, pc2_header(1, 3, kZero.bits, kOne.bits, 1) + frame_bytes(kFrame0, false) + "\x01\x02\x03\x04");
   check_open_error(pc2, "fits no frame count");
   // One frame more than the header says: only MDD allows an extra (rest) frame.
-  put_file(pc2, pc2_header(1, 3, kZero.bits, kOne.bits, 1) + frame_bytes(kFrame0, false) +
+  write_file(pc2, pc2_header(1, 3, kZero.bits, kOne.bits, 1) + frame_bytes(kFrame0, false) +
                     frame_bytes(kFrame1, false));
   check_open_error(pc2, "header says 1 frame");
 
-  put_file(mdd, mdd_header(1, 3, {kT0}) + frame_bytes(kFrame0, true) + "\x01\x02");
+  write_file(mdd, mdd_header(1, 3, {kT0}) + frame_bytes(kFrame0, true) + "\x01\x02");
   check_open_error(mdd, "fits no frame count");
   // F + 2 frames.
-  put_file(mdd, mdd_header(1, 3, {kT0}) + frame_bytes(kFrame0, true) + frame_bytes(kFrame1, true) +
+  write_file(mdd, mdd_header(1, 3, {kT0}) + frame_bytes(kFrame0, true) + frame_bytes(kFrame1, true) +
                     frame_bytes(kFrame0, true));
   check_open_error(mdd, "header says 1 frame");
 }
 
 TEST_CASE("point cache: header claiming 2^31 vertices in a tiny file throws MeshFileError starting with the path",
           "[point_cache]") {
-  CacheTempDir dir;
+  TempDir dir;
   const std::string pc2 = dir.file("huge.pc2"), mdd = dir.file("huge.mdd");
   const std::string frame = frame_bytes(kFrame0, false);
 
-  put_file(pc2, pc2_header(1, 0x80000000u, kZero.bits, kOne.bits, 1) + frame);  // 2^31 (negative int32)
+  write_file(pc2, pc2_header(1, 0x80000000u, kZero.bits, kOne.bits, 1) + frame);  // 2^31 (negative int32)
   check_open_error(pc2, "vertex count");
-  put_file(pc2, pc2_header(1, 0x7FFFFFFFu, kZero.bits, kOne.bits, 0x7FFFFFFFu) + frame);  // 12·V·F > 2^64
+  write_file(pc2, pc2_header(1, 0x7FFFFFFFu, kZero.bits, kOne.bits, 0x7FFFFFFFu) + frame);  // 12·V·F > 2^64
   check_open_error(pc2, "fits no frame count");
-  put_file(pc2, pc2_header(1, 0x7FFFFFFFu, kZero.bits, kOne.bits, 1));  // header only
+  write_file(pc2, pc2_header(1, 0x7FFFFFFFu, kZero.bits, kOne.bits, 1));  // header only
   check_open_error(pc2, "truncated");
-  put_file(pc2, pc2_header(1, 0, kZero.bits, kOne.bits, 1));
+  write_file(pc2, pc2_header(1, 0, kZero.bits, kOne.bits, 1));
   check_open_error(pc2, "no vertices");
 
-  put_file(mdd, mdd_header(1, 0x80000000u, {kT0}) + frame);
+  write_file(mdd, mdd_header(1, 0x80000000u, {kT0}) + frame);
   check_open_error(mdd, "vertex count");
-  put_file(mdd, mdd_header(0x7FFFFFFFu, 0x7FFFFFFFu, {kT0}) + frame);  // times alone exceed the file
+  write_file(mdd, mdd_header(0x7FFFFFFFu, 0x7FFFFFFFu, {kT0}) + frame);  // times alone exceed the file
   check_open_error(mdd, "frame times");
-  put_file(mdd, mdd_header(0x80000000u, 3, {kT0}) + frame);
+  write_file(mdd, mdd_header(0x80000000u, 3, {kT0}) + frame);
   check_open_error(mdd, "frame count");
 }
 
 TEST_CASE("point cache: NaN coordinate throws when that frame is read", "[point_cache]") {
-  CacheTempDir dir;
+  TempDir dir;
   for (const bool big : {false, true}) {
     const std::string path = dir.file(big ? "nan.mdd" : "nan.pc2");
     std::string f1 = frame_bytes(kFrame1, big);
@@ -408,7 +386,7 @@ TEST_CASE("point cache: NaN coordinate throws when that frame is read", "[point_
     std::string f2 = frame_bytes(kFrame0, big);
     f2.replace(4 * 8, 4, big ? be32(kPlusInf) : le32(kPlusInf));  // vertex 2, z
     const std::string body = frame_bytes(kFrame0, big) + f1 + f2;
-    put_file(path, (big ? mdd_header(3, 3, {kT0, kT1, kT2}) : pc2_header(1, 3, kZero.bits, kOne.bits, 3)) + body);
+    write_file(path, (big ? mdd_header(3, 3, {kT0, kT1, kT2}) : pc2_header(1, 3, kZero.bits, kOne.bits, 3)) + body);
 
     PointCacheReader r(path);  // opening does not read the frames
     CHECK(r.read_frame(0) == values(kFrame0));

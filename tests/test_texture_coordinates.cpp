@@ -2,12 +2,9 @@
 // the decoder's C API, on a textured sequence made from the bundled sample.
 #include <array>
 #include <catch2/catch.hpp>
-#include <chrono>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <map>
-#include <random>
 
 #include "app_common.h"
 #include "bitstream/byte_writer.h"
@@ -17,33 +14,15 @@
 #include "format/texture_coordinates_chunk.h"
 #include "ltmc/ltmc.h"
 #include "mesh_file.h"
+#include "temp_dir.h"
 #include "test_files.h"
 
 using namespace ltmc;
 namespace fs = std::filesystem;
+using ltmc::test::TempDir;
+using ltmc::test::write_file;
 
 namespace {
-
-struct TempDir {
-  fs::path path;
-  TempDir() {
-    std::random_device rd;
-    const auto stamp = std::chrono::steady_clock::now().time_since_epoch().count();
-    path = fs::temp_directory_path() / ("ltmc_uv_test_" + std::to_string(stamp) + "_" + std::to_string(rd()));
-    fs::create_directories(path);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path, ec);
-  }
-  std::string file(const std::string& name) const { return (path / name).string(); }
-};
-
-void write_text(const std::string& path, const std::string& text) {
-  std::ofstream out(path, std::ios::binary);
-  out << text;
-  REQUIRE(out.good());
-}
 
 // The sample's first frame projected onto x and y, scaled into [0, 0.5) × [0, 1); the faces whose
 // centroid has x above the middle take u + 0.5 instead: every vertex between the halves is on a
@@ -222,7 +201,7 @@ TEST_CASE("R20: TEXC with bad fields, cut short or with bytes after is rejected"
 TEST_CASE("OBJ: vt with f v/vt, negative indices and polygons fanned like the positions", "[uv][meshio]") {
   TempDir dir;
   const std::string path = dir.file("quad.obj");
-  write_text(path,
+  write_file(path,
              "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\n"
              "vt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\nvt 0.5\n"
              "f 1/1 2/2 3/3 4/4\n"
@@ -235,17 +214,17 @@ TEST_CASE("OBJ: vt with f v/vt, negative indices and polygons fanned like the po
 TEST_CASE("OBJ: a texture coordinate that is not finite or a vt index out of range is refused", "[uv][meshio]") {
   TempDir dir;
   const std::string nan_path = dir.file("nan.obj");
-  write_text(nan_path, "v 0 0 0\nv 1 0 0\nv 0 1 0\nvt nan 0\nvt 1 0\nvt 0 1\nf 1/1 2/2 3/3\n");
+  write_file(nan_path, "v 0 0 0\nv 1 0 0\nv 0 1 0\nvt nan 0\nvt 1 0\nvt 0 1\nf 1/1 2/2 3/3\n");
   REQUIRE_THROWS_WITH(meshio::read_mesh(nan_path), Catch::Contains("line 4") && Catch::Contains("not finite"));
   const std::string inf_path = dir.file("inf.obj");
-  write_text(inf_path, "v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 inf\nf 1/1 2/1 3/1\n");
+  write_file(inf_path, "v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 inf\nf 1/1 2/1 3/1\n");
   REQUIRE_THROWS_WITH(meshio::read_mesh(inf_path), Catch::Contains("not finite"));
   const std::string past_path = dir.file("past.obj");
-  write_text(past_path, "v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nvt 1 0\nf 1/1 2/2 3/3\n");
+  write_file(past_path, "v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nvt 1 0\nf 1/1 2/2 3/3\n");
   REQUIRE_THROWS_WITH(meshio::read_mesh(past_path),
                       Catch::Contains("line 6") && Catch::Contains("texture coordinate index 3 is past the 2"));
   const std::string before_path = dir.file("before.obj");
-  write_text(before_path, "v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nf 1/-2 2/1 3/1\n");
+  write_file(before_path, "v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nf 1/-2 2/1 3/1\n");
   REQUIRE_THROWS_WITH(meshio::read_mesh(before_path), Catch::Contains("reaches before the first"));
 }
 
@@ -335,9 +314,9 @@ TEST_CASE("a frame whose texture coordinates differ from the first frame's is re
   TempDir dir;
   const std::string mesh =
       "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1/1 3/2 2/3\nf 1/1 2/3 4/4\nf 2/3 3/2 4/4\nf 3/2 1/1 4/4\n";
-  write_text(dir.file("1.obj"), "vt 0 0\nvt 1 0\nvt 0 1\nvt 1 1\n" + mesh);
-  write_text(dir.file("2.obj"), "vt 0 0\nvt 1 0\nvt 0 1\nvt 1 1\n" + mesh);
-  write_text(dir.file("3.obj"), "vt 0 0\nvt 1 0\nvt 0 1\nvt 0.5 1\n" + mesh);
+  write_file(dir.file("1.obj"), "vt 0 0\nvt 1 0\nvt 0 1\nvt 1 1\n" + mesh);
+  write_file(dir.file("2.obj"), "vt 0 0\nvt 1 0\nvt 0 1\nvt 1 1\n" + mesh);
+  write_file(dir.file("3.obj"), "vt 0 0\nvt 1 0\nvt 0 1\nvt 0.5 1\n" + mesh);
   app::MeshSequence sequence = app::open_mesh_sequence(dir.path.string());
   REQUIRE(sequence.corner_uvs.size() == 24);
   FrameSource source = app::mesh_frame_source(sequence);
@@ -455,31 +434,31 @@ TEST_CASE("PLY: texture coordinates per vertex (s t, u v) or per face corner (te
   TempDir dir;
   const std::string header =
       "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\nproperty float z\n";
-  write_text(dir.file("st.ply"), header +
+  write_file(dir.file("st.ply"), header +
                                      "property float s\nproperty float t\nelement face 1\n"
                                      "property list uchar int vertex_indices\nend_header\n"
                                      "0 0 0 0 0\n1 0 0 1 0\n1 1 0 1 1\n0 1 0 0 1\n4 0 1 2 3\n");
   meshio::MeshData m = meshio::read_mesh(dir.file("st.ply"));
   CHECK(m.corner_uvs == std::vector<double>{0, 0, 1, 0, 1, 1, 0, 0, 1, 1, 0, 1});
-  write_text(dir.file("uv.ply"), header +
+  write_file(dir.file("uv.ply"), header +
                                      "property float u\nproperty float v\nelement face 1\n"
                                      "property list uchar int vertex_indices\nend_header\n"
                                      "0 0 0 0.5 0\n1 0 0 1 0\n1 1 0 1 1\n0 1 0 0 1\n3 0 1 2\n");
   m = meshio::read_mesh(dir.file("uv.ply"));
   CHECK(m.corner_uvs == std::vector<double>{0.5, 0, 1, 0, 1, 1});
-  write_text(dir.file("tc.ply"), header +
+  write_file(dir.file("tc.ply"), header +
                                      "element face 1\nproperty list uchar int vertex_indices\n"
                                      "property list uchar float texcoord\nend_header\n"
                                      "0 0 0\n1 0 0\n1 1 0\n0 1 0\n4 0 1 2 3 8 0 0 0.25 0 0.25 1 0 1\n");
   m = meshio::read_mesh(dir.file("tc.ply"));
   CHECK(m.corner_uvs == std::vector<double>{0, 0, 0.25, 0, 0.25, 1, 0, 0, 0.25, 1, 0, 1});
-  write_text(dir.file("short.ply"), header +
+  write_file(dir.file("short.ply"), header +
                                         "element face 1\nproperty list uchar int vertex_indices\n"
                                         "property list uchar float texcoord\nend_header\n"
                                         "0 0 0\n1 0 0\n1 1 0\n0 1 0\n3 0 1 2 4 0 0 1 0\n");
   REQUIRE_THROWS_WITH(meshio::read_mesh(dir.file("short.ply")),
                       Catch::Contains("texcoord holds 4 values for 3 corners"));
-  write_text(dir.file("nan.ply"), header +
+  write_file(dir.file("nan.ply"), header +
                                       "property float s\nproperty float t\nelement face 1\n"
                                       "property list uchar int vertex_indices\nend_header\n"
                                       "0 0 0 0 0\n1 0 0 nan 0\n1 1 0 1 1\n0 1 0 0 1\n3 0 1 2\n");

@@ -1,7 +1,7 @@
 #pragma once
 // Tests that damage files on purpose: a file's chunks written again, each through `edit`, which
-// may change a chunk or drop it (by returning false). CRCs are computed afresh, as an attacker's
-// would be.
+// may change a chunk or drop it (by returning false); or a file's chunks as a list, to be put
+// back together in another order. CRCs are computed afresh, as an attacker's would be.
 #include <catch2/catch.hpp>
 #include <cstdint>
 #include <vector>
@@ -24,6 +24,26 @@ std::vector<uint8_t> rewrite_chunks(const std::vector<uint8_t>& bytes, Edit edit
   size_t index = 0;
   while (reader.next(chunk))
     if (edit(index++, chunk)) format::write_chunk(out, chunk.type, chunk.payload);
+  return out.take();
+}
+
+// A whole file's chunks, in order.
+inline std::vector<format::Chunk> chunks_of(const std::vector<uint8_t>& bytes) {
+  MemorySource source(bytes.data(), bytes.size());
+  format::ChunkReader reader(source, 1u << 30);
+  REQUIRE(reader.read_file_header());
+  std::vector<format::Chunk> chunks;
+  format::Chunk chunk;
+  while (reader.next(chunk)) chunks.push_back(chunk);
+  REQUIRE(reader.error().empty());
+  return chunks;
+}
+
+// A file of these chunks, with a header of format 1.`minor_version`.
+inline std::vector<uint8_t> file_of(const std::vector<format::Chunk>& chunks, uint16_t minor_version) {
+  ByteWriter out;
+  format::write_file_header(out, minor_version);
+  for (const format::Chunk& chunk : chunks) format::write_chunk(out, chunk.type, chunk.payload);
   return out.take();
 }
 

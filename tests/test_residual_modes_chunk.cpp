@@ -2,37 +2,23 @@
 // so that the key frame can be shown before the modes have arrived.
 #include <catch2/catch.hpp>
 
-#include "bitstream/byte_source.h"
-#include "bitstream/byte_writer.h"
 #include "codec/decoder/sequence_decoder.h"
 #include "codec/encoder/sequence_encoder.h"
 #include "format/chunk_reader.h"
 #include "format/container.h"
 #include "format/residual_modes_chunk.h"
 #include "format/seek_index_chunk.h"
+#include "chunk_edit.h"
 #include "test_files.h"
 
 using namespace ltmc;
 
 namespace {
 
-std::vector<format::Chunk> chunks_of(const std::vector<uint8_t>& bytes) {
-  MemorySource source(bytes.data(), bytes.size());
-  format::ChunkReader reader(source, 1u << 30);
-  REQUIRE(reader.read_file_header());
-  std::vector<format::Chunk> chunks;
-  format::Chunk chunk;
-  while (reader.next(chunk)) chunks.push_back(chunk);
-  REQUIRE(reader.error().empty());
-  return chunks;
-}
+using test::chunks_of;
 
-std::vector<uint8_t> file_of(const std::vector<format::Chunk>& chunks) {
-  ByteWriter out;
-  format::write_file_header(out, 3);  // these files are 1.3 ones
-  for (const format::Chunk& chunk : chunks) format::write_chunk(out, chunk.type, chunk.payload);
-  return out.take();
-}
+// The files here are 1.3 ones.
+std::vector<uint8_t> file_of(const std::vector<format::Chunk>& chunks) { return test::file_of(chunks, 3); }
 
 // The sample's first 6 frames in GOPs of 3 (residual modes on by default).
 std::vector<uint8_t> six_frames() {

@@ -7,13 +7,13 @@
 #include <map>
 
 #include "app_common.h"
-#include "bitstream/byte_writer.h"
 #include "codec/encoder/sequence_encoder.h"
 #include "format/chunk_reader.h"
 #include "format/container.h"
 #include "format/texture_coordinates_chunk.h"
 #include "ltmc/ltmc.h"
 #include "mesh_file.h"
+#include "chunk_edit.h"
 #include "temp_dir.h"
 #include "test_files.h"
 
@@ -399,19 +399,9 @@ TEST_CASE("R20: a TEXC after the connectivity, or a second one, is rejected", "[
   std::vector<double> corner_uvs;
   const std::vector<uint8_t> bytes = encode_textured_sample(options, 3, faces, corner_uvs);
   // The chunks, to put them back together in another order.
-  MemorySource source(bytes.data(), bytes.size());
-  format::ChunkReader reader(source, 1u << 30);
-  REQUIRE(reader.read_file_header());
-  std::vector<format::Chunk> chunks;
-  format::Chunk chunk;
-  while (reader.next(chunk)) chunks.push_back(chunk);
+  const std::vector<format::Chunk> chunks = test::chunks_of(bytes);
   REQUIRE(chunks[1].type == format::kTextureCoordinatesChunk);
-  auto file_of = [](const std::vector<format::Chunk>& list) {
-    ByteWriter w;
-    format::write_file_header(w, 5);
-    for (const format::Chunk& c : list) format::write_chunk(w, c.type, c.payload);
-    return w.take();
-  };
+  auto file_of = [](const std::vector<format::Chunk>& list) { return test::file_of(list, 5); };
   REQUIRE(test::decode_whole(file_of(chunks)).ended);
   std::vector<format::Chunk> moved = chunks;
   std::swap(moved[1], moved[2]);  // after CONN

@@ -634,6 +634,25 @@ TEST_CASE("a target codes the first key frame below --key-qp where that is cheap
   CHECK(whole.kg_percent >= 0.9 * options.target.value);
 }
 
+namespace {
+
+// The frames that an encode of `frames` frames of `source` (with the sample's faces) makes key frames.
+std::vector<uint32_t> key_frames_of(const EncoderOptions& options, const app::MeshSequence& sequence, uint32_t frames,
+                                    const FrameSource& source) {
+  std::vector<uint8_t> bytes;
+  PartSizes sizes;
+  std::vector<FrameRecord> records;
+  std::string error;
+  REQUIRE(encode_sequence(options, sequence.faces, sequence.vertex_count, frames, source, bytes, sizes, error, {},
+                          &records));
+  std::vector<uint32_t> keys;
+  for (const FrameRecord& r : records)
+    if (r.key_frame) keys.push_back(r.frame);
+  return keys;
+}
+
+}  // namespace
+
 TEST_CASE("a cut to another pose gets a key frame, and natural motion none", "[codec]") {
   app::MeshSequence sequence = app::open_mesh_sequence(LTMC_SAMPLE_DIR);
   const uint32_t frames = uint32_t(sequence.files.size());
@@ -646,16 +665,7 @@ TEST_CASE("a cut to another pose gets a key frame, and natural motion none", "[c
     EncoderOptions options;
     options.key_frames_at_cuts = at_cuts;
     options.threads = 2;
-    std::vector<uint8_t> bytes;
-    PartSizes sizes;
-    std::vector<FrameRecord> records;
-    std::string error;
-    REQUIRE(encode_sequence(options, sequence.faces, sequence.vertex_count, frames, source, bytes, sizes, error, {},
-                            &records));
-    std::vector<uint32_t> keys;
-    for (const FrameRecord& r : records)
-      if (r.key_frame) keys.push_back(r.frame);
-    return keys;
+    return key_frames_of(options, sequence, frames, source);
   };
   CHECK(key_frames(with_cut, true) == std::vector<uint32_t>{0, 20});
   CHECK(key_frames(with_cut, false) == std::vector<uint32_t>{0});
@@ -679,21 +689,8 @@ TEST_CASE("a sequence that starts in fast motion gets no key frame at frame 1, a
   };
   FrameSource fast_start = moved_by([edge](uint32_t t) { return edge * (2.0 * std::min(t, 6u) + 0.02 * (t > 6 ? t - 6 : 0)); });
   FrameSource jump_at_1 = moved_by([edge](uint32_t t) { return t == 0 ? 0.0 : edge * (20 + 0.02 * t); });
-  auto key_frames = [&](const FrameSource& source) {
-    EncoderOptions options;
-    std::vector<uint8_t> bytes;
-    PartSizes sizes;
-    std::vector<FrameRecord> records;
-    std::string error;
-    REQUIRE(encode_sequence(options, sequence.faces, sequence.vertex_count, frames, source, bytes, sizes, error, {},
-                            &records));
-    std::vector<uint32_t> keys;
-    for (const FrameRecord& r : records)
-      if (r.key_frame) keys.push_back(r.frame);
-    return keys;
-  };
-  CHECK(key_frames(fast_start) == std::vector<uint32_t>{0});
-  CHECK(key_frames(jump_at_1) == std::vector<uint32_t>{0, 1});
+  CHECK(key_frames_of({}, sequence, frames, fast_start) == std::vector<uint32_t>{0});
+  CHECK(key_frames_of({}, sequence, frames, jump_at_1) == std::vector<uint32_t>{0, 1});
 }
 
 TEST_CASE("a quality target out of one GOP's reach is met by splitting it", "[codec]") {

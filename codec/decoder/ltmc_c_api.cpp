@@ -259,8 +259,14 @@ int ltmc_decoder_get_faces(ltmc_decoder* d, uint32_t* indices, size_t capacity) 
   });
 }
 
-// Not an error of the file: the call asks for what it does not carry; the decoder stays usable.
-static int no_texture_coordinates(ltmc_decoder* d, const char* call) {
+// The file's texture coordinates, once its header is read: LTMC_OK with `uvs` set, or the status
+// that ends the call. A file without them is not an error of the file: the call asks for what it
+// does not carry, and the decoder stays usable.
+static int texture_coordinates(ltmc_decoder* d, const char* call, const ltmc::format::TextureCoordinatesChunk*& uvs) {
+  const int status = ensure_header(d);
+  if (status != LTMC_OK) return status;
+  uvs = d->decoder->texture_coordinates();
+  if (uvs) return LTMC_OK;
   d->message = std::string(call) + ": the file has no texture coordinates";
   return LTMC_ERROR_STATE;
 }
@@ -268,10 +274,9 @@ static int no_texture_coordinates(ltmc_decoder* d, const char* call) {
 int ltmc_decoder_get_uvs(ltmc_decoder* d, float* uv, size_t capacity) {
   if (!d || !uv) return LTMC_ERROR_INVALID_ARGUMENT;
   return guarded(d, [&] {
-    int status = ensure_header(d);
+    const ltmc::format::TextureCoordinatesChunk* uvs = nullptr;
+    const int status = texture_coordinates(d, "get_uvs", uvs);
     if (status != LTMC_OK) return status;
-    const ltmc::format::TextureCoordinatesChunk* uvs = d->decoder->texture_coordinates();
-    if (!uvs) return no_texture_coordinates(d, "get_uvs");
     const size_t needed = size_t(uvs->entry_count()) * 2;
     if (capacity < needed) return too_small(d, "get_uvs", needed, capacity);
     for (uint32_t e = 0; e < uvs->entry_count(); ++e) {
@@ -285,10 +290,9 @@ int ltmc_decoder_get_uvs(ltmc_decoder* d, float* uv, size_t capacity) {
 int ltmc_decoder_get_uv_indices(ltmc_decoder* d, uint32_t* indices, size_t capacity) {
   if (!d || !indices) return LTMC_ERROR_INVALID_ARGUMENT;
   return guarded(d, [&] {
-    int status = ensure_header(d);
+    const ltmc::format::TextureCoordinatesChunk* uvs = nullptr;
+    const int status = texture_coordinates(d, "get_uv_indices", uvs);
     if (status != LTMC_OK) return status;
-    const ltmc::format::TextureCoordinatesChunk* uvs = d->decoder->texture_coordinates();
-    if (!uvs) return no_texture_coordinates(d, "get_uv_indices");
     if (capacity < uvs->corners.size()) return too_small(d, "get_uv_indices", uvs->corners.size(), capacity);
     std::memcpy(indices, uvs->corners.data(), uvs->corners.size() * sizeof(uint32_t));
     return LTMC_OK;

@@ -7,7 +7,7 @@
 // free pair; the main thread gives a pair back once it has copied the frame into its geometry. So
 // at most `ring` frames are decoded ahead, and memory does not grow with the sequence.
 //
-// Messages in: init {wasmUrl, module? (compiled already)}; open {id, url | buffer, headers,
+// Messages in: init {wasmUrl}; open {id, url | buffer, headers,
 // credentials, ring, loop, ranges, and the download begun: body, status, total, encoding};
 // give {id, positions, normals}; seek {id, frame, token}; loop {id, loop}; morph {id, request,
 // normals}; close {id}.
@@ -370,7 +370,7 @@ self.onmessage = ({ data: message }) => {
   const session = sessions.get(message.id);
   switch (message.type) {
     case 'init': {
-      const loaded = loadLtmc({ wasmModule: message.module ?? undefined, wasmUrl: message.wasmUrl });
+      const loaded = loadLtmc({ wasmUrl: message.wasmUrl });
       loaded.then(() => (compiledAt = performance.timeOrigin + performance.now()), () => {});
       initialise(loaded.then(warmUp).then(() => loaded, () => loaded));  // a failed load: the sessions report it
       break;

@@ -1,5 +1,6 @@
 // The C API (ltmc/ltmc.h), through the shared library as a player links it.
 #include <catch2/catch.hpp>
+#include <cmath>
 #include <cstring>
 #include <thread>
 
@@ -346,4 +347,44 @@ TEST_CASE("C API: error kinds come from the parser, not from the message's words
   REQUIRE(status == LTMC_ERROR_LIMIT);
   REQUIRE(std::string(ltmc_decoder_error_message(d)).find("residual modes would need") != std::string::npos);
   ltmc_decoder_close(d);
+}
+
+TEST_CASE("C API: vertex_normals weighs each triangle by its area, and refuses an index out of range", "[c-api]") {
+  // A flat square (two triangles, counter-clockwise seen from +z), a roof of two slopes of unequal
+  // areas over the edge 4-5, and vertex 8 in no triangle.
+  const std::vector<float> xyz = {0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0,  // the square
+                                  0, 0, 5, 1, 0, 5, 0, 2, 6, 1, -1, 4,  // the roof: 4-5 its ridge
+                                  7, 7, 7};
+  const std::vector<uint32_t> faces = {0, 1, 2, 0, 2, 3, 4, 5, 6, 5, 4, 7};
+  std::vector<float> normals(xyz.size(), 9.0f);
+  REQUIRE(ltmc_vertex_normals(xyz.data(), 9, faces.data(), 4, normals.data()) == LTMC_OK);
+  // Expected, formed here another way: each face's (b - a) × (c - a), summed per vertex.
+  std::vector<double> sums(xyz.size(), 0.0);
+  for (size_t t = 0; t < 4; ++t) {
+    const float* a = &xyz[3 * faces[3 * t]];
+    const float* b = &xyz[3 * faces[3 * t + 1]];
+    const float* c = &xyz[3 * faces[3 * t + 2]];
+    const double u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]}, w[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
+    const double n[3] = {u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2], u[0] * w[1] - u[1] * w[0]};
+    for (size_t k = 0; k < 3; ++k)
+      for (int i = 0; i < 3; ++i) sums[3 * faces[3 * t + k] + i] += n[i];
+  }
+  for (size_t v = 0; v < 8; ++v) {
+    const double length = std::sqrt(sums[3 * v] * sums[3 * v] + sums[3 * v + 1] * sums[3 * v + 1] + sums[3 * v + 2] * sums[3 * v + 2]);
+    for (int i = 0; i < 3; ++i) REQUIRE(normals[3 * v + i] == Approx(sums[3 * v + i] / length).margin(1e-6));
+  }
+  for (size_t v = 0; v < 4; ++v) REQUIRE(normals[3 * v + 2] == 1.0f);  // the square faces +z
+  // The ridge's normal is the sum of its slopes' (0, -1, 2) and (0, -1, 1), twice their areas along
+  // their normals: (0, -2, 3) / sqrt(13); the mean of unit normals would give y = -0.585.
+  REQUIRE(normals[3 * 4 + 1] == Approx(-2 / std::sqrt(13.0)).margin(1e-6));
+  REQUIRE(normals[3 * 4 + 2] == Approx(3 / std::sqrt(13.0)).margin(1e-6));
+  for (int i = 0; i < 3; ++i) REQUIRE(normals[3 * 8 + i] == 0.0f);
+
+  std::vector<float> untouched(xyz.size(), 9.0f);
+  const std::vector<uint32_t> bad = {0, 1, 9};
+  REQUIRE(ltmc_vertex_normals(xyz.data(), 9, bad.data(), 1, untouched.data()) == LTMC_ERROR_INVALID_ARGUMENT);
+  REQUIRE(untouched == std::vector<float>(xyz.size(), 9.0f));
+  REQUIRE(ltmc_vertex_normals(nullptr, 9, faces.data(), 4, untouched.data()) == LTMC_ERROR_INVALID_ARGUMENT);
+  REQUIRE(ltmc_vertex_normals(xyz.data(), 9, nullptr, 4, untouched.data()) == LTMC_ERROR_INVALID_ARGUMENT);
+  REQUIRE(ltmc_vertex_normals(xyz.data(), 9, faces.data(), 4, nullptr) == LTMC_ERROR_INVALID_ARGUMENT);
 }

@@ -6,7 +6,7 @@ set(LTMC_WASM_EXPORTS
     _ltmc_version _ltmc_default_settings _ltmc_decoder_open_memory_with _ltmc_decoder_open_push _ltmc_decoder_push
     _ltmc_decoder_push_end _ltmc_decoder_get_info _ltmc_decoder_get_faces _ltmc_decoder_get_uvs
     _ltmc_decoder_get_uv_indices _ltmc_decoder_next_frame _ltmc_decoder_seek
-    _ltmc_decoder_error_message _ltmc_decoder_close _ltmc_status_string _malloc _free)
+    _ltmc_decoder_error_message _ltmc_decoder_close _ltmc_vertex_normals _ltmc_status_string _malloc _free)
 string(REPLACE ";" "," LTMC_WASM_EXPORT_LIST "${LTMC_WASM_EXPORTS}")
 target_link_options(ltmc_wasm PRIVATE
   -sMODULARIZE=1 -sEXPORT_ES6=1 -sEXPORT_NAME=createLtmcWasm -sENVIRONMENT=web,worker

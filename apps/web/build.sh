@@ -48,7 +48,7 @@ mkdir -p "$(dirname "$out")"
 staging=$(mktemp -d "$(cd "$(dirname "$out")" && pwd)/.web-build.XXXXXX")
 trap 'rm -rf "$staging"' EXIT
 cp "$build/apps/web/ltmc_wasm.js" "$build/apps/web/ltmc_wasm.wasm" "$staging/"
-package_files=(ltmc.js ltmc.d.ts ltmc_three.js ltmc_three.d.ts ltmc_worker.js ltmc_range.js ltmc_warmup.js)
+package_files=(ltmc.js ltmc.d.ts ltmc_three.js ltmc_three.d.ts ltmc_preload.js ltmc_preload.d.ts ltmc_worker.js ltmc_range.js ltmc_warmup.js)
 cp "$web/src/index.html" "$web/src/player.js" "${package_files[@]/#/$web/src/}" "$staging/"
 cp "$web/node_modules/three/build/three.module.js" "$web/node_modules/three/examples/jsm/controls/OrbitControls.js" \
   "$staging/"

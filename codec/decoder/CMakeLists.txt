@@ -5,7 +5,8 @@ add_library(ltmc_codec_decoder STATIC
   sequence_decoder.cpp
   chunk_input.cpp
   gop_decoder.cpp
-  key_frame_index.cpp)
+  key_frame_index.cpp
+  vertex_normals.cpp)
 target_link_libraries(ltmc_codec_decoder PUBLIC ltmc_codec_common)
 
 # The embeddable decoder: one library holding the C API (include/ltmc/ltmc.h) and the layers

@@ -8,6 +8,7 @@
 
 #include "bitstream/byte_source.h"
 #include "codec/decoder/sequence_decoder.h"
+#include "codec/decoder/vertex_normals.h"
 #include "format/container.h"
 #include "ltmc/ltmc.h"
 
@@ -335,6 +336,15 @@ int ltmc_decoder_seek(ltmc_decoder* d, uint32_t frame) {
 const char* ltmc_decoder_error_message(const ltmc_decoder* d) { return d ? d->message.c_str() : ""; }
 
 void ltmc_decoder_close(ltmc_decoder* d) { delete d; }
+
+int ltmc_vertex_normals(const float* xyz, uint32_t vertex_count, const uint32_t* faces, uint32_t face_count,
+                        float* normals) {
+  if (!xyz || !normals || (face_count && !faces)) return LTMC_ERROR_INVALID_ARGUMENT;
+  for (size_t i = 0; i < 3 * size_t{face_count}; ++i)
+    if (faces[i] >= vertex_count) return LTMC_ERROR_INVALID_ARGUMENT;
+  ltmc::vertex_normals(xyz, vertex_count, faces, face_count, normals);
+  return LTMC_OK;
+}
 
 const char* ltmc_status_string(int status) {
   switch (status) {

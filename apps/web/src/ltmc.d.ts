@@ -73,6 +73,11 @@ export declare class LtmcDecoder {
   getUvs(): { uvs: Float32Array; indices: Uint32Array } | null;
   /** Writes the next frame (x y z per vertex, the input's vertex order); false after the last one. */
   nextFrame(xyz: Float32Array): Promise<boolean>;
+  /**
+   * Writes the vertex normals of the frame the last nextFrame gave (x y z per vertex, unit length,
+   * area-weighted as three.js's computeVertexNormals gives them).
+   */
+  vertexNormals(normals: Float32Array): void;
   /** The next nextFrame gives `frame`. A stream is read to its end first. */
   seek(frame: number): Promise<void>;
   /** A copy of the whole file; a stream is read to its end first. */

@@ -90,6 +90,8 @@ export class LtmcDecoder {
     this.info = null;
     this.frameBuffer = 0;
     this.frameCapacity = 0;
+    this.faceBuffer = 0;   // the faces and a frame's normals, for nextFrame's normals
+    this.normalBuffer = 0;
     this.failed = null;
     this.pumping = null;   // push mode: the read in progress
   }
@@ -177,6 +179,26 @@ export class LtmcDecoder {
       if (status !== Status.NEED_DATA) this.check(status);
       await this.pump();
     }
+  }
+
+  // Writes the vertex normals of the frame the last nextFrame gave into `normals` (a Float32Array of
+  // at least 3 × vertexCount): area-weighted, as three.js's computeVertexNormals forms them. They
+  // are computed in the module (ltmc_vertex_normals): its compiled code takes a fraction of what
+  // the same loop takes in JavaScript before the engine has optimised it, as for a first frame.
+  vertexNormals(normals) {
+    const { vertexCount, faceCount } = this.info;
+    if (!(normals instanceof Float32Array) || normals.length < vertexCount * 3 || !this.framesDecoded)
+      throw new LtmcError(Status.INVALID_ARGUMENT, 'invalid argument',
+                          this.framesDecoded ? `vertexNormals needs a Float32Array of ${vertexCount * 3}` : 'no frame decoded yet',
+                          this.framesDecoded);
+    if (!this.normalBuffer) {
+      this.faceBuffer = this.allocate(Math.max(faceCount * 12, 1));
+      this.check(this.guard(() => this.wasm._ltmc_decoder_get_faces(this.handle, this.faceBuffer, faceCount * 3)));
+      this.normalBuffer = this.allocate(vertexCount * 12);
+    }
+    this.check(this.guard(() => this.wasm._ltmc_vertex_normals(this.frameBuffer, vertexCount, this.faceBuffer, faceCount,
+                                                                this.normalBuffer)));
+    normals.set(new Float32Array(this.wasm.HEAPU8.buffer, this.normalBuffer, vertexCount * 3));
   }
 
   // The next nextFrame gives frame `frame`, bit-identical to a sequential decode. A stream is
@@ -353,8 +375,8 @@ export class LtmcDecoder {
   releaseHandle() {
     if (this.handle) this.wasm._ltmc_decoder_close(this.handle);
     if (this.memory) this.wasm._free(this.memory);
-    if (this.frameBuffer) this.wasm._free(this.frameBuffer);
-    this.handle = this.memory = this.frameBuffer = 0;
+    for (const pointer of [this.frameBuffer, this.faceBuffer, this.normalBuffer]) if (pointer) this.wasm._free(pointer);
+    this.handle = this.memory = this.frameBuffer = this.faceBuffer = this.normalBuffer = 0;
   }
 }
 

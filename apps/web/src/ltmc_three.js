@@ -11,7 +11,8 @@
 // range requests where the server answers them (ltmc_range.js).
 import { AnimationClip, Box3, BufferAttribute, BufferGeometry, DoubleSide, DynamicDrawUsage, EventDispatcher, Loader, Mesh,
          MeshStandardMaterial, NumberKeyframeTrack, Sphere, Vector3 } from 'three';
-import { LtmcError, Status, defaultWasmUrl } from './ltmc.js';
+import { LtmcError, Status } from './ltmc.js';
+import { startLTMCWorker, takePreloadedWorker } from './ltmc_preload.js';
 
 const DEFAULT_WORKER_LIMIT = 4;
 const DEFAULT_RING = 4;  // frames decoded ahead of the one shown, per sequence
@@ -27,10 +28,6 @@ class WorkerPool {
     this.workers = [];  // { worker, sessions: Map(id -> LTMCSequence) }
   }
 
-  wasmUrl() {
-    return this.decoderPath ? new URL('ltmc_wasm.wasm', new URL(this.decoderPath, baseUrl())).href : defaultWasmUrl();
-  }
-
   // Starts a worker, which compiles and instantiates the module and warms its code up: the first
   // load() then waits for none of it.
   preload() {
@@ -44,12 +41,10 @@ class WorkerPool {
     for (const record of this.workers.filter((r) => r.sessions.size === 0)) this.end(record);
   }
 
+  // A worker preloaded from this decoder path (ltmc_preload.js), or a new one.
   createWorker() {
-    // Written out in full so that bundlers (Vite, webpack) see the worker and emit it as a file.
-    const worker = this.decoderPath
-      ? new Worker(new URL('ltmc_worker.js', new URL(this.decoderPath, baseUrl())), { type: 'module' })
-      : new Worker(new URL('./ltmc_worker.js', import.meta.url), { type: 'module' });
-    const record = { worker, sessions: new Map(), createdAt: performance.now() };
+    const { worker, createdAt } = takePreloadedWorker(this.decoderPath) ?? startLTMCWorker(this.decoderPath);
+    const record = { worker, sessions: new Map(), createdAt };
     worker.onmessage = ({ data }) => record.sessions.get(data.id)?.receive(data);
     worker.onerror = (event) => {
       event.preventDefault?.();
@@ -57,9 +52,6 @@ class WorkerPool {
       for (const sequence of [...record.sessions.values()]) sequence.fail(error);
       this.end(record);
     };
-    // The worker compiles the module itself (compileStreaming, as it downloads): on the main thread
-    // the compile's end would wait for whatever the page runs meanwhile (three.js's start, say).
-    worker.postMessage({ type: 'init', wasmUrl: this.wasmUrl() });
     this.workers.push(record);
     return record;
   }

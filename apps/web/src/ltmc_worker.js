@@ -29,10 +29,11 @@ const sessions = new Map();
 let compiledAt = null;
 let warmedAt = null;
 
-// Decodes a tiny built-in file (ltmc_warmup.js: 81 vertices, 8 frames) once, with its normals, while
-// no file is open. The browser compiles a WebAssembly function when it is first called, and the
-// first frame of a file calls hundreds (Draco's decoder, the key frame, the reconstruction):
-// compiled here, before a file's bytes arrive (LTMCLoader.preload), they are ready when they do.
+// Decodes a tiny built-in file (ltmc_warmup.js: 81 vertices, 8 frames) once, with its normals and
+// bounds, while no file is open. The browser compiles a WebAssembly function when it is first
+// called, and the first frame of a file calls hundreds (Draco's decoder, the key frame, the
+// reconstruction): compiled here, before a file's bytes arrive (LTMCLoader.preload, ltmc_preload.js),
+// they are ready when they do.
 // It stops as soon as a session opens (checked between its steps), as that session's own decode
 // then compiles the same code; a failure only loses the time.
 async function warmUp() {
@@ -42,9 +43,11 @@ async function warmUp() {
     if (!(await idle())) return;
     decoder = await LtmcDecoder.fromArrayBuffer(Uint8Array.from(atob(warmupFile), (c) => c.charCodeAt(0)).buffer);
     const { vertexCount } = decoder.getInfo();
-    const faces = decoder.getFaces();
     const positions = new Float32Array(3 * vertexCount), normals = new Float32Array(3 * vertexCount);
-    while ((await idle()) && (await decoder.nextFrame(positions))) computeNormals(positions, faces, normals);
+    while ((await idle()) && (await decoder.nextFrame(positions))) decoder.vertexNormals(normals);
+    // The first frame's bounds are computed in JavaScript: run cold, by the engine's interpreter, they
+    // take 15-25 ms on crane's 10k vertices; a few dozen calls here have the loop compiled.
+    for (let i = 0; i < 32; ++i) computeBounds(positions);
     warmedAt = performance.timeOrigin + performance.now();
   } catch {
     warmedAt = null;
@@ -56,43 +59,27 @@ async function warmUp() {
 // The axis-aligned box of 3 × n positions, and the sphere about its centre that holds them all, as
 // three.js's computeBoundingBox and computeBoundingSphere form them: [minX, minY, minZ, maxX, maxY,
 // maxZ, radius]. Sent with a sequence's first frame, so that the main thread need not go over its
-// vertices (tens of ms of cold JavaScript for 42k of them).
+// vertices (tens of ms of cold JavaScript for 42k of them). Warmed up with the decoder (warmUp).
 export function computeBounds(positions) {
-  const b = [Infinity, Infinity, Infinity, -Infinity, -Infinity, -Infinity, 0];
-  for (let i = 0; i < positions.length; i += 3)
-    for (let k = 0; k < 3; ++k) {
-      const v = positions[i + k];
-      if (v < b[k]) b[k] = v;
-      if (v > b[3 + k]) b[3 + k] = v;
-    }
-  const cx = (b[0] + b[3]) / 2, cy = (b[1] + b[4]) / 2, cz = (b[2] + b[5]) / 2;
+  let minX = Infinity, minY = Infinity, minZ = Infinity, maxX = -Infinity, maxY = -Infinity, maxZ = -Infinity;
+  const n = positions.length;
+  for (let i = 0; i < n; i += 3) {
+    const x = positions[i], y = positions[i + 1], z = positions[i + 2];
+    if (x < minX) minX = x;
+    if (x > maxX) maxX = x;
+    if (y < minY) minY = y;
+    if (y > maxY) maxY = y;
+    if (z < minZ) minZ = z;
+    if (z > maxZ) maxZ = z;
+  }
+  const cx = (minX + maxX) / 2, cy = (minY + maxY) / 2, cz = (minZ + maxZ) / 2;
   let r2 = 0;
-  for (let i = 0; i < positions.length; i += 3) {
+  for (let i = 0; i < n; i += 3) {
     const dx = positions[i] - cx, dy = positions[i + 1] - cy, dz = positions[i + 2] - cz;
-    r2 = Math.max(r2, dx * dx + dy * dy + dz * dz);
+    const d2 = dx * dx + dy * dy + dz * dz;
+    if (d2 > r2) r2 = d2;
   }
-  b[6] = Math.sqrt(r2);
-  return b;
-}
-
-// Area-weighted vertex normals, as three.js's BufferGeometry.computeVertexNormals forms them: each
-// face adds its unnormalised normal (cb × ab, twice its area) to its three vertices.
-export function computeNormals(positions, faces, normals) {
-  normals.fill(0);
-  const p = positions;
-  for (let t = 0; t < faces.length; t += 3) {
-    const a = 3 * faces[t], b = 3 * faces[t + 1], c = 3 * faces[t + 2];
-    const cbx = p[c] - p[b], cby = p[c + 1] - p[b + 1], cbz = p[c + 2] - p[b + 2];
-    const abx = p[a] - p[b], aby = p[a + 1] - p[b + 1], abz = p[a + 2] - p[b + 2];
-    const nx = cby * abz - cbz * aby, ny = cbz * abx - cbx * abz, nz = cbx * aby - cby * abx;
-    normals[a] += nx, normals[a + 1] += ny, normals[a + 2] += nz;
-    normals[b] += nx, normals[b + 1] += ny, normals[b + 2] += nz;
-    normals[c] += nx, normals[c + 1] += ny, normals[c + 2] += nz;
-  }
-  for (let i = 0; i < normals.length; i += 3) {
-    const length = Math.hypot(normals[i], normals[i + 1], normals[i + 2]) || 1;
-    normals[i] /= length, normals[i + 1] /= length, normals[i + 2] /= length;
-  }
+  return [minX, minY, minZ, maxX, maxY, maxZ, Math.sqrt(r2)];
 }
 
 // A geometry for three.js, whose attributes are per vertex, from a file whose texture coordinates
@@ -269,7 +256,6 @@ class Session {
       this.mark('info');  // the header and the first key frame are decoded by now
       const info = decoder.getInfo();
       const faces = decoder.getFaces();
-      this.faces = faces.slice();  // normals are formed on the file's vertices: smooth across seams
       // With texture coordinates, the geometry's vertices are split where there are seams.
       const uvs = decoder.getUvs();
       const split = uvs ? splitAtSeams(faces, info.vertexCount, uvs) : null;
@@ -311,7 +297,7 @@ class Session {
           continue;
         }
         const decoded = performance.now();
-        computeNormals(pair.positions, this.faces, pair.normals);
+        decoder.vertexNormals(pair.normals);
         if (this.seamSources) fillSeamCopies(this.seamSources, info.vertexCount, pair.positions, pair.normals);
         if (index === 0 && !this.timingsSent) this.mark('frame');
         // decodeMs includes any wait for the frame's bytes.
@@ -354,7 +340,7 @@ async function decodeMorph(session, request, withNormals) {
       const frameNormals = normals?.subarray(f * floats, (f + 1) * floats);
       if (!(await decoder.nextFrame(frame)))
         throw new LtmcError(Status.TRUNCATED, 'the data is cut short', `the file ends after ${f} frames`, f);
-      if (normals) computeNormals(frame, session.faces, frameNormals);
+      if (normals) decoder.vertexNormals(frameNormals);
       if (session.seamSources) fillSeamCopies(session.seamSources, vertexCount, frame, frameNormals);
     }
     session.post({ type: 'morph', request, frameCount, positions, normals },

@@ -60,7 +60,15 @@ function startPlayer(renderer) {
   const stillMesh = new THREE.Mesh(stillGeometry, material);
   stillMesh.frustumCulled = false;
 
+  // The picture is drawn again only when something in it has changed (a frame, the camera, the
+  // scene, the size), not on every animation frame: a frame drawn for nothing takes the main
+  // thread and the GPU from the decoder's start (a software renderer's frame is milliseconds).
+  let redraw = true;
+  const draw = () => (redraw = true);
+  controls.addEventListener('change', draw);
+
   function resize() {
+    draw();
     const { clientWidth: w, clientHeight: h } = view;
     renderer.setSize(w, h, false);
     camera.aspect = w / Math.max(h, 1);
@@ -88,6 +96,7 @@ function startPlayer(renderer) {
     camera.far = 100 * distance;
     camera.updateProjectionMatrix();
     controls.update();
+    draw();
   }
 
   // ---- playback ----
@@ -183,7 +192,7 @@ function startPlayer(renderer) {
       if (state.playing && !sequence.playing) setPlaying(false);  // stopped: the frames before an error have played
     }
     controls.update();
-    renderer.render(scene, camera);
+    if (redraw) (redraw = false), renderer.render(scene, camera);
   }
   requestAnimationFrame(tick);
 
@@ -193,6 +202,7 @@ function startPlayer(renderer) {
     if (sequence) scene.remove(sequence.mesh), sequence.dispose();
     sequence = null;
     scene.remove(stillMesh);
+    draw();
     Object.assign(state, { src: typeof source === 'string' ? source : source.name, info: null, bpvf: null, frame: -1,
                            framesShown: 0, framesReceived: 0, error: null, firstFrameTime: null, firstFrameBytes: null,
                            startTime: performance.now(), decodeMs: [], normalsMs: [], drawMs: [], finished: false });
@@ -221,6 +231,7 @@ function startPlayer(renderer) {
     setFrameCount(s.frameCount);
     fitCamera(s.geometry);
     scene.add(s.mesh);
+    draw();
     playButton.disabled = false;
     setPlaying(true);
   }
@@ -229,6 +240,7 @@ function startPlayer(renderer) {
   function watch(s, id) {
     s.addEventListener('frame', ({ frame }) => {
       if (id !== loadId) return;
+      draw();
       state.frame = frame;
       state.framesShown++;
       state.framesReceived = s.framesReceived;
@@ -260,6 +272,7 @@ function startPlayer(renderer) {
     const id = ++loadId;
     if (sequence) scene.remove(sequence.mesh), sequence.dispose();
     sequence = null;
+    draw();
     Object.assign(state, { src: file.name, info: null, frame: -1, framesShown: 0, framesReceived: 0, error: null,
                            startTime: performance.now(), decodeMs: [], normalsMs: [], drawMs: [], finished: false });
     errorBox.style.display = 'none';
@@ -299,6 +312,7 @@ function startPlayer(renderer) {
       stillGeometry.setAttribute('position', new THREE.BufferAttribute(new Float32Array(positions), 3));
       stillGeometry.computeVertexNormals();
       scene.add(stillMesh);
+      draw();
     },
     setView,
     // The picture as drawn, copied into a 2D canvas (for pixel checks and crops).

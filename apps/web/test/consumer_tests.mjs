@@ -71,6 +71,17 @@ export async function runConsumerTests({ webDir, browser, check, files, crane, d
       page.on('error', (error) => errors.push(`crash: ${error.message}`));
       try {
         await page.setViewport({ width: 640, height: 480 });
+        // Counts the workers the page makes: the one ltmc/preload starts must be the loader's.
+        await page.evaluateOnNewDocument(() => {
+          const BrowserWorker = window.Worker;
+          window.workersMade = 0;
+          window.Worker = class extends BrowserWorker {
+            constructor(...args) {
+              super(...args);
+              window.workersMade++;
+            }
+          };
+        });
         await page.goto(`${server.url}${pagePath}`);
         await page.waitForFunction(() => window.app !== undefined, { timeout: 30000 });
         if (crane) {
@@ -80,6 +91,9 @@ export async function runConsumerTests({ webDir, browser, check, files, crane, d
                 `${mode}: LTMCLoader loads crane; onLoad comes with frame 0 in an indexed mesh`,
                 `${info.frameCount} frames at ${info.fps} fps, ${info.vertexCount} vertices, onLoad after ` +
                 `${info.firstFrameMs.toFixed(0)} ms and ${info.bytesReceived} of ${info.byteLength} bytes`);
+          const workersMade = await page.evaluate(() => window.workersMade);
+          check(workersMade === 1, `${mode}: LTMCLoader decodes with the worker that ltmc/preload started`,
+                `${workersMade} workers made`);
           const vertexCount = info.vertexCount;
           meanEdge ??= meanEdgeLength(craneRef, info.faces, vertexCount);
           for (const frame of [0, 100, 174]) {

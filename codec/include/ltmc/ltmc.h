@@ -159,6 +159,15 @@ LTMC_API const char *ltmc_decoder_error_message(const ltmc_decoder *decoder);
 /* NULL is allowed. */
 LTMC_API void ltmc_decoder_close(ltmc_decoder *decoder);
 
+/* Area-weighted vertex normals of a frame, as three.js's computeVertexNormals forms them: each
+ * triangle adds its unnormalised normal, (c - b) x (a - b) for corners a b c, to its three vertices,
+ * and each sum is scaled to unit length (0 0 0 for a vertex in no triangle). `xyz` and `normals`
+ * hold 3 x vertex_count floats (a frame of next_frame), `faces` 3 x face_count indices (get_faces).
+ * LTMC_ERROR_INVALID_ARGUMENT, and nothing written, if a pointer is NULL or an index is not below
+ * vertex_count. Needs no decoder, and may be called from any thread. */
+LTMC_API int ltmc_vertex_normals(const float *xyz, uint32_t vertex_count, const uint32_t *faces, uint32_t face_count,
+                                 float *normals);
+
 /* A fixed English name for a status code. */
 LTMC_API const char *ltmc_status_string(int status);
 

@@ -3,6 +3,10 @@
 import * as THREE from 'three';
 import { LTMCLoader, LtmcError } from 'ltmc/three';
 import { LtmcError as DecoderError, Status } from 'ltmc';
+import { preloadLTMCWorker } from 'ltmc/preload';
+
+// The decoding worker starts first, for the loader below to take (the test counts the workers made).
+preloadLTMCWorker();
 
 const width = 640, height = 480;
 const renderer = new THREE.WebGLRenderer({ antialias: true, preserveDrawingBuffer: true });

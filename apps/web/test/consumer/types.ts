@@ -2,6 +2,9 @@
 import * as THREE from 'three';
 import { LTMCLoader, LTMCSequence, LtmcError } from 'ltmc/three';
 import { LtmcDecoder, Status, compileLtmc } from 'ltmc';
+import { preloadLTMCWorker } from 'ltmc/preload';
+
+preloadLTMCWorker('/decoder/');
 
 const scene = new THREE.Scene();
 const loader = new LTMCLoader().setWorkerLimit(2).setDecoderPath('/decoder/').setRangeRequests(true).preload();
@@ -24,7 +27,8 @@ async function morph(s: LTMCSequence) {
 async function decode() {
   const d = await LtmcDecoder.fromUrl('x.ltmc', { wasmModule: compileLtmc() });
   const xyz = new Float32Array(3 * d.getInfo().vertexCount);
-  while (await d.nextFrame(xyz)) {}
+  const normals = new Float32Array(xyz.length);
+  while (await d.nextFrame(xyz)) d.vertexNormals(normals);
   if (Status.OK !== 0) throw new Error();
   d.close();
 }

@@ -672,10 +672,11 @@ TEST_CASE("a cut to another pose gets a key frame, and natural motion none", "[c
   CHECK(key_frames(in_order, true) == std::vector<uint32_t>{0});
 }
 
-TEST_CASE("a sequence that starts in fast motion gets no key frame at frame 1, a jump at frame 1 does", "[codec]") {
+TEST_CASE("fast motion gets no key frame, at frame 1 or later; a jump does", "[codec]") {
   // The sample's first frame moved along x: 2 mean edges per frame over frames 1..6 (a fast start,
   // as a piece cut out of a fast part of a capture has), then 0.02 per frame; or a jump of 20 edges
-  // at frame 1, then the same slow drift.
+  // at frame 1, then the same slow drift; or a drift of 0.02, then a burst of 2 edges per frame over
+  // frames 20..25 (100 times the frame before at 20, as a jump, but going on), then the drift.
   app::MeshSequence sequence = app::open_mesh_sequence(LTMC_SAMPLE_DIR);
   const uint32_t frames = 40;
   const std::vector<double> rest = meshio::read_mesh(sequence.files[0]).positions;
@@ -691,6 +692,10 @@ TEST_CASE("a sequence that starts in fast motion gets no key frame at frame 1, a
   FrameSource jump_at_1 = moved_by([edge](uint32_t t) { return t == 0 ? 0.0 : edge * (20 + 0.02 * t); });
   CHECK(key_frames_of({}, sequence, frames, fast_start) == std::vector<uint32_t>{0});
   CHECK(key_frames_of({}, sequence, frames, jump_at_1) == std::vector<uint32_t>{0, 1});
+  FrameSource burst = moved_by([edge](uint32_t t) {
+    return edge * (0.02 * t + 2.0 * (t < 20 ? 0 : std::min(t, 25u) - 19));
+  });
+  CHECK(key_frames_of({}, sequence, frames, burst) == std::vector<uint32_t>{0});
 }
 
 TEST_CASE("a quality target out of one GOP's reach is met by splitting it", "[codec]") {

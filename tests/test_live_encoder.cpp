@@ -192,6 +192,26 @@ TEST_CASE("a live input that cuts to another pose gets a key frame there", "[liv
   CHECK(decoded == 40);
 }
 
+TEST_CASE("a live input with a burst of fast motion gets no key frame in it", "[live]") {
+  // The sample's first frame drifting 0.02 mean edges a frame along x, with a burst of 2 edges a
+  // frame over frames 20..25: frame 20 jumps 100 times the frame before, but the motion goes on.
+  const auto& s = sample();
+  const double edge = mean_edge_length(s.frames[0], s.faces);
+  std::vector<std::vector<double>> frames;
+  for (uint32_t t = 0; t < 40; ++t) {
+    frames.push_back(s.frames[0]);
+    const double offset = edge * (0.02 * t + 2.0 * (t < 20 ? 0 : std::min(t, 25u) - 19));
+    for (size_t i = 0; i < frames.back().size(); i += 3) frames.back()[i] += offset;
+  }
+  EncoderOptions options;
+  options.threads = 2;
+  std::vector<GopRecord> gops;
+  encode_live(options, 150, frames, &gops);
+  std::vector<uint32_t> keys;
+  for (const GopRecord& g : gops) keys.push_back(g.first_frame);
+  CHECK(keys == std::vector<uint32_t>{0});
+}
+
 TEST_CASE("a bad live frame ends the file properly after the frames before it", "[live]") {
   EncoderOptions options;
   options.threads = 2;

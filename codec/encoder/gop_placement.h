@@ -21,7 +21,7 @@ double mean_edge_length(const std::vector<double>& positions, const std::vector<
 // Mean distance that the vertices move from `previous` to `current`.
 double mean_displacement(const std::vector<double>& previous, const std::vector<double>& current);
 
-// A cut: a frame whose mean displacement from the frame before is above kCutFactor times the
+// A jump: a frame whose mean displacement from the frame before is above kCutFactor times the
 // median displacement of the sequence's frames, above the first frame's mean edge length, and
 // above kCutJump times the displacement of the frame before. Natural motion stays under 3.2 times
 // the median on the shared sequences; joining two poses makes a jump of 8 (crane) to 12 (the
@@ -31,9 +31,22 @@ double mean_displacement(const std::vector<double>& previous, const std::vector<
 // jump is 11 to 12 times the frame before).
 constexpr double kCutFactor = 5;
 constexpr double kCutJump = 3;
-inline bool is_cut(double displacement, double previous_displacement, double median_displacement, double mean_edge) {
+inline bool is_jump(double displacement, double previous_displacement, double median_displacement, double mean_edge) {
   return displacement > kCutFactor * median_displacement && displacement > mean_edge &&
          displacement > kCutJump * previous_displacement;
+}
+
+// A cut: a jump after which the motion is back down, the frame after moving less than 1 / kCutJump
+// as far. A jump to another pose is one frame's; on either side of it the motion is each pose's
+// own. A burst of fast motion goes on after its first frame: chickenCrossing's frame 260 moves 8
+// times the median, then 18, 22 and 12 times it; frame 284 8 times, then 8 to 12 for ten frames.
+// Key frames there were the wrong trade: 2.096 bpvf at KG 0.260 % with them, 1.946 at 0.269
+// without (the defaults). A last frame, with none after it, is no cut (its key frame would serve
+// one frame).
+inline bool is_cut(double displacement, double previous_displacement, double next_displacement,
+                   double median_displacement, double mean_edge) {
+  return is_jump(displacement, previous_displacement, median_displacement, mean_edge) &&
+         displacement > kCutJump * next_displacement;
 }
 
 // The median of the values added so far, for a live input, whose displacements arrive one by one:

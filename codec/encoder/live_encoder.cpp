@@ -44,6 +44,7 @@ struct LiveEncoder::State {
   RunningMedian displacements;             // of every frame so far from the one before
   std::vector<double> previous;            // the last frame added
   double previous_displacement = 0;        // its displacement from the one before it (0 for frame 0)
+  bool previous_jumped = false;            // it is a jump (is_jump): a cut if the next frame moves less
 
   // The frames held, not yet given to a GOP (main thread only): held[0] is frame held_key.
   uint32_t held_key = 0;
@@ -244,10 +245,17 @@ bool LiveEncoder::add_frame(std::vector<double> frame) {
   } else {
     const double displacement = mean_displacement(s.previous, frame);
     s.displacements.add(displacement);
-    // A cut ends the GOP gathered so far, and the spacing starts again from it.
-    const bool cut = is_cut(displacement, s.previous_displacement, s.displacements.median(), s.mean_edge);
+    // The frame before, a jump, is a cut if this one moves less (is_cut): it ends the GOP gathered
+    // before it, and the spacing starts again from it, the last frame held.
+    const bool cut = s.previous_jumped && s.previous_displacement > kCutJump * displacement;
+    if (s.options.key_frames_at_cuts && cut) {
+      std::vector<double> cut_frame = std::move(s.held.back());
+      s.held.pop_back();
+      if (!s.submit_held()) return s.stopped = true, false;
+      s.held.push_back(std::move(cut_frame));
+    }
+    s.previous_jumped = is_jump(displacement, s.previous_displacement, s.displacements.median(), s.mean_edge);
     s.previous_displacement = displacement;
-    if (s.options.key_frames_at_cuts && cut && !s.submit_held()) return s.stopped = true, false;
   }
   s.previous = frame;
   s.held.push_back(std::move(frame));

@@ -79,8 +79,8 @@ bool find_cuts(const FrameReader& reader, uint32_t frame_count, const std::vecto
   // Frame 1 has no displacement before it to tell a jump from fast motion (against 0, the fast start
   // of a piece cut out with --frames was taken for a jump): it is measured against frame 2's, which
   // a jump at frame 1 stands as far above.
-  for (uint32_t t = 1; t < frame_count; ++t)
-    if (is_cut(displacement[t], displacement[t == 1 ? 2 : t - 1], median, edge)) cuts.push_back(t);
+  for (uint32_t t = 1; t + 1 < frame_count; ++t)
+    if (is_cut(displacement[t], displacement[t == 1 ? 2 : t - 1], displacement[t + 1], median, edge)) cuts.push_back(t);
   return true;
 }
 

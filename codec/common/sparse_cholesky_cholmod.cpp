@@ -48,7 +48,9 @@ class CholmodCholesky : public SparseCholesky {
     }
     t->nnz = lower.size();
     std::vector<MatrixEntry>().swap(lower);
-    cholmod_sparse* a = cholmod_triplet_to_sparse(t, t->nnz, common);
+    // nzmax 0: the matrix gets the room its entries take once duplicates are summed (elephant-gallop:
+    // a third of the triplets' count, 2 MB instead of 6 MB beside the factor being made).
+    cholmod_sparse* a = cholmod_triplet_to_sparse(t, 0, common);
     cholmod_free_triplet(&t, common);
     if (!a) return fail("out of memory for the system matrix");
     cholmod_factor*& f = state->factor;
@@ -59,6 +61,11 @@ class CholmodCholesky : public SparseCholesky {
     ok = ok && cholmod_change_factor(CHOLMOD_REAL, false, false, true, true, f, common) && !f->is_ll && !f->is_super;
     if (!ok) return fail("the reconstruction system is not positive definite");
     adopt(state, n, out);
+    // What the solve does not read goes now: CHOLMOD's workspace (kept in `common` for the next
+    // factorisation, which never comes: one state per factor) and the factor's other arrays, whose
+    // permutation and column starts adopt() copied (cholmod_free_factor skips null arrays).
+    cholmod_free_work(common);
+    free_unread_arrays(*f, common);
     for (double d : out.diagonal)
       if (!(d > 0)) return fail("the reconstruction system is not positive definite");
     return true;
@@ -91,6 +98,16 @@ class CholmodCholesky : public SparseCholesky {
     out.library_rows = reinterpret_cast<const uint32_t*>(i);  // non-negative ints, read as their unsigned type
     out.library_values = x;
     out.library_storage = state;
+  }
+  static void free_unread_arrays(cholmod_factor& f, cholmod_common* common) {
+    const size_t n = f.n;
+    f.Perm = cholmod_free(n, sizeof(int), f.Perm, common);
+    f.IPerm = cholmod_free(n, sizeof(int), f.IPerm, common);
+    f.ColCount = cholmod_free(n, sizeof(int), f.ColCount, common);
+    f.p = cholmod_free(n + 1, sizeof(int), f.p, common);
+    f.nz = cholmod_free(n, sizeof(int), f.nz, common);
+    f.next = cholmod_free(n + 2, sizeof(int), f.next, common);
+    f.prev = cholmod_free(n + 2, sizeof(int), f.prev, common);
   }
   bool fail(const char* message) {
     error_ = message;

@@ -15,15 +15,36 @@ Eigen::Matrix<double, 4, 3> corner_to_edge() {
   return c;
 }
 
+// A used face's 3×3 Schur complement (its fourth vertex eliminated) and rhs map, from its key-frame
+// corners. One function for the system's build and for the maps formed again later, so that both
+// are the same bits. False if the face is degenerate.
+bool face_terms(const double* key, const uint32_t* f, Eigen::Matrix3d& schur, Eigen::Matrix3d& rhs_map) {
+  const Eigen::Matrix<double, 4, 3> c = corner_to_edge();
+  Eigen::Matrix3d v = local_frame(&key[3 * f[0]], &key[3 * f[1]], &key[3 * f[2]]);
+  Eigen::Matrix<double, 4, 3> d = c * v.inverse();
+  Eigen::Matrix4d m = d * d.transpose();
+  double pivot = m(3, 3);
+  if (!d.allFinite() || !(pivot > 0)) return false;
+  Eigen::Vector3d b = m.block<3, 1>(0, 3);
+  schur = m.block<3, 3>(0, 0) - b * b.transpose() / pivot;
+  rhs_map = d.topRows<3>() - b * d.row(3) / pivot;
+  return true;
+}
+
 }  // namespace
 
 bool ReconstructionSystem::build(const std::vector<double>& key, const std::vector<uint32_t>& faces,
                                  const std::vector<uint8_t>& face_used, const std::vector<uint32_t>& anchors) {
   vertex_count_ = uint32_t(key.size() / 3);
+  factor_ = LdltFactor{};  // the previous key frame's, freed before this one's system is assembled
   faces_ = faces;
+  key_positions_ = key;
   anchors_ = anchors;
   used_faces_.clear();
-  rhs_maps_.clear();
+  std::vector<Eigen::Matrix3d>().swap(rhs_maps_);
+  std::vector<uint32_t>().swap(row_corner_start_);
+  std::vector<uint32_t>().swap(row_corners_);
+  labellings_ = 0;
   const size_t face_count = faces.size() / 3;
 
   free_index_.assign(vertex_count_, 0);
@@ -36,22 +57,15 @@ bool ReconstructionSystem::build(const std::vector<double>& key, const std::vect
   std::vector<uint8_t> covered(vertex_count_, 0);
   DisjointSets parts(vertex_count_);
 
-  const Eigen::Matrix<double, 4, 3> c = corner_to_edge();
   std::vector<MatrixEntry> lower, coupling;
   lower.reserve(face_count * 6);
-  rhs_maps_.reserve(face_count);  // exactly, for a mesh with no degenerate face
-  used_faces_.reserve(face_count);
+  used_faces_.reserve(face_count);  // exactly, for a mesh with no degenerate face
   for (size_t j = 0; j < face_count; ++j) {
     if (!face_used[j]) continue;
     const uint32_t* f = &faces[3 * j];
-    Eigen::Matrix3d v = local_frame(&key[3 * f[0]], &key[3 * f[1]], &key[3 * f[2]]);
-    Eigen::Matrix<double, 4, 3> d = c * v.inverse();
-    Eigen::Matrix4d m = d * d.transpose();
-    double pivot = m(3, 3);
-    if (!d.allFinite() || !(pivot > 0)) return fail("face " + std::to_string(j) + " is degenerate in the key frame");
-    Eigen::Vector3d b = m.block<3, 1>(0, 3);
-    Eigen::Matrix3d schur = m.block<3, 3>(0, 0) - b * b.transpose() / pivot;
-    rhs_maps_.push_back(d.topRows<3>() - b * d.row(3) / pivot);
+    Eigen::Matrix3d schur, map;
+    if (!face_terms(key.data(), f, schur, map))
+      return fail("face " + std::to_string(j) + " is degenerate in the key frame");
     used_faces_.push_back(uint32_t(j));
     for (int r = 0; r < 3; ++r) {
       covered[f[r]] = 1;
@@ -84,7 +98,6 @@ bool ReconstructionSystem::build(const std::vector<double>& key, const std::vect
   grouped_labels_.clear();
   row_term_start_.clear();
   label_terms_.clear();
-  factor_ = LdltFactor{};
   lower_ = std::move(lower);
   factored_ = false;
   return true;
@@ -100,42 +113,103 @@ bool ReconstructionSystem::factor() {
   return true;
 }
 
+Eigen::Matrix3d ReconstructionSystem::rhs_map(size_t u) const {
+  if (!rhs_maps_.empty()) return rhs_maps_[u];
+  Eigen::Matrix3d schur, map;
+  face_terms(key_positions_.data(), &faces_[3 * size_t(used_faces_[u])], schur, map);  // usable: build() checked
+  return map;
+}
+
 void ReconstructionSystem::group_by_label(const std::vector<uint32_t>& labels) {
-  // Terms per row in face order, then faces of the same label merged: the sums are always formed
-  // in the same order, so a labelling gives the same bits whichever frame first used it.
-  std::vector<uint32_t> count(size_t(free_count_) + 1, 0);
-  for (uint32_t j : used_faces_)
-    for (int r = 0; r < 3; ++r)
-      if (free_index_[faces_[3 * j + r]] >= 0) ++count[size_t(free_index_[faces_[3 * j + r]]) + 1];
-  for (size_t i = 1; i < count.size(); ++i) count[i] += count[i - 1];
-  std::vector<LabelTerm> terms(count.back());
-  std::vector<uint32_t> fill(count.begin(), count.end() - 1);
+  // Each row's corners (used face · 3 + corner), in face order.
+  if (row_corner_start_.empty()) {
+    std::vector<uint32_t> start(size_t(free_count_) + 1, 0);
+    for (uint32_t j : used_faces_)
+      for (int r = 0; r < 3; ++r)
+        if (free_index_[faces_[3 * j + r]] >= 0) ++start[size_t(free_index_[faces_[3 * j + r]]) + 1];
+    for (size_t i = 1; i < start.size(); ++i) start[i] += start[i - 1];
+    std::vector<uint32_t> corners(start.back());
+    std::vector<uint32_t> fill(start.begin(), start.end() - 1);
+    for (size_t u = 0; u < used_faces_.size(); ++u)
+      for (int r = 0; r < 3; ++r) {
+        const int32_t row = free_index_[faces_[3 * used_faces_[u] + r]];
+        if (row >= 0) corners[fill[size_t(row)]++] = uint32_t(3 * u + r);
+      }
+    row_corner_start_ = std::move(start);
+    row_corners_ = std::move(corners);
+  }
+  auto label_of = [&](uint32_t corner) { return labels[used_faces_[corner / 3]]; };
+  if (++labellings_ >= 2) {
+    // Labels that change within the GOP: the maps are kept from now on, and each row's terms are
+    // summed in one pass over its corners (a term starts as its first face's).
+    if (rhs_maps_.empty()) {
+      std::vector<Eigen::Matrix3d> maps(used_faces_.size());
+      for (size_t u = 0; u < used_faces_.size(); ++u) maps[u] = rhs_map(u);
+      rhs_maps_ = std::move(maps);
+    }
+    row_term_start_.assign(1, 0);
+    label_terms_.clear();
+    for (uint32_t row = 0; row < free_count_; ++row) {
+      const size_t first = label_terms_.size();
+      for (uint32_t k = row_corner_start_[row]; k < row_corner_start_[row + 1]; ++k) {
+        const uint32_t corner = row_corners_[k], label = label_of(corner);
+        const Eigen::Matrix3d& map = rhs_maps_[corner / 3];
+        const int r = int(corner % 3);
+        size_t same = first;
+        while (same < label_terms_.size() && label_terms_[same].label != label) ++same;
+        if (same == label_terms_.size()) {
+          label_terms_.push_back({label, {map(r, 0), map(r, 1), map(r, 2)}});
+        } else {
+          for (int i = 0; i < 3; ++i) label_terms_[same].a[i] += map(r, i);
+        }
+      }
+      row_term_start_.push_back(uint32_t(label_terms_.size()));
+    }
+    grouped_labels_ = labels;
+    return;
+  }
+  // The GOP's first labelling, with the maps formed again face by face. Each row's distinct labels,
+  // in the order of their first face: counted, then stored, so that the terms take exactly their
+  // room; then the terms summed face after face, so that each sum is formed in face order as above.
+  const std::vector<uint32_t>& start = row_corner_start_;
+  const std::vector<uint32_t>& corners = row_corners_;
+  auto for_each_distinct = [&](uint32_t row, auto&& take) {
+    for (uint32_t k = start[row]; k < start[row + 1]; ++k) {
+      uint32_t e = start[row];
+      while (e < k && label_of(corners[e]) != label_of(corners[k])) ++e;
+      if (e == k) take(label_of(corners[k]));
+    }
+  };
+  size_t term_count = 0;
+  for (uint32_t row = 0; row < free_count_; ++row) for_each_distinct(row, [&](uint32_t) { ++term_count; });
+  std::vector<LabelTerm>().swap(label_terms_);
+  label_terms_.reserve(term_count);
+  row_term_start_.assign(1, 0);
+  row_term_start_.reserve(size_t(free_count_) + 1);
+  for (uint32_t row = 0; row < free_count_; ++row) {
+    for_each_distinct(row, [&](uint32_t label) { label_terms_.push_back({label, {0, 0, 0}}); });
+    row_term_start_.push_back(uint32_t(label_terms_.size()));
+  }
+  std::vector<uint8_t> started(label_terms_.size(), 0);
   for (size_t u = 0; u < used_faces_.size(); ++u) {
     const uint32_t j = used_faces_[u];
+    const Eigen::Matrix3d map = rhs_map(u);
     for (int r = 0; r < 3; ++r) {
       const int32_t row = free_index_[faces_[3 * j + r]];
       if (row < 0) continue;
-      LabelTerm& t = terms[fill[size_t(row)]++];
-      t.label = labels[j];
-      for (int i = 0; i < 3; ++i) t.a[i] = rhs_maps_[u](r, i);
-    }
-  }
-  row_term_start_.assign(1, 0);
-  label_terms_.clear();
-  for (uint32_t row = 0; row < free_count_; ++row) {
-    const size_t first = label_terms_.size();
-    for (uint32_t k = count[row]; k < count[row + 1]; ++k) {
-      const LabelTerm& t = terms[k];
-      size_t same = first;
-      while (same < label_terms_.size() && label_terms_[same].label != t.label) ++same;
-      if (same == label_terms_.size()) {
-        label_terms_.push_back(t);
+      uint32_t k = row_term_start_[size_t(row)];
+      while (label_terms_[k].label != labels[j]) ++k;
+      if (started[k]) {
+        for (int i = 0; i < 3; ++i) label_terms_[k].a[i] += map(r, i);
       } else {
-        for (int i = 0; i < 3; ++i) label_terms_[same].a[i] += t.a[i];
+        for (int i = 0; i < 3; ++i) label_terms_[k].a[i] = map(r, i);
+        started[k] = 1;
       }
     }
-    row_term_start_.push_back(uint32_t(label_terms_.size()));
   }
+  // Formed again if a second labelling comes: a GOP with labels per GOP needs them no more.
+  std::vector<uint32_t>().swap(row_corner_start_);
+  std::vector<uint32_t>().swap(row_corners_);
   grouped_labels_ = labels;
 }
 
@@ -143,6 +217,9 @@ bool ReconstructionSystem::solve(const std::vector<uint32_t>& labels, const std:
                                  const std::vector<double>& anchor_positions, std::vector<double>& positions) {
   for (uint32_t j : used_faces_)
     if (labels[j] >= clusters.size()) return fail("label past the cluster count");
+  // Factored before the terms are grouped and the right-hand side is formed: neither is held
+  // beside the factorisation, the most memory the decoder needs at any time.
+  if (!factor()) return false;
   if (labels != grouped_labels_) group_by_label(labels);
   rhs_.resize(size_t(free_count_) * 3);
   for (uint32_t row = 0; row < free_count_; ++row) {
@@ -161,10 +238,11 @@ bool ReconstructionSystem::solve(const std::vector<uint32_t>& labels, const std:
 
 bool ReconstructionSystem::solve_per_face(const std::vector<Eigen::Matrix3d>& face_matrices,
                                           const std::vector<double>& anchor_positions, std::vector<double>& positions) {
+  if (!factor()) return false;
   rhs_.assign(size_t(free_count_) * 3, 0.0);
   for (size_t u = 0; u < used_faces_.size(); ++u) {
     const uint32_t j = used_faces_[u];
-    Eigen::Matrix3d local = rhs_maps_[u] * face_matrices[j].transpose();  // row: corner, column: coordinate
+    Eigen::Matrix3d local = rhs_map(u) * face_matrices[j].transpose();  // row: corner, column: coordinate
     for (int r = 0; r < 3; ++r) {
       const int32_t row = free_index_[faces_[3 * j + r]];
       if (row < 0) continue;
@@ -175,7 +253,6 @@ bool ReconstructionSystem::solve_per_face(const std::vector<Eigen::Matrix3d>& fa
 }
 
 bool ReconstructionSystem::finish_solve(const std::vector<double>& anchor_positions, std::vector<double>& positions) {
-  if (!factor()) return false;
   for (const auto& e : anchor_coupling_)
     for (int k = 0; k < 3; ++k) rhs_[3 * size_t(e.row) + k] -= e.value * anchor_positions[3 * e.col + k];
   if (free_count_ > 0) factor_.solve3(rhs_.data(), scratch_);

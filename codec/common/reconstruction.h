@@ -51,6 +51,8 @@ class ReconstructionSystem {
     uint32_t label;
     double a[3];
   };
+  // Used face u's rhs map, stored or formed again from the key frame (the same bits either way).
+  Eigen::Matrix3d rhs_map(size_t u) const;
   void group_by_label(const std::vector<uint32_t>& labels);
   bool finish_solve(const std::vector<double>& anchor_positions, std::vector<double>& positions);
   bool fail(const std::string& message) {
@@ -61,7 +63,13 @@ class ReconstructionSystem {
   uint32_t vertex_count_ = 0;
   std::vector<uint32_t> faces_;
   std::vector<uint32_t> used_faces_;        // indices of the faces in the system
-  std::vector<Eigen::Matrix3d> rhs_maps_;   // per used face: its corners' right-hand side is E Sᵀ
+  // Per used face, its corners' right-hand side is E Sᵀ with E its rhs map. The maps are formed
+  // again from the key frame for a GOP's first labelling, which is all a GOP with labels per GOP
+  // has (elephant-gallop: 6 MB less, 72 bytes per face against the key frame's 24 per vertex),
+  // and kept from its second on, as labels per frame need them every frame.
+  std::vector<double> key_positions_;
+  std::vector<Eigen::Matrix3d> rhs_maps_;
+  uint32_t labellings_ = 0;  // grouped since build()
   std::vector<int32_t> free_index_;         // vertex -> row in the system, or -1 for an anchor
   std::vector<uint32_t> anchors_;
   std::vector<MatrixEntry> anchor_coupling_;  // (free row, anchor slot, value): moves anchors to the rhs
@@ -69,6 +77,8 @@ class ReconstructionSystem {
   bool factored_ = false;
   LdltFactor factor_;
   SolverBackend backend_;
+  std::vector<uint32_t> row_corner_start_;     // per free row, into row_corners_
+  std::vector<uint32_t> row_corners_;          // each row's corners, used face · 3 + corner, in face order
   std::vector<uint32_t> grouped_labels_;       // the labelling the terms below were summed for
   std::vector<uint32_t> row_term_start_;       // per free row, into label_terms_
   std::vector<LabelTerm> label_terms_;

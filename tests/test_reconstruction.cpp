@@ -123,7 +123,7 @@ TEST_CASE("each available factorisation solves a mesh's system as a dense LDLT d
     std::unique_ptr<SparseCholesky> cholesky = make_sparse_cholesky(backend);
     if (!cholesky) continue;  // CHOLMOD, in an Eigen-only build
     LdltFactor factor;
-    REQUIRE(cholesky->factor(n, lower, factor));
+    REQUIRE(cholesky->factor(lower_triangle_of(n, lower), factor));
     std::vector<double> x(size_t(n) * 3), scratch;
     for (uint32_t v = 0; v < n; ++v)
       for (int k = 0; k < 3; ++k) x[3 * v + k] = rhs(v, k);

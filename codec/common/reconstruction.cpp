@@ -1,5 +1,6 @@
 #include "codec/common/reconstruction.h"
 
+#include <algorithm>
 #include <numeric>
 
 #include "codec/common/disjoint_sets.h"
@@ -56,25 +57,61 @@ bool ReconstructionSystem::build(const std::vector<double>& key, const std::vect
   // Coverage and components, to fail clearly instead of handing CHOLMOD a singular matrix.
   std::vector<uint8_t> covered(vertex_count_, 0);
   DisjointSets parts(vertex_count_);
-
-  std::vector<MatrixEntry> lower, coupling;
-  lower.reserve(face_count * 6);
   used_faces_.reserve(face_count);  // exactly, for a mesh with no degenerate face
   for (size_t j = 0; j < face_count; ++j) {
     if (!face_used[j]) continue;
-    const uint32_t* f = &faces[3 * j];
+    used_faces_.push_back(uint32_t(j));
+    for (int r = 0; r < 3; ++r) {
+      covered[faces[3 * j + r]] = 1;
+      parts.unite(faces[3 * j + r], faces[3 * j]);
+    }
+  }
+  // The lower triangle's pattern: column c holds the rows r >= c that share a used face with it.
+  lower_ = LowerTriangle{};
+  lower_.n = free_count_;
+  {
+    std::vector<uint32_t> start, corners;
+    corners_by_row(start, corners);
+    std::vector<uint32_t> seen(free_count_, UINT32_MAX);  // the column that last took the row
+    auto for_each_row_of = [&](uint32_t c, auto&& take) {
+      for (uint32_t k = start[c]; k < start[c + 1]; ++k)
+        for (int s = 0; s < 3; ++s) {
+          const int32_t r = free_index_[faces[3 * size_t(used_faces_[corners[k] / 3]) + s]];
+          if (r >= int32_t(c) && seen[size_t(r)] != c) seen[size_t(r)] = c, take(uint32_t(r));
+        }
+    };
+    lower_.column_start.assign(size_t(free_count_) + 1, 0);
+    for (uint32_t c = 0; c < free_count_; ++c)
+      for_each_row_of(c, [&](uint32_t) { ++lower_.column_start[c + 1]; });
+    for (uint32_t c = 0; c < free_count_; ++c) lower_.column_start[c + 1] += lower_.column_start[c];
+    lower_.row.resize(lower_.column_start.back());
+    std::fill(seen.begin(), seen.end(), UINT32_MAX);
+    for (uint32_t c = 0; c < free_count_; ++c) {
+      uint32_t* column = &lower_.row[lower_.column_start[c]];
+      uint32_t filled = 0;
+      for_each_row_of(c, [&](uint32_t r) { column[filled++] = r; });
+      std::sort(column, column + filled);
+    }
+  }
+  // Each face's Schur complement added into it, face after face: every entry is summed in face
+  // order, as CHOLMOD and Eigen summed the same entries given as triplets.
+  lower_.value.assign(lower_.row.size(), 0.0);
+  std::vector<MatrixEntry> coupling;
+  for (uint32_t j : used_faces_) {
+    const uint32_t* f = &faces[3 * size_t(j)];
     Eigen::Matrix3d schur, map;
     if (!face_terms(key.data(), f, schur, map))
       return fail("face " + std::to_string(j) + " is degenerate in the key frame");
-    used_faces_.push_back(uint32_t(j));
     for (int r = 0; r < 3; ++r) {
-      covered[f[r]] = 1;
-      parts.unite(f[r], f[0]);
       int32_t row = free_index_[f[r]];
       if (row < 0) continue;
       for (int s = 0; s < 3; ++s) {
         int32_t col = free_index_[f[s]];
-        if (col >= 0 && col <= row) lower.push_back({uint32_t(row), uint32_t(col), schur(r, s)});
+        if (col >= 0 && col <= row) {
+          uint32_t k = lower_.column_start[size_t(col)];
+          while (lower_.row[k] != uint32_t(row)) ++k;
+          lower_.value[k] += schur(r, s);
+        }
         if (col < 0) coupling.push_back({uint32_t(row), f[s], schur(r, s)});
       }
     }
@@ -98,7 +135,6 @@ bool ReconstructionSystem::build(const std::vector<double>& key, const std::vect
   grouped_labels_.clear();
   row_term_start_.clear();
   label_terms_.clear();
-  lower_ = std::move(lower);
   factored_ = false;
   return true;
 }
@@ -107,10 +143,25 @@ bool ReconstructionSystem::factor() {
   if (factored_) return true;
   std::unique_ptr<SparseCholesky> solver = make_sparse_cholesky(backend_);
   if (!solver) return fail("this build has no such solver backend");
-  if (free_count_ > 0 && !solver->factor(free_count_, std::move(lower_), factor_)) return fail(solver->error());
+  if (free_count_ > 0 && !solver->factor(std::move(lower_), factor_)) return fail(solver->error());
   lower_ = {};
   factored_ = true;
   return true;
+}
+
+void ReconstructionSystem::corners_by_row(std::vector<uint32_t>& start, std::vector<uint32_t>& corners) const {
+  start.assign(size_t(free_count_) + 1, 0);
+  for (uint32_t j : used_faces_)
+    for (int r = 0; r < 3; ++r)
+      if (free_index_[faces_[3 * j + r]] >= 0) ++start[size_t(free_index_[faces_[3 * j + r]]) + 1];
+  for (size_t i = 1; i < start.size(); ++i) start[i] += start[i - 1];
+  corners.resize(start.back());
+  std::vector<uint32_t> fill(start.begin(), start.end() - 1);
+  for (size_t u = 0; u < used_faces_.size(); ++u)
+    for (int r = 0; r < 3; ++r) {
+      const int32_t row = free_index_[faces_[3 * used_faces_[u] + r]];
+      if (row >= 0) corners[fill[size_t(row)]++] = uint32_t(3 * u + r);
+    }
 }
 
 Eigen::Matrix3d ReconstructionSystem::rhs_map(size_t u) const {
@@ -121,23 +172,7 @@ Eigen::Matrix3d ReconstructionSystem::rhs_map(size_t u) const {
 }
 
 void ReconstructionSystem::group_by_label(const std::vector<uint32_t>& labels) {
-  // Each row's corners (used face · 3 + corner), in face order.
-  if (row_corner_start_.empty()) {
-    std::vector<uint32_t> start(size_t(free_count_) + 1, 0);
-    for (uint32_t j : used_faces_)
-      for (int r = 0; r < 3; ++r)
-        if (free_index_[faces_[3 * j + r]] >= 0) ++start[size_t(free_index_[faces_[3 * j + r]]) + 1];
-    for (size_t i = 1; i < start.size(); ++i) start[i] += start[i - 1];
-    std::vector<uint32_t> corners(start.back());
-    std::vector<uint32_t> fill(start.begin(), start.end() - 1);
-    for (size_t u = 0; u < used_faces_.size(); ++u)
-      for (int r = 0; r < 3; ++r) {
-        const int32_t row = free_index_[faces_[3 * used_faces_[u] + r]];
-        if (row >= 0) corners[fill[size_t(row)]++] = uint32_t(3 * u + r);
-      }
-    row_corner_start_ = std::move(start);
-    row_corners_ = std::move(corners);
-  }
+  if (row_corner_start_.empty()) corners_by_row(row_corner_start_, row_corners_);
   auto label_of = [&](uint32_t corner) { return labels[used_faces_[corner / 3]]; };
   if (++labellings_ >= 2) {
     // Labels that change within the GOP: the maps are kept from now on, and each row's terms are

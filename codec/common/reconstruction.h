@@ -53,6 +53,8 @@ class ReconstructionSystem {
   };
   // Used face u's rhs map, stored or formed again from the key frame (the same bits either way).
   Eigen::Matrix3d rhs_map(size_t u) const;
+  // Each free row's corners (used face · 3 + corner), in face order: start has free_count_ + 1 offsets.
+  void corners_by_row(std::vector<uint32_t>& start, std::vector<uint32_t>& corners) const;
   void group_by_label(const std::vector<uint32_t>& labels);
   bool finish_solve(const std::vector<double>& anchor_positions, std::vector<double>& positions);
   bool fail(const std::string& message) {
@@ -73,7 +75,7 @@ class ReconstructionSystem {
   std::vector<int32_t> free_index_;         // vertex -> row in the system, or -1 for an anchor
   std::vector<uint32_t> anchors_;
   std::vector<MatrixEntry> anchor_coupling_;  // (free row, anchor slot, value): moves anchors to the rhs
-  std::vector<MatrixEntry> lower_;            // the system's lower triangle, until it is factored
+  LowerTriangle lower_;                       // the system, until it is factored
   bool factored_ = false;
   LdltFactor factor_;
   SolverBackend backend_;

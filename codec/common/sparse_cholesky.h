@@ -17,14 +17,27 @@ struct MatrixEntry {
   double value;
 };
 
+// A symmetric n×n matrix by its lower triangle in compressed columns: column j's entries are rows
+// row[column_start[j] .. column_start[j + 1]), ascending, each once, with their values. Held so
+// rather than as triplets, which take three times the room on a mesh (each edge comes from two
+// faces and each diagonal entry from about six).
+struct LowerTriangle {
+  uint32_t n = 0;
+  std::vector<uint32_t> column_start;  // n + 1 offsets
+  std::vector<uint32_t> row;
+  std::vector<double> value;
+};
+
+// The same from entries in any order (row >= col), duplicates summed in the order given.
+LowerTriangle lower_triangle_of(uint32_t n, const std::vector<MatrixEntry>& entries);
+
 class SparseCholesky {
  public:
   virtual ~SparseCholesky() = default;
-  // Factors the n×n matrix given by its lower-triangle entries, with a fill-reducing ordering.
-  // False (with error()) if it is not numerically positive definite. The entries are taken by value
-  // and freed once the library holds the matrix, before the factorisation, which needs the most
-  // memory of all the decoder does (the library's factor and its copy into `out`).
-  virtual bool factor(uint32_t n, std::vector<MatrixEntry> lower, LdltFactor& out) = 0;
+  // Factors the matrix with a fill-reducing ordering. False (with error()) if it is not
+  // numerically positive definite. The matrix is taken by value and freed as soon as the library
+  // no longer reads it: the factorisation needs the most memory of all the decoder does.
+  virtual bool factor(LowerTriangle a, LdltFactor& out) = 0;
   virtual const std::string& error() const = 0;
 };
 

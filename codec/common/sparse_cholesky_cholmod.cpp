@@ -33,30 +33,29 @@ struct CholmodState {
 
 class CholmodCholesky : public SparseCholesky {
  public:
-  bool factor(uint32_t n, std::vector<MatrixEntry> lower, LdltFactor& out) override {
+  bool factor(LowerTriangle lower, LdltFactor& out) override {
+    const uint32_t n = lower.n;
     auto state = std::make_shared<CholmodState>();
     cholmod_common* common = &state->common;
-    cholmod_triplet* t = cholmod_allocate_triplet(n, n, lower.size(), -1, CHOLMOD_REAL, common);
-    if (!t) return fail("out of memory for the system matrix");
-    auto* ri = static_cast<int*>(t->i);
-    auto* ci = static_cast<int*>(t->j);
-    auto* x = static_cast<double*>(t->x);
-    for (size_t k = 0; k < lower.size(); ++k) {
-      ri[k] = int(lower[k].row);
-      ci[k] = int(lower[k].col);
-      x[k] = lower[k].value;
-    }
-    t->nnz = lower.size();
-    std::vector<MatrixEntry>().swap(lower);
-    // nzmax 0: the matrix gets the room its entries take once duplicates are summed (elephant-gallop:
-    // a third of the triplets' count, 2 MB instead of 6 MB beside the factor being made).
-    cholmod_sparse* a = cholmod_triplet_to_sparse(t, 0, common);
-    cholmod_free_triplet(&t, common);
-    if (!a) return fail("out of memory for the system matrix");
+    // CHOLMOD reads the matrix where it is: a header over our arrays (its int indices are our
+    // uint32 ones, all below 2^31), never given to CHOLMOD to free.
+    cholmod_sparse matrix{};
+    matrix.nrow = matrix.ncol = n;
+    matrix.nzmax = lower.row.size();
+    matrix.p = lower.column_start.data();
+    matrix.i = lower.row.data();
+    matrix.x = lower.value.data();
+    matrix.stype = -1;  // the lower triangle of a symmetric matrix
+    matrix.itype = CHOLMOD_INT;
+    matrix.xtype = CHOLMOD_REAL;
+    matrix.dtype = CHOLMOD_DOUBLE;
+    matrix.sorted = true;
+    matrix.packed = true;
+    cholmod_sparse* a = &matrix;
     cholmod_factor*& f = state->factor;
     f = cholmod_analyze(a, common);
     bool ok = f && cholmod_factorize(a, f, common) && common->status == CHOLMOD_OK && f->minor >= n;
-    cholmod_free_sparse(&a, common);
+    lower = {};
     // Make sure of the layout read below: simplicial, LDLᵀ, packed, columns in order.
     ok = ok && cholmod_change_factor(CHOLMOD_REAL, false, false, true, true, f, common) && !f->is_ll && !f->is_super;
     if (!ok) return fail("the reconstruction system is not positive definite");

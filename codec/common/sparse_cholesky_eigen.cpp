@@ -10,15 +10,14 @@ namespace {
 
 class EigenCholesky : public SparseCholesky {
  public:
-  bool factor(uint32_t n, std::vector<MatrixEntry> lower, LdltFactor& out) override {
-    Eigen::SparseMatrix<double> a(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(n));
-    {
-      std::vector<Eigen::Triplet<double>> triplets;
-      triplets.reserve(lower.size());
-      for (const auto& e : lower) triplets.emplace_back(int(e.row), int(e.col), e.value);
-      std::vector<MatrixEntry>().swap(lower);
-      a.setFromTriplets(triplets.begin(), triplets.end());  // sums duplicates
-    }
+  bool factor(LowerTriangle lower, LdltFactor& out) override {
+    const uint32_t n = lower.n;
+    // Eigen's own copy of the matrix (its indices are ints, ours uint32 below 2^31), then ours freed.
+    Eigen::SparseMatrix<double> a = Eigen::Map<const Eigen::SparseMatrix<double>>(
+        Eigen::Index(n), Eigen::Index(n), Eigen::Index(lower.row.size()),
+        reinterpret_cast<const int*>(lower.column_start.data()), reinterpret_cast<const int*>(lower.row.data()),
+        lower.value.data());
+    lower = {};
     Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower, Eigen::AMDOrdering<int>> ldlt(a);
     if (ldlt.info() != Eigen::Success) return fail("the reconstruction system is not positive definite");
     out = LdltFactor{};

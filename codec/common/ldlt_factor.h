@@ -13,7 +13,10 @@ namespace ltmc {
 
 struct LdltFactor {
   uint32_t n = 0;
-  std::vector<uint32_t> permutation;   // row k of P A Pᵀ is row permutation[k] of A
+  // Row k of P A Pᵀ is row permutation[k] of A, whose values solve3 finds at b + 3·permutation[k].
+  // A caller may renumber them into a longer b (the reconstruction: A's rows are the free vertices,
+  // and b the positions of all of them, anchors' rows left alone).
+  std::vector<uint32_t> permutation;
   std::vector<uint32_t> column_start;  // n + 1 offsets into row_index / value
   std::vector<uint32_t> row_index;     // strictly below the diagonal, ascending within a column
   std::vector<double> value;           // L's entries (its diagonal is 1 and not stored)
@@ -28,7 +31,7 @@ struct LdltFactor {
   const uint32_t* rows() const { return library_storage ? library_rows : row_index.data(); }
   const double* values() const { return library_storage ? library_values : value.data(); }
 
-  // Solves A X = B in place. b holds 3·n values, row after row. scratch is resized as needed.
+  // Solves A X = B in place. b holds 3 values per row, at the offsets above. scratch is resized as needed.
   void solve3(double* b, std::vector<double>& scratch) const;
 };
 

@@ -38,8 +38,18 @@ bool ReconstructionSystem::build(const std::vector<double>& key, const std::vect
                                  const std::vector<uint8_t>& face_used, const std::vector<uint32_t>& anchors) {
   vertex_count_ = uint32_t(key.size() / 3);
   factor_ = LdltFactor{};  // the previous key frame's, freed before this one's system is assembled
-  faces_ = faces;
-  key_positions_ = key;
+  faces_ = faces.data();
+  // The key frame as floats when that is exact (Draco's positions always are): half the room.
+  key_as_float_.clear();
+  key_positions_.clear();
+  bool floats_hold_it = true;
+  for (double x : key) floats_hold_it = floats_hold_it && double(float(x)) == x;
+  if (floats_hold_it)
+    key_as_float_.assign(key.begin(), key.end());
+  else
+    key_positions_ = key;
+  key_as_float_.shrink_to_fit();
+  key_positions_.shrink_to_fit();
   anchors_ = anchors;
   used_faces_.clear();
   std::vector<Eigen::Matrix3d>().swap(rhs_maps_);
@@ -112,7 +122,7 @@ bool ReconstructionSystem::build(const std::vector<double>& key, const std::vect
           while (lower_.row[k] != uint32_t(row)) ++k;
           lower_.value[k] += schur(r, s);
         }
-        if (col < 0) coupling.push_back({uint32_t(row), f[s], schur(r, s)});
+        if (col < 0) coupling.push_back({f[r], f[s], schur(r, s)});
       }
     }
   }
@@ -145,6 +155,11 @@ bool ReconstructionSystem::factor() {
   if (!solver) return fail("this build has no such solver backend");
   if (free_count_ > 0 && !solver->factor(std::move(lower_), factor_)) return fail(solver->error());
   lower_ = {};
+  // The solve then reads and writes the rows in the positions themselves, vertex by vertex.
+  std::vector<uint32_t> vertex_of_row(free_count_);
+  for (uint32_t v = 0; v < vertex_count_; ++v)
+    if (free_index_[v] >= 0) vertex_of_row[size_t(free_index_[v])] = v;
+  for (uint32_t& p : factor_.permutation) p = vertex_of_row[p];
   factored_ = true;
   return true;
 }
@@ -166,8 +181,14 @@ void ReconstructionSystem::corners_by_row(std::vector<uint32_t>& start, std::vec
 
 Eigen::Matrix3d ReconstructionSystem::rhs_map(size_t u) const {
   if (!rhs_maps_.empty()) return rhs_maps_[u];
+  const uint32_t* f = &faces_[3 * size_t(used_faces_[u])];
+  double corners[9];
+  for (int r = 0; r < 3; ++r)
+    for (int k = 0; k < 3; ++k)
+      corners[3 * r + k] = key_as_float_.empty() ? key_positions_[3 * size_t(f[r]) + k] : key_as_float_[3 * size_t(f[r]) + k];
+  static const uint32_t kCorners[3] = {0, 1, 2};
   Eigen::Matrix3d schur, map;
-  face_terms(key_positions_.data(), &faces_[3 * size_t(used_faces_[u])], schur, map);  // usable: build() checked
+  face_terms(corners, kCorners, schur, map);  // usable: build() checked
   return map;
 }
 
@@ -256,8 +277,10 @@ bool ReconstructionSystem::solve(const std::vector<uint32_t>& labels, const std:
   // beside the factorisation, the most memory the decoder needs at any time.
   if (!factor()) return false;
   if (labels != grouped_labels_) group_by_label(labels);
-  rhs_.resize(size_t(free_count_) * 3);
-  for (uint32_t row = 0; row < free_count_; ++row) {
+  positions.resize(size_t(vertex_count_) * 3);
+  for (uint32_t v = 0; v < vertex_count_; ++v) {
+    const int32_t row = free_index_[v];
+    if (row < 0) continue;
     double x = 0, y = 0, z = 0;
     for (uint32_t k = row_term_start_[row]; k < row_term_start_[row + 1]; ++k) {
       const LabelTerm& t = label_terms_[k];
@@ -266,7 +289,7 @@ bool ReconstructionSystem::solve(const std::vector<uint32_t>& labels, const std:
       y += m(1, 0) * t.a[0] + m(1, 1) * t.a[1] + m(1, 2) * t.a[2];
       z += m(2, 0) * t.a[0] + m(2, 1) * t.a[1] + m(2, 2) * t.a[2];
     }
-    rhs_[3 * row] = x, rhs_[3 * row + 1] = y, rhs_[3 * row + 2] = z;
+    positions[3 * v] = x, positions[3 * v + 1] = y, positions[3 * v + 2] = z;
   }
   return finish_solve(anchor_positions, positions);
 }
@@ -274,34 +297,28 @@ bool ReconstructionSystem::solve(const std::vector<uint32_t>& labels, const std:
 bool ReconstructionSystem::solve_per_face(const std::vector<Eigen::Matrix3d>& face_matrices,
                                           const std::vector<double>& anchor_positions, std::vector<double>& positions) {
   if (!factor()) return false;
-  rhs_.assign(size_t(free_count_) * 3, 0.0);
+  positions.assign(size_t(vertex_count_) * 3, 0.0);
   for (size_t u = 0; u < used_faces_.size(); ++u) {
     const uint32_t j = used_faces_[u];
     Eigen::Matrix3d local = rhs_map(u) * face_matrices[j].transpose();  // row: corner, column: coordinate
     for (int r = 0; r < 3; ++r) {
-      const int32_t row = free_index_[faces_[3 * j + r]];
-      if (row < 0) continue;
-      for (int k = 0; k < 3; ++k) rhs_[3 * size_t(row) + k] += local(r, k);
+      const uint32_t v = faces_[3 * j + r];
+      if (free_index_[v] < 0) continue;
+      for (int k = 0; k < 3; ++k) positions[3 * size_t(v) + k] += local(r, k);
     }
   }
   return finish_solve(anchor_positions, positions);
 }
 
 bool ReconstructionSystem::finish_solve(const std::vector<double>& anchor_positions, std::vector<double>& positions) {
+  // positions holds each free vertex's right-hand side; the factor's permutation indexes vertices.
   for (const auto& e : anchor_coupling_)
-    for (int k = 0; k < 3; ++k) rhs_[3 * size_t(e.row) + k] -= e.value * anchor_positions[3 * e.col + k];
-  if (free_count_ > 0) factor_.solve3(rhs_.data(), scratch_);
-
-  positions.resize(size_t(vertex_count_) * 3);
+    for (int k = 0; k < 3; ++k) positions[3 * size_t(e.row) + k] -= e.value * anchor_positions[3 * e.col + k];
+  if (free_count_ > 0) factor_.solve3(positions.data(), scratch_);
   bool finite = true;
   for (uint32_t v = 0; v < vertex_count_; ++v) {
-    const int32_t row = free_index_[v];
-    if (row < 0) continue;
-    for (int k = 0; k < 3; ++k) {
-      const double p = rhs_[3 * size_t(row) + k];
-      finite = finite && std::isfinite(p);
-      positions[3 * v + k] = p;
-    }
+    if (free_index_[v] < 0) continue;
+    for (int k = 0; k < 3; ++k) finite = finite && std::isfinite(positions[3 * v + k]);
   }
   for (size_t a = 0; a < anchors_.size(); ++a)
     for (int k = 0; k < 3; ++k) {

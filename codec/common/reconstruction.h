@@ -26,7 +26,8 @@ class ReconstructionSystem {
   // key_positions: 3 per vertex. face_used[j] == 0 leaves face j out (degenerate in the key frame).
   // anchors: ascending vertex indices. Every vertex that no used face touches must be an anchor, and
   // every connected component of the used faces must hold one; otherwise this fails. Assembles the
-  // system; factor() (or the first solve) factors it.
+  // system; factor() (or the first solve) factors it. `faces` must outlive the solves (the system
+  // reads them, rather than holding a copy of the sequence's faces).
   bool build(const std::vector<double>& key_positions, const std::vector<uint32_t>& faces,
              const std::vector<uint8_t>& face_used, const std::vector<uint32_t>& anchors);
   // Factors the system built, once; false (with error()) when it is not numerically positive
@@ -63,18 +64,19 @@ class ReconstructionSystem {
   }
 
   uint32_t vertex_count_ = 0;
-  std::vector<uint32_t> faces_;
+  const uint32_t* faces_ = nullptr;  // build()'s, which must outlive the solves
   std::vector<uint32_t> used_faces_;        // indices of the faces in the system
   // Per used face, its corners' right-hand side is E Sᵀ with E its rhs map. The maps are formed
   // again from the key frame for a GOP's first labelling, which is all a GOP with labels per GOP
   // has (elephant-gallop: 6 MB less, 72 bytes per face against the key frame's 24 per vertex),
   // and kept from its second on, as labels per frame need them every frame.
-  std::vector<double> key_positions_;
+  std::vector<float> key_as_float_;   // the key frame, if floats hold it exactly
+  std::vector<double> key_positions_;  // else
   std::vector<Eigen::Matrix3d> rhs_maps_;
   uint32_t labellings_ = 0;  // grouped since build()
   std::vector<int32_t> free_index_;         // vertex -> row in the system, or -1 for an anchor
   std::vector<uint32_t> anchors_;
-  std::vector<MatrixEntry> anchor_coupling_;  // (free row, anchor slot, value): moves anchors to the rhs
+  std::vector<MatrixEntry> anchor_coupling_;  // (free vertex, anchor slot, value): moves anchors to the rhs
   LowerTriangle lower_;                       // the system, until it is factored
   bool factored_ = false;
   LdltFactor factor_;
@@ -84,7 +86,7 @@ class ReconstructionSystem {
   std::vector<uint32_t> grouped_labels_;       // the labelling the terms below were summed for
   std::vector<uint32_t> row_term_start_;       // per free row, into label_terms_
   std::vector<LabelTerm> label_terms_;
-  std::vector<double> rhs_, scratch_;          // 3 per free row, reused from frame to frame
+  std::vector<double> scratch_;                // the solve's, reused from frame to frame
   uint32_t free_count_ = 0;
   std::string error_;
 };

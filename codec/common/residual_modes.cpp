@@ -167,17 +167,24 @@ void add_modes(const std::vector<T>& by_mode, uint32_t modes, const double* valu
                std::vector<double>& scratch) {
   const size_t n = positions.size() / 3;
   // Three sums per vertex, built mode after mode: each pass is a plain multiply-add over the
-  // vertices, which the compiler vectorises, and every vertex still sums its modes in order.
-  scratch.assign(3 * n, 0.0);
+  // vertices, which the compiler vectorises, and every vertex still sums its modes in order. A
+  // block of vertices at a time, so that the sums take 48 KB, not 24 bytes per vertex.
+  constexpr size_t kBlock = 2048;
+  scratch.resize(3 * kBlock);
   double* dx = scratch.data();
-  double* dy = dx + n;
-  double* dz = dy + n;
-  for (uint32_t i = 0; i < modes; ++i)
-    mode_pass_of(&by_mode[i * n], n, values[3 * i], values[3 * i + 1], values[3 * i + 2], dx, dy, dz);
-  for (size_t v = 0; v < n; ++v) {
-    positions[3 * v] += dx[v];
-    positions[3 * v + 1] += dy[v];
-    positions[3 * v + 2] += dz[v];
+  double* dy = dx + kBlock;
+  double* dz = dy + kBlock;
+  for (size_t begin = 0; begin < n; begin += kBlock) {
+    const size_t count = std::min(kBlock, n - begin);
+    std::fill(scratch.begin(), scratch.end(), 0.0);
+    for (uint32_t i = 0; i < modes; ++i)
+      mode_pass_of(&by_mode[i * n + begin], count, values[3 * i], values[3 * i + 1], values[3 * i + 2], dx, dy, dz);
+    double* p = &positions[3 * begin];
+    for (size_t v = 0; v < count; ++v) {
+      p[3 * v] += dx[v];
+      p[3 * v + 1] += dy[v];
+      p[3 * v + 2] += dz[v];
+    }
   }
 }
 

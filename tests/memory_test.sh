@@ -2,9 +2,10 @@
 # Decoder memory does not grow with the number of frames: the example player's peak memory on a
 # sequence and on the same sequence four times over (four times the frames, same GOPs) must stay
 # within 10 % plus 2 MiB. And it grows with the vertex count alone: above the peak on a tiny file
-# (a conformance vector of 6 frames: the libraries' code and the player), at most 1.5 KiB per
-# vertex (issue 24; measured here: the sample 1.09, crane 0.86, elephant-gallop 1.06 KiB per
-# vertex). Usage: memory_test.sh TOOLS_DIR SAMPLE_DIR
+# (a conformance vector of 6 frames: the libraries' code and the player), at most 1 KiB per
+# vertex (issue 24; measured here: the sample 0.70, crane 0.59, elephant-gallop 0.72 KiB per
+# vertex, against 1.09, 0.86 and 1.06 before the decoder's state shrank). Usage: memory_test.sh
+# TOOLS_DIR SAMPLE_DIR
 set -euo pipefail
 tools=$1
 sample=$(cd "$2" && pwd)
@@ -28,5 +29,5 @@ floor=$(peak "$(dirname "$0")/vectors/awkward-6frames-gop3-k4.ltmc")
 vertices=$(grep -c '^v ' "$sample/1.obj")
 echo "peak memory: 20 frames $a MiB, 80 frames $b MiB; a 6-frame vector $floor MiB; $vertices vertices"
 awk -v a="$a" -v b="$b" 'BEGIN { exit !(b <= 1.1 * a + 2) }' || { echo "the peak grows with the frames" >&2; exit 1; }
-awk -v b="$b" -v f="$floor" -v v="$vertices" 'BEGIN { exit !(b <= f + 1.5 * v / 1024) }' ||
-  { echo "more than 1.5 KiB per vertex above the tiny file's peak" >&2; exit 1; }
+awk -v b="$b" -v f="$floor" -v v="$vertices" 'BEGIN { exit !(b <= f + 1.0 * v / 1024) }' ||
+  { echo "more than 1 KiB per vertex above the tiny file's peak" >&2; exit 1; }

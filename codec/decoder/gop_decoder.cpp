@@ -41,10 +41,12 @@ bool GopDecoder::start_residual_modes(format::ResidualModeFields modes, std::str
   return true;
 }
 
-bool GopDecoder::decode_intermediate(const format::IntermediateFrameChunk& frame, std::vector<double>& positions,
+bool GopDecoder::decode_intermediate(format::IntermediateFrameChunk frame, std::vector<double>& positions,
                                      std::string& error) {
   const uint32_t k = frame.cluster_count;
   for (size_t i = 0; i < frame.changed_faces.size(); ++i) labels_[frame.changed_faces[i]] = frame.new_labels[i];
+  std::vector<uint32_t>().swap(frame.changed_faces);
+  std::vector<uint32_t>().swap(frame.new_labels);
   for (uint32_t label : labels_)
     if (label >= k) return error = "a face keeps a label past this frame's cluster count", false;
   const int matrix_step_log2 = header_->matrix_step_log2;

@@ -26,8 +26,10 @@ class GopDecoder {
   // The GOP's residual modes, from its KEYF (1.2) or the RMOD after it (1.3). Taken by value: the
   // coefficients' residuals are freed as soon as they are spent.
   bool start_residual_modes(format::ResidualModeFields modes, std::string& error);
-  // The next intermediate frame's positions (3 per vertex), from its parsed INTF.
-  bool decode_intermediate(const format::IntermediateFrameChunk& frame, std::vector<double>& positions,
+  // The next intermediate frame's positions (3 per vertex), from its parsed INTF. Taken by value:
+  // its label changes (a GOP's first frame has one per face) are freed before the solve, whose
+  // first factors the system.
+  bool decode_intermediate(format::IntermediateFrameChunk frame, std::vector<double>& positions,
                            std::string& error);
 
   uint32_t anchor_count() const { return uint32_t(anchors_.size()); }

@@ -425,7 +425,7 @@ bool SequenceDecoder::State::decode_intermediate_chunk(const format::Chunk& chun
   std::string message;
   if (!format::parse(chunk.payload, bounds(), gop.anchor_count(), frame, message)) return fail(where(chunk) + message);
   if (frame.frame_index != next_index) return fail(where(chunk) + "frame index out of order");
-  if (!gop.decode_intermediate(frame, positions, message)) return fail(where(chunk) + message);
+  if (!gop.decode_intermediate(std::move(frame), positions, message)) return fail(where(chunk) + message);
   if (!to_float(positions, xyz)) return fail(where(chunk) + "the reconstruction leaves the float range");
   return true;
 }

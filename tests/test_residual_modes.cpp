@@ -44,12 +44,12 @@ TEST_CASE("lower neighbours are the vertices sharing a face, of lower index, onc
 }
 
 TEST_CASE("the decoder's compact reconstruction of coefficients equals reconstruct_coefficients then assign", "[modes]") {
-  // In each of the three widths ModeCoefficients keeps (int16, int32, double).
+  // In each of the four widths ModeCoefficients keeps (int8, int16, int32, double).
   const uint32_t vertices = 9, modes = 3;
   LowerNeighbours n = LowerNeighbours::of(grid_faces(), vertices);
   // Residuals of 1, 2^20 and 2^30 at every vertex: the coefficients add up along the lower
   // neighbours to past 2^15, then past 2^31.
-  for (int32_t step : {1, 1 << 20, 1 << 30}) {
+  for (int32_t step : {1, 1 << 10, 1 << 20, 1 << 30}) {
     std::vector<int32_t> residuals(vertices * modes);
     for (size_t k = 0; k < residuals.size(); ++k) residuals[k] = step - int32_t(k % 5);
     ModeCoefficients assigned, reconstructed;

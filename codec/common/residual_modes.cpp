@@ -149,6 +149,10 @@ inline void mode_pass(const T* c, size_t n, double bx, double by, double bz, dou
 #else
 #define LTMC_MODE_PASS_CLONES
 #endif
+LTMC_MODE_PASS_CLONES void mode_pass_of(const int8_t* c, size_t n, double bx, double by, double bz, double* dx,
+                                        double* dy, double* dz) {
+  mode_pass(c, n, bx, by, bz, dx, dy, dz);
+}
 LTMC_MODE_PASS_CLONES void mode_pass_of(const int16_t* c, size_t n, double bx, double by, double bz, double* dx,
                                         double* dy, double* dz) {
   mode_pass(c, n, bx, by, bz, dx, dy, dz);
@@ -162,9 +166,53 @@ LTMC_MODE_PASS_CLONES void mode_pass_of(const double* c, size_t n, double bx, do
   mode_pass(c, n, bx, by, bz, dx, dy, dz);
 }
 
-template <typename T>
-void add_modes(const std::vector<T>& by_mode, uint32_t modes, const double* values, std::vector<double>& positions,
-               std::vector<double>& scratch) {
+}  // namespace
+
+ModeCoefficients::Column ModeCoefficients::column_of(const std::vector<int64_t>& mode) {
+  int64_t largest = 0;
+  for (int64_t q : mode) largest = std::max(largest, q < 0 ? -q : q);
+  Column column;
+  if (largest <= INT8_MAX) {
+    column.tiny.assign(mode.begin(), mode.end());
+  } else if (largest <= INT16_MAX) {
+    column.narrow.assign(mode.begin(), mode.end());
+  } else if (largest <= INT32_MAX) {
+    column.medium.assign(mode.begin(), mode.end());
+  } else {
+    column.wide.assign(mode.begin(), mode.end());  // a double holds ±2^40 exactly
+  }
+  return column;
+}
+
+void ModeCoefficients::assign(const std::vector<int64_t>& vertex_major, uint32_t modes) {
+  columns_.clear();
+  const size_t vertex_count = modes ? vertex_major.size() / modes : 0;
+  std::vector<int64_t> one(vertex_count);
+  for (uint32_t i = 0; i < modes; ++i) {
+    for (size_t v = 0; v < vertex_count; ++v) one[v] = vertex_major[v * modes + i];
+    columns_.push_back(column_of(one));
+  }
+}
+
+bool ModeCoefficients::reconstruct(const std::vector<int32_t>& residuals, uint32_t modes,
+                                   const LowerNeighbours& neighbours) {
+  // Mode by mode: one mode's 64-bit coefficients at a time, then stored in their narrowest type.
+  const size_t vertex_count = neighbours.start.size() - 1;
+  columns_.clear();
+  columns_.reserve(modes);
+  std::vector<int64_t> one;
+  for (uint32_t i = 0; i < modes; ++i) {
+    if (!reconstruct_one_mode(&residuals[i * vertex_count], neighbours, one)) {
+      columns_.clear();
+      return false;
+    }
+    columns_.push_back(column_of(one));
+  }
+  return true;
+}
+
+void ModeCoefficients::add_to(const double* values, std::vector<double>& positions,
+                              std::vector<double>& scratch) const {
   const size_t n = positions.size() / 3;
   // Three sums per vertex, built mode after mode: each pass is a plain multiply-add over the
   // vertices, which the compiler vectorises, and every vertex still sums its modes in order. A
@@ -177,103 +225,25 @@ void add_modes(const std::vector<T>& by_mode, uint32_t modes, const double* valu
   for (size_t begin = 0; begin < n; begin += kBlock) {
     const size_t count = std::min(kBlock, n - begin);
     std::fill(scratch.begin(), scratch.end(), 0.0);
-    for (uint32_t i = 0; i < modes; ++i)
-      mode_pass_of(&by_mode[i * n + begin], count, values[3 * i], values[3 * i + 1], values[3 * i + 2], dx, dy, dz);
+    for (size_t i = 0; i < columns_.size(); ++i) {
+      const Column& c = columns_[i];
+      const double bx = values[3 * i], by = values[3 * i + 1], bz = values[3 * i + 2];
+      if (!c.tiny.empty()) {
+        mode_pass_of(&c.tiny[begin], count, bx, by, bz, dx, dy, dz);
+      } else if (!c.narrow.empty()) {
+        mode_pass_of(&c.narrow[begin], count, bx, by, bz, dx, dy, dz);
+      } else if (!c.medium.empty()) {
+        mode_pass_of(&c.medium[begin], count, bx, by, bz, dx, dy, dz);
+      } else if (!c.wide.empty()) {
+        mode_pass_of(&c.wide[begin], count, bx, by, bz, dx, dy, dz);
+      }
+    }
     double* p = &positions[3 * begin];
     for (size_t v = 0; v < count; ++v) {
       p[3 * v] += dx[v];
       p[3 * v + 1] += dy[v];
       p[3 * v + 2] += dz[v];
     }
-  }
-}
-
-template <typename T>
-std::vector<T> by_mode(const std::vector<int64_t>& vertex_major, uint32_t modes, size_t vertex_count) {
-  std::vector<T> out(vertex_major.size());
-  for (size_t v = 0; v < vertex_count; ++v)
-    for (uint32_t i = 0; i < modes; ++i) out[i * vertex_count + v] = T(vertex_major[v * modes + i]);
-  return out;
-}
-
-}  // namespace
-
-void ModeCoefficients::assign(const std::vector<int64_t>& vertex_major, uint32_t modes) {
-  modes_ = modes;
-  vertex_count_ = modes ? vertex_major.size() / modes : 0;
-  narrow_.clear();
-  medium_.clear();
-  wide_.clear();
-  int64_t largest = 0;
-  for (int64_t q : vertex_major) largest = std::max(largest, q < 0 ? -q : q);
-  if (largest <= INT16_MAX) {
-    narrow_ = by_mode<int16_t>(vertex_major, modes, vertex_count_);
-  } else if (largest <= INT32_MAX) {
-    medium_ = by_mode<int32_t>(vertex_major, modes, vertex_count_);
-  } else {
-    wide_ = by_mode<double>(vertex_major, modes, vertex_count_);
-  }
-}
-
-namespace {
-
-enum class Stored { kAll, kTooWide, kOutOfRange };
-
-// Every mode's coefficients into `by_mode` (mode after mode) as T, while they fit in it.
-template <typename T>
-Stored reconstruct_as(const std::vector<int32_t>& residuals, uint32_t modes, const LowerNeighbours& neighbours,
-                      std::vector<T>& by_mode) {
-  const size_t vertex_count = neighbours.start.size() - 1;
-  by_mode.resize(size_t(modes) * vertex_count);
-  std::vector<int64_t> one;
-  for (uint32_t i = 0; i < modes; ++i) {
-    if (!reconstruct_one_mode(&residuals[i * vertex_count], neighbours, one)) return Stored::kOutOfRange;
-    for (size_t v = 0; v < vertex_count; ++v) {
-      if constexpr (std::is_integral_v<T>)
-        if (one[v] < std::numeric_limits<T>::min() || one[v] > std::numeric_limits<T>::max()) return Stored::kTooWide;
-      by_mode[i * vertex_count + v] = T(one[v]);  // a double holds ±2^40 exactly
-    }
-  }
-  return Stored::kAll;
-}
-
-}  // namespace
-
-bool ModeCoefficients::reconstruct(const std::vector<int32_t>& residuals, uint32_t modes,
-                                   const LowerNeighbours& neighbours) {
-  // Stored as they come, in int16 first, and only if one does not fit, again in int32, then as
-  // doubles: so no full copy of 64-bit coefficients is ever held (crane: 3.2 MB beside its 0.8 MB
-  // of int16), and the common case takes one pass.
-  modes_ = modes;
-  vertex_count_ = neighbours.start.size() - 1;
-  medium_.clear();
-  wide_.clear();
-  Stored stored = reconstruct_as(residuals, modes, neighbours, narrow_);
-  if (stored == Stored::kTooWide) {
-    std::vector<int16_t>().swap(narrow_);
-    stored = reconstruct_as(residuals, modes, neighbours, medium_);
-  }
-  if (stored == Stored::kTooWide) {
-    std::vector<int32_t>().swap(medium_);
-    stored = reconstruct_as(residuals, modes, neighbours, wide_);
-  }
-  if (stored == Stored::kAll) return true;
-  modes_ = 0;
-  vertex_count_ = 0;
-  narrow_.clear();
-  medium_.clear();
-  wide_.clear();
-  return false;
-}
-
-void ModeCoefficients::add_to(const double* values, std::vector<double>& positions,
-                              std::vector<double>& scratch) const {
-  if (!narrow_.empty()) {
-    add_modes(narrow_, modes_, values, positions, scratch);
-  } else if (!medium_.empty()) {
-    add_modes(medium_, modes_, values, positions, scratch);
-  } else if (!wide_.empty()) {
-    add_modes(wide_, modes_, values, positions, scratch);
   }
 }
 

@@ -42,9 +42,10 @@ bool reconstruct_mode_values(const std::vector<int32_t>& residuals, uint32_t mod
 bool mode_value_residuals(const std::vector<int64_t>& values, uint32_t modes, std::vector<int32_t>& residuals);
 
 // The quantised coefficients as the decoder keeps them for a GOP: mode by mode, so that applying
-// one mode is one pass over the vertices, and in the narrowest integer type that holds them all
-// (int16, else int32, else double, exact since they lie within ±2^40): a frame reads every
-// coefficient once, so their size sets the speed.
+// one mode is one pass over the vertices, and each mode in the narrowest integer type that holds
+// its coefficients (int8, int16, int32, else double, exact since they lie within ±2^40): a frame
+// reads every coefficient once, so their size sets the speed, and the higher modes, smaller, take
+// a byte (elephant-gallop: all 40 of them, 1.7 MB instead of 3.4).
 class ModeCoefficients {
  public:
   // vertex_major: vertex by vertex, `modes` each (reconstruct_coefficients' output).
@@ -52,17 +53,21 @@ class ModeCoefficients {
   // The decoder's way: reconstruct_coefficients and assign in one, holding no 64-bit copy of them
   // all. False, leaving no coefficients, if a coefficient leaves ±2^40.
   bool reconstruct(const std::vector<int32_t>& residuals, uint32_t modes, const LowerNeighbours& neighbours);
-  uint32_t modes() const { return modes_; }
+  uint32_t modes() const { return uint32_t(columns_.size()); }
   // positions[3v + k] += Σᵢ coefficient(v, i) · scaled_values[3i + k], summed in mode order, where a
   // scaled value is the mode value times the coefficient step. `scratch` is reused memory.
   void add_to(const double* scaled_values, std::vector<double>& positions, std::vector<double>& scratch) const;
 
  private:
-  uint32_t modes_ = 0;
-  size_t vertex_count_ = 0;
-  std::vector<int16_t> narrow_;
-  std::vector<int32_t> medium_;
-  std::vector<double> wide_;
+  // One mode's coefficients, vertex by vertex, in one of the four (the others empty).
+  struct Column {
+    std::vector<int8_t> tiny;
+    std::vector<int16_t> narrow;
+    std::vector<int32_t> medium;
+    std::vector<double> wide;
+  };
+  static Column column_of(const std::vector<int64_t>& mode);
+  std::vector<Column> columns_;
 };
 
 }  // namespace ltmc

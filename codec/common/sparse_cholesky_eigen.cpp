@@ -2,11 +2,22 @@
 // that must not link CHOLMOD (a permissive licence, WebAssembly). Chosen with -DLTMC_SOLVER=eigen.
 #include <Eigen/SparseCholesky>
 #include <Eigen/SparseCore>
+#include <memory>
 
 #include "codec/common/sparse_cholesky.h"
 
 namespace ltmc {
 namespace {
+
+using Ldlt = Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower, Eigen::AMDOrdering<int>>;
+
+// True if every stored entry of L lies below the diagonal (Eigen's LDLᵀ stores none on it).
+bool below_diagonal_only(const Eigen::SparseMatrix<double>& l) {
+  for (Eigen::Index j = 0; j < l.outerSize(); ++j)
+    for (Eigen::SparseMatrix<double>::InnerIterator it(l, j); it; ++it)
+      if (it.row() <= j) return false;
+  return true;
+}
 
 class EigenCholesky : public SparseCholesky {
  public:
@@ -18,28 +29,36 @@ class EigenCholesky : public SparseCholesky {
         reinterpret_cast<const int*>(lower.column_start.data()), reinterpret_cast<const int*>(lower.row.data()),
         lower.value.data());
     lower = {};
-    Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower, Eigen::AMDOrdering<int>> ldlt(a);
-    if (ldlt.info() != Eigen::Success) return fail("the reconstruction system is not positive definite");
+    auto ldlt = std::make_shared<Ldlt>(a);
+    Eigen::SparseMatrix<double>().swap(a);
+    if (ldlt->info() != Eigen::Success) return fail("the reconstruction system is not positive definite");
     out = LdltFactor{};
     out.n = n;
     // Eigen solves x = P⁻¹ L⁻ᵀ D⁻¹ L⁻¹ P b, with (P b)[P.indices()[i]] = b[i]: row k of the factored
     // matrix is row i of A where P.indices()[i] = k, which is P⁻¹'s index k.
-    const auto& inverse = ldlt.permutationPinv().indices();
+    const auto& inverse = ldlt->permutationPinv().indices();
     out.permutation.assign(inverse.data(), inverse.data() + n);
-    const Eigen::VectorXd d = ldlt.vectorD();  // returned by value
+    const Eigen::VectorXd d = ldlt->vectorD();  // returned by value
     out.diagonal.assign(d.data(), d.data() + n);
-    const auto& l = ldlt.matrixL().nestedExpression();  // unit lower, diagonal not stored
-    out.column_start.reserve(size_t(n) + 1);
-    out.row_index.reserve(size_t(l.nonZeros()));  // exactly, not grown by doubling
-    out.value.reserve(size_t(l.nonZeros()));
-    out.column_start.push_back(0);
-    for (Eigen::Index j = 0; j < Eigen::Index(n); ++j) {
-      for (Eigen::SparseMatrix<double>::InnerIterator it(l, j); it; ++it)
-        if (it.row() > j) {
-          out.row_index.push_back(uint32_t(it.row()));
-          out.value.push_back(it.value());
-        }
-      out.column_start.push_back(uint32_t(out.row_index.size()));
+    const auto& l = ldlt->matrixL().nestedExpression();  // unit lower, diagonal not stored
+    out.column_start.assign(l.outerIndexPtr(), l.outerIndexPtr() + n + 1);
+    if (l.isCompressed() && below_diagonal_only(l)) {
+      // Read in place, as with CHOLMOD: a copy beside Eigen's would double the peak.
+      out.library_rows = reinterpret_cast<const uint32_t*>(l.innerIndexPtr());  // non-negative ints
+      out.library_values = l.valuePtr();
+      out.library_storage = ldlt;
+    } else {
+      out.column_start.assign(1, 0);
+      out.row_index.reserve(size_t(l.nonZeros()));  // exactly, not grown by doubling
+      out.value.reserve(size_t(l.nonZeros()));
+      for (Eigen::Index j = 0; j < Eigen::Index(n); ++j) {
+        for (Eigen::SparseMatrix<double>::InnerIterator it(l, j); it; ++it)
+          if (it.row() > j) {
+            out.row_index.push_back(uint32_t(it.row()));
+            out.value.push_back(it.value());
+          }
+        out.column_start.push_back(uint32_t(out.row_index.size()));
+      }
     }
     for (double d : out.diagonal)
       if (!(d > 0)) return fail("the reconstruction system is not positive definite");

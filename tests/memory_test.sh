@@ -3,7 +3,7 @@
 # sequence and on the same sequence four times over (four times the frames, same GOPs) must stay
 # within 10 % plus 2 MiB. And it grows with the vertex count alone: above the peak on a tiny file
 # (a conformance vector of 6 frames: the libraries' code and the player), at most 1 KiB per
-# vertex (issue 24; measured here: the sample 0.63, crane 0.57, elephant-gallop 0.68 KiB per
+# vertex (issue 24; measured here: the sample 0.56, crane 0.58, elephant-gallop 0.71 KiB per
 # vertex, against 1.09, 0.86 and 1.06 before the decoder's state shrank). Usage: memory_test.sh
 # TOOLS_DIR SAMPLE_DIR
 set -euo pipefail

@@ -44,7 +44,7 @@ TEST_CASE("lower neighbours are the vertices sharing a face, of lower index, onc
 }
 
 TEST_CASE("the decoder's compact reconstruction of coefficients equals reconstruct_coefficients then assign", "[modes]") {
-  // In each of the four widths ModeCoefficients keeps (int8, int16, int32, double).
+  // In each of the three widths ModeCoefficients keeps (int16, int32, double).
   const uint32_t vertices = 9, modes = 3;
   LowerNeighbours n = LowerNeighbours::of(grid_faces(), vertices);
   // Residuals of 1, 2^20 and 2^30 at every vertex: the coefficients add up along the lower

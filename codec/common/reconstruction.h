@@ -43,6 +43,10 @@ class ReconstructionSystem {
                       std::vector<double>& positions);
 
   const std::string& error() const { return error_; }
+  // The solve's work memory (4 doubles per free vertex), idle between solves: a caller may use it
+  // for its own work on the frame (the decoder sums the residual modes in it) instead of holding
+  // as much again.
+  std::vector<double>& scratch() { return scratch_; }
 
  private:
   // Each free row's right-hand side is Σ over its faces of S_label · aᵀ, with a the face's

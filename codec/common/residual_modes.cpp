@@ -149,10 +149,6 @@ inline void mode_pass(const T* c, size_t n, double bx, double by, double bz, dou
 #else
 #define LTMC_MODE_PASS_CLONES
 #endif
-LTMC_MODE_PASS_CLONES void mode_pass_of(const int8_t* c, size_t n, double bx, double by, double bz, double* dx,
-                                        double* dy, double* dz) {
-  mode_pass(c, n, bx, by, bz, dx, dy, dz);
-}
 LTMC_MODE_PASS_CLONES void mode_pass_of(const int16_t* c, size_t n, double bx, double by, double bz, double* dx,
                                         double* dy, double* dz) {
   mode_pass(c, n, bx, by, bz, dx, dy, dz);
@@ -172,9 +168,7 @@ ModeCoefficients::Column ModeCoefficients::column_of(const std::vector<int64_t>&
   int64_t largest = 0;
   for (int64_t q : mode) largest = std::max(largest, q < 0 ? -q : q);
   Column column;
-  if (largest <= INT8_MAX) {
-    column.tiny.assign(mode.begin(), mode.end());
-  } else if (largest <= INT16_MAX) {
+  if (largest <= INT16_MAX) {
     column.narrow.assign(mode.begin(), mode.end());
   } else if (largest <= INT32_MAX) {
     column.medium.assign(mode.begin(), mode.end());
@@ -215,35 +209,26 @@ void ModeCoefficients::add_to(const double* values, std::vector<double>& positio
                               std::vector<double>& scratch) const {
   const size_t n = positions.size() / 3;
   // Three sums per vertex, built mode after mode: each pass is a plain multiply-add over the
-  // vertices, which the compiler vectorises, and every vertex still sums its modes in order. A
-  // block of vertices at a time, so that the sums take 48 KB, not 24 bytes per vertex.
-  constexpr size_t kBlock = 2048;
-  scratch.resize(3 * kBlock);
+  // vertices, which the compiler vectorises, and every vertex still sums its modes in order.
+  scratch.assign(3 * n, 0.0);
   double* dx = scratch.data();
-  double* dy = dx + kBlock;
-  double* dz = dy + kBlock;
-  for (size_t begin = 0; begin < n; begin += kBlock) {
-    const size_t count = std::min(kBlock, n - begin);
-    std::fill(scratch.begin(), scratch.end(), 0.0);
-    for (size_t i = 0; i < columns_.size(); ++i) {
-      const Column& c = columns_[i];
-      const double bx = values[3 * i], by = values[3 * i + 1], bz = values[3 * i + 2];
-      if (!c.tiny.empty()) {
-        mode_pass_of(&c.tiny[begin], count, bx, by, bz, dx, dy, dz);
-      } else if (!c.narrow.empty()) {
-        mode_pass_of(&c.narrow[begin], count, bx, by, bz, dx, dy, dz);
-      } else if (!c.medium.empty()) {
-        mode_pass_of(&c.medium[begin], count, bx, by, bz, dx, dy, dz);
-      } else if (!c.wide.empty()) {
-        mode_pass_of(&c.wide[begin], count, bx, by, bz, dx, dy, dz);
-      }
+  double* dy = dx + n;
+  double* dz = dy + n;
+  for (size_t i = 0; i < columns_.size(); ++i) {
+    const Column& c = columns_[i];
+    const double bx = values[3 * i], by = values[3 * i + 1], bz = values[3 * i + 2];
+    if (!c.narrow.empty()) {
+      mode_pass_of(c.narrow.data(), n, bx, by, bz, dx, dy, dz);
+    } else if (!c.medium.empty()) {
+      mode_pass_of(c.medium.data(), n, bx, by, bz, dx, dy, dz);
+    } else if (!c.wide.empty()) {
+      mode_pass_of(c.wide.data(), n, bx, by, bz, dx, dy, dz);
     }
-    double* p = &positions[3 * begin];
-    for (size_t v = 0; v < count; ++v) {
-      p[3 * v] += dx[v];
-      p[3 * v + 1] += dy[v];
-      p[3 * v + 2] += dz[v];
-    }
+  }
+  for (size_t v = 0; v < n; ++v) {
+    positions[3 * v] += dx[v];
+    positions[3 * v + 1] += dy[v];
+    positions[3 * v + 2] += dz[v];
   }
 }
 

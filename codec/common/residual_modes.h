@@ -42,10 +42,10 @@ bool reconstruct_mode_values(const std::vector<int32_t>& residuals, uint32_t mod
 bool mode_value_residuals(const std::vector<int64_t>& values, uint32_t modes, std::vector<int32_t>& residuals);
 
 // The quantised coefficients as the decoder keeps them for a GOP: mode by mode, so that applying
-// one mode is one pass over the vertices, and each mode in the narrowest integer type that holds
-// its coefficients (int8, int16, int32, else double, exact since they lie within ±2^40): a frame
-// reads every coefficient once, so their size sets the speed, and the higher modes, smaller, take
-// a byte (elephant-gallop: all 40 of them, 1.7 MB instead of 3.4).
+// one mode is one pass over the vertices, and each mode in the narrowest type that holds its
+// coefficients (int16, int32, else double, exact since they lie within ±2^40): a frame reads every
+// coefficient once, so their size sets the speed. (Not int8, which would halve them: its pass
+// converted more slowly, and crane decoded 2 % slower with its higher modes in bytes.)
 class ModeCoefficients {
  public:
   // vertex_major: vertex by vertex, `modes` each (reconstruct_coefficients' output).
@@ -59,9 +59,8 @@ class ModeCoefficients {
   void add_to(const double* scaled_values, std::vector<double>& positions, std::vector<double>& scratch) const;
 
  private:
-  // One mode's coefficients, vertex by vertex, in one of the four (the others empty).
+  // One mode's coefficients, vertex by vertex, in one of the three (the others empty).
   struct Column {
-    std::vector<int8_t> tiny;
     std::vector<int16_t> narrow;
     std::vector<int32_t> medium;
     std::vector<double> wide;

@@ -71,7 +71,7 @@ bool GopDecoder::decode_intermediate(format::IntermediateFrameChunk frame, std::
   anchor_track_.push(std::move(anchor_q));
   if (!system_.solve(labels_, clusters, anchor_positions, positions)) return error = system_.error(), false;
   if (mode_count_ > 0) {
-    mode_coefficients_.add_to(&scaled_mode_values_[size_t(mode_frame_) * mode_count_ * 3], positions, mode_scratch_);
+    mode_coefficients_.add_to(&scaled_mode_values_[size_t(mode_frame_) * mode_count_ * 3], positions, system_.scratch());
     ++mode_frame_;
   }
   return true;

@@ -52,7 +52,6 @@ class GopDecoder {
   uint32_t mode_count_ = 0;
   uint32_t mode_frames_ = 0;  // the intermediate frames they cover
   ModeCoefficients mode_coefficients_;
-  std::vector<double> mode_scratch_;
   std::vector<double> scaled_mode_values_;  // frame by frame, 3 per mode: value · coefficient step
   uint32_t mode_frame_ = 0;                 // the next intermediate frame's row in scaled_mode_values_
   LowerNeighbours lower_neighbours_;        // from the faces, built at the first GOP with modes

@@ -49,7 +49,7 @@ TEST_CASE("the decoder's compact reconstruction of coefficients equals reconstru
   LowerNeighbours n = LowerNeighbours::of(grid_faces(), vertices);
   // Residuals of 1, 2^20 and 2^30 at every vertex: the coefficients add up along the lower
   // neighbours to past 2^15, then past 2^31.
-  for (int32_t step : {1, 1 << 20, 1 << 30}) {
+  for (int32_t step : {1, 1 << 10, 1 << 20, 1 << 30}) {
     std::vector<int32_t> residuals(vertices * modes);
     for (size_t k = 0; k < residuals.size(); ++k) residuals[k] = step - int32_t(k % 5);
     ModeCoefficients assigned, reconstructed;

@@ -1,5 +1,6 @@
 #include "codec/common/reconstruction.h"
 
+#include <algorithm>
 #include <numeric>
 
 #include "codec/common/disjoint_sets.h"
@@ -15,15 +16,46 @@ Eigen::Matrix<double, 4, 3> corner_to_edge() {
   return c;
 }
 
+// A used face's 3×3 Schur complement (its fourth vertex eliminated) and rhs map, from its key-frame
+// corners. One function for the system's build and for the maps formed again later, so that both
+// are the same bits. False if the face is degenerate.
+bool face_terms(const double* key, const uint32_t* f, Eigen::Matrix3d& schur, Eigen::Matrix3d& rhs_map) {
+  const Eigen::Matrix<double, 4, 3> c = corner_to_edge();
+  Eigen::Matrix3d v = local_frame(&key[3 * f[0]], &key[3 * f[1]], &key[3 * f[2]]);
+  Eigen::Matrix<double, 4, 3> d = c * v.inverse();
+  Eigen::Matrix4d m = d * d.transpose();
+  double pivot = m(3, 3);
+  if (!d.allFinite() || !(pivot > 0)) return false;
+  Eigen::Vector3d b = m.block<3, 1>(0, 3);
+  schur = m.block<3, 3>(0, 0) - b * b.transpose() / pivot;
+  rhs_map = d.topRows<3>() - b * d.row(3) / pivot;
+  return true;
+}
+
 }  // namespace
 
 bool ReconstructionSystem::build(const std::vector<double>& key, const std::vector<uint32_t>& faces,
                                  const std::vector<uint8_t>& face_used, const std::vector<uint32_t>& anchors) {
   vertex_count_ = uint32_t(key.size() / 3);
-  faces_ = faces;
+  factor_ = LdltFactor{};  // the previous key frame's, freed before this one's system is assembled
+  faces_ = faces.data();
+  // The key frame as floats when that is exact (Draco's positions always are): half the room.
+  key_as_float_.clear();
+  key_positions_.clear();
+  bool floats_hold_it = true;
+  for (double x : key) floats_hold_it = floats_hold_it && double(float(x)) == x;
+  if (floats_hold_it)
+    key_as_float_.assign(key.begin(), key.end());
+  else
+    key_positions_ = key;
+  key_as_float_.shrink_to_fit();
+  key_positions_.shrink_to_fit();
   anchors_ = anchors;
   used_faces_.clear();
-  rhs_maps_.clear();
+  std::vector<Eigen::Matrix3d>().swap(rhs_maps_);
+  std::vector<uint32_t>().swap(row_corner_start_);
+  std::vector<uint32_t>().swap(row_corners_);
+  labellings_ = 0;
   const size_t face_count = faces.size() / 3;
 
   free_index_.assign(vertex_count_, 0);
@@ -35,33 +67,62 @@ bool ReconstructionSystem::build(const std::vector<double>& key, const std::vect
   // Coverage and components, to fail clearly instead of handing CHOLMOD a singular matrix.
   std::vector<uint8_t> covered(vertex_count_, 0);
   DisjointSets parts(vertex_count_);
-
-  const Eigen::Matrix<double, 4, 3> c = corner_to_edge();
-  std::vector<MatrixEntry> lower, coupling;
-  lower.reserve(face_count * 6);
-  rhs_maps_.reserve(face_count);  // exactly, for a mesh with no degenerate face
-  used_faces_.reserve(face_count);
+  used_faces_.reserve(face_count);  // exactly, for a mesh with no degenerate face
   for (size_t j = 0; j < face_count; ++j) {
     if (!face_used[j]) continue;
-    const uint32_t* f = &faces[3 * j];
-    Eigen::Matrix3d v = local_frame(&key[3 * f[0]], &key[3 * f[1]], &key[3 * f[2]]);
-    Eigen::Matrix<double, 4, 3> d = c * v.inverse();
-    Eigen::Matrix4d m = d * d.transpose();
-    double pivot = m(3, 3);
-    if (!d.allFinite() || !(pivot > 0)) return fail("face " + std::to_string(j) + " is degenerate in the key frame");
-    Eigen::Vector3d b = m.block<3, 1>(0, 3);
-    Eigen::Matrix3d schur = m.block<3, 3>(0, 0) - b * b.transpose() / pivot;
-    rhs_maps_.push_back(d.topRows<3>() - b * d.row(3) / pivot);
     used_faces_.push_back(uint32_t(j));
     for (int r = 0; r < 3; ++r) {
-      covered[f[r]] = 1;
-      parts.unite(f[r], f[0]);
+      covered[faces[3 * j + r]] = 1;
+      parts.unite(faces[3 * j + r], faces[3 * j]);
+    }
+  }
+  // The lower triangle's pattern: column c holds the rows r >= c that share a used face with it.
+  lower_ = LowerTriangle{};
+  lower_.n = free_count_;
+  {
+    std::vector<uint32_t> start, corners;
+    corners_by_row(start, corners);
+    std::vector<uint32_t> seen(free_count_, UINT32_MAX);  // the column that last took the row
+    auto for_each_row_of = [&](uint32_t c, auto&& take) {
+      for (uint32_t k = start[c]; k < start[c + 1]; ++k)
+        for (int s = 0; s < 3; ++s) {
+          const int32_t r = free_index_[faces[3 * size_t(used_faces_[corners[k] / 3]) + s]];
+          if (r >= int32_t(c) && seen[size_t(r)] != c) seen[size_t(r)] = c, take(uint32_t(r));
+        }
+    };
+    lower_.column_start.assign(size_t(free_count_) + 1, 0);
+    for (uint32_t c = 0; c < free_count_; ++c)
+      for_each_row_of(c, [&](uint32_t) { ++lower_.column_start[c + 1]; });
+    for (uint32_t c = 0; c < free_count_; ++c) lower_.column_start[c + 1] += lower_.column_start[c];
+    lower_.row.resize(lower_.column_start.back());
+    std::fill(seen.begin(), seen.end(), UINT32_MAX);
+    for (uint32_t c = 0; c < free_count_; ++c) {
+      uint32_t* column = &lower_.row[lower_.column_start[c]];
+      uint32_t filled = 0;
+      for_each_row_of(c, [&](uint32_t r) { column[filled++] = r; });
+      std::sort(column, column + filled);
+    }
+  }
+  // Each face's Schur complement added into it, face after face: every entry is summed in face
+  // order, as CHOLMOD and Eigen summed the same entries given as triplets.
+  lower_.value.assign(lower_.row.size(), 0.0);
+  std::vector<MatrixEntry> coupling;
+  for (uint32_t j : used_faces_) {
+    const uint32_t* f = &faces[3 * size_t(j)];
+    Eigen::Matrix3d schur, map;
+    if (!face_terms(key.data(), f, schur, map))
+      return fail("face " + std::to_string(j) + " is degenerate in the key frame");
+    for (int r = 0; r < 3; ++r) {
       int32_t row = free_index_[f[r]];
       if (row < 0) continue;
       for (int s = 0; s < 3; ++s) {
         int32_t col = free_index_[f[s]];
-        if (col >= 0 && col <= row) lower.push_back({uint32_t(row), uint32_t(col), schur(r, s)});
-        if (col < 0) coupling.push_back({uint32_t(row), f[s], schur(r, s)});
+        if (col >= 0 && col <= row) {
+          uint32_t k = lower_.column_start[size_t(col)];
+          while (lower_.row[k] != uint32_t(row)) ++k;
+          lower_.value[k] += schur(r, s);
+        }
+        if (col < 0) coupling.push_back({f[r], f[s], schur(r, s)});
       }
     }
   }
@@ -84,8 +145,6 @@ bool ReconstructionSystem::build(const std::vector<double>& key, const std::vect
   grouped_labels_.clear();
   row_term_start_.clear();
   label_terms_.clear();
-  factor_ = LdltFactor{};
-  lower_ = std::move(lower);
   factored_ = false;
   return true;
 }
@@ -94,48 +153,119 @@ bool ReconstructionSystem::factor() {
   if (factored_) return true;
   std::unique_ptr<SparseCholesky> solver = make_sparse_cholesky(backend_);
   if (!solver) return fail("this build has no such solver backend");
-  if (free_count_ > 0 && !solver->factor(free_count_, std::move(lower_), factor_)) return fail(solver->error());
+  if (free_count_ > 0 && !solver->factor(std::move(lower_), factor_)) return fail(solver->error());
   lower_ = {};
+  // The solve then reads and writes the rows in the positions themselves, vertex by vertex.
+  std::vector<uint32_t> vertex_of_row(free_count_);
+  for (uint32_t v = 0; v < vertex_count_; ++v)
+    if (free_index_[v] >= 0) vertex_of_row[size_t(free_index_[v])] = v;
+  for (uint32_t& p : factor_.permutation) p = vertex_of_row[p];
   factored_ = true;
   return true;
 }
 
-void ReconstructionSystem::group_by_label(const std::vector<uint32_t>& labels) {
-  // Terms per row in face order, then faces of the same label merged: the sums are always formed
-  // in the same order, so a labelling gives the same bits whichever frame first used it.
-  std::vector<uint32_t> count(size_t(free_count_) + 1, 0);
+void ReconstructionSystem::corners_by_row(std::vector<uint32_t>& start, std::vector<uint32_t>& corners) const {
+  start.assign(size_t(free_count_) + 1, 0);
   for (uint32_t j : used_faces_)
     for (int r = 0; r < 3; ++r)
-      if (free_index_[faces_[3 * j + r]] >= 0) ++count[size_t(free_index_[faces_[3 * j + r]]) + 1];
-  for (size_t i = 1; i < count.size(); ++i) count[i] += count[i - 1];
-  std::vector<LabelTerm> terms(count.back());
-  std::vector<uint32_t> fill(count.begin(), count.end() - 1);
+      if (free_index_[faces_[3 * j + r]] >= 0) ++start[size_t(free_index_[faces_[3 * j + r]]) + 1];
+  for (size_t i = 1; i < start.size(); ++i) start[i] += start[i - 1];
+  corners.resize(start.back());
+  std::vector<uint32_t> fill(start.begin(), start.end() - 1);
+  for (size_t u = 0; u < used_faces_.size(); ++u)
+    for (int r = 0; r < 3; ++r) {
+      const int32_t row = free_index_[faces_[3 * used_faces_[u] + r]];
+      if (row >= 0) corners[fill[size_t(row)]++] = uint32_t(3 * u + r);
+    }
+}
+
+Eigen::Matrix3d ReconstructionSystem::rhs_map(size_t u) const {
+  if (!rhs_maps_.empty()) return rhs_maps_[u];
+  const uint32_t* f = &faces_[3 * size_t(used_faces_[u])];
+  double corners[9];
+  for (int r = 0; r < 3; ++r)
+    for (int k = 0; k < 3; ++k)
+      corners[3 * r + k] = key_as_float_.empty() ? key_positions_[3 * size_t(f[r]) + k] : key_as_float_[3 * size_t(f[r]) + k];
+  static const uint32_t kCorners[3] = {0, 1, 2};
+  Eigen::Matrix3d schur, map;
+  face_terms(corners, kCorners, schur, map);  // usable: build() checked
+  return map;
+}
+
+void ReconstructionSystem::group_by_label(const std::vector<uint32_t>& labels) {
+  if (row_corner_start_.empty()) corners_by_row(row_corner_start_, row_corners_);
+  auto label_of = [&](uint32_t corner) { return labels[used_faces_[corner / 3]]; };
+  if (++labellings_ >= 2) {
+    // Labels that change within the GOP: the maps are kept from now on, and each row's terms are
+    // summed in one pass over its corners (a term starts as its first face's).
+    if (rhs_maps_.empty()) {
+      std::vector<Eigen::Matrix3d> maps(used_faces_.size());
+      for (size_t u = 0; u < used_faces_.size(); ++u) maps[u] = rhs_map(u);
+      rhs_maps_ = std::move(maps);
+    }
+    row_term_start_.assign(1, 0);
+    label_terms_.clear();
+    for (uint32_t row = 0; row < free_count_; ++row) {
+      const size_t first = label_terms_.size();
+      for (uint32_t k = row_corner_start_[row]; k < row_corner_start_[row + 1]; ++k) {
+        const uint32_t corner = row_corners_[k], label = label_of(corner);
+        const Eigen::Matrix3d& map = rhs_maps_[corner / 3];
+        const int r = int(corner % 3);
+        size_t same = first;
+        while (same < label_terms_.size() && label_terms_[same].label != label) ++same;
+        if (same == label_terms_.size()) {
+          label_terms_.push_back({label, {map(r, 0), map(r, 1), map(r, 2)}});
+        } else {
+          for (int i = 0; i < 3; ++i) label_terms_[same].a[i] += map(r, i);
+        }
+      }
+      row_term_start_.push_back(uint32_t(label_terms_.size()));
+    }
+    grouped_labels_ = labels;
+    return;
+  }
+  // The GOP's first labelling, with the maps formed again face by face. Each row's distinct labels,
+  // in the order of their first face: counted, then stored, so that the terms take exactly their
+  // room; then the terms summed face after face, so that each sum is formed in face order as above.
+  const std::vector<uint32_t>& start = row_corner_start_;
+  const std::vector<uint32_t>& corners = row_corners_;
+  auto for_each_distinct = [&](uint32_t row, auto&& take) {
+    for (uint32_t k = start[row]; k < start[row + 1]; ++k) {
+      uint32_t e = start[row];
+      while (e < k && label_of(corners[e]) != label_of(corners[k])) ++e;
+      if (e == k) take(label_of(corners[k]));
+    }
+  };
+  size_t term_count = 0;
+  for (uint32_t row = 0; row < free_count_; ++row) for_each_distinct(row, [&](uint32_t) { ++term_count; });
+  std::vector<LabelTerm>().swap(label_terms_);
+  label_terms_.reserve(term_count);
+  row_term_start_.assign(1, 0);
+  row_term_start_.reserve(size_t(free_count_) + 1);
+  for (uint32_t row = 0; row < free_count_; ++row) {
+    for_each_distinct(row, [&](uint32_t label) { label_terms_.push_back({label, {0, 0, 0}}); });
+    row_term_start_.push_back(uint32_t(label_terms_.size()));
+  }
+  std::vector<uint8_t> started(label_terms_.size(), 0);
   for (size_t u = 0; u < used_faces_.size(); ++u) {
     const uint32_t j = used_faces_[u];
+    const Eigen::Matrix3d map = rhs_map(u);
     for (int r = 0; r < 3; ++r) {
       const int32_t row = free_index_[faces_[3 * j + r]];
       if (row < 0) continue;
-      LabelTerm& t = terms[fill[size_t(row)]++];
-      t.label = labels[j];
-      for (int i = 0; i < 3; ++i) t.a[i] = rhs_maps_[u](r, i);
-    }
-  }
-  row_term_start_.assign(1, 0);
-  label_terms_.clear();
-  for (uint32_t row = 0; row < free_count_; ++row) {
-    const size_t first = label_terms_.size();
-    for (uint32_t k = count[row]; k < count[row + 1]; ++k) {
-      const LabelTerm& t = terms[k];
-      size_t same = first;
-      while (same < label_terms_.size() && label_terms_[same].label != t.label) ++same;
-      if (same == label_terms_.size()) {
-        label_terms_.push_back(t);
+      uint32_t k = row_term_start_[size_t(row)];
+      while (label_terms_[k].label != labels[j]) ++k;
+      if (started[k]) {
+        for (int i = 0; i < 3; ++i) label_terms_[k].a[i] += map(r, i);
       } else {
-        for (int i = 0; i < 3; ++i) label_terms_[same].a[i] += t.a[i];
+        for (int i = 0; i < 3; ++i) label_terms_[k].a[i] = map(r, i);
+        started[k] = 1;
       }
     }
-    row_term_start_.push_back(uint32_t(label_terms_.size()));
   }
+  // Formed again if a second labelling comes: a GOP with labels per GOP needs them no more.
+  std::vector<uint32_t>().swap(row_corner_start_);
+  std::vector<uint32_t>().swap(row_corners_);
   grouped_labels_ = labels;
 }
 
@@ -143,9 +273,14 @@ bool ReconstructionSystem::solve(const std::vector<uint32_t>& labels, const std:
                                  const std::vector<double>& anchor_positions, std::vector<double>& positions) {
   for (uint32_t j : used_faces_)
     if (labels[j] >= clusters.size()) return fail("label past the cluster count");
+  // Factored before the terms are grouped and the right-hand side is formed: neither is held
+  // beside the factorisation, the most memory the decoder needs at any time.
+  if (!factor()) return false;
   if (labels != grouped_labels_) group_by_label(labels);
-  rhs_.resize(size_t(free_count_) * 3);
-  for (uint32_t row = 0; row < free_count_; ++row) {
+  positions.resize(size_t(vertex_count_) * 3);
+  for (uint32_t v = 0; v < vertex_count_; ++v) {
+    const int32_t row = free_index_[v];
+    if (row < 0) continue;
     double x = 0, y = 0, z = 0;
     for (uint32_t k = row_term_start_[row]; k < row_term_start_[row + 1]; ++k) {
       const LabelTerm& t = label_terms_[k];
@@ -154,42 +289,36 @@ bool ReconstructionSystem::solve(const std::vector<uint32_t>& labels, const std:
       y += m(1, 0) * t.a[0] + m(1, 1) * t.a[1] + m(1, 2) * t.a[2];
       z += m(2, 0) * t.a[0] + m(2, 1) * t.a[1] + m(2, 2) * t.a[2];
     }
-    rhs_[3 * row] = x, rhs_[3 * row + 1] = y, rhs_[3 * row + 2] = z;
+    positions[3 * v] = x, positions[3 * v + 1] = y, positions[3 * v + 2] = z;
   }
   return finish_solve(anchor_positions, positions);
 }
 
 bool ReconstructionSystem::solve_per_face(const std::vector<Eigen::Matrix3d>& face_matrices,
                                           const std::vector<double>& anchor_positions, std::vector<double>& positions) {
-  rhs_.assign(size_t(free_count_) * 3, 0.0);
+  if (!factor()) return false;
+  positions.assign(size_t(vertex_count_) * 3, 0.0);
   for (size_t u = 0; u < used_faces_.size(); ++u) {
     const uint32_t j = used_faces_[u];
-    Eigen::Matrix3d local = rhs_maps_[u] * face_matrices[j].transpose();  // row: corner, column: coordinate
+    Eigen::Matrix3d local = rhs_map(u) * face_matrices[j].transpose();  // row: corner, column: coordinate
     for (int r = 0; r < 3; ++r) {
-      const int32_t row = free_index_[faces_[3 * j + r]];
-      if (row < 0) continue;
-      for (int k = 0; k < 3; ++k) rhs_[3 * size_t(row) + k] += local(r, k);
+      const uint32_t v = faces_[3 * j + r];
+      if (free_index_[v] < 0) continue;
+      for (int k = 0; k < 3; ++k) positions[3 * size_t(v) + k] += local(r, k);
     }
   }
   return finish_solve(anchor_positions, positions);
 }
 
 bool ReconstructionSystem::finish_solve(const std::vector<double>& anchor_positions, std::vector<double>& positions) {
-  if (!factor()) return false;
+  // positions holds each free vertex's right-hand side; the factor's permutation indexes vertices.
   for (const auto& e : anchor_coupling_)
-    for (int k = 0; k < 3; ++k) rhs_[3 * size_t(e.row) + k] -= e.value * anchor_positions[3 * e.col + k];
-  if (free_count_ > 0) factor_.solve3(rhs_.data(), scratch_);
-
-  positions.resize(size_t(vertex_count_) * 3);
+    for (int k = 0; k < 3; ++k) positions[3 * size_t(e.row) + k] -= e.value * anchor_positions[3 * e.col + k];
+  if (free_count_ > 0) factor_.solve3(positions.data(), scratch_);
   bool finite = true;
   for (uint32_t v = 0; v < vertex_count_; ++v) {
-    const int32_t row = free_index_[v];
-    if (row < 0) continue;
-    for (int k = 0; k < 3; ++k) {
-      const double p = rhs_[3 * size_t(row) + k];
-      finite = finite && std::isfinite(p);
-      positions[3 * v + k] = p;
-    }
+    if (free_index_[v] < 0) continue;
+    for (int k = 0; k < 3; ++k) finite = finite && std::isfinite(positions[3 * v + k]);
   }
   for (size_t a = 0; a < anchors_.size(); ++a)
     for (int k = 0; k < 3; ++k) {

@@ -26,7 +26,8 @@ class ReconstructionSystem {
   // key_positions: 3 per vertex. face_used[j] == 0 leaves face j out (degenerate in the key frame).
   // anchors: ascending vertex indices. Every vertex that no used face touches must be an anchor, and
   // every connected component of the used faces must hold one; otherwise this fails. Assembles the
-  // system; factor() (or the first solve) factors it.
+  // system; factor() (or the first solve) factors it. `faces` must outlive the solves (the system
+  // reads them, rather than holding a copy of the sequence's faces).
   bool build(const std::vector<double>& key_positions, const std::vector<uint32_t>& faces,
              const std::vector<uint8_t>& face_used, const std::vector<uint32_t>& anchors);
   // Factors the system built, once; false (with error()) when it is not numerically positive
@@ -42,6 +43,10 @@ class ReconstructionSystem {
                       std::vector<double>& positions);
 
   const std::string& error() const { return error_; }
+  // The solve's work memory (4 doubles per free vertex), idle between solves: a caller may use it
+  // for its own work on the frame (the decoder sums the residual modes in it) instead of holding
+  // as much again.
+  std::vector<double>& scratch() { return scratch_; }
 
  private:
   // Each free row's right-hand side is Σ over its faces of S_label · aᵀ, with a the face's
@@ -51,6 +56,10 @@ class ReconstructionSystem {
     uint32_t label;
     double a[3];
   };
+  // Used face u's rhs map, stored or formed again from the key frame (the same bits either way).
+  Eigen::Matrix3d rhs_map(size_t u) const;
+  // Each free row's corners (used face · 3 + corner), in face order: start has free_count_ + 1 offsets.
+  void corners_by_row(std::vector<uint32_t>& start, std::vector<uint32_t>& corners) const;
   void group_by_label(const std::vector<uint32_t>& labels);
   bool finish_solve(const std::vector<double>& anchor_positions, std::vector<double>& positions);
   bool fail(const std::string& message) {
@@ -59,20 +68,29 @@ class ReconstructionSystem {
   }
 
   uint32_t vertex_count_ = 0;
-  std::vector<uint32_t> faces_;
+  const uint32_t* faces_ = nullptr;  // build()'s, which must outlive the solves
   std::vector<uint32_t> used_faces_;        // indices of the faces in the system
-  std::vector<Eigen::Matrix3d> rhs_maps_;   // per used face: its corners' right-hand side is E Sᵀ
+  // Per used face, its corners' right-hand side is E Sᵀ with E its rhs map. The maps are formed
+  // again from the key frame for a GOP's first labelling, which is all a GOP with labels per GOP
+  // has (elephant-gallop: 6 MB less, 72 bytes per face against the key frame's 24 per vertex),
+  // and kept from its second on, as labels per frame need them every frame.
+  std::vector<float> key_as_float_;   // the key frame, if floats hold it exactly
+  std::vector<double> key_positions_;  // else
+  std::vector<Eigen::Matrix3d> rhs_maps_;
+  uint32_t labellings_ = 0;  // grouped since build()
   std::vector<int32_t> free_index_;         // vertex -> row in the system, or -1 for an anchor
   std::vector<uint32_t> anchors_;
-  std::vector<MatrixEntry> anchor_coupling_;  // (free row, anchor slot, value): moves anchors to the rhs
-  std::vector<MatrixEntry> lower_;            // the system's lower triangle, until it is factored
+  std::vector<MatrixEntry> anchor_coupling_;  // (free vertex, anchor slot, value): moves anchors to the rhs
+  LowerTriangle lower_;                       // the system, until it is factored
   bool factored_ = false;
   LdltFactor factor_;
   SolverBackend backend_;
+  std::vector<uint32_t> row_corner_start_;     // per free row, into row_corners_
+  std::vector<uint32_t> row_corners_;          // each row's corners, used face · 3 + corner, in face order
   std::vector<uint32_t> grouped_labels_;       // the labelling the terms below were summed for
   std::vector<uint32_t> row_term_start_;       // per free row, into label_terms_
   std::vector<LabelTerm> label_terms_;
-  std::vector<double> rhs_, scratch_;          // 3 per free row, reused from frame to frame
+  std::vector<double> scratch_;                // the solve's, reused from frame to frame
   uint32_t free_count_ = 0;
   std::string error_;
 };

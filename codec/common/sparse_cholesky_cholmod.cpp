@@ -33,32 +33,38 @@ struct CholmodState {
 
 class CholmodCholesky : public SparseCholesky {
  public:
-  bool factor(uint32_t n, std::vector<MatrixEntry> lower, LdltFactor& out) override {
+  bool factor(LowerTriangle lower, LdltFactor& out) override {
+    const uint32_t n = lower.n;
     auto state = std::make_shared<CholmodState>();
     cholmod_common* common = &state->common;
-    cholmod_triplet* t = cholmod_allocate_triplet(n, n, lower.size(), -1, CHOLMOD_REAL, common);
-    if (!t) return fail("out of memory for the system matrix");
-    auto* ri = static_cast<int*>(t->i);
-    auto* ci = static_cast<int*>(t->j);
-    auto* x = static_cast<double*>(t->x);
-    for (size_t k = 0; k < lower.size(); ++k) {
-      ri[k] = int(lower[k].row);
-      ci[k] = int(lower[k].col);
-      x[k] = lower[k].value;
-    }
-    t->nnz = lower.size();
-    std::vector<MatrixEntry>().swap(lower);
-    cholmod_sparse* a = cholmod_triplet_to_sparse(t, t->nnz, common);
-    cholmod_free_triplet(&t, common);
-    if (!a) return fail("out of memory for the system matrix");
+    // CHOLMOD reads the matrix where it is: a header over our arrays (its int indices are our
+    // uint32 ones, all below 2^31), never given to CHOLMOD to free.
+    cholmod_sparse matrix{};
+    matrix.nrow = matrix.ncol = n;
+    matrix.nzmax = lower.row.size();
+    matrix.p = lower.column_start.data();
+    matrix.i = lower.row.data();
+    matrix.x = lower.value.data();
+    matrix.stype = -1;  // the lower triangle of a symmetric matrix
+    matrix.itype = CHOLMOD_INT;
+    matrix.xtype = CHOLMOD_REAL;
+    matrix.dtype = CHOLMOD_DOUBLE;
+    matrix.sorted = true;
+    matrix.packed = true;
+    cholmod_sparse* a = &matrix;
     cholmod_factor*& f = state->factor;
     f = cholmod_analyze(a, common);
     bool ok = f && cholmod_factorize(a, f, common) && common->status == CHOLMOD_OK && f->minor >= n;
-    cholmod_free_sparse(&a, common);
+    lower = {};
     // Make sure of the layout read below: simplicial, LDLᵀ, packed, columns in order.
     ok = ok && cholmod_change_factor(CHOLMOD_REAL, false, false, true, true, f, common) && !f->is_ll && !f->is_super;
     if (!ok) return fail("the reconstruction system is not positive definite");
     adopt(state, n, out);
+    // What the solve does not read goes now: CHOLMOD's workspace (kept in `common` for the next
+    // factorisation, which never comes: one state per factor) and the factor's other arrays, whose
+    // permutation and column starts adopt() copied (cholmod_free_factor skips null arrays).
+    cholmod_free_work(common);
+    free_unread_arrays(*f, common);
     for (double d : out.diagonal)
       if (!(d > 0)) return fail("the reconstruction system is not positive definite");
     return true;
@@ -91,6 +97,16 @@ class CholmodCholesky : public SparseCholesky {
     out.library_rows = reinterpret_cast<const uint32_t*>(i);  // non-negative ints, read as their unsigned type
     out.library_values = x;
     out.library_storage = state;
+  }
+  static void free_unread_arrays(cholmod_factor& f, cholmod_common* common) {
+    const size_t n = f.n;
+    f.Perm = cholmod_free(n, sizeof(int), f.Perm, common);
+    f.IPerm = cholmod_free(n, sizeof(int), f.IPerm, common);
+    f.ColCount = cholmod_free(n, sizeof(int), f.ColCount, common);
+    f.p = cholmod_free(n + 1, sizeof(int), f.p, common);
+    f.nz = cholmod_free(n, sizeof(int), f.nz, common);
+    f.next = cholmod_free(n + 2, sizeof(int), f.next, common);
+    f.prev = cholmod_free(n + 2, sizeof(int), f.prev, common);
   }
   bool fail(const char* message) {
     error_ = message;

@@ -2,45 +2,63 @@
 // that must not link CHOLMOD (a permissive licence, WebAssembly). Chosen with -DLTMC_SOLVER=eigen.
 #include <Eigen/SparseCholesky>
 #include <Eigen/SparseCore>
+#include <memory>
 
 #include "codec/common/sparse_cholesky.h"
 
 namespace ltmc {
 namespace {
 
+using Ldlt = Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower, Eigen::AMDOrdering<int>>;
+
+// True if every stored entry of L lies below the diagonal (Eigen's LDLᵀ stores none on it).
+bool below_diagonal_only(const Eigen::SparseMatrix<double>& l) {
+  for (Eigen::Index j = 0; j < l.outerSize(); ++j)
+    for (Eigen::SparseMatrix<double>::InnerIterator it(l, j); it; ++it)
+      if (it.row() <= j) return false;
+  return true;
+}
+
 class EigenCholesky : public SparseCholesky {
  public:
-  bool factor(uint32_t n, std::vector<MatrixEntry> lower, LdltFactor& out) override {
-    Eigen::SparseMatrix<double> a(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(n));
-    {
-      std::vector<Eigen::Triplet<double>> triplets;
-      triplets.reserve(lower.size());
-      for (const auto& e : lower) triplets.emplace_back(int(e.row), int(e.col), e.value);
-      std::vector<MatrixEntry>().swap(lower);
-      a.setFromTriplets(triplets.begin(), triplets.end());  // sums duplicates
-    }
-    Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower, Eigen::AMDOrdering<int>> ldlt(a);
-    if (ldlt.info() != Eigen::Success) return fail("the reconstruction system is not positive definite");
+  bool factor(LowerTriangle lower, LdltFactor& out) override {
+    const uint32_t n = lower.n;
+    // Eigen's own copy of the matrix (its indices are ints, ours uint32 below 2^31), then ours freed.
+    Eigen::SparseMatrix<double> a = Eigen::Map<const Eigen::SparseMatrix<double>>(
+        Eigen::Index(n), Eigen::Index(n), Eigen::Index(lower.row.size()),
+        reinterpret_cast<const int*>(lower.column_start.data()), reinterpret_cast<const int*>(lower.row.data()),
+        lower.value.data());
+    lower = {};
+    auto ldlt = std::make_shared<Ldlt>(a);
+    Eigen::SparseMatrix<double>().swap(a);
+    if (ldlt->info() != Eigen::Success) return fail("the reconstruction system is not positive definite");
     out = LdltFactor{};
     out.n = n;
     // Eigen solves x = P⁻¹ L⁻ᵀ D⁻¹ L⁻¹ P b, with (P b)[P.indices()[i]] = b[i]: row k of the factored
     // matrix is row i of A where P.indices()[i] = k, which is P⁻¹'s index k.
-    const auto& inverse = ldlt.permutationPinv().indices();
+    const auto& inverse = ldlt->permutationPinv().indices();
     out.permutation.assign(inverse.data(), inverse.data() + n);
-    const Eigen::VectorXd d = ldlt.vectorD();  // returned by value
+    const Eigen::VectorXd d = ldlt->vectorD();  // returned by value
     out.diagonal.assign(d.data(), d.data() + n);
-    const auto& l = ldlt.matrixL().nestedExpression();  // unit lower, diagonal not stored
-    out.column_start.reserve(size_t(n) + 1);
-    out.row_index.reserve(size_t(l.nonZeros()));  // exactly, not grown by doubling
-    out.value.reserve(size_t(l.nonZeros()));
-    out.column_start.push_back(0);
-    for (Eigen::Index j = 0; j < Eigen::Index(n); ++j) {
-      for (Eigen::SparseMatrix<double>::InnerIterator it(l, j); it; ++it)
-        if (it.row() > j) {
-          out.row_index.push_back(uint32_t(it.row()));
-          out.value.push_back(it.value());
-        }
-      out.column_start.push_back(uint32_t(out.row_index.size()));
+    const auto& l = ldlt->matrixL().nestedExpression();  // unit lower, diagonal not stored
+    out.column_start.assign(l.outerIndexPtr(), l.outerIndexPtr() + n + 1);
+    if (l.isCompressed() && below_diagonal_only(l)) {
+      // Read in place, as with CHOLMOD: a copy beside Eigen's would double the peak.
+      out.library_rows = reinterpret_cast<const uint32_t*>(l.innerIndexPtr());  // non-negative ints
+      out.library_values = l.valuePtr();
+      out.library_storage = ldlt;
+    } else {
+      out.column_start.assign(1, 0);
+      out.row_index.reserve(size_t(l.nonZeros()));  // exactly, not grown by doubling
+      out.value.reserve(size_t(l.nonZeros()));
+      for (Eigen::Index j = 0; j < Eigen::Index(n); ++j) {
+        for (Eigen::SparseMatrix<double>::InnerIterator it(l, j); it; ++it)
+          if (it.row() > j) {
+            out.row_index.push_back(uint32_t(it.row()));
+            out.value.push_back(it.value());
+          }
+        out.column_start.push_back(uint32_t(out.row_index.size()));
+      }
     }
     for (double d : out.diagonal)
       if (!(d > 0)) return fail("the reconstruction system is not positive definite");

@@ -26,8 +26,10 @@ class GopDecoder {
   // The GOP's residual modes, from its KEYF (1.2) or the RMOD after it (1.3). Taken by value: the
   // coefficients' residuals are freed as soon as they are spent.
   bool start_residual_modes(format::ResidualModeFields modes, std::string& error);
-  // The next intermediate frame's positions (3 per vertex), from its parsed INTF.
-  bool decode_intermediate(const format::IntermediateFrameChunk& frame, std::vector<double>& positions,
+  // The next intermediate frame's positions (3 per vertex), from its parsed INTF. Taken by value:
+  // its label changes (a GOP's first frame has one per face) are freed before the solve, whose
+  // first factors the system.
+  bool decode_intermediate(format::IntermediateFrameChunk frame, std::vector<double>& positions,
                            std::string& error);
 
   uint32_t anchor_count() const { return uint32_t(anchors_.size()); }
@@ -50,7 +52,6 @@ class GopDecoder {
   uint32_t mode_count_ = 0;
   uint32_t mode_frames_ = 0;  // the intermediate frames they cover
   ModeCoefficients mode_coefficients_;
-  std::vector<double> mode_scratch_;
   std::vector<double> scaled_mode_values_;  // frame by frame, 3 per mode: value · coefficient step
   uint32_t mode_frame_ = 0;                 // the next intermediate frame's row in scaled_mode_values_
   LowerNeighbours lower_neighbours_;        // from the faces, built at the first GOP with modes

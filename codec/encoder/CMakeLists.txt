@@ -3,6 +3,7 @@
 # the residual mode fit, a GOP's coding and the target search, and the whole-file and live
 # encoders that write the sequence. Players never link it.
 add_library(ltmc_codec_encoder STATIC
+  parallel_for.cpp
   kmeans.cpp
   principal_components.cpp
   anchors.cpp

@@ -8,6 +8,7 @@
 #include "codec/encoder/anchors.h"
 #include "codec/encoder/cluster_matrices.h"
 #include "codec/encoder/kmeans.h"
+#include "codec/encoder/parallel_for.h"
 #include "codec/encoder/principal_components.h"
 #include "format/container.h"
 
@@ -78,10 +79,11 @@ bool code_key_frame(const SequenceContext& sequence, uint32_t key, const std::ve
 
 // Step 2, the transforms (the paper's Eq. 4): for each intermediate frame m (frames[m + 1]), 9
 // floats per used face, its local frame there times its inverse one in the decoded key frame.
+// Frame by frame on the GOP's threads.
 std::vector<std::vector<float>> face_transforms(const SequenceContext& sequence, const KeyFrameState& state,
                                                 const std::vector<std::vector<double>>& frames) {
   std::vector<std::vector<float>> transforms(frames.size() - 1);
-  for (size_t m = 0; m < transforms.size(); ++m) {
+  parallel_for(transforms.size(), sequence.threads, [&](size_t m) {
     const std::vector<double>& frame = frames[m + 1];
     transforms[m].resize(state.used.size() * 9);
     for (size_t u = 0; u < state.used.size(); ++u) {
@@ -90,7 +92,7 @@ std::vector<std::vector<float>> face_transforms(const SequenceContext& sequence,
           local_frame(&frame[3 * f[0]], &frame[3 * f[1]], &frame[3 * f[2]]) * state.frame_inverse[state.used[u]];
       for (int i = 0; i < 9; ++i) transforms[m][9 * u + i] = float(q(i / 3, i % 3));
     }
-  }
+  });
   return transforms;
 }
 
@@ -109,18 +111,19 @@ Trajectories face_trajectories(const EncoderOptions& options, const std::vector<
   return t;
 }
 
-Labelling cluster_trajectories(const EncoderOptions& options, const Trajectories& trajectories, uint32_t key) {
+Labelling cluster_trajectories(const EncoderOptions& options, const Trajectories& trajectories, uint32_t key,
+                               uint32_t threads) {
   KMeansResult clusters = kmeans(trajectories.points, trajectories.dim, options.clusters, nullptr,
-                                 options.kmeans_iterations, kKMeansSeed + key);
+                                 options.kmeans_iterations, kKMeansSeed + key, threads);
   return {std::move(clusters.labels), std::max<uint32_t>(clusters.k, 1)};
 }
 
 // Labels for frame t alone (the paper's setting), the clustering started from the previous
 // frame's centroids, which it then replaces.
 Labelling cluster_frame(const EncoderOptions& options, const std::vector<float>& transforms, uint32_t t,
-                        std::vector<float>& centroids) {
+                        std::vector<float>& centroids, uint32_t threads) {
   KMeansResult clusters = kmeans(transforms, 9, options.clusters, centroids.empty() ? nullptr : &centroids,
-                                 options.kmeans_iterations, kKMeansSeed + t);
+                                 options.kmeans_iterations, kKMeansSeed + t, threads);
   centroids = std::move(clusters.centroids);
   return {std::move(clusters.labels), std::max<uint32_t>(clusters.k, 1)};
 }
@@ -264,10 +267,10 @@ bool prepare_gop(const SequenceContext& sequence, uint32_t key, const std::vecto
 }
 
 bool code_gop_frames(const SequenceContext& sequence, uint32_t key, const std::vector<std::vector<double>>& frames,
-                     GopBasis& basis, bool reconstruct, GopDraft& draft, std::string& error,
+                     const GopBasis& basis, bool reconstruct, GopDraft& draft, std::string& error,
                      const GopDraft* labels_from) {
   const EncoderOptions& options = sequence.options;
-  KeyFrameState& state = basis.state;
+  const KeyFrameState& state = basis.state;
   AnchorCoder anchor_coder(state.anchors, sequence.anchor_step);
   if (!anchor_coder.start(state.decoded))
     return error = at_frame(key, "the mesh lies too far from the origin for its size"), false;
@@ -275,48 +278,85 @@ bool code_gop_frames(const SequenceContext& sequence, uint32_t key, const std::v
   const uint32_t intermediate_count = uint32_t(frames.size() - 1);
   const bool reuse = labels_from && !labels_from->labellings.empty() &&
                      labels_from->labellings[0].labels.size() == state.used.size();
+  // Step 3: one labelling for the GOP, or one per frame, each clustering started from the
+  // previous frame's centroids.
   if (reuse) {
     draft.labellings = labels_from->labellings;
   } else if (options.labels_per_gop && intermediate_count > 0) {
-    draft.labellings.push_back(cluster_trajectories(options, basis.trajectories, key));
+    draft.labellings.push_back(cluster_trajectories(options, basis.trajectories, key, sequence.threads));
+  } else {
+    std::vector<float> centroids;
+    for (uint32_t m = 0; m < intermediate_count; ++m)
+      draft.labellings.push_back(cluster_frame(options, basis.transforms[m], key + 1 + m, centroids, sequence.threads));
   }
+  auto labelling_of = [&](uint32_t m) -> const Labelling& {
+    return draft.labellings[draft.labellings.size() == 1 ? 0 : m];
+  };
+  // Step 4's fits (Eq. 10), each frame's on its own, on the GOP's threads.
+  std::vector<std::vector<Eigen::Matrix3d>> matrices(intermediate_count);
+  parallel_for(intermediate_count, sequence.threads, [&](size_t m) {
+    const Labelling& labelling = labelling_of(uint32_t(m));
+    matrices[m] = fit_cluster_matrices(labelling.clusters, labelling.labels, state.used, sequence.faces, state.frame,
+                                       frames[m + 1]);
+  });
 
+  // The label changes, the matrices on the matrix step and the anchors, frame after frame: each
+  // is predicted from the frames before. What the decoder's solve then takes for each frame is
+  // kept for step 6: its labels (per face, as the decoder holds them; a labelling per GOP
+  // changes them at the first frame only), its decoded matrices and its anchors' positions.
   ClusterMatrixCoder matrix_coder(options.matrix_step_log2, options.matrix_dead_zone);
-  std::vector<uint32_t> labels(sequence.face_count, 0);  // per face, as the decoder holds them
-  std::vector<float> centroids;                          // per-frame clustering: the previous frame's
-  // What the decoder's solve misses in each frame (original minus reconstruction): for the
-  // residual modes, and for measuring the errors.
-  draft.residuals.assign(reconstruct ? intermediate_count : 0, {});
+  std::vector<uint32_t> labels(sequence.face_count, 0);
+  std::vector<std::vector<uint32_t>> label_states;  // the distinct labels the solves take
+  std::vector<uint32_t> label_state_of(intermediate_count, 0);
+  std::vector<std::vector<Eigen::Matrix3d>> decoded_matrices(reconstruct ? intermediate_count : 0);
+  std::vector<std::vector<double>> anchor_positions(intermediate_count);
   draft.intermediates.assign(intermediate_count, {});
-  for (uint32_t m = 0; m < intermediate_count; ++m) {
+  uint32_t coded_frames = intermediate_count;  // the frames before the first that failed
+  std::string coding_error;
+  for (uint32_t m = 0; m < intermediate_count && coded_frames == intermediate_count; ++m) {
     const uint32_t t = key + 1 + m;
-    const std::vector<double>& target = frames[m + 1];
     format::IntermediateFrameChunk& intermediate = draft.intermediates[m];
     intermediate.frame_index = t;
-    // Step 3.
-    if (!reuse && !options.labels_per_gop)
-      draft.labellings.push_back(cluster_frame(options, basis.transforms[m], t, centroids));
-    const Labelling& frame_labelling = draft.labellings[draft.labellings.size() == 1 ? 0 : m];
+    const Labelling& frame_labelling = labelling_of(m);
     intermediate.cluster_count = frame_labelling.clusters;
     code_label_changes(state.used, frame_labelling.labels, labels, intermediate);
-    // Step 4, one matrix per cluster (Eq. 10), coded on the matrix step.
-    const std::vector<Eigen::Matrix3d> matrices = fit_cluster_matrices(
-        frame_labelling.clusters, frame_labelling.labels, state.used, sequence.faces, state.frame, target);
-    std::vector<Eigen::Matrix3d> decoded_matrices;
-    if (!matrix_coder.code(matrices, intermediate.matrix_residuals, &decoded_matrices, error))
-      return error = at_frame(t, error), false;
-    // Step 5.
-    std::vector<double> anchor_positions;
-    if (!anchor_coder.code(target, intermediate.anchor_residuals, anchor_positions, error))
-      return error = at_frame(t, error), false;
-    // Step 6, the decoder's reconstruction of this frame, exactly as it will form it.
     if (reconstruct) {
-      std::vector<double>& residual = draft.residuals[m];
-      if (!state.system.solve(labels, decoded_matrices, anchor_positions, residual))
-        return error = at_frame(t, state.system.error()), false;
-      for (size_t i = 0; i < residual.size(); ++i) residual[i] = target[i] - residual[i];
+      if (label_states.empty() || intermediate.has_label_changes) label_states.push_back(labels);
+      label_state_of[m] = uint32_t(label_states.size() - 1);
+    }
+    if (!matrix_coder.code(matrices[m], intermediate.matrix_residuals, reconstruct ? &decoded_matrices[m] : nullptr,
+                           coding_error) ||
+        !anchor_coder.code(frames[m + 1], intermediate.anchor_residuals, anchor_positions[m], coding_error)) {
+      coding_error = at_frame(t, coding_error);
+      coded_frames = m;
     }
   }
+  // Step 6, the decoder's reconstruction of each frame, exactly as it will form it: what its
+  // solve misses (original minus reconstruction), for the residual modes and for measuring the
+  // errors. The frames are shared out in runs, each run solving on a copy of the system (a solve
+  // keeps scratch in it), and each frame's result is the same whichever copy solves it.
+  draft.residuals.assign(reconstruct ? intermediate_count : 0, {});
+  if (reconstruct && coded_frames > 0) {
+    const uint32_t runs = std::min<uint32_t>(std::max<uint32_t>(sequence.threads, 1), coded_frames);
+    std::vector<std::string> solve_errors(coded_frames);
+    parallel_for(runs, runs, [&](size_t run) {
+      ReconstructionSystem system = state.system;
+      const uint32_t first = uint32_t(uint64_t(coded_frames) * run / runs);
+      const uint32_t last = uint32_t(uint64_t(coded_frames) * (run + 1) / runs);
+      for (uint32_t m = first; m < last; ++m) {
+        std::vector<double>& residual = draft.residuals[m];
+        if (!system.solve(label_states[label_state_of[m]], decoded_matrices[m], anchor_positions[m], residual)) {
+          solve_errors[m] = at_frame(key + 1 + m, system.error());
+          return;
+        }
+        const std::vector<double>& target = frames[m + 1];
+        for (size_t i = 0; i < residual.size(); ++i) residual[i] = target[i] - residual[i];
+      }
+    });
+    for (const std::string& e : solve_errors)  // the earliest frame's failure, as frame by frame
+      if (!e.empty()) return error = e, false;
+  }
+  if (coded_frames < intermediate_count) return error = coding_error, false;
   serialize_intermediates(draft.intermediates, sequence.face_count, draft.payloads, draft.records);
   return true;
 }

@@ -74,7 +74,7 @@ bool prepare_gop(const SequenceContext& sequence, uint32_t key, const std::vecto
 // same faces): a key frame at another qp moves the transforms too little to change which faces
 // move alike.
 bool code_gop_frames(const SequenceContext& sequence, uint32_t key, const std::vector<std::vector<double>>& frames,
-                     GopBasis& basis, bool reconstruct, GopDraft& draft, std::string& error,
+                     const GopBasis& basis, bool reconstruct, GopDraft& draft, std::string& error,
                      const GopDraft* labels_from = nullptr);
 
 // The labels of `from` (drafted on a key frame whose used faces were `from_used`), carried to the

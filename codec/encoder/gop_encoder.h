@@ -29,6 +29,15 @@ struct SequenceContext {
   // (a whole-file encode), rather than before (a live one): the first key frame at another qp
   // then only has to keep the file's faces, not CONK's listed points too.
   bool connectivity_from_chosen_key = false;
+  // The threads this GOP's coding may use inside it (parallel_for.h): its share of
+  // EncoderOptions::threads while other GOPs are coded at once. The bytes do not depend on it.
+  uint32_t threads = 1;
+  // The same sequence with another thread budget.
+  SequenceContext with_threads(uint32_t gop_threads) const {
+    SequenceContext copy = *this;
+    copy.threads = gop_threads;
+    return copy;
+  }
   // The modes' coefficient step is anchor_step · 2^this.
   int coefficient_step_shift() const { return options.anchor_step_log2 - options.mode_coefficient_step_log2; }
 };

@@ -4,6 +4,7 @@
 #include <optional>
 
 #include "codec/encoder/gop_encoder.h"
+#include "codec/encoder/parallel_for.h"
 
 namespace ltmc {
 
@@ -29,12 +30,20 @@ bool encode_gop_pieces(const SequenceContext& sequence, uint32_t key, const std:
   const size_t half = frames.size() / 2;
   const std::vector<std::vector<double>> first(frames.begin(), frames.begin() + half);
   const std::vector<std::vector<double>> second(frames.begin() + half, frames.end());
-  std::vector<CodedGop> halves;
-  if (!encode_gop_pieces(sequence, key, first, precoded_copy ? &*precoded_copy : nullptr, halves) ||
-      !encode_gop_pieces(sequence, key + uint32_t(half), second, nullptr, halves)) {
-    pieces.push_back(std::move(halves.back()));
+  // The halves at once, each on its share of the GOP's threads; the first one's failure is the
+  // one reported, as when they are coded one after the other.
+  std::vector<CodedGop> halves, second_halves;
+  uint8_t coded[2] = {0, 0};
+  const SequenceContext each_half = sequence.with_threads(threads_per_task(sequence.threads, 2));
+  parallel_for(2, sequence.threads, [&](size_t i) {
+    coded[i] = i == 0 ? encode_gop_pieces(each_half, key, first, precoded_copy ? &*precoded_copy : nullptr, halves)
+                      : encode_gop_pieces(each_half, key + uint32_t(half), second, nullptr, second_halves);
+  });
+  if (!coded[0] || !coded[1]) {
+    pieces.push_back(std::move(coded[0] ? second_halves.back() : halves.back()));
     return false;
   }
+  for (CodedGop& piece : second_halves) halves.push_back(std::move(piece));
   bool keep = false;
   if (size_target) {
     // Kept if the pieces together stay within the size and come nearer the original.

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <limits>
 
+#include "codec/encoder/parallel_for.h"
 #include "codec/encoder/splitmix64.h"
 
 namespace ltmc {
@@ -66,7 +67,7 @@ std::vector<float> kmeans_plus_plus_seeds(const std::vector<float>& points, size
 }
 
 KMeansResult kmeans(const std::vector<float>& points, size_t dim, uint32_t k, const std::vector<float>* warm_start,
-                    int max_iterations, uint64_t seed) {
+                    int max_iterations, uint64_t seed, uint32_t threads) {
   KMeansResult result;
   const size_t n = dim ? points.size() / dim : 0;
   k = uint32_t(std::min<size_t>(k, n));
@@ -80,20 +81,26 @@ KMeansResult kmeans(const std::vector<float>& points, size_t dim, uint32_t k, co
   std::vector<float> best_distance(n);
   std::vector<double> sums(size_t(k) * dim);
   std::vector<uint32_t> counts(k);
+  constexpr size_t kPointsPerRun = 512;
+  const size_t runs = (n + kPointsPerRun - 1) / kPointsPerRun;
   for (int iteration = 0; iteration < max_iterations; ++iteration) {
-    bool changed = false;
-    for (size_t i = 0; i < n; ++i) {
-      const float* p = &points[i * dim];
-      float best = std::numeric_limits<float>::infinity();
-      uint32_t label = 0;
-      for (uint32_t c = 0; c < k; ++c) {
-        float d = distance2(p, &result.centroids[c * dim], dim);
-        if (d < best) best = d, label = c;
+    // Each point's nearest centroid, in runs of points shared out over the threads.
+    std::vector<uint8_t> run_changed(runs, 0);
+    parallel_for(runs, threads, [&](size_t run) {
+      for (size_t i = run * kPointsPerRun, end = std::min(n, i + kPointsPerRun); i < end; ++i) {
+        const float* p = &points[i * dim];
+        float best = std::numeric_limits<float>::infinity();
+        uint32_t label = 0;
+        for (uint32_t c = 0; c < k; ++c) {
+          float d = distance2(p, &result.centroids[c * dim], dim);
+          if (d < best) best = d, label = c;
+        }
+        best_distance[i] = best;
+        if (iteration == 0 || label != result.labels[i]) run_changed[run] = 1;
+        result.labels[i] = label;
       }
-      best_distance[i] = best;
-      if (iteration == 0 || label != result.labels[i]) changed = true;
-      result.labels[i] = label;
-    }
+    });
+    const bool changed = std::find(run_changed.begin(), run_changed.end(), 1) != run_changed.end();
     if (!changed || iteration + 1 == max_iterations) break;  // labels always match the centroids returned
     std::fill(sums.begin(), sums.end(), 0.0);
     std::fill(counts.begin(), counts.end(), 0u);

@@ -16,9 +16,10 @@ struct KMeansResult {
 };
 
 // k is capped at the number of points. With warm_start (k rows) no seeding is done. A cluster that
-// ends up empty is re-seeded at the point farthest from its centroid.
+// ends up empty is re-seeded at the point farthest from its centroid. Each iteration's assignment
+// of points to centroids runs on up to `threads` threads; the result does not depend on them.
 KMeansResult kmeans(const std::vector<float>& points, size_t dim, uint32_t k, const std::vector<float>* warm_start,
-                    int max_iterations, uint64_t seed);
+                    int max_iterations, uint64_t seed, uint32_t threads = 1);
 
 // k-means++ seeding alone (exposed for tests): k rows of dim.
 std::vector<float> kmeans_plus_plus_seeds(const std::vector<float>& points, size_t dim, uint32_t k, uint64_t seed);

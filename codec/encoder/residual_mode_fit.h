@@ -53,10 +53,12 @@ class ResidualModeFit {
   // O(V·r²) instead of a pass over every frame. Without the decoder's rounding to float32.
   double remaining_energy(const QuantisedModes& modes, double coefficient_step) const;
   double energy() const { return e_.squaredNorm(); }  // the same without modes
+  // The quantised basis and its product with Eᵀ, for every mode count at once: what the first
+  // quantise() forms. Called first, quantise() at the same mode step changes nothing in the fit,
+  // so that several threads may quantise at once.
+  void prepare(const ModeFitOptions& options);
 
  private:
-  // The quantised basis and its product with Eᵀ, for every mode count at once.
-  void prepare(const ModeFitOptions& options);
 
   Eigen::MatrixXd e_;      // the residual trajectories, a row per vertex (fixed ones zero)
   Eigen::MatrixXd modes_;  // the leading unit eigenvectors of EᵀE, strongest first, a column each

@@ -9,6 +9,7 @@
 #include "codec/encoder/bounding_box.h"
 #include "codec/encoder/gop_encoder.h"
 #include "codec/encoder/gop_placement.h"
+#include "codec/encoder/parallel_for.h"
 #include "codec/encoder/sequence_start.h"
 #include "codec/encoder/sequence_writer.h"
 #include "codec/encoder/texture_coordinate_coding.h"
@@ -88,6 +89,9 @@ bool find_cuts(const FrameReader& reader, uint32_t frame_count, const std::vecto
 // result waits in its slot. A failure stops further GOPs from starting, and every GOP before it
 // still finishes, so the error reported is always the earliest GOP's, as with one thread.
 // Frame 0 (`first_frame`, already read and checked) and its coded key frame go to GOP 0.
+// The threads not coding a GOP of their own are shared out inside the GOPs (SequenceContext::
+// threads): a GOP starting takes its share of the GOPs still to start, out of what the GOPs
+// being coded leave free, so that one GOP alone gets them all and no more than `threads` run.
 bool encode_gops(const SequenceContext& context, const std::vector<uint32_t>& boundaries, FrameReader& reader,
                  std::vector<double>& first_frame, CodedKeyFrame& first_key, uint32_t threads,
                  std::vector<std::vector<CodedGop>>& gops, std::string& error) {
@@ -95,31 +99,49 @@ bool encode_gops(const SequenceContext& context, const std::vector<uint32_t>& bo
   gops.assign(gop_count, {});  // a GOP missing a quality target may come back as several
   std::vector<std::string> errors(gop_count);
   std::vector<uint8_t> gop_ok(gop_count, 0);
-  std::atomic<uint32_t> next_gop{0};
-  std::atomic<bool> failed{false};
+  threads = std::max<uint32_t>(1, threads);
+  const uint32_t thread_count = std::min(threads, gop_count);
+  std::mutex budget_mutex;
+  uint32_t next_gop = 0, threads_in_use = 0;
+  bool failed = false;
   auto worker = [&]() {
     for (;;) {
-      if (failed.load()) return;
-      const uint32_t g = next_gop.fetch_add(1);
-      if (g >= gop_count) return;
+      uint32_t g, gop_threads;
+      {
+        std::lock_guard<std::mutex> lock(budget_mutex);
+        if (failed || next_gop >= gop_count) return;
+        g = next_gop++;
+        const uint32_t fair = threads_per_task(threads, std::min(thread_count, gop_count - g));
+        gop_threads = std::max<uint32_t>(1, std::min(fair, threads - std::min(threads, threads_in_use)));
+        threads_in_use += gop_threads;
+      }
       const uint32_t key = boundaries[g], end = boundaries[g + 1];
       std::vector<std::vector<double>> frames(end - key);
-      bool ok = true;
       if (key == 0) frames[0] = std::move(first_frame);
-      for (uint32_t t = key == 0 ? 1 : key; t < end && ok; ++t) ok = reader.read(t, frames[t - key], errors[g]);
-      if (ok && !encode_gop_pieces(context, key, frames, key == 0 ? &first_key : nullptr, gops[g])) {
+      // The GOP's frames read on its threads; the earliest frame's failure is the one reported.
+      std::vector<std::string> read_errors(end - key);
+      std::vector<uint8_t> read_ok(end - key, 1);
+      parallel_for(end - key, gop_threads, [&](size_t m) {
+        if (key + m > 0) read_ok[m] = reader.read(key + uint32_t(m), frames[m], read_errors[m]);
+      });
+      bool ok = true;
+      for (size_t m = 0; m < read_ok.size() && ok; ++m)
+        if (!read_ok[m]) errors[g] = std::move(read_errors[m]), ok = false;
+      if (ok && !encode_gop_pieces(context.with_threads(gop_threads), key, frames, key == 0 ? &first_key : nullptr,
+                                   gops[g])) {
         errors[g] = gops[g].back().error;
         ok = false;
       }
       gop_ok[g] = ok;
-      if (!ok) {
-        failed = true;
-        return;
+      {
+        std::lock_guard<std::mutex> lock(budget_mutex);
+        threads_in_use -= gop_threads;
+        if (!ok) failed = true;
       }
+      if (!ok) return;
       reader.finished(end - key);
     }
   };
-  const uint32_t thread_count = std::max<uint32_t>(1, std::min(threads, gop_count));
   std::vector<std::thread> pool;
   for (uint32_t i = 1; i < thread_count; ++i) pool.emplace_back(worker);
   worker();

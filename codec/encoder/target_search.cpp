@@ -14,6 +14,7 @@
 
 #include "codec/encoder/gop_coding.h"
 #include "codec/encoder/mode_count_search.h"
+#include "codec/encoder/parallel_for.h"
 #include "format/container.h"
 
 namespace ltmc {
@@ -76,7 +77,8 @@ SequenceContext with_options(const SequenceContext& sequence, const EncoderOptio
                          sequence.anchor_step,
                          sequence.lower_neighbours,
                          sequence.measure_errors,
-                         sequence.connectivity_from_chosen_key};
+                         sequence.connectivity_from_chosen_key,
+                         sequence.threads};
 }
 
 // What every stage of one GOP's search reads.
@@ -205,13 +207,26 @@ class ModeStepSearch {
   format::ResidualModeFields steps_;  // the modes' steps, for measuring before their fields are coded
 };
 
+// One level coded and its steps' candidates chosen (TargetSearch::trial), not yet compared with
+// the best so far (TargetSearch::take): trials of one search can then run at once, since only
+// the comparison depends on the trials before.
+struct LevelTrial {
+  int level = -1;
+  std::shared_ptr<GopBasis> basis;
+  LevelCoding coding;
+  std::vector<EncoderOptions> step_options;  // per mode step, coarse to fine
+  std::vector<TargetCandidate> candidates;   // per mode step
+  bool coded = false;                        // false: code_level failed, with `error`
+  std::string error;
+};
+
 class TargetSearch {
  public:
   TargetSearch(const SearchInput& input, CodedGop& gop) : in_(input), gop_(gop) {}
 
   bool run(CodedKeyFrame* precoded) {
     // The first key frame fixed the file's faces: at another qp, it must come out of Draco with
-    // the same ones (try_key_frame).
+    // the same ones (key_frame_trial).
     if (precoded) first_key_ = *precoded;
     // The key frame, the transforms and the trajectories are the same at every level.
     basis_ = std::make_shared<GopBasis>();
@@ -228,16 +243,28 @@ class TargetSearch {
   // need not fall steadily either way; then on from the best of them (coarser from the first,
   // finer from the others) while that keeps improving. A quality target not met yet: finer until
   // it is. A size target over budget: coarser until it fits. False on an error (in gop.error).
+  // With several threads, two levels are coded at once: the first probes, then each level with
+  // the one after it, which is taken only if the search goes on to it (else its work is lost).
   bool search_levels() {
     constexpr int kFirstProbes = 2;
-    auto at_asked_qp = [&](int level) { return try_level(level, in_.sequence.options, basis_); };
-    for (int level = kFirstTargetLevel; level < kFirstTargetLevel + kFirstProbes; ++level)
-      if (!at_asked_qp(level).has_value()) return false;
+    const int parallel = in_.sequence.threads > 1 ? 2 : 1;
+    std::vector<LevelTrial> probes = level_trials({kFirstTargetLevel, kFirstTargetLevel + 1});
+    for (LevelTrial& probe : probes)
+      if (!take(probe).has_value()) return false;
     int direction = best_.level > kFirstTargetLevel ? +1 : -1;
     if (!best_.met) direction = in_.size_target ? -1 : +1;
-    for (int level = direction > 0 ? kFirstTargetLevel + kFirstProbes : kFirstTargetLevel - 1;
-         level >= 0 && level < kTargetLevelCount; level += direction) {
-      const std::optional<bool> improved = at_asked_qp(level);
+    auto in_range = [](int level) { return level >= 0 && level < kTargetLevelCount; };
+    std::vector<LevelTrial> ahead;  // trials of the next levels, coded at once
+    for (int level = direction > 0 ? kFirstTargetLevel + kFirstProbes : kFirstTargetLevel - 1; in_range(level);
+         level += direction) {
+      if (ahead.empty()) {
+        std::vector<int> levels;
+        for (int l = level; in_range(l) && int(levels.size()) < parallel; l += direction) levels.push_back(l);
+        ahead = level_trials(levels);
+      }
+      LevelTrial trial = std::move(ahead.front());
+      ahead.erase(ahead.begin());
+      const std::optional<bool> improved = take(trial);
       if (!improved.has_value()) return false;
       const bool still_missing = !best_.met && (in_.size_target ? direction < 0 : direction > 0);
       if (!*improved && !still_missing) break;
@@ -245,13 +272,26 @@ class TargetSearch {
     return true;
   }
 
-  // Codes the GOP at one level on `basis` (its key frame coded with key_options) and keeps it
-  // if it is better than the best so far: whether it was, or nothing on an error (in gop.error).
-  // With `only_step`, at that one of the level's steps, with `labels_from`, on its labels, and with
-  // a `modes_hint`, searching the mode count from there.
-  std::optional<bool> try_level(int level, const EncoderOptions& key_options, const std::shared_ptr<GopBasis>& basis,
-                                int only_step = 0, const GopDraft* labels_from = nullptr,
-                                std::optional<uint32_t> modes_hint = std::nullopt) {
+  // The levels' trials at the asked key frame, coded at once on the GOP's threads.
+  std::vector<LevelTrial> level_trials(const std::vector<int>& levels) const {
+    std::vector<LevelTrial> trials(levels.size());
+    const uint32_t threads = threads_per_task(in_.sequence.threads, levels.size());
+    parallel_for(levels.size(), in_.sequence.threads, [&](size_t i) {
+      trials[i] = trial(levels[i], in_.sequence.options, basis_, threads);
+    });
+    return trials;
+  }
+
+  // Codes the GOP at one level on `basis` (its key frame coded with key_options) with `threads`,
+  // and chooses each of its mode steps' candidates. With `only_step`, at that one of the level's
+  // steps, with `labels_from`, on its labels, and with a `modes_hint`, searching the mode count
+  // from there. Reads nothing the search changes: trials may run at once.
+  LevelTrial trial(int level, const EncoderOptions& key_options, const std::shared_ptr<GopBasis>& basis,
+                   uint32_t threads, int only_step = 0, const GopDraft* labels_from = nullptr,
+                   std::optional<uint32_t> modes_hint = std::nullopt) const {
+    LevelTrial result;
+    result.level = level;
+    result.basis = basis;
     TargetLevel setting = kTargetLevels[level];
     if (only_step != 0) setting.mode_coefficient_step_log2 = {int8_t(only_step)};
     EncoderOptions options = key_options;
@@ -259,31 +299,54 @@ class TargetSearch {
     options.residual_modes = format::kMaxResidualModes;
     for (int8_t step : setting.mode_coefficient_step_log2)
       if (step != 0) options.mode_coefficient_step_log2 = step;  // the finest
-    LevelCoding coding;
-    if (!code_level(options, *basis, labels_from, coding)) return std::nullopt;
-    bool improved = false;
+    const SequenceContext at_finest = with_options(in_.sequence, options).with_threads(threads);
+    if (!code_level(at_finest, *basis, labels_from, result.coding, result.error)) return result;
+    result.coded = true;
     for (int8_t step : setting.mode_coefficient_step_log2) {
       if (step == 0) break;
       options.mode_coefficient_step_log2 = step;
-      const SequenceContext at_step = with_options(in_.sequence, options);
-      TargetCandidate candidate = ModeStepSearch(in_, level, at_step, *basis, coding).choose(modes_hint);
-      if (!better(in_.target, candidate, best_)) continue;
-      best_ = std::move(candidate);
-      best_options_ = options;
+      result.step_options.push_back(options);
+    }
+    // The steps' mode count searches, at once: they share the level's fit, read only once its
+    // quantised basis is formed (the mode step is the same for all).
+    const size_t steps = result.step_options.size();
+    if (!steps) return result;
+    result.coding.fit.prepare(mode_fit_options(at_finest, in_.intermediate_count, options.residual_modes));
+    result.candidates.resize(steps);
+    parallel_for(steps, threads, [&](size_t i) {
+      const SequenceContext at_step = with_options(in_.sequence, result.step_options[i]);
+      result.candidates[i] = ModeStepSearch(in_, level, at_step, *basis, result.coding).choose(modes_hint);
+    });
+    return result;
+  }
+
+  // A trial compared with the best so far, step by step, and kept where it is better: whether
+  // it was, or nothing if it could not be coded (its error then in gop.error).
+  std::optional<bool> take(LevelTrial& trial) {
+    if (!trial.coded) {
+      gop_.error = trial.error;
+      return std::nullopt;
+    }
+    bool improved = false;
+    for (size_t i = 0; i < trial.candidates.size(); ++i) {
+      if (!better(in_.target, trial.candidates[i], best_)) continue;
+      best_ = std::move(trial.candidates[i]);
+      best_options_ = trial.step_options[i];
       improved = true;
     }
     if (improved) {
-      best_draft_ = std::move(coding.draft);
-      best_basis_ = basis;
+      best_draft_ = std::move(trial.coding.draft);
+      best_basis_ = trial.basis;
     }
     return improved;
   }
 
-  // A level's frames at `options` (its finest mode step) and the fit of its modes.
-  bool code_level(const EncoderOptions& options, GopBasis& basis, const GopDraft* labels_from, LevelCoding& coding) {
+  // A level's frames at `at_finest` (its finest mode step) and the fit of its modes.
+  bool code_level(const SequenceContext& at_finest, const GopBasis& basis, const GopDraft* labels_from,
+                  LevelCoding& coding, std::string& error) const {
     coding.draft = std::make_unique<GopDraft>();
-    const SequenceContext at_finest = with_options(in_.sequence, options);
-    if (!code_gop_frames(at_finest, in_.key, in_.frames, basis, true, *coding.draft, gop_.error, labels_from))
+    const EncoderOptions& options = at_finest.options;
+    if (!code_gop_frames(at_finest, in_.key, in_.frames, basis, true, *coding.draft, error, labels_from))
       return false;
     const ModeFitOptions fit_options = mode_fit_options(at_finest, in_.intermediate_count, options.residual_modes);
     if (in_.intermediate_count > 0 && fit_options.modes > 0 &&
@@ -301,16 +364,35 @@ class TargetSearch {
   // The key frame's qp: steps one way (finer first where more bits are wanted, a quality missed
   // or a size not spent) for as long as each improves, else the other way likewise. At low rates
   // the key frame is most of the GOP, and a coarser one costs fewer bits than the modes it makes
-  // necessary, several steps down (elephant-gallop at kg=0.84: qp 14 -> 9).
+  // necessary, several steps down (elephant-gallop at kg=0.84: qp 14 -> 9). With several threads
+  // the first step each way is coded at once (both start from the same best); the second is
+  // taken only if the first did not improve.
   void search_key_frame_qp() {
     const bool want_more = in_.size_target ? best_.met : !best_.met;
     const int asked_qp = in_.sequence.options.key_frame_qp;
     const uint32_t asked_anchors = in_.sequence.options.extra_anchors;
     const int first_direction = want_more ? +1 : -1;
     auto qp_allowed = [](int qp) { return qp >= kLowestTargetKeyQp && qp <= kHighestTargetKeyQp; };
+    std::vector<int> first_steps;
+    for (int direction : {first_direction, -first_direction})
+      if (qp_allowed(asked_qp + direction) && (in_.sequence.threads > 1 || first_steps.empty()))
+        first_steps.push_back(asked_qp + direction);
+    std::vector<std::optional<LevelTrial>> first_trials(first_steps.size());
+    const uint32_t threads = threads_per_task(in_.sequence.threads, first_steps.size());
+    parallel_for(first_steps.size(), in_.sequence.threads,
+                 [&](size_t i) { first_trials[i] = key_frame_trial(first_steps[i], asked_anchors, threads); });
     for (int direction : {first_direction, -first_direction}) {
       int qp = asked_qp + direction;
-      while (qp_allowed(qp) && try_key_frame(qp, asked_anchors)) qp += direction;
+      while (qp_allowed(qp)) {
+        std::optional<LevelTrial> trial;
+        const auto ready = std::find(first_steps.begin(), first_steps.end(), qp);
+        if (qp == asked_qp + direction && ready != first_steps.end())
+          trial = std::move(first_trials[size_t(ready - first_steps.begin())]);
+        else
+          trial = key_frame_trial(qp, asked_anchors, in_.sequence.threads);
+        if (!take_key_frame(trial)) break;
+        qp += direction;
+      }
       if (qp != asked_qp + direction) break;  // that way improved
     }
   }
@@ -319,20 +401,25 @@ class TargetSearch {
   // motion loosely (horse-gallop at kg=0.184: 3 % fewer bytes with 48 instead of 16).
   void search_anchors() {
     const uint32_t asked_anchors = in_.sequence.options.extra_anchors;
-    if (asked_anchors > 0) try_key_frame(best_options_.key_frame_qp, asked_anchors * kTargetAnchorFactor);
+    if (asked_anchors > 0) {
+      std::optional<LevelTrial> trial =
+          key_frame_trial(best_options_.key_frame_qp, asked_anchors * kTargetAnchorFactor, in_.sequence.threads);
+      take_key_frame(trial);
+    }
   }
 
-  // Codes the GOP with its key frame at `qp` and with `extra_anchors`, at the best level and step
-  // and on its labels: whether that was better. A key frame whose coding fails is not taken, nor
-  // a first one that would change the file's faces (its Draco faces in input vertices) or, if
-  // CONK is already written, the points CONK lists. Its vertex map may differ (at another qp,
-  // position matching pairs coincident or close vertices otherwise): KEYF carries it, and the
-  // decoder reads the faces through the first KEYF's map.
-  bool try_key_frame(int qp, uint32_t extra_anchors) {
+  // The GOP with its key frame at `qp` and with `extra_anchors`, at the best level and step and
+  // on its labels, coded with `threads`: nothing if that key frame is not taken. A key frame whose
+  // coding fails is not, nor a first one that would change the file's faces (its Draco faces in
+  // input vertices) or, if CONK is already written, the points CONK lists. Its vertex map may
+  // differ (at another qp, position matching pairs coincident or close vertices otherwise): KEYF
+  // carries it, and the decoder reads the faces through the first KEYF's map. Reads nothing the
+  // search changes between two of its steps that are taken: trials may run at once.
+  std::optional<LevelTrial> key_frame_trial(int qp, uint32_t extra_anchors, uint32_t threads) const {
     EncoderOptions key_options = best_options_;
     key_options.key_frame_qp = qp;
     key_options.extra_anchors = extra_anchors;
-    const SequenceContext at_key = with_options(in_.sequence, key_options);
+    const SequenceContext at_key = with_options(in_.sequence, key_options).with_threads(threads);
     std::optional<CodedKeyFrame> coded;
     if (first_key_ && qp == in_.sequence.options.key_frame_qp) {
       coded = *first_key_;  // the first key frame as the file began with it
@@ -342,22 +429,29 @@ class TargetSearch {
       if (!encode_key_frame(in_.frames[0], in_.sequence.key_faces, qp, *coded, ignored) ||
           coded->faces != first_key_->faces ||
           (!in_.sequence.connectivity_from_chosen_key && coded->point_vertices != first_key_->point_vertices))
-        return false;
+        return std::nullopt;
     }
     auto key_basis = std::make_shared<GopBasis>();
-    const bool prepared =
-        prepare_gop(at_key, in_.key, in_.frames, coded ? &*coded : nullptr, *key_basis, gop_.error, false);
+    std::string ignored;
+    if (!prepare_gop(at_key, in_.key, in_.frames, coded ? &*coded : nullptr, *key_basis, ignored, false))
+      return std::nullopt;
     // The best draft's labels, carried over if the key frame at this qp skips other faces.
     GopDraft carried;
     const GopDraft* labels = best_draft_.get();
-    if (prepared && key_basis->state.used != best_basis_->state.used) {
+    if (key_basis->state.used != best_basis_->state.used) {
       carried.labellings = carry_labels(best_draft_->labellings, best_basis_->state.used, *key_basis);
       labels = &carried;
     }
-    const bool improved = prepared && try_level(best_.level, key_options, key_basis,
-                                                best_options_.mode_coefficient_step_log2, labels, best_.modes)
-                                          .value_or(false);
-    gop_.error.clear();  // what a failed trial said: the GOP keeps its best so far
+    return trial(best_.level, key_options, key_basis, threads, best_options_.mode_coefficient_step_log2, labels,
+                 best_.modes);
+  }
+
+  // A key frame's trial taken if it is better: whether it was. A trial that failed leaves the
+  // GOP its best so far, and what it said is dropped.
+  bool take_key_frame(std::optional<LevelTrial>& trial) {
+    if (!trial) return false;
+    const bool improved = take(*trial).value_or(false);
+    gop_.error.clear();
     return improved;
   }
 

@@ -693,7 +693,8 @@ TEST_CASE("a sequence that starts in fast motion gets no key frame at frame 1, a
   CHECK(key_frames_of({}, sequence, frames, jump_at_1) == std::vector<uint32_t>{0, 1});
 }
 
-TEST_CASE("a quality target out of one GOP's reach is met by splitting it", "[codec]") {
+TEST_CASE("a quality target out of one GOP's reach is met by splitting it, with the same bytes for any thread count",
+          "[codec]") {
   // At KG 0.07 % the sample's 40 frames as one GOP miss even at 256 clusters and 64 modes; as two
   // GOPs of 20 they meet it.
   app::MeshSequence sequence = app::open_mesh_sequence(LTMC_SAMPLE_DIR);
@@ -704,6 +705,13 @@ TEST_CASE("a quality target out of one GOP's reach is met by splitting it", "[co
   std::vector<GopRecord> gops;
   const std::vector<uint8_t> bytes = encode_with_gop_records(options, sequence, gops);
   REQUIRE(gops.size() >= 2);
+  // The halves are coded at once, each on a share of the GOP's threads: the same bytes.
+  for (uint32_t threads : {1u, 3u}) {
+    options.threads = threads;
+    INFO(threads << " threads");
+    std::vector<GopRecord> again;
+    CHECK(encode_with_gop_records(options, sequence, again) == bytes);
+  }
   uint32_t next = 0;
   for (const GopRecord& g : gops) {
     CHECK(g.first_frame == next);

@@ -5,6 +5,7 @@
 add_library(ltmc_codec_encoder STATIC
   parallel_for.cpp
   kmeans.cpp
+  gram_matrix.cpp
   principal_components.cpp
   anchors.cpp
   point_matching.cpp

@@ -97,7 +97,7 @@ std::vector<std::vector<float>> face_transforms(const SequenceContext& sequence,
 }
 
 Trajectories face_trajectories(const EncoderOptions& options, const std::vector<std::vector<float>>& transforms,
-                               size_t used_faces) {
+                               size_t used_faces, uint32_t threads) {
   const size_t frames = transforms.size();
   Trajectories t;
   t.dim = 9 * frames;
@@ -105,7 +105,7 @@ Trajectories face_trajectories(const EncoderOptions& options, const std::vector<
   for (size_t u = 0; u < used_faces; ++u)
     for (size_t m = 0; m < frames; ++m) std::copy_n(&transforms[m][9 * u], 9, &t.points[u * t.dim + 9 * m]);
   if (options.trajectory_components > 0 && options.trajectory_components < t.dim) {
-    t.points = project_on_principal_components(t.points, t.dim, options.trajectory_components);
+    t.points = project_on_principal_components(t.points, t.dim, options.trajectory_components, 4096, threads);
     t.dim = options.trajectory_components;
   }
   return t;
@@ -210,6 +210,7 @@ ModeFitOptions mode_fit_options(const SequenceContext& sequence, size_t intermed
   fit.mode_step_log2 = options.mode_value_step_log2;
   fit.dead_zone = options.mode_dead_zone;
   fit.min_energy_per_vertex = options.mode_min_energy;
+  fit.threads = sequence.threads;
   return fit;
 }
 
@@ -262,7 +263,8 @@ bool prepare_gop(const SequenceContext& sequence, uint32_t key, const std::vecto
   if (!code_key_frame(sequence, key, frames[0], precoded, basis.state, basis.key_chunk, error)) return false;
   basis.transforms = face_transforms(sequence, basis.state, frames);
   if (with_trajectories && sequence.options.labels_per_gop && frames.size() > 1)
-    basis.trajectories = face_trajectories(sequence.options, basis.transforms, basis.state.used.size());
+    basis.trajectories =
+        face_trajectories(sequence.options, basis.transforms, basis.state.used.size(), sequence.threads);
   return true;
 }
 

@@ -3,14 +3,73 @@
 #include <Eigen/Dense>
 #include <algorithm>
 
+#include "codec/encoder/gram_matrix.h"
+#include "codec/encoder/parallel_for.h"
+#include "codec/encoder/splitmix64.h"
+
 namespace ltmc {
+namespace {
+
+using RowMajorF = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+
+// Up to this dimension the covariance's eigenvectors are all computed (a trajectory of 56
+// frames); above it, the full decomposition's O(dim³) with a large constant was most of a long
+// GOP's coding (crane's 175 frames: 1566 dimensions, 35 % of a default encode) and runs on one
+// thread, so the leading ones alone are found by subspace iteration, which is matrix products.
+constexpr size_t kMostFullyDecomposed = 512;
+// Subspace iteration: components + kExtraDirections directions (at least), kIterations products
+// with the covariance. Each iteration shrinks what lies outside the leading `components`
+// directions by λ(p+1)/λ(r); trajectories' spectra fall fast, and k-means needs only the
+// subspace (distances within it do not depend on its basis), not the eigenvectors themselves.
+constexpr size_t kExtraDirections = 32;
+constexpr int kIterations = 10;
+// The blocks that the products with the covariance are shared out in: fixed, so that the sums in each entry are the
+// same for any number of threads.
+constexpr Eigen::Index kBlock = 64;
+
+// c · q, in row blocks of c.
+Eigen::MatrixXd times(const Eigen::MatrixXd& c, const Eigen::MatrixXd& q, uint32_t threads) {
+  Eigen::MatrixXd z(c.rows(), q.cols());
+  const size_t blocks = size_t((c.rows() + kBlock - 1) / kBlock);
+  parallel_for(blocks, threads, [&](size_t b) {
+    const Eigen::Index first = Eigen::Index(b) * kBlock, height = std::min(kBlock, c.rows() - first);
+    z.middleRows(first, height).noalias() = c.middleRows(first, height) * q;
+  });
+  return z;
+}
+
+Eigen::MatrixXd orthonormal_columns(const Eigen::MatrixXd& z) {
+  Eigen::HouseholderQR<Eigen::MatrixXd> qr(z);
+  return qr.householderQ() * Eigen::MatrixXd::Identity(z.rows(), z.cols());
+}
+
+// The leading r eigenvectors of the symmetric c, strongest first, a column each: all of them
+// computed, or by subspace iteration with Rayleigh–Ritz (see above).
+Eigen::MatrixXd leading_eigenvectors(const Eigen::MatrixXd& c, Eigen::Index r, uint32_t threads) {
+  const Eigen::Index dim = c.rows();
+  const Eigen::Index p = std::min<Eigen::Index>(dim, r + std::max<Eigen::Index>(r, kExtraDirections));
+  if (size_t(dim) <= kMostFullyDecomposed || p >= dim) {
+    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(c);
+    return eigen.eigenvectors().rightCols(r).rowwise().reverse();
+  }
+  uint64_t state = 0x50434131u;  // "PCA1": fixed, so that the start is the same every time
+  Eigen::MatrixXd q(dim, p);
+  for (Eigen::Index j = 0; j < p; ++j)
+    for (Eigen::Index i = 0; i < dim; ++i) q(i, j) = double(splitmix64_next(state) >> 11) * 0x1p-52 - 1.0;
+  for (int iteration = 0; iteration < kIterations; ++iteration) q = orthonormal_columns(times(c, q, threads));
+  const Eigen::MatrixXd cq = times(c, q, threads);
+  const Eigen::MatrixXd projected = q.transpose() * cq;
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(projected);  // ascending
+  return q * eigen.eigenvectors().rightCols(r).rowwise().reverse();
+}
+
+}  // namespace
 
 std::vector<float> project_on_principal_components(const std::vector<float>& points, size_t dim, size_t components,
-                                                   size_t max_sample_points) {
+                                                   size_t max_sample_points, uint32_t threads) {
   const size_t n = dim ? points.size() / dim : 0;
   const size_t r = std::min(components, dim);
   if (n == 0 || r == 0) return {};
-  using RowMajorF = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
   Eigen::Map<const RowMajorF> x(points.data(), Eigen::Index(n), Eigen::Index(dim));
   Eigen::VectorXd mean = x.cast<double>().colwise().sum().transpose() / double(n);
 
@@ -18,16 +77,26 @@ std::vector<float> project_on_principal_components(const std::vector<float>& poi
   const size_t m = (n + stride - 1) / stride;
   Eigen::MatrixXd sample{Eigen::Index(m), Eigen::Index(dim)};
   for (size_t i = 0; i < m; ++i) sample.row(Eigen::Index(i)) = x.row(Eigen::Index(i * stride)).cast<double>() - mean.transpose();
-  Eigen::MatrixXd covariance = Eigen::MatrixXd::Zero(Eigen::Index(dim), Eigen::Index(dim));
-  covariance.selfadjointView<Eigen::Lower>().rankUpdate(sample.transpose());
-  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(covariance.selfadjointView<Eigen::Lower>());
-  // Eigenvalues come in increasing order: the leading directions are the last columns.
-  Eigen::MatrixXf basis = eigen.eigenvectors().rightCols(Eigen::Index(r)).rowwise().reverse().cast<float>();
+  Eigen::MatrixXf basis;
+  if (dim <= kMostFullyDecomposed) {
+    Eigen::MatrixXd covariance = Eigen::MatrixXd::Zero(Eigen::Index(dim), Eigen::Index(dim));
+    covariance.selfadjointView<Eigen::Lower>().rankUpdate(sample.transpose());
+    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(covariance.selfadjointView<Eigen::Lower>());
+    // Eigenvalues come in increasing order: the leading directions are the last columns.
+    basis = eigen.eigenvectors().rightCols(Eigen::Index(r)).rowwise().reverse().cast<float>();
+  } else {
+    basis = leading_eigenvectors(gram_matrix(sample, threads), Eigen::Index(r), threads).cast<float>();
+  }
   Eigen::RowVectorXf mean_f = mean.transpose().cast<float>();
 
+  // Projected in runs of points, each with the same products whatever the threads.
   std::vector<float> projected(n * r);
   Eigen::Map<RowMajorF> y(projected.data(), Eigen::Index(n), Eigen::Index(r));
-  y.noalias() = (x.rowwise() - mean_f) * basis;
+  constexpr size_t kPointsPerRun = 1024;
+  parallel_for((n + kPointsPerRun - 1) / kPointsPerRun, threads, [&](size_t run) {
+    const Eigen::Index first = Eigen::Index(run * kPointsPerRun), count = std::min<Eigen::Index>(kPointsPerRun, Eigen::Index(n) - first);
+    y.middleRows(first, count).noalias() = (x.middleRows(first, count).rowwise() - mean_f) * basis;
+  });
   return projected;
 }
 

@@ -4,14 +4,18 @@
 // dozen directions hold nearly all of its variance; k-means in that space finds the same clusters
 // at a small fraction of the cost.
 #include <cstddef>
+#include <cstdint>
 #include <vector>
 
 namespace ltmc {
 
 // Rows of `dim` floats in, rows of min(components, dim) floats out: each point minus the mean,
 // times the covariance's leading eigenvectors. The covariance is estimated from at most
-// `max_sample_points` points taken at an even stride. Deterministic (no threads, fixed order).
+// `max_sample_points` points taken at an even stride. Up to 512 dimensions all its eigenvectors
+// are computed; above, its leading `components` directions are found by subspace iteration (any
+// basis of them keeps the distances within them). Deterministic: the products are shared out
+// over up to `threads` threads in fixed blocks, so the result does not depend on the threads.
 std::vector<float> project_on_principal_components(const std::vector<float>& points, size_t dim, size_t components,
-                                                   size_t max_sample_points = 4096);
+                                                   size_t max_sample_points = 4096, uint32_t threads = 1);
 
 }  // namespace ltmc

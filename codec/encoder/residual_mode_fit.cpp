@@ -6,6 +6,8 @@
 #include <cstdint>
 
 #include "codec/common/frame_prediction.h"
+#include "codec/encoder/gram_matrix.h"
+#include "codec/encoder/parallel_for.h"
 #include "codec/encoder/residual_mode_fit.h"
 
 namespace ltmc {
@@ -13,12 +15,14 @@ namespace ltmc {
 namespace {
 
 // E: a row per vertex, its residual trajectory (frame by frame, x y z); the fixed vertices' zero.
+// Frame by frame on the threads.
 Eigen::MatrixXd residual_trajectories(const std::vector<std::vector<double>>& residuals,
-                                      const std::vector<uint32_t>& fixed, uint32_t vertex_count) {
+                                      const std::vector<uint32_t>& fixed, uint32_t vertex_count, uint32_t threads) {
   Eigen::MatrixXd e(vertex_count, Eigen::Index(residuals.size()) * 3);
-  for (size_t m = 0; m < residuals.size(); ++m)
+  parallel_for(residuals.size(), threads, [&](size_t m) {
     for (uint32_t v = 0; v < vertex_count; ++v)
       for (int k = 0; k < 3; ++k) e(v, Eigen::Index(3 * m + k)) = residuals[m][3 * size_t(v) + k];
+  });
   for (uint32_t v : fixed) e.row(v).setZero();
   return e;
 }
@@ -33,12 +37,9 @@ bool ResidualModeFit::fit(const std::vector<std::vector<double>>& residuals, con
   const uint32_t modes = options.modes;
   const Eigen::Index columns = Eigen::Index(residuals.size()) * 3;
   if (modes == 0 || columns == 0 || vertex_count == 0) return true;
-  e_ = residual_trajectories(residuals, fixed, vertex_count);
+  e_ = residual_trajectories(residuals, fixed, vertex_count, options.threads);
   // The temporal modes: leading eigenvectors of EᵀE (columns × columns, small beside E itself).
-  Eigen::MatrixXd gram = Eigen::MatrixXd::Zero(columns, columns);
-  gram.selfadjointView<Eigen::Lower>().rankUpdate(e_.transpose());
-  gram = gram.selfadjointView<Eigen::Lower>();
-  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(gram);
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(gram_matrix(e_, options.threads));
   if (eigen.info() != Eigen::Success) return true;  // no correction rather than a wrong one
   const Eigen::VectorXd& energy = eigen.eigenvalues();  // ascending
   const double total = std::max(energy.sum(), 0.0);
@@ -95,16 +96,29 @@ bool ResidualModeFit::quantise(uint32_t modes, const LowerNeighbours& neighbours
   std::vector<uint8_t> is_fixed(vertex_count, 0);
   for (uint32_t v : fixed_) is_fixed[v] = 1;
   // In the decoder's order, so that each prediction is formed from coefficients already rounded.
-  for (uint32_t i = 0; i < r; ++i)
+  // A mode's predictions read only its own coefficients: the modes are quantised at once, each
+  // into a column of its own (vertex by vertex), then laid out vertex by vertex.
+  std::vector<uint8_t> in_range(r, 1);
+  std::vector<std::vector<int64_t>> columns(r);
+  parallel_for(r, options.threads, [&](size_t i) {
+    std::vector<int64_t>& column = columns[i];
+    column.assign(vertex_count, 0);
     for (uint32_t v = 0; v < vertex_count; ++v) {
       if (is_fixed[v]) continue;
-      const double scaled = coefficients(v, i) / options.coefficient_step;
-      if (!std::isfinite(scaled) || !quantised_in_range(scaled)) return false;
-      const int64_t predicted = predicted_coefficient(out.coefficients, r, neighbours, v, i);
+      const double scaled = coefficients(v, Eigen::Index(i)) / options.coefficient_step;
+      if (!std::isfinite(scaled) || !quantised_in_range(scaled)) {
+        in_range[i] = 0;
+        return;
+      }
+      const int64_t predicted = predicted_coefficient(column, 1, neighbours, v, 0);
       const double offset = scaled - double(predicted);
       const double magnitude = std::floor(std::fabs(offset) + 0.5 - options.dead_zone);
-      out.coefficients[size_t(v) * r + i] = predicted + (magnitude > 0 ? int64_t(std::copysign(magnitude, offset)) : 0);
+      column[v] = predicted + (magnitude > 0 ? int64_t(std::copysign(magnitude, offset)) : 0);
     }
+  });
+  if (std::find(in_range.begin(), in_range.end(), 0) != in_range.end()) return false;
+  for (uint32_t v = 0; v < vertex_count; ++v)
+    for (uint32_t i = 0; i < r; ++i) out.coefficients[size_t(v) * r + i] = columns[i][v];
   out.values.resize(frames_ * r * 3);
   for (size_t m = 0; m < frames_; ++m)
     for (uint32_t i = 0; i < r; ++i)

@@ -27,6 +27,8 @@ struct ModeFitOptions {
   // Modes whose energy (the eigenvalue: the sum of squared coefficients over the vertices) is
   // below this many squared coefficient steps per vertex are left out.
   double min_energy_per_vertex = 0;
+  // The threads the fit's products may use (the modes do not depend on them).
+  uint32_t threads = 1;
 };
 
 // Fits the modes to `residuals` (per intermediate frame, 3 per vertex: original minus

@@ -26,11 +26,13 @@ check "--threads 1 and --threads 3 give the same bytes (three GOPs), and nothing
   same_bytes gops 1 3
 for threads in 1 2 3; do
   encode one-gop "$threads" --frames 0:19
-  encode one-gop-target "$threads" --frames 0:19 --target kg=0.5
+  report=()
+  [ "$threads" = 1 ] && report=(--report "$work/one-gop-target.json")
+  encode one-gop-target "$threads" --frames 0:19 --target kg=0.5 "${report[@]}"
 done
 check "--threads 1, 2 and 3 give the same bytes (one GOP, the defaults), and nothing on stderr" \
   same_bytes one-gop 1 2 3
 check "--threads 1, 2 and 3 give the same bytes (one GOP, --target kg=0.5), and nothing on stderr" \
   same_bytes one-gop-target 1 2 3
-check "  ... which is one GOP" bash -c "'$tools/ltmc-info' '$work/one-gop-target-t1.ltmc' | grep -q 'key frames at: 0$'"
+check "  ... which is one GOP" bash -c "[ \$(grep -o '\"first_frame\"' '$work/one-gop-target.json' | wc -l) -eq 1 ]"
 finish encoder_threads

@@ -102,8 +102,11 @@ Trajectories face_trajectories(const EncoderOptions& options, const std::vector<
   Trajectories t;
   t.dim = 9 * frames;
   t.points.resize(used_faces * t.dim);
-  for (size_t u = 0; u < used_faces; ++u)
-    for (size_t m = 0; m < frames; ++m) std::copy_n(&transforms[m][9 * u], 9, &t.points[u * t.dim + 9 * m]);
+  constexpr size_t kFacesPerRun = 1024;
+  parallel_for((used_faces + kFacesPerRun - 1) / kFacesPerRun, threads, [&](size_t run) {
+    for (size_t u = run * kFacesPerRun; u < std::min(used_faces, (run + 1) * kFacesPerRun); ++u)
+      for (size_t m = 0; m < frames; ++m) std::copy_n(&transforms[m][9 * u], 9, &t.points[u * t.dim + 9 * m]);
+  });
   if (options.trajectory_components > 0 && options.trajectory_components < t.dim) {
     t.points = project_on_principal_components(t.points, t.dim, options.trajectory_components, 4096, threads);
     t.dim = options.trajectory_components;
@@ -177,21 +180,25 @@ class AnchorCoder {
   ConstantVelocityTrack track_;
 };
 
-// The intermediate frames' payloads, and their bytes per part for reports.
+// The intermediate frames' payloads, and their bytes per part for reports: frame by frame on
+// `threads` threads.
 void serialize_intermediates(const std::vector<format::IntermediateFrameChunk>& intermediates, uint32_t face_count,
-                             std::vector<std::vector<uint8_t>>& payloads, std::vector<FrameRecord>& records) {
-  for (const format::IntermediateFrameChunk& intermediate : intermediates) {
+                             std::vector<std::vector<uint8_t>>& payloads, std::vector<FrameRecord>& records,
+                             uint32_t threads) {
+  payloads.resize(intermediates.size());
+  records.resize(intermediates.size());
+  parallel_for(intermediates.size(), threads, [&](size_t m) {
+    const format::IntermediateFrameChunk& intermediate = intermediates[m];
     format::IntermediateFrameLayout layout;
-    payloads.push_back(format::serialize(intermediate, face_count, &layout));
-    FrameRecord record;
+    payloads[m] = format::serialize(intermediate, face_count, &layout);
+    FrameRecord& record = records[m];
     record.frame = intermediate.frame_index;
     record.clusters = intermediate.cluster_count;
     record.bytes.labels = layout.label_bytes;
     record.bytes.matrices = layout.matrix_bytes;
     record.bytes.anchors = layout.anchor_bytes;
     record.bytes.container = layout.header_bytes + format::kChunkOverhead;
-    records.push_back(record);
-  }
+  });
 }
 
 }  // namespace
@@ -359,7 +366,7 @@ bool code_gop_frames(const SequenceContext& sequence, uint32_t key, const std::v
       if (!e.empty()) return error = e, false;
   }
   if (coded_frames < intermediate_count) return error = coding_error, false;
-  serialize_intermediates(draft.intermediates, sequence.face_count, draft.payloads, draft.records);
+  serialize_intermediates(draft.intermediates, sequence.face_count, draft.payloads, draft.records, sequence.threads);
   return true;
 }
 

@@ -71,12 +71,23 @@ std::vector<float> project_on_principal_components(const std::vector<float>& poi
   const size_t r = std::min(components, dim);
   if (n == 0 || r == 0) return {};
   Eigen::Map<const RowMajorF> x(points.data(), Eigen::Index(n), Eigen::Index(dim));
-  Eigen::VectorXd mean = x.cast<double>().colwise().sum().transpose() / double(n);
+  // The mean in column blocks, each column summed point after point whatever the threads.
+  Eigen::VectorXd mean(Eigen::Index(dim), 1);
+  constexpr Eigen::Index kMeanColumns = 64;
+  parallel_for((dim + kMeanColumns - 1) / kMeanColumns, threads, [&](size_t b) {
+    const Eigen::Index first = Eigen::Index(b) * kMeanColumns;
+    const Eigen::Index width = std::min<Eigen::Index>(kMeanColumns, Eigen::Index(dim) - first);
+    Eigen::VectorXd sum = Eigen::VectorXd::Zero(width);
+    for (Eigen::Index i = 0; i < Eigen::Index(n); ++i) sum += x.row(i).segment(first, width).cast<double>().transpose();
+    mean.segment(first, width) = sum / double(n);
+  });
 
   const size_t stride = std::max<size_t>(1, (n + max_sample_points - 1) / std::max<size_t>(max_sample_points, 1));
   const size_t m = (n + stride - 1) / stride;
   Eigen::MatrixXd sample{Eigen::Index(m), Eigen::Index(dim)};
-  for (size_t i = 0; i < m; ++i) sample.row(Eigen::Index(i)) = x.row(Eigen::Index(i * stride)).cast<double>() - mean.transpose();
+  parallel_for(m, threads, [&](size_t i) {
+    sample.row(Eigen::Index(i)) = x.row(Eigen::Index(i * stride)).cast<double>() - mean.transpose();
+  });
   Eigen::MatrixXf basis;
   if (dim <= kMostFullyDecomposed) {
     Eigen::MatrixXd covariance = Eigen::MatrixXd::Zero(Eigen::Index(dim), Eigen::Index(dim));

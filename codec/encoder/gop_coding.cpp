@@ -101,16 +101,18 @@ Trajectories face_trajectories(const EncoderOptions& options, const std::vector<
   const size_t frames = transforms.size();
   Trajectories t;
   t.dim = 9 * frames;
+  if (options.trajectory_components > 0 && options.trajectory_components < t.dim) {
+    t.points = project_trajectories_on_principal_components(transforms, used_faces, options.trajectory_components,
+                                                            threads);
+    t.dim = options.trajectory_components;
+    return t;
+  }
   t.points.resize(used_faces * t.dim);
   constexpr size_t kFacesPerRun = 1024;
   parallel_for((used_faces + kFacesPerRun - 1) / kFacesPerRun, threads, [&](size_t run) {
     for (size_t u = run * kFacesPerRun; u < std::min(used_faces, (run + 1) * kFacesPerRun); ++u)
       for (size_t m = 0; m < frames; ++m) std::copy_n(&transforms[m][9 * u], 9, &t.points[u * t.dim + 9 * m]);
   });
-  if (options.trajectory_components > 0 && options.trajectory_components < t.dim) {
-    t.points = project_on_principal_components(t.points, t.dim, options.trajectory_components, 4096, threads);
-    t.dim = options.trajectory_components;
-  }
   return t;
 }
 

@@ -2,6 +2,7 @@
 
 #include <Eigen/Dense>
 #include <algorithm>
+#include <functional>
 
 #include "codec/encoder/gram_matrix.h"
 #include "codec/encoder/parallel_for.h"
@@ -63,22 +64,27 @@ Eigen::MatrixXd leading_eigenvectors(const Eigen::MatrixXd& c, Eigen::Index r, u
   return q * eigen.eigenvectors().rightCols(r).rowwise().reverse();
 }
 
-}  // namespace
+using RowSegments = std::function<void(size_t row, size_t first, size_t count, float* out)>;
 
-std::vector<float> project_on_principal_components(const std::vector<float>& points, size_t dim, size_t components,
-                                                   size_t max_sample_points, uint32_t threads) {
-  const size_t n = dim ? points.size() / dim : 0;
+// The projection for rows that `segment_of(row, first, count, out)` gives, `count` floats of a
+// row from column `first` at a time: a GOP's trajectories are read from its transforms in place
+// of a copy of them (9 per face and frame, as much as the transforms themselves).
+std::vector<float> project_rows(size_t n, size_t dim, size_t components, size_t max_sample_points, uint32_t threads,
+                                const RowSegments& segment_of) {
   const size_t r = std::min(components, dim);
   if (n == 0 || r == 0) return {};
-  Eigen::Map<const RowMajorF> x(points.data(), Eigen::Index(n), Eigen::Index(dim));
   // The mean in column blocks, each column summed point after point whatever the threads.
   Eigen::VectorXd mean(Eigen::Index(dim), 1);
   constexpr Eigen::Index kMeanColumns = 64;
   parallel_for((dim + kMeanColumns - 1) / kMeanColumns, threads, [&](size_t b) {
     const Eigen::Index first = Eigen::Index(b) * kMeanColumns;
     const Eigen::Index width = std::min<Eigen::Index>(kMeanColumns, Eigen::Index(dim) - first);
+    Eigen::VectorXf segment(width);
     Eigen::VectorXd sum = Eigen::VectorXd::Zero(width);
-    for (Eigen::Index i = 0; i < Eigen::Index(n); ++i) sum += x.row(i).segment(first, width).cast<double>().transpose();
+    for (size_t i = 0; i < n; ++i) {
+      segment_of(i, size_t(first), size_t(width), segment.data());
+      sum += segment.cast<double>();
+    }
     mean.segment(first, width) = sum / double(n);
   });
 
@@ -86,7 +92,9 @@ std::vector<float> project_on_principal_components(const std::vector<float>& poi
   const size_t m = (n + stride - 1) / stride;
   Eigen::MatrixXd sample{Eigen::Index(m), Eigen::Index(dim)};
   parallel_for(m, threads, [&](size_t i) {
-    sample.row(Eigen::Index(i)) = x.row(Eigen::Index(i * stride)).cast<double>() - mean.transpose();
+    Eigen::RowVectorXf row{Eigen::Index(dim)};
+    segment_of(i * stride, 0, dim, row.data());
+    sample.row(Eigen::Index(i)) = row.cast<double>() - mean.transpose();
   });
   Eigen::MatrixXf basis;
   if (dim <= kMostFullyDecomposed) {
@@ -105,10 +113,39 @@ std::vector<float> project_on_principal_components(const std::vector<float>& poi
   Eigen::Map<RowMajorF> y(projected.data(), Eigen::Index(n), Eigen::Index(r));
   constexpr size_t kPointsPerRun = 1024;
   parallel_for((n + kPointsPerRun - 1) / kPointsPerRun, threads, [&](size_t run) {
-    const Eigen::Index first = Eigen::Index(run * kPointsPerRun), count = std::min<Eigen::Index>(kPointsPerRun, Eigen::Index(n) - first);
-    y.middleRows(first, count).noalias() = (x.middleRows(first, count).rowwise() - mean_f) * basis;
+    const size_t first = run * kPointsPerRun, count = std::min(kPointsPerRun, n - first);
+    RowMajorF x{Eigen::Index(count), Eigen::Index(dim)};
+    for (size_t i = 0; i < count; ++i) segment_of(first + i, 0, dim, x.row(Eigen::Index(i)).data());
+    y.middleRows(Eigen::Index(first), Eigen::Index(count)).noalias() = (x.rowwise() - mean_f) * basis;
   });
   return projected;
+}
+
+}  // namespace
+
+std::vector<float> project_on_principal_components(const std::vector<float>& points, size_t dim, size_t components,
+                                                   size_t max_sample_points, uint32_t threads) {
+  const size_t n = dim ? points.size() / dim : 0;
+  return project_rows(n, dim, components, max_sample_points, threads,
+                      [&](size_t row, size_t first, size_t count, float* out) {
+                        std::copy_n(&points[row * dim + first], count, out);
+                      });
+}
+
+std::vector<float> project_trajectories_on_principal_components(const std::vector<std::vector<float>>& transforms,
+                                                                 size_t points, size_t components, uint32_t threads,
+                                                                 size_t max_sample_points) {
+  const size_t dim = 9 * transforms.size();
+  return project_rows(points, dim, components, max_sample_points, threads,
+                      [&](size_t row, size_t first, size_t count, float* out) {
+                        // Column 9m + i of row u is transforms[m][9u + i].
+                        for (size_t c = first, end = first + count; c < end;) {
+                          const size_t m = c / 9, i = c % 9, take = std::min<size_t>(9 - i, end - c);
+                          std::copy_n(&transforms[m][9 * row + i], take, out);
+                          out += take;
+                          c += take;
+                        }
+                      });
 }
 
 }  // namespace ltmc

@@ -18,4 +18,10 @@ namespace ltmc {
 std::vector<float> project_on_principal_components(const std::vector<float>& points, size_t dim, size_t components,
                                                    size_t max_sample_points = 4096, uint32_t threads = 1);
 
+// The same for trajectories over a GOP: point u is transforms[0][9u .. 9u+8], transforms[1][9u ..],
+// ... (9 per frame), read in place rather than copied into rows first.
+std::vector<float> project_trajectories_on_principal_components(const std::vector<std::vector<float>>& transforms,
+                                                                 size_t points, size_t components, uint32_t threads,
+                                                                 size_t max_sample_points = 4096);
+
 }  // namespace ltmc

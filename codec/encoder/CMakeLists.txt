@@ -3,7 +3,9 @@
 # the residual mode fit, a GOP's coding and the target search, and the whole-file and live
 # encoders that write the sequence. Players never link it.
 add_library(ltmc_codec_encoder STATIC
+  parallel_for.cpp
   kmeans.cpp
+  gram_matrix.cpp
   principal_components.cpp
   anchors.cpp
   point_matching.cpp

@@ -90,7 +90,8 @@ export class LtmcDecoder {
     this.info = null;
     this.frameBuffer = 0;
     this.frameCapacity = 0;
-    this.faceBuffer = 0;   // the faces and a frame's normals, for nextFrame's normals
+    this.frameReady = false;  // frameBuffer holds the frame the last nextFrame gave
+    this.faceBuffer = 0;      // the faces and a frame's normals, for vertexNormals
     this.normalBuffer = 0;
     this.failed = null;
     this.pumping = null;   // push mode: the read in progress
@@ -169,6 +170,7 @@ export class LtmcDecoder {
       const status = this.guard(() => this.wasm._ltmc_decoder_next_frame(this.handle, this.frameBuffer, needed));
       if (status === Status.OK) {
         xyz.set(new Float32Array(this.wasm.HEAPU8.buffer, this.frameBuffer, needed));
+        this.frameReady = true;
         this.framesDecoded++;
         return true;
       }
@@ -187,10 +189,10 @@ export class LtmcDecoder {
   // the same loop takes in JavaScript before the engine has optimised it, as for a first frame.
   vertexNormals(normals) {
     const { vertexCount, faceCount } = this.info;
-    if (!(normals instanceof Float32Array) || normals.length < vertexCount * 3 || !this.framesDecoded)
+    if (!(normals instanceof Float32Array) || normals.length < vertexCount * 3 || !this.frameReady)
       throw new LtmcError(Status.INVALID_ARGUMENT, 'invalid argument',
-                          this.framesDecoded ? `vertexNormals needs a Float32Array of ${vertexCount * 3}` : 'no frame decoded yet',
-                          this.framesDecoded);
+                          this.frameReady ? `vertexNormals needs a Float32Array of ${vertexCount * 3}`
+                            : 'no frame decoded since the file was opened or sought', this.framesDecoded);
     if (!this.normalBuffer) {
       this.faceBuffer = this.allocate(Math.max(faceCount * 12, 1));
       this.check(this.guard(() => this.wasm._ltmc_decoder_get_faces(this.handle, this.faceBuffer, faceCount * 3)));
@@ -204,6 +206,7 @@ export class LtmcDecoder {
   // The next nextFrame gives frame `frame`, bit-identical to a sequential decode. A stream is
   // read to its end first.
   async seek(frame) {
+    this.frameReady = false;
     if (this.reader) {
       while (!this.streamDone) await this.pump();
       const whole = new Uint8Array(this.bytesReceived);

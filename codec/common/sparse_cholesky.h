@@ -28,9 +28,6 @@ struct LowerTriangle {
   std::vector<double> value;
 };
 
-// The same from entries in any order (row >= col), duplicates summed in the order given.
-LowerTriangle lower_triangle_of(uint32_t n, const std::vector<MatrixEntry>& entries);
-
 class SparseCholesky {
  public:
   virtual ~SparseCholesky() = default;

@@ -44,12 +44,13 @@ Eigen::MatrixXd orthonormal_columns(const Eigen::MatrixXd& z) {
   return qr.householderQ() * Eigen::MatrixXd::Identity(z.rows(), z.cols());
 }
 
-// The leading r eigenvectors of the symmetric c, strongest first, a column each: all of them
-// computed, or by subspace iteration with Rayleigh–Ritz (see above).
+// The leading r eigenvectors of the symmetric c (over kMostFullyDecomposed dimensions), strongest
+// first, a column each: by subspace iteration with Rayleigh–Ritz (see above), or all of them
+// computed where the iteration's directions would span the whole space anyway.
 Eigen::MatrixXd leading_eigenvectors(const Eigen::MatrixXd& c, Eigen::Index r, uint32_t threads) {
   const Eigen::Index dim = c.rows();
   const Eigen::Index p = std::min<Eigen::Index>(dim, r + std::max<Eigen::Index>(r, kExtraDirections));
-  if (size_t(dim) <= kMostFullyDecomposed || p >= dim) {
+  if (p >= dim) {
     Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(c);
     return eigen.eigenvectors().rightCols(r).rowwise().reverse();
   }

@@ -47,7 +47,7 @@ bool encode_draco(const draco::Mesh& mesh, int qp, std::vector<uint8_t>& out, st
   if (mesh.num_faces() == 0) return true;
   draco::Encoder encoder;
   encoder.SetAttributeQuantization(draco::GeometryAttribute::POSITION, qp);
-  encoder.SetSpeedOptions(3, 3);  // draco_encoder's -cl 7
+  encoder.SetSpeedOptions(0, 0);  // draco_encoder's -cl 10
   draco::EncoderBuffer buffer;
   draco::Status status = encoder.EncodeMeshToBuffer(mesh, &buffer);
   if (!status.ok()) return error = std::string("Draco encoder: ") + status.error_msg(), false;

@@ -29,10 +29,10 @@ namespace {
 // clusters and finer steps with 128 to 256.
 struct TargetLevel {
   uint32_t clusters;
-  std::array<int8_t, 3> mode_coefficient_step_log2;  // coarse to fine; 0 ends the list
+  std::array<int8_t, 5> mode_coefficient_step_log2;  // coarse to fine; 0 ends the list
 };
-constexpr TargetLevel kTargetLevels[] = {{4, {8}},         {8, {8}},       {16, {8, 9}},   {32, {8, 9, 10}},
-                                         {64, {8, 9, 10}}, {128, {8, 10}}, {256, {10, 12}}};
+constexpr TargetLevel kTargetLevels[] = {{4, {6, 7, 8}},         {8, {6, 7, 8}},       {16, {6, 7, 8, 9}},   {32, {6, 7, 8, 9, 10}},
+                                         {64, {7, 8, 9, 10}}, {128, {8, 10}}, {256, {10, 12}}};
 constexpr int kTargetLevelCount = int(sizeof kTargetLevels / sizeof kTargetLevels[0]);
 constexpr int kFirstTargetLevel = 3;  // 32 clusters: the defaults' count, at both steps, then 64
 // The key frame's qp a target may choose, around the asked one (--key-qp). Each one tried costs

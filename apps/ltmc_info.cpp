@@ -24,6 +24,7 @@ struct GopInfo {
   uint64_t bytes = 0;  // its KEYF, RMOD and INTF chunks
   uint32_t anchors = 0, max_clusters = 0;
   ltmc::format::ResidualModeFields modes;  // mode_count 0: none
+  bool split_mode_coefficients = false;    // its KEYF's flag bit 3: how its RMOD lays them out
 };
 
 }  // namespace
@@ -75,10 +76,12 @@ int main(int argc, char** argv) {
       gop.frames = 1;
       gop.anchors = uint32_t(key.anchors.size());
       gop.modes = std::move(key.modes);  // format 1.2 keeps them here
+      gop.split_mode_coefficients = key.split_mode_coefficients;
       gop.bytes = chunk.payload.size() + ltmc::format::kChunkOverhead;
       gops.push_back(std::move(gop));
     } else if (chunk.type == ltmc::format::kResidualModesChunk && has_header && !gops.empty()) {
       ltmc::format::ResidualModesChunk modes;
+      modes.split_coefficients = gops.back().split_mode_coefficients;
       if (!ltmc::format::parse(chunk.payload, bounds, limits, modes, error)) break;
       gops.back().modes = std::move(modes.modes);
       gops.back().bytes += chunk.payload.size() + ltmc::format::kChunkOverhead;

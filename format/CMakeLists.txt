@@ -6,6 +6,7 @@ add_library(ltmc_format STATIC
   connectivity_chunk.cpp
   key_frame_chunk.cpp
   block_field.cpp
+  significance_split.cpp
   residual_modes_chunk.cpp
   intermediate_frame_chunk.cpp
   seek_index_chunk.cpp

@@ -12,10 +12,12 @@ namespace ltmc::format {
 
 constexpr uint8_t kMagic[8] = {0x89, 'L', 'T', 'M', 'C', '\r', '\n', 0x1A};
 constexpr uint16_t kVersionMajor = 1;
-constexpr uint16_t kVersionMinor = 5;  // 1.5: texture coordinates (TEXC); 1.4: open-ended files, map deltas (spec §7)
-// The minor version a writer puts in a file: 5 only when the file carries texture coordinates, so
-// that a file without them stays a 1.4 file byte for byte, readable by 1.4 decoders.
-constexpr uint16_t minor_version_for(bool has_texture_coordinates) { return has_texture_coordinates ? 5 : 4; }
+// 1.6: split mode coefficients; 1.5: texture coordinates (TEXC); 1.4: open-ended files, map deltas (spec §7)
+constexpr uint16_t kVersionMinor = 6;
+// The minor version a writer puts in a file. Every GOP's residual modes are written in 1.6's
+// layout, and the header goes out before the first GOP is coded (a live encoder), so every file
+// is a 1.6 file; a file joined by ltmc-cat too, since a 1.6 decoder reads the older pieces' chunks.
+constexpr uint16_t kWrittenMinorVersion = 6;
 constexpr size_t kFileHeaderSize = 12;
 constexpr size_t kChunkOverhead = 12;  // type, length, CRC
 
@@ -41,7 +43,7 @@ inline bool is_critical(uint32_t type) {
 }
 std::string chunk_name(uint32_t type);  // "KEYF", or hex for unprintable bytes
 
-// Writers write minor_version_for(...); a tool that copies a file's chunks keeps its minor version.
+// Writers write kWrittenMinorVersion.
 void write_file_header(ByteWriter& out, uint16_t minor_version);
 
 // Checks a whole 12-byte file header (R4, R5). Returns the minor version, or false with `error`.

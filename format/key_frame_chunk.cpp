@@ -47,7 +47,8 @@ std::vector<uint8_t> serialize(const KeyFrameChunk& c, KeyFrameLayout* layout) {
   ByteWriter w;
   w.u32(c.frame_index);
   const bool deltas = c.has_vertex_map && c.vertex_map_as_deltas;
-  w.u8(uint8_t((c.has_vertex_map ? 1 : 0) | (c.modes.mode_count > 0 ? 2 : 0) | (deltas ? 4 : 0)));
+  w.u8(uint8_t((c.has_vertex_map ? 1 : 0) | (c.modes.mode_count > 0 ? 2 : 0) | (deltas ? 4 : 0) |
+                (c.split_mode_coefficients ? 8 : 0)));
   size_t header_end = w.size();
   w.varint(c.draco_mesh.size());
   w.bytes(c.draco_mesh);
@@ -69,7 +70,7 @@ std::vector<uint8_t> serialize(const KeyFrameChunk& c, KeyFrameLayout* layout) {
   size_t geometry_end = w.size();
   write_ascending(w, c.anchors);
   size_t anchors_end = w.size();
-  if (c.modes.mode_count > 0) write_residual_mode_fields(w, c.modes);
+  if (c.modes.mode_count > 0) write_residual_mode_fields(w, c.modes, c.split_mode_coefficients);
   if (layout) {
     layout->header_bytes = header_end;
     layout->geometry_bytes = geometry_end - header_end;
@@ -86,10 +87,11 @@ bool parse(const std::vector<uint8_t>& payload, const SequenceHeader& h, const D
   c.frame_index = r.u32();
   uint8_t flags = r.u8();
   if (!r.ok()) return error = "key frame chunk is cut short", false;
-  if (flags > 7) return error = "key frame: unknown flags", false;
+  if (flags > 15) return error = "key frame: unknown flags", false;
   if (c.frame_index >= h.frame_count) return error = "key frame: frame index past the frame count", false;
   c.has_vertex_map = (flags & 1) != 0;
   c.vertex_map_as_deltas = (flags & 4) != 0;
+  c.split_mode_coefficients = (flags & 8) != 0;
   if (c.vertex_map_as_deltas && !c.has_vertex_map) return error = "key frame: map deltas without a vertex map", false;
   uint64_t draco_size = r.varint();
   if (!r.ok() || draco_size > r.remaining()) return error = "key frame: Draco mesh size past the chunk", false;
@@ -133,7 +135,8 @@ bool parse(const std::vector<uint8_t>& payload, const SequenceHeader& h, const D
   if (!read_ascending(r, std::min(h.vertex_count, limits.max_anchors), h.vertex_count, c.anchors, "anchor", error))
     return false;
   c.modes = ResidualModeFields{};
-  if ((flags & 2) && !read_residual_mode_fields(r, h, limits, c.frame_index, "key frame", c.modes, error, kind))
+  if ((flags & 2) && !read_residual_mode_fields(r, h, limits, c.frame_index, c.split_mode_coefficients, "key frame",
+                                                c.modes, error, kind))
     return false;
   if (!r.ok()) return error = "key frame chunk is cut short", false;
   if (!r.at_end()) return error = "key frame chunk has bytes after its last field", false;

@@ -25,6 +25,9 @@ struct KeyFrameChunk {
   std::vector<float> loose_positions;   // x y z of each vertex mapped to 0, in vertex order
   std::vector<uint32_t> skipped_faces;  // faces degenerate in this key frame, ascending
   std::vector<uint32_t> anchors;        // anchor vertices, ascending
+  // Format 1.6 (flag bit 3): the GOP's mode coefficients, here or in the RMOD after it, as a
+  // significance mask and the nonzero ones (significance_split.h).
+  bool split_mode_coefficients = false;
   // Format 1.2 (flag bit 1): the GOP's residual modes, inside the KEYF. Since 1.3 the encoder
   // sends them in an RMOD chunk after the KEYF instead (residual_modes_chunk.h).
   ResidualModeFields modes;

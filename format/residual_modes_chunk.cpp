@@ -3,21 +3,25 @@
 #include <cstdlib>
 
 #include "format/block_field.h"
+#include "format/significance_split.h"
 
 namespace ltmc::format {
 
-void write_residual_mode_fields(ByteWriter& w, const ResidualModeFields& m) {
+void write_residual_mode_fields(ByteWriter& w, const ResidualModeFields& m, bool split_coefficients) {
   w.u8(uint8_t(m.mode_count));
   w.u8(uint8_t(int8_t(m.coefficient_step_shift)));
   w.u8(uint8_t(m.mode_step_log2));
   w.varint(m.mode_frames);
   write_block_field(w, svarint_bytes(m.mode_value_residuals));
-  write_block_field(w, svarint_bytes(m.coefficient_residuals));
+  if (split_coefficients)
+    write_significance_split(w, m.coefficient_residuals);
+  else
+    write_block_field(w, svarint_bytes(m.coefficient_residuals));
 }
 
 bool read_residual_mode_fields(ByteReader& r, const SequenceHeader& h, const DecodeLimits& limits,
-                               uint32_t key_frame_index, const char* chunk, ResidualModeFields& m,
-                               std::string& error, DecodeErrorKind* kind) {
+                               uint32_t key_frame_index, bool split_coefficients, const char* chunk,
+                               ResidualModeFields& m, std::string& error, DecodeErrorKind* kind) {
   const std::string prefix = std::string(chunk) + ": ";
   if (kind) *kind = DecodeErrorKind::kMalformed;
   m.mode_count = r.u8();
@@ -49,6 +53,7 @@ bool read_residual_mode_fields(ByteReader& r, const SequenceHeader& h, const Dec
   if (!read_svarint_block(r, chunk, "mode value", "mode values", "mode value", m.mode_value_residuals, error))
     return false;
   m.coefficient_residuals.resize(size_t(h.vertex_count) * m.mode_count);
+  if (split_coefficients) return read_significance_split(r, chunk, "mode coefficient", m.coefficient_residuals, error);
   return read_svarint_block(r, chunk, "coefficient", "coefficients", "mode coefficient", m.coefficient_residuals,
                             error);
 }
@@ -56,7 +61,7 @@ bool read_residual_mode_fields(ByteReader& r, const SequenceHeader& h, const Dec
 std::vector<uint8_t> serialize(const ResidualModesChunk& c) {
   ByteWriter w;
   w.u32(c.frame_index);
-  write_residual_mode_fields(w, c.modes);
+  write_residual_mode_fields(w, c.modes, c.split_coefficients);
   return w.take();
 }
 
@@ -66,7 +71,9 @@ bool parse(const std::vector<uint8_t>& payload, const SequenceHeader& h, const D
   ByteReader r(payload.data(), payload.size());
   c.frame_index = r.u32();
   if (!r.ok()) return error = "residual modes chunk is cut short", false;
-  if (!read_residual_mode_fields(r, h, limits, c.frame_index, "residual modes", c.modes, error, kind)) return false;
+  if (!read_residual_mode_fields(r, h, limits, c.frame_index, c.split_coefficients, "residual modes", c.modes, error,
+                                 kind))
+    return false;
   if (!r.ok()) return error = "residual modes chunk is cut short", false;
   if (!r.at_end()) return error = "residual modes chunk has bytes after its last field", false;
   return true;

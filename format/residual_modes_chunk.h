@@ -34,19 +34,24 @@ constexpr uint64_t kMaxModeValues = uint64_t(1) << 22;  // mode_frames · mode_c
 // What the decoder needs per coefficient and per mode value while it reads and keeps them.
 constexpr uint64_t kBytesPerModeNumber = 20;
 
-// The fields as KEYF (1.2) and RMOD (1.3) both lay them out; mode_count must be 1 … 64.
-void write_residual_mode_fields(ByteWriter& w, const ResidualModeFields& modes);
+// The fields as KEYF (1.2) and RMOD (1.3) both lay them out; mode_count must be 1 … 64. With
+// `split_coefficients` (the GOP's KEYF flag bit 3, since 1.6) the coefficients are a significance
+// mask and the nonzero ones (significance_split.h) instead of one svarint block.
+void write_residual_mode_fields(ByteWriter& w, const ResidualModeFields& modes, bool split_coefficients);
 // Checks every field against its range, the frames left after `key_frame_index` and the memory
 // limit (before either block is read). Errors start with "<chunk>: ".
 // `kind`, if given, tells a memory limit (kLimit) from a malformed field (kMalformed).
 bool read_residual_mode_fields(ByteReader& r, const SequenceHeader& header, const DecodeLimits& limits,
-                               uint32_t key_frame_index, const char* chunk, ResidualModeFields& modes,
-                               std::string& error, DecodeErrorKind* kind = nullptr);
+                               uint32_t key_frame_index, bool split_coefficients, const char* chunk,
+                               ResidualModeFields& modes, std::string& error, DecodeErrorKind* kind = nullptr);
 
 // RMOD: the frame index of its KEYF, then the fields.
 struct ResidualModesChunk {
   uint32_t frame_index = 0;
   ResidualModeFields modes;
+  // The coefficients' layout, which the GOP's KEYF names (its flag bit 3), not the RMOD's own
+  // bytes: the caller sets it before parse, and serialize writes that layout.
+  bool split_coefficients = false;
 };
 
 std::vector<uint8_t> serialize(const ResidualModesChunk& chunk);

@@ -142,6 +142,7 @@ bool append_piece(const JoinPiece& piece, bool is_first, JoinState& s, std::stri
 
   const SequenceHeader bounds = chunk_bounds(header, s.limits);  // an open-ended piece's count comes with FEND
   uint32_t anchor_count = 0;
+  bool split_mode_coefficients = false;  // the latest key frame's flag bit 3, for its RMOD's layout
   bool have_key_frame = false;
   while (true) {
     if (!next()) return false;
@@ -169,6 +170,7 @@ bool append_piece(const JoinPiece& piece, bool is_first, JoinState& s, std::stri
         set_frame_index(chunk.payload, joined_index);
       }
       anchor_count = uint32_t(key.anchors.size());
+      split_mode_coefficients = key.split_mode_coefficients;
       have_key_frame = true;
       s.seek_index.push_back({joined_index, s.frames.size()});
       ++s.summary.key_frames;
@@ -180,6 +182,7 @@ bool append_piece(const JoinPiece& piece, bool is_first, JoinState& s, std::stri
       set_frame_index(chunk.payload, s.frames_before + frame);
     } else if (chunk.type == kResidualModesChunk) {
       ResidualModesChunk modes;
+      modes.split_coefficients = split_mode_coefficients;
       if (!parse(chunk.payload, bounds, s.limits, modes, message)) return fail(where + message);
       if (!have_key_frame || modes.frame_index + 1 != frame)
         return fail(where + "residual modes that do not follow their key frame");
@@ -235,7 +238,7 @@ bool join_sequences(const std::vector<JoinPiece>& pieces, std::vector<uint8_t>& 
   SequenceHeader header = state.first_header;
   header.frame_count = state.frames_before;
   ByteWriter file;
-  write_file_header(file, minor_version_for(!state.texture_payload.empty()));
+  write_file_header(file, kWrittenMinorVersion);
   write_chunk(file, kSequenceHeaderChunk, serialize(header));
   if (!state.texture_payload.empty()) write_chunk(file, kTextureCoordinatesChunk, state.texture_payload);
   write_chunk(file, state.connectivity_type, state.connectivity_payload);

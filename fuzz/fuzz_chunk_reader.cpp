@@ -112,6 +112,7 @@ void read_all(const uint8_t* data, size_t size) {
   bool have_header = false;
   format::SequenceHeader header;
   uint32_t anchor_count = 0;  // from the last key frame that parsed
+  bool split_mode_coefficients = false;  // likewise, its flag bit 3 (its RMOD's layout)
   format::Chunk chunk;
   uint64_t previous_end = reader.offset();
   while (reader.next(chunk)) {
@@ -151,6 +152,7 @@ void read_all(const uint8_t* data, size_t size) {
         if (format::parse(chunk.payload, header, limits, key, error)) {
           check_key_frame(key, header, limits);
           anchor_count = uint32_t(key.anchors.size());
+          split_mode_coefficients = key.split_mode_coefficients;
         } else {
           check(!error.empty());
         }
@@ -159,6 +161,7 @@ void read_all(const uint8_t* data, size_t size) {
       case format::kResidualModesChunk: {
         if (!have_header) break;
         format::ResidualModesChunk modes;
+        modes.split_coefficients = split_mode_coefficients;
         if (format::parse(chunk.payload, header, limits, modes, error)) {
           check(modes.modes.mode_count >= 1 && modes.frame_index < header.frame_count);
           check_modes(modes.modes, header);

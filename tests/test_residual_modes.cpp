@@ -243,6 +243,7 @@ TEST_CASE("a GOP that is shorter or longer than its residual modes is rejected",
     header.face_count = 5804;
     header.frame_count = 6;
     format::ResidualModesChunk modes;
+    modes.split_coefficients = true;  // the layout 1.6 encoders write (KEYF flag bit 3)
     std::string message;
     REQUIRE(format::parse(chunk.payload, header, format::DecodeLimits{}, modes, message));
     REQUIRE(modes.modes.mode_frames == 2);

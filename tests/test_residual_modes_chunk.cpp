@@ -84,7 +84,7 @@ TEST_CASE("the encoder sends each GOP's modes in an RMOD after its KEYF (format 
                                          kResidualModesChunk, kIntermediateFrameChunk, kIntermediateFrameChunk,
                                          kKeyFrameChunk, kResidualModesChunk, kIntermediateFrameChunk,
                                          kIntermediateFrameChunk, kSeekIndexChunk, kFinalChunk});
-  REQUIRE(uint16_t(bytes[10] | bytes[11] << 8) == format::minor_version_for(false));
+  REQUIRE(uint16_t(bytes[10] | bytes[11] << 8) == format::kWrittenMinorVersion);
   test::DecodeOutcome o = test::decode_whole(bytes);
   REQUIRE(o.ended);
   REQUIRE(o.frames == 6);

@@ -1,5 +1,6 @@
 // Texture coordinates (format 1.5, TEXC): the chunk, OBJ input and output, the encoder's checks,
 // the decoder's C API, on a textured sequence made from the bundled sample.
+#include <algorithm>
 #include <array>
 #include <catch2/catch.hpp>
 #include <cmath>
@@ -263,7 +264,7 @@ TEST_CASE("a textured sample with a seam decodes within half a quantisation step
     size_t seam_vertices = 0;
     const std::vector<uint8_t> bytes = encode_textured_sample(options, 5, faces, corner_uvs, &seam_vertices);
     REQUIRE(seam_vertices > 10);
-    REQUIRE(uint16_t(bytes[10] | bytes[11] << 8) == 5);  // a 1.5 file
+    REQUIRE(uint16_t(bytes[10] | bytes[11] << 8) == format::kWrittenMinorVersion);  // at least 1.5
     const DecodedUvs decoded = decode_uvs(bytes);
     // The seam's vertices have two entries: more than one per vertex.
     CHECK(decoded.uv.size() / 2 >= 2904 + seam_vertices);
@@ -280,7 +281,9 @@ TEST_CASE("a textured sample with a seam decodes within half a quantisation step
     EncoderOptions plain = options;
     const std::vector<uint8_t> without = test::encode_sample(plain, 5);
     REQUIRE(bytes.size() > without.size());
-    REQUIRE(uint16_t(without[10] | without[11] << 8) == 4);
+    const std::vector<format::Chunk> without_chunks = test::chunks_of(without);
+    REQUIRE(std::none_of(without_chunks.begin(), without_chunks.end(),
+                         [](const format::Chunk& c) { return c.type == format::kTextureCoordinatesChunk; }));
   }
 }
 

@@ -62,6 +62,7 @@ struct SequenceDecoder::State {
   uint64_t frames_start = 0;         // offset of the first chunk after CONN or CONK
   KeyFrameIndex key_frame_index;     // for seek(), built on the first one
   std::vector<uint32_t> vertex_map;  // the latest key frame's that carried one
+  bool split_mode_coefficients = false;  // the latest key frame's flag bit 3, for its RMOD's layout
   GopDecoder gop;
   std::vector<double> positions;  // the frame being decoded, kept to reuse its memory
 
@@ -379,6 +380,7 @@ bool SequenceDecoder::State::decode_key_frame_chunk(const format::Chunk& chunk, 
   format::DecodeErrorKind kind = format::DecodeErrorKind::kMalformed;
   if (!format::parse(chunk.payload, bounds(), limits, key, message, &kind)) return fail(where(chunk) + message, kind);
   if (key.frame_index != next_index) return fail(where(chunk) + "frame index out of order");
+  split_mode_coefficients = key.split_mode_coefficients;
   if (key.has_vertex_map)
     vertex_map = std::move(key.vertex_map);
   else if (vertex_map.empty())
@@ -410,6 +412,7 @@ bool SequenceDecoder::State::decode_residual_modes_chunk(const format::Chunk& ch
     return fail(where(chunk) + "residual modes that do not follow a key frame without them");
   stage = Stage::kInGop;
   format::ResidualModesChunk modes;
+  modes.split_coefficients = split_mode_coefficients;
   std::string message;
   format::DecodeErrorKind kind = format::DecodeErrorKind::kMalformed;
   if (!format::parse(chunk.payload, bounds(), limits, modes, message, &kind)) return fail(where(chunk) + message, kind);

@@ -436,7 +436,8 @@ uint64_t intermediate_chunk_bytes(const GopDraft& draft) {
 
 uint64_t modes_chunk_bytes(uint32_t key, const format::ResidualModeFields& fields) {
   if (fields.mode_count == 0) return 0;
-  return format::serialize(format::ResidualModesChunk{key, fields}).size() + format::kChunkOverhead;
+  return format::serialize(format::ResidualModesChunk{key, fields, kSplitModeCoefficients}).size() +
+         format::kChunkOverhead;
 }
 
 void finish_gop(const SequenceContext& sequence, uint32_t key, const std::vector<std::vector<double>>& frames,

@@ -110,6 +110,10 @@ uint64_t key_chunk_bytes(const GopBasis& basis);
 // The bytes of its INTF chunks, headers included.
 uint64_t intermediate_chunk_bytes(const GopDraft& draft);
 // The bytes of its RMOD chunk, if it has modes.
+// Encoders of 1.6 send every GOP's mode coefficients as a significance mask and the nonzero ones
+// (KEYF flag bit 3): on the shared sequences 7-18 % smaller than one svarint block at the SSDR
+// KGs, 5 % on horse-gallop at the defaults.
+constexpr bool kSplitModeCoefficients = true;
 uint64_t modes_chunk_bytes(uint32_t key, const format::ResidualModeFields& fields);
 
 // The GOP's chunks and record from a draft and its modes.

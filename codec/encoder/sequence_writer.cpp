@@ -1,5 +1,6 @@
 #include "codec/encoder/sequence_writer.h"
 
+#include "codec/encoder/gop_coding.h"
 #include "format/container.h"
 #include "format/key_frame_chunk.h"
 #include "format/residual_modes_chunk.h"
@@ -21,7 +22,7 @@ void SequenceWriter::add_chunk(uint32_t type, const std::vector<uint8_t>& payloa
 void SequenceWriter::begin(const format::SequenceHeader& header, uint32_t connectivity_type,
                            const std::vector<uint8_t>& connectivity_payload,
                            const std::vector<uint8_t>& texture_coordinates) {
-  format::write_file_header(file_, format::minor_version_for(!texture_coordinates.empty()));
+  format::write_file_header(file_, format::kWrittenMinorVersion);
   sizes_.container += format::kFileHeaderSize;
   const std::vector<uint8_t> payload = format::serialize(header);
   sizes_.container += payload.size();
@@ -45,8 +46,9 @@ GopRecord SequenceWriter::add_gop(CodedGop& gop) {
   previous_map_ = std::move(map);
   // Format 1.3: the modes go in an RMOD chunk after the KEYF, so that a player can show the key
   // frame before the modes, most of the GOP's bytes, have arrived.
-  format::ResidualModesChunk modes_chunk{chunk.frame_index, std::move(chunk.modes)};
+  format::ResidualModesChunk modes_chunk{chunk.frame_index, std::move(chunk.modes), kSplitModeCoefficients};
   chunk.modes = {};
+  chunk.split_mode_coefficients = kSplitModeCoefficients && modes_chunk.modes.mode_count > 0;
   format::KeyFrameLayout key_layout;
   std::vector<uint8_t> payload = format::serialize(chunk, &key_layout);
   FrameRecord key_record;

@@ -589,7 +589,7 @@ class ResidualModes:
     """r modes over L intermediate frames: vertex v of intermediate frame m gains
     sum_i Q_i(v) h 2^e * B_i(m) 2^-s_b (§3.3)."""
 
-    def __init__(self, rd, seq, frame_index, lower, what, rule, limits):
+    def __init__(self, rd, seq, frame_index, lower, what, rule, limits, split):
         r = rd.u8()
         e = rd.i8()
         s_b = rd.u8()
@@ -625,10 +625,26 @@ class ResidualModes:
         # Mode coefficients: mode by mode, vertex by vertex; residuals against the rounded mean
         # of the lower neighbours (P = 0 without any).
         V = seq.V
-        cvals = decode_varints(read_block(rd, 10 * r * V, f"{what} mode coefficients"),
-                               f"{what} mode coefficients", signed=True)
-        if cvals.size != r * V:
-            fail(rule, f"{what}: coefficient block without exactly rV = {r * V} values")
+        if split:   # since 1.6: a significance mask, then the nonzero residuals moved towards 0
+            nb = (r * V + 7) // 8
+            mask = read_block(rd, nb, f"{what} mode coefficient mask")
+            if len(mask) != nb:
+                fail(rule, f"{what}: coefficient mask of {len(mask)} bytes, not ceil(rV/8) = {nb}")
+            bits = np.unpackbits(np.frombuffer(mask, np.uint8), bitorder="little")
+            if bits[r * V:].any():
+                fail(rule, f"{what}: coefficient mask padding bits set")
+            nonzero = np.flatnonzero(bits[:r * V])
+            moved = decode_varints(read_block(rd, 10 * nonzero.size, f"{what} mode coefficient values"),
+                                   f"{what} mode coefficient values", signed=True)
+            if moved.size != nonzero.size:
+                fail(rule, f"{what}: {moved.size} nonzero coefficients, not the mask's {nonzero.size}")
+            cvals = np.zeros(r * V, np.int64)
+            cvals[nonzero] = np.where(moved >= 0, moved + 1, moved)
+        else:
+            cvals = decode_varints(read_block(rd, 10 * r * V, f"{what} mode coefficients"),
+                                   f"{what} mode coefficients", signed=True)
+            if cvals.size != r * V:
+                fail(rule, f"{what}: coefficient block without exactly rV = {r * V} values")
         check_residuals(cvals, f"{what} mode coefficients", rule)
         res = cvals.reshape(r, V)
         Q = np.zeros((r, V), np.int64)
@@ -765,9 +781,10 @@ class KeyFrame:
         if self.frame_index >= seq.frame_bound:
             fail("R13", f"KEYF frame_index {self.frame_index} past SEQH's frame_count")
         flags = rd.u8()
-        if flags & ~7:
+        if flags & ~15:
             fail("R3", "KEYF reserved flag bits set")
         has_map, has_modes, map_deltas = flags & 1, flags & 2, flags & 4
+        self.split_coefficients = bool(flags & 8)   # §3.3, since 1.6: the GOP's, here or in RMOD
         if map_deltas and not has_map:
             fail("R13", "KEYF vertex_map_deltas without has_vertex_map")
         drc = rd.bytes(rd.varint())
@@ -952,7 +969,7 @@ class Decoder:
         modes = None
         if kf.modes_fields is not None:
             modes = ResidualModes(kf.rd, seq, kf.frame_index, self.lower, "KEYF", "R13",
-                                  self.limits)
+                                  self.limits, kf.split_coefficients)
         kf.rd.done()
         self.vmap = kf.vmap
         K64 = kf.K.astype(np.float64)
@@ -965,7 +982,7 @@ class Decoder:
         self.gop = {"solver": solver, "modes": modes, "m": 0, "had_modes": kf.modes_fields is not None,
                     "labels": np.zeros(seq.F, np.int64), "k": None,
                     "M1": None, "M2": None, "P1": qa.copy(), "P2": qa.copy(),
-                    "A": kf.anchors.size, "K": K64}
+                    "A": kf.anchors.size, "K": K64, "split": kf.split_coefficients}
         self.emit(K64, key=True)
 
     def rmod(self, payload):
@@ -976,7 +993,8 @@ class Decoder:
         fi = rd.u32()
         if fi != self.next_frame - 1:
             fail("R19", f"RMOD frame_index {fi} is not its KEYF's")
-        g["modes"] = ResidualModes(rd, self.seq, fi, self.lower, "RMOD", "R19", self.limits)
+        g["modes"] = ResidualModes(rd, self.seq, fi, self.lower, "RMOD", "R19", self.limits,
+                                   g["split"])
         g["had_modes"] = True
         rd.done()
 

@@ -43,9 +43,9 @@ uint32_t most_clusters(const EncoderOptions& options) {
 }
 
 bool encode_gop(const SequenceContext& sequence, uint32_t key, const std::vector<std::vector<double>>& frames,
-                CodedKeyFrame* precoded, CodedGop& gop) {
+                CodedKeyFrame* precoded, CodedGop& gop, const SearchPlan& plan) {
   if (sequence.options.target.measure != EncoderTarget::Measure::kNone)
-    return encode_gop_for_target(sequence, key, frames, precoded, gop);
+    return encode_gop_for_target(sequence, key, frames, precoded, gop, plan);
   return encode_gop_as_set(sequence, key, frames, precoded, gop);
 }
 

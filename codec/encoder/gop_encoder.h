@@ -10,6 +10,7 @@
 #include "codec/common/residual_modes.h"
 #include "codec/encoder/error_measures.h"
 #include "codec/encoder/key_frame_encoding.h"
+#include "codec/encoder/search_effort.h"
 #include "codec/encoder/sequence_encoder.h"
 #include "format/key_frame_chunk.h"
 
@@ -53,6 +54,7 @@ struct CodedGop {
   std::optional<ErrorAccumulator> errors;    // its frames as the decoder will give them, if measured
   double target_figure = 0;                  // with a target: the figure it reached (target_figure())
   std::vector<uint32_t> key_point_vertices;  // its key frame's CodedKeyFrame::point_vertices (CONK's for GOP 0)
+  std::optional<TargetChoice> target_choice;  // with a target: the settings its search chose
   std::string error;
 };
 
@@ -62,9 +64,10 @@ uint32_t most_clusters(const EncoderOptions& options);
 
 // Encodes the GOP whose key frame is frames[0]; frames[m] is frame key + m. `precoded`, if given,
 // is frames[0]'s key frame, already coded (and taken). With a target, it
-// tries settings until the GOP meets it. False with gop.error naming the frame.
+// tries settings until the GOP meets it, as hard as `plan` says. False with gop.error naming the
+// frame.
 bool encode_gop(const SequenceContext& sequence, uint32_t key, const std::vector<std::vector<double>>& frames,
-                CodedKeyFrame* precoded, CodedGop& gop);
+                CodedKeyFrame* precoded, CodedGop& gop, const SearchPlan& plan = {});
 
 // A quality target that a GOP misses even at its finest setting may be met by shorter GOPs, whose
 // clusters and modes follow fewer frames: the GOP is then split in two halves, each coded for the
@@ -76,8 +79,8 @@ constexpr uint32_t kShortestSplitGop = 8;
 constexpr double kUnspentSize = 0.9;
 
 // encode_gop, and with a quality target the split above: one CodedGop per piece, in frame order,
-// appended to `pieces`. False with the error in the last piece.
+// appended to `pieces`, each piece searched as `plan` says. False with the error in the last piece.
 bool encode_gop_pieces(const SequenceContext& sequence, uint32_t key, const std::vector<std::vector<double>>& frames,
-                       CodedKeyFrame* precoded, std::vector<CodedGop>& pieces);
+                       CodedKeyFrame* precoded, std::vector<CodedGop>& pieces, const SearchPlan& plan = {});
 
 }  // namespace ltmc

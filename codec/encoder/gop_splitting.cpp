@@ -9,14 +9,14 @@
 namespace ltmc {
 
 bool encode_gop_pieces(const SequenceContext& sequence, uint32_t key, const std::vector<std::vector<double>>& frames,
-                       CodedKeyFrame* precoded, std::vector<CodedGop>& pieces) {
+                       CodedKeyFrame* precoded, std::vector<CodedGop>& pieces, const SearchPlan& plan) {
   const EncoderTarget& target = sequence.options.target;
   const bool size_target = target.measure == EncoderTarget::Measure::kBpvf;
   const bool may_split = target.measure != EncoderTarget::Measure::kNone && frames.size() >= 2 * kShortestSplitGop;
   std::optional<CodedKeyFrame> precoded_copy;  // the first half's key frame is the same frame
   if (may_split && precoded) precoded_copy = *precoded;
   CodedGop whole;
-  if (!encode_gop(sequence, key, frames, precoded, whole)) {
+  if (!encode_gop(sequence, key, frames, precoded, whole, plan)) {
     pieces.push_back(std::move(whole));
     return false;
   }
@@ -36,8 +36,8 @@ bool encode_gop_pieces(const SequenceContext& sequence, uint32_t key, const std:
   uint8_t coded[2] = {0, 0};
   const SequenceContext each_half = sequence.with_threads(threads_per_task(sequence.threads, 2));
   parallel_for(2, sequence.threads, [&](size_t i) {
-    coded[i] = i == 0 ? encode_gop_pieces(each_half, key, first, precoded_copy ? &*precoded_copy : nullptr, halves)
-                      : encode_gop_pieces(each_half, key + uint32_t(half), second, nullptr, second_halves);
+    coded[i] = i == 0 ? encode_gop_pieces(each_half, key, first, precoded_copy ? &*precoded_copy : nullptr, halves, plan)
+                      : encode_gop_pieces(each_half, key + uint32_t(half), second, nullptr, second_halves, plan);
   });
   if (!coded[0] || !coded[1]) {
     pieces.push_back(std::move(coded[0] ? second_halves.back() : halves.back()));

@@ -2,7 +2,9 @@
 // a size, found in stages. First the cluster count and the residual modes' coefficient step
 // (search_levels: each level's frames coded and its modes fitted once, try_level), with the mode
 // count searched at each step (ModeStepSearch); then, at the best of them and on its labels, the
-// key frame's Draco qp (search_key_frame_qp) and more anchors (search_anchors). Splitting a GOP
+// key frame's Draco qp (search_key_frame_qp) and more anchors (search_anchors). A live encode that
+// must keep up searches less (SearchPlan: one first count, the previous GOP's choice, fewer
+// stages), but never stops short of a target that a finer setting would meet. Splitting a GOP
 // that even its finest setting leaves short of the target is encode_gop_pieces' (gop_splitting.cpp).
 #include "codec/encoder/target_search.h"
 
@@ -94,6 +96,8 @@ struct SearchInput {
   bool measure_normals;
   bool measure_positions;
   size_t intermediate_count;
+  SearchEffort effort;
+  std::optional<TargetChoice> start;  // where the search starts, if not where the whole search does
 };
 
 // One level coded: its frames (steps 3 to 6) and its residual modes fitted once for all its mode
@@ -245,18 +249,23 @@ class TargetSearch {
   // it is. A size target over budget: coarser until it fits. False on an error (in gop.error).
   // With several threads, two levels are coded at once: the first probes, then each level with
   // the one after it, which is taken only if the search goes on to it (else its work is lost).
+  // Below the full effort, one first level (the start's, else the defaults' count), from which a
+  // target met is bettered the way it can be (a quality by coarser levels, a size by finer), at
+  // SearchEffort::kStopWhenMet not at all.
   bool search_levels() {
-    constexpr int kFirstProbes = 2;
+    const bool full = in_.effort == SearchEffort::kFull;
+    const int first = !full && in_.start ? in_.start->level : kFirstTargetLevel;
+    const std::vector<int> first_levels = full ? std::vector<int>{first, first + 1} : std::vector<int>{first};
     const int parallel = in_.sequence.threads > 1 ? 2 : 1;
-    std::vector<LevelTrial> probes = level_trials({kFirstTargetLevel, kFirstTargetLevel + 1});
+    std::vector<LevelTrial> probes = level_trials(first_levels);
     for (LevelTrial& probe : probes)
       if (!take(probe).has_value()) return false;
-    int direction = best_.level > kFirstTargetLevel ? +1 : -1;
+    int direction = full ? (best_.level > first ? +1 : -1) : (in_.size_target ? +1 : -1);
     if (!best_.met) direction = in_.size_target ? -1 : +1;
+    if (best_.met && in_.effort >= SearchEffort::kStopWhenMet) return true;
     auto in_range = [](int level) { return level >= 0 && level < kTargetLevelCount; };
     std::vector<LevelTrial> ahead;  // trials of the next levels, coded at once
-    for (int level = direction > 0 ? kFirstTargetLevel + kFirstProbes : kFirstTargetLevel - 1; in_range(level);
-         level += direction) {
+    for (int level = direction > 0 ? first_levels.back() + 1 : first - 1; in_range(level); level += direction) {
       if (ahead.empty()) {
         std::vector<int> levels;
         for (int l = level; in_range(l) && int(levels.size()) < parallel; l += direction) levels.push_back(l);
@@ -272,12 +281,15 @@ class TargetSearch {
     return true;
   }
 
-  // The levels' trials at the asked key frame, coded at once on the GOP's threads.
+  // The levels' trials at the asked key frame, coded at once on the GOP's threads. The start's
+  // level searches its mode count from the start's.
   std::vector<LevelTrial> level_trials(const std::vector<int>& levels) const {
     std::vector<LevelTrial> trials(levels.size());
     const uint32_t threads = threads_per_task(in_.sequence.threads, levels.size());
     parallel_for(levels.size(), in_.sequence.threads, [&](size_t i) {
-      trials[i] = trial(levels[i], in_.sequence.options, basis_, threads);
+      std::optional<uint32_t> modes_hint;
+      if (in_.start && in_.start->level == levels[i]) modes_hint = in_.start->residual_modes;
+      trials[i] = trial(levels[i], in_.sequence.options, basis_, threads, 0, nullptr, modes_hint);
     });
     return trials;
   }
@@ -368,6 +380,7 @@ class TargetSearch {
   // the first step each way is coded at once (both start from the same best); the second is
   // taken only if the first did not improve.
   void search_key_frame_qp() {
+    if (in_.effort >= SearchEffort::kFewest) return;  // the asked qp (the start's)
     const bool want_more = in_.size_target ? best_.met : !best_.met;
     const int asked_qp = in_.sequence.options.key_frame_qp;
     const uint32_t asked_anchors = in_.sequence.options.extra_anchors;
@@ -383,7 +396,10 @@ class TargetSearch {
                  [&](size_t i) { first_trials[i] = key_frame_trial(first_steps[i], asked_anchors, threads); });
     for (int direction : {first_direction, -first_direction}) {
       int qp = asked_qp + direction;
-      while (qp_allowed(qp)) {
+      // At SearchEffort::kStopWhenMet one step each way at most: over GOPs, each starting from the
+      // one before, the qp still walks to where it pays.
+      const int most_steps = in_.effort >= SearchEffort::kStopWhenMet ? 1 : kHighestTargetKeyQp - kLowestTargetKeyQp;
+      while (qp_allowed(qp) && std::abs(qp - asked_qp) <= most_steps) {
         std::optional<LevelTrial> trial;
         const auto ready = std::find(first_steps.begin(), first_steps.end(), qp);
         if (qp == asked_qp + direction && ready != first_steps.end())
@@ -400,6 +416,7 @@ class TargetSearch {
   // Then more anchors, which tie the solve closer to the original where the clusters follow the
   // motion loosely (horse-gallop at kg=0.184: 3 % fewer bytes with 48 instead of 16).
   void search_anchors() {
+    if (in_.effort != SearchEffort::kFull) return;  // the asked anchors (the start's)
     const uint32_t asked_anchors = in_.sequence.options.extra_anchors;
     if (asked_anchors > 0) {
       std::optional<LevelTrial> trial =
@@ -470,6 +487,8 @@ class TargetSearch {
                in_.sequence.measure_errors ? std::move(best_.errors) : std::nullopt, gop_);
     gop_.record.target_met = figure <= in_.target.value;
     gop_.target_figure = figure;
+    gop_.target_choice = TargetChoice{best_.level, best_options_.mode_coefficient_step_log2, best_.modes,
+                                      best_options_.key_frame_qp, best_options_.extra_anchors};
   }
 
   const SearchInput& in_;
@@ -507,17 +526,29 @@ uint32_t most_target_clusters() {
 }
 
 bool encode_gop_for_target(const SequenceContext& sequence, uint32_t key,
-                           const std::vector<std::vector<double>>& frames, CodedKeyFrame* precoded, CodedGop& gop) {
+                           const std::vector<std::vector<double>>& frames, CodedKeyFrame* precoded, CodedGop& gop,
+                           const SearchPlan& plan) {
   const EncoderTarget& target = sequence.options.target;
   const bool measure_normals = target.measure == EncoderTarget::Measure::kNormal;
-  const SearchInput input{sequence,
+  // A start asks for its key frame qp and anchors instead of the options' (where the qp search
+  // then steps from); a first key frame coded already keeps the asked ones.
+  const bool from_start = plan.effort != SearchEffort::kFull && plan.start && !precoded;
+  EncoderOptions started = sequence.options;
+  if (from_start) {
+    started.key_frame_qp = plan.start->key_frame_qp;
+    started.extra_anchors = plan.start->extra_anchors;
+  }
+  const SequenceContext at_start = with_options(sequence, started);
+  const SearchInput input{from_start ? at_start : sequence,
                           key,
                           frames,
                           target,
                           target.measure == EncoderTarget::Measure::kBpvf,
                           measure_normals,
                           measure_normals || target.measure == EncoderTarget::Measure::kVertex,
-                          frames.size() - 1};
+                          frames.size() - 1,
+                          plan.effort,
+                          from_start ? plan.start : std::nullopt};
   return TargetSearch(input, gop).run(precoded);
 }
 

@@ -1,5 +1,5 @@
 // ltmc-enc INPUT -o OUT.ltmc [--gop N] [--clusters K] [--key-qp B] [--frames A:B] [--threads N] [--report R.json] [-y]
-// ltmc-enc - --rest MESH.obj -o OUT.ltmc|- [--max-delay N] ...   raw float32 frames from stdin, coded as they come
+// ltmc-enc - --rest MESH.obj -o OUT.ltmc|- [--max-delay N] [--realtime FPS] ...   raw float32 frames from stdin, coded as they come
 // ltmc-enc INPUT --count-frames [--rest MESH.obj]                      the input's frame count, for scripts cutting pieces
 #include <unistd.h>
 #if defined(__GLIBC__)
@@ -75,7 +75,7 @@ std::vector<MissedGop> missed_gops(const ltmc::EncoderTarget& target, const std:
 
 // The encoder API's settings for the options ltmc-enc parsed (every field given, zero as LTMC_NONE
 // or a negative dead zone). With a target, what it chooses is left to it.
-ltmc_encoder_settings encoder_settings(const ltmc::EncoderOptions& options, uint32_t max_delay) {
+ltmc_encoder_settings encoder_settings(const ltmc::EncoderOptions& options, uint32_t max_delay, double realtime_fps) {
   ltmc_encoder_settings s;
   ltmc_encoder_default_settings(&s);
   auto or_none = [](int value) { return value == 0 ? int32_t(LTMC_NONE) : int32_t(value); };
@@ -89,6 +89,7 @@ ltmc_encoder_settings encoder_settings(const ltmc::EncoderOptions& options, uint
   s.target_value = with_target ? options.target.value : 0;
   s.gop_length = options.gop_length;
   s.max_delay = max_delay;
+  s.realtime_fps = float(realtime_fps);
   s.threads = options.threads;
   if (!with_target) {
     s.clusters = options.clusters;
@@ -122,12 +123,33 @@ struct LiveOutput {
 
 using EncoderHandle = std::unique_ptr<ltmc_encoder, void (*)(ltmc_encoder*)>;
 
+// --realtime: how the groups of frames kept pace, one line on `out` for the summary; and one on
+// stderr if some came out later than their budget (the encoder fell behind the input there).
+void report_realtime(std::FILE* out, ltmc_encoder* encoder, const ltmc_encoder_stats& stats, double realtime_fps) {
+  uint32_t fewest = 3, most = 0;  // search efforts: 0 the whole search, 3 the fewest settings
+  for (uint32_t g = 0; g < stats.gops_written; ++g) {
+    ltmc_encoder_gop gop;
+    if (ltmc_encoder_get_gop(encoder, g, &gop) != LTMC_OK) continue;
+    fewest = std::min(fewest, gop.search_effort);
+    most = std::max(most, gop.search_effort);
+  }
+  std::fprintf(out, "  realtime      %g fps: %s, search effort %u to %u of 3, a group out at most %.2f s after its last frame\n",
+               realtime_fps, stats.gops_late == 0 ? "kept up" : "fell behind", std::min(fewest, most), most,
+               stats.largest_lag_seconds);
+  if (stats.gops_late > 0)
+    std::fprintf(stderr,
+                 "ltmc-enc: --realtime %g could not keep up: %u groups of frames came out later than their "
+                 "frames' time allows (at worst %.2f s after their last frame, at search effort %u of 3)\n",
+                 realtime_fps, stats.gops_late, stats.largest_lag_seconds, stats.lowest_effort);
+}
+
 // ltmc-enc -: frames from standard input as a live producer writes them, each GOP's chunks
 // written (and flushed) as soon as it is coded, through the encoder's C API (ltmc/ltmc_encoder.h).
 // When the input stops early (inside a frame, or at a bad frame) the file still ends properly with
 // the frames before, and the run fails with one line.
 int encode_live(const ltmc::EncoderOptions& options, const std::string& rest, const std::string& output,
-                bool overwrite, uint32_t max_delay, const std::string& target_text, bool with_texture_coordinates) {
+                bool overwrite, uint32_t max_delay, double realtime_fps, const std::string& target_text,
+                bool with_texture_coordinates) {
   if (rest.empty()) throw std::runtime_error("live input (-) needs --rest MESH.obj for the faces and vertex count");
   ltmc::meshio::MeshData mesh = ltmc::meshio::read_mesh(rest);
   if (mesh.face_count() == 0) throw std::runtime_error(rest + ": the mesh has no faces");
@@ -142,7 +164,7 @@ int encode_live(const ltmc::EncoderOptions& options, const std::string& rest, co
     sink.out = std::fopen(pending->temporary_path().c_str(), "wb");
     if (!sink.out) throw std::runtime_error(output + ": cannot open for writing");
   }
-  const ltmc_encoder_settings settings = encoder_settings(options, max_delay);
+  const ltmc_encoder_settings settings = encoder_settings(options, max_delay, realtime_fps);
   ltmc_encoder* opened = nullptr;
   const int open_status = ltmc_encoder_open(vertex_count, mesh.faces.data(), mesh.face_count(), &settings,
                                             &LiveOutput::write, &sink, &opened);
@@ -213,6 +235,7 @@ int encode_live(const ltmc::EncoderOptions& options, const std::string& rest, co
   sizes.container = stats.container_bytes;
   sizes.texture_coordinates = stats.uv_bytes;
   print_summary(to_stdout ? stderr : stdout, output, stats.frames_written, vertex_count, mesh.face_count(), sizes);
+  if (realtime_fps > 0) report_realtime(to_stdout ? stderr : stdout, encoder.get(), stats, realtime_fps);
   return 0;
 }
 
@@ -250,6 +273,14 @@ int main(int argc, char** argv) {
                      "live input (-): frames held at most before coding (the delay), so a GOP every min(--gop, N) "
                      "frames; from 1.5 --gop on, the GOPs of a whole-file encode (default: --gop)")
           ->check(CLI::Range(1u, 1u << 20));
+  double realtime_fps = 0;
+  auto* realtime_option =
+      cli.add_option("--realtime", realtime_fps,
+                     "live input (-): keep up with frames arriving at FPS per second: with --target, each group's "
+                     "search tries fewer settings while groups take longer than their frames' time allows (never a "
+                     "lower target), and one line says if it still fell behind. The bytes then depend on the "
+                     "machine's speed and load, unlike those of every other encode")
+          ->type_name("FPS");
   cli.add_option("--gop", options.gop_length, "frames per group: a key frame every N frames")
       ->check(CLI::Range(1u, 1u << 20))
       ->capture_default_str();
@@ -364,12 +395,18 @@ int main(int argc, char** argv) {
   options.threads = threads ? threads : std::max(1u, std::thread::hardware_concurrency());
 
   try {
+    if (realtime_option->count() > 0) {
+      if (input != "-") throw std::runtime_error("--realtime is for live input (-)");
+      if (!(realtime_fps > 0 && realtime_fps <= 1e6))
+        throw std::runtime_error("--realtime FPS must be a frame rate above 0 (at most 1e6)");
+    }
     if (input == "-") {
       for (const char* whole_input_only : {"--report", "--frames", "--count-frames"})
         if (cli.get_option(whole_input_only)->count() > 0)
           throw std::runtime_error(std::string(whole_input_only) + " needs a whole input, not live input (-)");
       return encode_live(options, rest, output, overwrite,
-                         max_delay_option->count() > 0 ? max_delay : options.gop_length, target, uv_policy != "none");
+                         max_delay_option->count() > 0 ? max_delay : options.gop_length, realtime_fps, target,
+                         uv_policy != "none");
     }
     if (max_delay_option->count() > 0) throw std::runtime_error("--max-delay is for live input (-)");
     if (!count_frames && output != "-" && !overwrite && std::filesystem::exists(output))

@@ -22,6 +22,7 @@ add_library(ltmc_codec_encoder STATIC
   sequence_start.cpp
   gop_placement.cpp
   sequence_encoder.cpp
+  realtime_pace.cpp
   live_encoder.cpp)
 target_link_libraries(ltmc_codec_encoder PUBLIC ltmc_codec_common Threads::Threads PRIVATE draco::draco)
 

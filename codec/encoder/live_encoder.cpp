@@ -1,6 +1,7 @@
 #include "codec/encoder/live_encoder.h"
 
 #include <algorithm>
+#include <chrono>
 #include <condition_variable>
 #include <deque>
 #include <map>
@@ -10,21 +11,26 @@
 
 #include "codec/encoder/gop_encoder.h"
 #include "codec/encoder/gop_placement.h"
+#include "codec/encoder/realtime_pace.h"
 #include "codec/encoder/sequence_start.h"
 #include "codec/encoder/sequence_writer.h"
 #include "codec/encoder/texture_coordinate_coding.h"
 
 namespace ltmc {
 
+using Clock = std::chrono::steady_clock;
+
 struct LiveEncoder::State {
-  State(const EncoderOptions& o, std::vector<uint32_t> f, uint32_t v, uint32_t max_delay, Sink s)
+  State(const EncoderOptions& o, std::vector<uint32_t> f, uint32_t v, uint32_t max_delay, Sink s, double realtime_fps)
       : options(o),
         input_faces(std::move(f)),
         vertex_count(v),
         hold_limit(std::max<uint32_t>(1, max_delay)),
         gop_limit(std::max<uint32_t>(1, std::min(o.gop_length, max_delay))),
         sink(std::move(s)),
-        writer(sizes, nullptr) {}
+        writer(sizes, nullptr) {
+    if (realtime_fps > 0) pace.emplace(realtime_fps, std::max<uint32_t>(1, o.threads));
+  }
 
   const EncoderOptions options;
   const std::vector<uint32_t> input_faces;
@@ -51,12 +57,14 @@ struct LiveEncoder::State {
   std::vector<std::vector<double>> held;
   uint32_t frames_added = 0;
   bool stopped = false;  // add_frame refuses frames
+  std::vector<Clock::time_point> arrivals;  // with a pace: when each frame was added
 
   // Shared with the coding threads, under `mutex`.
   struct Job {
     uint32_t gop;  // its place in the file
     uint32_t key;
     std::vector<std::vector<double>> frames;
+    Clock::time_point last_arrival;  // with a pace: when its last frame was added
   };
   std::mutex mutex;
   std::condition_variable changed;
@@ -66,6 +74,7 @@ struct LiveEncoder::State {
   std::map<uint32_t, std::vector<CodedGop>> coded;
   std::map<uint32_t, bool> coded_ok;
   uint32_t gops_submitted = 0, gops_sent = 0;
+  uint32_t threads_in_use = 0;  // by the GOPs being coded, out of options.threads
   bool finishing = false;
   bool failed = false;       // a GOP or the sink failed: nothing more is sent
   bool sink_failed = false;
@@ -73,6 +82,11 @@ struct LiveEncoder::State {
   PartSizes sizes;
   SequenceWriter writer;
   std::vector<GopRecord> records;
+  // With realtime_fps: the search effort's controller, the coded GOPs' paces waiting to be sent
+  // (their lag not yet known) and with the time their last frame came, and the paces of those sent.
+  std::optional<RealtimePace> pace;
+  std::map<uint32_t, std::pair<GopPace, Clock::time_point>> pending_paces;
+  std::vector<GopPace> paces;
   uint32_t frames_sent = 0;
   std::vector<std::thread> workers;
 
@@ -121,9 +135,16 @@ void LiveEncoder::State::send_ready() {
     }
     coded.erase(next);
     coded_ok.erase(gops_sent);
+    const auto pending = pending_paces.find(gops_sent);
     ++gops_sent;
     if (!send_written()) return;
     frames_sent += frames;
+    if (pending != pending_paces.end()) {
+      GopPace gop_pace = pending->second.first;
+      gop_pace.lag_seconds = std::chrono::duration<double>(Clock::now() - pending->second.second).count();
+      paces.push_back(gop_pace);
+      pending_paces.erase(pending);
+    }
   }
 }
 
@@ -137,9 +158,25 @@ void LiveEncoder::State::work() {
     std::vector<CodedGop> pieces;
     bool ok = false;
     if (!failed) {  // after a failure, GOPs still queued are dropped uncoded
+      // The threads no other GOP is using, for this one's work inside it (a GOP coded alone, as
+      // the first is, takes them all); the bytes do not depend on them.
+      const uint32_t threads = std::max<uint32_t>(1, options.threads);
+      const uint32_t gop_threads = std::max<uint32_t>(1, threads - std::min(threads, threads_in_use));
+      threads_in_use += gop_threads;
+      const SearchPlan plan = pace ? pace->next_plan() : SearchPlan{};
+      const Clock::time_point began = Clock::now();
       lock.unlock();
-      ok = encode_gop_pieces(*context, job.key, job.frames, job.key == 0 ? &start.first_key : nullptr, pieces);
+      ok = encode_gop_pieces(context->with_threads(gop_threads), job.key, job.frames,
+                             job.key == 0 ? &start.first_key : nullptr, pieces, plan);
       lock.lock();
+      threads_in_use -= gop_threads;
+      if (pace && ok) {
+        const uint32_t frames = uint32_t(job.frames.size());
+        const double seconds = std::chrono::duration<double>(Clock::now() - began).count();
+        pace->record(frames, seconds * gop_threads, plan.effort, pieces.back().target_choice);
+        const GopPace gop_pace{job.key, frames, plan.effort, seconds, pace->budget_seconds(frames), 0};
+        pending_paces.emplace(job.gop, std::make_pair(gop_pace, job.last_arrival));
+      }
     }
     coded.emplace(job.gop, std::move(pieces));
     coded_ok[job.gop] = ok;
@@ -182,7 +219,8 @@ bool LiveEncoder::State::submit(uint32_t frames) {
   std::vector<std::vector<double>> gop(std::make_move_iterator(held.begin()),
                                        std::make_move_iterator(held.begin() + frames));
   held.erase(held.begin(), held.begin() + frames);
-  queue.push_back(Job{gops_submitted++, held_key, std::move(gop)});
+  const Clock::time_point last_arrival = pace ? arrivals[held_key + frames - 1] : Clock::time_point{};
+  queue.push_back(Job{gops_submitted++, held_key, std::move(gop), last_arrival});
   held_key += frames;
   changed.notify_all();
   return true;
@@ -198,10 +236,12 @@ bool LiveEncoder::State::submit_held() {
 }
 
 LiveEncoder::LiveEncoder(const EncoderOptions& options, std::vector<uint32_t> faces, uint32_t vertex_count,
-                         uint32_t max_delay, Sink sink)
-    : state_(std::make_unique<State>(options, std::move(faces), vertex_count, max_delay, std::move(sink))) {
+                         uint32_t max_delay, Sink sink, double realtime_fps)
+    : state_(std::make_unique<State>(options, std::move(faces), vertex_count, max_delay, std::move(sink),
+                                     realtime_fps)) {
   State& s = *state_;
   std::string message;
+  if (!(realtime_fps >= 0 && realtime_fps <= 1e6)) s.fail("the realtime frame rate must be in 0 to 1e6");
   if (vertex_count == 0 || s.input_faces.size() < 3) s.fail("nothing to encode: no vertices or no faces");
   if (!check_options(options, message)) s.fail(message);
   if (max_delay == 0) s.fail("the delay must allow at least one frame");
@@ -234,6 +274,7 @@ bool LiveEncoder::set_texture_coordinates(std::vector<double> corner_uvs, int bi
 bool LiveEncoder::add_frame(std::vector<double> frame) {
   State& s = *state_;
   if (s.stopped) return s.fail("the encoder has stopped");
+  if (s.pace) s.arrivals.push_back(Clock::now());
   std::string message;
   const uint32_t t = s.frames_added;
   if (!check_frame(t, frame, s.vertex_count, message)) {
@@ -304,6 +345,10 @@ PartSizes LiveEncoder::sizes() const {
 std::vector<GopRecord> LiveEncoder::gop_records() const {
   std::lock_guard<std::mutex> lock(state_->mutex);
   return state_->records;
+}
+std::vector<GopPace> LiveEncoder::gop_paces() const {
+  std::lock_guard<std::mutex> lock(state_->mutex);
+  return state_->paces;
 }
 std::string LiveEncoder::error() const { return state_->first_error(); }
 

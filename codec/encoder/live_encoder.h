@@ -9,9 +9,22 @@
 #include <string>
 #include <vector>
 
+#include "codec/encoder/search_effort.h"
 #include "codec/encoder/sequence_encoder.h"
 
 namespace ltmc {
+
+// With realtime_fps: how one GOP kept pace (one per GOP placed, before any split).
+struct GopPace {
+  uint32_t first_frame = 0;
+  uint32_t frames = 0;
+  SearchEffort effort = SearchEffort::kFull;
+  double coding_seconds = 0;  // its search and coding
+  double budget_seconds = 0;  // what it may take to keep up (RealtimePace::budget_seconds)
+  double lag_seconds = 0;     // from its last frame's arrival to its chunks going to the sink
+  // Out later than its budget allows: the encoder fell behind the input there.
+  bool late() const { return lag_seconds > budget_seconds; }
+};
 
 class LiveEncoder {
  public:
@@ -24,10 +37,16 @@ class LiveEncoder {
   // frames and at cuts (options.key_frames_at_cuts, judged against the frames so far), except
   // that a short last GOP can join the one before only while that one is still held: with
   // max_delay at least 1.5 gop_length, always. Up to options.threads GOPs are coded at once while
-  // the next frames arrive; the bytes are the same for any number of threads. Frame 0 decides the
+  // the next frames arrive, and a GOP takes the threads the others leave idle for its own work
+  // inside it; the bytes are the same for any number of threads. Frame 0 decides the
   // header, which is sent with it.
+  //
+  // With realtime_fps > 0 the encoder keeps up with frames arriving at that rate: a target's search
+  // tries fewer settings while GOPs take longer than their frames' time (realtime_pace.h). That
+  // effort follows the clock, so the bytes then depend on the machine and its load, not only on
+  // the frames and options.
   LiveEncoder(const EncoderOptions& options, std::vector<uint32_t> faces, uint32_t vertex_count, uint32_t max_delay,
-              Sink sink);
+              Sink sink, double realtime_fps = 0);
   ~LiveEncoder();
 
   // The next frame, 3 coordinates per vertex in the faces' vertex order. False with error() if the
@@ -49,6 +68,8 @@ class LiveEncoder {
   PartSizes sizes() const;
   // One record per GOP sent, in order (with a target, its errors are measured).
   std::vector<GopRecord> gop_records() const;
+  // With realtime_fps: one record per GOP sent, in order (empty without).
+  std::vector<GopPace> gop_paces() const;
   std::string error() const;
 
  private:

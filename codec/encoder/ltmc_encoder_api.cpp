@@ -59,9 +59,11 @@ std::string temporary_name(const std::string& path) {
 
 // Settings as the header promises them: 0 takes the default, LTMC_NONE (or a negative dead zone)
 // means zero, and anything out of range is refused. An empty message means the settings are good.
-std::string options_from(const ltmc_encoder_settings* settings, ltmc::EncoderOptions& options, uint32_t& max_delay) {
+std::string options_from(const ltmc_encoder_settings* settings, ltmc::EncoderOptions& options, uint32_t& max_delay,
+                         double& realtime_fps) {
   options = {};
   max_delay = 0;
+  realtime_fps = 0;
   options.threads = std::max(1u, std::thread::hardware_concurrency());
   if (!settings) {
     max_delay = options.gop_length;
@@ -120,6 +122,10 @@ std::string options_from(const ltmc_encoder_settings* settings, ltmc::EncoderOpt
     if (!(s.fps >= 0.001f && s.fps <= 1e6f)) return "settings: fps must be in 0.001 to 1e6";
     options.frames_per_second = s.fps;
   }
+  if (s.realtime_fps != 0) {
+    if (!(s.realtime_fps > 0 && s.realtime_fps <= 1e6f)) return "settings: realtime_fps must be in 0 to 1e6";
+    realtime_fps = s.realtime_fps;
+  }
   if (s.labels > LTMC_LABELS_FRAME) return "settings: labels must be LTMC_LABELS_GOP or LTMC_LABELS_FRAME";
   options.labels_per_gop = s.labels == LTMC_LABELS_GOP;
   if (s.flags & ~(LTMC_ENCODE_NO_CUTS | LTMC_ENCODE_KEEP_FACE_ORDER)) return "settings: unknown flags";
@@ -158,7 +164,8 @@ int open_encoder(uint32_t vertex_count, const uint32_t* faces, size_t face_count
                                                       std::to_string(vertex_count) + " vertices");
   ltmc::EncoderOptions options;
   uint32_t max_delay = 0;
-  const std::string problem = options_from(settings, options, max_delay);
+  double realtime_fps = 0;
+  const std::string problem = options_from(settings, options, max_delay, realtime_fps);
   if (!problem.empty()) return e->fail(LTMC_ERROR_INVALID_ARGUMENT, problem);
   e->vertex_count = vertex_count;
   e->face_count = face_count;
@@ -169,7 +176,8 @@ int open_encoder(uint32_t vertex_count, const uint32_t* faces, size_t face_count
                                                   e->write_failed = e->write(e->user, data, size) != 0;
                                                   if (!e->write_failed) e->bytes_written += size;
                                                   return !e->write_failed;
-                                                });
+                                                },
+                                                realtime_fps);
   if (!e->live->error().empty()) return e->fail(LTMC_ERROR_INVALID_ARGUMENT, e->live->error());
   return LTMC_OK;
 }
@@ -352,6 +360,11 @@ int ltmc_encoder_get_stats(const ltmc_encoder* e, ltmc_encoder_stats* stats) {
       stats->farthest_figure = std::max(
           stats->farthest_figure, ltmc::target_figure(e->target, g.errors, g.bytes.total(), e->vertex_count, g.frames));
     }
+    for (const ltmc::GopPace& p : e->live->gop_paces()) {
+      if (p.late()) ++stats->gops_late;
+      stats->lowest_effort = std::max(stats->lowest_effort, uint32_t(p.effort));
+      stats->largest_lag_seconds = std::max(stats->largest_lag_seconds, p.lag_seconds);
+    }
   } catch (const std::bad_alloc&) {
     return LTMC_ERROR_OUT_OF_MEMORY;
   }
@@ -372,6 +385,12 @@ int ltmc_encoder_get_gop(const ltmc_encoder* e, uint32_t index, ltmc_encoder_gop
     gop->target_met = g.target_met ? 1 : 0;
     if (e->target.measure != ltmc::EncoderTarget::Measure::kNone)
       gop->figure = ltmc::target_figure(e->target, g.errors, g.bytes.total(), e->vertex_count, g.frames);
+    // The pace of the GOP placed that this one (a piece, if it was split) belongs to.
+    for (const ltmc::GopPace& p : e->live->gop_paces())
+      if (p.first_frame <= g.first_frame && g.first_frame < p.first_frame + p.frames) {
+        gop->search_effort = uint32_t(p.effort);
+        gop->lag_seconds = float(p.lag_seconds);
+      }
   } catch (const std::bad_alloc&) {
     return LTMC_ERROR_OUT_OF_MEMORY;
   }

@@ -83,7 +83,8 @@ class ltmc_encoder_settings(ctypes.Structure):
         ("matrix_bits", ctypes.c_int32),
         ("labels", ctypes.c_uint32),
         ("flags", ctypes.c_uint32),
-        ("reserved", ctypes.c_uint8 * 64),
+        ("realtime_fps", ctypes.c_float),
+        ("reserved", ctypes.c_uint8 * 60),
     ]
 
 
@@ -103,7 +104,10 @@ class ltmc_encoder_stats(ctypes.Structure):
         ("gops_missing_target", ctypes.c_uint32),
         ("farthest_figure", ctypes.c_double),
         ("uv_bytes", ctypes.c_uint64),
-        ("reserved", ctypes.c_uint8 * 24),
+        ("gops_late", ctypes.c_uint32),
+        ("lowest_effort", ctypes.c_uint32),
+        ("largest_lag_seconds", ctypes.c_double),
+        ("reserved", ctypes.c_uint8 * 8),
     ]
 
 
@@ -114,7 +118,9 @@ class ltmc_encoder_gop(ctypes.Structure):
         ("bytes", ctypes.c_uint64),
         ("target_met", ctypes.c_uint32),
         ("figure", ctypes.c_double),
-        ("reserved", ctypes.c_uint8 * 16),
+        ("search_effort", ctypes.c_uint32),
+        ("lag_seconds", ctypes.c_float),
+        ("reserved", ctypes.c_uint8 * 8),
     ]
 
 

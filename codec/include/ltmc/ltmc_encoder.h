@@ -12,7 +12,8 @@
  * be used from separate threads at once (one encoder, one thread; it runs threads of its own).
  *
  * The bytes depend only on the frames and the settings, not on `threads` nor on how the frames are
- * timed: the same as `ltmc-enc -` (live input) writes for them, which uses this API.
+ * timed: the same as `ltmc-enc -` (live input) writes for them, which uses this API. The one
+ * exception is realtime_fps, which trades that away for keeping up with the input.
  */
 #ifndef LTMC_LTMC_ENCODER_H
 #define LTMC_LTMC_ENCODER_H
@@ -77,7 +78,11 @@ typedef struct ltmc_encoder_settings {
   int32_t matrix_bits;       /* cluster matrix step 2^-B, 1..24; 0: 5; LTMC_NONE: 2^0 */
   uint32_t labels;           /* LTMC_LABELS_GOP (0) or LTMC_LABELS_FRAME */
   uint32_t flags;            /* LTMC_ENCODE_* */
-  uint8_t reserved[64];      /* must be zero */
+  float realtime_fps;        /* > 0: keep up with frames pushed at this rate (ltmc-enc --realtime):
+                                a target's search tries fewer settings while GOPs take longer than
+                                their frames' time allows (never a lower target), so the bytes then
+                                depend on the machine's speed and load; 0: the whole search */
+  uint8_t reserved[60];      /* must be zero */
 } ltmc_encoder_settings;
 
 /* Fills `settings` with the defaults (all zero). */
@@ -144,7 +149,13 @@ typedef struct ltmc_encoder_stats {
   uint32_t gops_missing_target; /* with a target: GOPs that even at their finest setting miss it */
   double farthest_figure;      /* the figure the farthest of those reaches (0 if none) */
   uint64_t uv_bytes;           /* texture coordinates (TEXC, format 1.5; ltmc_encoder_set_uvs), 0 without */
-  uint8_t reserved[24];
+  /* With realtime_fps: GOPs written later after their last frame was pushed than the GOP's frames
+   * times the threads over realtime_fps (the time that keeps the threads up with the input), the
+   * largest such lag in seconds, and the lowest search effort used (0, the whole search, to 3). */
+  uint32_t gops_late;
+  uint32_t lowest_effort;
+  double largest_lag_seconds;
+  uint8_t reserved[8];
 } ltmc_encoder_stats;
 
 LTMC_API int ltmc_encoder_get_stats(const ltmc_encoder *encoder, ltmc_encoder_stats *stats);
@@ -157,7 +168,9 @@ typedef struct ltmc_encoder_gop {
   uint64_t bytes;
   uint32_t target_met;  /* 1, or 0 when it missed the target */
   double figure;        /* with a target: the figure of its measure that it reached */
-  uint8_t reserved[16];
+  uint32_t search_effort; /* with realtime_fps: 0 (the whole search) to 3 (the fewest settings) */
+  float lag_seconds;      /* with realtime_fps: from its last frame's push to its bytes' write */
+  uint8_t reserved[8];
 } ltmc_encoder_gop;
 
 LTMC_API int ltmc_encoder_get_gop(const ltmc_encoder *encoder, uint32_t index, ltmc_encoder_gop *gop);

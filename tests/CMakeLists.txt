@@ -28,6 +28,7 @@ add_executable(ltmc_tests
   test_seek_index.cpp
   test_key_frame_connectivity.cpp
   test_live_encoder.cpp
+  test_realtime_pace.cpp
   test_bench.cpp
   test_texture_coordinates.cpp)
 target_link_libraries(ltmc_tests PRIVATE ltmc_app_common ltmc_bench_methods ltmc ltmc_enc Catch2::Catch2)
@@ -120,6 +121,11 @@ endif()
 # is Python's standard library only).
 add_test(NAME live_pipe_plays_with_bounded_delay
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/live_pipe.sh $<TARGET_FILE_DIR:ltmc-enc>
+                 ${LTMC_SAMPLE_ROOT}/pcow-excerpt ${LTMC_SYSTEM_PYTHON3})
+# --realtime: the sample paced at twice the rate this build codes it with the whole search; the
+# delay must not grow and the target be met (crane at 30 fps: tests/bench/live_realtime.sh).
+add_test(NAME live_realtime_keeps_up_with_its_input
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/live_realtime.sh $<TARGET_FILE_DIR:ltmc-enc>
                  ${LTMC_SAMPLE_ROOT}/pcow-excerpt ${LTMC_SYSTEM_PYTHON3})
 
 # Not in sanitizer builds: an instrumented libltmc.a cannot link into a plain consumer, and

@@ -1,14 +1,20 @@
 #!/usr/bin/env python3
-"""A live producer for tests/live_pipe.sh: frames as raw float32 x y z per vertex on stdout.
+"""A live producer for tests/live_pipe.sh and live_realtime.sh: frames as raw float32 x y z per
+vertex on stdout.
 
-  live_producer.py convert FOLDER OUT.raw [--pc2 OUT.pc2]
+  live_producer.py convert FOLDER OUT.raw [--pc2 OUT.pc2] [--passes N]
       the OBJ frames of FOLDER (natural order) as raw float32 frames, and the same floats as a
-      PC2 point cache (for the whole-file encode to compare with)
+      PC2 point cache (for the whole-file encode to compare with); --passes N writes them N times,
+      forwards then backwards and so on, a longer take with no cut where one pass meets the next
   live_producer.py feed RAW --vertices V --watch FILE [--hold-at K] [--timeout S] [--fps F] [--report OUT]
       writes RAW's frames to stdout one by one; before frame K it waits (at most S seconds) until
       FILE, the decoder's output at the end of the pipe, holds a whole frame, and fails with exit
       status 3 if it never does. --fps paces the frames as a capture would. --report writes how
-      many frames had been written when the first decoded frame came out, and when.
+      many frames had been written when the first decoded frame came out, and when; the delays,
+      in frames and in seconds; and per frame the seconds (since frame 0 went in) at which it went
+      in and at which its decoded frame came out, and when its write ended: lines "frame K IN OUT
+      WRITTEN". With --fps a frame goes in when the capture makes it, K / F, even if a full pipe
+      holds its write back (WRITTEN is then later).
 Standard library only, so that it runs wherever the tools do.
 """
 import argparse
@@ -34,6 +40,10 @@ def convert(args):
                 if line.startswith("v "):
                     values.extend(float(x) for x in line.split()[1:4])
         frames.append(struct.pack("<%df" % len(values), *values))
+    take = []
+    for p in range(args.passes):
+        take.extend(frames if p % 2 == 0 else frames[::-1])
+    frames = take
     with open(args.out, "wb") as f:
         f.write(b"".join(frames))
     if args.pc2:
@@ -69,13 +79,20 @@ def feed(args):
             return True
 
     appeared = []  # [k]: frames written when decoded frame k came out
+    came_out = []  # [k]: seconds since frame 0 went in when decoded frame k came out
+    # [t]: seconds since frame 0 went in when frame t went in: with --fps, when a capture made it (a
+    # pipe that is full delays the write, not the capture); else when it had been written.
+    went_in = [None] * count
+    written_at = [None] * count  # [t]: seconds since frame 0 went in when frame t had been written
 
     def watch():
         while not stop.is_set():
             output_seen()
             with lock:
+                now = time.monotonic() - started
                 while len(appeared) < min(output_frames(), count):
                     appeared.append(written)
+                    came_out.append(now)
             if len(appeared) == count:
                 return
             time.sleep(0.001)
@@ -99,18 +116,32 @@ def feed(args):
         out.flush()
         with lock:
             written = t + 1
-    out.close()
+            written_at[t] = time.monotonic() - started
+            went_in[t] = t / args.fps if args.fps > 0 else written_at[t]
+    out.flush()
+    # The end of the input, now: closing sys.stdout would leave fd 1 open (Python opened it with
+    # closefd=False), and the encoder would code its last frames only when this script exits.
+    # /dev/null in its place closes the pipe and keeps fd 1 valid for the exit's flush.
+    devnull = os.open(os.devnull, os.O_WRONLY)
+    os.dup2(devnull, 1)
+    os.close(devnull)
     watcher.join(timeout=args.timeout)
     stop.set()
     if args.report:
         with open(args.report, "w") as f:
             # A frame's delay: the frames written after it by the time it came out.
             delays = [w - (k + 1) for k, w in enumerate(appeared)]
+            seconds = [out_s - went_in[k] for k, out_s in enumerate(came_out)]
             f.write("frames_written_at_first_output %s\nseconds_at_first_output %s\nframes %d\n"
-                    "largest_delay_frames %s\nmedian_delay_frames %s\n" %
+                    "largest_delay_frames %s\nmedian_delay_frames %s\n"
+                    "largest_delay_seconds %s\nmedian_delay_seconds %s\n" %
                     (first_output.get("frames_written", "none"), first_output.get("seconds", "none"), count,
                      max(delays) if delays else "none",
-                     sorted(delays)[len(delays) // 2] if delays else "none"))
+                     sorted(delays)[len(delays) // 2] if delays else "none",
+                     "%.3f" % max(seconds) if seconds else "none",
+                     "%.3f" % sorted(seconds)[len(seconds) // 2] if seconds else "none"))
+            for k, out_s in enumerate(came_out):
+                f.write("frame %d %.3f %.3f %.3f\n" % (k, went_in[k], out_s, written_at[k]))
 
 
 def main():
@@ -120,6 +151,7 @@ def main():
     c.add_argument("folder")
     c.add_argument("out")
     c.add_argument("--pc2")
+    c.add_argument("--passes", type=int, default=1)
     f = sub.add_parser("feed")
     f.add_argument("raw")
     f.add_argument("--vertices", type=int, required=True)

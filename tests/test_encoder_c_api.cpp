@@ -263,6 +263,7 @@ TEST_CASE("encoder C API: bad settings and meshes fail at open, and the encoder 
        "settings: residual_modes 65 is out of range (1 to 64, or LTMC_NONE)"},
       {[](ltmc_encoder_settings& s) { s.mode_dead_zone = 0.7; }, "settings: mode_dead_zone must be at most 0.5"},
       {[](ltmc_encoder_settings& s) { s.labels = 2; }, "settings: labels must be LTMC_LABELS_GOP or LTMC_LABELS_FRAME"},
+      {[](ltmc_encoder_settings& s) { s.realtime_fps = -30; }, "settings: realtime_fps must be in 0 to 1e6"},
   };
   for (const auto& [change, expected] : cases) {
     ltmc_encoder_settings s;
@@ -415,4 +416,33 @@ TEST_CASE("encoder C API: set_uvs before the first frame gives the file texture 
     worst = std::max(worst, nearest);
   }
   CHECK(worst <= 1.0 / 4095 / 2 + 1e-6);  // both axes span at most 1
+}
+
+TEST_CASE("encoder C API: realtime_fps reports the groups that came out late, and their search effort",
+          "[encoder-api][realtime]") {
+  ltmc_encoder_settings s;
+  ltmc_encoder_default_settings(&s);
+  s.target = LTMC_TARGET_KG;
+  s.target_value = 0.5;
+  s.max_delay = 5;
+  s.threads = 2;
+  s.realtime_fps = 1e6f;  // no group can be coded in 10 microseconds: every one is late
+  Collected out;
+  Encoder enc;
+  REQUIRE(ltmc_encoder_open(sample().vertex_count, sample().faces.data(), sample().faces.size() / 3, &s,
+                            &Collected::write, &out, &enc.e) == LTMC_OK);
+  for (uint32_t t = 0; t < 20; ++t)
+    REQUIRE(ltmc_encoder_push_frame(enc.e, sample().frames[t].data(), sample().frames[t].size()) == LTMC_OK);
+  REQUIRE(ltmc_encoder_finish(enc.e) == LTMC_OK);
+  ltmc_encoder_stats stats;
+  REQUIRE(ltmc_encoder_get_stats(enc.e, &stats) == LTMC_OK);
+  CHECK(stats.gops_written == 4);
+  CHECK(stats.gops_late == 4);
+  CHECK(stats.lowest_effort == 3);
+  CHECK(stats.largest_lag_seconds > 0);
+  ltmc_encoder_gop gop;
+  REQUIRE(ltmc_encoder_get_gop(enc.e, 3, &gop) == LTMC_OK);
+  CHECK(gop.search_effort == 3);
+  CHECK(gop.lag_seconds > 0);
+  CHECK(gop.target_met == 1);
 }

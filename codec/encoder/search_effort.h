@@ -30,7 +30,7 @@ enum class SearchEffort : int {
   // only while it is missed (finer for a quality, coarser for a size); and the qp is stepped once
   // each way at most.
   kStopWhenMet = 2,
-  // As kStopWhenMet, and the start's key frame qp, not stepped.
+  // As kStopWhenMet, and the start's key frame qp, not stepped, and only its mode step.
   kFewest = 3,
 };
 constexpr int kSearchEffortCount = 4;

@@ -282,14 +282,19 @@ class TargetSearch {
   }
 
   // The levels' trials at the asked key frame, coded at once on the GOP's threads. The start's
-  // level searches its mode count from the start's.
+  // level searches its mode count from the start's, and at SearchEffort::kFewest tries only the
+  // start's mode step.
   std::vector<LevelTrial> level_trials(const std::vector<int>& levels) const {
     std::vector<LevelTrial> trials(levels.size());
     const uint32_t threads = threads_per_task(in_.sequence.threads, levels.size());
     parallel_for(levels.size(), in_.sequence.threads, [&](size_t i) {
       std::optional<uint32_t> modes_hint;
-      if (in_.start && in_.start->level == levels[i]) modes_hint = in_.start->residual_modes;
-      trials[i] = trial(levels[i], in_.sequence.options, basis_, threads, 0, nullptr, modes_hint);
+      int only_step = 0;
+      if (in_.start && in_.start->level == levels[i]) {
+        modes_hint = in_.start->residual_modes;
+        if (in_.effort >= SearchEffort::kFewest) only_step = in_.start->mode_coefficient_step_log2;
+      }
+      trials[i] = trial(levels[i], in_.sequence.options, basis_, threads, only_step, nullptr, modes_hint);
     });
     return trials;
   }

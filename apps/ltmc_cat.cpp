@@ -29,7 +29,7 @@ int main(int argc, char** argv) {
     std::vector<uint8_t> joined;
     ltmc::format::JoinSummary summary;
     std::string error;
-    if (!ltmc::format::join_sequences(pieces, joined, summary, error, ltmc::key_frame_chunk_faces)) throw std::runtime_error(error);
+    if (!ltmc::format::join_sequences(pieces, joined, summary, error, {ltmc::key_frame_chunk_faces, ltmc::key_frame_vertex_map})) throw std::runtime_error(error);
     ltmc::app::write_file_atomically(output, joined);
     std::printf("%s: %u frames from %zu files, %u key frames, %zu bytes\n", output.c_str(), summary.frame_count,
                 inputs.size(), summary.key_frames, joined.size());

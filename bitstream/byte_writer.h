@@ -21,6 +21,12 @@ class ByteWriter {
   void bytes(const void* data, size_t size);
   void bytes(const std::vector<uint8_t>& data) { bytes(data.data(), data.size()); }
 
+  // Overwrites a u16 already written (a header field known only later).
+  void set_u16(size_t offset, uint16_t v) {
+    bytes_.at(offset) = uint8_t(v);
+    bytes_.at(offset + 1) = uint8_t(v >> 8);
+  }
+
   const std::vector<uint8_t>& data() const { return bytes_; }
   std::vector<uint8_t> take() {  // the bytes so far; the writer is empty after
     std::vector<uint8_t> bytes = std::move(bytes_);

@@ -12,10 +12,17 @@ namespace ltmc::format {
 
 constexpr uint8_t kMagic[8] = {0x89, 'L', 'T', 'M', 'C', '\r', '\n', 0x1A};
 constexpr uint16_t kVersionMajor = 1;
-constexpr uint16_t kVersionMinor = 5;  // 1.5: texture coordinates (TEXC); 1.4: open-ended files, map deltas (spec §7)
-// The minor version a writer puts in a file: 5 only when the file carries texture coordinates, so
-// that a file without them stays a 1.4 file byte for byte, readable by 1.4 decoders.
-constexpr uint16_t minor_version_for(bool has_texture_coordinates) { return has_texture_coordinates ? 5 : 4; }
+// 1.6: the vertex map by neighbours; 1.5: texture coordinates (TEXC); 1.4: open-ended files, map deltas (spec §7)
+constexpr uint16_t kVersionMinor = 6;
+// The minor version a writer puts in a file: the lowest whose features it uses (6 for a vertex map
+// coded by neighbours, 5 for texture coordinates), so that a file without them stays a 1.4 file
+// byte for byte, readable by 1.4 decoders.
+constexpr uint16_t minor_version_for(bool has_texture_coordinates, bool has_vertex_map_by_neighbours = false) {
+  return has_vertex_map_by_neighbours ? 6 : has_texture_coordinates ? 5 : 4;
+}
+// Where the minor version lies in the file header (a writer that learns late that it needs 1.6
+// sets it there, before the header leaves it).
+constexpr size_t kMinorVersionOffset = 10;
 constexpr size_t kFileHeaderSize = 12;
 constexpr size_t kChunkOverhead = 12;  // type, length, CRC
 

@@ -41,28 +41,74 @@ bool read_ascending(ByteReader& r, uint64_t max_count, uint64_t bound, std::vect
   return true;
 }
 
+// The two blocks of a map coded by neighbours (1.6): exactly V varint symbols (bound 5·V bytes),
+// then exactly one svarint per zero symbol (bound 5 bytes each), within the signed 32-bit range.
+// Whether a symbol names a candidate and an entry a point is for the codec, which has the faces.
+bool read_neighbour_code(ByteReader& r, uint32_t vertex_count, VertexMapNeighbourCode& code, std::string& error) {
+  std::vector<uint8_t> raw;
+  if (!read_block_field(r, "key frame", "vertex map symbol", "vertex map symbols", size_t(vertex_count) * 5, raw, error))
+    return false;
+  ByteReader symbols(raw.data(), raw.size());
+  code.symbols.resize(vertex_count);
+  size_t escape_count = 0;
+  for (uint32_t& s : code.symbols) {
+    const uint64_t value = symbols.varint();
+    if (!symbols.ok()) break;
+    if (value > UINT32_MAX) return error = "key frame: vertex map symbol out of range", false;
+    s = uint32_t(value);
+    escape_count += s == 0;
+  }
+  if (!symbols.ok() || !symbols.at_end()) return error = "key frame: vertex map symbols have the wrong length", false;
+  code.escapes.resize(escape_count);
+  std::vector<uint8_t> escapes;
+  if (!read_block_field(r, "key frame", "vertex map escape", "vertex map escapes", escape_count * 5, escapes, error))
+    return false;
+  ByteReader e(escapes.data(), escapes.size());
+  if (!read_svarints(e, "key frame", "vertex map escape", code.escapes, error)) return false;
+  if (!e.ok() || !e.at_end()) return error = "key frame: vertex map escapes have the wrong length", false;
+  return true;
+}
+
+// The vertex map field(s): two blocks by neighbours (1.6), else one of values or deltas (1.4).
+void write_vertex_map(ByteWriter& w, const KeyFrameChunk& c, bool neighbours) {
+  if (neighbours) {
+    ByteWriter symbols;
+    for (uint32_t s : c.vertex_map_code.symbols) symbols.varint(s);
+    write_block_field(w, symbols.data());
+    write_block_field(w, svarint_bytes(c.vertex_map_code.escapes));
+    return;
+  }
+  ByteWriter map;
+  uint32_t previous = 0;
+  for (uint32_t v : c.vertex_map) {
+    if (c.vertex_map_as_deltas)
+      map.svarint(int64_t(v) - int64_t(previous));
+    else
+      map.varint(v);
+    previous = v;
+  }
+  write_block_field(w, map.data());
+}
+
 }  // namespace
+
+size_t vertex_map_bytes(const KeyFrameChunk& chunk, bool by_neighbours) {
+  ByteWriter w;
+  write_vertex_map(w, chunk, by_neighbours);
+  return w.size();
+}
 
 std::vector<uint8_t> serialize(const KeyFrameChunk& c, KeyFrameLayout* layout) {
   ByteWriter w;
   w.u32(c.frame_index);
-  const bool deltas = c.has_vertex_map && c.vertex_map_as_deltas;
-  w.u8(uint8_t((c.has_vertex_map ? 1 : 0) | (c.modes.mode_count > 0 ? 2 : 0) | (deltas ? 4 : 0)));
+  const bool neighbours = c.has_vertex_map && c.vertex_map_by_neighbours;
+  const bool deltas = c.has_vertex_map && c.vertex_map_as_deltas && !neighbours;
+  w.u8(uint8_t((c.has_vertex_map ? 1 : 0) | (c.modes.mode_count > 0 ? 2 : 0) | (deltas ? 4 : 0) |
+               (neighbours ? kVertexMapNeighboursFlag : 0)));
   size_t header_end = w.size();
   w.varint(c.draco_mesh.size());
   w.bytes(c.draco_mesh);
-  if (c.has_vertex_map) {
-    ByteWriter map;
-    uint32_t previous = 0;
-    for (uint32_t v : c.vertex_map) {
-      if (deltas)
-        map.svarint(int64_t(v) - int64_t(previous));
-      else
-        map.varint(v);
-      previous = v;
-    }
-    write_block_field(w, map.data());
-  }
+  if (c.has_vertex_map) write_vertex_map(w, c, neighbours);
   w.varint(c.loose_positions.size() / 3);
   for (float p : c.loose_positions) w.f32(p);
   write_ascending(w, c.skipped_faces);
@@ -86,17 +132,25 @@ bool parse(const std::vector<uint8_t>& payload, const SequenceHeader& h, const D
   c.frame_index = r.u32();
   uint8_t flags = r.u8();
   if (!r.ok()) return error = "key frame chunk is cut short", false;
-  if (flags > 7) return error = "key frame: unknown flags", false;
+  if (flags & ~(7 | kVertexMapNeighboursFlag)) return error = "key frame: unknown flags", false;
   if (c.frame_index >= h.frame_count) return error = "key frame: frame index past the frame count", false;
   c.has_vertex_map = (flags & 1) != 0;
   c.vertex_map_as_deltas = (flags & 4) != 0;
+  c.vertex_map_by_neighbours = (flags & kVertexMapNeighboursFlag) != 0;
   if (c.vertex_map_as_deltas && !c.has_vertex_map) return error = "key frame: map deltas without a vertex map", false;
+  if (c.vertex_map_by_neighbours && !c.has_vertex_map)
+    return error = "key frame: map by neighbours without a vertex map", false;
+  if (c.vertex_map_by_neighbours && c.vertex_map_as_deltas)
+    return error = "key frame: map both by neighbours and as deltas", false;
   uint64_t draco_size = r.varint();
   if (!r.ok() || draco_size > r.remaining()) return error = "key frame: Draco mesh size past the chunk", false;
   const uint8_t* draco = r.bytes(draco_size);
   c.draco_mesh.assign(draco, draco + draco_size);
   c.vertex_map.clear();
-  if (c.has_vertex_map) {
+  c.vertex_map_code = VertexMapNeighbourCode{};
+  if (c.vertex_map_by_neighbours) {
+    if (!read_neighbour_code(r, h.vertex_count, c.vertex_map_code, error)) return false;
+  } else if (c.has_vertex_map) {
     std::vector<uint8_t> raw;
     if (!read_block_field(r, "key frame", "vertex map", "vertex map", size_t(h.vertex_count) * 5, raw, error))
       return false;

@@ -11,6 +11,17 @@
 
 namespace ltmc::format {
 
+// The vertex map coded by mesh neighbours (format 1.6, flag bit 4, spec §3.3): per input vertex a
+// symbol, 0 for an escape or k for the k-th candidate point; per escape, the entry's difference
+// from the one before. The format layer reads and writes the two streams; the map itself follows
+// only with the key frame's Draco faces (codec/common/vertex_map_neighbours.h).
+constexpr uint8_t kVertexMapNeighboursFlag = 16;  // KEYF flag bit 4, since 1.6 (bit 3 is another 1.6 field's)
+
+struct VertexMapNeighbourCode {
+  std::vector<uint32_t> symbols;  // V
+  std::vector<int32_t> escapes;   // one per zero symbol
+};
+
 struct KeyFrameChunk {
   uint32_t frame_index = 0;
   std::vector<uint8_t> draco_mesh;
@@ -21,6 +32,11 @@ struct KeyFrameChunk {
   // before, which costs half as much, since Draco's order follows the input's in runs. Parsing
   // sets it from the flag; serialising writes it.
   bool vertex_map_as_deltas = true;
+  // Format 1.6 (flag bit 4): the map as `vertex_map_code`, in place of values or deltas. Parsing
+  // then leaves `vertex_map` empty (the decoder forms it with the Draco faces); serialising writes
+  // `vertex_map_code` and ignores `vertex_map_as_deltas`.
+  bool vertex_map_by_neighbours = false;
+  VertexMapNeighbourCode vertex_map_code;
   std::vector<uint32_t> vertex_map;     // per input vertex: Draco point index + 1, or 0 if Draco dropped it
   std::vector<float> loose_positions;   // x y z of each vertex mapped to 0, in vertex order
   std::vector<uint32_t> skipped_faces;  // faces degenerate in this key frame, ascending
@@ -39,6 +55,10 @@ struct KeyFrameLayout {
 };
 
 std::vector<uint8_t> serialize(const KeyFrameChunk& chunk, KeyFrameLayout* layout = nullptr);
+// The bytes of the chunk's vertex map as serialize would write it by neighbours (from
+// vertex_map_code) or not (from vertex_map, as deltas or values), for an encoder that keeps the
+// smaller.
+size_t vertex_map_bytes(const KeyFrameChunk& chunk, bool by_neighbours);
 // Checks every count against the header and limits, every index against the vertex/face counts,
 // ascending order, and that positions are finite. Does not decode the Draco mesh.
 // `kind`, if given, tells a limit (kLimit) from a malformed field (kMalformed).

@@ -50,13 +50,14 @@ void set_frame_index(std::vector<uint8_t>& payload, uint32_t index) {
 // What the join carries from one piece to the next, and the joined file's frame chunks.
 struct JoinState {
   const DecodeLimits& limits;
-  const KeyFrameFaces& key_frame_faces;
+  const KeyFrameDecoding& key_frames;
   SequenceHeader first_header;
   std::string first_name;
   std::vector<uint32_t> faces;
   uint32_t connectivity_type = 0;  // the first piece's CONN or CONK
   std::vector<uint8_t> connectivity_payload;
-  std::vector<uint32_t> vertex_map;   // the one in force at the end of the chunks so far
+  std::vector<uint32_t> vertex_map;   // the one in force at the end of the chunks so far (empty: unknown)
+  bool has_vertex_map_by_neighbours = false;  // a KEYF kept codes its map by neighbours: the file is 1.6
   ByteWriter frames;                  // the KEYF and INTF chunks, renumbered
   std::vector<SeekEntry> seek_index;  // offsets within `frames`, moved on once the prefix is known
   uint32_t frames_before = 0;         // frames of the pieces already joined
@@ -116,7 +117,7 @@ bool append_piece(const JoinPiece& piece, bool is_first, JoinState& s, std::stri
   if (faces_from_key_frame) {
     if (!parse_key_frame_connectivity(chunk.payload, header.vertex_count, header.face_count, point_vertices, message))
       return fail(message);
-    if (!s.key_frame_faces) return fail("its faces come from its key frame, which this join cannot decode");
+    if (!s.key_frames.faces) return fail("its faces come from its key frame, which this join cannot decode");
   } else if (!parse_connectivity(chunk.payload, header.vertex_count, header.face_count, faces, message)) {
     return fail(message);
   }
@@ -154,18 +155,26 @@ bool append_piece(const JoinPiece& piece, bool is_first, JoinState& s, std::stri
       if (!have_key_frame && !key.has_vertex_map) return fail(where + "the first key frame has no vertex map");
       if (!have_key_frame && faces_from_key_frame) {
         std::vector<uint32_t> key_faces;
-        if (!s.key_frame_faces(key, point_vertices, header.face_count, key_faces, message)) return fail(where + message);
+        if (!s.key_frames.faces(key, point_vertices, header.face_count, key_faces, message)) return fail(where + message);
         if (!check_faces(std::move(key_faces))) return false;
       }
       const uint32_t joined_index = s.frames_before + frame;
-      if (key.has_vertex_map && key.vertex_map == s.vertex_map) {
+      // A map by neighbours (1.6) is formed by the codec (it takes the Draco faces); without that,
+      // it is kept and the map in force is unknown (empty), so the next map is kept too.
+      if (key.has_vertex_map && key.vertex_map_by_neighbours && s.key_frames.vertex_map &&
+          !s.key_frames.vertex_map(key, header.face_count, key.vertex_map, message))
+        return fail(where + message);
+      const bool map_known = !key.vertex_map_by_neighbours || !key.vertex_map.empty();
+      if (key.has_vertex_map && map_known && key.vertex_map == s.vertex_map) {
         key.has_vertex_map = false;  // the decoder keeps the map in force; sending it again is waste
+        key.vertex_map_by_neighbours = false;
         key.vertex_map.clear();
         key.frame_index = joined_index;
         chunk.payload = serialize(key);
         ++s.summary.vertex_maps_left_out;
       } else {
-        if (key.has_vertex_map) s.vertex_map = std::move(key.vertex_map);
+        if (key.has_vertex_map) s.vertex_map = std::move(key.vertex_map);  // empty: not known
+        s.has_vertex_map_by_neighbours |= key.has_vertex_map && key.vertex_map_by_neighbours;
         set_frame_index(chunk.payload, joined_index);
       }
       anchor_count = uint32_t(key.anchors.size());
@@ -226,16 +235,16 @@ bool append_piece(const JoinPiece& piece, bool is_first, JoinState& s, std::stri
 }  // namespace
 
 bool join_sequences(const std::vector<JoinPiece>& pieces, std::vector<uint8_t>& out, JoinSummary& summary,
-                    std::string& error, const KeyFrameFaces& key_frame_faces, const DecodeLimits& limits) {
+                    std::string& error, const KeyFrameDecoding& key_frames, const DecodeLimits& limits) {
   if (pieces.empty()) return error = "no files to join", false;
-  JoinState state{limits, key_frame_faces, {}, {}, {}, 0, {}, {}, {}, {}, 0, {}, {}, {}};
+  JoinState state{limits, key_frames, {}, {}, {}, 0, {}, {}, false, {}, {}, 0, {}, {}, {}};
   for (size_t i = 0; i < pieces.size(); ++i)
     if (!append_piece(pieces[i], i == 0, state, error)) return false;
 
   SequenceHeader header = state.first_header;
   header.frame_count = state.frames_before;
   ByteWriter file;
-  write_file_header(file, minor_version_for(!state.texture_payload.empty()));
+  write_file_header(file, minor_version_for(!state.texture_payload.empty(), state.has_vertex_map_by_neighbours));
   write_chunk(file, kSequenceHeaderChunk, serialize(header));
   if (!state.texture_payload.empty()) write_chunk(file, kTextureCoordinatesChunk, state.texture_payload);
   write_chunk(file, state.connectivity_type, state.connectivity_payload);

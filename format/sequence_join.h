@@ -41,15 +41,25 @@ struct JoinSummary {
 // Draco meshes or the reconstructions). False with `error` naming the piece at fault; `out` is
 // then unspecified.
 //
-// A piece whose faces come from its first key frame (CONK, format 1.2) needs `key_frame_faces`,
+// A piece whose faces come from its first key frame (CONK, format 1.2) needs `key_frames.faces`,
 // which gives them from that KEYF (the codec's Draco decode; this layer has none). The joined file
 // keeps the first piece's CONN or CONK.
 //
 // Texture coordinates (TEXC, format 1.5): every piece must give each corner the same coordinates
 // as the first piece (or none, like it); the joined file keeps the first piece's TEXC.
+//
+// A vertex map coded by neighbours (format 1.6) needs the Draco faces too: with
+// `key_frames.vertex_map`, it is formed and left out where it equals the map in force, as a map of
+// values or deltas is; without, it is kept.
 using KeyFrameFaces = std::function<bool(const KeyFrameChunk& key, const std::vector<uint32_t>& point_vertices,
                                          uint32_t face_count, std::vector<uint32_t>& faces, std::string& error)>;
+using KeyFrameVertexMap = std::function<bool(const KeyFrameChunk& key, uint32_t face_count,
+                                             std::vector<uint32_t>& vertex_map, std::string& error)>;
+struct KeyFrameDecoding {
+  KeyFrameFaces faces;
+  KeyFrameVertexMap vertex_map;
+};
 bool join_sequences(const std::vector<JoinPiece>& pieces, std::vector<uint8_t>& out, JoinSummary& summary,
-                    std::string& error, const KeyFrameFaces& key_frame_faces = {}, const DecodeLimits& limits = {});
+                    std::string& error, const KeyFrameDecoding& key_frames = {}, const DecodeLimits& limits = {});
 
 }  // namespace ltmc::format

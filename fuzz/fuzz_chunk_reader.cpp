@@ -74,7 +74,13 @@ void check_modes(const format::ResidualModeFields& modes, const format::Sequence
 void check_key_frame(const format::KeyFrameChunk& key, const format::SequenceHeader& h,
                      const format::DecodeLimits& limits) {
   check(key.frame_index < h.frame_count);
-  if (key.has_vertex_map) {
+  if (key.has_vertex_map && key.vertex_map_by_neighbours) {  // 1.6: the map follows with the Draco faces
+    check(key.vertex_map.empty() && !key.vertex_map_as_deltas);
+    check(key.vertex_map_code.symbols.size() == h.vertex_count);
+    size_t escapes = 0;
+    for (uint32_t s : key.vertex_map_code.symbols) escapes += s == 0;
+    check(key.vertex_map_code.escapes.size() == escapes);
+  } else if (key.has_vertex_map) {
     check(key.vertex_map.size() == h.vertex_count);
     for (uint32_t v : key.vertex_map) check(v <= limits.max_vertices);
   } else {

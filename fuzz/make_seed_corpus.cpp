@@ -18,9 +18,6 @@ namespace {
 
 using namespace ltmc;
 
-// The format version of the files written here (files of 1.0 and 1.1 carry no suffix).
-constexpr const char* kSeedSuffix = "_v1_4";
-
 struct Mesh {
   std::vector<double> positions;  // rest pose, 3 per vertex
   std::vector<uint32_t> faces;
@@ -188,9 +185,10 @@ int main(int argc, char** argv) {
       ok = false;
       continue;
     }
-    // Named after the format version they were written in, so that regenerating adds the new
-    // layout's seeds and keeps the older ones (their decoders' paths stay fuzzed).
-    const std::string file_name = std::string(seed.name) + (seed.textured ? "_v1_5" : kSeedSuffix) + ".bin";
+    // Named after the format version they were written in (the file header's minor version), so
+    // that regenerating adds the new layout's seeds and keeps the older ones (their decoders'
+    // paths stay fuzzed).
+    const std::string file_name = std::string(seed.name) + "_v1_" + std::to_string(file[10] | file[11] << 8) + ".bin";
     ok &= write_file(root / "chunk_reader" / file_name, file);
     std::vector<uint8_t> prefixed;
     for (int i = 0; i < 8; ++i) prefixed.push_back(uint8_t(seed.piece_seed >> (8 * i)));

@@ -29,7 +29,8 @@ add_executable(ltmc_tests
   test_key_frame_connectivity.cpp
   test_live_encoder.cpp
   test_bench.cpp
-  test_texture_coordinates.cpp)
+  test_texture_coordinates.cpp
+  test_vertex_map_neighbours.cpp)
 target_link_libraries(ltmc_tests PRIVATE ltmc_app_common ltmc_bench_methods ltmc ltmc_enc Catch2::Catch2)
 target_compile_definitions(ltmc_tests PRIVATE LTMC_SAMPLE_DIR="${LTMC_SAMPLE_ROOT}/pcow-excerpt"
                                               LTMC_VECTORS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/vectors"

@@ -309,3 +309,88 @@ TEST_CASE("a vertex map round trips as deltas (1.4) and as plain entries, and ba
   without[4] |= 4;
   REQUIRE_FALSE(parse(without, small_header(), limits, back, error));
 }
+
+// Format 1.6, flag bit 4: the map as symbols and escapes, which the format layer carries as they
+// are (forming the map takes the Draco faces: test_codec).
+KeyFrameChunk key_frame_with_neighbour_code() {
+  KeyFrameChunk key;
+  key.frame_index = 1;
+  key.vertex_map_by_neighbours = true;
+  key.vertex_map_code.symbols = {0, 1, 3, 0, 2};
+  key.vertex_map_code.escapes = {3, -4};
+  key.loose_positions = {0.5f, 0.5f, 0.5f};
+  key.anchors = {0};
+  return key;
+}
+
+TEST_CASE("a vertex map by neighbours (1.6) round trips its symbols and escapes, flag bit 4", "[format]") {
+  const KeyFrameChunk key = key_frame_with_neighbour_code();
+  const std::vector<uint8_t> bytes = serialize(key);
+  REQUIRE(bytes[4] == (1 | kVertexMapNeighboursFlag));
+  KeyFrameChunk back;
+  std::string error;
+  REQUIRE(parse(bytes, small_header(), DecodeLimits{}, back, error));
+  CHECK(back.has_vertex_map);
+  CHECK(back.vertex_map_by_neighbours);
+  CHECK_FALSE(back.vertex_map_as_deltas);
+  CHECK(back.vertex_map.empty());  // formed by the codec, with the Draco faces
+  CHECK(back.vertex_map_code.symbols == key.vertex_map_code.symbols);
+  CHECK(back.vertex_map_code.escapes == key.vertex_map_code.escapes);
+  CHECK(vertex_map_bytes(key, true) < bytes.size());
+}
+
+TEST_CASE("R13: a vertex map by neighbours without a map, with deltas, or with the wrong counts is refused",
+          "[format]") {
+  KeyFrameChunk back;
+  std::string error;
+  {
+    std::vector<uint8_t> bytes = serialize(key_frame_with_neighbour_code());
+    bytes[4] &= uint8_t(~1);  // bit 4 without has_vertex_map
+    REQUIRE_FALSE(parse(bytes, small_header(), DecodeLimits{}, back, error));
+    CHECK(error.find("without a vertex map") != std::string::npos);
+    bytes[4] |= 1 | 4;  // bit 4 with vertex_map_deltas
+    REQUIRE_FALSE(parse(bytes, small_header(), DecodeLimits{}, back, error));
+    CHECK(error.find("both by neighbours and as deltas") != std::string::npos);
+  }
+  {
+    KeyFrameChunk key = key_frame_with_neighbour_code();
+    key.vertex_map_code.symbols.push_back(1);  // V + 1 symbols
+    REQUIRE_FALSE(parse(serialize(key), small_header(), DecodeLimits{}, back, error));
+    CHECK(error.find("vertex map symbols have the wrong length") != std::string::npos);
+    key.vertex_map_code.symbols.resize(4);  // V − 1
+    REQUIRE_FALSE(parse(serialize(key), small_header(), DecodeLimits{}, back, error));
+    CHECK(error.find("vertex map symbols have the wrong length") != std::string::npos);
+  }
+  for (size_t escapes : {1, 3}) {  // one per zero symbol, which are 2
+    KeyFrameChunk key = key_frame_with_neighbour_code();
+    key.vertex_map_code.escapes.resize(escapes, 1);
+    REQUIRE_FALSE(parse(serialize(key), small_header(), DecodeLimits{}, back, error));
+    CHECK(error.find("escape") != std::string::npos);
+  }
+  {
+    // A symbol beyond 32 bits.
+    KeyFrameChunk key = key_frame_with_neighbour_code();
+    ByteWriter symbols;
+    for (uint64_t s : {uint64_t(0), uint64_t(1) << 32, uint64_t(3), uint64_t(0), uint64_t(2)}) symbols.varint(s);
+    ByteWriter w;
+    w.u32(key.frame_index);
+    w.u8(1 | kVertexMapNeighboursFlag);
+    w.varint(0);  // no Draco mesh: the format layer does not read it
+    const std::vector<uint8_t> block = zstd_compress_block(symbols.data(), 19);
+    w.varint(block.size());
+    w.bytes(block);
+    REQUIRE_FALSE(parse(w.take(), small_header(), DecodeLimits{}, back, error));
+    CHECK(error.find("vertex map symbol out of range") != std::string::npos);
+  }
+}
+
+TEST_CASE("R3: KEYF flag bit 3 and bits 5-7 stay reserved in 1.6", "[format]") {
+  KeyFrameChunk back;
+  std::string error;
+  for (int bit : {3, 5, 6, 7}) {
+    std::vector<uint8_t> bytes = serialize(key_frame_with_neighbour_code());
+    bytes[4] |= uint8_t(1u << bit);
+    REQUIRE_FALSE(parse(bytes, small_header(), DecodeLimits{}, back, error));
+    CHECK(error.find("unknown flags") != std::string::npos);
+  }
+}

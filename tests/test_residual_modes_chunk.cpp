@@ -84,7 +84,8 @@ TEST_CASE("the encoder sends each GOP's modes in an RMOD after its KEYF (format 
                                          kResidualModesChunk, kIntermediateFrameChunk, kIntermediateFrameChunk,
                                          kKeyFrameChunk, kResidualModesChunk, kIntermediateFrameChunk,
                                          kIntermediateFrameChunk, kSeekIndexChunk, kFinalChunk});
-  REQUIRE(uint16_t(bytes[10] | bytes[11] << 8) == format::minor_version_for(false));
+  // 1.6: the sample's vertex map is smaller coded by neighbours.
+  REQUIRE(uint16_t(bytes[10] | bytes[11] << 8) == format::minor_version_for(false, true));
   test::DecodeOutcome o = test::decode_whole(bytes);
   REQUIRE(o.ended);
   REQUIRE(o.frames == 6);

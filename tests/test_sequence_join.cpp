@@ -63,7 +63,7 @@ bool join(const std::vector<std::vector<uint8_t>>& files, std::vector<uint8_t>& 
   std::vector<format::JoinPiece> pieces;
   const char* names[] = {"a.ltmc", "b.ltmc", "c.ltmc"};
   for (size_t i = 0; i < files.size(); ++i) pieces.push_back({names[i], files[i].data(), files[i].size()});
-  return format::join_sequences(pieces, out, summary, error, key_frame_chunk_faces);
+  return format::join_sequences(pieces, out, summary, error, {key_frame_chunk_faces, key_frame_vertex_map});
 }
 
 // Every frame of a file, decoded front to back; the decoder must end cleanly.

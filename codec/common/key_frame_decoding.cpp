@@ -4,16 +4,21 @@
 #include <array>
 
 #include "codec/common/draco_points.h"
+#include "codec/common/vertex_map_neighbours.h"
 
 namespace ltmc {
 
-bool decode_key_frame(const uint8_t* draco_mesh, size_t size, uint32_t max_faces, const std::vector<uint32_t>& vertex_map,
+bool decode_key_frame(const uint8_t* draco_mesh, size_t size, uint32_t max_faces,
+                      const format::VertexMapNeighbourCode* map_code, std::vector<uint32_t>& vertex_map,
                       const std::vector<float>& loose_positions, std::vector<double>& positions, std::string& error,
                       const std::vector<uint32_t>* point_vertices, std::vector<uint32_t>* faces) {
   std::vector<float> points;
   std::vector<uint32_t> draco_faces;
   if (faces && size == 0) return error = "key frame: no Draco mesh to take the faces from", false;
-  if (size > 0 && !decode_draco_points(draco_mesh, size, max_faces, points, error, faces ? &draco_faces : nullptr))
+  const bool want_faces = faces || map_code;
+  if (size > 0 && !decode_draco_points(draco_mesh, size, max_faces, points, error, want_faces ? &draco_faces : nullptr))
+    return false;
+  if (map_code && !vertex_map_from_neighbours(*map_code, draco_faces, uint32_t(points.size() / 3), vertex_map, error))
     return false;
   if (!positions_of_vertices(points, vertex_map, loose_positions, positions, error)) return false;
   return !faces || faces_in_vertices(draco_faces, uint32_t(points.size() / 3), max_faces, vertex_map, *point_vertices,
@@ -30,9 +35,24 @@ bool key_frame_faces(const uint8_t* draco_mesh, size_t size, uint32_t face_count
                            error);
 }
 
+bool key_frame_vertex_map(const format::KeyFrameChunk& key, uint32_t max_faces, std::vector<uint32_t>& vertex_map,
+                          std::string& error) {
+  if (!key.vertex_map_by_neighbours) return vertex_map = key.vertex_map, true;
+  std::vector<float> points;
+  std::vector<uint32_t> draco_faces;
+  if (key.draco_mesh.empty()) return error = "key frame: a map by neighbours without a Draco mesh", false;
+  return decode_draco_points(key.draco_mesh.data(), key.draco_mesh.size(), max_faces, points, error, &draco_faces) &&
+         vertex_map_from_neighbours(key.vertex_map_code, draco_faces, uint32_t(points.size() / 3), vertex_map, error);
+}
+
 bool key_frame_chunk_faces(const format::KeyFrameChunk& key, const std::vector<uint32_t>& point_vertices,
                            uint32_t face_count, std::vector<uint32_t>& faces, std::string& error) {
-  return key_frame_faces(key.draco_mesh.data(), key.draco_mesh.size(), face_count, key.vertex_map, point_vertices, faces,
+  if (!key.vertex_map_by_neighbours)
+    return key_frame_faces(key.draco_mesh.data(), key.draco_mesh.size(), face_count, key.vertex_map, point_vertices,
+                           faces, error);
+  std::vector<uint32_t> vertex_map;
+  return key_frame_vertex_map(key, face_count, vertex_map, error) &&
+         key_frame_faces(key.draco_mesh.data(), key.draco_mesh.size(), face_count, vertex_map, point_vertices, faces,
                          error);
 }
 

@@ -282,7 +282,7 @@ bool SequenceDecoder::seek(uint32_t frame) {
   std::string message;
   format::DecodeErrorKind kind = format::DecodeErrorKind::kMalformed;
   if (!format::parse(chunk.payload, s.bounds(), s.limits, key, message, &kind)) return s.fail(message, kind);
-  s.vertex_map = std::move(key.vertex_map);
+  if (!key_frame_vertex_map(key, s.header.face_count, s.vertex_map, message)) return s.fail(message);
   if (!reader->seek(index[k].offset)) return s.fail("the input cannot seek", format::DecodeErrorKind::kIo);
   s.next_index = index[k].frame;
   s.stage = State::Stage::kKeyFrameDue;
@@ -379,15 +379,17 @@ bool SequenceDecoder::State::decode_key_frame_chunk(const format::Chunk& chunk, 
   format::DecodeErrorKind kind = format::DecodeErrorKind::kMalformed;
   if (!format::parse(chunk.payload, bounds(), limits, key, message, &kind)) return fail(where(chunk) + message, kind);
   if (key.frame_index != next_index) return fail(where(chunk) + "frame index out of order");
-  if (key.has_vertex_map)
+  if (key.has_vertex_map && !key.vertex_map_by_neighbours)
     vertex_map = std::move(key.vertex_map);
-  else if (vertex_map.empty())
+  else if (!key.has_vertex_map && vertex_map.empty())
     return fail(where(chunk) + "the first key frame has no vertex map");
   std::vector<double> key_positions;
-  // CONK: the first key frame also gives the faces, from the same Draco decode.
+  // CONK: the first key frame also gives the faces, from the same Draco decode (which also forms
+  // a map coded by neighbours).
   const bool gives_faces = stage == Stage::kFacesFromKeyFrame;
   std::vector<uint32_t> key_faces;
-  if (!decode_key_frame(key.draco_mesh.data(), key.draco_mesh.size(), header.face_count, vertex_map,
+  if (!decode_key_frame(key.draco_mesh.data(), key.draco_mesh.size(), header.face_count,
+                        key.vertex_map_by_neighbours ? &key.vertex_map_code : nullptr, vertex_map,
                         key.loose_positions, key_positions, message, &point_vertices,
                         gives_faces ? &key_faces : nullptr))
     return fail(where(chunk) + message);

@@ -72,6 +72,10 @@ bool code_key_frame(const SequenceContext& sequence, uint32_t key, const std::ve
   chunk.draco_mesh = std::move(coded.draco_mesh);
   chunk.has_vertex_map = true;
   chunk.vertex_map = std::move(coded.vertex_map);
+  // Format 1.6: the map by neighbours where that is the smaller of the two (SequenceWriter falls
+  // back to deltas in a file whose header has already left as 1.4 or 1.5).
+  chunk.vertex_map_by_neighbours = vertex_map_smaller_by_neighbours(chunk.vertex_map, coded.vertex_map_code);
+  chunk.vertex_map_code = std::move(coded.vertex_map_code);
   chunk.loose_positions = std::move(coded.loose_positions);
   chunk.anchors = state.anchors;
   return true;

@@ -12,6 +12,7 @@
 
 #include "codec/common/draco_points.h"
 #include "codec/common/key_frame_decoding.h"
+#include "codec/common/vertex_map_neighbours.h"
 #include "codec/encoder/bounding_box.h"
 #include "codec/encoder/point_matching.h"
 
@@ -109,6 +110,14 @@ std::vector<uint32_t> resolve_point_vertices(const std::vector<uint32_t>& vertex
 
 }  // namespace
 
+bool vertex_map_smaller_by_neighbours(const std::vector<uint32_t>& vertex_map,
+                                      const format::VertexMapNeighbourCode& code) {
+  format::KeyFrameChunk chunk;
+  chunk.vertex_map = vertex_map;
+  chunk.vertex_map_code = code;
+  return format::vertex_map_bytes(chunk, true) < format::vertex_map_bytes(chunk, false);
+}
+
 bool encode_key_frame(const std::vector<double>& positions, const std::vector<uint32_t>& faces, int qp,
                       CodedKeyFrame& out, std::string& error) {
   const size_t n = positions.size() / 3, face_count = faces.size() / 3;
@@ -128,6 +137,7 @@ bool encode_key_frame(const std::vector<double>& positions, const std::vector<ui
   for (size_t i = 0; i < n; ++i)
     if (!referenced[i]) out.vertex_map[i] = 0;  // not in Draco's mesh: stored on its own
   const uint32_t point_count = uint32_t(points.size() / 3);
+  out.vertex_map_code = code_vertex_map_by_neighbours(out.vertex_map, draco_faces, point_count);
   out.point_vertices = resolve_point_vertices(out.vertex_map, faces, draco_faces, point_count);
   std::string unused;
   if (!faces_in_vertices(draco_faces, point_count, uint32_t(face_count), out.vertex_map, out.point_vertices,

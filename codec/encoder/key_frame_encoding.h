@@ -5,11 +5,14 @@
 #include <string>
 #include <vector>
 
+#include "format/key_frame_chunk.h"
+
 namespace ltmc {
 
 struct CodedKeyFrame {
   std::vector<uint8_t> draco_mesh;
   std::vector<uint32_t> vertex_map;    // per input vertex: decoded Draco point + 1, or 0 (loose)
+  format::VertexMapNeighbourCode vertex_map_code;  // the same map coded by Draco's neighbours (format 1.6)
   std::vector<float> loose_positions;  // x y z per loose vertex, in vertex order
   std::vector<double> decoded;         // what the decoder will reconstruct, 3 per vertex, input order
   // (point, vertex) pairs, points ascending: the points whose input vertex the map does not tell
@@ -20,6 +23,10 @@ struct CodedKeyFrame {
   // decoder), or empty if some corner cannot be told.
   std::vector<uint32_t> faces;
 };
+
+// Whether the key frame's map costs fewer bytes coded by neighbours (format 1.6) than as deltas.
+bool vertex_map_smaller_by_neighbours(const std::vector<uint32_t>& vertex_map,
+                                      const format::VertexMapNeighbourCode& code);
 
 // positions: 3 per vertex; faces: 3 per triangle. qp: Draco's position quantisation bits (1..30).
 bool encode_key_frame(const std::vector<double>& positions, const std::vector<uint32_t>& faces, int qp,

@@ -165,7 +165,11 @@ bool LiveEncoder::State::begin(const std::vector<double>& first_frame) {
     texture_payload = format::serialize(chunk, start.faces);
   }
   std::lock_guard<std::mutex> lock(mutex);
-  writer.begin(start.header, start.connectivity_type, start.connectivity, texture_payload);
+  // The header leaves now, before GOP 0 is coded: its version follows frame 0's key frame as coded
+  // for CONK, which GOP 0 takes unless a target moves its qp (then GOP 0's map may be the 1.4
+  // deltas in a 1.6 file, or, in a 1.4 file, must be).
+  writer.begin(start.header, start.connectivity_type, start.connectivity, texture_payload,
+               vertex_map_smaller_by_neighbours(start.first_key.vertex_map, start.first_key.vertex_map_code));
   if (!send_written()) return false;
   const uint32_t threads = std::max<uint32_t>(1, options.threads);
   for (uint32_t i = 0; i < threads; ++i) workers.emplace_back([this] { work(); });

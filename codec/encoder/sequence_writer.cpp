@@ -20,8 +20,9 @@ void SequenceWriter::add_chunk(uint32_t type, const std::vector<uint8_t>& payloa
 
 void SequenceWriter::begin(const format::SequenceHeader& header, uint32_t connectivity_type,
                            const std::vector<uint8_t>& connectivity_payload,
-                           const std::vector<uint8_t>& texture_coordinates) {
-  format::write_file_header(file_, format::minor_version_for(!texture_coordinates.empty()));
+                           const std::vector<uint8_t>& texture_coordinates, bool vertex_map_by_neighbours) {
+  minor_version_ = format::minor_version_for(!texture_coordinates.empty(), vertex_map_by_neighbours);
+  format::write_file_header(file_, minor_version_);
   sizes_.container += format::kFileHeaderSize;
   const std::vector<uint8_t> payload = format::serialize(header);
   sizes_.container += payload.size();
@@ -43,6 +44,17 @@ GopRecord SequenceWriter::add_gop(CodedGop& gop) {
   chunk.has_vertex_map = map != previous_map_;
   if (chunk.has_vertex_map) chunk.vertex_map = map;
   previous_map_ = std::move(map);
+  // A map by neighbours makes the file 1.6, which its header must say: raise it while the header
+  // is still here (always in a whole-file encode), else keep the 1.4 deltas.
+  const uint16_t neighbours_minor = format::minor_version_for(false, true);
+  if (chunk.has_vertex_map && chunk.vertex_map_by_neighbours && minor_version_ < neighbours_minor) {
+    if (taken_ == 0) {
+      minor_version_ = neighbours_minor;
+      file_.set_u16(format::kMinorVersionOffset, minor_version_);
+    } else {
+      chunk.vertex_map_by_neighbours = false;
+    }
+  }
   // Format 1.3: the modes go in an RMOD chunk after the KEYF, so that a player can show the key
   // frame before the modes, most of the GOP's bytes, have arrived.
   format::ResidualModesChunk modes_chunk{chunk.frame_index, std::move(chunk.modes)};

@@ -18,9 +18,12 @@ class SequenceWriter {
   SequenceWriter(PartSizes& sizes, std::vector<FrameRecord>* records);
 
   // The file header, SEQH, TEXC if `texture_coordinates` is not empty (then the file is 1.5), and
-  // the connectivity chunk (CONN or CONK, with its payload).
+  // the connectivity chunk (CONN or CONK, with its payload). `vertex_map_by_neighbours`: the file
+  // is 1.6 from the start, for a writer whose header leaves before its first KEYF (a live
+  // encoder); else add_gop raises the version when a KEYF first codes its map by neighbours.
   void begin(const format::SequenceHeader& header, uint32_t connectivity_type,
-             const std::vector<uint8_t>& connectivity_payload, const std::vector<uint8_t>& texture_coordinates = {});
+             const std::vector<uint8_t>& connectivity_payload, const std::vector<uint8_t>& texture_coordinates = {},
+             bool vertex_map_by_neighbours = false);
   // The next GOP's chunks; returns its record with its bytes per part and its errors (if measured)
   // filled in. `gop` is emptied.
   GopRecord add_gop(CodedGop& gop);
@@ -37,6 +40,7 @@ class SequenceWriter {
   uint64_t taken_ = 0;  // bytes of the file already taken by take_written()
   PartSizes& sizes_;
   std::vector<FrameRecord>* records_;
+  uint16_t minor_version_ = 0;          // the file header's, raised to 6 by a map by neighbours
   std::vector<uint32_t> previous_map_;  // the vertex map in force: a KEYF with the same one omits it
   std::vector<format::SeekEntry> seek_index_;
 };

@@ -755,6 +755,61 @@ class GopSolver:
         return X
 
 
+def check_loose_count(loose_count, vmap):
+    nzero = int(np.count_nonzero(vmap == 0))
+    if loose_count != nzero:
+        fail("R13", f"loose_count {loose_count} is not the map's {nzero} zeros")
+
+
+def vertex_map_from_neighbours(symbols, escapes, dfaces, npoints):
+    """§3.3, since 1.6: the map from its symbols and escapes. N(p) is p's neighbours in the Draco
+    faces (points sharing a face with p, p itself not), ascending, of which the first 32 are looked
+    at; R the points of the up to 6 vertices before i with a non-zero entry, latest first. C, the
+    candidates, not named by an earlier vertex and each once: the points of N(R0) that are in N(R1),
+    then N(R0), N(R1), ..., then for each q of N(R0) in order, N(q)."""
+    nb = [set() for _ in range(npoints)]
+    for f in dfaces.tolist():
+        for c in range(3):
+            a, b = f[c], f[(c + 1) % 3]
+            if a != b:
+                nb[a].add(b)
+                nb[b].add(a)
+    N = [sorted(x)[:32] for x in nb]
+    named = bytearray(npoints)
+    V = symbols.size
+    vmap = np.zeros(V, np.int64)
+    e = 0
+    for i in range(V):
+        s = int(symbols[i])
+        if s == 0:
+            entry = (int(vmap[i - 1]) if i else 0) + int(escapes[e])
+            e += 1
+            if entry < 0 or entry > npoints:
+                fail("R13", f"vertex map entry {entry} outside 0 ... the Draco point count {npoints}")
+        else:
+            R = [int(vmap[j]) - 1 for j in range(i - 1, max(i - 7, -1), -1) if vmap[j] != 0]
+            C, listed = [], set()
+            def add(points):
+                for q in points:
+                    if not named[q] and q not in listed:
+                        listed.add(q)
+                        C.append(q)
+            if len(R) >= 2:
+                add([q for q in N[R[0]] if q in N[R[1]]])
+            for r in R:
+                add(N[r])
+            if R:
+                for q in N[R[0]]:
+                    add(N[q])
+            if s > len(C):
+                fail("R13", f"vertex map symbol {s} past its {len(C)} candidates")
+            entry = C[s - 1] + 1
+        vmap[i] = entry
+        if entry:
+            named[entry - 1] = 1
+    return vmap
+
+
 class KeyFrame:
     def __init__(self, payload, dec):
         seq = dec.seq
@@ -765,14 +820,33 @@ class KeyFrame:
         if self.frame_index >= seq.frame_bound:
             fail("R13", f"KEYF frame_index {self.frame_index} past SEQH's frame_count")
         flags = rd.u8()
-        if flags & ~7:
+        if flags & ~0x17:   # bits 0-2, and bit 4 since 1.6
             fail("R3", "KEYF reserved flag bits set")
         has_map, has_modes, map_deltas = flags & 1, flags & 2, flags & 4
+        map_neighbours = flags & 16
         if map_deltas and not has_map:
             fail("R13", "KEYF vertex_map_deltas without has_vertex_map")
+        if map_neighbours and not has_map:
+            fail("R13", "KEYF vertex_map_neighbours without has_vertex_map")
+        if map_neighbours and map_deltas:
+            fail("R13", "KEYF vertex_map_neighbours with vertex_map_deltas")
         drc = rd.bytes(rd.varint())
         check_draco_header(drc, seq)
-        if has_map:
+        neighbour_code = None
+        if map_neighbours:   # §3.3, since 1.6: symbols, then escapes; the map needs the Draco faces
+            symbols = decode_varints(read_block(rd, 5 * seq.V, "vertex map symbols"), "vertex map symbols",
+                                     signed=False)
+            if symbols.size != seq.V:
+                fail("R13", f"vertex map symbols block holds {symbols.size} varints, not V = {seq.V}")
+            n_escapes = int(np.count_nonzero(symbols == 0))
+            escapes = decode_varints(read_block(rd, 5 * n_escapes, "vertex map escapes"), "vertex map escapes",
+                                     signed=True)
+            if escapes.size != n_escapes:
+                fail("R13", f"vertex map escapes block holds {escapes.size} svarints, not {n_escapes}")
+            check_residuals(escapes, "vertex map escapes", "R13")
+            neighbour_code = (symbols, escapes)
+            vmap = None
+        elif has_map:
             content = read_block(rd, 5 * seq.V, "vertex map")
             m = decode_varints(content, "vertex map", signed=bool(map_deltas))
             if m.size != seq.V:
@@ -791,9 +865,10 @@ class KeyFrame:
                 fail("R13", "the first KEYF has no vertex map")
             vmap = dec.vmap
         loose_count = rd.varint()
-        nzero = int(np.count_nonzero(vmap == 0))
-        if loose_count != nzero:
-            fail("R13", f"loose_count {loose_count} is not the map's {nzero} zeros")
+        if vmap is not None:
+            check_loose_count(loose_count, vmap)
+        elif loose_count > seq.V:
+            fail("R13", f"loose_count {loose_count} above V")
         loose = rd.f32s(3 * loose_count).reshape(-1, 3)
         skipped = read_gaps(rd, seq.F, "skipped faces", "R13")
         anchors = read_gaps(rd, seq.V, "anchors", "R13")
@@ -804,6 +879,9 @@ class KeyFrame:
             self.modes_fields = rd   # read after the connectivity is known (below)
         # Decode the Draco mesh (step 1)
         points, dfaces = draco_decode(drc)
+        if neighbour_code is not None:
+            vmap = vertex_map_from_neighbours(*neighbour_code, dfaces, points.shape[0])
+            check_loose_count(loose_count, vmap)
         if vmap.size and vmap.max() > points.shape[0]:
             fail("R13", "vertex map entry above the Draco mesh's point count")
         K = np.empty((seq.V, 3), np.float32)

@@ -213,7 +213,7 @@ check(bpy.ops.import_scene.ltmc(filepath=wave_path) == {"FINISHED"}, "wave: impo
 compare_uvs(grid_triangles, grid_uvs, bpy.context.active_object, "wave")
 
 # Without UVs: exported with uvs=False, or a mesh without a UV map, the file is a 1.4 file without
-# them, the same bytes either way.
+# them (1.6 where its vertex map is smaller coded by neighbours), the same bytes either way.
 scene = fresh_scene()
 bpy.ops.mesh.primitive_grid_add(x_subdivisions=16, y_subdivisions=16, size=2)
 small = bpy.context.active_object
@@ -224,8 +224,8 @@ small.data.uv_layers.remove(small.data.uv_layers[0])
 check(small.data.uv_layers.active is None, "a grid whose UV map is removed has none")
 bpy.ops.export_scene.ltmc(filepath=no_map_path, frame_start=1, frame_end=8)
 info = file_info(no_uvs_path)
-check(info.get("uv_count", 0) == 0 and info["version"] == "1.4",
-      "uvs=False: a 1.4 file without UVs (%s)" % info["version"])
+check(info.get("uv_count", 0) == 0 and info["version"] in ("1.4", "1.6"),
+      "uvs=False: a 1.4 or 1.6 file without UVs (%s)" % info["version"])
 check(open(no_uvs_path, "rb").read() == open(no_map_path, "rb").read(),
       "a mesh without a UV map gives the same bytes as uvs=False")
 

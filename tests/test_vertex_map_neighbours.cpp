@@ -10,6 +10,7 @@
 #include "app_common.h"
 #include "format/key_frame_chunk.h"
 #include "mesh_file.h"
+#include "test_files.h"
 
 using namespace ltmc;
 
@@ -24,6 +25,18 @@ std::vector<uint32_t> grid_faces(uint32_t n) {
       faces.insert(faces.end(), {a, b, d, a, d, c});
     }
   return faces;
+}
+
+// Every frame of a file that must decode to its end.
+std::vector<std::vector<float>> all_frames(const std::vector<uint8_t>& bytes) {
+  MemorySource input(bytes.data(), bytes.size());
+  SequenceDecoder decoder(input);
+  std::vector<std::vector<float>> frames;
+  std::vector<float> xyz;
+  while (decoder.next_frame(xyz) == SequenceDecoder::Status::kFrame) frames.push_back(xyz);
+  INFO(decoder.error());
+  REQUIRE(decoder.error().empty());
+  return frames;
 }
 
 }  // namespace
@@ -88,15 +101,10 @@ TEST_CASE("R13: a neighbour symbol past its candidates, an escape off the points
 
 TEST_CASE("the encoder codes the map by neighbours where smaller, as a 1.6 file whose frames are the deltas' ones",
           "[vertex_map]") {
-  app::MeshSequence sequence = app::open_mesh_sequence(LTMC_SAMPLE_DIR);
-  sequence.files.resize(6);
   EncoderOptions options;
   options.gop_length = 3;
-  std::vector<uint8_t> bytes;
-  PartSizes sizes;
+  const std::vector<uint8_t> bytes = test::encode_sample(options, 6);
   std::string error;
-  REQUIRE(encode_sequence(options, sequence.faces, sequence.vertex_count, uint32_t(sequence.files.size()),
-                          app::mesh_frame_source(sequence), bytes, sizes, error));
   REQUIRE(uint16_t(bytes[format::kMinorVersionOffset] | bytes[format::kMinorVersionOffset + 1] << 8) == 6);
   // The same file with its maps as 1.4 deltas, as a 1.4 file: smaller by neighbours, same frames.
   size_t maps_by_neighbours = 0;
@@ -117,40 +125,18 @@ TEST_CASE("the encoder codes the map by neighbours where smaller, as a 1.6 file 
     chunk.payload = as_deltas;
   }
   CHECK(maps_by_neighbours == 1);  // the second key frame has the same map, and leaves it out
-  const std::vector<uint8_t> deltas = test::file_of(chunks, 4);
-  MemorySource a(bytes.data(), bytes.size()), b(deltas.data(), deltas.size());
-  SequenceDecoder by_neighbours(a), by_deltas(b);
-  std::vector<float> x, y;
-  uint32_t frames = 0;
-  while (by_neighbours.next_frame(x) == SequenceDecoder::Status::kFrame) {
-    REQUIRE(by_deltas.next_frame(y) == SequenceDecoder::Status::kFrame);
-    REQUIRE(x == y);
-    ++frames;
-  }
-  INFO(by_neighbours.error());
-  CHECK(by_neighbours.error().empty());
-  CHECK(frames == 6);
+  const std::vector<std::vector<float>> frames = all_frames(bytes);
+  CHECK(frames.size() == 6);
+  CHECK(all_frames(test::file_of(chunks, 4)) == frames);
 }
 
 TEST_CASE("seek after a key frame whose map is coded by neighbours gives the frames of a sequential decode",
           "[vertex_map]") {
-  app::MeshSequence sequence = app::open_mesh_sequence(LTMC_SAMPLE_DIR);
-  sequence.files.resize(8);
   EncoderOptions options;
   options.gop_length = 4;
-  std::vector<uint8_t> bytes;
-  PartSizes sizes;
-  std::string error;
-  REQUIRE(encode_sequence(options, sequence.faces, sequence.vertex_count, uint32_t(sequence.files.size()),
-                          app::mesh_frame_source(sequence), bytes, sizes, error));
-  std::vector<std::vector<float>> frames;
-  {
-    MemorySource input(bytes.data(), bytes.size());
-    SequenceDecoder decoder(input);
-    std::vector<float> xyz;
-    while (decoder.next_frame(xyz) == SequenceDecoder::Status::kFrame) frames.push_back(xyz);
-    REQUIRE(frames.size() == 8);
-  }
+  const std::vector<uint8_t> bytes = test::encode_sample(options, 8);
+  const std::vector<std::vector<float>> frames = all_frames(bytes);
+  REQUIRE(frames.size() == 8);
   for (uint32_t target : {6u, 1u}) {
     MemorySource input(bytes.data(), bytes.size());
     SequenceDecoder decoder(input);

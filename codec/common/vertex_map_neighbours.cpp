@@ -1,6 +1,7 @@
 #include "codec/common/vertex_map_neighbours.h"
 
 #include <algorithm>
+#include <cstdint>
 
 namespace ltmc {
 namespace {
@@ -54,8 +55,19 @@ class CandidateLists {
   CandidateLists(const std::vector<uint32_t>& faces, uint32_t point_count)
       : neighbours_(faces, point_count), named_(point_count, 0), listed_(point_count, 0), shared_(point_count, 0) {}
 
-  // `map` holds the entries of the vertices before `vertex`.
-  const std::vector<uint32_t>& candidates(const std::vector<uint32_t>& map, size_t vertex) {
+  // `map` holds the entries of the vertices before `vertex`. The list stops once it holds `enough`
+  // points: a decoder needs only those up to its symbol's, mostly among the first few.
+  const std::vector<uint32_t>& candidates(const std::vector<uint32_t>& map, size_t vertex,
+                                          size_t enough = SIZE_MAX) {
+    candidates_up_to(map, vertex, enough);
+    return list_;
+  }
+  void name(uint32_t entry) {
+    if (entry != 0) named_[entry - 1] = 1;
+  }
+
+ private:
+  void candidates_up_to(const std::vector<uint32_t>& map, size_t vertex, size_t enough) {
     ++stamp_;
     list_.clear();
     uint32_t recent[kRecentVertices];
@@ -65,24 +77,22 @@ class CandidateLists {
     if (recent_count >= 2) {  // first the points that make a triangle with the last two
       for (const uint32_t* q = neighbours_.begin(recent[1]); q != neighbours_.end(recent[1]); ++q) shared_[*q] = stamp_;
       for (const uint32_t* q = neighbours_.begin(recent[0]); q != neighbours_.end(recent[0]); ++q)
-        if (shared_[*q] == stamp_) add(*q);
+        if (shared_[*q] == stamp_ && add(*q) >= enough) return;
     }
     for (int r = 0; r < recent_count; ++r)
-      for (const uint32_t* q = neighbours_.begin(recent[r]); q != neighbours_.end(recent[r]); ++q) add(*q);
+      for (const uint32_t* q = neighbours_.begin(recent[r]); q != neighbours_.end(recent[r]); ++q)
+        if (add(*q) >= enough) return;
     if (recent_count >= 1)  // then the second ring of the last point
       for (const uint32_t* q = neighbours_.begin(recent[0]); q != neighbours_.end(recent[0]); ++q)
-        for (const uint32_t* t = neighbours_.begin(*q); t != neighbours_.end(*q); ++t) add(*t);
-    return list_;
+        for (const uint32_t* t = neighbours_.begin(*q); t != neighbours_.end(*q); ++t)
+          if (add(*t) >= enough) return;
   }
-  void name(uint32_t entry) {
-    if (entry != 0) named_[entry - 1] = 1;
-  }
-
- private:
-  void add(uint32_t point) {
-    if (named_[point] || listed_[point] == stamp_) return;
+  // Appends the point if it may be a candidate; returns the list's length.
+  size_t add(uint32_t point) {
+    if (named_[point] || listed_[point] == stamp_) return list_.size();
     listed_[point] = stamp_;
     list_.push_back(point);
+    return list_.size();
   }
 
   PointNeighbours neighbours_;
@@ -128,7 +138,7 @@ bool vertex_map_from_neighbours(const format::VertexMapNeighbourCode& code, cons
       entry = (i > 0 ? int64_t(vertex_map[i - 1]) : 0) + code.escapes[escapes++];
       if (entry < 0 || entry > int64_t(point_count)) return error = "key frame: vertex map entry out of range", false;
     } else {
-      const std::vector<uint32_t>& candidates = lists.candidates(vertex_map, i);
+      const std::vector<uint32_t>& candidates = lists.candidates(vertex_map, i, symbol);
       if (symbol > candidates.size()) return error = "key frame: vertex map symbol past its candidate list", false;
       entry = int64_t(candidates[symbol - 1]) + 1;
     }

@@ -12,12 +12,15 @@ namespace ltmc::format {
 
 constexpr uint8_t kMagic[8] = {0x89, 'L', 'T', 'M', 'C', '\r', '\n', 0x1A};
 constexpr uint16_t kVersionMajor = 1;
-// 1.6: split mode coefficients; 1.5: texture coordinates (TEXC); 1.4: open-ended files, map deltas (spec §7)
+// 1.6: split mode coefficients and the vertex map by neighbours; 1.5: texture coordinates (TEXC);
+// 1.4: open-ended files, map deltas (spec §7)
 constexpr uint16_t kVersionMinor = 6;
 // The minor version a writer puts in a file. Every GOP's residual modes are written in 1.6's
 // layout, and the header goes out before the first GOP is coded (a live encoder), so every file
 // is a 1.6 file; a file joined by ltmc-cat too, since a 1.6 decoder reads the older pieces' chunks.
 constexpr uint16_t kWrittenMinorVersion = 6;
+// Where the minor version lies in the file header.
+constexpr size_t kMinorVersionOffset = 10;
 constexpr size_t kFileHeaderSize = 12;
 constexpr size_t kChunkOverhead = 12;  // type, length, CRC
 

@@ -202,6 +202,7 @@ bool LiveEncoder::State::begin(const std::vector<double>& first_frame) {
     texture_payload = format::serialize(chunk, start.faces);
   }
   std::lock_guard<std::mutex> lock(mutex);
+  // The header leaves now, before GOP 0 is coded.
   writer.begin(start.header, start.connectivity_type, start.connectivity, texture_payload);
   if (!send_written()) return false;
   const uint32_t threads = std::max<uint32_t>(1, options.threads);

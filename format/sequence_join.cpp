@@ -238,7 +238,7 @@ bool append_piece(const JoinPiece& piece, bool is_first, JoinState& s, std::stri
 bool join_sequences(const std::vector<JoinPiece>& pieces, std::vector<uint8_t>& out, JoinSummary& summary,
                     std::string& error, const KeyFrameDecoding& key_frames, const DecodeLimits& limits) {
   if (pieces.empty()) return error = "no files to join", false;
-  JoinState state{limits, key_frames, {}, {}, {}, 0, {}, {}, false, {}, {}, 0, {}, {}, {}};
+  JoinState state{limits, key_frames, {}, {}, {}, 0, {}, {}, {}, {}, 0, {}, {}, {}};
   for (size_t i = 0; i < pieces.size(); ++i)
     if (!append_piece(pieces[i], i == 0, state, error)) return false;
 

@@ -10,6 +10,7 @@
 #include "format/chunk_reader.h"
 #include "format/container.h"
 #include "format/intermediate_frame_chunk.h"
+#include "format/intermediate_gop_chunk.h"
 #include "format/key_frame_chunk.h"
 #include "format/residual_modes_chunk.h"
 #include "format/seek_index_chunk.h"
@@ -21,7 +22,7 @@ namespace {
 // One GOP as the file gives it.
 struct GopInfo {
   uint32_t first_frame = 0, frames = 0;
-  uint64_t bytes = 0;  // its KEYF, RMOD and INTF chunks
+  uint64_t bytes = 0;  // its KEYF, RMOD and INTF or INTG chunks
   uint32_t anchors = 0, max_clusters = 0;
   ltmc::format::ResidualModeFields modes;  // mode_count 0: none
 };
@@ -89,6 +90,17 @@ int main(int argc, char** argv) {
       gops.back().max_clusters = std::max(gops.back().max_clusters, frame.cluster_count);
       gops.back().frames += 1;
       gops.back().bytes += chunk.payload.size() + ltmc::format::kChunkOverhead;
+    } else if (chunk.type == ltmc::format::kIntermediateGopChunk && has_header && !gops.empty()) {
+      ltmc::format::IntermediateGopFrames frames;  // format 1.6: the GOP's intermediate frames at once
+      if (!frames.parse(chunk.payload, bounds, limits, gops.back().anchors, error)) break;
+      frames_seen += frames.frame_count();
+      gops.back().frames += frames.frame_count();
+      gops.back().bytes += chunk.payload.size() + ltmc::format::kChunkOverhead;
+      ltmc::format::IntermediateFrameChunk frame;
+      while (frames.frames_left() > 0) {
+        frames.next(frame);
+        gops.back().max_clusters = std::max(gops.back().max_clusters, frame.cluster_count);
+      }
     } else if (chunk.type == ltmc::format::kTextureCoordinatesChunk) {
       if (!ltmc::format::read_texture_coordinates_summary(chunk.payload, uv_bits, uv_count, error)) break;
       uv_bytes = chunk.payload.size() + ltmc::format::kChunkOverhead;

@@ -17,6 +17,13 @@ std::vector<uint8_t> zstd_compress_block(const std::vector<uint8_t>& data, int l
   return out;
 }
 
+bool zstd_block_content_size(const uint8_t* data, size_t size, uint64_t& content_size) {
+  const unsigned long long content = ZSTD_getFrameContentSize(data, size);
+  if (content == ZSTD_CONTENTSIZE_UNKNOWN || content == ZSTD_CONTENTSIZE_ERROR) return false;
+  content_size = content;
+  return true;
+}
+
 bool zstd_decompress_block(const uint8_t* data, size_t size, size_t max_output, std::vector<uint8_t>& out,
                            std::string& error) {
   out.clear();

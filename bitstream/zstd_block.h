@@ -14,6 +14,10 @@ std::vector<uint8_t> zstd_compress_block(const std::vector<uint8_t>& data, int l
 
 // Decompresses `size` bytes holding exactly one zstd frame. Returns false and sets `error` if the frame
 // is damaged, does not record its content size, would exceed `max_output` bytes, or is followed by extra bytes.
+// The content size that a zstd frame's header records, read without decompressing it (so that a caller
+// can hold a block to a memory budget first). False if `data` does not start with such a header.
+bool zstd_block_content_size(const uint8_t* data, size_t size, uint64_t& content_size);
+
 bool zstd_decompress_block(const uint8_t* data, size_t size, size_t max_output, std::vector<uint8_t>& out,
                            std::string& error);
 

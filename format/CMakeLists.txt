@@ -7,7 +7,9 @@ add_library(ltmc_format STATIC
   key_frame_chunk.cpp
   block_field.cpp
   residual_modes_chunk.cpp
+  label_changes.cpp
   intermediate_frame_chunk.cpp
+  intermediate_gop_chunk.cpp
   seek_index_chunk.cpp
   texture_coordinates_chunk.cpp
   chunk_assembler.cpp)

@@ -12,10 +12,15 @@ namespace ltmc::format {
 
 constexpr uint8_t kMagic[8] = {0x89, 'L', 'T', 'M', 'C', '\r', '\n', 0x1A};
 constexpr uint16_t kVersionMajor = 1;
-constexpr uint16_t kVersionMinor = 5;  // 1.5: texture coordinates (TEXC); 1.4: open-ended files, map deltas (spec §7)
-// The minor version a writer puts in a file: 5 only when the file carries texture coordinates, so
-// that a file without them stays a 1.4 file byte for byte, readable by 1.4 decoders.
-constexpr uint16_t minor_version_for(bool has_texture_coordinates) { return has_texture_coordinates ? 5 : 4; }
+// 1.6: a GOP's intermediate frames in one chunk (INTG); 1.5: texture coordinates (TEXC); 1.4:
+// open-ended files, map deltas (spec §7)
+constexpr uint16_t kVersionMinor = 6;
+// The minor version a writer puts in a file: 6 when it holds an INTG, else 5 when it carries
+// texture coordinates, else 4, so that a file without either is the 1.4 file it was, byte for
+// byte, and a 1.5 file stays readable by 1.5 decoders.
+constexpr uint16_t minor_version_for(bool has_texture_coordinates, bool has_intermediate_gop = false) {
+  return has_intermediate_gop ? 6 : has_texture_coordinates ? 5 : 4;
+}
 constexpr size_t kFileHeaderSize = 12;
 constexpr size_t kChunkOverhead = 12;  // type, length, CRC
 
@@ -31,6 +36,8 @@ constexpr uint32_t kConnectivityChunk = fourcc('C', 'O', 'N', 'N');
 constexpr uint32_t kKeyFrameConnectivityChunk = fourcc('C', 'O', 'N', 'K');
 constexpr uint32_t kKeyFrameChunk = fourcc('K', 'E', 'Y', 'F');
 constexpr uint32_t kIntermediateFrameChunk = fourcc('I', 'N', 'T', 'F');
+// Since 1.6: all the intermediate frames of a GOP, in place of its INTFs (spec §3.4a).
+constexpr uint32_t kIntermediateGopChunk = fourcc('I', 'N', 'T', 'G');
 // Since 1.3: a GOP's residual modes, right after its KEYF (spec §3.3a).
 constexpr uint32_t kResidualModesChunk = fourcc('R', 'M', 'O', 'D');
 constexpr uint32_t kFinalChunk = fourcc('F', 'E', 'N', 'D');

@@ -1,14 +1,9 @@
 #include "format/intermediate_frame_chunk.h"
 
 #include "format/block_field.h"
+#include "format/label_changes.h"
 
 namespace ltmc::format {
-namespace {
-
-// Labels are one byte when every cluster index fits in one, two bytes otherwise.
-size_t label_width(uint32_t cluster_count) { return cluster_count <= 256 ? 1 : 2; }
-
-}  // namespace
 
 std::vector<uint8_t> serialize(const IntermediateFrameChunk& c, uint32_t face_count, IntermediateFrameLayout* layout) {
   ByteWriter w;
@@ -17,15 +12,9 @@ std::vector<uint8_t> serialize(const IntermediateFrameChunk& c, uint32_t face_co
   w.varint(c.cluster_count);
   size_t header_end = w.size();
   if (c.has_label_changes) {
-    // A bit per face (set: the label changes), then the new labels: two runs that zstd models well.
-    std::vector<uint8_t> raw((face_count + 7) / 8, 0);
-    for (uint32_t f : c.changed_faces) raw[f >> 3] |= uint8_t(1u << (f & 7));
-    size_t width = label_width(c.cluster_count);
-    for (uint32_t label : c.new_labels) {
-      raw.push_back(uint8_t(label));
-      if (width == 2) raw.push_back(uint8_t(label >> 8));
-    }
-    write_block_field(w, raw);
+    ByteWriter labels;
+    write_label_changes(labels, face_count, c.cluster_count, c.changed_faces, c.new_labels);
+    write_block_field(w, labels.take());
   }
   size_t labels_end = w.size();
   write_block_field(w, svarint_bytes(c.matrix_residuals));
@@ -62,24 +51,13 @@ bool parse(const std::vector<uint8_t>& payload, const SequenceHeader& h, uint32_
   c.changed_faces.clear();
   c.new_labels.clear();
   if (c.has_label_changes) {
-    size_t width = label_width(c.cluster_count);
-    size_t mask_bytes = (size_t(h.face_count) + 7) / 8;
     std::vector<uint8_t> raw;
-    if (!read_block_field(r, kChunk, "label", "labels", mask_bytes + size_t(h.face_count) * width, raw, error)) return false;
-    if (raw.size() < mask_bytes) return error = "intermediate frame: label block too short", false;
-    for (uint32_t f = 0; f < h.face_count; ++f)
-      if (raw[f >> 3] >> (f & 7) & 1) c.changed_faces.push_back(f);
-    for (size_t bit = h.face_count; bit < mask_bytes * 8; ++bit)
-      if (raw[bit >> 3] >> (bit & 7) & 1) return error = "intermediate frame: label mask padding is not zero", false;
-    if (raw.size() != mask_bytes + c.changed_faces.size() * width)
-      return error = "intermediate frame: label count does not match the mask", false;
-    c.new_labels.resize(c.changed_faces.size());
-    const uint8_t* p = raw.data() + mask_bytes;
-    for (auto& label : c.new_labels) {
-      label = width == 1 ? p[0] : uint32_t(p[0] | p[1] << 8);
-      p += width;
-      if (label >= c.cluster_count) return error = "intermediate frame: label past the cluster count", false;
-    }
+    const uint64_t bound = label_changes_bound(h.face_count, c.cluster_count);
+    if (!read_block_field(r, kChunk, "label", "labels", bound, raw, error)) return false;
+    ByteReader labels(raw.data(), raw.size());
+    if (!read_label_changes(labels, kChunk, h.face_count, c.cluster_count, c.changed_faces, c.new_labels, error))
+      return false;
+    if (!labels.at_end()) return error = "intermediate frame: label count does not match the mask", false;
   }
   c.matrix_residuals.resize(size_t(c.cluster_count) * 9);
   if (!read_svarint_block(r, kChunk, "matrix", "matrices", "matrix entry", c.matrix_residuals, error)) return false;

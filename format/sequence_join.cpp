@@ -8,6 +8,7 @@
 #include "format/connectivity_chunk.h"
 #include "format/container.h"
 #include "format/intermediate_frame_chunk.h"
+#include "format/intermediate_gop_chunk.h"
 #include "format/key_frame_chunk.h"
 #include "format/residual_modes_chunk.h"
 #include "format/seek_index_chunk.h"
@@ -42,7 +43,7 @@ std::string header_difference(const SequenceHeader& a, const SequenceHeader& b) 
   return {};
 }
 
-// KEYF, INTF and RMOD payloads all start with a frame index as a u32.
+// KEYF, INTF, INTG and RMOD payloads all start with a frame index as a u32.
 void set_frame_index(std::vector<uint8_t>& payload, uint32_t index) {
   for (int i = 0; i < 4; ++i) payload[i] = uint8_t(index >> (8 * i));
 }
@@ -57,7 +58,7 @@ struct JoinState {
   uint32_t connectivity_type = 0;  // the first piece's CONN or CONK
   std::vector<uint8_t> connectivity_payload;
   std::vector<uint32_t> vertex_map;   // the one in force at the end of the chunks so far
-  ByteWriter frames;                  // the KEYF and INTF chunks, renumbered
+  ByteWriter frames;                  // the KEYF, RMOD, INTF and INTG chunks, renumbered
   std::vector<SeekEntry> seek_index;  // offsets within `frames`, moved on once the prefix is known
   uint32_t frames_before = 0;         // frames of the pieces already joined
   JoinSummary summary;
@@ -65,6 +66,7 @@ struct JoinState {
   // every other piece must give too (empty: no texture coordinates).
   std::vector<uint8_t> texture_payload;
   std::vector<float> corner_uvs;
+  bool has_intermediate_gop = false;  // a piece has an INTG: the joined file is 1.6
 };
 
 // The coordinates of each corner of `faces` that a TEXC payload gives, u v per corner.
@@ -178,6 +180,16 @@ bool append_piece(const JoinPiece& piece, bool is_first, JoinState& s, std::stri
       if (!parse(chunk.payload, bounds, anchor_count, intermediate, message)) return fail(where + message);
       if (intermediate.frame_index != frame) return fail(where + "frame index out of order");
       set_frame_index(chunk.payload, s.frames_before + frame);
+    } else if (chunk.type == kIntermediateGopChunk) {  // 1.6: all the GOP's intermediate frames
+      if (!have_key_frame) return fail(where + "intermediate frames before any key frame");
+      IntermediateGopFrames intermediates;
+      if (!intermediates.parse(chunk.payload, bounds, s.limits, anchor_count, message)) return fail(where + message);
+      if (intermediates.first_frame_index() != frame) return fail(where + "frame index out of order");
+      set_frame_index(chunk.payload, s.frames_before + frame);
+      write_chunk(s.frames, chunk.type, chunk.payload);
+      frame += intermediates.frame_count();
+      s.has_intermediate_gop = true;
+      continue;
     } else if (chunk.type == kResidualModesChunk) {
       ResidualModesChunk modes;
       if (!parse(chunk.payload, bounds, s.limits, modes, message)) return fail(where + message);
@@ -228,14 +240,14 @@ bool append_piece(const JoinPiece& piece, bool is_first, JoinState& s, std::stri
 bool join_sequences(const std::vector<JoinPiece>& pieces, std::vector<uint8_t>& out, JoinSummary& summary,
                     std::string& error, const KeyFrameFaces& key_frame_faces, const DecodeLimits& limits) {
   if (pieces.empty()) return error = "no files to join", false;
-  JoinState state{limits, key_frame_faces, {}, {}, {}, 0, {}, {}, {}, {}, 0, {}, {}, {}};
+  JoinState state{limits, key_frame_faces, {}, {}, {}, 0, {}, {}, {}, {}, 0, {}, {}, {}, false};
   for (size_t i = 0; i < pieces.size(); ++i)
     if (!append_piece(pieces[i], i == 0, state, error)) return false;
 
   SequenceHeader header = state.first_header;
   header.frame_count = state.frames_before;
   ByteWriter file;
-  write_file_header(file, minor_version_for(!state.texture_payload.empty()));
+  write_file_header(file, minor_version_for(!state.texture_payload.empty(), state.has_intermediate_gop));
   write_chunk(file, kSequenceHeaderChunk, serialize(header));
   if (!state.texture_payload.empty()) write_chunk(file, kTextureCoordinatesChunk, state.texture_payload);
   write_chunk(file, state.connectivity_type, state.connectivity_payload);

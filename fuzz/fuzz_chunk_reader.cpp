@@ -1,5 +1,5 @@
 // Fuzz target: the container layer. Reads the file header and every chunk with ChunkReader, and
-// parses each known payload (SEQH, CONN, KEYF, INTF, sidx, FEND) with its format parser, checking what the parsers promise about what
+// parses each known payload (SEQH, CONN, KEYF, RMOD, INTF, INTG, sidx, FEND) with its format parser, checking what the parsers promise about what
 // they accept (indices in range, ascending lists, finite floats, sizes matching counts).
 // Input: raw .ltmc bytes. Each input runs as it is and, if that changes it, once more with every
 // chunk's CRC recomputed (chunk_crc_repair.h), so that mutated payloads reach their parsers.
@@ -16,6 +16,7 @@
 #include "format/connectivity_chunk.h"
 #include "format/container.h"
 #include "format/intermediate_frame_chunk.h"
+#include "format/intermediate_gop_chunk.h"
 #include "format/decode_error.h"
 #include "format/key_frame_chunk.h"
 #include "format/residual_modes_chunk.h"
@@ -172,6 +173,29 @@ void read_all(const uint8_t* data, size_t size) {
         format::IntermediateFrameChunk frame;
         if (format::parse(chunk.payload, header, anchor_count, frame, error)) {
           check_intermediate(frame, header, anchor_count);
+        } else {
+          check(!error.empty());
+        }
+        break;
+      }
+      case format::kIntermediateGopChunk: {  // 1.6: the GOP's intermediate frames in one chunk
+        if (!have_header) break;
+        format::IntermediateGopFrames frames;
+        if (frames.parse(chunk.payload, header, limits, anchor_count, error)) {
+          const uint32_t n = frames.frame_count();
+          check(n >= 1 && uint64_t(frames.first_frame_index()) + n <= header.frame_count);
+          format::IntermediateGopChunk again{frames.first_frame_index(), {}};
+          while (frames.frames_left() > 0) {
+            format::IntermediateFrameChunk frame;
+            frames.next(frame);
+            check_intermediate(frame, header, anchor_count);
+            check(frame.frame_index == again.frame_index + again.frames.size());
+            again.frames.push_back(std::move(frame));
+          }
+          // What it accepts, written again, parses to the same frames.
+          format::IntermediateGopFrames reparsed;
+          check(reparsed.parse(format::serialize(again, header.face_count), header, limits, anchor_count, error) &&
+                reparsed.frame_count() == n);
         } else {
           check(!error.empty());
         }

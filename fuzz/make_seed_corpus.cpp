@@ -19,7 +19,7 @@ namespace {
 using namespace ltmc;
 
 // The format version of the files written here (files of 1.0 and 1.1 carry no suffix).
-constexpr const char* kSeedSuffix = "_v1_4";
+constexpr const char* kSeedSuffix = "_v1_6";  // INTG: a GOP's intermediate frames in one chunk
 
 struct Mesh {
   std::vector<double> positions;  // rest pose, 3 per vertex
@@ -190,7 +190,7 @@ int main(int argc, char** argv) {
     }
     // Named after the format version they were written in, so that regenerating adds the new
     // layout's seeds and keeps the older ones (their decoders' paths stay fuzzed).
-    const std::string file_name = std::string(seed.name) + (seed.textured ? "_v1_5" : kSeedSuffix) + ".bin";
+    const std::string file_name = std::string(seed.name) + kSeedSuffix + ".bin";
     ok &= write_file(root / "chunk_reader" / file_name, file);
     std::vector<uint8_t> prefixed;
     for (int i = 0; i < 8; ++i) prefixed.push_back(uint8_t(seed.piece_seed >> (8 * i)));

@@ -193,6 +193,7 @@ class StructureMutator {
                                           format::kKeyFrameChunk,
                                           format::kResidualModesChunk,
                                           format::kIntermediateFrameChunk,
+                                          format::kIntermediateGopChunk,  // a GOP's intermediate frames (1.6)
                                           format::kFinalChunk,
                                           format::fourcc('T', 'E', 'X', 'C'),  // texture coordinates (1.5)
                                           format::fourcc('s', 'i', 'd', 'x'),
@@ -338,7 +339,7 @@ class StructureMutator {
     ChunkRecord& chunk = layout.chunks[random_.below(layout.chunks.size())];
     std::vector<uint8_t>& p = chunk.payload;
     const bool frame_chunk = chunk.type == format::kKeyFrameChunk || chunk.type == format::kIntermediateFrameChunk ||
-                             chunk.type == format::kResidualModesChunk;
+                             chunk.type == format::kIntermediateGopChunk || chunk.type == format::kResidualModesChunk;
     switch (random_.below(8)) {
       case 0:  // frame index
         if (frame_chunk && p.size() >= 4) {

@@ -25,6 +25,7 @@ add_executable(ltmc_tests
   test_error_heatmap.cpp
   test_residual_modes.cpp
   test_residual_modes_chunk.cpp
+  test_intermediate_gop_chunk.cpp
   test_seek_index.cpp
   test_key_frame_connectivity.cpp
   test_live_encoder.cpp

@@ -10,6 +10,10 @@
 #include "bitstream/byte_writer.h"
 #include "format/chunk_reader.h"
 #include "format/container.h"
+#include "format/intermediate_frame_chunk.h"
+#include "format/intermediate_gop_chunk.h"
+#include "format/key_frame_chunk.h"
+#include "format/sequence_header.h"
 
 namespace ltmc::test {
 
@@ -45,6 +49,40 @@ inline std::vector<uint8_t> file_of(const std::vector<format::Chunk>& chunks, ui
   format::write_file_header(out, minor_version);
   for (const format::Chunk& chunk : chunks) format::write_chunk(out, chunk.type, chunk.payload);
   return out.take();
+}
+
+// The same file with each GOP's INTG (1.6) sent as the INTFs it replaces, one per frame, as an
+// encoder of 1.1 to 1.5 would have sent them (the file keeps its minor version).
+inline std::vector<uint8_t> with_intermediate_frames(const std::vector<uint8_t>& bytes) {
+  format::SequenceHeader header;
+  uint32_t anchor_count = 0;
+  std::string error;
+  std::vector<format::Chunk> chunks;
+  MemorySource source(bytes.data(), bytes.size());
+  format::ChunkReader reader(source, 1u << 30);
+  REQUIRE(reader.read_file_header());
+  format::Chunk chunk;
+  while (reader.next(chunk)) {
+    if (chunk.type == format::kSequenceHeaderChunk) REQUIRE(format::parse(chunk.payload, {}, header, error));
+    if (chunk.type == format::kKeyFrameChunk) {
+      format::KeyFrameChunk key;
+      REQUIRE(format::parse(chunk.payload, format::chunk_bounds(header, {}), {}, key, error));
+      anchor_count = uint32_t(key.anchors.size());
+    }
+    if (chunk.type != format::kIntermediateGopChunk) {
+      chunks.push_back(chunk);
+      continue;
+    }
+    format::IntermediateGopFrames frames;
+    INFO(error);
+    REQUIRE(frames.parse(chunk.payload, format::chunk_bounds(header, {}), {}, anchor_count, error));
+    while (frames.frames_left() > 0) {
+      format::IntermediateFrameChunk frame;
+      frames.next(frame);
+      chunks.push_back({format::kIntermediateFrameChunk, 0, format::serialize(frame, header.face_count)});
+    }
+  }
+  return file_of(chunks, reader.minor_version());
 }
 
 }  // namespace ltmc::test

@@ -10,26 +10,12 @@
 #include "format/intermediate_frame_chunk.h"
 #include "format/key_frame_chunk.h"
 #include "format/sequence_header.h"
+#include "small_header.h"
 
 using namespace ltmc;
 using namespace ltmc::format;
 
-namespace {
-
-SequenceHeader small_header() {
-  SequenceHeader h;
-  h.vertex_count = 5;
-  h.face_count = 3;
-  h.frame_count = 4;
-  h.gop_length = 2;
-  h.max_clusters = 300;
-  h.key_frame_qp = 14;
-  h.matrix_step_log2 = 8;
-  h.anchor_step = 1e-4;
-  return h;
-}
-
-}  // namespace
+using test::small_header;
 
 TEST_CASE("sequence header round trips and rejects counts over the limits", "[format]") {
   SequenceHeader h = small_header(), back;

@@ -225,7 +225,8 @@ TEST_CASE("a GOP that is shorter or longer than its residual modes is rejected",
   EncoderOptions options;
   options.gop_length = 3;
   options.clusters = 8;
-  std::vector<uint8_t> bytes = test::encode_sample(options, 6);  // KEYF INTF INTF, KEYF INTF INTF
+  // KEYF INTF INTF, KEYF INTF INTF: the GOPs' INTGs (1.6) sent as INTFs, one chunk per frame.
+  std::vector<uint8_t> bytes = test::with_intermediate_frames(test::encode_sample(options, 6));
   test::DecodeOutcome whole = test::decode_whole(bytes);
   REQUIRE(whole.ended);
   REQUIRE(whole.frames == 6);

@@ -75,16 +75,15 @@ TEST_CASE("residual modes chunk round trips and checks its fields", "[format][mo
   REQUIRE(error.find("mode count out of range") != std::string::npos);
 }
 
-TEST_CASE("the encoder sends each GOP's modes in an RMOD after its KEYF (format 1.3)", "[modes]") {
+TEST_CASE("the encoder sends each GOP's modes in an RMOD after its KEYF (format 1.3), before its INTG", "[modes]") {
   const std::vector<uint8_t> bytes = six_frames();
   std::vector<uint32_t> types;
   for (const format::Chunk& chunk : chunks_of(bytes)) types.push_back(chunk.type);
   using namespace format;
   REQUIRE(types == std::vector<uint32_t>{kSequenceHeaderChunk, kKeyFrameConnectivityChunk, kKeyFrameChunk,
-                                         kResidualModesChunk, kIntermediateFrameChunk, kIntermediateFrameChunk,
-                                         kKeyFrameChunk, kResidualModesChunk, kIntermediateFrameChunk,
-                                         kIntermediateFrameChunk, kSeekIndexChunk, kFinalChunk});
-  REQUIRE(uint16_t(bytes[10] | bytes[11] << 8) == format::minor_version_for(false));
+                                         kResidualModesChunk, kIntermediateGopChunk, kKeyFrameChunk,
+                                         kResidualModesChunk, kIntermediateGopChunk, kSeekIndexChunk, kFinalChunk});
+  REQUIRE(uint16_t(bytes[10] | bytes[11] << 8) == format::minor_version_for(false, true));
   test::DecodeOutcome o = test::decode_whole(bytes);
   REQUIRE(o.ended);
   REQUIRE(o.frames == 6);

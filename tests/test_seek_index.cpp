@@ -48,13 +48,13 @@ TEST_CASE("seek reads the seek index: a damaged chunk in an earlier GOP does not
   const std::vector<uint8_t> bytes = three_gops();
   const auto frames = sequential_frames(bytes);
   REQUIRE(frames.size() == 9);
-  // Damage the first GOP's last INTF in place (its CRC no longer matches). A walk over the chunk
+  // Damage the first GOP's INTG in place (its CRC no longer matches). A walk over the chunk
   // headers reads it and stops; the index leads past it.
   std::vector<uint8_t> damaged = bytes;
   size_t intf_offset = 0;
   int intf_seen = 0;
   test::rewrite_chunks(bytes, [&](size_t, format::Chunk& chunk) {
-    if (chunk.type == format::kIntermediateFrameChunk && ++intf_seen == 2) intf_offset = chunk.offset;
+    if (chunk.type == format::kIntermediateGopChunk && ++intf_seen == 1) intf_offset = chunk.offset;
     return true;
   });
   REQUIRE(intf_offset > 0);

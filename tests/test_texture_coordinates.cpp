@@ -263,7 +263,7 @@ TEST_CASE("a textured sample with a seam decodes within half a quantisation step
     size_t seam_vertices = 0;
     const std::vector<uint8_t> bytes = encode_textured_sample(options, 5, faces, corner_uvs, &seam_vertices);
     REQUIRE(seam_vertices > 10);
-    REQUIRE(uint16_t(bytes[10] | bytes[11] << 8) == 5);  // a 1.5 file
+    REQUIRE(uint16_t(bytes[10] | bytes[11] << 8) == 6);  // texture coordinates (1.5) and an INTG (1.6)
     const DecodedUvs decoded = decode_uvs(bytes);
     // The seam's vertices have two entries: more than one per vertex.
     CHECK(decoded.uv.size() / 2 >= 2904 + seam_vertices);
@@ -280,7 +280,7 @@ TEST_CASE("a textured sample with a seam decodes within half a quantisation step
     EncoderOptions plain = options;
     const std::vector<uint8_t> without = test::encode_sample(plain, 5);
     REQUIRE(bytes.size() > without.size());
-    REQUIRE(uint16_t(without[10] | without[11] << 8) == 4);
+    REQUIRE(uint16_t(without[10] | without[11] << 8) == 6);  // an INTG (1.6), no TEXC
   }
 }
 

@@ -37,6 +37,8 @@ class GopDecoder {
   bool modes_pending() const { return mode_frame_ < mode_frames_; }
   // True when its residual modes cover no further intermediate frame.
   bool modes_used_up() const { return mode_count_ > 0 && mode_frame_ == mode_frames_; }
+  // The intermediate frames its residual modes still cover; without modes, any number.
+  uint32_t mode_frames_left() const { return mode_count_ > 0 ? mode_frames_ - mode_frame_ : UINT32_MAX; }
   // A seek leaves the GOP: what its modes covered no longer matters.
   void leave() { mode_frames_ = mode_frame_ = 0; }
 

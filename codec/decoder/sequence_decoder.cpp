@@ -10,6 +10,7 @@
 #include "format/connectivity_chunk.h"
 #include "format/container.h"
 #include "format/intermediate_frame_chunk.h"
+#include "format/intermediate_gop_chunk.h"
 #include "format/key_frame_chunk.h"
 #include "format/residual_modes_chunk.h"
 #include "format/texture_coordinates_chunk.h"
@@ -28,7 +29,7 @@ struct SequenceDecoder::State {
     kFacesFromKeyFrame,  // after CONK: the first KEYF must come at once, and gives the faces
     kKeyFrameDue,        // the faces are known, and a KEYF must come before any INTF
     kModesMayFollow,     // right after a KEYF without residual modes: its RMOD may come (1.3)
-    kInGop,              // INTFs of the GOP, the next KEYF, or FEND
+    kInGop,              // INTFs of the GOP or its INTG (1.6), the next KEYF, or FEND
     kEnded,              // FEND was read
     kFailed,             // error says why
   };
@@ -63,6 +64,12 @@ struct SequenceDecoder::State {
   KeyFrameIndex key_frame_index;     // for seek(), built on the first one
   std::vector<uint32_t> vertex_map;  // the latest key frame's that carried one
   GopDecoder gop;
+  // How the GOP being decoded sends its intermediate frames: one INTF each, or (1.6) all in one
+  // INTG, whose frames wait in gop_frames until next_frame() takes them. A GOP may not mix them.
+  enum class IntermediateChunks : uint8_t { kNoneYet, kOnePerFrame, kOneForGop };
+  IntermediateChunks intermediate_chunks = IntermediateChunks::kNoneYet;
+  format::IntermediateGopFrames gop_frames;
+  format::Chunk gop_frames_chunk;  // the INTG's type and offset, for messages (not its payload)
   std::vector<double> positions;  // the frame being decoded, kept to reuse its memory
 
   format::DecodeErrorKind error_kind = format::DecodeErrorKind::kNone;
@@ -86,6 +93,8 @@ struct SequenceDecoder::State {
   Status read_final_chunk(const format::Chunk& chunk);
   bool decode_key_frame_chunk(const format::Chunk& chunk, std::vector<float>& xyz);
   bool decode_intermediate_chunk(const format::Chunk& chunk, std::vector<float>& xyz);
+  bool read_intermediate_gop_chunk(const format::Chunk& chunk);
+  bool decode_next_gop_frame(std::vector<float>& xyz);
   bool decode_residual_modes_chunk(const format::Chunk& chunk);
   bool build_key_frame_index();
 };
@@ -202,9 +211,12 @@ SequenceDecoder::Status SequenceDecoder::State::handle_chunk(const format::Chunk
       break;
   }
   if (chunk.type == format::kResidualModesChunk) return decode_residual_modes_chunk(chunk) ? Status::kNeedData : Status::kError;
-  if (chunk.type == format::kKeyFrameChunk || chunk.type == format::kIntermediateFrameChunk) {
-    bool ok = chunk.type == format::kKeyFrameChunk ? decode_key_frame_chunk(chunk, xyz)
-                                                   : decode_intermediate_chunk(chunk, xyz);
+  if (chunk.type == format::kKeyFrameChunk || chunk.type == format::kIntermediateFrameChunk ||
+      chunk.type == format::kIntermediateGopChunk) {
+    bool ok = chunk.type == format::kKeyFrameChunk            ? decode_key_frame_chunk(chunk, xyz)
+              : chunk.type == format::kIntermediateFrameChunk ? decode_intermediate_chunk(chunk, xyz)
+                                                              : read_intermediate_gop_chunk(chunk) &&
+                                                                    decode_next_gop_frame(xyz);
     if (!ok) return Status::kError;
     ++next_index;
     return Status::kFrame;
@@ -288,6 +300,7 @@ bool SequenceDecoder::seek(uint32_t frame) {
   s.stage = State::Stage::kKeyFrameDue;
   s.pending_frame.clear();
   s.gop.leave();  // the GOP left behind need not be complete
+  s.gop_frames.clear();
   std::vector<float> skipped;
   while (s.next_index < frame)
     if (next_frame(skipped) != Status::kFrame) return s.fail(s.error.empty() ? "seek: the GOP ends early" : s.error);
@@ -339,6 +352,11 @@ SequenceDecoder::Status SequenceDecoder::next_frame(std::vector<float>& xyz) {
   if (!s.pending_frame.empty()) {
     xyz.swap(s.pending_frame);
     s.pending_frame.clear();
+    return Status::kFrame;
+  }
+  if (s.gop_frames.frames_left() > 0) {  // an INTG's frames, one per call
+    if (!s.decode_next_gop_frame(xyz)) return Status::kError;
+    ++s.next_index;
     return Status::kFrame;
   }
   format::Chunk chunk;
@@ -401,6 +419,7 @@ bool SequenceDecoder::State::decode_key_frame_chunk(const format::Chunk& chunk, 
   if (modes_in_key_frame && !gop.start_residual_modes(std::move(key.modes), message))
     return fail(where(chunk) + message);
   stage = modes_in_key_frame ? Stage::kInGop : Stage::kModesMayFollow;
+  intermediate_chunks = IntermediateChunks::kNoneYet;
   if (!to_float(key_positions, xyz)) return fail(where(chunk) + "a key-frame position leaves the float range");
   return true;
 }
@@ -419,14 +438,44 @@ bool SequenceDecoder::State::decode_residual_modes_chunk(const format::Chunk& ch
 
 bool SequenceDecoder::State::decode_intermediate_chunk(const format::Chunk& chunk, std::vector<float>& xyz) {
   if (stage == Stage::kKeyFrameDue) return fail(where(chunk) + "intermediate frame before any key frame");
+  if (intermediate_chunks == IntermediateChunks::kOneForGop)
+    return fail(where(chunk) + "an intermediate frame after its GOP's INTG, which holds them all");
   if (gop.modes_used_up())
     return fail(where(chunk) + "more intermediate frames than the key frame's residual modes cover");
+  intermediate_chunks = IntermediateChunks::kOnePerFrame;
   format::IntermediateFrameChunk frame;
   std::string message;
   if (!format::parse(chunk.payload, bounds(), gop.anchor_count(), frame, message)) return fail(where(chunk) + message);
   if (frame.frame_index != next_index) return fail(where(chunk) + "frame index out of order");
   if (!gop.decode_intermediate(std::move(frame), positions, message)) return fail(where(chunk) + message);
   if (!to_float(positions, xyz)) return fail(where(chunk) + "the reconstruction leaves the float range");
+  return true;
+}
+
+// INTG (1.6): checked whole and kept; its frames are decoded one per next_frame().
+bool SequenceDecoder::State::read_intermediate_gop_chunk(const format::Chunk& chunk) {
+  if (stage == Stage::kKeyFrameDue) return fail(where(chunk) + "intermediate frames before any key frame");
+  if (intermediate_chunks != IntermediateChunks::kNoneYet)
+    return fail(where(chunk) + "a GOP's INTG after other intermediate frames of it (INTFs or an INTG)");
+  intermediate_chunks = IntermediateChunks::kOneForGop;
+  std::string message;
+  format::DecodeErrorKind kind = format::DecodeErrorKind::kMalformed;
+  if (!gop_frames.parse(chunk.payload, bounds(), limits, gop.anchor_count(), message, &kind))
+    return fail(where(chunk) + message, kind);
+  if (gop_frames.first_frame_index() != next_index) return fail(where(chunk) + "frame index out of order");
+  if (gop_frames.frame_count() > gop.mode_frames_left())
+    return fail(where(chunk) + "more intermediate frames than the key frame's residual modes cover");
+  gop_frames_chunk.type = chunk.type;
+  gop_frames_chunk.offset = chunk.offset;
+  return true;
+}
+
+bool SequenceDecoder::State::decode_next_gop_frame(std::vector<float>& xyz) {
+  format::IntermediateFrameChunk frame;
+  gop_frames.next(frame);
+  std::string message;
+  if (!gop.decode_intermediate(std::move(frame), positions, message)) return fail(where(gop_frames_chunk) + message);
+  if (!to_float(positions, xyz)) return fail(where(gop_frames_chunk) + "the reconstruction leaves the float range");
   return true;
 }
 

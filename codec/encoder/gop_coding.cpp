@@ -11,6 +11,8 @@
 #include "codec/encoder/parallel_for.h"
 #include "codec/encoder/principal_components.h"
 #include "format/container.h"
+#include "format/intermediate_gop_chunk.h"
+#include "format/label_changes.h"
 
 namespace ltmc {
 namespace {
@@ -182,11 +184,11 @@ class AnchorCoder {
   ConstantVelocityTrack track_;
 };
 
-// The intermediate frames' payloads, and their bytes per part for reports: frame by frame on
-// `threads` threads.
-void serialize_intermediates(const std::vector<format::IntermediateFrameChunk>& intermediates, uint32_t face_count,
-                             std::vector<std::vector<uint8_t>>& payloads, std::vector<FrameRecord>& records,
-                             uint32_t threads) {
+// The intermediate frames as INTFs, one chunk each, and their bytes per part for reports: frame
+// by frame on `threads` threads.
+void serialize_intermediate_frames(const std::vector<format::IntermediateFrameChunk>& intermediates,
+                                   uint32_t face_count, std::vector<std::vector<uint8_t>>& payloads,
+                                   std::vector<FrameRecord>& records, uint32_t threads) {
   payloads.resize(intermediates.size());
   records.resize(intermediates.size());
   parallel_for(intermediates.size(), threads, [&](size_t m) {
@@ -201,6 +203,80 @@ void serialize_intermediates(const std::vector<format::IntermediateFrameChunk>& 
     record.bytes.anchors = layout.anchor_bytes;
     record.bytes.container = layout.header_bytes + format::kChunkOverhead;
   });
+}
+
+// `total` bytes shared out in proportion to `weights` (equally if they are all 0), each share the
+// difference of the rounded-down running totals, so that the shares sum to `total` exactly.
+std::vector<uint64_t> apportion(uint64_t total, const std::vector<size_t>& weights) {
+  uint64_t sum = 0;
+  for (size_t w : weights) sum += w;
+  std::vector<uint64_t> shares(weights.size());
+  uint64_t running = 0, given = 0;
+  for (size_t m = 0; m < weights.size(); ++m) {
+    running += sum > 0 ? weights[m] : 1;
+    const uint64_t upto = uint64_t((unsigned __int128)total * running / (sum > 0 ? sum : weights.size()));
+    shares[m] = upto - given;
+    given = upto;
+  }
+  return shares;
+}
+
+// The intermediate frames as one INTG (format 1.6). A frame's bytes for reports are the GOP's bytes
+// of each block shared out by the frame's part of that block's content before compression, and the
+// chunk's own fields and overhead shared out equally.
+void serialize_intermediate_gop(const std::vector<format::IntermediateFrameChunk>& intermediates, uint32_t face_count,
+                                std::vector<uint8_t>& payload, std::vector<FrameRecord>& records) {
+  format::IntermediateGopChunk chunk{intermediates.front().frame_index, intermediates};
+  format::IntermediateGopLayout layout;
+  payload = format::serialize(chunk, face_count, &layout);
+  const size_t n = intermediates.size();
+  const std::vector<uint64_t> labels = apportion(layout.label_bytes, layout.label_content);
+  const std::vector<uint64_t> matrices = apportion(layout.matrix_bytes, layout.matrix_content);
+  const std::vector<uint64_t> anchors = apportion(layout.anchor_bytes, layout.anchor_content);
+  const std::vector<uint64_t> container =
+      apportion(layout.header_bytes + format::kChunkOverhead, std::vector<size_t>(n, 0));
+  records.resize(n);
+  for (size_t m = 0; m < n; ++m) {
+    FrameRecord& record = records[m];
+    record.frame = intermediates[m].frame_index;
+    record.clusters = intermediates[m].cluster_count;
+    record.bytes.labels = labels[m];
+    record.bytes.matrices = matrices[m];
+    record.bytes.anchors = anchors[m];
+    record.bytes.container = container[m];
+  }
+}
+
+// A decoder holds an INTG's frame headers, label changes and residuals while it hands out its
+// frames (spec §5): whether one with the default limits has the memory for this GOP's, beside its
+// estimate, counted as it counts them.
+bool intermediate_gop_fits(const SequenceContext& sequence, const std::vector<format::IntermediateFrameChunk>& frames) {
+  const format::DecodeLimits limits;
+  uint64_t held = 11 * uint64_t(frames.size());
+  for (const format::IntermediateFrameChunk& frame : frames) {
+    if (frame.has_label_changes) held += format::label_changes_bound(sequence.face_count, frame.cluster_count);
+    held += format::kBytesPerIntermediateValue * (frame.matrix_residuals.size() + frame.anchor_residuals.size());
+  }
+  const uint64_t estimate =
+      format::estimated_decoder_memory(sequence.vertex_count, sequence.face_count, most_clusters(sequence.options));
+  return estimate + held <= limits.max_memory_bytes;
+}
+
+// The intermediate frames' chunks: one INTG (1.6), or one INTF per frame for a GOP whose INTG a
+// decoder with the default limits could not hold (a mesh of millions of faces).
+void serialize_intermediates(const SequenceContext& sequence, GopDraft& draft) {
+  draft.payloads.clear();
+  draft.records.clear();
+  if (draft.intermediates.empty()) return;
+  if (intermediate_gop_fits(sequence, draft.intermediates)) {
+    draft.intermediate_chunk_type = format::kIntermediateGopChunk;
+    draft.payloads.resize(1);
+    serialize_intermediate_gop(draft.intermediates, sequence.face_count, draft.payloads[0], draft.records);
+  } else {
+    draft.intermediate_chunk_type = format::kIntermediateFrameChunk;
+    serialize_intermediate_frames(draft.intermediates, sequence.face_count, draft.payloads, draft.records,
+                                  sequence.threads);
+  }
 }
 
 }  // namespace
@@ -368,7 +444,7 @@ bool code_gop_frames(const SequenceContext& sequence, uint32_t key, const std::v
       if (!e.empty()) return error = e, false;
   }
   if (coded_frames < intermediate_count) return error = coding_error, false;
-  serialize_intermediates(draft.intermediates, sequence.face_count, draft.payloads, draft.records, sequence.threads);
+  serialize_intermediates(sequence, draft);
   return true;
 }
 
@@ -448,6 +524,7 @@ void finish_gop(const SequenceContext& sequence, uint32_t key, const std::vector
   gop.key_chunk.modes = fields;
   gop.errors = std::move(errors);
   gop.intermediate_payloads = std::move(draft.payloads);
+  gop.intermediate_chunk_type = draft.intermediate_chunk_type;
   gop.intermediate_records = std::move(draft.records);
   GopRecord& record = gop.record;
   record.first_frame = key;

@@ -58,7 +58,9 @@ struct GopBasis {
 struct GopDraft {
   std::vector<Labelling> labellings;  // per intermediate frame, or one for the GOP (labels_per_gop)
   std::vector<format::IntermediateFrameChunk> intermediates;
-  std::vector<std::vector<uint8_t>> payloads;  // the intermediates serialised, and their records
+  // The intermediates serialised, and a record per frame: one INTG (1.6), or one INTF per frame.
+  std::vector<std::vector<uint8_t>> payloads;
+  uint32_t intermediate_chunk_type = 0;
   std::vector<FrameRecord> records;
   std::vector<std::vector<double>> residuals;  // per intermediate frame, when reconstructed
 };
@@ -107,7 +109,7 @@ ErrorAccumulator measure_gop(const SequenceContext& sequence, const std::vector<
 // is counted for the first GOP only: the later ones' is nearly always the same map, which the
 // file then does not repeat.
 uint64_t key_chunk_bytes(const GopBasis& basis);
-// The bytes of its INTF chunks, headers included.
+// The bytes of its intermediate frames' chunks (its INTG, or INTFs), headers included.
 uint64_t intermediate_chunk_bytes(const GopDraft& draft);
 // The bytes of its RMOD chunk, if it has modes.
 uint64_t modes_chunk_bytes(uint32_t key, const format::ResidualModeFields& fields);

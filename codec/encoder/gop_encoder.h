@@ -47,8 +47,10 @@ struct SequenceContext {
 // GOPs are written (SequenceWriter).
 struct CodedGop {
   format::KeyFrameChunk key_chunk;  // its residual modes included, which are written as RMOD
+  // Its intermediate frames: one INTG payload (1.6), or one INTF payload per frame.
   std::vector<std::vector<uint8_t>> intermediate_payloads;
-  std::vector<FrameRecord> intermediate_records;
+  uint32_t intermediate_chunk_type = 0;
+  std::vector<FrameRecord> intermediate_records;  // one per intermediate frame
   GopRecord record;                          // its settings (its bytes and errors are filled later)
   std::optional<ErrorAccumulator> errors;    // its frames as the decoder will give them, if measured
   double target_figure = 0;                  // with a target: the figure it reached (target_figure())

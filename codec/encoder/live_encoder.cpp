@@ -116,7 +116,7 @@ void LiveEncoder::State::send_ready() {
     }
     uint32_t frames = 0;
     for (CodedGop& gop : pieces) {
-      frames += uint32_t(gop.intermediate_payloads.size() + 1);
+      frames += uint32_t(gop.intermediate_records.size() + 1);
       records.push_back(writer.add_gop(gop));
     }
     coded.erase(next);

@@ -21,7 +21,10 @@ void SequenceWriter::add_chunk(uint32_t type, const std::vector<uint8_t>& payloa
 void SequenceWriter::begin(const format::SequenceHeader& header, uint32_t connectivity_type,
                            const std::vector<uint8_t>& connectivity_payload,
                            const std::vector<uint8_t>& texture_coordinates) {
-  format::write_file_header(file_, format::minor_version_for(!texture_coordinates.empty()));
+  // The minor version as if an INTG (1.6) will come, as it will in any file with an intermediate
+  // frame; finish() lowers it if none did while the file is still here to change.
+  has_texture_coordinates_ = !texture_coordinates.empty();
+  format::write_file_header(file_, format::minor_version_for(has_texture_coordinates_, true));
   sizes_.container += format::kFileHeaderSize;
   const std::vector<uint8_t> payload = format::serialize(header);
   sizes_.container += payload.size();
@@ -72,15 +75,20 @@ GopRecord SequenceWriter::add_gop(CodedGop& gop) {
     add_chunk(format::kResidualModesChunk, payload);
   }
   if (records_) records_->push_back(key_record);
-  for (size_t m = 0; m < gop.intermediate_payloads.size(); ++m) {
-    const FrameRecord& record = gop.intermediate_records[m];
+  // One INTG (1.6) or an INTF per frame; the frames' records share out the chunks' bytes.
+  for (const FrameRecord& record : gop.intermediate_records) {
     sizes_.labels += record.bytes.labels;
     sizes_.matrices += record.bytes.matrices;
     sizes_.anchors += record.bytes.anchors;
-    sizes_.container += record.bytes.container - format::kChunkOverhead;
-    add_chunk(format::kIntermediateFrameChunk, gop.intermediate_payloads[m]);
+    sizes_.container += record.bytes.container;
     if (records_) records_->push_back(record);
   }
+  for (const std::vector<uint8_t>& payload : gop.intermediate_payloads) {
+    sizes_.container -= format::kChunkOverhead;  // add_chunk counts it again
+    add_chunk(gop.intermediate_chunk_type, payload);
+  }
+  has_intermediate_gop_ = has_intermediate_gop_ || (gop.intermediate_chunk_type == format::kIntermediateGopChunk &&
+                                                     !gop.intermediate_payloads.empty());
   gop = CodedGop{};
   PartSizes& bytes = record.bytes;
   bytes.key_frames = sizes_.key_frames - before.key_frames;
@@ -105,7 +113,13 @@ std::vector<uint8_t> SequenceWriter::finish(uint32_t frame_count) {
   payload = format::serialize_final(frame_count);
   sizes_.container += payload.size();
   add_chunk(format::kFinalChunk, payload);
-  return file_.take();
+  std::vector<uint8_t> file = file_.take();
+  if (taken_ == 0) {
+    const uint16_t minor = format::minor_version_for(has_texture_coordinates_, has_intermediate_gop_);
+    file[10] = uint8_t(minor);
+    file[11] = uint8_t(minor >> 8);
+  }
+  return file;
 }
 
 }  // namespace ltmc

@@ -1,6 +1,6 @@
 #pragma once
 // Writes a sequence's chunks in the order of spec §2 (file header, SEQH, CONN or CONK, each GOP's
-// KEYF, RMOD and INTFs, the seek index, FEND), and counts the bytes of each part as it goes.
+// KEYF, RMOD and INTG or INTFs, the seek index, FEND), and counts the bytes of each part as it goes.
 #include <cstdint>
 #include <vector>
 
@@ -27,7 +27,9 @@ class SequenceWriter {
   // The bytes written since the last call, for a writer that sends the file as it goes (a live
   // encoder); the seek index still counts them.
   std::vector<uint8_t> take_written();
-  // The seek index and FEND, then the file (what take_written() has not taken of it).
+  // The seek index and FEND, then the file (what take_written() has not taken of it). A file
+  // taken whole here gets the minor version of what it holds; one sent as it went keeps the 1.6
+  // that begin() wrote.
   std::vector<uint8_t> finish(uint32_t frame_count);
 
  private:
@@ -39,6 +41,8 @@ class SequenceWriter {
   std::vector<FrameRecord>* records_;
   std::vector<uint32_t> previous_map_;  // the vertex map in force: a KEYF with the same one omits it
   std::vector<format::SeekEntry> seek_index_;
+  bool has_texture_coordinates_ = false;
+  bool has_intermediate_gop_ = false;  // an INTG was written: the file is 1.6
 };
 
 }  // namespace ltmc

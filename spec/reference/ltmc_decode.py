@@ -248,6 +248,31 @@ def read_block(rd, bound, what):
     return zstd_block(rd.bytes(n), bound, what)
 
 
+def label_changes_bound(F, k):
+    """§3.4: the most bytes one frame's label changes take."""
+    return (F + 7) // 8 + F * (1 if k <= 256 else 2)
+
+
+def parse_label_changes(content, pos, F, k, rule):
+    """§3.4 label changes at content[pos:]: the mask, then a label per set bit (u8, or u16 for
+    k > 256). Returns the changed faces, their new labels and the position after them."""
+    w = 1 if k <= 256 else 2
+    nb = (F + 7) // 8
+    if len(content) - pos < nb:
+        fail(rule, "label block shorter than its mask")
+    mask = np.unpackbits(np.frombuffer(content[pos:pos + nb], np.uint8), bitorder="little")
+    if mask[F:].any():
+        fail(rule, "label block mask padding bits set")
+    changed = np.flatnonzero(mask[:F])
+    end = pos + nb + changed.size * w
+    if end > len(content):
+        fail(rule, "label count differs from the mask's set bits")
+    new = np.frombuffer(content[pos + nb:end], np.uint8 if w == 1 else "<u2").astype(np.int64)
+    if new.size and new.max() >= k:
+        fail(rule, "a label >= k")
+    return changed, new, end
+
+
 def check_residuals(vals, what, rule):
     if vals.size and (vals.min() < I32_MIN or vals.max() > I32_MAX):
         fail(rule, f"{what}: a residual outside the signed 32-bit range")
@@ -916,6 +941,10 @@ class Decoder:
                 if state != "BODY":
                     fail("R14", f"INTF at offset {off} before any KEYF")
                 self.intermediate_frame(payload)
+            elif name == "INTG":
+                if state != "BODY":
+                    fail("R21", f"INTG at offset {off} before any KEYF")
+                self.intermediate_gop(payload)
             elif name == "FEND":
                 if state != "BODY":
                     fail("R9", "FEND out of order")
@@ -965,7 +994,7 @@ class Decoder:
         self.gop = {"solver": solver, "modes": modes, "m": 0, "had_modes": kf.modes_fields is not None,
                     "labels": np.zeros(seq.F, np.int64), "k": None,
                     "M1": None, "M2": None, "P1": qa.copy(), "P2": qa.copy(),
-                    "A": kf.anchors.size, "K": K64}
+                    "A": kf.anchors.size, "K": K64, "intermediates": None}
         self.emit(K64, key=True)
 
     def rmod(self, payload):
@@ -983,6 +1012,9 @@ class Decoder:
     # -- §3.4 -------------------------------------------------------------------------------
     def intermediate_frame(self, payload):
         seq, g = self.seq, self.gop
+        if g["intermediates"] == "INTG":
+            fail("R21", "INTF after its GOP's INTG")
+        g["intermediates"] = "INTF"
         rd = Reader(payload, "INTF", "R14")
         fi = rd.u32()
         if fi != self.next_frame:
@@ -998,38 +1030,17 @@ class Decoder:
         k = rd.varint()
         if not 1 <= k <= seq.max_clusters:
             fail("R14", f"INTF k = {k} outside 1 ... max_clusters")
-        F = seq.F
-        labels = g["labels"]
+        changed = None
         if flags & 1:   # label changes: bitmask, then the new labels (u8 or u16)
-            w = 1 if k <= 256 else 2
-            nb = (F + 7) // 8
-            content = read_block(rd, nb + F * w, "label block")
-            if len(content) < nb:
-                fail("R14", "label block shorter than its mask")
-            mask = np.unpackbits(np.frombuffer(content[:nb], np.uint8), bitorder="little")
-            if mask[F:].any():
-                fail("R14", "label block mask padding bits set")
-            changed = np.flatnonzero(mask[:F])
-            if len(content) != nb + changed.size * w:
+            content = read_block(rd, label_changes_bound(seq.F, k), "label block")
+            changed, new, end = parse_label_changes(content, 0, seq.F, k, "R14")
+            if end != len(content):
                 fail("R14", "label count differs from the mask's set bits")
-            new = np.frombuffer(content[nb:], np.uint8 if w == 1 else "<u2").astype(np.int64)
-            if new.size and new.max() >= k:
-                fail("R14", "a label >= k")
-            labels = labels.copy()
-            labels[changed] = new
-        if labels.size and labels.max() >= k:
-            fail("R14", "a face whose kept label is >= k")
-        # matrix residuals: 9k svarints, prediction 2M' - M'' reset to 2^s I (at KEYF / new k)
+        # matrix residuals: 9k svarints
         res = decode_varints(read_block(rd, 90 * k, "matrix block"), "matrix block", signed=True)
         if res.size != 9 * k:
             fail("R14", f"matrix block without exactly 9k = {9 * k} values")
         check_residuals(res, "matrix residuals", "R14")
-        if g["k"] != k:
-            eye = np.tile(np.eye(3, dtype=np.int64).ravel() << seq.s, (k, 1))
-            g["M1"], g["M2"] = eye, eye.copy()
-        q = 2 * g["M1"] - g["M2"] + res.reshape(k, 9)
-        if np.abs(q).max() > BOUND40:
-            fail("R14", "a quantised matrix entry outside ±2^40")
         # anchor residuals: 3A svarints, in the payload or in a block of their own
         A = g["A"]
         if flags & 2:
@@ -1040,13 +1051,33 @@ class Decoder:
             ares = np.array([rd.svarint() for _ in range(3 * A)], np.int64)
         rd.done()
         check_residuals(ares, "anchor residuals", "R14")
+        self.decode_intermediate(k, None if changed is None else (changed, new), res, ares)
+
+    def decode_intermediate(self, k, label_changes, res, ares):
+        """One intermediate frame from its fields (an INTF's, or one frame of an INTG): §3.4."""
+        seq, g = self.seq, self.gop
+        modes = g["modes"]
+        labels = g["labels"]
+        if label_changes is not None:
+            labels = labels.copy()
+            labels[label_changes[0]] = label_changes[1]
+        if labels.size and labels.max() >= k:
+            fail("R14", "a face whose kept label is >= k")
+        # prediction 2M' - M'' reset to 2^s I (at KEYF / new k)
+        if g["k"] != k:
+            eye = np.tile(np.eye(3, dtype=np.int64).ravel() << seq.s, (k, 1))
+            g["M1"], g["M2"] = eye, eye.copy()
+        q = 2 * g["M1"] - g["M2"] + res.reshape(k, 9)
+        if np.abs(q).max() > BOUND40:
+            fail("R14", "a quantised matrix entry outside ±2^40")
+        A = g["A"]
         qa = 2 * g["P1"] - g["P2"] + ares.reshape(A, 3)
         if qa.size and np.abs(qa).max() > BOUND40:
             fail("R14", "a quantised anchor coordinate outside ±2^40")
         anchor_pos = qa.astype(np.float64) * seq.h
         if not np.all(np.isfinite(anchor_pos)):
             fail("R14", "an anchor position is not finite")
-        # the state moves on only once the chunk is accepted
+        # the state moves on only once the frame is accepted
         g["labels"], g["k"] = labels, k
         g["M2"], g["M1"] = g["M1"], q
         g["P2"], g["P1"] = g["P1"], qa
@@ -1057,6 +1088,93 @@ class Decoder:
             X = X + modes.term(g["m"])
         g["m"] += 1
         self.emit(X, key=False)
+
+    # -- §3.4a ------------------------------------------------------------------------------
+    def intermediate_gop(self, payload):
+        """INTG (1.6): the GOP's intermediate frames, each field kind in one block over them all.
+        The whole chunk is checked before any of its frames is decoded (R21)."""
+        seq, g = self.seq, self.gop
+        if g["intermediates"] is not None:
+            fail("R21", "INTG after other intermediate frames of its GOP")
+        g["intermediates"] = "INTG"
+        rd = Reader(payload, "INTG", "R21")
+        fi = rd.u32()
+        n = rd.varint()
+        if rd.u8() != 0:
+            fail("R21", "INTG reserved flags set")
+        if fi != self.next_frame:
+            fail("R21", f"INTG frame_index {fi} is not the next frame {self.next_frame}")
+        if fi >= seq.frame_bound:
+            fail("R21", f"INTG frame_index {fi} past SEQH's frame_count")
+        if n < 1 or n > seq.frame_bound - fi:
+            fail("R21", f"INTG n = {n} outside 1 ... frame_count - frame_index")
+        modes = g["modes"]
+        if modes is not None and n > modes.L - g["m"]:
+            fail("R21", "INTG past the frames its GOP's residual modes cover")
+        budget = [self.limits.memory - seq.memory]
+
+        def block(bound, what):
+            size = rd.varint()
+            buf = rd.bytes(size)
+            _, content = _zstd_frame_extent(buf, what)
+            if content <= bound and content > budget[0]:
+                fail("R17", f"INTG {what}: its content takes decoding past the memory limit")
+            out = zstd_block(buf, bound, what)
+            budget[0] -= len(out)
+            return out
+
+        headers = block(11 * n, "frame header block")
+        hr = Reader(headers, "INTG frame header block", "R21")
+        frames = []
+        for _ in range(n):
+            flags, k = hr.u8(), hr.varint()
+            if flags & ~1:
+                fail("R21", "INTG frame header reserved flag bits set")
+            if not 1 <= k <= seq.max_clusters:
+                fail("R21", f"INTG k = {k} outside 1 ... max_clusters")
+            frames.append((flags & 1, k))
+        hr.done()
+        ks = np.array([k for _, k in frames], np.int64)
+        A = g["A"]
+        values = 9 * int(ks.sum()) + 3 * A * n
+        if 16 * values > budget[0]:     # §5: 16 bytes per residual, before their blocks are read
+            fail("R17", "INTG residuals take decoding past the memory limit")
+        budget[0] -= 16 * values
+        label_bound = sum(label_changes_bound(seq.F, k) for f, k in frames if f)
+        labels = block(label_bound, "label block") if label_bound else b""
+        # matrix residuals: cluster c, entry i, then the frames with k > c in frame order
+        res = decode_varints(zstd_block(rd.bytes(rd.varint()), 90 * int(ks.sum()), "matrix block"),
+                             "matrix block", signed=True)
+        if res.size != 9 * int(ks.sum()):
+            fail("R21", f"INTG matrix block without exactly 9 Σk = {9 * int(ks.sum())} values")
+        check_residuals(res, "matrix residuals", "R21")
+        mats = [np.empty((k, 9), np.int64) for _, k in frames]
+        p = 0
+        for c in range(int(ks.max())):
+            ms = np.flatnonzero(ks > c)
+            run = res[p:p + 9 * ms.size].reshape(9, ms.size)
+            p += 9 * ms.size
+            for j, m in enumerate(ms):
+                mats[m][c] = run[:, j]
+        # anchor residuals: anchor a, coordinate, then the frames in order
+        ares = decode_varints(zstd_block(rd.bytes(rd.varint()), 30 * A * n, "anchor block"),
+                              "anchor block", signed=True)
+        if ares.size != 3 * A * n:
+            fail("R21", f"INTG anchor block without exactly 3An = {3 * A * n} values")
+        check_residuals(ares, "anchor residuals", "R21")
+        ares = ares.reshape(3 * A, n).T
+        rd.done()
+        pos, fields = 0, []
+        for m, (has_labels, k) in enumerate(frames):
+            changes = None
+            if has_labels:
+                changed, new, pos = parse_label_changes(labels, pos, seq.F, k, "R21")
+                changes = (changed, new)
+            fields.append((k, changes, mats[m].ravel(), ares[m]))
+        if pos != len(labels):
+            fail("R21", "INTG label block longer than its frames' label changes")
+        for k, changes, r, a in fields:
+            self.decode_intermediate(k, changes, r, a)
 
     # -- §4 output --------------------------------------------------------------------------
     def emit(self, X, key):

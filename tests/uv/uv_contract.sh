@@ -12,8 +12,8 @@ fast=(--gop 4 --clusters 8)
 "$python" "$here/make_textured.py" "$sample" "$work/tex" --frames 8 >/dev/null
 "$python" "$here/make_textured.py" "$sample" "$work/flat" --frames 8 --no-seam >/dev/null
 check "encode the textured sample" "$tools/ltmc-enc" "$work/tex" -o "$work/tex.ltmc" "${fast[@]}"
-check "  ... a 1.5 file whose ltmc-info counts the texture coordinates" \
-  bash -c "'$tools/ltmc-info' '$work/tex.ltmc' | grep -q 'version 1.5' && '$tools/ltmc-info' '$work/tex.ltmc' | grep -q 'texture coordinates: [0-9]* pairs at 12 bits'"
+check "  ... a 1.6 file (TEXC and INTG) whose ltmc-info counts the texture coordinates" \
+  bash -c "'$tools/ltmc-info' '$work/tex.ltmc' | grep -q 'version 1.6' && '$tools/ltmc-info' '$work/tex.ltmc' | grep -q 'texture coordinates: [0-9]* pairs at 12 bits'"
 check "  ... and --json too" bash -c "'$tools/ltmc-info' '$work/tex.ltmc' --json | grep -q '\"uv_count\": [1-9]'"
 check "decode to OBJ with vt and f v/vt" "$tools/ltmc-dec" "$work/tex.ltmc" -o "$work/obj"
 check "  ... within half a step: 0.5 texels of a 4096² texture" \
@@ -31,8 +31,8 @@ check "the same bytes for any --threads" bash -c \
 # bytes of the untextured one.
 mkdir "$work/plain"
 for i in $(seq 1 8); do cp "$sample/$i.obj" "$work/plain/"; done
-check "--uv none gives the bytes of the input without texture coordinates, a 1.4 file" bash -c \
-  "'$tools/ltmc-enc' '$work/plain' -o '$work/plain.ltmc' ${fast[*]} >/dev/null && '$tools/ltmc-enc' '$work/tex' -o '$work/none.ltmc' ${fast[*]} --uv none >/dev/null && cmp -s '$work/plain.ltmc' '$work/none.ltmc' && '$tools/ltmc-info' '$work/plain.ltmc' | grep -q 'version 1.4'"
+check "--uv none gives the bytes of the input without texture coordinates, a 1.6 file without TEXC" bash -c \
+  "'$tools/ltmc-enc' '$work/plain' -o '$work/plain.ltmc' ${fast[*]} >/dev/null && '$tools/ltmc-enc' '$work/tex' -o '$work/none.ltmc' ${fast[*]} --uv none >/dev/null && cmp -s '$work/plain.ltmc' '$work/none.ltmc' && '$tools/ltmc-info' '$work/plain.ltmc' | grep -q 'version 1.6'"
 
 # Joins: the same coordinates join; other ones, or none, are refused.
 check "join two textured pieces" bash -c \

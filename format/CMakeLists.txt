@@ -8,7 +8,9 @@ add_library(ltmc_format STATIC
   block_field.cpp
   significance_split.cpp
   residual_modes_chunk.cpp
+  label_changes.cpp
   intermediate_frame_chunk.cpp
+  intermediate_gop_chunk.cpp
   seek_index_chunk.cpp
   texture_coordinates_chunk.cpp
   chunk_assembler.cpp)

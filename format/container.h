@@ -12,8 +12,8 @@ namespace ltmc::format {
 
 constexpr uint8_t kMagic[8] = {0x89, 'L', 'T', 'M', 'C', '\r', '\n', 0x1A};
 constexpr uint16_t kVersionMajor = 1;
-// 1.6: split mode coefficients and the vertex map by neighbours; 1.5: texture coordinates (TEXC);
-// 1.4: open-ended files, map deltas (spec §7)
+// 1.6: split mode coefficients, the vertex map by neighbours, a GOP's intermediate frames in one
+// chunk (INTG); 1.5: texture coordinates (TEXC); 1.4: open-ended files, map deltas (spec §7)
 constexpr uint16_t kVersionMinor = 6;
 // The minor version a writer puts in a file. Every GOP's residual modes are written in 1.6's
 // layout, and the header goes out before the first GOP is coded (a live encoder), so every file
@@ -36,6 +36,8 @@ constexpr uint32_t kConnectivityChunk = fourcc('C', 'O', 'N', 'N');
 constexpr uint32_t kKeyFrameConnectivityChunk = fourcc('C', 'O', 'N', 'K');
 constexpr uint32_t kKeyFrameChunk = fourcc('K', 'E', 'Y', 'F');
 constexpr uint32_t kIntermediateFrameChunk = fourcc('I', 'N', 'T', 'F');
+// Since 1.6: all the intermediate frames of a GOP, in place of its INTFs (spec §3.4a).
+constexpr uint32_t kIntermediateGopChunk = fourcc('I', 'N', 'T', 'G');
 // Since 1.3: a GOP's residual modes, right after its KEYF (spec §3.3a).
 constexpr uint32_t kResidualModesChunk = fourcc('R', 'M', 'O', 'D');
 constexpr uint32_t kFinalChunk = fourcc('F', 'E', 'N', 'D');

@@ -74,14 +74,17 @@ GopRecord SequenceWriter::add_gop(CodedGop& gop) {
     add_chunk(format::kResidualModesChunk, payload);
   }
   if (records_) records_->push_back(key_record);
-  for (size_t m = 0; m < gop.intermediate_payloads.size(); ++m) {
-    const FrameRecord& record = gop.intermediate_records[m];
+  // One INTG (1.6) or an INTF per frame; the frames' records share out the chunks' bytes.
+  for (const FrameRecord& record : gop.intermediate_records) {
     sizes_.labels += record.bytes.labels;
     sizes_.matrices += record.bytes.matrices;
     sizes_.anchors += record.bytes.anchors;
-    sizes_.container += record.bytes.container - format::kChunkOverhead;
-    add_chunk(format::kIntermediateFrameChunk, gop.intermediate_payloads[m]);
+    sizes_.container += record.bytes.container;
     if (records_) records_->push_back(record);
+  }
+  for (const std::vector<uint8_t>& payload : gop.intermediate_payloads) {
+    sizes_.container -= format::kChunkOverhead;  // add_chunk counts it again
+    add_chunk(gop.intermediate_chunk_type, payload);
   }
   gop = CodedGop{};
   PartSizes& bytes = record.bytes;

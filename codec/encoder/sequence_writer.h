@@ -1,6 +1,6 @@
 #pragma once
 // Writes a sequence's chunks in the order of spec §2 (file header, SEQH, CONN or CONK, each GOP's
-// KEYF, RMOD and INTFs, the seek index, FEND), and counts the bytes of each part as it goes.
+// KEYF, RMOD and INTG or INTFs, the seek index, FEND), and counts the bytes of each part as it goes.
 #include <cstdint>
 #include <vector>
 

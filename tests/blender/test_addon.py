@@ -7,7 +7,7 @@ then imports a .ltmc and checks Blender's evaluated vertices, at frames in and o
 against ltmc-dec --stream, bit for bit.
 Texture coordinates: the grid's UV map is exported and comes back on import within half a
 quantisation step (12 bits over its range); a mesh without one, or exported with uvs=False, gives a
-1.4 file without them; the sample made textured (TEXTURED.obj, its first frame, and TEXTURED.ltmc)
+file without them; the sample made textured (TEXTURED.obj, its first frame, and TEXTURED.ltmc)
 imports with a UV map within half a step of the OBJ's, and the 1.5 conformance vector with a seam
 with the reference UVs (VECTOR.uv.raw: u v float32 per corner of the decoder's faces), bit for bit."""
 import json
@@ -206,14 +206,14 @@ grid_uvs = loop_uvs(grid_mesh)[grid_loops].reshape(-1, 3, 2)
 evaluated.to_mesh_clear()
 wave_path = export_and_check(grid, "wave")
 info = file_info(wave_path)
-check(info.get("uv_count", 0) > 0 and info["version"] == "1.5",
+check(info.get("uv_count", 0) > 0 and info["version"] == "1.6",  # every file written is 1.6
       "wave: the file carries the grid's UVs (format %s, %d UVs)" % (info["version"], info.get("uv_count", 0)))
 scene = fresh_scene()
 check(bpy.ops.import_scene.ltmc(filepath=wave_path) == {"FINISHED"}, "wave: imports")
 compare_uvs(grid_triangles, grid_uvs, bpy.context.active_object, "wave")
 
-# Without UVs: exported with uvs=False, or a mesh without a UV map, the file is a 1.4 file without
-# them (1.6 where its vertex map is smaller coded by neighbours), the same bytes either way.
+# Without UVs: exported with uvs=False, or a mesh without a UV map, the file has none, the same
+# bytes either way.
 scene = fresh_scene()
 bpy.ops.mesh.primitive_grid_add(x_subdivisions=16, y_subdivisions=16, size=2)
 small = bpy.context.active_object
@@ -224,8 +224,8 @@ small.data.uv_layers.remove(small.data.uv_layers[0])
 check(small.data.uv_layers.active is None, "a grid whose UV map is removed has none")
 bpy.ops.export_scene.ltmc(filepath=no_map_path, frame_start=1, frame_end=8)
 info = file_info(no_uvs_path)
-check(info.get("uv_count", 0) == 0 and info["version"] in ("1.4", "1.6"),
-      "uvs=False: a 1.4 or 1.6 file without UVs (%s)" % info["version"])
+check(info.get("uv_count", 0) == 0 and info["version"] == "1.6",
+      "uvs=False: a 1.6 file without UVs (%s)" % info["version"])
 check(open(no_uvs_path, "rb").read() == open(no_map_path, "rb").read(),
       "a mesh without a UV map gives the same bytes as uvs=False")
 

@@ -67,7 +67,7 @@ struct EncoderOptions {
   // CONK's listed points (crane: 2); vertex order is kept either way.
   bool keep_face_order = false;
   // Texture coordinates (format 1.5): 2 values (u, v) per corner of the input's faces, sent once
-  // in a TEXC chunk; null or empty for none (the file is then a 1.4 file, as without this field).
+  // in a TEXC chunk; null or empty for none (the file then has no TEXC, as without this field).
   // Each axis is quantised to 2^texture_coordinate_bits − 1 steps over its range.
   std::shared_ptr<const std::vector<double>> texture_coordinates;
   int texture_coordinate_bits = 12;

@@ -30,7 +30,8 @@ bool read_significance_split(ByteReader& r, const char* chunk, const char* what,
   if (mask.size() != (count + 7) / 8) return error = prefix + " mask has the wrong length", false;
   if (count % 8 != 0 && (mask.back() >> (count % 8)) != 0) return error = prefix + " mask has padding bits set", false;
   size_t set = 0;
-  for (uint8_t byte : mask) set += size_t(__builtin_popcount(byte));
+  for (uint8_t byte : mask)
+    for (; byte != 0; byte &= uint8_t(byte - 1)) ++set;  // C++17 has no std::popcount, nor MSVC the builtin
   // An svarint of a 32-bit value takes at most 5 bytes; the bound is kept at 10 as for the others.
   std::vector<uint8_t> raw;
   if (!read_block_field(r, chunk, (std::string(what) + " values").c_str(), what, set * 10, raw, error)) return false;

@@ -73,6 +73,20 @@ TEST_CASE("residual modes chunk round trips and checks its fields", "[format][mo
   chunk.modes.mode_count = 0;
   REQUIRE_FALSE(format::parse(format::serialize(chunk), header, format::DecodeLimits{}, back, error));
   REQUIRE(error.find("mode count out of range") != std::string::npos);
+
+  // Format 1.6: the coefficients in the layout the GOP's KEYF names (flag bit 3), which the caller
+  // gives the parser; the other layout does not fit the same bytes.
+  chunk.modes.mode_count = 2;
+  for (const bool split : {false, true}) {
+    chunk.split_coefficients = split;
+    bytes = format::serialize(chunk);
+    back = format::ResidualModesChunk{};
+    back.split_coefficients = split;
+    REQUIRE(format::parse(bytes, header, format::DecodeLimits{}, back, error));
+    REQUIRE(back.modes.coefficient_residuals == chunk.modes.coefficient_residuals);
+    back.split_coefficients = !split;
+    REQUIRE_FALSE(format::parse(bytes, header, format::DecodeLimits{}, back, error));
+  }
 }
 
 TEST_CASE("the encoder sends each GOP's modes in an RMOD after its KEYF (format 1.3), before its INTG", "[modes]") {

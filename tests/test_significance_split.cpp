@@ -1,5 +1,6 @@
 // Format 1.6: the residual modes' coefficients as a significance mask and the nonzero ones
-// (spec §3.3, KEYF flag bit 3), read back exactly, and every malformed block rejected.
+// (spec §3.3, KEYF flag bit 3), read back exactly, and every malformed block rejected. An RMOD in
+// either layout: test_residual_modes_chunk.cpp.
 #include <catch2/catch.hpp>
 
 #include <cstdint>
@@ -9,8 +10,6 @@
 #include "format/block_field.h"
 #include "format/chunk_reader.h"
 #include "format/container.h"
-#include "format/key_frame_chunk.h"
-#include "format/residual_modes_chunk.h"
 #include "format/significance_split.h"
 #include "codec/encoder/sequence_encoder.h"
 #include "test_files.h"
@@ -75,33 +74,6 @@ TEST_CASE("significance split rejects a mask of another length, padding bits and
   REQUIRE(error.find("out of range") != std::string::npos);
   REQUIRE_FALSE(read_back(blocks({0x01, 0x00}, {int64_t(kLowest) - 1}), 10, back, error));
   REQUIRE(error.find("out of range") != std::string::npos);
-}
-
-TEST_CASE("an RMOD reads its coefficients in the layout its KEYF names", "[format][modes]") {
-  format::SequenceHeader header;
-  header.vertex_count = 5;
-  header.face_count = 2;
-  header.frame_count = 4;
-  header.max_clusters = 4;
-  header.anchor_step = 1e-4;
-  format::ResidualModesChunk chunk;
-  chunk.frame_index = 1;
-  chunk.modes.mode_count = 2;
-  chunk.modes.mode_step_log2 = 12;
-  chunk.modes.mode_frames = 2;
-  chunk.modes.mode_value_residuals = {10, -20, 30, 0, 0, -4096, 1, 1, 1, 2, 2, 2};
-  chunk.modes.coefficient_residuals = {1, -1, 0, 7, -300000, 2, 0, 0, 5, 4};
-  for (const bool split : {false, true}) {
-    chunk.split_coefficients = split;
-    const std::vector<uint8_t> bytes = format::serialize(chunk);
-    format::ResidualModesChunk back;
-    std::string error;
-    back.split_coefficients = split;
-    REQUIRE(format::parse(bytes, header, format::DecodeLimits{}, back, error));
-    REQUIRE(back.modes.coefficient_residuals == chunk.modes.coefficient_residuals);
-    back.split_coefficients = !split;  // the other layout does not fit these bytes
-    REQUIRE_FALSE(format::parse(bytes, header, format::DecodeLimits{}, back, error));
-  }
 }
 
 TEST_CASE("the encoder writes a 1.6 file whose key frames with modes name the split layout", "[codec][modes]") {

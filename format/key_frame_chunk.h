@@ -16,6 +16,7 @@ namespace ltmc::format {
 // from the one before. The format layer reads and writes the two streams; the map itself follows
 // only with the key frame's Draco faces (codec/common/vertex_map_neighbours.h).
 constexpr uint8_t kVertexMapNeighboursFlag = 16;  // KEYF flag bit 4, since 1.6 (bit 3: split_mode_coefficients)
+constexpr uint8_t kModeCoefficientsDepthFirstFlag = 32;  // KEYF flag bit 5, since 1.7
 
 struct VertexMapNeighbourCode {
   std::vector<uint32_t> symbols;  // V
@@ -44,6 +45,9 @@ struct KeyFrameChunk {
   // Format 1.6 (flag bit 3): the GOP's mode coefficients, here or in the RMOD after it, as a
   // significance mask and the nonzero ones (significance_split.h).
   bool split_mode_coefficients = false;
+  // Format 1.7 (flag bit 5): the GOP's mode coefficients are sent and predicted along the
+  // depth-first walk of the mesh (codec/common/coefficient_order.h) instead of the input's order.
+  bool mode_coefficients_depth_first = false;
   // Format 1.2 (flag bit 1): the GOP's residual modes, inside the KEYF. Since 1.3 the encoder
   // sends them in an RMOD chunk after the KEYF instead (residual_modes_chunk.h).
   ResidualModeFields modes;

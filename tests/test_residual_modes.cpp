@@ -43,10 +43,36 @@ TEST_CASE("lower neighbours are the vertices sharing a face, of lower index, onc
   REQUIRE(of4 == std::vector<uint32_t>{0, 1, 3});  // 5, 7 and 8 are above it
 }
 
+TEST_CASE("the depth-first order walks the mesh from vertex 0, always to the lowest unvisited neighbour", "[modes]") {
+  // The grid's walk by hand (spec §3.3): 0 1 2, then 5 (2's only unvisited neighbour), 4 (5's
+  // lowest), 3, 6, 7, 8; each vertex after the first has a neighbour before it.
+  const CoefficientOrder order = CoefficientOrder::depth_first(grid_faces(), 9);
+  REQUIRE(order.vertex_at == std::vector<uint32_t>{0, 1, 2, 5, 4, 3, 6, 7, 8});
+  REQUIRE(order.vertex_count() == 9);
+  // Vertex 4, at position 4, comes after 0, 1 and 5 (positions 0, 1, 3) of its neighbours.
+  std::vector<uint32_t> at4(order.earlier.index.begin() + order.earlier.start[4],
+                            order.earlier.index.begin() + order.earlier.start[5]);
+  REQUIRE(at4 == std::vector<uint32_t>{0, 1, 3});
+  for (uint32_t k = 1; k < 9; ++k) REQUIRE(order.earlier.start[k + 1] > order.earlier.start[k]);
+  // A second part starts at its lowest vertex; a vertex on no face is a part of its own.
+  std::vector<uint32_t> two_parts = grid_faces();
+  for (uint32_t& v : two_parts) v = v + 10;
+  two_parts.insert(two_parts.end(), {9, 11, 10});
+  const CoefficientOrder parts = CoefficientOrder::depth_first(two_parts, 20);
+  REQUIRE(parts.vertex_at == std::vector<uint32_t>{0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 15, 14, 13, 16, 17, 18,
+                                                    19});
+  // The input's order is the identity, with the lower neighbours.
+  const CoefficientOrder input = CoefficientOrder::input(grid_faces(), 9);
+  REQUIRE(input.vertex_at.empty());
+  REQUIRE(input.vertex(5) == 5);
+  REQUIRE(input.earlier.index == LowerNeighbours::of(grid_faces(), 9).index);
+}
+
 TEST_CASE("the decoder's compact reconstruction of coefficients equals reconstruct_coefficients then assign", "[modes]") {
   // In each of the three widths ModeCoefficients keeps (int16, int32, double).
   const uint32_t vertices = 9, modes = 3;
-  LowerNeighbours n = LowerNeighbours::of(grid_faces(), vertices);
+  for (const CoefficientOrder& n : {CoefficientOrder::input(grid_faces(), vertices),
+                                    CoefficientOrder::depth_first(grid_faces(), vertices)}) {
   // Residuals of 1, 2^20 and 2^30 at every vertex: the coefficients add up along the lower
   // neighbours to past 2^15, then past 2^31.
   for (int32_t step : {1, 1 << 10, 1 << 20, 1 << 30}) {
@@ -63,11 +89,13 @@ TEST_CASE("the decoder's compact reconstruction of coefficients equals reconstru
     reconstructed.add_to(values, b, scratch);
     REQUIRE(a == b);
   }
+  }
 }
 
 TEST_CASE("coefficients and mode values come back exactly from their residuals", "[modes]") {
   const uint32_t vertices = 9, modes = 3;
-  LowerNeighbours n = LowerNeighbours::of(grid_faces(), vertices);
+  for (const CoefficientOrder& n : {CoefficientOrder::input(grid_faces(), vertices),
+                                    CoefficientOrder::depth_first(grid_faces(), vertices)}) {
   uint64_t random = 7;
   std::vector<int64_t> coefficients(vertices * modes);
   for (uint32_t v = 0; v < vertices; ++v)
@@ -82,6 +110,7 @@ TEST_CASE("coefficients and mode values come back exactly from their residuals",
   double raw = 0, predicted = 0;
   for (size_t i = 0; i < residuals.size(); ++i) raw += std::fabs(double(coefficients[i])), predicted += std::abs(residuals[i]);
   REQUIRE(predicted < raw / 2);
+  }
 
   std::vector<int64_t> values;
   for (int frame = 0; frame < 6; ++frame)
@@ -131,7 +160,7 @@ TEST_CASE("a rank-2 residual is recovered by two modes to within the quantisatio
     options.modes = modes;
     options.coefficient_step = step;
     options.mode_step_log2 = 12;
-    REQUIRE(fit_residual_modes(residuals, LowerNeighbours::of({}, vertices), {}, options, fit));
+    REQUIRE(fit_residual_modes(residuals, CoefficientOrder::input({}, vertices), {}, options, fit));
     double before = 0, after = 0;
     for (uint32_t m = 0; m < frames; ++m) {
       std::vector<double> corrected(vertices * 3, 0.0);
@@ -167,7 +196,6 @@ TEST_CASE("the fit's remaining energy is the squared residual its quantised mode
         residuals[m][3 * v + k] = 0.02 * std::sin(0.07 * v + k) * std::cos(0.5 * m) + 1e-3 * (uniform() - 0.5);
   std::vector<uint32_t> faces;
   for (uint32_t v = 0; v + 2 < vertices; ++v) faces.insert(faces.end(), {v, v + 1, v + 2});
-  const LowerNeighbours neighbours = LowerNeighbours::of(faces, vertices);
   const std::vector<uint32_t> fixed = {0, 150, 299};
   ModeFitOptions options;
   options.modes = 12;
@@ -177,9 +205,11 @@ TEST_CASE("the fit's remaining energy is the squared residual its quantised mode
   ResidualModeFit fit;
   REQUIRE(fit.fit(residuals, fixed, vertices, options));
   REQUIRE(fit.modes() >= 4);
+  for (const CoefficientOrder& order :
+       {CoefficientOrder::input(faces, vertices), CoefficientOrder::depth_first(faces, vertices)})
   for (uint32_t r : {0u, 1u, 3u, fit.modes()}) {
     QuantisedModes modes;
-    REQUIRE(fit.quantise(r, neighbours, options, modes));
+    REQUIRE(fit.quantise(r, order, options, modes));
     // Directly: each vertex's residual trajectory minus Σᵢ cᵢ(v)·bᵢ(t), over the vertices not fixed.
     double direct = 0;
     for (uint32_t m = 0; m < frames; ++m)

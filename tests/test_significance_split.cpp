@@ -76,16 +76,17 @@ TEST_CASE("significance split rejects a mask of another length, padding bits and
   REQUIRE(error.find("out of range") != std::string::npos);
 }
 
-TEST_CASE("the encoder writes a 1.6 file whose key frames with modes name the split layout", "[codec][modes]") {
+TEST_CASE("the encoder writes a 1.7 file whose key frames with modes name the split layout", "[codec][modes]") {
   EncoderOptions options;
   options.gop_length = 3;
   options.clusters = 8;
   const std::vector<uint8_t> bytes = test::encode_sample(options, 6);
-  REQUIRE(uint16_t(bytes[10] | bytes[11] << 8) == 6);
+  REQUIRE(uint16_t(bytes[10] | bytes[11] << 8) == 7);  // every file written is 1.7
   size_t key_frames = 0;
   for (const format::Chunk& chunk : test::chunks_of(bytes)) {
     if (chunk.type != format::kKeyFrameChunk) continue;
     REQUIRE((chunk.payload[4] & 8) != 0);  // flags, after the u32 frame index
+    REQUIRE((chunk.payload[4] & 32) != 0);  // and, since 1.7, in the depth-first order
     ++key_frames;
   }
   REQUIRE(key_frames == 2);

@@ -11,7 +11,8 @@ add_library(ltmc_codec_common STATIC
   residual_modes.cpp
   draco_points.cpp
   key_frame_decoding.cpp
-  vertex_map_neighbours.cpp)
+  vertex_map_neighbours.cpp
+  coefficient_order.cpp)
 target_include_directories(ltmc_codec_common PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(ltmc_codec_common PUBLIC ltmc_format Eigen3::Eigen PRIVATE draco::draco)
 if(LTMC_SOLVER STREQUAL "cholmod")

@@ -10,46 +10,6 @@
 
 namespace ltmc {
 
-// The neighbours' mean, rounded half away from zero, in integers so that every decoder forms the
-// same prediction.
-int64_t predicted_coefficient(const std::vector<int64_t>& q, uint32_t modes, const LowerNeighbours& n, uint32_t v, uint32_t i) {
-  const uint32_t begin = n.start[v], end = n.start[v + 1];
-  if (begin == end) return 0;
-  // |q| ≤ 2^40 and a vertex may have up to 2^25 neighbours: the sum needs more than 64 bits.
-  __int128 sum = 0;
-  for (uint32_t e = begin; e < end; ++e) sum += q[size_t(n.index[e]) * modes + i];
-  const __int128 count = end - begin;
-  if (sum > -(__int128(1) << 62) && sum < (__int128(1) << 62)) {  // as always in practice: a 64-bit division,
-    const int64_t s = int64_t(sum), c = int64_t(count);           // far cheaper than a 128-bit one, same result
-    return s >= 0 ? (s + c / 2) / c : -((-s + c / 2) / c);
-  }
-  return int64_t(sum >= 0 ? (sum + count / 2) / count : -((-sum + count / 2) / count));
-}
-
-
-LowerNeighbours LowerNeighbours::of(const std::vector<uint32_t>& faces, uint32_t vertex_count) {
-  // Each corner pair once per face, as (higher, lower); sorted and deduplicated.
-  std::vector<uint64_t> pairs;
-  pairs.reserve(faces.size() * 2);
-  for (size_t f = 0; f + 2 < faces.size(); f += 3)
-    for (int c = 0; c < 3; ++c) {
-      uint32_t a = faces[f + c], b = faces[f + (c + 1) % 3];
-      if (a == b || a >= vertex_count || b >= vertex_count) continue;
-      pairs.push_back(uint64_t(std::max(a, b)) << 32 | std::min(a, b));
-    }
-  std::sort(pairs.begin(), pairs.end());
-  pairs.erase(std::unique(pairs.begin(), pairs.end()), pairs.end());
-  LowerNeighbours n;
-  n.start.assign(size_t(vertex_count) + 1, 0);
-  n.index.reserve(pairs.size());
-  for (uint64_t p : pairs) {
-    ++n.start[(p >> 32) + 1];
-    n.index.push_back(uint32_t(p));
-  }
-  for (uint32_t v = 0; v < vertex_count; ++v) n.start[v + 1] += n.start[v];
-  return n;
-}
-
 namespace {
 
 // One mode's quantised coefficients, vertex by vertex, from its residuals (vertex_count of them):
@@ -67,27 +27,32 @@ bool reconstruct_one_mode(const int32_t* residuals, const LowerNeighbours& neigh
 
 }  // namespace
 
-bool reconstruct_coefficients(const std::vector<int32_t>& residuals, uint32_t modes, const LowerNeighbours& neighbours,
+bool reconstruct_coefficients(const std::vector<int32_t>& residuals, uint32_t modes, const CoefficientOrder& order,
                               std::vector<int64_t>& q) {
-  const uint32_t vertex_count = uint32_t(neighbours.start.size() - 1);
+  const uint32_t vertex_count = order.vertex_count();
   q.assign(residuals.size(), 0);
   std::vector<int64_t> one;
   for (uint32_t i = 0; i < modes; ++i) {
-    if (!reconstruct_one_mode(&residuals[size_t(i) * vertex_count], neighbours, one)) return false;
-    for (uint32_t v = 0; v < vertex_count; ++v) q[size_t(v) * modes + i] = one[v];
+    if (!reconstruct_one_mode(&residuals[size_t(i) * vertex_count], order.earlier, one)) return false;
+    for (uint32_t k = 0; k < vertex_count; ++k) q[size_t(order.vertex(k)) * modes + i] = one[k];
   }
   return true;
 }
 
-bool coefficient_residuals(const std::vector<int64_t>& q, uint32_t modes, const LowerNeighbours& neighbours,
+bool coefficient_residuals(const std::vector<int64_t>& q, uint32_t modes, const CoefficientOrder& order,
                            std::vector<int32_t>& residuals) {
-  const uint32_t vertex_count = uint32_t(neighbours.start.size() - 1);
+  const uint32_t vertex_count = order.vertex_count();
+  // The coefficients by position, as the decoder forms them, so that a prediction reads positions.
+  std::vector<int64_t> by_position(q.size());
+  for (uint32_t k = 0; k < vertex_count; ++k)
+    for (uint32_t i = 0; i < modes; ++i)
+      by_position[size_t(k) * modes + i] = q[size_t(order.vertex(k)) * modes + i];
   residuals.resize(q.size());
   for (uint32_t i = 0; i < modes; ++i)
-    for (uint32_t v = 0; v < vertex_count; ++v) {
-      const int64_t r = q[size_t(v) * modes + i] - predicted_coefficient(q, modes, neighbours, v, i);
+    for (uint32_t k = 0; k < vertex_count; ++k) {
+      const int64_t r = by_position[size_t(k) * modes + i] - predicted_coefficient(by_position, modes, order.earlier, k, i);
       if (r < INT32_MIN || r > INT32_MAX) return false;
-      residuals[size_t(i) * vertex_count + v] = int32_t(r);
+      residuals[size_t(i) * vertex_count + k] = int32_t(r);
     }
   return true;
 }
@@ -189,18 +154,23 @@ void ModeCoefficients::assign(const std::vector<int64_t>& vertex_major, uint32_t
 }
 
 bool ModeCoefficients::reconstruct(const std::vector<int32_t>& residuals, uint32_t modes,
-                                   const LowerNeighbours& neighbours) {
+                                   const CoefficientOrder& order) {
   // Mode by mode: one mode's 64-bit coefficients at a time, then stored in their narrowest type.
-  const size_t vertex_count = neighbours.start.size() - 1;
+  const size_t vertex_count = order.vertex_count();
   columns_.clear();
   columns_.reserve(modes);
-  std::vector<int64_t> one;
+  std::vector<int64_t> one, by_vertex(order.vertex_at.empty() ? 0 : vertex_count);
   for (uint32_t i = 0; i < modes; ++i) {
-    if (!reconstruct_one_mode(&residuals[i * vertex_count], neighbours, one)) {
+    if (!reconstruct_one_mode(&residuals[i * vertex_count], order.earlier, one)) {
       columns_.clear();
       return false;
     }
-    columns_.push_back(column_of(one));
+    if (order.vertex_at.empty()) {
+      columns_.push_back(column_of(one));
+    } else {
+      for (size_t k = 0; k < vertex_count; ++k) by_vertex[order.vertex_at[k]] = one[k];
+      columns_.push_back(column_of(by_vertex));
+    }
   }
   return true;
 }

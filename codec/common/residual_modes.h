@@ -12,28 +12,17 @@
 #include <cstdint>
 #include <vector>
 
+#include "codec/common/coefficient_order.h"
+
 namespace ltmc {
 
-// For each vertex, its neighbours (vertices sharing a face with it) of lower index, which the
-// decoder has decoded before it: a coefficient is predicted from theirs (spec §3.3).
-struct LowerNeighbours {
-  std::vector<uint32_t> start;  // vertex_count + 1 offsets into index
-  std::vector<uint32_t> index;  // ascending within each vertex
-  static LowerNeighbours of(const std::vector<uint32_t>& faces, uint32_t vertex_count);
-};
-
-// A coefficient's prediction (spec §3.3): the mean of its lower neighbours' quantised coefficients
-// of mode i (q vertex by vertex, `modes` each), rounded half away from zero, in integers.
-int64_t predicted_coefficient(const std::vector<int64_t>& q, uint32_t modes, const LowerNeighbours& n, uint32_t v,
-                              uint32_t i);
-
-// Decoder side: coefficient residuals (as sent: mode by mode, vertex by vertex) to quantised
-// coefficients (vertex by vertex, `modes` each). False if a coefficient leaves ±2^40.
-bool reconstruct_coefficients(const std::vector<int32_t>& residuals, uint32_t modes, const LowerNeighbours& neighbours,
+// Decoder side: coefficient residuals (as sent: mode by mode, position by position in `order`) to
+// quantised coefficients (vertex by vertex, `modes` each). False if a coefficient leaves ±2^40.
+bool reconstruct_coefficients(const std::vector<int32_t>& residuals, uint32_t modes, const CoefficientOrder& order,
                               std::vector<int64_t>& coefficients);
 // Encoder side, the inverse. False if a residual leaves the signed 32-bit range.
-bool coefficient_residuals(const std::vector<int64_t>& coefficients, uint32_t modes,
-                           const LowerNeighbours& neighbours, std::vector<int32_t>& residuals);
+bool coefficient_residuals(const std::vector<int64_t>& coefficients, uint32_t modes, const CoefficientOrder& order,
+                           std::vector<int32_t>& residuals);
 
 // Mode values, 3 per mode per frame, are predicted by constant velocity from the two frames before
 // (zero before the first). Decoder side: residuals to values (same layout, frame by frame); false
@@ -52,7 +41,7 @@ class ModeCoefficients {
   void assign(const std::vector<int64_t>& vertex_major, uint32_t modes);
   // The decoder's way: reconstruct_coefficients and assign in one, holding no 64-bit copy of them
   // all. False, leaving no coefficients, if a coefficient leaves ±2^40.
-  bool reconstruct(const std::vector<int32_t>& residuals, uint32_t modes, const LowerNeighbours& neighbours);
+  bool reconstruct(const std::vector<int32_t>& residuals, uint32_t modes, const CoefficientOrder& order);
   uint32_t modes() const { return uint32_t(columns_.size()); }
   // positions[3v + k] += Σᵢ coefficient(v, i) · scaled_values[3i + k], summed in mode order, where a
   // scaled value is the mode value times the coefficient step. `scratch` is reused memory.

@@ -24,12 +24,15 @@ bool GopDecoder::start(const format::SequenceHeader& header, const std::vector<u
   return true;
 }
 
-bool GopDecoder::start_residual_modes(format::ResidualModeFields modes, std::string& error) {
+bool GopDecoder::start_residual_modes(format::ResidualModeFields modes, bool depth_first, std::string& error) {
   mode_count_ = modes.mode_count;
   mode_frames_ = modes.mode_frames;
   mode_frame_ = 0;
-  if (lower_neighbours_.start.empty()) lower_neighbours_ = LowerNeighbours::of(*faces_, header_->vertex_count);
-  if (!mode_coefficients_.reconstruct(modes.coefficient_residuals, mode_count_, lower_neighbours_))
+  CoefficientOrder& order = depth_first ? depth_first_order_ : input_order_;
+  if (order.earlier.start.empty())
+    order = depth_first ? CoefficientOrder::depth_first(*faces_, header_->vertex_count)
+                        : CoefficientOrder::input(*faces_, header_->vertex_count);
+  if (!mode_coefficients_.reconstruct(modes.coefficient_residuals, mode_count_, order))
     return error = "a mode coefficient leaves the quantised range", false;
   std::vector<int32_t>().swap(modes.coefficient_residuals);
   std::vector<int64_t> values;

@@ -23,9 +23,10 @@ class GopDecoder {
   bool start(const format::SequenceHeader& header, const std::vector<uint32_t>& faces,
              const std::vector<double>& key_positions, const std::vector<uint32_t>& skipped_faces,
              std::vector<uint32_t> anchors, std::string& error);
-  // The GOP's residual modes, from its KEYF (1.2) or the RMOD after it (1.3). Taken by value: the
-  // coefficients' residuals are freed as soon as they are spent.
-  bool start_residual_modes(format::ResidualModeFields modes, std::string& error);
+  // The GOP's residual modes, from its KEYF (1.2) or the RMOD after it (1.3), their coefficients
+  // in the depth-first order or the input's (the KEYF's flag bit 5, since 1.7). Taken by value:
+  // the coefficients' residuals are freed as soon as they are spent.
+  bool start_residual_modes(format::ResidualModeFields modes, bool depth_first, std::string& error);
   // The next intermediate frame's positions (3 per vertex), from its parsed INTF. Taken by value:
   // its label changes (a GOP's first frame has one per face) are freed before the solve, whose
   // first factors the system.
@@ -56,7 +57,8 @@ class GopDecoder {
   ModeCoefficients mode_coefficients_;
   std::vector<double> scaled_mode_values_;  // frame by frame, 3 per mode: value · coefficient step
   uint32_t mode_frame_ = 0;                 // the next intermediate frame's row in scaled_mode_values_
-  LowerNeighbours lower_neighbours_;        // from the faces, built at the first GOP with modes
+  // From the faces, each built at the first GOP with modes that needs it.
+  CoefficientOrder input_order_, depth_first_order_;
 };
 
 }  // namespace ltmc

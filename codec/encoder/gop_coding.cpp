@@ -312,7 +312,7 @@ bool code_modes(const SequenceContext& sequence, const QuantisedModes& modes, si
   fields.mode_step_log2 = sequence.options.mode_value_step_log2;
   fields.mode_frames = uint32_t(intermediate_frames);
   if (!mode_value_residuals(modes.values, modes.modes, fields.mode_value_residuals) ||
-      !coefficient_residuals(modes.coefficients, modes.modes, sequence.lower_neighbours, fields.coefficient_residuals)) {
+      !coefficient_residuals(modes.coefficients, modes.modes, sequence.coefficient_order, fields.coefficient_residuals)) {
     fields = format::ResidualModeFields{};
     return false;
   }

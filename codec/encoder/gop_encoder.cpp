@@ -24,7 +24,7 @@ bool encode_gop_as_set(const SequenceContext& sequence, uint32_t key, const std:
   if (with_modes) {
     const ModeFitOptions fit = mode_fit_options(sequence, intermediate_count, sequence.options.residual_modes);
     modes_coded = fit.modes > 0 &&
-                  fit_residual_modes(draft->residuals, sequence.lower_neighbours, basis->key_chunk.anchors, fit, modes) &&
+                  fit_residual_modes(draft->residuals, sequence.coefficient_order, basis->key_chunk.anchors, fit, modes) &&
                   code_modes(sequence, modes, intermediate_count, fields);
   }
   std::optional<ErrorAccumulator> errors;

@@ -24,7 +24,7 @@ struct SequenceContext {
   uint32_t vertex_count;
   uint32_t face_count;
   double anchor_step;
-  const LowerNeighbours& lower_neighbours;  // for the residual modes' coefficients
+  const CoefficientOrder& coefficient_order;  // how the residual modes' coefficients are sent
   bool measure_errors;                      // fill CodedGop::errors
   // Whether the connectivity chunk is written after GOP 0 is coded, from the key frame it chose
   // (a whole-file encode), rather than before (a live one): the first key frame at another qp

@@ -190,7 +190,7 @@ bool LiveEncoder::State::begin(const std::vector<double>& first_frame) {
   if (!start_sequence(options, input_faces, vertex_count, 0, first_frame, start, message)) return fail(message);
   start.header.gop_length = gop_limit;
   context.emplace(SequenceContext{options, start.faces, input_faces, vertex_count, start.header.face_count,
-                                  start.header.anchor_step, start.lower_neighbours,
+                                  start.header.anchor_step, start.coefficient_order,
                                   options.target.measure != EncoderTarget::Measure::kNone});
   mean_edge = mean_edge_length(first_frame, input_faces);
   std::vector<uint8_t> texture_payload;

@@ -76,7 +76,7 @@ void ResidualModeFit::prepare(const ModeFitOptions& options) {
   basis_e_ = basis_ * e_.transpose();
 }
 
-bool ResidualModeFit::quantise(uint32_t modes, const LowerNeighbours& neighbours, const ModeFitOptions& options,
+bool ResidualModeFit::quantise(uint32_t modes, const CoefficientOrder& order, const ModeFitOptions& options,
                                QuantisedModes& out) {
   out = QuantisedModes{};
   if (modes_.cols() == 0 || modes == 0) return true;
@@ -97,28 +97,29 @@ bool ResidualModeFit::quantise(uint32_t modes, const LowerNeighbours& neighbours
   for (uint32_t v : fixed_) is_fixed[v] = 1;
   // In the decoder's order, so that each prediction is formed from coefficients already rounded.
   // A mode's predictions read only its own coefficients: the modes are quantised at once, each
-  // into a column of its own (vertex by vertex), then laid out vertex by vertex.
+  // into a column of its own (position by position in the order), then laid out vertex by vertex.
   std::vector<uint8_t> in_range(r, 1);
   std::vector<std::vector<int64_t>> columns(r);
   parallel_for(r, options.threads, [&](size_t i) {
     std::vector<int64_t>& column = columns[i];
     column.assign(vertex_count, 0);
-    for (uint32_t v = 0; v < vertex_count; ++v) {
+    for (uint32_t k = 0; k < vertex_count; ++k) {
+      const uint32_t v = order.vertex(k);
       if (is_fixed[v]) continue;
       const double scaled = coefficients(v, Eigen::Index(i)) / options.coefficient_step;
       if (!std::isfinite(scaled) || !quantised_in_range(scaled)) {
         in_range[i] = 0;
         return;
       }
-      const int64_t predicted = predicted_coefficient(column, 1, neighbours, v, 0);
+      const int64_t predicted = predicted_coefficient(column, 1, order.earlier, k, 0);
       const double offset = scaled - double(predicted);
       const double magnitude = std::floor(std::fabs(offset) + 0.5 - options.dead_zone);
-      column[v] = predicted + (magnitude > 0 ? int64_t(std::copysign(magnitude, offset)) : 0);
+      column[k] = predicted + (magnitude > 0 ? int64_t(std::copysign(magnitude, offset)) : 0);
     }
   });
   if (std::find(in_range.begin(), in_range.end(), 0) != in_range.end()) return false;
-  for (uint32_t v = 0; v < vertex_count; ++v)
-    for (uint32_t i = 0; i < r; ++i) out.coefficients[size_t(v) * r + i] = columns[i][v];
+  for (uint32_t k = 0; k < vertex_count; ++k)
+    for (uint32_t i = 0; i < r; ++i) out.coefficients[size_t(order.vertex(k)) * r + i] = columns[i][k];
   out.values.resize(frames_ * r * 3);
   for (size_t m = 0; m < frames_; ++m)
     for (uint32_t i = 0; i < r; ++i)
@@ -142,11 +143,10 @@ double ResidualModeFit::remaining_energy(const QuantisedModes& modes, double coe
   return std::max(0.0, energy() - 2.0 * cross + square);
 }
 
-bool fit_residual_modes(const std::vector<std::vector<double>>& residuals, const LowerNeighbours& neighbours,
+bool fit_residual_modes(const std::vector<std::vector<double>>& residuals, const CoefficientOrder& order,
                         const std::vector<uint32_t>& fixed, const ModeFitOptions& options, QuantisedModes& out) {
   ResidualModeFit fit;
-  return fit.fit(residuals, fixed, uint32_t(neighbours.start.size() - 1), options) &&
-         fit.quantise(options.modes, neighbours, options, out);
+  return fit.fit(residuals, fixed, order.vertex_count(), options) && fit.quantise(options.modes, order, options, out);
 }
 
 }  // namespace ltmc

@@ -35,7 +35,7 @@ struct ModeFitOptions {
 // reconstruction). The `fixed` vertices (ascending; the anchors, which are sent exactly) get zero
 // coefficients and stay where the solve put them. Deterministic. Fewer modes (out.modes, maybe 0)
 // when the residuals hold fewer. False if a quantised value would leave ±2^40.
-bool fit_residual_modes(const std::vector<std::vector<double>>& residuals, const LowerNeighbours& neighbours,
+bool fit_residual_modes(const std::vector<std::vector<double>>& residuals, const CoefficientOrder& order,
                         const std::vector<uint32_t>& fixed, const ModeFitOptions& options, QuantisedModes& out);
 
 // The same in two steps, for an encoder that tries several mode counts on one GOP: fit() finds up
@@ -48,8 +48,7 @@ class ResidualModeFit {
   bool fit(const std::vector<std::vector<double>>& residuals, const std::vector<uint32_t>& fixed,
            uint32_t vertex_count, const ModeFitOptions& options);
   uint32_t modes() const { return uint32_t(modes_.cols()); }  // found: at most options.modes
-  bool quantise(uint32_t modes, const LowerNeighbours& neighbours, const ModeFitOptions& options,
-                QuantisedModes& out);
+  bool quantise(uint32_t modes, const CoefficientOrder& order, const ModeFitOptions& options, QuantisedModes& out);
   // The squared residual left over the fitted (not fixed) vertices once `modes`, from quantise()
   // with this coefficient step, are added: ‖E − C·B‖² = ‖E‖² − 2⟨C, B·Eᵀ⟩ + Σᵥ cᵥ·(B·Bᵀ)·cᵥᵀ, in
   // O(V·r²) instead of a pass over every frame. Without the decoder's rounding to float32.

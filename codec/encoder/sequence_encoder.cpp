@@ -178,7 +178,7 @@ bool encode_sequence(const EncoderOptions& options, const std::vector<uint32_t>&
                                 vertex_count,
                                 face_count,
                                 start.header.anchor_step,
-                                start.lower_neighbours,
+                                start.coefficient_order,
                                 gop_records != nullptr,
                                 /*connectivity_from_chosen_key=*/true};
   std::vector<uint8_t> texture_coordinates;  // TEXC's payload, empty without them

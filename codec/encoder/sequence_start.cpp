@@ -62,7 +62,7 @@ bool start_sequence(const EncoderOptions& options, const std::vector<uint32_t>& 
                                             : format::serialize_connectivity(start.faces);
   // A target fits residual modes whatever residual_modes says.
   const bool modes_possible = options.residual_modes > 0 || options.target.measure != EncoderTarget::Measure::kNone;
-  start.lower_neighbours = modes_possible ? LowerNeighbours::of(start.faces, vertex_count) : LowerNeighbours{};
+  start.coefficient_order = modes_possible ? CoefficientOrder::depth_first(start.faces, vertex_count) : CoefficientOrder{};
   return true;
 }
 

@@ -24,7 +24,7 @@ struct SequenceStart {
   std::vector<uint32_t> faces;      // the file's face order: the first key frame's, or the input's
   uint32_t connectivity_type = 0;   // CONK or CONN
   std::vector<uint8_t> connectivity;
-  LowerNeighbours lower_neighbours;  // empty unless the GOPs may have residual modes
+  CoefficientOrder coefficient_order;  // the depth-first walk (format 1.7); empty unless the GOPs may have residual modes
 };
 
 // `frame_count` 0: an open-ended file (format 1.4), whose FEND gives the count.

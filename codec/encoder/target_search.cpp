@@ -79,7 +79,7 @@ SequenceContext with_options(const SequenceContext& sequence, const EncoderOptio
                          sequence.vertex_count,
                          sequence.face_count,
                          sequence.anchor_step,
-                         sequence.lower_neighbours,
+                         sequence.coefficient_order,
                          sequence.measure_errors,
                          sequence.connectivity_from_chosen_key,
                          sequence.threads};
@@ -159,7 +159,7 @@ class ModeStepSearch {
     if (!tried_[r]) {
       TargetCandidate c;
       c.level = level_;
-      const bool quantised = r > 0 && coding_.fit.quantise(r, in_.sequence.lower_neighbours, fit_options_, c.quantised);
+      const bool quantised = r > 0 && coding_.fit.quantise(r, in_.sequence.coefficient_order, fit_options_, c.quantised);
       c.modes = quantised ? c.quantised.modes : 0;
       if (!quantised) c.quantised = QuantisedModes{};
       measure(c);

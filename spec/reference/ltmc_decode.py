@@ -495,6 +495,43 @@ def lower_neighbours(faces, V):
     return m.indptr, m.indices
 
 
+def depth_first_order(faces, V):
+    """§3.3, since 1.7: the depth-first walk (from each unvisited vertex in ascending order, visit
+    it, then repeatedly the lowest unvisited neighbour of the latest visited vertex that has one),
+    and each position's earlier neighbours as positions: (indptr, indices, order), order[k] the
+    vertex at position k."""
+    lo_ptr, lo_idx = lower_neighbours(faces, V)
+    rows = np.repeat(np.arange(V), np.diff(lo_ptr))
+    adj = sp.csr_matrix((np.ones(2 * rows.size, np.int8),
+                         (np.concatenate([rows, lo_idx]), np.concatenate([lo_idx, rows]))), shape=(V, V))
+    adj.sort_indices()
+    ptr, idx = adj.indptr, adj.indices
+    position = np.full(V, -1, np.int64)
+    order = []
+    cursor = ptr[:-1].copy()
+    for root in range(V):
+        if position[root] >= 0:
+            continue
+        position[root] = len(order)
+        order.append(root)
+        stack = [root]
+        while stack:
+            v = stack[-1]
+            c, end = cursor[v], ptr[v + 1]
+            while c < end and position[idx[c]] >= 0:
+                c += 1
+            cursor[v] = c
+            if c == end:
+                stack.pop()
+            else:
+                u = idx[c]
+                position[u] = len(order)
+                order.append(u)
+                stack.append(u)
+    e_ptr, e_idx = lower_neighbours(position[faces] if faces.size else faces, V)
+    return e_ptr, e_idx, np.array(order, np.int64)
+
+
 # ----------------------------------------------------------------------------------------------
 # Draco (§3.3 step 1, R13): the header check, then draco_decoder to a binary PLY
 # ----------------------------------------------------------------------------------------------
@@ -615,6 +652,7 @@ class ResidualModes:
     sum_i Q_i(v) h 2^e * B_i(m) 2^-s_b (§3.3)."""
 
     def __init__(self, rd, seq, frame_index, lower, what, rule, limits, split):
+        """lower: (indptr, indices, order) of coefficient_order()."""
         r = rd.u8()
         e = rd.i8()
         s_b = rd.u8()
@@ -648,7 +686,8 @@ class ResidualModes:
             B[m] = q
             b2, b1 = b1, q
         # Mode coefficients: mode by mode, vertex by vertex; residuals against the rounded mean
-        # of the lower neighbours (P = 0 without any).
+        # of the lower neighbours (P = 0 without any). Since 1.7 (depth_first), position by
+        # position along the depth-first walk, against the mean of the earlier neighbours.
         V = seq.V
         if split:   # since 1.6: a significance mask, then the nonzero residuals moved towards 0
             nb = (r * V + 7) // 8
@@ -673,7 +712,7 @@ class ResidualModes:
         check_residuals(cvals, f"{what} mode coefficients", rule)
         res = cvals.reshape(r, V)
         Q = np.zeros((r, V), np.int64)
-        indptr, indices = lower
+        indptr, indices, order = lower
         for v in range(V):
             nb = indices[indptr[v]:indptr[v + 1]]
             c = nb.size
@@ -691,6 +730,10 @@ class ResidualModes:
             if np.abs(q).max() > BOUND40:
                 fail(rule, f"{what}: a mode coefficient outside ±2^40")
             Q[:, v] = q
+        if order is not None:     # positions to vertices
+            Qv = np.empty_like(Q)
+            Qv[:, order] = Q
+            Q = Qv
         # binary64 factors of the term: c_i(v) = Q h 2^e, b_i(m) = B 2^-s_b
         self.C = Q.T.astype(np.float64) * (seq.h * 2.0 ** e)        # (V, r)
         self.B = B.astype(np.float64) * 2.0 ** (-s_b)                # (L, r, 3)
@@ -861,10 +904,11 @@ class KeyFrame:
         if self.frame_index >= seq.frame_bound:
             fail("R13", f"KEYF frame_index {self.frame_index} past SEQH's frame_count")
         flags = rd.u8()
-        if flags & ~0x1F:   # bits 0-2, and bits 3 and 4 since 1.6
+        if flags & ~0x3F:   # bits 0-2, bits 3 and 4 since 1.6, bit 5 since 1.7
             fail("R3", "KEYF reserved flag bits set")
         has_map, has_modes, map_deltas = flags & 1, flags & 2, flags & 4
         self.split_coefficients = bool(flags & 8)   # §3.3, since 1.6: the GOP's, here or in RMOD
+        self.depth_first = bool(flags & 32)         # §3.3, since 1.7: the coefficients' order
         map_neighbours = flags & 16
         if map_deltas and not has_map:
             fail("R13", "KEYF vertex_map_deltas without has_vertex_map")
@@ -954,7 +998,7 @@ class Decoder:
         self.conk = None            # listed points, until the first KEYF completes the faces
         self.texc = None            # TEXC's payload (§3.2a), until the faces are known
         self.uvs = None             # (uv table, per-corner entries) once read
-        self.lower = None
+        self.orders = {}      # coefficient_order(): False, True (depth-first, 1.7)
         self.vmap = None
         self.next_frame = 0
         self.frames_out = 0
@@ -1015,7 +1059,6 @@ class Decoder:
                     fail("R9", f"{name} out of order")
                 if name == "CONN":
                     self.faces = parse_conn(payload, self.seq)
-                    self.lower = lower_neighbours(self.faces, self.seq.V)
                     self.read_texc()
                 else:
                     self.conk = parse_conk(payload, self.seq)
@@ -1071,11 +1114,10 @@ class Decoder:
         if self.faces is None:        # §3.2b: the first KEYF completes CONK's connectivity
             self.faces = faces_from_conk(self.conk, kf.draco_faces, kf.draco_points.shape[0],
                                          kf.vmap, seq)
-            self.lower = lower_neighbours(self.faces, seq.V)
             self.read_texc()
         modes = None
         if kf.modes_fields is not None:
-            modes = ResidualModes(kf.rd, seq, kf.frame_index, self.lower, "KEYF", "R13",
+            modes = ResidualModes(kf.rd, seq, kf.frame_index, self.coefficient_order(kf.depth_first), "KEYF", "R13",
                                   self.limits, kf.split_coefficients)
         kf.rd.done()
         self.vmap = kf.vmap
@@ -1089,8 +1131,19 @@ class Decoder:
         self.gop = {"solver": solver, "modes": modes, "m": 0, "had_modes": kf.modes_fields is not None,
                     "labels": np.zeros(seq.F, np.int64), "k": None,
                     "M1": None, "M2": None, "P1": qa.copy(), "P2": qa.copy(),
-                    "A": kf.anchors.size, "K": K64, "split": kf.split_coefficients, "intermediates": None}
+                    "A": kf.anchors.size, "K": K64, "split": kf.split_coefficients,
+                    "depth_first": kf.depth_first, "intermediates": None}
         self.emit(K64, key=True)
+
+    def coefficient_order(self, depth_first):
+        """§3.3: the order of the mode coefficients and each one's earlier neighbours, formed from
+        the faces at the first GOP that needs it."""
+        if depth_first not in self.orders:
+            if depth_first:
+                self.orders[True] = depth_first_order(self.faces, self.seq.V)
+            else:
+                self.orders[False] = lower_neighbours(self.faces, self.seq.V) + (None,)
+        return self.orders[depth_first]
 
     def rmod(self, payload):
         g = self.gop
@@ -1100,8 +1153,8 @@ class Decoder:
         fi = rd.u32()
         if fi != self.next_frame - 1:
             fail("R19", f"RMOD frame_index {fi} is not its KEYF's")
-        g["modes"] = ResidualModes(rd, self.seq, fi, self.lower, "RMOD", "R19", self.limits,
-                                   g["split"])
+        g["modes"] = ResidualModes(rd, self.seq, fi, self.coefficient_order(g["depth_first"]), "RMOD", "R19",
+                                   self.limits, g["split"])
         g["had_modes"] = True
         rd.done()
 

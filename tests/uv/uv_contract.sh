@@ -12,8 +12,8 @@ fast=(--gop 4 --clusters 8)
 "$python" "$here/make_textured.py" "$sample" "$work/tex" --frames 8 >/dev/null
 "$python" "$here/make_textured.py" "$sample" "$work/flat" --frames 8 --no-seam >/dev/null
 check "encode the textured sample" "$tools/ltmc-enc" "$work/tex" -o "$work/tex.ltmc" "${fast[@]}"
-check "  ... a 1.6 file whose ltmc-info counts the texture coordinates" \
-  bash -c "'$tools/ltmc-info' '$work/tex.ltmc' | grep -q 'version 1.6' && '$tools/ltmc-info' '$work/tex.ltmc' | grep -q 'texture coordinates: [0-9]* pairs at 12 bits'"
+check "  ... a 1.7 file whose ltmc-info counts the texture coordinates" \
+  bash -c "'$tools/ltmc-info' '$work/tex.ltmc' | grep -q 'version 1.7' && '$tools/ltmc-info' '$work/tex.ltmc' | grep -q 'texture coordinates: [0-9]* pairs at 12 bits'"
 check "  ... and --json too" bash -c "'$tools/ltmc-info' '$work/tex.ltmc' --json | grep -q '\"uv_count\": [1-9]'"
 check "decode to OBJ with vt and f v/vt" "$tools/ltmc-dec" "$work/tex.ltmc" -o "$work/obj"
 check "  ... within half a step: 0.5 texels of a 4096² texture" \

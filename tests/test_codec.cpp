@@ -571,6 +571,7 @@ TEST_CASE("a target chooses each key frame's qp, and the decoder gives the error
   app::MeshSequence sequence = app::open_mesh_sequence(LTMC_SAMPLE_DIR);
   EncoderOptions options;
   options.gop_length = 20;
+  options.key_frame_qp = 14;
   options.target = {EncoderTarget::Measure::kKg, 0.5};
   std::vector<GopRecord> gops;
   const std::vector<uint8_t> bytes = encode_with_gop_records(options, sequence, gops);

@@ -34,7 +34,12 @@ struct EncoderOptions {
   uint32_t gop_length = 150;
   bool key_frames_at_cuts = true;
   uint32_t clusters = 32;        // k-means clusters per intermediate frame
-  int key_frame_qp = 14;         // Draco position quantisation bits for key frames
+  // Draco position quantisation bits for key frames. 11: a step of about 2^-11 of the box, one bit
+  // finer than the mode coefficients' 2^-10 of its diagonal, where the key frame's error is still
+  // below what the modes leave. Coarser than the 14 before: at the defaults horse-gallop takes 5.5 %
+  // fewer bits at the same KG, crane 4.5 % (KG +1 %), pcow 3.6 % (KG -2.6 %); chickenCrossing 3.5 %
+  // more (KG -3 %).
+  int key_frame_qp = 11;
   uint32_t extra_anchors = 16;   // anchors spread by farthest-point sampling beyond the required ones
   int matrix_step_log2 = 5;      // cluster matrices are quantised to steps of 2^-5
   // Matrix residuals are rounded towards zero by this many steps: those within 0.5 + dead zone

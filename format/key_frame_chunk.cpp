@@ -105,7 +105,8 @@ std::vector<uint8_t> serialize(const KeyFrameChunk& c, KeyFrameLayout* layout) {
   const bool deltas = c.has_vertex_map && c.vertex_map_as_deltas && !neighbours;
   w.u8(uint8_t((c.has_vertex_map ? 1 : 0) | (c.modes.mode_count > 0 ? 2 : 0) | (deltas ? 4 : 0) |
                (c.split_mode_coefficients ? 8 : 0) | (neighbours ? kVertexMapNeighboursFlag : 0) |
-               (c.mode_coefficients_depth_first ? kModeCoefficientsDepthFirstFlag : 0)));
+               (c.mode_coefficients_depth_first ? kModeCoefficientsDepthFirstFlag : 0) |
+               (c.mode_values_by_mode ? kModeValuesByModeFlag : 0)));
   size_t header_end = w.size();
   w.varint(c.draco_mesh.size());
   w.bytes(c.draco_mesh);
@@ -133,7 +134,7 @@ bool parse(const std::vector<uint8_t>& payload, const SequenceHeader& h, const D
   c.frame_index = r.u32();
   uint8_t flags = r.u8();
   if (!r.ok()) return error = "key frame chunk is cut short", false;
-  if (flags & ~(15 | kVertexMapNeighboursFlag | kModeCoefficientsDepthFirstFlag))
+  if (flags & ~(15 | kVertexMapNeighboursFlag | kModeCoefficientsDepthFirstFlag | kModeValuesByModeFlag))
     return error = "key frame: unknown flags", false;
   if (c.frame_index >= h.frame_count) return error = "key frame: frame index past the frame count", false;
   c.has_vertex_map = (flags & 1) != 0;
@@ -141,6 +142,7 @@ bool parse(const std::vector<uint8_t>& payload, const SequenceHeader& h, const D
   c.split_mode_coefficients = (flags & 8) != 0;
   c.vertex_map_by_neighbours = (flags & kVertexMapNeighboursFlag) != 0;
   c.mode_coefficients_depth_first = (flags & kModeCoefficientsDepthFirstFlag) != 0;
+  c.mode_values_by_mode = (flags & kModeValuesByModeFlag) != 0;
   if (c.vertex_map_as_deltas && !c.has_vertex_map) return error = "key frame: map deltas without a vertex map", false;
   if (c.vertex_map_by_neighbours && !c.has_vertex_map)
     return error = "key frame: map by neighbours without a vertex map", false;

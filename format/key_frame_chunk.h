@@ -17,6 +17,7 @@ namespace ltmc::format {
 // only with the key frame's Draco faces (codec/common/vertex_map_neighbours.h).
 constexpr uint8_t kVertexMapNeighboursFlag = 16;  // KEYF flag bit 4, since 1.6 (bit 3: split_mode_coefficients)
 constexpr uint8_t kModeCoefficientsDepthFirstFlag = 32;  // KEYF flag bit 5, since 1.7
+constexpr uint8_t kModeValuesByModeFlag = 64;            // KEYF flag bit 6, since 1.7
 
 struct VertexMapNeighbourCode {
   std::vector<uint32_t> symbols;  // V
@@ -48,6 +49,9 @@ struct KeyFrameChunk {
   // Format 1.7 (flag bit 5): the GOP's mode coefficients are sent and predicted along the
   // depth-first walk of the mesh (codec/common/coefficient_order.h) instead of the input's order.
   bool mode_coefficients_depth_first = false;
+  // Format 1.7 (flag bit 6): the GOP's mode values mode by mode, each predicted by the frame before
+  // (codec/common/residual_modes.h), instead of frame by frame by constant velocity.
+  bool mode_values_by_mode = false;
   // Format 1.2 (flag bit 1): the GOP's residual modes, inside the KEYF. Since 1.3 the encoder
   // sends them in an RMOD chunk after the KEYF instead (residual_modes_chunk.h).
   ResidualModeFields modes;

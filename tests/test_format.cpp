@@ -370,10 +370,10 @@ TEST_CASE("R13: a vertex map by neighbours without a map, with deltas, or with t
   }
 }
 
-TEST_CASE("R3: KEYF flag bits 6-7 stay reserved in 1.7", "[format]") {
+TEST_CASE("R3: KEYF flag bit 7 stays reserved in 1.7", "[format]") {
   KeyFrameChunk back;
   std::string error;
-  for (int bit : {6, 7}) {
+  for (int bit : {7}) {
     std::vector<uint8_t> bytes = serialize(key_frame_with_neighbour_code());
     bytes[4] |= uint8_t(1u << bit);
     REQUIRE_FALSE(parse(bytes, small_header(), DecodeLimits{}, back, error));

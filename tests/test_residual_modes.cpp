@@ -115,15 +115,22 @@ TEST_CASE("coefficients and mode values come back exactly from their residuals",
   std::vector<int64_t> values;
   for (int frame = 0; frame < 6; ++frame)
     for (uint32_t i = 0; i < modes * 3; ++i) values.push_back(int64_t(frame * frame) - int64_t(i));
-  std::vector<int32_t> value_residuals;
-  REQUIRE(mode_value_residuals(values, modes, value_residuals));
-  std::vector<int64_t> values_back;
-  REQUIRE(reconstruct_mode_values(value_residuals, modes, values_back));
-  REQUIRE(values_back == values);
-  // Hostile residuals that would leave ±2^40 are refused, not wrapped: at the largest residual,
-  // constant velocity leaves the range within a few hundred frames.
-  value_residuals.assign(1000 * modes * 3, INT32_MAX);
-  REQUIRE_FALSE(reconstruct_mode_values(value_residuals, modes, values_back));
+  for (bool by_mode : {false, true}) {
+    std::vector<int32_t> value_residuals;
+    REQUIRE(mode_value_residuals(values, modes, by_mode, value_residuals));
+    std::vector<int64_t> values_back;
+    REQUIRE(reconstruct_mode_values(value_residuals, modes, by_mode, values_back));
+    REQUIRE(values_back == values);
+    if (by_mode) {  // mode 0's x through the frames, each against the frame before: 0, 1, 3, 5, 7, 9
+      REQUIRE(value_residuals[0] == 0);
+      REQUIRE(std::vector<int32_t>(value_residuals.begin() + 1, value_residuals.begin() + 6) ==
+              std::vector<int32_t>{1, 3, 5, 7, 9});
+    }
+    // Hostile residuals that would leave ±2^40 are refused, not wrapped: at the largest residual,
+    // constant velocity leaves the range within a few hundred frames, the frame before within 512.
+    value_residuals.assign(1000 * modes * 3, INT32_MAX);
+    REQUIRE_FALSE(reconstruct_mode_values(value_residuals, modes, by_mode, values_back));
+  }
 }
 
 TEST_CASE("mode coefficients kept as int16, int32 or double add exactly the same amounts", "[modes]") {

@@ -87,6 +87,7 @@ TEST_CASE("the encoder writes a 1.7 file whose key frames with modes name the sp
     if (chunk.type != format::kKeyFrameChunk) continue;
     REQUIRE((chunk.payload[4] & 8) != 0);  // flags, after the u32 frame index
     REQUIRE((chunk.payload[4] & 32) != 0);  // and, since 1.7, in the depth-first order
+    REQUIRE((chunk.payload[4] & 64) != 0);  // with the mode values by mode
     ++key_frames;
   }
   REQUIRE(key_frames == 2);

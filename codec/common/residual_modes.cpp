@@ -57,9 +57,22 @@ bool coefficient_residuals(const std::vector<int64_t>& q, uint32_t modes, const 
   return true;
 }
 
-bool reconstruct_mode_values(const std::vector<int32_t>& residuals, uint32_t modes, std::vector<int64_t>& values) {
+bool reconstruct_mode_values(const std::vector<int32_t>& residuals, uint32_t modes, bool by_mode,
+                             std::vector<int64_t>& values) {
   const size_t per_frame = size_t(modes) * 3;
   values.resize(residuals.size());
+  if (by_mode) {
+    const size_t frames = per_frame ? residuals.size() / per_frame : 0;
+    for (size_t i = 0; i < per_frame; ++i) {  // a mode's x, y or z through the frames
+      int64_t previous = 0;
+      for (size_t frame = 0; frame < frames; ++frame) {
+        const int64_t value = previous + residuals[i * frames + frame];  // |residual| < 2^31: no overflow
+        if (value < -kMaxQuantised || value > kMaxQuantised) return false;
+        values[frame * per_frame + i] = previous = value;
+      }
+    }
+    return true;
+  }
   ConstantVelocityTrack track;
   track.start(std::vector<int64_t>(per_frame, 0));
   for (size_t frame = 0; frame * per_frame < residuals.size(); ++frame) {
@@ -72,9 +85,23 @@ bool reconstruct_mode_values(const std::vector<int32_t>& residuals, uint32_t mod
   return true;
 }
 
-bool mode_value_residuals(const std::vector<int64_t>& values, uint32_t modes, std::vector<int32_t>& residuals) {
+bool mode_value_residuals(const std::vector<int64_t>& values, uint32_t modes, bool by_mode,
+                          std::vector<int32_t>& residuals) {
   const size_t per_frame = size_t(modes) * 3;
   residuals.resize(values.size());
+  if (by_mode) {
+    const size_t frames = per_frame ? values.size() / per_frame : 0;
+    for (size_t i = 0; i < per_frame; ++i) {
+      int64_t previous = 0;
+      for (size_t frame = 0; frame < frames; ++frame) {
+        const int64_t r = values[frame * per_frame + i] - previous;
+        if (r < INT32_MIN || r > INT32_MAX) return false;
+        residuals[i * frames + frame] = int32_t(r);
+        previous = values[frame * per_frame + i];
+      }
+    }
+    return true;
+  }
   ConstantVelocityTrack track;
   track.start(std::vector<int64_t>(per_frame, 0));
   for (size_t frame = 0; frame * per_frame < values.size(); ++frame) {

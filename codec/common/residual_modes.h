@@ -24,11 +24,25 @@ bool reconstruct_coefficients(const std::vector<int32_t>& residuals, uint32_t mo
 bool coefficient_residuals(const std::vector<int64_t>& coefficients, uint32_t modes, const CoefficientOrder& order,
                            std::vector<int32_t>& residuals);
 
-// Mode values, 3 per mode per frame, are predicted by constant velocity from the two frames before
-// (zero before the first). Decoder side: residuals to values (same layout, frame by frame); false
-// if a value leaves ±2^40. Encoder side: the inverse; false if a residual leaves 32 bits.
-bool reconstruct_mode_values(const std::vector<int32_t>& residuals, uint32_t modes, std::vector<int64_t>& values);
-bool mode_value_residuals(const std::vector<int64_t>& values, uint32_t modes, std::vector<int32_t>& residuals);
+// How a GOP's KEYF says its residual modes are sent (flag bits 5 and 6, since 1.7; both clear
+// before): the coefficients along the depth-first order (coefficient_order.h), the values mode by
+// mode (below).
+struct ModeLayout {
+  bool coefficients_depth_first = false;
+  bool values_by_mode = false;
+};
+
+// Mode values, 3 per mode per frame (values frame by frame). Formats 1.2–1.6: the residuals frame by
+// frame too, each value predicted by constant velocity from the two frames before (zero before
+// the first). `by_mode` (1.7, KEYF flag bit 6): the residuals mode by mode, x y z, frame
+// by frame, each value predicted by the one of the frame before (zero before the first): a GOP's
+// temporal modes oscillate, which constant velocity overshoots, and one mode's values follow each
+// other in the block (at the defaults the values take 5–22 % fewer bytes). Decoder side: residuals to values;
+// false if a value leaves ±2^40. Encoder side: the inverse; false if a residual leaves 32 bits.
+bool reconstruct_mode_values(const std::vector<int32_t>& residuals, uint32_t modes, bool by_mode,
+                             std::vector<int64_t>& values);
+bool mode_value_residuals(const std::vector<int64_t>& values, uint32_t modes, bool by_mode,
+                          std::vector<int32_t>& residuals);
 
 // The quantised coefficients as the decoder keeps them for a GOP: mode by mode, so that applying
 // one mode is one pass over the vertices, and each mode in the narrowest type that holds its

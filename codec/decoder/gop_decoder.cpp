@@ -24,7 +24,8 @@ bool GopDecoder::start(const format::SequenceHeader& header, const std::vector<u
   return true;
 }
 
-bool GopDecoder::start_residual_modes(format::ResidualModeFields modes, bool depth_first, std::string& error) {
+bool GopDecoder::start_residual_modes(format::ResidualModeFields modes, ModeLayout layout, std::string& error) {
+  const bool depth_first = layout.coefficients_depth_first;
   mode_count_ = modes.mode_count;
   mode_frames_ = modes.mode_frames;
   mode_frame_ = 0;
@@ -36,7 +37,7 @@ bool GopDecoder::start_residual_modes(format::ResidualModeFields modes, bool dep
     return error = "a mode coefficient leaves the quantised range", false;
   std::vector<int32_t>().swap(modes.coefficient_residuals);
   std::vector<int64_t> values;
-  if (!reconstruct_mode_values(modes.mode_value_residuals, mode_count_, values))
+  if (!reconstruct_mode_values(modes.mode_value_residuals, mode_count_, layout.values_by_mode, values))
     return error = "a mode value leaves the quantised range", false;
   const double scale = std::ldexp(header_->anchor_step, modes.coefficient_step_shift - modes.mode_step_log2);
   scaled_mode_values_.resize(values.size());

@@ -23,10 +23,10 @@ class GopDecoder {
   bool start(const format::SequenceHeader& header, const std::vector<uint32_t>& faces,
              const std::vector<double>& key_positions, const std::vector<uint32_t>& skipped_faces,
              std::vector<uint32_t> anchors, std::string& error);
-  // The GOP's residual modes, from its KEYF (1.2) or the RMOD after it (1.3), their coefficients
-  // in the depth-first order or the input's (the KEYF's flag bit 5, since 1.7). Taken by value:
-  // the coefficients' residuals are freed as soon as they are spent.
-  bool start_residual_modes(format::ResidualModeFields modes, bool depth_first, std::string& error);
+  // The GOP's residual modes, from its KEYF (1.2) or the RMOD after it (1.3), laid out as its KEYF
+  // says (flag bits 5 and 6, since 1.7). Taken by value: the coefficients' residuals are freed as
+  // soon as they are spent.
+  bool start_residual_modes(format::ResidualModeFields modes, ModeLayout layout, std::string& error);
   // The next intermediate frame's positions (3 per vertex), from its parsed INTF. Taken by value:
   // its label changes (a GOP's first frame has one per face) are freed before the solve, whose
   // first factors the system.

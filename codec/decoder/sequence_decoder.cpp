@@ -64,7 +64,7 @@ struct SequenceDecoder::State {
   KeyFrameIndex key_frame_index;     // for seek(), built on the first one
   std::vector<uint32_t> vertex_map;  // the latest key frame's that carried one
   bool split_mode_coefficients = false;  // the latest key frame's flag bit 3, for its RMOD's layout
-  bool depth_first_coefficients = false;  // and bit 5 (1.7), for the order of its coefficients
+  ModeLayout mode_layout;                 // and bits 5 and 6 (1.7), for the order of its modes
   GopDecoder gop;
   // How the GOP being decoded sends its intermediate frames: one INTF each, or (1.6) all in one
   // INTG, whose frames wait in gop_frames until next_frame() takes them. A GOP may not mix them.
@@ -400,7 +400,7 @@ bool SequenceDecoder::State::decode_key_frame_chunk(const format::Chunk& chunk, 
   if (!format::parse(chunk.payload, bounds(), limits, key, message, &kind)) return fail(where(chunk) + message, kind);
   if (key.frame_index != next_index) return fail(where(chunk) + "frame index out of order");
   split_mode_coefficients = key.split_mode_coefficients;
-  depth_first_coefficients = key.mode_coefficients_depth_first;
+  mode_layout = {key.mode_coefficients_depth_first, key.mode_values_by_mode};
   if (key.has_vertex_map && !key.vertex_map_by_neighbours)
     vertex_map = std::move(key.vertex_map);
   else if (!key.has_vertex_map && vertex_map.empty())
@@ -422,7 +422,7 @@ bool SequenceDecoder::State::decode_key_frame_chunk(const format::Chunk& chunk, 
   if (!gop.start(header, faces, key_positions, key.skipped_faces, std::move(key.anchors), message))
     return fail(where(chunk) + message);
   const bool modes_in_key_frame = key.modes.mode_count > 0;  // 1.2; from 1.3 an RMOD may come next
-  if (modes_in_key_frame && !gop.start_residual_modes(std::move(key.modes), depth_first_coefficients, message))
+  if (modes_in_key_frame && !gop.start_residual_modes(std::move(key.modes), mode_layout, message))
     return fail(where(chunk) + message);
   stage = modes_in_key_frame ? Stage::kInGop : Stage::kModesMayFollow;
   intermediate_chunks = IntermediateChunks::kNoneYet;
@@ -440,7 +440,7 @@ bool SequenceDecoder::State::decode_residual_modes_chunk(const format::Chunk& ch
   format::DecodeErrorKind kind = format::DecodeErrorKind::kMalformed;
   if (!format::parse(chunk.payload, bounds(), limits, modes, message, &kind)) return fail(where(chunk) + message, kind);
   if (modes.frame_index + 1 != next_index) return fail(where(chunk) + "not the frame index of its key frame");
-  return gop.start_residual_modes(std::move(modes.modes), depth_first_coefficients, message) ||
+  return gop.start_residual_modes(std::move(modes.modes), mode_layout, message) ||
          fail(where(chunk) + message);
 }
 

@@ -311,7 +311,7 @@ bool code_modes(const SequenceContext& sequence, const QuantisedModes& modes, si
   fields.coefficient_step_shift = sequence.coefficient_step_shift();
   fields.mode_step_log2 = sequence.options.mode_value_step_log2;
   fields.mode_frames = uint32_t(intermediate_frames);
-  if (!mode_value_residuals(modes.values, modes.modes, fields.mode_value_residuals) ||
+  if (!mode_value_residuals(modes.values, modes.modes, /*by_mode=*/true, fields.mode_value_residuals) ||  // 1.7
       !coefficient_residuals(modes.coefficients, modes.modes, sequence.coefficient_order, fields.coefficient_residuals)) {
     fields = format::ResidualModeFields{};
     return false;

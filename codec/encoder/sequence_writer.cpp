@@ -49,7 +49,8 @@ GopRecord SequenceWriter::add_gop(CodedGop& gop) {
   format::ResidualModesChunk modes_chunk{chunk.frame_index, std::move(chunk.modes), kSplitModeCoefficients};
   chunk.modes = {};
   chunk.split_mode_coefficients = kSplitModeCoefficients && modes_chunk.modes.mode_count > 0;
-  chunk.mode_coefficients_depth_first = modes_chunk.modes.mode_count > 0;  // 1.7: the encoder's order
+  chunk.mode_coefficients_depth_first = modes_chunk.modes.mode_count > 0;  // 1.7: the encoder's layout
+  chunk.mode_values_by_mode = modes_chunk.modes.mode_count > 0;
   format::KeyFrameLayout key_layout;
   std::vector<uint8_t> payload = format::serialize(chunk, &key_layout);
   FrameRecord key_record;

@@ -651,8 +651,8 @@ class ResidualModes:
     """r modes over L intermediate frames: vertex v of intermediate frame m gains
     sum_i Q_i(v) h 2^e * B_i(m) 2^-s_b (§3.3)."""
 
-    def __init__(self, rd, seq, frame_index, lower, what, rule, limits, split):
-        """lower: (indptr, indices, order) of coefficient_order()."""
+    def __init__(self, rd, seq, frame_index, lower, what, rule, limits, split, by_mode=False):
+        """lower: (indptr, indices, order) of coefficient_order(); by_mode: KEYF flag bit 6."""
         r = rd.u8()
         e = rd.i8()
         s_b = rd.u8()
@@ -670,21 +670,27 @@ class ResidualModes:
             fail("R17", f"{what}: the residual modes take decoding past the memory limit")
         self.r, self.L = r, L
         # Mode values: frame by frame, mode by mode, x y z; residuals against 2B' - B''.
+        # Since 1.7 (by_mode), mode by mode, x y z, frame by frame, against B'.
         vals = decode_varints(read_block(rd, 30 * r * L, f"{what} mode values"),
                               f"{what} mode values", signed=True)
         if vals.size != 3 * r * L:
             fail(rule, f"{what}: mode value block without exactly 3rL = {3 * r * L} values")
         check_residuals(vals, f"{what} mode values", rule)
-        res = vals.reshape(L, r, 3)
-        B = np.empty((L, r, 3), np.int64)
-        b1 = np.zeros((r, 3), np.int64)   # B'
-        b2 = np.zeros((r, 3), np.int64)   # B''
-        for m in range(L):
-            q = 2 * b1 - b2 + res[m]
-            if np.abs(q).max() > BOUND40:
+        if by_mode:   # since 1.7: mode by mode, x y z, frame by frame; residuals against the frame before
+            B = np.ascontiguousarray(np.cumsum(vals.reshape(r, 3, L), axis=2).transpose(2, 0, 1))
+            if np.abs(B).max() > BOUND40:   # every partial sum is a value; |sum| < 2^31 L: exact
                 fail(rule, f"{what}: a mode value outside ±2^40")
-            B[m] = q
-            b2, b1 = b1, q
+        else:
+            res = vals.reshape(L, r, 3)
+            B = np.empty((L, r, 3), np.int64)
+            b1 = np.zeros((r, 3), np.int64)   # B'
+            b2 = np.zeros((r, 3), np.int64)   # B''
+            for m in range(L):
+                q = 2 * b1 - b2 + res[m]
+                if np.abs(q).max() > BOUND40:
+                    fail(rule, f"{what}: a mode value outside ±2^40")
+                B[m] = q
+                b2, b1 = b1, q
         # Mode coefficients: mode by mode, vertex by vertex; residuals against the rounded mean
         # of the lower neighbours (P = 0 without any). Since 1.7 (depth_first), position by
         # position along the depth-first walk, against the mean of the earlier neighbours.
@@ -904,11 +910,12 @@ class KeyFrame:
         if self.frame_index >= seq.frame_bound:
             fail("R13", f"KEYF frame_index {self.frame_index} past SEQH's frame_count")
         flags = rd.u8()
-        if flags & ~0x3F:   # bits 0-2, bits 3 and 4 since 1.6, bit 5 since 1.7
+        if flags & ~0x7F:   # bits 0-2, bits 3 and 4 since 1.6, bits 5 and 6 since 1.7
             fail("R3", "KEYF reserved flag bits set")
         has_map, has_modes, map_deltas = flags & 1, flags & 2, flags & 4
         self.split_coefficients = bool(flags & 8)   # §3.3, since 1.6: the GOP's, here or in RMOD
         self.depth_first = bool(flags & 32)         # §3.3, since 1.7: the coefficients' order
+        self.values_by_mode = bool(flags & 64)      # §3.3, since 1.7: the mode values' layout
         map_neighbours = flags & 16
         if map_deltas and not has_map:
             fail("R13", "KEYF vertex_map_deltas without has_vertex_map")
@@ -1118,7 +1125,7 @@ class Decoder:
         modes = None
         if kf.modes_fields is not None:
             modes = ResidualModes(kf.rd, seq, kf.frame_index, self.coefficient_order(kf.depth_first), "KEYF", "R13",
-                                  self.limits, kf.split_coefficients)
+                                  self.limits, kf.split_coefficients, kf.values_by_mode)
         kf.rd.done()
         self.vmap = kf.vmap
         K64 = kf.K.astype(np.float64)
@@ -1132,7 +1139,7 @@ class Decoder:
                     "labels": np.zeros(seq.F, np.int64), "k": None,
                     "M1": None, "M2": None, "P1": qa.copy(), "P2": qa.copy(),
                     "A": kf.anchors.size, "K": K64, "split": kf.split_coefficients,
-                    "depth_first": kf.depth_first, "intermediates": None}
+                    "depth_first": kf.depth_first, "by_mode": kf.values_by_mode, "intermediates": None}
         self.emit(K64, key=True)
 
     def coefficient_order(self, depth_first):
@@ -1154,7 +1161,7 @@ class Decoder:
         if fi != self.next_frame - 1:
             fail("R19", f"RMOD frame_index {fi} is not its KEYF's")
         g["modes"] = ResidualModes(rd, self.seq, fi, self.coefficient_order(g["depth_first"]), "RMOD", "R19",
-                                   self.limits, g["split"])
+                                   self.limits, g["split"], g["by_mode"])
         g["had_modes"] = True
         rd.done()
 

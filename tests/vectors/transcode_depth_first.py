@@ -1,9 +1,11 @@
 """Re-sends a 1.6 file's residual mode coefficients in 1.7's depth-first order (spec §3.3, KEYF
-flag bit 5), losslessly: the same quantised coefficients, predicted and laid out along the walk,
-so the frames are bit for bit those of the input. It made pcow-5frames-gop3-k8-depthfirst-v1.7
-from pcow-5frames-gop3-k8-splitcoef-v1.6 (tests/vectors/MANIFEST):
+flag bit 5), and with --values-by-mode its mode values mode by mode (flag bit 6), losslessly: the
+same quantised coefficients and values, predicted and laid out as 1.7 says, so the frames are bit
+for bit those of the input. From pcow-5frames-gop3-k8-splitcoef-v1.6 (tests/vectors/MANIFEST) it
+made pcow-5frames-gop3-k8-depthfirst-v1.7, and with --values-by-mode
+pcow-5frames-gop3-k8-valuesbymode-v1.7:
 
-    python3 tests/vectors/transcode_depth_first.py IN.ltmc OUT.ltmc
+    python3 tests/vectors/transcode_depth_first.py IN.ltmc OUT.ltmc [--values-by-mode]
 
 Only for files whose GOPs carry their modes in an RMOD with split_mode_coefficients, as 1.6
 encoders write them. Uses the second decoder (spec/reference) for everything it reads."""
@@ -44,22 +46,19 @@ def chunk(name, payload):
     return head + payload + struct.pack("<I", L.crc32c(head + payload))
 
 
-def main(src, dst):
+def main(src, dst, values_by_mode):
     data = open(src, "rb").read()
     decoder = L.Decoder(data, lambda frame: None)
     quantised = []   # per RMOD, the decoder's Q (r x V) as the 1.6 order gave it
+    mode_values = []  # per RMOD, its B (L x r x 3), as integers
     original_init = L.ResidualModes.__init__
 
-    def keep(self, rd, seq, frame_index, lower, what, rule, limits, split):
-        original_init(self, rd, seq, frame_index, lower, what, rule, limits, split)
-        quantised.append(np.rint(self.C.T / self.C_step).astype(np.int64))
-
-    def keep_step(self, rd, seq, frame_index, lower, what, rule, limits, split):
-        start = rd.pos
-        r, e = rd.data[start], struct.unpack_from("<b", rd.data, start + 1)[0]
-        self.C_step = seq.h * 2.0 ** e
-        keep(self, rd, seq, frame_index, lower, what, rule, limits, split)
-    L.ResidualModes.__init__ = keep_step
+    def keep(self, rd, seq, *rest):
+        e, s_b = struct.unpack_from("<bB", rd.data, rd.pos + 1)   # after r
+        original_init(self, rd, seq, *rest)
+        quantised.append(np.rint(self.C.T / (seq.h * 2.0 ** e)).astype(np.int64))
+        mode_values.append(np.rint(self.B * 2.0 ** s_b).astype(np.int64))
+    L.ResidualModes.__init__ = keep
     decoder.run()
     L.ResidualModes.__init__ = original_init
     decoder.next_frame = 0   # chunks() again, for the bytes
@@ -80,13 +79,17 @@ def main(src, dst):
             key_frames.append((struct.unpack_from("<I", payload, 0)[0], len(out)))
             flags = payload[4]
             assert flags & 8, "the GOP's modes are not in the split layout"
-            payload = payload[:4] + bytes([flags | 32]) + payload[5:]
+            payload = payload[:4] + bytes([flags | 32 | (64 if values_by_mode else 0)]) + payload[5:]
         elif name == "RMOD":
             rd = L.Reader(payload, "RMOD", "R19")
             rd.u32(), rd.u8(), rd.i8(), rd.u8(), rd.varint()
             head = payload[:rd.pos]
             values_size = rd.varint()
             values = payload[rd.pos - len(varint(values_size)):rd.pos + values_size]
+            if values_by_mode:   # mode by mode, x y z, frame by frame, against the frame before
+                B = mode_values[gop].transpose(1, 2, 0)
+                residuals = np.diff(B, axis=2, prepend=0)
+                values = block(b"".join(svarint(int(t)) for t in residuals.ravel()))
             Q = quantised[gop][:, order]   # positions
             gop += 1
             r, V = Q.shape
@@ -109,4 +112,4 @@ def main(src, dst):
 
 
 if __name__ == "__main__":
-    main(sys.argv[1], sys.argv[2])
+    main(sys.argv[1], sys.argv[2], "--values-by-mode" in sys.argv[3:])

@@ -21,7 +21,6 @@ int64_t predicted_coefficient(const std::vector<int64_t>& q, uint32_t modes, con
   return int64_t(sum >= 0 ? (sum + count / 2) / count : -((-sum + count / 2) / count));
 }
 
-
 LowerNeighbours LowerNeighbours::of(const std::vector<uint32_t>& faces, uint32_t vertex_count) {
   // Each corner pair once per face, as (higher, lower); sorted and deduplicated.
   std::vector<uint64_t> pairs;

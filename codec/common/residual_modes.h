@@ -32,13 +32,14 @@ struct ModeLayout {
   bool values_by_mode = false;
 };
 
-// Mode values, 3 per mode per frame (values frame by frame). Formats 1.2–1.6: the residuals frame by
-// frame too, each value predicted by constant velocity from the two frames before (zero before
-// the first). `by_mode` (1.7, KEYF flag bit 6): the residuals mode by mode, x y z, frame
-// by frame, each value predicted by the one of the frame before (zero before the first): a GOP's
-// temporal modes oscillate, which constant velocity overshoots, and one mode's values follow each
-// other in the block (at the defaults the values take 5–22 % fewer bytes). Decoder side: residuals to values;
-// false if a value leaves ±2^40. Encoder side: the inverse; false if a residual leaves 32 bits.
+// Mode values, 3 per mode per frame (values frame by frame). Formats 1.2–1.6: the residuals frame
+// by frame too, each value predicted by constant velocity from the two frames before (zero before
+// the first). `by_mode` (1.7, KEYF flag bit 6): the residuals mode by mode, x y z, frame by frame,
+// each value predicted by the one of the frame before (zero before the first): a GOP's temporal
+// modes oscillate, which constant velocity overshoots, and one mode's values follow each other in
+// the block (at the defaults the values take 5–22 % fewer bytes). Decoder side: residuals to
+// values; false if a value leaves ±2^40. Encoder side: the inverse; false if a residual leaves 32
+// bits.
 bool reconstruct_mode_values(const std::vector<int32_t>& residuals, uint32_t modes, bool by_mode,
                              std::vector<int64_t>& values);
 bool mode_value_residuals(const std::vector<int64_t>& values, uint32_t modes, bool by_mode,

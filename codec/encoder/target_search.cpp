@@ -29,13 +29,16 @@ namespace {
 // the key frame's qp and the anchors are tried after the levels. The steps follow the best fixed settings at
 // equal KG on the shared sequences (tests/bench/targets.sh), which pair 2^-8 with 32 to 128
 // clusters and finer steps with 128 to 256; at the low rates of issue 23 (the SSDR KGs), the coarse
-// levels chose 2^-6 and 2^-7 (pcow: 8 clusters at 2^-7, 9 % fewer bytes than at 2^-8).
+// levels chose 2^-6 and 2^-7 (pcow: 8 clusters at 2^-7, 9 % fewer bytes than at 2^-8). Since
+// format 1.7 made the modes cheaper, 128 clusters also try 2^-9: crane's `--target bpvf=1` had
+// stopped at 64 clusters with all 64 modes at 2^-9 (0.838 bpvf, KG 0.393 %), its next steps over
+// the budget; at 128 it reaches 0.963 bpvf and KG 0.359 %.
 struct TargetLevel {
   uint32_t clusters;
   std::array<int8_t, 5> mode_coefficient_step_log2;  // coarse to fine; 0 ends the list
 };
 constexpr TargetLevel kTargetLevels[] = {{4, {6, 7, 8}},       {8, {6, 7, 8}},  {16, {6, 7, 8, 9}},
-                                         {32, {6, 7, 8, 9, 10}}, {64, {7, 8, 9, 10}}, {128, {8, 10}},
+                                         {32, {6, 7, 8, 9, 10}}, {64, {7, 8, 9, 10}}, {128, {8, 9, 10}},
                                          {256, {10, 12}}};
 constexpr int kTargetLevelCount = int(sizeof kTargetLevels / sizeof kTargetLevels[0]);
 constexpr int kFirstTargetLevel = 3;  // 32 clusters: the defaults' count, at both steps, then 64

@@ -1,13 +1,19 @@
 #include "codec/common/ldlt_factor.h"
 
+#include <cstdint>
+
 namespace ltmc {
 
 // Rows of the work vector are padded to four doubles: a row is then two aligned SSE2 pairs, and
 // its offset is a plain shift of the row number.
 void LdltFactor::solve3(double* b, std::vector<double>& scratch) const {
-  scratch.resize(size_t(n) * 4);
+  // y's rows of 4 on 64-byte boundaries, so that no row straddles a cache line: the scatter below
+  // is most of a frame's solve, and with the vector's own 16-byte alignment a seek on crane took
+  // 7 % longer, or not, by where the allocator happened to put the vector.
+  scratch.resize(size_t(n) * 4 + 8);
+  const uintptr_t address = reinterpret_cast<uintptr_t>(scratch.data());
   // Plain pointers, so that the compiler knows the stores into y cannot move the factor's arrays.
-  double* __restrict y = scratch.data();
+  double* __restrict y = reinterpret_cast<double*>((address + 63) & ~uintptr_t(63));
   const uint32_t* __restrict start = column_start.data();
   const uint32_t* __restrict rows = this->rows();
   const double* __restrict values = this->values();

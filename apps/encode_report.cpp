@@ -47,7 +47,7 @@ std::string encode_report_json(const EncodeReportInput& r) {
   j += "  \"vertices\": " + std::to_string(r.vertex_count) + ", \"faces\": " + std::to_string(r.face_count) +
        ", \"frames\": " + std::to_string(r.frame_count) + ",\n";
   j += "  \"options\": {\"gop\": " + std::to_string(o.gop_length) + ", \"clusters\": " + std::to_string(o.clusters) +
-       ", \"key_qp\": " + std::to_string(o.key_frame_qp) + ", \"anchors\": " + std::to_string(o.extra_anchors) +
+       ", \"key_qp\": " + std::to_string(ltmc::key_frame_qp_of(o)) + ", \"anchors\": " + std::to_string(o.extra_anchors) +
        ", \"matrix_bits\": " + std::to_string(o.matrix_step_log2) + ", \"labels\": " +
        (o.labels_per_gop ? "\"gop\"" : "\"frame\"") + ", \"threads\": " + std::to_string(o.threads) + "},\n";
   j += "  \"bytes\": " + parts_json(r.sizes) + ",\n";

@@ -287,9 +287,9 @@ int main(int argc, char** argv) {
   cli.add_option("--clusters", options.clusters, "k-means clusters per intermediate frame")
       ->check(CLI::Range(1u, 65536u))
       ->capture_default_str();
-  cli.add_option("--key-qp", options.key_frame_qp, "Draco position quantisation bits for key frames")
-      ->check(CLI::Range(1, 30))
-      ->capture_default_str();
+  cli.add_option("--key-qp", options.key_frame_qp,
+                 "Draco position quantisation bits for key frames (default: 11 with --labels gop, 14 with --labels frame)")
+      ->check(CLI::Range(1, 30));
   cli.add_option("--anchors", options.extra_anchors, "anchors spread over the mesh beyond the required ones")
       ->check(CLI::Range(0u, 4096u))
       ->capture_default_str();

@@ -131,7 +131,7 @@ TEST_CASE("a live encode with a target chooses its first key frame's qp under th
   REQUIRE(!gops.empty());
   // CONK went out before GOP 0 was coded, so its first key frame may only take a qp at which
   // Draco lists the same points (the sample lists none): it still goes below --key-qp.
-  CHECK(gops[0].key_frame_qp < options.key_frame_qp);
+  CHECK(gops[0].key_frame_qp < key_frame_qp_of(options));
   uint32_t frames = 0;
   const std::vector<float> decoded = decode_all(live, &frames);
   REQUIRE(frames == sample().frames.size());

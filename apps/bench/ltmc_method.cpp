@@ -95,7 +95,7 @@ MethodResult run_ltmc(const BenchSequence& sequence, const EncoderOptions& optio
   result.figures = {
       {"clusters", options.clusters},
       {"gop", options.gop_length},
-      {"key_qp", options.key_frame_qp},
+      {"key_qp", ltmc::key_frame_qp_of(options)},
       {"labels_per_gop", options.labels_per_gop ? 1 : 0},
       {"encoder_threads", options.threads},
       {"paper_eq11_bpvf", eq11.total()},

@@ -43,7 +43,7 @@ bool code_key_frame(const SequenceContext& sequence, uint32_t key, const std::ve
   CodedKeyFrame coded;
   if (precoded)
     coded = std::move(*precoded);
-  else if (!encode_key_frame(positions, sequence.key_faces, sequence.options.key_frame_qp, coded, error))
+  else if (!encode_key_frame(positions, sequence.key_faces, key_frame_qp_of(sequence.options), coded, error))
     return error = at_frame(key, error), false;
   state.decoded = std::move(coded.decoded);
   state.point_vertices = std::move(coded.point_vertices);
@@ -536,7 +536,7 @@ void finish_gop(const SequenceContext& sequence, uint32_t key, const std::vector
   record.frames = uint32_t(frames.size());
   for (const format::IntermediateFrameChunk& intermediate : draft.intermediates)
     record.max_clusters = std::max(record.max_clusters, intermediate.cluster_count);
-  record.key_frame_qp = options.key_frame_qp;
+  record.key_frame_qp = key_frame_qp_of(options);
   record.matrix_step_log2 = options.matrix_step_log2;
   if (fields.mode_count > 0) {
     record.residual_modes = fields.mode_count;

@@ -34,12 +34,8 @@ struct EncoderOptions {
   uint32_t gop_length = 150;
   bool key_frames_at_cuts = true;
   uint32_t clusters = 32;        // k-means clusters per intermediate frame
-  // Draco position quantisation bits for key frames. 11: a step of about 2^-11 of the box, one bit
-  // finer than the mode coefficients' 2^-10 of its diagonal, where the key frame's error is still
-  // below what the modes leave. Coarser than the 14 before: at the defaults horse-gallop takes 5.5 %
-  // fewer bits at the same KG, crane 4.5 % (KG +1 %), pcow 3.6 % (KG -2.6 %); chickenCrossing 3.5 %
-  // more (KG -3 %).
-  int key_frame_qp = 11;
+  // Draco position quantisation bits for key frames; 0: key_frame_qp_of's choice for the labels.
+  int key_frame_qp = 0;
   uint32_t extra_anchors = 16;   // anchors spread by farthest-point sampling beyond the required ones
   int matrix_step_log2 = 5;      // cluster matrices are quantised to steps of 2^-5
   // Matrix residuals are rounded towards zero by this many steps: those within 0.5 + dead zone
@@ -85,6 +81,20 @@ struct EncoderOptions {
   // any number of threads.
   uint32_t threads = 1;
 };
+
+// The key frames' Draco qp: the asked one, else by the labels. Labels per GOP: 11, a step of
+// about 2^-11 of the box, one bit finer than the mode coefficients' default 2^-10 of its
+// diagonal, where the key frame's error stays below what the modes leave (the 14 before: at the
+// defaults horse-gallop then took 5.5 % more bits at the same KG, crane 4.5 % (KG -1 %), pcow 3.6 %
+// (KG +2.6 %); chickenCrossing 3.5 % fewer at a 3 % higher KG). Labels per frame: 14, since a
+// coarser key frame makes the transforms of its thin faces noisy, and so every frame's clustering
+// (horse-gallop --labels frame at qp 11: 4.267 bpvf against 3.178, crane --mode paper 5.968
+// against 5.251).
+constexpr int kKeyFrameQpForGopLabels = 11, kKeyFrameQpForFrameLabels = 14;
+inline int key_frame_qp_of(const EncoderOptions& options) {
+  if (options.key_frame_qp > 0) return options.key_frame_qp;
+  return options.labels_per_gop ? kKeyFrameQpForGopLabels : kKeyFrameQpForFrameLabels;
+}
 
 // The paper's setting (ltmc-enc --mode paper, ltmc-bench --labels frame): a new clustering every
 // frame, and none of what LTMC adds to the reconstruction (no residual modes).

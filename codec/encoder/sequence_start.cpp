@@ -12,7 +12,7 @@ namespace ltmc {
 
 bool check_options(const EncoderOptions& options, std::string& error) {
   if (options.gop_length == 0 || options.clusters == 0) return error = "GOP length and clusters must be positive", false;
-  if (options.key_frame_qp < 1 || options.key_frame_qp > 30) return error = "key-frame qp must be in 1..30", false;
+  if (options.key_frame_qp < 0 || options.key_frame_qp > 30) return error = "key-frame qp must be in 1..30", false;
   if (options.residual_modes > format::kMaxResidualModes)
     return error = "at most " + std::to_string(format::kMaxResidualModes) + " residual modes", false;
   if (std::abs(options.anchor_step_log2 - options.mode_coefficient_step_log2) > format::kMaxCoefficientStepShift ||
@@ -41,7 +41,7 @@ bool start_sequence(const EncoderOptions& options, const std::vector<uint32_t>& 
   header.frames_per_second = options.frames_per_second;
   header.gop_length = options.gop_length;
   header.max_clusters = most_clusters(options);
-  header.key_frame_qp = uint8_t(options.key_frame_qp);
+  header.key_frame_qp = uint8_t(key_frame_qp_of(options));
   header.matrix_step_log2 = uint8_t(options.matrix_step_log2);
   header.anchor_step =
       options.anchor_step > 0 ? options.anchor_step : default_anchor_step(first_frame, options.anchor_step_log2);
@@ -51,7 +51,7 @@ bool start_sequence(const EncoderOptions& options, const std::vector<uint32_t>& 
   // decoder has anyway, so the connectivity costs nothing. (Draco's order depends on the
   // connectivity alone.) Meshes whose triangles Draco does not give back exactly (faces that
   // repeat a corner, points that no face ties to one vertex) keep CONN.
-  if (!encode_key_frame(first_frame, input_faces, options.key_frame_qp, start.first_key, error))
+  if (!encode_key_frame(first_frame, input_faces, key_frame_qp_of(options), start.first_key, error))
     return error = "frame 0: " + error, false;
   const bool faces_from_key_frame = !options.keep_face_order && !start.first_key.faces.empty() &&
                                     same_triangles(start.first_key.faces, input_faces);

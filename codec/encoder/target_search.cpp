@@ -392,7 +392,7 @@ class TargetSearch {
   void search_key_frame_qp() {
     if (in_.effort >= SearchEffort::kFewest) return;  // the asked qp (the start's)
     const bool want_more = in_.size_target ? best_.met : !best_.met;
-    const int asked_qp = in_.sequence.options.key_frame_qp;
+    const int asked_qp = key_frame_qp_of(in_.sequence.options);
     const uint32_t asked_anchors = in_.sequence.options.extra_anchors;
     const int first_direction = want_more ? +1 : -1;
     auto qp_allowed = [](int qp) { return qp >= kLowestTargetKeyQp && qp <= kHighestTargetKeyQp; };
@@ -430,7 +430,7 @@ class TargetSearch {
     const uint32_t asked_anchors = in_.sequence.options.extra_anchors;
     if (asked_anchors > 0) {
       std::optional<LevelTrial> trial =
-          key_frame_trial(best_options_.key_frame_qp, asked_anchors * kTargetAnchorFactor, in_.sequence.threads);
+          key_frame_trial(key_frame_qp_of(best_options_), asked_anchors * kTargetAnchorFactor, in_.sequence.threads);
       take_key_frame(trial);
     }
   }
@@ -448,7 +448,7 @@ class TargetSearch {
     key_options.extra_anchors = extra_anchors;
     const SequenceContext at_key = with_options(in_.sequence, key_options).with_threads(threads);
     std::optional<CodedKeyFrame> coded;
-    if (first_key_ && qp == in_.sequence.options.key_frame_qp) {
+    if (first_key_ && qp == key_frame_qp_of(in_.sequence.options)) {
       coded = *first_key_;  // the first key frame as the file began with it
     } else if (first_key_) {
       coded.emplace();
@@ -498,7 +498,7 @@ class TargetSearch {
     gop_.record.target_met = figure <= in_.target.value;
     gop_.target_figure = figure;
     gop_.target_choice = TargetChoice{best_.level, best_options_.mode_coefficient_step_log2, best_.modes,
-                                      best_options_.key_frame_qp, best_options_.extra_anchors};
+                                      key_frame_qp_of(best_options_), best_options_.extra_anchors};
   }
 
   const SearchInput& in_;

@@ -32,17 +32,7 @@ done
 mkdir -p "$out"
 out=$(cd "$out" && pwd)
 
-# The folder of OBJ frames for a sequence name (as tests/bench/targets.sh).
-sequence_dir() {
-  if [ "$1" = sample ]; then
-    [ -f "$out/data/.pcow-excerpt.complete" ] ||
-      { rm -rf "$out/data/pcow-excerpt" && mkdir -p "$out/data" &&
-        tar -xJf "$repo/tests/data/pcow-excerpt.tar.xz" -C "$out/data" && touch "$out/data/.pcow-excerpt.complete"; }
-    echo "$out/data/pcow-excerpt"
-  else
-    echo "$("$unpack" "$1" | tail -n 1)/$1"
-  fi
-}
+source "$repo/tests/bench/sequence_dir.sh"
 
 # encode_cell SEQ DIR NAME ENCODER_ARGUMENTS...: prints "bpvf / KG / normal" of the file, and
 # leaves its KG in $out/SEQ/NAME.kg.
@@ -71,7 +61,7 @@ PY
 
 declare -A cells
 for seq in $sequences; do
-  dir=$(sequence_dir "$seq")
+  dir=$(sequence_dir "$repo" "$out" "$unpack" "$seq")
   mkdir -p "$out/$seq"
   echo "== $seq ($(date +%H:%M:%S))" >&2
   cells[$seq,default]=$(encode_cell "$seq" "$dir" default)

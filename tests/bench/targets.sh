@@ -55,18 +55,7 @@ mkdir -p "$out"
 out=$(cd "$out" && pwd)
 first_bits=${mode_bits%% *}
 
-# The folder of OBJ frames for a sequence name. The sample is the excerpt the repository carries
-# (so the script runs on a fresh clone without ../shared); the others come from unpack.
-sequence_dir() {
-  if [ "$1" = sample ]; then
-    [ -f "$out/data/.pcow-excerpt.complete" ] ||
-      { rm -rf "$out/data/pcow-excerpt" && mkdir -p "$out/data" &&
-        tar -xJf "$repo/tests/data/pcow-excerpt.tar.xz" -C "$out/data" && touch "$out/data/.pcow-excerpt.complete"; }
-    echo "$out/data/pcow-excerpt"
-  else
-    echo "$("$unpack" "$1")/$1"
-  fi
-}
+source "$repo/tests/bench/sequence_dir.sh"
 
 # One LTMC encode and its measurement, kept as runs/KEY.run.json.
 # run_ltmc DIR RUNS KEY SERIES SETTING TARGET CLUSTERS MODES MODE_BITS -- ENCODER_ARGUMENTS...
@@ -104,7 +93,7 @@ if [ "${REPORT_ONLY:-0}" != 1 ]; then
     [ -x "$tool" ] || { echo "targets.sh: $tool is missing (build first)" >&2; exit 1; }
   done
   for name in $sequences; do
-    dir=$(sequence_dir "$name")
+    dir=$(sequence_dir "$repo" "$out" "$unpack" "$name")
     runs=$out/$name/runs
     mkdir -p "$runs"
     echo "== $name ($(date +%T))" >&2

@@ -1,6 +1,6 @@
 #pragma once
 // Files for tests: the bundled sample encoded with given options, and a whole .ltmc file decoded
-// front to back with its outcome.
+// front to back with its outcome or its frames.
 #include <catch2/catch.hpp>
 #include <cstdint>
 #include <string>
@@ -46,6 +46,18 @@ inline DecodeOutcome decode_whole(const std::vector<uint8_t>& bytes, const forma
   o.error = decoder.error();
   o.faces = decoder.faces();
   return o;
+}
+
+// Every frame of a file that must decode to its end, front to back.
+inline std::vector<std::vector<float>> decoded_frames(const std::vector<uint8_t>& bytes) {
+  MemorySource source(bytes.data(), bytes.size());
+  SequenceDecoder decoder(source);
+  std::vector<std::vector<float>> frames;
+  std::vector<float> xyz;
+  while (decoder.next_frame(xyz) == SequenceDecoder::Status::kFrame) frames.push_back(xyz);
+  INFO(decoder.error());
+  REQUIRE(decoder.error().empty());
+  return frames;
 }
 
 }  // namespace ltmc::test

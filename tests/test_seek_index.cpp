@@ -22,16 +22,6 @@ std::vector<uint8_t> three_gops() {
   return test::encode_sample(options, 9);
 }
 
-std::vector<std::vector<float>> sequential_frames(const std::vector<uint8_t>& bytes) {
-  MemorySource source(bytes.data(), bytes.size());
-  SequenceDecoder decoder(source);
-  std::vector<std::vector<float>> frames;
-  std::vector<float> xyz;
-  while (decoder.next_frame(xyz) == SequenceDecoder::Status::kFrame) frames.push_back(xyz);
-  REQUIRE(decoder.error().empty());
-  return frames;
-}
-
 // Seeks to `frame` in a fresh decoder; its frame, or empty with the error.
 std::vector<float> frame_after_seek(const std::vector<uint8_t>& bytes, uint32_t frame, std::string* error = nullptr) {
   MemorySource source(bytes.data(), bytes.size());
@@ -46,7 +36,7 @@ std::vector<float> frame_after_seek(const std::vector<uint8_t>& bytes, uint32_t 
 
 TEST_CASE("seek reads the seek index: a damaged chunk in an earlier GOP does not stop it", "[seek]") {
   const std::vector<uint8_t> bytes = three_gops();
-  const auto frames = sequential_frames(bytes);
+  const auto frames = test::decoded_frames(bytes);
   REQUIRE(frames.size() == 9);
   // Damage the first GOP's INTG in place (its CRC no longer matches). A walk over the chunk
   // headers reads it and stops; the index leads past it.
@@ -73,7 +63,7 @@ TEST_CASE("seek reads the seek index: a damaged chunk in an earlier GOP does not
 
 TEST_CASE("seek falls back to walking the chunks when the seek index is missing or wrong", "[seek]") {
   const std::vector<uint8_t> bytes = three_gops();
-  const auto frames = sequential_frames(bytes);
+  const auto frames = test::decoded_frames(bytes);
   std::vector<uint8_t> no_index = test::rewrite_chunks(bytes, [](size_t, format::Chunk& chunk) {
     return chunk.type != format::kSeekIndexChunk;
   });

@@ -27,18 +27,6 @@ std::vector<uint32_t> grid_faces(uint32_t n) {
   return faces;
 }
 
-// Every frame of a file that must decode to its end.
-std::vector<std::vector<float>> all_frames(const std::vector<uint8_t>& bytes) {
-  MemorySource input(bytes.data(), bytes.size());
-  SequenceDecoder decoder(input);
-  std::vector<std::vector<float>> frames;
-  std::vector<float> xyz;
-  while (decoder.next_frame(xyz) == SequenceDecoder::Status::kFrame) frames.push_back(xyz);
-  INFO(decoder.error());
-  REQUIRE(decoder.error().empty());
-  return frames;
-}
-
 }  // namespace
 
 TEST_CASE("a vertex map by neighbours gives back the map, with loose and coincident vertices", "[vertex_map]") {
@@ -125,9 +113,9 @@ TEST_CASE("the encoder codes the map by neighbours where smaller, as a 1.7 file 
     chunk.payload = as_deltas;
   }
   CHECK(maps_by_neighbours == 1);  // the second key frame has the same map, and leaves it out
-  const std::vector<std::vector<float>> frames = all_frames(bytes);
+  const std::vector<std::vector<float>> frames = test::decoded_frames(bytes);
   CHECK(frames.size() == 6);
-  CHECK(all_frames(test::file_of(chunks, 4)) == frames);
+  CHECK(test::decoded_frames(test::file_of(chunks, 4)) == frames);
 }
 
 TEST_CASE("seek after a key frame whose map is coded by neighbours gives the frames of a sequential decode",
@@ -135,7 +123,7 @@ TEST_CASE("seek after a key frame whose map is coded by neighbours gives the fra
   EncoderOptions options;
   options.gop_length = 4;
   const std::vector<uint8_t> bytes = test::encode_sample(options, 8);
-  const std::vector<std::vector<float>> frames = all_frames(bytes);
+  const std::vector<std::vector<float>> frames = test::decoded_frames(bytes);
   REQUIRE(frames.size() == 8);
   for (uint32_t target : {6u, 1u}) {
     MemorySource input(bytes.data(), bytes.size());

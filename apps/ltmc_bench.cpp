@@ -69,9 +69,9 @@ int main(int argc, char** argv) {
       ->delimiter(',')
       ->check(CLI::Range(1u, 65536u))
       ->capture_default_str();
-  cli.add_option("--key-qp", options.key_frame_qp, "LTMC: Draco quantisation bits for key frames (default: 11 with labels per GOP, 14 per frame)")
-      ->check(CLI::Range(1, 30))
-      ->capture_default_str();
+  cli.add_option("--key-qp", options.key_frame_qp,
+                 "LTMC: Draco quantisation bits for key frames (default: 11 with labels per GOP, 14 per frame)")
+      ->check(CLI::Range(1, 30));
   cli.add_option("--labels", label_modes, "LTMC: gop, frame (the paper's setting: labels every frame, no residual modes), or both as gop,frame")
       ->delimiter(',')
       ->check(CLI::IsMember({"gop", "frame"}))

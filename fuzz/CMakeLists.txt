@@ -3,7 +3,10 @@
 # LTMC_FUZZ_LIBFUZZER=ON (clang only): fuzz_<name>, a libFuzzer binary per target. Otherwise:
 # fuzz_<name>_replay, the target plus a main() that runs it on saved inputs. Either way ctest's
 # fuzz_replay_<name> runs the target on corpus/<name> and regressions/<name>.
-set(LTMC_FUZZ_TARGETS chunk_reader decoder roundtrip)
+set(LTMC_FUZZ_TARGETS chunk_reader decoder roundtrip encoder)
+# Targets that go through the C APIs, as a tool does: the encoder's library and the decoder's
+# C API (its one source; libltmc_static would bring second copies of the layers).
+set(LTMC_FUZZ_C_API_TARGETS encoder)
 # Targets whose inputs are .ltmc streams: their libFuzzer binaries mutate inputs as chunks and zstd
 # blocks (structure_mutator.h, LLVMFuzzerCustomMutator; it calls LLVMFuzzerMutate, so never in a
 # replay build). LTMC_FUZZ_PLAIN_MUTATOR=1 in the environment turns it back to byte mutations.
@@ -22,7 +25,8 @@ if(LTMC_FUZZ_LIBFUZZER)
   # Every library the targets reach: a library left out (as the decoder's part once was, when it
   # was first split off the encoder's) is linked uninstrumented and pulls in uninstrumented copies of the layers below it,
   # so that libFuzzer sees no coverage of it.
-  set(ltmc_fuzz_libraries ltmc_bitstream ltmc_format ltmc_codec_common ltmc_codec_decoder ltmc_codec_encoder)
+  set(ltmc_fuzz_libraries ltmc_bitstream ltmc_format ltmc_codec_common ltmc_codec_decoder ltmc_codec_encoder
+                           ltmc_encoder_c_api)
   set(ltmc_fuzz_sources)
   set(ltmc_fuzz_dependencies)
   foreach(library ${ltmc_fuzz_libraries})
@@ -41,6 +45,7 @@ if(LTMC_FUZZ_LIBFUZZER)
   endforeach()
   list(REMOVE_ITEM ltmc_fuzz_dependencies ${ltmc_fuzz_libraries})
   list(REMOVE_DUPLICATES ltmc_fuzz_dependencies)
+  list(APPEND ltmc_fuzz_sources ${PROJECT_SOURCE_DIR}/codec/decoder/ltmc_c_api.cpp)
   add_library(ltmc_fuzz_instrumented STATIC ${ltmc_fuzz_sources})
   foreach(library ${ltmc_fuzz_libraries})
     # The libraries' own settings, read at generation time so later edits carry over.
@@ -68,6 +73,10 @@ foreach(name ${LTMC_FUZZ_TARGETS})
     set(binary fuzz_${name}_replay)
     add_executable(${binary} fuzz_${name}.cpp replay_main.cpp)
     target_link_libraries(${binary} PRIVATE ltmc_codec_encoder ltmc_codec_decoder)
+    if(name IN_LIST LTMC_FUZZ_C_API_TARGETS)
+      target_sources(${binary} PRIVATE ${PROJECT_SOURCE_DIR}/codec/decoder/ltmc_c_api.cpp)
+      target_link_libraries(${binary} PRIVATE ltmc_encoder_c_api)
+    endif()
     set(replay_command $<TARGET_FILE:${binary}>)
   endif()
   add_test(NAME fuzz_replay_${name}

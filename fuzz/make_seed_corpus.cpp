@@ -1,6 +1,6 @@
 // Writes the fuzz seed corpora: small valid .ltmc files made by the encoder, for chunk_reader (as
 // they are) and decoder (after the 8 bytes that seed its piece sizes), and random byte strings for
-// roundtrip. Deterministic. Usage: fuzz_make_seed_corpus <corpus dir>   (e.g. fuzz/corpus)
+// roundtrip and encoder. Deterministic. Usage: fuzz_make_seed_corpus <corpus dir>   (e.g. fuzz/corpus)
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -142,7 +142,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   const std::filesystem::path root(argv[1]);
-  for (const char* target : {"chunk_reader", "decoder", "roundtrip"}) std::filesystem::create_directories(root / target);
+  for (const char* target : {"chunk_reader", "decoder", "roundtrip", "encoder"}) std::filesystem::create_directories(root / target);
 
   // A grid with a face repeating a corner, a zero-area face and an unused vertex: skipped faces
   // and loose positions in the key frames.
@@ -201,6 +201,13 @@ int main(int argc, char** argv) {
     std::vector<uint8_t> bytes(size);
     for (uint8_t& b : bytes) b = uint8_t(splitmix64_next(state));
     ok &= write_file(root / "roundtrip" / ("random_" + std::to_string(size) + ".bin"), bytes);
+  }
+  // The encoder's C API target reads settings, mesh and frames from any bytes: random ones, the
+  // rest of its corpus being what libFuzzer found (merged into corpus/encoder).
+  for (size_t size : {32, 96, 192, 320}) {
+    std::vector<uint8_t> bytes(size);
+    for (uint8_t& b : bytes) b = uint8_t(splitmix64_next(state));
+    ok &= write_file(root / "encoder" / ("random_" + std::to_string(size) + ".bin"), bytes);
   }
   return ok ? 0 : 1;
 }

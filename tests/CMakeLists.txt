@@ -20,6 +20,7 @@ add_executable(ltmc_tests
   test_bad_input.cpp
   test_c_api.cpp
   test_encoder_c_api.cpp
+  test_encoder_properties.cpp
   test_point_cache.cpp
   test_sequence_join.cpp
   test_error_heatmap.cpp

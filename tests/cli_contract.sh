@@ -18,6 +18,13 @@ check "an existing output is not overwritten without -y" bash -c "! '$tools/ltmc
 check "  ... with a one-line message" one_line "$work/err"
 check "-y overwrites" "$tools/ltmc-enc" "$work/frames" -o "$work/a.ltmc" --gop 4 --clusters 32 -y
 
+# A group of one frame with a target (here the whole file) once died with SIGFPE.
+mkdir "$work/one"
+cp "$sample/1.obj" "$work/one/"
+check "a folder of one frame with a target encodes" "$tools/ltmc-enc" "$work/one" -o "$work/one.ltmc" --target kg=0.5
+check "  ... to one frame" test "$("$tools/ltmc-dec" --stream "$work/one.ltmc" | wc -c)" -eq $((vertices * 12))
+check "  ... and live" bash -c "'$tools/ltmc-dec' --stream '$work/one.ltmc' | '$tools/ltmc-enc' - --rest '$sample/1.obj' -o '$work/one-live.ltmc' --target kg=0.5 >/dev/null && '$tools/ltmc-dec' --stream '$work/one-live.ltmc' | wc -c | grep -qx $((vertices * 12))"
+
 check "decode to OBJ frames" "$tools/ltmc-dec" "$work/a.ltmc" -o "$work/out"
 check "  ... one file per frame" test "$(ls "$work/out" | wc -l)" -eq 10
 # Each triangle rotated to start at its smallest corner (orientation kept), then sorted.

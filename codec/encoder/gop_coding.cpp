@@ -289,17 +289,23 @@ ModeFitOptions mode_fit_options(const SequenceContext& sequence, size_t intermed
   const EncoderOptions& options = sequence.options;
   const format::DecodeLimits limits;
   const uint64_t frames = intermediate_frames;
-  const uint64_t base = format::estimated_decoder_memory(sequence.vertex_count, sequence.face_count, options.clusters);
-  const uint64_t per_mode = (uint64_t(sequence.vertex_count) + 3 * frames) * format::kBytesPerModeNumber;
-  uint64_t affordable = base < limits.max_memory_bytes ? (limits.max_memory_bytes - base) / per_mode : 0;
-  affordable = std::min(affordable, format::kMaxModeValues / (3 * frames));
   ModeFitOptions fit;
-  fit.modes = uint32_t(std::min<uint64_t>(wanted, affordable));
   fit.coefficient_step = std::ldexp(sequence.anchor_step, sequence.coefficient_step_shift());
   fit.mode_step_log2 = options.mode_value_step_log2;
   fit.dead_zone = options.mode_dead_zone;
   fit.min_energy_per_vertex = options.mode_min_energy;
   fit.threads = sequence.threads;
+  // A group of one frame is its key frame alone: there is no trajectory to fit modes to (and the
+  // bound below would divide by its zero intermediate frames).
+  if (frames == 0) {
+    fit.modes = 0;
+    return fit;
+  }
+  const uint64_t base = format::estimated_decoder_memory(sequence.vertex_count, sequence.face_count, options.clusters);
+  const uint64_t per_mode = (uint64_t(sequence.vertex_count) + 3 * frames) * format::kBytesPerModeNumber;
+  uint64_t affordable = base < limits.max_memory_bytes ? (limits.max_memory_bytes - base) / per_mode : 0;
+  affordable = std::min(affordable, format::kMaxModeValues / (3 * frames));
+  fit.modes = uint32_t(std::min<uint64_t>(wanted, affordable));
   return fit;
 }
 

@@ -329,8 +329,10 @@ int ltmc_encoder_finish(ltmc_encoder* e) {
       e->temporary.clear();
     }
     if (e->write_failed) return e->fail(LTMC_ERROR_IO, (e->path.empty() ? "the output" : e->path) + ": write error");
-    if (e->refused_status != LTMC_OK) return e->refused_status;
+    // A GOP that could not be coded says more than a refused frame after it: the frames it held
+    // are not in the file.
     if (!finished) return e->fail(LTMC_ERROR_ENCODING, live_error);
+    if (e->refused_status != LTMC_OK) return e->refused_status;
     return LTMC_OK;
   });
 }

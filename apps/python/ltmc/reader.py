@@ -24,8 +24,10 @@ class Reader:
     Texture coordinates (format 1.5): `uvs`, a (T, 2) float32 table of u v, and `uv_indices`, its
     (M, 3) uint32 entry per corner of `faces` (a vertex on a seam has corners on different
     entries); both None for a file without them.
-    Iterating gives the frames from the current position (frame 0 once opened) as new (V, 3)
-    float32 arrays, and len() is the frame count.
+    Iterating gives the frames from the current position (frame 0 once opened, the frame after
+    the last one read or sought to later) as new (V, 3) float32 arrays; frames() starts from the
+    first (or any) frame whatever the position. len() is the frame count. Frame indices may be
+    negative, counting from the end as Python's sequences do: read(-1) is the last frame.
     """
 
     def __init__(self, source, limits):
@@ -101,6 +103,18 @@ class Reader:
             return None
         self._position += 1
         return out
+
+    def frames(self, start=0):
+        """The frames from `start` (default the first; negative: from the end) to the last, as
+        new (V, 3) float32 arrays, one decoded at a time. Unlike iterating the Reader itself,
+        which goes on from the current position, this seeks to `start` first. Raises IndexError
+        if `start` is out of range (an empty file gives nothing), ltmc.Error if the file is
+        damaged."""
+        self._require_open()
+        if self.frame_count == 0 and start == 0:
+            return iter(())
+        self.seek(start)
+        return iter(self)
 
     def __iter__(self):
         while True:

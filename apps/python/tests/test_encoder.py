@@ -89,6 +89,20 @@ def test_the_file_decodes_to_the_frames_within_the_target(sample, tmp_path):
     assert np.linalg.norm(decoded - sample["frames"], axis=2).max() <= 0.5 * mean_edge * 1.001
 
 
+@pytest.mark.parametrize("frames, gop", [(1, None), (11, 10), (3, 2)], ids=["one-frame", "11-frames-gop10", "3-frames-gop2"])
+def test_a_group_of_one_frame_with_a_target_gives_a_file_of_every_frame(sample, tmp_path, frames, gop):
+    # Groups of one frame with a target once killed the process (SIGFPE in the mode fit).
+    options = {} if gop is None else {"gop": gop}
+    stats = ltmc.encode(tmp_path / "one.ltmc", sample["frames"][:frames], sample["faces"], target="kg=0.5", **options)
+    assert stats.frames == frames
+    with ltmc.Encoder(tmp_path / "pushed.ltmc", sample["faces"], 2904, target="kg=0.5", **options) as encoder:
+        for frame in sample["frames"][:frames]:
+            encoder.push(frame)
+    assert read_bytes(tmp_path / "pushed.ltmc") == read_bytes(tmp_path / "one.ltmc")
+    with ltmc.open(tmp_path / "one.ltmc") as reader:
+        assert reader.read_all().shape == (frames, 2904, 3)
+
+
 def test_nan_frame_raises_error_naming_it_and_the_file_ends_after_the_frames_before(tools, sample, tmp_path):
     frames = sample["frames"][:10].copy()
     frames[7, 100, 1] = np.nan

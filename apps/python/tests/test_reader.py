@@ -95,6 +95,18 @@ def test_seek_and_read_give_the_sequential_frames_in_any_order(tools, files):
         assert reader.read(5, out=out) is out and out.tobytes() == expected[5].tobytes()
 
 
+def test_frames_starts_from_the_first_frame_whatever_the_position(tools, files):
+    expected = stream_frames(tools, files["gop10"], 2904)
+    with ltmc.open(files["gop10"]) as reader:
+        reader.read(25)
+        assert len(list(reader)) == 14  # iterating goes on from the position
+        assert np.stack(list(reader.frames())).tobytes() == expected.tobytes()
+        assert np.stack(list(reader.frames(33))).tobytes() == expected[33:].tobytes()
+        assert np.stack(list(reader.frames(-2))).tobytes() == expected[38:].tobytes()
+        with pytest.raises(IndexError):
+            reader.frames(40)
+
+
 def test_read_out_of_range_raises_index_error(files):
     with ltmc.open(files["gop10"]) as reader:
         for bad in (40, -41, 1000):

@@ -128,8 +128,10 @@ LTMC_API int ltmc_encoder_push_frame(ltmc_encoder *encoder, const float *xyz, si
 /* Codes the frames still held, waits for every GOP and writes the end of the file (its seek index
  * and final chunk). LTMC_OK if every frame pushed is in the file. If frames were refused or a GOP
  * failed, the file still ends properly after the frames before (and a file path takes its name)
- * and the status says what went wrong; with no frame at all nothing is written and a file path is
- * left as it was. Calls after finish return LTMC_ERROR_STATE. */
+ * and the status says what went wrong (LTMC_ERROR_ENCODING first, if a GOP failed); with no frame
+ * at all nothing is written and a file path is left as it was. If frames came but not one GOP
+ * could be coded, a file path is left as it was too, while a write callback has had the file's
+ * first bytes only, which are no file. Calls after finish return LTMC_ERROR_STATE. */
 LTMC_API int ltmc_encoder_finish(ltmc_encoder *encoder);
 
 /* What the encoder has done so far. */

@@ -71,7 +71,7 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   cli.add_option("--key-qp", options.key_frame_qp,
                  "LTMC: Draco quantisation bits for key frames (default: 11 with labels per GOP, 14 per frame)")
-      ->check(CLI::Range(1, 30));
+      ->check(CLI::Range(1, ltmc::kMaxKeyFrameQp));
   cli.add_option("--labels", label_modes, "LTMC: gop, frame (the paper's setting: labels every frame, no residual modes), or both as gop,frame")
       ->delimiter(',')
       ->check(CLI::IsMember({"gop", "frame"}))

@@ -289,7 +289,7 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   cli.add_option("--key-qp", options.key_frame_qp,
                  "Draco position quantisation bits for key frames (default: 11 with --labels gop, 14 with --labels frame)")
-      ->check(CLI::Range(1, 30));
+      ->check(CLI::Range(1, ltmc::kMaxKeyFrameQp));
   cli.add_option("--anchors", options.extra_anchors, "anchors spread over the mesh beyond the required ones")
       ->check(CLI::Range(0u, 4096u))
       ->capture_default_str();

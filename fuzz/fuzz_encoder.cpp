@@ -111,7 +111,7 @@ ltmc_encoder_settings make_settings(Bytes& in) {
   s.clusters = with_target ? 0 : uint32_t(integer_setting(in, 1, 40));
   s.residual_modes = with_target ? 0 : int32_t(integer_setting(in, 1, 64));
   s.mode_bits = with_target ? 0 : int32_t(integer_setting(in, 1, 30));
-  s.key_frame_qp = int32_t(integer_setting(in, 1, 30));
+  s.key_frame_qp = int32_t(integer_setting(in, 1, 24));
   s.extra_anchors = int32_t(integer_setting(in, 1, 64));
   s.anchor_bits = int32_t(integer_setting(in, 4, 30));
   s.matrix_bits = int32_t(integer_setting(in, 1, 24));

@@ -258,7 +258,7 @@ TEST_CASE("encoder C API: bad settings and meshes fail at open, and the encoder 
        "settings: a target chooses clusters, residual_modes and mode_bits: give one or the other"},
       {[](ltmc_encoder_settings& s) { s.target = LTMC_TARGET_BPVF; }, "settings: target_value must be positive"},
       {[](ltmc_encoder_settings& s) { s.target = 9; }, "settings: target must be one of LTMC_TARGET_*"},
-      {[](ltmc_encoder_settings& s) { s.key_frame_qp = 31; }, "settings: key_frame_qp 31 is out of range (1 to 30)"},
+      {[](ltmc_encoder_settings& s) { s.key_frame_qp = 25; }, "settings: key_frame_qp 25 is out of range (1 to 24)"},
       {[](ltmc_encoder_settings& s) { s.residual_modes = 65; },
        "settings: residual_modes 65 is out of range (1 to 64, or LTMC_NONE)"},
       {[](ltmc_encoder_settings& s) { s.mode_dead_zone = 0.7; }, "settings: mode_dead_zone must be at most 0.5"},

@@ -28,7 +28,7 @@ struct CodedKeyFrame {
 bool vertex_map_smaller_by_neighbours(const std::vector<uint32_t>& vertex_map,
                                       const format::VertexMapNeighbourCode& code);
 
-// positions: 3 per vertex; faces: 3 per triangle. qp: Draco's position quantisation bits (1..30).
+// positions: 3 per vertex; faces: 3 per triangle. qp: Draco's position quantisation bits (1..kMaxKeyFrameQp).
 bool encode_key_frame(const std::vector<double>& positions, const std::vector<uint32_t>& faces, int qp,
                       CodedKeyFrame& out, std::string& error);
 

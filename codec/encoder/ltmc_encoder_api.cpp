@@ -103,7 +103,7 @@ std::string options_from(const ltmc_encoder_settings* settings, ltmc::EncoderOpt
   take_count("threads", s.threads, 256, options.threads);
   take("residual_modes", s.residual_modes, 1, 64, true, options.residual_modes);
   take("mode_bits", s.mode_bits, 1, 30, false, options.mode_coefficient_step_log2);
-  take("key_frame_qp", s.key_frame_qp, 1, 30, false, options.key_frame_qp);
+  take("key_frame_qp", s.key_frame_qp, 1, ltmc::kMaxKeyFrameQp, false, options.key_frame_qp);
   take("extra_anchors", s.extra_anchors, 1, 4096, true, options.extra_anchors);
   take("anchor_bits", s.anchor_bits, 4, 30, false, options.anchor_step_log2);
   take("matrix_bits", s.matrix_bits, 1, 24, true, options.matrix_step_log2);

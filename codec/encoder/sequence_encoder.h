@@ -91,6 +91,10 @@ struct EncoderOptions {
 // (horse-gallop --labels frame at qp 11: 4.267 bpvf against 3.178, crane --mode paper 5.968
 // against 5.251).
 constexpr int kKeyFrameQpForGopLabels = 11, kKeyFrameQpForFrameLabels = 14;
+// The finest key frame qp: 2^-24 of the box is float32's own precision, which the decoded frames
+// are given in, and Draco's position coder holds an entropy table of 2^qp entries (at qp 24,
+// 160 MB and 1.2 s for a 2904-vertex frame; at 30, 20 GB and 127 s).
+constexpr int kMaxKeyFrameQp = 24;
 inline int key_frame_qp_of(const EncoderOptions& options) {
   if (options.key_frame_qp > 0) return options.key_frame_qp;
   return options.labels_per_gop ? kKeyFrameQpForGopLabels : kKeyFrameQpForFrameLabels;

@@ -12,7 +12,8 @@ namespace ltmc {
 
 bool check_options(const EncoderOptions& options, std::string& error) {
   if (options.gop_length == 0 || options.clusters == 0) return error = "GOP length and clusters must be positive", false;
-  if (options.key_frame_qp < 0 || options.key_frame_qp > 30) return error = "key-frame qp must be in 1..30", false;
+  if (options.key_frame_qp < 0 || options.key_frame_qp > kMaxKeyFrameQp)
+    return error = "key-frame qp must be in 1.." + std::to_string(kMaxKeyFrameQp), false;
   if (options.residual_modes > format::kMaxResidualModes)
     return error = "at most " + std::to_string(format::kMaxResidualModes) + " residual modes", false;
   if (std::abs(options.anchor_step_log2 - options.mode_coefficient_step_log2) > format::kMaxCoefficientStepShift ||

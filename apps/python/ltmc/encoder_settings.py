@@ -18,7 +18,7 @@ _TARGETS = {"kg": _native.LTMC_TARGET_KG, "normal": _native.LTMC_TARGET_NORMAL,
 _INTEGERS = {
     "gop": ("gop_length", 1, 1 << 20, None),
     "clusters": ("clusters", 1, 65536, None),
-    "key_qp": ("key_frame_qp", 1, 30, None),
+    "key_qp": ("key_frame_qp", 1, 24, None),
     "anchors": ("extra_anchors", 0, 4096, _native.LTMC_NONE),
     "anchor_bits": ("anchor_bits", 4, 30, None),
     "matrix_bits": ("matrix_bits", 0, 24, _native.LTMC_NONE),

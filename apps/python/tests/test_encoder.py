@@ -203,7 +203,7 @@ def test_a_bad_target_or_one_with_what_it_chooses_raises_value_error(sample, tmp
 
 
 @pytest.mark.parametrize("options", [
-    {"gop": 0}, {"clusters": 70000}, {"key_qp": 31}, {"matrix_dead_zone": 0.6}, {"modes": 65},
+    {"gop": 0}, {"clusters": 70000}, {"key_qp": 25}, {"matrix_dead_zone": 0.6}, {"modes": 65},
     {"labels": "frames"}, {"mode": "fast"}, {"anchor_step": -1.0}, {"fps": 0},
 ], ids=lambda o: ",".join(o))
 def test_out_of_range_options_raise_value_error(sample, tmp_path, options):

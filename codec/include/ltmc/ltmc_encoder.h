@@ -72,7 +72,7 @@ typedef struct ltmc_encoder_settings {
   uint32_t clusters;         /* k-means clusters per intermediate frame; 0: 32 */
   int32_t residual_modes;    /* per GOP, 1..64; 0: 40; LTMC_NONE: none */
   int32_t mode_bits;         /* mode coefficient step: diagonal * 2^-B, 1..30; 0: 10 */
-  int32_t key_frame_qp;      /* Draco position bits of key frames, 1..30; 0: 11 with labels per GOP, 14 per frame */
+  int32_t key_frame_qp;      /* Draco position bits of key frames, 1..24; 0: 11 with labels per GOP, 14 per frame */
   int32_t extra_anchors;     /* anchors beyond the required ones, 1..4096; 0: 16; LTMC_NONE: none */
   int32_t anchor_bits;       /* anchor step: diagonal * 2^-B, 4..30; 0: 10 */
   int32_t matrix_bits;       /* cluster matrix step 2^-B, 1..24; 0: 5; LTMC_NONE: 2^0 */

@@ -2,15 +2,17 @@
 # Checks README.md and every page under docs/: each relative link (and its #anchor, against the
 # headings of the page it points to) and each repository path the text names in backquotes
 # (apps/..., tests/..., codec/..., spec/..., docs/..., .ci/..., fuzz/..., format/..., bitstream/...)
-# must exist. Also checks that no page still holds a FIG_ placeholder. Prints one line per problem
+# must exist. Also checks that no page still holds a FIG_ placeholder, and, given a build's tools,
+# that docs/cli.md names every option that each tool's --help lists. Prints one line per problem
 # and exits 1 if there is any.
-# Usage: bash docs/check_links.sh [REPO]
+# Usage: bash docs/check_links.sh [REPO [TOOLS_DIR]]   (TOOLS_DIR: e.g. build/apps)
 set -euo pipefail
 repo=$(cd "${1:-$(dirname "$0")/..}" && pwd)
-python3 - "$repo" <<'PY'
+tools=${2:-}
+python3 - "$repo" "$tools" <<'PY'
 import os, re, sys
 
-repo = sys.argv[1]
+repo, tools = sys.argv[1], sys.argv[2]
 pages = [os.path.join(repo, "README.md")]
 for folder, _, files in os.walk(os.path.join(repo, "docs")):
     pages += [os.path.join(folder, f) for f in sorted(files) if f.endswith(".md")]
@@ -60,6 +62,18 @@ for page in pages:
             path = word.split(":")[0]
             if not os.path.exists(os.path.join(repo, path)):
                 problems.append("%s: names %s, which does not exist" % (rel_page, path))
+if tools:
+    import subprocess
+    cli = open(os.path.join(repo, "docs", "cli.md"), encoding="utf-8").read()
+    for tool in ("ltmc-enc", "ltmc-dec", "ltmc-eval", "ltmc-info", "ltmc-cat", "ltmc-bench"):
+        path = os.path.join(tools, tool)
+        if not os.path.exists(path):
+            problems.append("%s: not built, its options not checked" % path)
+            continue
+        text = subprocess.run([path, "--help"], capture_output=True, text=True).stdout
+        for option in sorted(set(re.findall(r"(?<![\w-])(--[a-z][a-z-]*)", text)) - {"--help"}):
+            if not re.search(r"`[^`]*%s(?![a-z-])" % re.escape(option), cli):
+                problems.append("docs/cli.md: %s's option %s is not described" % (tool, option))
 for p in problems:
     print(p)
 print("%d pages checked, %d problem%s" % (len(pages), len(problems), "" if len(problems) == 1 else "s"))

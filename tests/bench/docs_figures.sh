@@ -9,6 +9,7 @@
 #             sample    the README's demo (tests/demo.sh) on the bundled sample
 #             libraries the sizes of libltmc.so and libltmc_enc.so, and of the example player
 #             memory    ltmc-play's peak memory on crane and elephant-gallop at the defaults
+#             parts     the bits by part (ltmc-enc's own summary) of each shared sequence at the defaults
 #             python    ltmc.encode on crane's frames against ltmc-enc - and a whole-file ltmc-enc
 #             web DIR   the npm package's size in DIR, a folder made by bash apps/web/build.sh DIR
 #   (default: crane sample libraries memory python)
@@ -39,7 +40,7 @@ errors() {  # errors ORIG FILE: KG % / normal ° / Eq. 12 mean, by ltmc-eval
 crane_file() {  # the defaults' file of a shared sequence, encoded once into OUT
   local name=$1 dir
   dir=$("$unpack" "$name")/$name
-  [ -s "$out/$name.ltmc" ] || "$tools/ltmc-enc" "$dir" -o "$out/$name.ltmc" -y > /dev/null
+  [ -s "$out/$name.ltmc" ] && [ -s "$out/$name.enc.txt" ] || "$tools/ltmc-enc" "$dir" -o "$out/$name.ltmc" -y > "$out/$name.enc.txt"
   echo "$dir"
 }
 
@@ -73,6 +74,21 @@ for section in "$@"; do
         for i in 1 2 3; do
           "$tools/ltmc-play" "$out/$name.ltmc" 2>&1 >/dev/null | sed -n 's/.*peak memory \([0-9.]*\) MiB.*/\1/p'
         done | sort -g | sed -n 2p | sed "s/^/- $name, $(stat -c %s "$out/$name.ltmc") bytes: /; s/$/ MiB/"
+      done
+      ;;
+    parts)
+      names="crane chickenCrossing horse-gallop pcow elephant-gallop"
+      echo "## bpvf by part at the defaults: ltmc-enc SEQ -o SEQ.ltmc -y (its summary)"
+      for name in $names; do crane_file "$name" > /dev/null; done
+      printf '| part |'; for name in $names; do printf ' %s |' "$name"; done; printf '\n|---|'
+      for name in $names; do printf -- '---|'; done; printf '\n'
+      for part in "key frames" connectivity labels matrices anchors modes "texture coordinates" container total; do
+        grep -q "^  $part " "$out/crane.enc.txt" || continue
+        printf '| %s |' "$part"
+        for name in $names; do
+          printf ' %s |' "$(awk -v p="$part" 'index($0, "  " p " ") == 1 { print $NF == "bpvf" ? $(NF-1) : $NF; exit }' "$out/$name.enc.txt")"
+        done
+        printf '\n'
       done
       ;;
     python)

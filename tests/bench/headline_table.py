@@ -7,7 +7,9 @@ LTMC takes than Draco at the same KG and at the same normal error. "The same" re
 (every qp the run measured) at LTMC's error, interpolating log bpvf against log error between the
 two qps around it. Each cell: bpvf / KG % / normal error °.
 
-Usage: tests/bench/headline_table.py OUT_DIR [QP QP]   (OUT_DIR: run.sh's, default build/bench; qps 7 10)
+Usage: tests/bench/headline_table.py [--short] OUT_DIR [QP QP]
+  OUT_DIR: run.sh's (default build/bench); QP QP: the Draco columns (default 7 10);
+  --short: the README's table, without the paper's setting and with Draco at the second qp only.
 """
 import glob
 import json
@@ -31,16 +33,21 @@ def cell(m):
 
 
 def main():
-    out = sys.argv[1] if len(sys.argv) > 1 else "build/bench"
-    qps = [int(q) for q in sys.argv[2:4]] or [7, 10]
-    print("| sequence (frames × vertices) | LTMC, defaults | LTMC, the paper's setting | "
+    args = sys.argv[1:]
+    short = "--short" in args
+    args = [a for a in args if a != "--short"]
+    out = args[0] if args else "build/bench"
+    qps = [int(q) for q in args[1:3]] or [7, 10]
+    if short:
+        qps = qps[-1:]
+    print("| sequence (frames × vertices) | LTMC, defaults | " + ("" if short else "LTMC, the paper's setting | ")
           + " | ".join("Draco qp %d" % q for q in qps)
           + " | fewer bits than Draco at the same KG / normal error |")
-    print("|---|---|---|" + "---|" * len(qps) + "---|")
+    print("|---|---|" + ("" if short else "---|") + "---|" * len(qps) + "---|")
     for path in sorted(glob.glob(os.path.join(out, "*.json"))):
         run = json.load(open(path))
         seq = run["sequence"]
-        methods = run["methods"]
+        methods = list(run["methods"].values()) if isinstance(run["methods"], dict) else run["methods"]
         draco = [m for m in methods if m.get("qp") is not None]
         ltmc = [m for m in methods if m.get("qp") is None and m.get("rate") == "file"]
         default = next((m for m in ltmc if m.get("clusters") == 32 and m.get("labels_per_gop") == 1), None)
@@ -53,9 +60,9 @@ def main():
             ratios.append("%.1f×" % (b / default["bpvf"]) if b else "–")
         by_qp = {m["qp"]: m for m in draco}
         name = os.path.basename(seq["input"].rstrip("/"))
-        print("| %s (%d × %d) | %s | %s | %s | %s |" % (
-            name, seq["frames"], seq["vertices"], cell(default), cell(paper) if paper else "–",
-            " | ".join(cell(by_qp[q]) if q in by_qp else "–" for q in qps), " / ".join(ratios)))
+        columns = [cell(default)] + ([] if short else [cell(paper) if paper else "–"])
+        columns += [cell(by_qp[q]) if q in by_qp else "–" for q in qps]
+        print("| %s (%d × %d) | %s | %s |" % (name, seq["frames"], seq["vertices"], " | ".join(columns), " / ".join(ratios)))
 
 
 if __name__ == "__main__":

@@ -71,9 +71,11 @@ md=$out/results.md
   echo "baselines $baselines, ${RUNS:-5} decode and ${RUNS:-1} encode run(s) (medians), $threads encoder thread(s)${EXTRA:+, extra arguments \`$EXTRA\`}."
   echo
   echo "bpvf counts whole files (Draco: every frame's bytes). KG %, Eq. 12 (mean, in mean edge lengths), the"
-  echo "area-weighted normal error and the largest vertex error (mean edge lengths) follow ../shared/NOTES.md §2."
+  echo "area-weighted normal error and the largest vertex error (mean edge lengths) are defined in [the measures](../results.md#the-measures)."
   echo "Rates marked * are the paper's accounting (coefficients × 64 bits, key frame not counted), not files."
-  echo "Decoder memory is the peak resident set of a process that only decodes."
+  echo "Decoder memory is the peak resident set of a process that only decodes. The frame rates are medians of one"
+  echo "process's runs on a machine that may be shared: compare them within a table only ([speed.md](../speed.md) has ratios over"
+  echo "repeated runs)."
 } > "$md"
 
 for json in "$out"/*.json; do

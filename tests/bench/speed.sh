@@ -17,6 +17,7 @@
 #   QPS        Draco quantisations [7,10]
 #   LTMC_UNPACK  the script that extracts the shared sequences [../shared/data/unpack]
 #   PYTHON     a Python with NumPy [/usr/bin/python3]
+#   REPORT_ONLY=1  only print the tables again from the rounds kept in OUT_DIR
 # Timing runs take /tmp/ltmc-bench.lock (flock), so that benchmarks on a shared machine do not overlap.
 set -euo pipefail
 
@@ -40,9 +41,9 @@ echo "# tests/bench/speed.sh, $(date -u '+%Y-%m-%d %H:%M UTC'), commit $(git -C 
 echo "# $(nproc) cores, $(sed -n 's/^model name[[:space:]]*: //p' /proc/cpuinfo | head -1), $(uname -sr); $rounds rounds per sequence"
 for name in $sequences; do
   dir=$("$unpack" "$name")/$name
-  "$tools/ltmc-enc" "$dir" -o "$out/$name.ltmc" -y > /dev/null
-  : > "$out/$name.rounds.tsv"
+  [ "${REPORT_ONLY:-0}" = 1 ] || { "$tools/ltmc-enc" "$dir" -o "$out/$name.ltmc" -y > /dev/null; : > "$out/$name.rounds.tsv"; }
   for round in $(seq 1 "$rounds"); do
+    [ "${REPORT_ONLY:-0}" = 1 ] && break
     before=$(load)
     flock /tmp/ltmc-bench.lock "$tools/ltmc-bench" "$dir" --clusters 32 --labels gop --draco-qp "$qps" --runs 5 \
       --json "$out/$name.$round.json" > "$out/$name.$round.txt"
@@ -80,7 +81,9 @@ def fmt(values, f="%.0f"):
 draco = (len(rows[0]) - 4 - 5) // 5
 ltmc_dec = [float(r[0]) for r in rows]
 ltmc_enc = [float(r[1]) for r in rows]
-print("\n## %s: %d rounds; load average before / after each round: %s" % (name, len(rows), "; ".join("%s / %s" % (r[-2], r[-1]) for r in rows)))
+print("\n### %s\n" % name)
+print("%d rounds; the load average (1, 5 and 15 minutes) before and after each: %s."
+      % (len(rows), "; ".join("%s, then %s" % (r[-2].replace(" ", " / "), r[-1].replace(" ", " / ")) for r in rows)))
 print()
 print("| | LTMC (defaults) | " + " | ".join("Draco qp %s" % rows[0][4 + 5 * i] for i in range(draco)) + " |")
 print("|---|---|" + "---|" * draco)

@@ -77,5 +77,7 @@ rm -rf "$out"
 chmod 755 "$staging"  # mktemp makes it private; a web server may run as another user
 mv "$staging" "$out"
 trap - EXIT
-echo "build.sh: the player is in $out ($(du -sh "$out" | cut -f1)); serve it, e.g. python3 -m http.server -d $out"
+# A server that answers range requests: a seek past what has downloaded fetches that frame's GOP.
+# Python's http.server answers none (the seek then waits for the whole file).
+echo "build.sh: the player is in $out ($(du -sh "$out" | cut -f1)); serve it with range requests, e.g. npx http-server $out"
 echo "build.sh: the npm package is $out/ltmc-$version.tgz ($(du -k "$out/ltmc-$version.tgz" | cut -f1) KB)"

@@ -30,12 +30,21 @@ export interface LtmcInfo {
   uvCount: number;
 }
 
-/** Thrown by every failing call: the C status, its name and the decoder's message. */
+/**
+ * Thrown by every failing call: the C status, its name and the decoder's message. `message` says
+ * what happened in words, then the decoder's message as the detail: "The file is damaged at byte
+ * 74253: the data there does not match its checksum, so only its first 30 frames can be shown
+ * (detail: KEYF chunk at byte 74253 is damaged (CRC mismatch))".
+ */
 export declare class LtmcError extends Error {
   readonly status: number;
   readonly statusName: string;
+  /** What happened, in words, without the detail (for a page to show). */
+  readonly summary: string;
   /** ltmc_decoder_error_message: the chunk, byte offset and frame where known. */
   readonly decoderMessage: string;
+  /** Where the decoder found the damage (the "at byte N" of its message); null if it names none. */
+  readonly byteOffset: number | null;
   /** Frames handed out before the error. */
   readonly framesDecoded: number;
 }

@@ -15,14 +15,53 @@ export const FaceOrder = Object.freeze({ INPUT: 0, KEY_FRAME: 1 });
 // ltmc_info's layout (ltmc.h): nine 32-bit fields, then reserved bytes; 64 bytes in all.
 const INFO_SIZE = 64;
 
+// What a failure means to someone who opened the file, in words (LtmcError's summary; its message
+// adds the decoder's own, which names the chunk, as the detail). The byte offset is the decoder's
+// ("at byte N"), where it gives one. null for calls the program got wrong (a bad argument, the
+// wrong state): their message keeps the status name.
+function summarise(status, statusName, detail, framesDecoded) {
+  const at = /\bat byte (\d+)/.exec(detail ?? '');
+  const where = at ? ` at byte ${at[1]}` : '';
+  const shown = framesDecoded > 0 ? `only its first ${framesDecoded} frame${framesDecoded === 1 ? '' : 's'} can be shown`
+                                  : 'none of its frames can be shown';
+  if (statusName === 'internal error')  // a trap in the module (guard): a decoder bug, not the file
+    return 'The decoder failed on this file (an internal error; please report it with the file)';
+  switch (status) {
+    case Status.DAMAGED:
+      return `The file is damaged${where}: the data there does not match its checksum, so ${shown}`;
+    case Status.MALFORMED:
+      return `The file is damaged${where}: the data there is not valid LTMC data, so ${shown}`;
+    case Status.TRUNCATED:
+      return `The file is cut short: it ends in the middle of the part that starts${where}, so ${shown} ` +
+             '(was its download or copy interrupted?)';
+    case Status.NOT_LTMC:
+      return 'This is not an .ltmc file';
+    case Status.VERSION:
+      return 'The file uses a newer version of the .ltmc format than this decoder reads: update the ltmc package';
+    case Status.LIMIT:
+      return `The file is larger than this decoder's limits allow, so ${shown}`;
+    case Status.OUT_OF_MEMORY:
+      return `The decoder ran out of memory, so ${shown}`;
+    case Status.IO:
+      return 'The file could not be read';
+    default:
+      return null;
+  }
+}
+
 export class LtmcError extends Error {
   constructor(status, statusName, message, framesDecoded) {
-    super(message ? `${statusName}: ${message}` : statusName);
+    const summary = summarise(status, statusName, message, framesDecoded);
+    super(summary === null ? (message ? `${statusName}: ${message}` : statusName)
+                           : message ? `${summary} (detail: ${message})` : summary);
+    this.summary = summary ?? this.message;  // the words alone, without the decoder's detail
     this.name = 'LtmcError';
     this.status = status;          // the C status (a negative number)
     this.statusName = statusName;  // ltmc_status_string's name for it
-    this.decoderMessage = message; // ltmc_decoder_error_message, with the byte offset and frame
+    this.decoderMessage = message; // ltmc_decoder_error_message, with the chunk, byte offset and frame
     this.framesDecoded = framesDecoded;
+    const at = /\bat byte (\d+)/.exec(message ?? '');
+    this.byteOffset = at ? Number(at[1]) : null;  // where the decoder found the damage, if it says
   }
 }
 

@@ -1,6 +1,16 @@
 // LTMC's decoding worker, started before anything else of the app has loaded (`ltmc/preload`).
+// With a bundler (Vite), first thing in the entry module, the app imported after it:
+//
+//   import { preloadLTMCWorker } from 'ltmc/preload';
+//   preloadLTMCWorker();
+//   import('./app.js');  // three.js and the rest: a chunk of its own, which downloads meanwhile
+//
+// Unbundled (an import map), a module script at the top of the page does the same:
 //
 //   <script type="module" async>import { preloadLTMCWorker } from 'ltmc/preload'; preloadLTMCWorker();</script>
+//
+// (Vite merges every module script of a page into one bundle, and warns "Mixed async and defer script
+// modules" for that tag: the preload would then wait for three.js.)
 //
 // A worker takes a hundred milliseconds or more to start, fetch its modules, compile the
 // WebAssembly and warm its code up (ltmc_worker.js). LTMCLoader.preload() starts one, but only once

@@ -57,7 +57,14 @@ export declare class LTMCSequence extends EventDispatcher<LTMCSequenceEventMap> 
   setLoop(loop: boolean): this;
   /** Call from the render loop: shows the frame due at the file's rate after `deltaSeconds` more. */
   update(deltaSeconds: number): this;
-  /** Resolves once `frame`'s positions and normals are in the geometry. */
+  /**
+   * Resolves once `frame`'s positions and normals are in the geometry, and `currentFrame` is `frame`,
+   * wherever it is called: before the first frame (onLoad then comes with this frame), in onLoad or
+   * a 'frame' listener, while playing. Rejects with a RangeError for a frame outside the file (before
+   * the header has arrived: once it has, the sequence going on from frame 0); with a DOMException named
+   * 'AbortError' when a later seek() supersedes it before its frame is shown; with an Error after
+   * dispose() (or the loader's), and with the sequence's error if decoding fails.
+   */
   seek(frame: number): Promise<this>;
   /**
    * For short clips, what three.js's MDDLoader gives: every frame as a morph target (and its normals)
@@ -66,7 +73,11 @@ export declare class LTMCSequence extends EventDispatcher<LTMCSequenceEventMap> 
    */
   toMorphAnimation(options?: { maxBytes?: number; normals?: boolean }):
     Promise<{ morphTargets: BufferAttribute[]; morphNormals: BufferAttribute[] | null; clip: AnimationClip }>;
-  /** Ends decoding (the worker session) and frees the geometry and the default material. */
+  /**
+   * Ends decoding (the worker session) and frees the geometry and the default material. Pending
+   * seek() and toMorphAnimation() calls reject; before the first frame, onError gets a DOMException
+   * named 'AbortError' (so loadAsync and parse reject, and the loading manager's item ends).
+   */
   dispose(): void;
 }
 
@@ -96,9 +107,17 @@ export declare class LTMCLoader extends Loader<LTMCSequence> {
    */
   load(url: string, onLoad?: (sequence: LTMCSequence) => void, onProgress?: (event: ProgressEvent) => void,
        onError?: (error: unknown) => void): LTMCSequence;
-  /** A whole file in memory; the buffer is transferred to a worker. */
+  /**
+   * Resolves at onLoad, rejects with an error before it. An error after it (damage further on) is
+   * the sequence's 'error' event and `error`; it is logged with console.error if nothing listens.
+   */
+  loadAsync(url: string, onProgress?: (event: ProgressEvent) => void): Promise<LTMCSequence>;
+  /** A whole file in memory; the buffer is transferred to a worker. Settles as loadAsync. */
   parse(buffer: ArrayBuffer, onLoad?: (sequence: LTMCSequence) => void, onError?: (error: unknown) => void): Promise<LTMCSequence>;
-  /** Ends every worker; sequences keep the frame they show and stop. */
+  /**
+   * Ends every worker; sequences keep the frame they show and stop. What they had pending settles:
+   * loads before their first frame get an AbortError in onError, seeks and toMorphAnimation reject.
+   */
   dispose(): this;
   /** Web Workers running now. */
   readonly workerCount: number;

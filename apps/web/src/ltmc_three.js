@@ -80,9 +80,13 @@ class WorkerPool {
     return this.workers.length;
   }
 
+  // Ends every worker. Their sequences keep the frame they show; what they had pending settles
+  // (LTMCSequence.abort), so that no load, seek or toMorphAnimation waits for ever.
   dispose() {
-    for (const record of this.workers) {
-      for (const sequence of record.sessions.values()) sequence.detach();
+    for (const record of [...this.workers]) {
+      for (const sequence of [...record.sessions.values()])
+        sequence.abort(new DOMException('the loader was disposed before the first frame was shown', 'AbortError'),
+                       new Error('the loader has been disposed'));
       record.worker.terminate();
     }
     this.workers = [];
@@ -136,8 +140,9 @@ export class LTMCSequence extends EventDispatcher {
     this.token = 0;           // the latest seek's; frames from before it are given back unshown
     this.awaitingShow = true; // the next frame of this token goes straight into the geometry
     this.clock = 0;           // frames due but not yet shown (fractional)
-    this.seeks = [];          // pending seek() promises
+    this.seeks = [];          // pending seek()s: { frame, token (null until sent), resolve, reject }
     this.loaded = false;
+    this.disposed = false;
     this.record = null;
     this.waiting = null;
   }
@@ -211,20 +216,34 @@ export class LTMCSequence extends EventDispatcher {
     return this;
   }
 
-  // Resolves once `frame` is in mesh.geometry (positions and normals). A later seek supersedes it:
-  // then it resolves with the later one.
+  // Resolves once `frame` is in mesh.geometry (positions and normals), wherever it is called from:
+  // before the first frame (which is then this one), in onLoad, in a 'frame' listener, while playing.
+  // A seek() superseded by a later one before its frame was shown rejects with a DOMException named
+  // 'AbortError' (as a media element's play() does when interrupted), so that no promise resolves
+  // with another frame in the geometry than its own. dispose() and a decoding error reject it too.
   seek(frame) {
     if (this.error) return Promise.reject(this.error);
-    if (!this.record) return Promise.reject(new Error('the sequence has been disposed'));
+    if (this.disposed || !this.record) return Promise.reject(new Error('the sequence has been disposed'));
     if (!Number.isInteger(frame) || frame < 0 || (this.frameCount && frame >= this.frameCount))
       return Promise.reject(new RangeError(`frame ${frame} is not in 0 … ${this.frameCount - 1}`));
-    this.token++;
+    for (const older of this.seeks.splice(0))
+      older.reject(new DOMException(`seek(${older.frame}) was superseded by seek(${frame}) before its frame was shown`,
+                                    'AbortError'));
+    return new Promise((resolve, reject) => {
+      const pending = { frame, token: null, resolve, reject };
+      this.seeks.push(pending);
+      // Before the header is in, the frame count is not known: the seek is checked and sent then.
+      if (this.info) this.sendSeek(pending);
+    });
+  }
+
+  sendSeek(pending) {
+    pending.token = ++this.token;
     for (const queued of this.queue) this.give(queued);
     this.queue = [];
     this.awaitingShow = true;
     this.clock = 0;
-    this.post({ type: 'seek', frame, token: this.token });
-    return new Promise((resolve, reject) => this.seeks.push({ resolve, reject }));
+    this.post({ type: 'seek', frame: pending.frame, token: pending.token });
   }
 
   // For short clips: every frame as a morph target, as three.js's MDDLoader gives them, and a clip
@@ -257,8 +276,8 @@ export class LTMCSequence extends EventDispatcher {
     this.morphs.delete(message.request);
     if (message.error) {
       const e = message.error;
-      return pending.reject(Object.assign(new LtmcError(e.status, e.statusName, e.decoderMessage, e.framesDecoded),
-                                          { message: e.message }));
+      return pending.reject(e.plain ? new Error(e.message)
+        : Object.assign(new LtmcError(e.status, e.statusName, e.decoderMessage, e.framesDecoded), { message: e.message }));
     }
     const { frameCount: frames } = message, floats = 3 * this.geometryVertexCount;
     const split = (all, prefix) => Array.from({ length: frames }, (_, i) => {
@@ -275,15 +294,25 @@ export class LTMCSequence extends EventDispatcher {
   }
 
   dispose() {
-    this.detach();
-    for (const { reject } of [...this.seeks, ...(this.morphs?.values() ?? [])]) reject(new Error('the sequence has been disposed'));
-    this.seeks = [];
-    this.morphs?.clear();
+    this.abort(new DOMException('the sequence was disposed before its first frame was shown', 'AbortError'),
+               new Error('the sequence has been disposed'));
     this.geometry.dispose();
     this.defaultMaterial.dispose();
   }
 
   // ---- internals ----
+
+  // Ends decoding for good (dispose, or the loader's dispose): pending seeks and toMorphAnimation
+  // calls reject with `pendingError`, and a load that has not reached its first frame ends with
+  // `loadError` in onError (so loadAsync and parse reject, and the loading manager's item ends).
+  abort(loadError, pendingError) {
+    if (this.disposed) return;
+    this.disposed = true;
+    this.detach();
+    for (const { reject } of [...this.seeks.splice(0), ...(this.morphs?.values() ?? [])]) reject(pendingError);
+    this.morphs?.clear();
+    if (!this.loaded && !this.error) this.callbacks.onError?.(loadError);
+  }
 
   // Ends decoding: the worker session is closed, the frame in the geometry stays.
   detach() {
@@ -307,6 +336,12 @@ export class LTMCSequence extends EventDispatcher {
     this.currentFrame = frame.index;
     this.framesShown++;
     this.give(frame);
+    // The seek this frame answers is settled before anything else runs (a 'frame' listener, onLoad):
+    // a seek() they make is a later one, answered by a later frame.
+    for (const pending of this.seeks.filter((p) => p.token === frame.token)) {
+      this.seeks.splice(this.seeks.indexOf(pending), 1);
+      pending.resolve(this);
+    }
     if (this.framesShown === 1) {
       // Bounds for culling and framing, from the first frame the worker decoded (it has gone over
       // its vertices already, and on the main thread that would take tens of ms for a large mesh).
@@ -341,6 +376,15 @@ export class LTMCSequence extends EventDispatcher {
         if (uv) this.geometry.setAttribute('uv', new BufferAttribute(uv, 2));
         this.geometry.setAttribute('position', new BufferAttribute(new Float32Array(floats), 3).setUsage(DynamicDrawUsage));
         this.geometry.setAttribute('normal', new BufferAttribute(new Float32Array(floats), 3).setUsage(DynamicDrawUsage));
+        // A seek() made before the header: now its frame can be checked against the count, and sent.
+        for (const pending of this.seeks.filter((p) => p.token === null)) {
+          if (this.frameCount && pending.frame >= this.frameCount) {
+            this.seeks.splice(this.seeks.indexOf(pending), 1);
+            pending.reject(new RangeError(`frame ${pending.frame} is not in 0 … ${this.frameCount - 1}`));
+          } else {
+            this.sendSeek(pending);
+          }
+        }
         break;
       }
       case 'frame':
@@ -360,7 +404,6 @@ export class LTMCSequence extends EventDispatcher {
           this.loaded = true;
           this.callbacks.onLoad?.(this);
         }
-        for (const { resolve } of this.seeks.splice(0)) resolve(this);
         break;
       case 'morph':
         this.morphDone(message);
@@ -371,8 +414,8 @@ export class LTMCSequence extends EventDispatcher {
         break;
       case 'error': {
         const e = message.error;
-        this.fail(Object.assign(new LtmcError(e.status, e.statusName, e.decoderMessage, e.framesDecoded),
-                                { message: e.message }));
+        this.fail(e.plain ? new Error(e.message)
+          : Object.assign(new LtmcError(e.status, e.statusName, e.decoderMessage, e.framesDecoded), { message: e.message }));
         break;
       }
     }
@@ -382,7 +425,7 @@ export class LTMCSequence extends EventDispatcher {
   // when onLoad has been called already (damage after the start). Frames received before it still
   // play (update), then playing stops.
   fail(error) {
-    if (this.error) return;
+    if (this.error || this.disposed) return;
     this.error = error;
     if (this.record) this.pool.release(this.record, this.id);
     this.record = null;
@@ -391,6 +434,13 @@ export class LTMCSequence extends EventDispatcher {
     this.callbacks.onError?.(error);
     this.dispatchEvent({ type: 'error', error });
   }
+}
+
+// An error after the first frame that no promise can take any more: logged, as load() without
+// onError does, unless the app listens to the sequence's 'error' event (three.js's EventDispatcher
+// keeps its listeners in _listeners).
+function unheard(sequence, error) {
+  if (!sequence?._listeners?.error?.length && error?.name !== 'AbortError') console.error(error);
 }
 
 export class LTMCLoader extends Loader {
@@ -447,12 +497,31 @@ export class LTMCLoader extends Loader {
     return sequence;
   }
 
+  // As three.js's Loader.loadAsync: resolves with the sequence at onLoad, rejects with an error
+  // before it. An error after it (damage further on) cannot reject any more: it is the sequence's
+  // 'error' event and `sequence.error`, and it is logged if nothing listens to that event.
+  loadAsync(url, onProgress) {
+    return new Promise((resolve, reject) => {
+      let loaded = false;
+      const sequence = this.load(url, (s) => ((loaded = true), resolve(s)), onProgress,
+                                 (error) => (loaded ? unheard(sequence, error) : reject(error)));
+    });
+  }
+
   // Decodes a whole file held in memory (the buffer is transferred to the worker). Resolves with the
-  // sequence once its first frame is in the geometry.
+  // sequence once its first frame is in the geometry; rejects with an error before it (after it, as
+  // for loadAsync). onLoad and onError, if given, are called as well.
   parse(buffer, onLoad, onError) {
     return new Promise((resolve, reject) => {
-      const sequence = this.start({ onLoad: (s) => (onLoad?.(s), resolve(s)),
-                                    onError: (e) => (onError?.(e), reject(e)) });
+      let loaded = false;
+      const sequence = this.start({
+        onLoad: (s) => {
+          loaded = true;
+          resolve(s);  // first: an onLoad that throws leaves no promise waiting
+          onLoad?.(s);
+        },
+        onError: (e) => (onError ? onError(e) : loaded ? unheard(sequence, e) : undefined, reject(e)),
+      });
       sequence.bytesReceived = sequence.byteLength = buffer.byteLength;
       sequence.open({ buffer }, [buffer]);
     });
@@ -480,7 +549,7 @@ export class LTMCLoader extends Loader {
         if (!settled && item !== null) manager.itemError(item);
         done();
         if (callbacks.onError) callbacks.onError(e);
-        else console.error(e);
+        else if (e?.name !== 'AbortError') console.error(e);  // an AbortError is the app's own dispose()
       },
     }, this.ring);
   }

@@ -120,12 +120,29 @@ function fillSeamCopies(sources, vertexCount, positions, normals) {
   }
 }
 
+// An error for the main thread, which makes it an LtmcError again. What is not the file's fault (the
+// decoder's WebAssembly not loading, say) stays a plain Error (`plain`), so that its message does
+// not blame the file.
 function errorMessage(error, framesDecoded) {
   if (error instanceof LtmcError)
     return { status: error.status, statusName: error.statusName, decoderMessage: error.decoderMessage,
              framesDecoded: error.framesDecoded, message: error.message };
-  return { status: Status.IO, statusName: 'input/output error', decoderMessage: String(error?.message ?? error),
-           framesDecoded, message: `input/output error: ${error?.message ?? error}` };
+  if (error instanceof DecoderUnavailable) return { plain: true, message: error.message };
+  const io = new LtmcError(Status.IO, 'input/output error', String(error?.message ?? error), framesDecoded);
+  return { status: io.status, statusName: io.statusName, decoderMessage: io.decoderMessage, framesDecoded,
+           message: io.message };
+}
+
+// The WebAssembly module could not be fetched or instantiated (a wrong decoder path, a server that
+// does not serve the .wasm): every session's load fails with this, not with an error about its file.
+class DecoderUnavailable extends Error {}
+let wasmUrl = null;
+async function wasmModule() {
+  try {
+    return await wasmReady;
+  } catch (error) {
+    throw new DecoderUnavailable(`the LTMC decoder could not be loaded from ${wasmUrl}: ${error?.message ?? error}`);
+  }
 }
 
 class Session {
@@ -208,7 +225,7 @@ class Session {
   async open(message) {
     this.mark('open');
     if (message.buffer) {
-      await wasmReady;
+      await wasmModule();
       return LtmcDecoder.fromArrayBuffer(message.buffer);
     }
     // The main thread starts the download and hands over its body (a transferred stream), so that
@@ -238,7 +255,7 @@ class Session {
         controller.enqueue(chunk);
       },
     }));
-    await wasmReady;
+    await wasmModule();
     this.mark('wasm');
     // Both perhaps before load() (preload); 'wasm' is when this session could go on.
     this.timings.compiled = compiledAt;
@@ -356,7 +373,8 @@ self.onmessage = ({ data: message }) => {
   const session = sessions.get(message.id);
   switch (message.type) {
     case 'init': {
-      const loaded = loadLtmc({ wasmUrl: message.wasmUrl });
+      wasmUrl = message.wasmUrl;
+      const loaded = loadLtmc({ wasmUrl });
       loaded.then(() => (compiledAt = performance.timeOrigin + performance.now()), () => {});
       initialise(loaded.then(warmUp).then(() => loaded, () => loaded));  // a failed load: the sessions report it
       break;

@@ -132,9 +132,20 @@ function startPlayer(renderer) {
     return new THREE.MeshStandardMaterial({ map, roughness: 0.6, metalness: 0, side: THREE.DoubleSide });
   }
 
+  // A decoding error says what happened in words (LtmcError's summary: "The file is damaged at byte
+  // N: ..."), with the decoder's message, which names the chunk, below it as the detail.
   function showError(error) {
-    state.error = { message: error.message, status: error.status ?? null, framesDecoded: error.framesDecoded ?? 0 };
-    errorBox.textContent = error.message;
+    state.error = { message: error.message, summary: error.summary ?? error.message, detail: error.decoderMessage ?? null,
+                    byteOffset: error.byteOffset ?? null, status: error.status ?? null, framesDecoded: error.framesDecoded ?? 0 };
+    const summary = document.createElement('div');
+    summary.textContent = state.error.summary;
+    errorBox.replaceChildren(summary);
+    if (state.error.detail && state.error.summary !== error.message) {
+      const detail = document.createElement('div');
+      detail.className = 'detail';
+      detail.textContent = `Detail: ${state.error.detail}`;
+      errorBox.append(detail);
+    }
     errorBox.style.display = 'block';
     playButton.disabled = true;
     updateHud();
@@ -176,7 +187,8 @@ function startPlayer(renderer) {
   function seekTo(target) {
     if (!sequence || state.error) return Promise.resolve();
     setPlaying(false);
-    return sequence.seek(target).catch((error) => error instanceof RangeError || showError(error));
+    // A seek superseded by the next one (the scrub bar dragged on) rejects with an AbortError.
+    return sequence.seek(target).catch((error) => error instanceof RangeError || error.name === 'AbortError' || showError(error));
   }
 
   let last = performance.now();

@@ -9,12 +9,15 @@
 //  - every conformance vector and the bundled sample decode in the page (ltmcDecodeAll, Eigen's
 //    solver) to within 1e-5 of the mean edge length of ltmc-dec --stream (CHOLMOD's);
 //  - a truncated file and a file with one changed byte show an error in the page after exactly the
-//    frames ltmc-dec gives before the damage, ltmcDecodeAll rejects with the decoder's message, and
-//    the page neither crashes nor hangs;
+//    frames ltmc-dec gives before the damage, in words ("The file is damaged at byte N: ...", N
+//    ltmc-dec's) with the decoder's message as the detail; ltmcDecodeAll rejects with the decoder's
+//    message, and the page neither crashes nor hangs;
 //  - served at a throttled rate, the first frame is drawn before the last byte has arrived;
 //  - the player playing crane is not blank (pixel variance) and shows the mesh (pixel coverage);
 //  - without WebGL the page says so in words, and ltmcDecodeAll still decodes;
 //  - LTMCLoader's conventions, toMorphAnimation, and seeking by range requests (range_tests.mjs);
+//  - seek() resolves with ltmc-dec's frame in the geometry wherever it is called, and every promise
+//    and callback of the loader settles as documented (loader_contract_tests.mjs);
 //  - a textured sample (a seam in its texture coordinates): the geometry's uv attribute split at the
 //    seam, against ltmc-dec's OBJ, and the player's checker texture in the picture (texture_tests.mjs);
 //  - while elephant-gallop plays, no main-thread task over 50 ms after the first frame, by the Long
@@ -29,6 +32,7 @@ import path from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { launchBrowser } from './browser.mjs';
 import { runConsumerTests } from './consumer_tests.mjs';
+import { runLoaderContractTests } from './loader_contract_tests.mjs';
 import { runMainThreadTests } from './main_thread_tests.mjs';
 import { runRangeTests } from './range_tests.mjs';
 import { runTextureTests } from './texture_tests.mjs';
@@ -109,6 +113,9 @@ for (const c of decodeCases) {
   fs.writeFileSync(files[c.refUrl], reference.bytes);
 }
 
+// A decoder folder with everything but the .wasm, for the loader's answer when it cannot load.
+for (const name of ['ltmc_worker.js', 'ltmc.js', 'ltmc_wasm.js', 'ltmc_range.js', 'ltmc_warmup.js'])
+  files[`/no-wasm/${name}`] = path.resolve(webDir, name);
 const server = await startServer(path.resolve(webDir), files);
 const { browser, close } = await launchBrowser();
 const pageErrors = [];
@@ -305,6 +312,9 @@ try {
           `largest vertex difference ${morph.largest.toExponential(2)}`);
     check(morph.refused?.range && /maxBytes/.test(morph.refused.message),
           'toMorphAnimation refuses, with a message, beyond maxBytes', morph.refused?.message);
+
+    // seek(), loadAsync, dispose and a decoder that cannot load: each promise settles as documented.
+    await runLoaderContractTests({ page, check, sample, noWasmPath: '/no-wasm/' });
     await page.close();
   }
 
@@ -328,6 +338,17 @@ try {
     check(native.failed && nativeFrames > 0, `${name}: ltmc-dec gives ${nativeFrames} frames, then fails`,
           native.message);
     check(shown && state.visible && state.text.length > 0, `${name}: the player shows the error`, state.text);
+    // In words first (what happened, where, what still plays), the decoder's message (ltmc-dec's,
+    // which names the chunk) only as the detail below.
+    const nativeDetail = native.message.slice(native.message.indexOf(`${file}: `) + file.length + 2);
+    const nativeByte = Number(/at byte (\d+)/.exec(nativeDetail)?.[1]);
+    const chunkName = /^(\w{4}) chunk/.exec(nativeDetail)?.[1];
+    const summary = state.error.summary ?? '';
+    check(/^The file is (damaged|cut short)\b/.test(summary) && summary.includes(`at byte ${nativeByte}`) &&
+          state.error.byteOffset === nativeByte && summary.includes(`first ${nativeFrames} frames`) &&
+          chunkName && !summary.includes(chunkName) && state.text === `${summary}Detail: ${nativeDetail}`,
+          `${name}: the player says in words where the file is damaged, the chunk only in the detail`,
+          `"${state.text}"; ltmc-dec: "${nativeDetail}"`);
     check(state.framesReceived === nativeFrames && state.error.framesDecoded === nativeFrames &&
           state.lastFrame === nativeFrames - 1,
           `${name}: the player gets the frames before the damage, plays them, and stops at the last`,

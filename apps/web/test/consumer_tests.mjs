@@ -1,14 +1,17 @@
 // The npm package as a user meets it: a three.js app outside the repository (test/consumer, copied
 // to a temporary folder) installs the packed ltmc-VERSION.tgz beside three, Vite and TypeScript
-// from npm; its types.ts type-checks (tsc); and it runs twice: built by `vite build`, and
-// unbundled with an import map. In each:
+// from npm; its types.ts type-checks (tsc); `vite build` builds it without a warning, its entry
+// (main.js) starting the decoding worker before it imports the app and three.js (app.js); and it
+// runs twice: built by Vite, and unbundled with an import map. In each:
+//  - the worker ltmc/preload started is the loader's, and it started before three.js had run;
+//  - nothing logs a warning from three.js (THREE.Clock's deprecation, say: the app uses THREE.Timer);
 //  - LTMCLoader loads crane; seeks to frames 0, 100 and 174 each match ltmc-dec --stream within
 //    1e-5 of the mean edge length, with normals as three.js's computeVertexNormals gives them;
 //  - it plays for a second, and the picture is not blank;
 //  - a damaged file calls onError with an LtmcError after the frames before the damage, the page
 //    keeps answering, and no worker is left running.
 // Called by browser_tests.mjs, which owns the browser, the files and the reference decodes.
-import { execFileSync } from 'node:child_process';
+import { execFileSync, spawnSync } from 'node:child_process';
 import fs from 'node:fs';
 import os from 'node:os';
 import path from 'node:path';
@@ -41,14 +44,24 @@ export function buildConsumerApp(webDir) {
                                      { cwd: dir, stdio: ['ignore', 'ignore', 'inherit'] });
   npm('ci');
   npm('install', '--no-save', path.resolve(webDir, tgz));
-  execFileSync(path.join(dir, 'node_modules/.bin/vite'), ['build', '--logLevel', 'warn'], { cwd: dir, stdio: ['ignore', 'ignore', 'inherit'] });
-  return { dir, tgz };
+  // Warnings and errors only: the output must be empty (a preload <script> that Vite merges into
+  // the main bundle warns "Mixed async and defer script modules").
+  const vite = spawnSync(path.join(dir, 'node_modules/.bin/vite'), ['build', '--logLevel', 'warn'], { cwd: dir, encoding: 'utf8' });
+  if (vite.status !== 0) throw new Error(`vite build failed: ${vite.stderr}`);
+  return { dir, tgz, viteOutput: `${vite.stdout}${vite.stderr}`.trim() };
 }
 
 export async function runConsumerTests({ webDir, browser, check, files, crane, damaged, screenshotPrefix }) {
   const started = Date.now();
-  const { dir, tgz } = buildConsumerApp(webDir);
+  const { dir, tgz, viteOutput } = buildConsumerApp(webDir);
   console.log(`consumer app: ${tgz} installed with three and Vite from npm, built in ${((Date.now() - started) / 1000).toFixed(1)} s`);
+  const assets = fs.readdirSync(path.join(dir, 'dist/assets'));
+  const entry = /src="\/assets\/([^"]+\.js)"/.exec(fs.readFileSync(path.join(dir, 'dist/index.html'), 'utf8'))?.[1];
+  const kb = (name) => (fs.statSync(path.join(dir, 'dist/assets', name)).size / 1024).toFixed(1);
+  check(viteOutput === '' && entry && assets.some((a) => a.startsWith('app-')),
+        'vite build: no warning; the entry (the worker\'s preload) and the app with three.js are chunks of their own',
+        viteOutput ? viteOutput.split('\n').slice(0, 2).join(' | ')
+          : `entry ${entry} ${entry && kb(entry)} KB, ${assets.filter((a) => a.endsWith('.js')).map((a) => `${a} ${kb(a)} KB`).join(', ')}`);
   // The package's types: an app using its API (types.ts) type-checks under tsc --strict against
   // @types/three, the .d.ts files included (skipLibCheck off).
   let tsc = '';
@@ -69,6 +82,8 @@ export async function runConsumerTests({ webDir, browser, check, files, crane, d
       const errors = [];
       page.on('pageerror', (error) => errors.push(error.message));
       page.on('error', (error) => errors.push(`crash: ${error.message}`));
+      const threeWarnings = [];
+      page.on('console', (message) => /^THREE\./.test(message.text()) && threeWarnings.push(message.text()));
       try {
         await page.setViewport({ width: 640, height: 480 });
         // Counts the workers the page makes: the one ltmc/preload starts must be the loader's.
@@ -92,8 +107,11 @@ export async function runConsumerTests({ webDir, browser, check, files, crane, d
                 `${info.frameCount} frames at ${info.fps} fps, ${info.vertexCount} vertices, onLoad after ` +
                 `${info.firstFrameMs.toFixed(0)} ms and ${info.bytesReceived} of ${info.byteLength} bytes`);
           const workersMade = await page.evaluate(() => window.workersMade);
-          check(workersMade === 1, `${mode}: LTMCLoader decodes with the worker that ltmc/preload started`,
-                `${workersMade} workers made`);
+          const order = await page.evaluate(() => ({ preloadedAt: window.preloadedAt, appStartedAt: window.appStartedAt }));
+          check(workersMade === 1 && order.preloadedAt < order.appStartedAt,
+                `${mode}: LTMCLoader decodes with the worker that ltmc/preload started, before three.js had run`,
+                `${workersMade} workers made; the worker started at ${order.preloadedAt?.toFixed(1)} ms, ` +
+                `three.js and the app had run at ${order.appStartedAt?.toFixed(1)} ms`);
           const vertexCount = info.vertexCount;
           meanEdge ??= meanEdgeLength(craneRef, info.faces, vertexCount);
           for (const frame of [0, 100, 174]) {
@@ -109,9 +127,14 @@ export async function runConsumerTests({ webDir, browser, check, files, crane, d
                   `largest vertex difference ${(largest / meanEdge).toExponential(2)} of the mean edge, ` +
                   `normals within ${got.largestNormalDegrees.toExponential(2)}°`);
           }
+          // Playing is the frames it moves on by at the file's 30 fps (update() skips to the frame due when
+          // the render loop falls behind): SwiftShader on a busy 2-core machine draws crane only 4-7 times
+          // a second, so the frames drawn say more about the machine than about playing.
           const played = await page.evaluate(() => window.app.play(1));
-          check(played.framesShown >= 5 && played.to !== played.from,
-                `${mode}: crane plays for a second`, `${played.framesShown} frames shown, frame ${played.from} to ${played.to}`);
+          const advanced = (played.to - played.from + info.frameCount) % info.frameCount;
+          check(played.framesShown >= 3 && advanced >= 10,
+                `${mode}: crane plays for a second`,
+                `${played.framesShown} frames shown, frame ${played.from} to ${played.to} (${advanced} on, 30 due)`);
           const picture = await page.evaluate(() => window.app.picture());
           check(picture.variance > 100 && picture.coverage > 0.03 && picture.coverage < 0.8,
                 `${mode}: the picture is not blank and shows the mesh`,
@@ -138,6 +161,8 @@ export async function runConsumerTests({ webDir, browser, check, files, crane, d
           await page.evaluate(() => window.app.disposeAll());
         }
         check(errors.length === 0, `${mode}: no uncaught error in the page`, errors.join('; '));
+        check(threeWarnings.length === 0, `${mode}: three.js logs no warning (the render loop's THREE.Timer)`,
+              threeWarnings.join('; '));
       } finally {
         await page.close();
         await server.close();

@@ -16,8 +16,18 @@ const sequence: LTMCSequence = loader.load('crane.ltmc', (s) => {
   s.seek(100).then((same) => same.pause());
   s.addEventListener('frame', (event) => console.log(event.frame));
 }, (event) => console.log(event.loaded), (error) => {
-  if (error instanceof LtmcError) console.log(error.status, error.framesDecoded);
+  if (error instanceof LtmcError) console.log(error.status, error.framesDecoded, error.summary, error.byteOffset ?? 'no offset');
 });
+// A superseded seek rejects with an AbortError; a render loop with THREE.Timer.
+sequence.seek(10).catch((error: unknown) => {
+  if (!(error instanceof DOMException && error.name === 'AbortError')) throw error;
+});
+const timer = new THREE.Timer();
+timer.connect(document);
+function frame(time: number) {
+  timer.update(time);
+  sequence.update(timer.getDelta());
+}
 async function morph(s: LTMCSequence) {
   const { morphTargets, clip } = await s.toMorphAnimation({ maxBytes: 1e8 });
   const mixer = new THREE.AnimationMixer(s.mesh);

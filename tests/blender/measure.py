@@ -1,10 +1,14 @@
 """Figures for the add-on, by hand (not in ctest; run with the add-on installed, as run.sh does):
-  blender -b --factory-startup -P measure.py -- ADDON.zip LTMC_DEC CRANE.ltmc WORK
+  blender -b --factory-startup -P measure.py -- ADDON.zip LTMC_DEC CRANE.ltmc WORK [--scrub-only] [--runs N]
 Import of a file (time to the first frame shown, the process's resident memory before and after,
-and after a scrub), a scrub through all its frames (frames per second, median of 5), and the
+and after the scrubs); scrubs through all its frames forward, backward and in a random order (a
+fixed seed), each in frames per second, median of N runs (5 by default). Each run imports the file
+again and times two passes: "cold", the first pass after the import (what an add-on with a frame
+cache decodes as it goes), and "warm", the same order again at once. Then, unless --scrub-only, the
 export of a 10 000-vertex grid under a Wave modifier over 200 frames at kg=0.5 (seconds, bpvf, KG
 against Blender's evaluated vertices)."""
 import os
+import random
 import statistics
 import subprocess
 import sys
@@ -13,7 +17,10 @@ import time
 import bpy
 import numpy as np
 
-zip_path, ltmc_dec, crane, work = sys.argv[sys.argv.index("--") + 1:]
+arguments = sys.argv[sys.argv.index("--") + 1:]
+zip_path, ltmc_dec, crane, work = arguments[:4]
+scrub_only = "--scrub-only" in arguments
+runs = int(arguments[arguments.index("--runs") + 1]) if "--runs" in arguments else 5
 
 
 def rss_mib():
@@ -23,11 +30,24 @@ def rss_mib():
     return float("nan")
 
 
+def remove_objects():
+    for o in list(bpy.data.objects):
+        bpy.data.objects.remove(o)
+    for m in list(bpy.data.meshes):
+        bpy.data.meshes.remove(m)
+
+
+def timed_pass(scene, order):
+    started = time.perf_counter()
+    for f in order:
+        scene.frame_set(f)
+    return len(order) / (time.perf_counter() - started)
+
+
 bpy.ops.preferences.addon_install(filepath=zip_path)
 bpy.ops.preferences.addon_enable(module="io_scene_ltmc")
 scene = bpy.context.scene
-for obj in list(bpy.data.objects):
-    bpy.data.objects.remove(obj)
+remove_objects()
 
 before = rss_mib()
 started = time.perf_counter()
@@ -35,19 +55,26 @@ bpy.ops.import_scene.ltmc(filepath=crane)
 first = time.perf_counter() - started
 after = rss_mib()
 obj = bpy.context.active_object
-frames = scene.frame_end - scene.frame_start + 1
-rates = []
-for _ in range(5):
-    started = time.perf_counter()
-    for f in range(scene.frame_start, scene.frame_end + 1):
-        scene.frame_set(f)
-    rates.append(frames / (time.perf_counter() - started))
-print("import %s: %d vertices, %d frames: first frame after %.3f s; RSS %.1f MiB before, %.1f after import, "
-      "%.1f after 5 scrubs" % (os.path.basename(crane), len(obj.data.vertices), frames, first, before, after, rss_mib()))
-print("scrub: %.1f frames per second (median of 5: %s)" % (statistics.median(rates), ", ".join("%.1f" % r for r in rates)))
+print("import %s: %d vertices, %d frames: first frame after %.3f s; RSS %.1f MiB before, %.1f after import"
+      % (os.path.basename(crane), len(obj.data.vertices), scene.frame_end - scene.frame_start + 1, first, before,
+         after))
+forward = list(range(scene.frame_start, scene.frame_end + 1))
+orders = {"forward": forward, "backward": forward[::-1], "random": random.Random(1).sample(forward, len(forward))}
+for name, order in orders.items():
+    cold, warm = [], []
+    for _ in range(runs):
+        remove_objects()
+        bpy.ops.import_scene.ltmc(filepath=crane)
+        cold.append(timed_pass(scene, order))
+        warm.append(timed_pass(scene, order))
+    print("scrub %-8s cold %6.1f fps, warm %6.1f fps (medians of %d: cold %s; warm %s)"
+          % (name, statistics.median(cold), statistics.median(warm), runs, ", ".join("%.1f" % r for r in cold),
+             ", ".join("%.1f" % r for r in warm)))
+print("RSS %.1f MiB after the scrubs" % rss_mib())
+if scrub_only:
+    sys.exit(0)
 
-for o in list(bpy.data.objects):
-    bpy.data.objects.remove(o)
+remove_objects()
 scene.frame_start, scene.frame_end = 1, 200
 scene.render.fps, scene.render.fps_base = 30, 1
 bpy.ops.mesh.primitive_grid_add(x_subdivisions=100, y_subdivisions=100, size=2)
@@ -66,7 +93,10 @@ for f in range(1, 201):
 expected = np.stack(expected).astype(np.float64)
 path = os.path.join(work, "grid-200.ltmc")
 started = time.perf_counter()
-bpy.ops.export_scene.ltmc(filepath=path, target="kg=0.5", frame_start=1, frame_end=200)
+# The file's axes as Blender's (the add-on's axis options, where it has them), so that the file
+# compares with the evaluated vertices as they are.
+axes = {"axis_forward": "Y", "axis_up": "Z"} if "axis_up" in bpy.ops.export_scene.ltmc.get_rna_type().properties else {}
+bpy.ops.export_scene.ltmc(filepath=path, target="kg=0.5", frame_start=1, frame_end=200, **axes)
 seconds = time.perf_counter() - started
 got = np.frombuffer(subprocess.run([ltmc_dec, "--stream", path], check=True, capture_output=True).stdout,
                     dtype="<f4").reshape(expected.shape)

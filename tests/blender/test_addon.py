@@ -2,9 +2,14 @@
   blender -b --factory-startup --python-exit-code 1 -P test_addon.py -- ADDON.zip LTMC_DEC SAMPLE.ltmc WORK \
       TEXTURED.obj TEXTURED.ltmc VECTOR.ltmc VECTOR.uv.raw
 It installs the add-on from its zip, exports objects animated here (a keyframed Wave modifier, an
-armature) and checks the file's frames, decoded by ltmc-dec, against Blender's evaluated vertices;
+armature) and checks the file's frames, decoded by ltmc-dec, against Blender's evaluated vertices in
+world coordinates turned to the file's axes (forward -Z, up Y by default: file x y z = world x z -y);
 then imports a .ltmc and checks Blender's evaluated vertices, at frames in and out of order,
-against ltmc-dec --stream, bit for bit.
+forwards, backwards and at random, with the frame cache's budget at its default, at 1 MB (smaller
+than the file's frames) and at 0, against ltmc-dec --stream, bit for bit, and the cache within its
+budget; the object's world coordinates are the file's turned to Blender's axes (world x y z = file
+x -z y by default), and exporting the imported object gives the file's coordinates back.
+A sequence whose last group holds one frame exports (3 frames at gop 2, at the default target).
 Texture coordinates: the grid's UV map is exported and comes back on import within half a
 quantisation step (12 bits over its range); a mesh without one, or exported with uvs=False, gives a
 file without them; the sample made textured (TEXTURED.obj, its first frame, and TEXTURED.ltmc)
@@ -123,6 +128,29 @@ def evaluated_positions(obj):
     return co.reshape(-1, 3)
 
 
+def world_positions(obj):
+    """obj's evaluated vertices in world coordinates, (V, 3) float64."""
+    matrix = np.array(obj.evaluated_get(bpy.context.evaluated_depsgraph_get()).matrix_world, dtype=np.float64)
+    return evaluated_positions(obj).astype(np.float64) @ matrix[:3, :3].T + matrix[:3, 3]
+
+
+def world_to_default_file_axes(world):
+    """Blender's world coordinates (Z up, Y forward) as a file's at the default axes (forward -Z,
+    up Y, as Blender's OBJ exporter writes): x z -y."""
+    return np.stack([world[..., 0], world[..., 2], -world[..., 1]], axis=-1)
+
+
+def default_file_axes_to_world(file):
+    """The inverse: a file's x y z at the default axes are Blender's x -z y."""
+    return np.stack([file[..., 0], -file[..., 2], file[..., 1]], axis=-1)
+
+
+def close_to(a, b, relative=1e-6):
+    """a and b agree within `relative` of b's largest coordinate (the float32 rounding of a rotation
+    by pi/2 that is not exactly one)."""
+    return a.shape == b.shape and np.abs(a - b).max() <= relative * np.abs(b).max()
+
+
 def refusal(operator, **arguments):
     """The message of an operator that reports an error (which raises it in a script), or None."""
     try:
@@ -160,12 +188,13 @@ def fresh_scene():
 
 
 def export_and_check(obj, name, frames=(1, 40), target="kg=0.5"):
-    """Exports obj over `frames`, then compares the file with Blender's evaluated vertices."""
+    """Exports obj over `frames` at the default axes, then compares the file with Blender's
+    evaluated vertices in world coordinates turned to the file's axes."""
     scene = bpy.context.scene
     expected = []
     for f in range(frames[0], frames[1] + 1):
         scene.frame_set(f)
-        expected.append(evaluated_positions(obj))
+        expected.append(world_to_default_file_axes(world_positions(obj)))
     expected = np.stack(expected)
     bpy.context.view_layer.objects.active = obj
     path = os.path.join(work, name + ".ltmc")
@@ -193,7 +222,7 @@ wave.height = 0.05
 wave.keyframe_insert("height", frame=1)
 wave.height = 0.3
 wave.keyframe_insert("height", frame=40)
-grid.location = (3, 0, 0)  # object coordinates are what is exported, not the world's
+grid.location = (3, 0, 0)  # world coordinates are what is exported, as Blender's OBJ exporter writes
 check(grid.data.uv_layers.active is not None, "the grid primitive has a UV map")
 scene.frame_set(1)
 evaluated = grid.evaluated_get(bpy.context.evaluated_depsgraph_get())
@@ -259,6 +288,22 @@ bone.rotation_euler = (math.radians(80), 0, 0)
 bone.keyframe_insert("rotation_euler", frame=40)
 export_and_check(tube, "armature")
 
+# A sequence whose last group holds one frame (3 frames at gop 2) exports at the default target
+# (its encoder divided by the group's zero intermediate frames, and SIGFPE ended Blender).
+scene = fresh_scene()
+bpy.ops.mesh.primitive_grid_add(x_subdivisions=8, y_subdivisions=8, size=2)
+short = bpy.context.active_object
+short_wave = short.modifiers.new("Wave", "WAVE")
+short_wave.height = 0.2
+short_path = os.path.join(work, "one-frame-group.ltmc")
+exporter_module = sys.modules["io_scene_ltmc.exporter"]
+exporter_module.export_ltmc(bpy.context, short_path, short, 1, 3, target="kg=0.5", gop=2)
+info = file_info(short_path)
+check(info["frames"] == 3 and [g["frames"] for g in info["gops"]] == [2, 1],
+      "3 frames at gop 2, kg=0.5: the export finishes, its last group one frame (%s)"
+      % [g["frames"] for g in info["gops"]])
+check(decoded(short_path).shape == (3, len(short.data.vertices), 3), "and the file decodes to its 3 frames")
+
 # A mesh whose topology changes is refused, naming the frame, and no file is left.
 scene = fresh_scene()
 bpy.ops.mesh.primitive_uv_sphere_add()
@@ -282,8 +327,10 @@ check(bpy.ops.import_scene.ltmc(filepath=sample_ltmc) == {"FINISHED"}, "import f
 print("     import: %.3f s to the first frame" % (time.perf_counter() - started))
 obj = bpy.context.active_object
 check(obj is not None and len(obj.data.vertices) == expected.shape[1], "the object has the file's vertices")
-check(tuple(obj.location) == (0, 0, 0) and tuple(obj.rotation_euler) == (0, 0, 0) and tuple(obj.scale) == (1, 1, 1),
-      "at the origin, with no rotation or scale")
+check(tuple(obj.location) == (0, 0, 0) and tuple(obj.scale) == (1, 1, 1), "at the origin, with no scale")
+# The default axes (forward -Z, up Y) stand a Y-up file up in Blender's Z-up world.
+check(close_to(world_positions(obj), default_file_axes_to_world(expected[0].astype(np.float64))),
+      "at the default axes the world coordinates are the file's x -z y (its up, y, is Blender's z)")
 check(scene.frame_end - scene.frame_start + 1 == expected.shape[0], "the scene's range is the file's frames")
 check(obj.data.shape_keys is None, "the frames are not expanded into shape keys")
 check(len(obj.data.uv_layers) == 0, "a file without UVs gives no UV map")
@@ -295,6 +342,92 @@ started = time.perf_counter()
 for f in range(scene.frame_start, scene.frame_end + 1):
     scene.frame_set(f)
 print("     scrub: %.1f frames per second" % (expected.shape[0] / (time.perf_counter() - started)))
+
+# Scrubbing backwards and at random shows what playing forwards does, frame for frame, whatever the
+# frame cache holds: everything (the default budget), part (1 MB: fewer frames than the file's, so
+# frames are evicted and decoded again) or nothing (0).
+addon_preferences = bpy.context.preferences.addons["io_scene_ltmc"].preferences
+frame_cache = sys.modules["io_scene_ltmc.importer"].frame_cache
+frame_bytes = expected[0].nbytes
+check(addon_preferences.cache_mb == 256, "the Frame Cache preference is 256 MB by default")
+random_order = np.random.default_rng(7).permutation(expected.shape[0]).tolist()
+
+
+def scrub_matches(order, what):
+    started = time.perf_counter()
+    wrong = []
+    for f in order:
+        scene.frame_set(scene.frame_start + f)
+        if not np.array_equal(evaluated_positions(obj), expected[f]):
+            wrong.append(f)
+    check(not wrong, "%s: every frame is ltmc-dec's, bit for bit (%d frames in %.2f s%s)"
+          % (what, len(order), time.perf_counter() - started, "; wrong: %s" % wrong[:8] if wrong else ""))
+
+
+scrub_matches(range(expected.shape[0] - 1, -1, -1), "scrub backwards, default budget")
+scrub_matches(random_order, "scrub at random, default budget")
+cached = [frame_cache.get(obj["ltmc_filepath"], f) for f in range(expected.shape[0])]
+check(all(c is not None and np.array_equal(c, e) for c, e in zip(cached, expected)),
+      "the default budget keeps every frame of the file, as decoded (%d frames, %d bytes in all)"
+      % (len(frame_cache), frame_cache.bytes))
+addon_preferences.cache_mb = 1
+fit = (1 << 20) // frame_bytes
+check(fit < expected.shape[0], "1 MB holds fewer frames than the file (%d of %d)" % (fit, expected.shape[0]))
+check(frame_cache.bytes <= 1 << 20 and len(frame_cache) <= fit,
+      "lowering the budget to 1 MB evicts at once (%d bytes)" % frame_cache.bytes)
+scrub_matches(range(expected.shape[0] - 1, -1, -1), "scrub backwards, 1 MB")
+scrub_matches(random_order, "scrub at random, 1 MB")
+scrub_matches(range(expected.shape[0]), "play forwards, 1 MB")
+check(frame_cache.bytes <= 1 << 20 and len(frame_cache) == fit,
+      "the cache fills up to its 1 MB budget and no further (%d frames, %d bytes)" % (len(frame_cache), frame_cache.bytes))
+addon_preferences.cache_mb = 0
+check(len(frame_cache) == 0 and frame_cache.bytes == 0, "a budget of 0 empties the cache")
+scrub_matches(range(expected.shape[0] - 1, -1, -1), "scrub backwards, no cache")
+check(len(frame_cache) == 0, "and keeps nothing")
+addon_preferences.cache_mb = 256
+
+# Export of the imported object at the default axes gives the file's coordinates back: what goes
+# into the encoder is the file's frames to within float32 rounding, and the file decodes within its
+# target of them. At other axes (forward X, up -Y) too.
+exporter, addon_axes = sys.modules["io_scene_ltmc.exporter"], sys.modules["io_scene_ltmc.axes"]
+round_trip = [positions for _, positions in exporter.evaluated_frames(bpy.context, obj, scene.frame_start,
+                                                                        scene.frame_end,
+                                                                        to_file=addon_axes.blender_to_file())]
+check(close_to(np.stack(round_trip).astype(np.float64), expected.astype(np.float64)),
+      "round trip at the default axes: the exporter's frames are the file's (within 1e-6 of its extent)")
+round_trip_path = os.path.join(work, "round-trip.ltmc")
+bpy.context.view_layer.objects.active = obj
+started = time.perf_counter()
+check(bpy.ops.export_scene.ltmc(filepath=round_trip_path, frame_start=scene.frame_start,
+                                frame_end=scene.frame_start + 11) == {"FINISHED"}, "round trip: the export finishes")
+again = decoded(round_trip_path)
+kg = kg_percent(expected[:12].astype(np.float64), again) if again.shape == expected[:12].shape else float("inf")
+check(kg <= 0.5 * 1.05, "round trip: the exported file decodes to the imported file's frames within kg=0.5 (KG %.3f %%, "
+      "%.2f s)" % (kg, time.perf_counter() - started))
+scene = fresh_scene()
+bpy.ops.import_scene.ltmc(filepath=sample_ltmc, axis_forward="X", axis_up="-Y")
+obj = bpy.context.active_object
+scene.frame_set(scene.frame_start + 3)
+file_x, file_y, file_z = expected[3].astype(np.float64).T
+# A file whose forward is X and up -Y: its x is Blender's forward (y), its -y Blender's up (z), and
+# right-handed, its -z Blender's x.
+check(close_to(world_positions(obj), np.stack([-file_z, file_x, -file_y], axis=1)),
+      "forward X, up -Y: the world coordinates are the file's -z x -y")
+frames = [p for _, p in exporter.evaluated_frames(bpy.context, obj, scene.frame_start, scene.frame_start + 3,
+                                                   to_file=addon_axes.blender_to_file("X", "-Y"))]
+check(close_to(np.stack(frames).astype(np.float64), expected[:4].astype(np.float64)),
+      "round trip at forward X, up -Y: the exporter's frames are the file's")
+scene = fresh_scene()
+bpy.ops.import_scene.ltmc(filepath=sample_ltmc, axis_forward="Y", axis_up="Z")
+check(np.array_equal(world_positions(bpy.context.active_object), expected[0].astype(np.float64)),
+      "forward Y, up Z (Blender's own axes): the world coordinates are the file's, exactly")
+try:
+    sys.modules["io_scene_ltmc.importer"].import_ltmc(bpy.context, sample_ltmc, axis_forward="Z", axis_up="-Z")
+    message = None
+except ValueError as e:
+    message = str(e)
+check(message is not None and "same axis" in message,
+      "import_ltmc refuses forward and up on the same axis with a message (%s)" % message)
 
 # Not matching the scene: the scene's time maps onto the file's (a 60 fps scene shows file frame
 # round(offset * fps_file / 60)).

@@ -6,7 +6,7 @@
 // positions (smooth motion, unrelated frames or all one point, with NaN, ±Inf, ±3e38 and other
 // edge values put in). When the input runs out, a generator seeded by its hash continues it.
 // Properties: no call aborts; a status that is not LTMC_OK comes with one line of message; a
-// frame with a value that is not finite is refused with LTMC_ERROR_INVALID_ARGUMENT, and one of
+// frame with a value that is not finite or beyond ±1e18 is refused with LTMC_ERROR_INVALID_ARGUMENT, and one of
 // the wrong size too; once finish returns, if any frame was written, the bytes are a whole file
 // that the decoder reads to exactly the frames the stats say were written (all of them on
 // LTMC_OK), every value finite, and the stats' parts add up to the bytes written.
@@ -231,6 +231,13 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
                  settings.key_frame_qp, settings.extra_anchors, settings.anchor_bits, settings.matrix_bits,
                  settings.labels, settings.flags, settings.realtime_fps);
 
+  if (verbose() && std::getenv("LTMC_FUZZ_VERBOSE")[0] == '2') {  // LTMC_FUZZ_VERBOSE=2: the mesh too
+    for (size_t j = 0; j < face_count; ++j)
+      std::fprintf(stderr, "f %u %u %u\n", faces[3 * j], faces[3 * j + 1], faces[3 * j + 2]);
+    for (uint32_t t = 0; t < frame_count; ++t)
+      for (uint32_t v = 0; v < vertex_count; ++v)
+        std::fprintf(stderr, "frame %u v %.9g %.9g %.9g\n", t, frames[t][3 * v], frames[t][3 * v + 1], frames[t][3 * v + 2]);
+  }
   Collected out;
   ltmc_encoder* encoder = nullptr;
   int status = ltmc_encoder_open(vertex_count, faces.empty() ? nullptr : faces.data(), face_count,
@@ -249,8 +256,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   }
   bool refused = false;
   for (uint32_t t = 0; t < frame_count; ++t) {
-    bool finite = true;
-    for (float v : frames[t]) finite = finite && std::isfinite(v);
+    bool finite = true;  // and within ±1e18, the largest coordinate the encoder takes
+    for (float v : frames[t]) finite = finite && std::isfinite(v) && std::fabs(v) <= 1e18f;
     const bool wrong_size = in.below(32) == 0;
     const size_t count = frames[t].size() - (wrong_size && !frames[t].empty() ? 1 : 0);
     status = ltmc_encoder_push_frame(encoder, frames[t].data(), count);

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "codec/encoder/live_encoder.h"
+#include "codec/encoder/sequence_start.h"  // kLargestCoordinate
 #include "codec/encoder/target_search.h"
 #include "format/texture_coordinates_chunk.h"
 #include "ltmc/ltmc_encoder.h"
@@ -295,11 +296,12 @@ int ltmc_encoder_push_frame(ltmc_encoder* e, const float* xyz, size_t count) {
                    std::to_string(3 * size_t(e->vertex_count)) + " (3 per vertex)";
       return e->refused_status = LTMC_ERROR_INVALID_ARGUMENT;
     }
-    bool finite = true;
-    for (size_t i = 0; i < count && finite; ++i) finite = std::isfinite(xyz[i]);
+    bool in_range = true;  // finite, and within what the encoder takes (check_frame)
+    for (size_t i = 0; i < count && in_range; ++i)
+      in_range = std::isfinite(xyz[i]) && std::fabs(xyz[i]) <= ltmc::kLargestCoordinate;
     if (e->live->add_frame(std::vector<double>(xyz, xyz + count))) return LTMC_OK;
     e->message = e->live->error();
-    if (!finite) return e->refused_status = LTMC_ERROR_INVALID_ARGUMENT;  // the file goes on to finish
+    if (!in_range) return e->refused_status = LTMC_ERROR_INVALID_ARGUMENT;  // the file goes on to finish
     return e->fail(stopped_status(e), e->live->error());
   });
 }

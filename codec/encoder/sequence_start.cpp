@@ -1,6 +1,7 @@
 #include "codec/encoder/sequence_start.h"
 
 #include <cmath>
+#include <cstdio>
 
 #include "codec/common/key_frame_decoding.h"  // same_triangles
 #include "codec/encoder/gop_encoder.h"  // most_clusters
@@ -27,8 +28,16 @@ bool check_frame(uint32_t index, const std::vector<double>& frame, uint32_t vert
     return error = "frame " + std::to_string(index) + " has " + std::to_string(frame.size() / 3) +
                    " vertices, not " + std::to_string(vertex_count),
            false;
-  for (double v : frame)
-    if (!std::isfinite(v)) return error = "frame " + std::to_string(index) + " has a coordinate that is not finite", false;
+  for (size_t i = 0; i < frame.size(); ++i) {
+    if (!std::isfinite(frame[i]))
+      return error = "frame " + std::to_string(index) + " has a coordinate that is not finite", false;
+    if (std::fabs(frame[i]) > kLargestCoordinate) {
+      char value[32];
+      std::snprintf(value, sizeof value, "%.3g", frame[i]);
+      return error = "frame " + std::to_string(index) + " has a coordinate of " + value + ", beyond the largest (1e18)",
+             false;
+    }
+  }
   return true;
 }
 

@@ -15,7 +15,12 @@ namespace ltmc {
 
 bool check_options(const EncoderOptions& options, std::string& error);
 
-// A frame as the encoder needs it: 3 finite coordinates per vertex.
+// The largest coordinate a frame may hold, in magnitude. Far beyond any scene's scale, and below it
+// every span and square the encoder and Draco form in float32 stays finite (at ±3e38, a span
+// that overflowed float32 took Draco's position coder out of its tables).
+constexpr double kLargestCoordinate = 1e18;
+
+// A frame as the encoder needs it: 3 finite coordinates per vertex, within ±kLargestCoordinate.
 bool check_frame(uint32_t index, const std::vector<double>& frame, uint32_t vertex_count, std::string& error);
 
 struct SequenceStart {

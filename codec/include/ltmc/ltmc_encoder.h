@@ -120,7 +120,7 @@ LTMC_API int ltmc_encoder_set_uvs(ltmc_encoder *encoder, const float *uv, size_t
  * the faces' vertex order). LTMC_OK once it is taken; the GOPs it completes may be coded and
  * written before it returns, or while the next frames come, but a frame is written at most
  * max_delay - 1 frames after it was pushed, plus the time to code its GOP.
- * A frame of the wrong size or with a value that is not finite is refused with
+ * A frame of the wrong size, or with a value that is not finite or beyond ±1e18, is refused with
  * LTMC_ERROR_INVALID_ARGUMENT and a message naming it; the encoder then takes no more frames, and
  * finish still ends the file properly after the frames before. */
 LTMC_API int ltmc_encoder_push_frame(ltmc_encoder *encoder, const float *xyz, size_t count);

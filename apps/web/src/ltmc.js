@@ -255,6 +255,7 @@ export class LtmcDecoder {
       this.chunks = [];
       this.reader = null;
       this.openMemory(whole);
+      this.framesDecoded = 0;  // reopened at the start, whether or not the seek below succeeds
     }
     this.check(this.guard(() => this.wasm._ltmc_decoder_seek(this.handle, frame)));
     this.framesDecoded = frame;

@@ -60,10 +60,12 @@ export declare class LTMCSequence extends EventDispatcher<LTMCSequenceEventMap> 
   /**
    * Resolves once `frame`'s positions and normals are in the geometry, and `currentFrame` is `frame`,
    * wherever it is called: before the first frame (onLoad then comes with this frame), in onLoad or
-   * a 'frame' listener, while playing. Rejects with a RangeError for a frame outside the file (before
-   * the header has arrived: once it has, the sequence going on from frame 0); with a DOMException named
-   * 'AbortError' when a later seek() supersedes it before its frame is shown; with an Error after
-   * dispose() (or the loader's), and with the sequence's error if decoding fails.
+   * a 'frame' listener, while playing. Rejects with a RangeError for a frame outside the file; the
+   * sequence goes on (called before the header has arrived: once it has, from frame 0; past the end
+   * of an open-ended file, whose count is not known before its end: once the end has arrived, from
+   * its last frame). Rejects with a DOMException named 'AbortError' when a later seek() supersedes it
+   * before its frame is shown; with an Error after dispose() (or the loader's), and with the
+   * sequence's error if decoding fails.
    */
   seek(frame: number): Promise<this>;
   /**

@@ -408,6 +408,13 @@ export class LTMCSequence extends EventDispatcher {
       case 'morph':
         this.morphDone(message);
         break;
+      case 'seek-refused':  // past the end of an open-ended file; its frames go on from the last
+        this.frameCount = message.frameCount;
+        for (const pending of this.seeks.filter((p) => p.token === message.token)) {
+          this.seeks.splice(this.seeks.indexOf(pending), 1);
+          pending.reject(new RangeError(`frame ${pending.frame} is not in 0 … ${this.frameCount - 1}`));
+        }
+        break;
       case 'end':
         if (message.frameCount) this.frameCount = message.frameCount;
         this.dispatchEvent({ type: 'end' });

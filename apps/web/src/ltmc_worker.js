@@ -13,6 +13,7 @@
 // normals}; close {id}.
 // Messages out: progress {id, loaded, total}; info {id, info, faces, uv, geometryVertexCount};
 // frame {id, index, token, positions, normals, bounds (with the first)}; end {id, frameCount};
+// seek-refused {id, token, frame, frameCount} (past the end of an open-ended file);
 // morph {id, request, frameCount, positions, normals | error}; error {id, error}; closed {id}.
 import { LtmcDecoder, LtmcError, Status, loadLtmc } from './ltmc.js';
 import { NoRangeSupport, RangeFile } from './ltmc_range.js';
@@ -289,8 +290,21 @@ class Session {
         if (this.seekTo) {
           const { frame, token } = this.seekTo;
           this.seekTo = null;
-          decoder = await this.seekIn(decoder, frame);
-          index = frame, (this.token = token), (ended = false);
+          let to = frame;
+          try {
+            decoder = await this.seekIn(decoder, frame);
+          } catch (error) {
+            // Past the end of an open-ended file, whose count the main thread could not check: the
+            // seek is refused (its promise rejects) and the sequence goes on from the last frame, as
+            // a media element clamps a time past its end. The decoder is this.decoder (seekIn may
+            // have replaced it), and the whole file has come, so its count is known.
+            const count = this.decoder?.getInfo().frameCount;
+            if (!(error instanceof LtmcError && error.status === Status.INVALID_ARGUMENT) || !count || frame < count) throw error;
+            info.frameCount = count;
+            this.post({ type: 'seek-refused', token, frame, frameCount: count });
+            decoder = await this.seekIn(this.decoder, (to = count - 1));
+          }
+          index = to, (this.token = token), (ended = false);
           if (this.range) this.post({ type: 'progress', loaded: this.progressBytes(), total: this.source.size });
           continue;
         }

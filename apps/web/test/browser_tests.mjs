@@ -314,7 +314,8 @@ try {
           'toMorphAnimation refuses, with a message, beyond maxBytes', morph.refused?.message);
 
     // seek(), loadAsync, dispose and a decoder that cannot load: each promise settles as documented.
-    await runLoaderContractTests({ page, check, sample, noWasmPath: '/no-wasm/' });
+    await runLoaderContractTests({ page, check, sample, live: decodeCases.find((c) => c.name.includes('-live-')),
+                                   damagedUrl: serve(path.basename(flipped), flipped), noWasmPath: '/no-wasm/' });
     await page.close();
   }
 

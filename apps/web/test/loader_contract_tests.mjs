@@ -9,13 +9,18 @@
 //  - seek() after dispose() rejects; dispose() during a load gives onError an AbortError and ends the
 //    loading manager's item; loader.dispose() rejects loadAsync before its first frame and a pending seek;
 //  - a decoder path whose .wasm is missing rejects loadAsync with an Error that names the decoder,
-//    not the file, and leaves no worker.
+//    not the file, and leaves no worker;
+//  - an open-ended (live) file: a seek past its end rejects with a RangeError once the end has come,
+//    and the sequence goes on (a seek then gives ltmc-dec's frame);
+//  - damage after loadAsync has resolved is logged (console.error) unless the app listens to the
+//    sequence's 'error' event;
+//  - parse() resolves even when the app's onLoad throws (that error stays uncaught, the app's).
 // Called by browser_tests.mjs with its page, which it leaves open.
 const TOLERANCE = 1e-5;  // of the mean edge length
 
-export async function runLoaderContractTests({ page, check, sample, noWasmPath }) {
+export async function runLoaderContractTests({ page, check, sample, live, damagedUrl, noWasmPath }) {
   const started = Date.now();
-  const got = await page.evaluate(async ({ url, refUrl, noWasmPath, tolerance }) => {
+  const got = await page.evaluate(async ({ url, refUrl, live, damagedUrl, noWasmPath, tolerance }) => {
     const THREE = await import('three');
     const { LTMCLoader } = await import('./ltmc_three.js');
     const { LtmcError } = await import('./ltmc.js');
@@ -155,10 +160,73 @@ export async function runLoaderContractTests({ page, check, sample, noWasmPath }
       results.noWasm.workers = own.workerCount;
       own.dispose();
     }
+    // An open-ended file: its count is 0 until its end, so seek() cannot check the frame itself.
+    {
+      const liveRef = new Float32Array(await (await fetch(live.refUrl)).arrayBuffer());
+      const s = await loader.loadAsync(live.url);
+      const frames = liveRef.length / (3 * s.vertexCount);
+      const countAtLoad = s.frameCount;
+      const past = await outcome(s.seek(frames + 4));
+      const then = await s.seek(1).then((r) => {
+        let largest = 0;
+        const positions = r.geometry.getAttribute('position').array;
+        for (let i = 0, k = 3 * r.vertexCount; i < 3 * r.vertexCount; i += 3)
+          largest = Math.max(largest, Math.hypot(positions[i] - liveRef[k + i], positions[i + 1] - liveRef[k + i + 1],
+                                                 positions[i + 2] - liveRef[k + i + 2]));
+        return { currentFrame: r.currentFrame, largest };
+      }, (error) => ({ error: error.message }));
+      results.live = { frames, countAtLoad, past, then, countAfter: s.frameCount, error: s.error?.message ?? null };
+      s.dispose();
+    }
+
+    // Damage after loadAsync resolved: logged when nothing listens to 'error', not when something does.
+    {
+      const logged = [];
+      const consoleError = console.error;
+      console.error = (error) => logged.push(error?.message ?? String(error));
+      const playToError = async (s) => {
+        s.play();
+        const timer = setInterval(() => s.update(10), 5);  // drains what is decoded: the damage comes soon
+        await waitWhile(() => !s.error);
+        clearInterval(timer);
+        return s.error?.message ?? null;
+      };
+      try {
+        const [unheard, heard] = await Promise.all([loader.loadAsync(damagedUrl), loader.loadAsync(damagedUrl)]);
+        let events = 0;
+        heard.addEventListener('error', () => events++);
+        const [unheardError, heardError] = await Promise.all([playToError(unheard), playToError(heard)]);
+        results.afterLoad = { unheardError, heardError, events, logged: [...logged] };
+        unheard.dispose(), heard.dispose();
+      } finally {
+        console.error = consoleError;
+      }
+    }
     loader.dispose();
     results.tolerance = tolerance;
     return results;
-  }, { url: sample.url, refUrl: sample.refUrl, noWasmPath, tolerance: TOLERANCE });
+  }, { url: sample.url, refUrl: sample.refUrl, live, damagedUrl, noWasmPath, tolerance: TOLERANCE });
+
+  // parse() with an onLoad that throws: its promise still resolves. The throw is the app's and stays
+  // uncaught; the page's error handler takes it (preventDefault), so that it is not counted as one
+  // of LTMC's uncaught errors.
+  got.parseThrow = await page.evaluate(async (url) => {
+    const { LTMCLoader } = await import('./ltmc_three.js');
+    const loader = new LTMCLoader();
+    const uncaught = [];
+    // The throw comes from this evaluated function, so the page sees it muted ("Script error."): any
+    // error while this runs is taken as it.
+    const take = (event) => (event.preventDefault(), uncaught.push(event.error?.message ?? event.message));
+    window.addEventListener('error', take);
+    const buffer = await (await fetch(url)).arrayBuffer();
+    const result = await Promise.race([
+      loader.parse(buffer, () => { throw new Error('the app\'s onLoad failed'); }).then((s) => `resolved at frame ${s.currentFrame}`),
+      new Promise((done) => setTimeout(() => done('no answer in 5 s'), 5000))]);
+    await new Promise((done) => setTimeout(done, 0));  // the throw is reported after the promise's callbacks ran
+    window.removeEventListener('error', take);
+    loader.dispose();
+    return { result, uncaught };
+  }, sample.url);
 
   // Each frame asked for must be told apart from the one before it by far more than the tolerance.
   const matches = (r) => r && r.currentFrame === r.wanted && r.off <= TOLERANCE && r.offBefore > 100 * TOLERANCE;
@@ -191,5 +259,18 @@ export async function runLoaderContractTests({ page, check, sample, noWasmPath }
         got.noWasm.workers === 0,
         'a decoder path without the .wasm rejects loadAsync with an Error naming the decoder, leaving no worker',
         got.noWasm.message ?? got.noWasm.outcome);
+  const l = got.live;
+  check(l.countAtLoad === 0 && /^RangeError/.test(l.past) && l.countAfter === l.frames && l.then.currentFrame === 1 &&
+        l.then.largest < 1e-4 && l.error === null,
+        'an open-ended file: seek() past its end rejects with a RangeError once its end has come, and the sequence goes on',
+        `count ${l.countAtLoad} at onLoad, ${l.countAfter} after (ltmc-dec: ${l.frames}); ${l.past}; then seek(1): ` +
+        (l.then.error ?? `frame ${l.then.currentFrame}, largest coordinate difference ${l.then.largest.toExponential(2)}`));
+  const a = got.afterLoad;
+  check(a.unheardError && a.heardError && a.events === 1 && a.logged.length === 1 && a.logged[0] === a.unheardError,
+        'damage after loadAsync resolved: logged when nothing listens to \'error\', only the event when something does',
+        `${a.logged.length} logged for the two sequences, ${a.events} event for the one listened to: ${a.unheardError}`);
+  check(got.parseThrow.result === 'resolved at frame 0' && got.parseThrow.uncaught.length === 1,
+        'parse() resolves when the app\'s onLoad throws (the throw stays the app\'s, uncaught)',
+        `${got.parseThrow.result}; uncaught: ${got.parseThrow.uncaught.join('; ')}`);
   console.log(`loader contract tests: ${((Date.now() - started) / 1000).toFixed(1)} s`);
 }

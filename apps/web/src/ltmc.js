@@ -22,26 +22,29 @@ const INFO_SIZE = 64;
 function summarise(status, statusName, detail, framesDecoded) {
   const at = /\bat byte (\d+)/.exec(detail ?? '');
   const where = at ? ` at byte ${at[1]}` : '';
-  const shown = framesDecoded > 0 ? `only its first ${framesDecoded} frame${framesDecoded === 1 ? '' : 's'} can be shown`
-                                  : 'none of its frames can be shown';
+  const there = at ? 'the data there' : 'part of its data';
+  // The frames before the damage, in file order; 0 also where it is not known (a range request's
+  // failure), so nothing is said then.
+  const shown = framesDecoded > 1 ? `, so only its first ${framesDecoded} frames can be shown`
+    : framesDecoded === 1 ? ', so only its first frame can be shown' : '';
   if (statusName === 'internal error')  // a trap in the module (guard): a decoder bug, not the file
     return 'The decoder failed on this file (an internal error; please report it with the file)';
   switch (status) {
     case Status.DAMAGED:
-      return `The file is damaged${where}: the data there does not match its checksum, so ${shown}`;
+      return `The file is damaged${where}: ${there} does not match its checksum${shown}`;
     case Status.MALFORMED:
-      return `The file is damaged${where}: the data there is not valid LTMC data, so ${shown}`;
+      return `The file is damaged${where}: ${there} is not valid LTMC data${shown}`;
     case Status.TRUNCATED:
-      return `The file is cut short: it ends in the middle of the part that starts${where}, so ${shown} ` +
+      return `The file is cut short${at ? `: it ends in the middle of the part that starts${where}` : ''}${shown} ` +
              '(was its download or copy interrupted?)';
     case Status.NOT_LTMC:
       return 'This is not an .ltmc file';
     case Status.VERSION:
       return 'The file uses a newer version of the .ltmc format than this decoder reads: update the ltmc package';
     case Status.LIMIT:
-      return `The file is larger than this decoder's limits allow, so ${shown}`;
+      return `The file is larger than this decoder's limits allow${shown}`;
     case Status.OUT_OF_MEMORY:
-      return `The decoder ran out of memory, so ${shown}`;
+      return `The decoder ran out of memory${shown.replace('its first', 'the file\'s first')}`;
     case Status.IO:
       return 'The file could not be read';
     default:

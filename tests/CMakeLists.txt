@@ -146,6 +146,10 @@ endif()
 # The layers' include rule: nothing in codec/common or codec/decoder includes from codec/encoder,
 # decoder and encoder never include each other, and no layer includes one above it.
 add_test(NAME layers_include_only_downwards COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/layer_includes.sh ${CMAKE_SOURCE_DIR})
+# The manual: every link, anchor and repository path in README.md and docs/ exists, and docs/cli.md
+# names every option of each tool's --help.
+add_test(NAME docs_links_paths_and_options_exist
+         COMMAND bash ${CMAKE_SOURCE_DIR}/docs/check_links.sh ${CMAKE_SOURCE_DIR} $<TARGET_FILE_DIR:ltmc-enc>)
 
 # The Blender add-on (apps/blender), in Blender itself, headless: its zip is made from this build's
 # libraries, which must be on Eigen's solver (as the zip carries no SuiteSparse), so in that build

@@ -21,7 +21,7 @@
 #include <string>
 #include <vector>
 
-#include "codec/encoder/splitmix64.h"
+#include "input_bytes.h"
 #include "ltmc/ltmc.h"
 #include "ltmc/ltmc_encoder.h"
 
@@ -36,29 +36,7 @@ bool verbose() {
   return on;
 }
 
-// Takes bytes from the input, then from splitmix64 once the input is used up.
-class Bytes {
- public:
-  Bytes(const uint8_t* data, size_t size) : data_(data), size_(size) {
-    uint64_t h = 0xCBF29CE484222325ull;  // FNV-1a of the whole input
-    for (size_t i = 0; i < size; ++i) h = (h ^ data[i]) * 0x100000001B3ull;
-    state_ = h;
-  }
-  uint8_t u8() {
-    if (pos_ < size_) return data_[pos_++];
-    return uint8_t(ltmc::splitmix64_next(state_));
-  }
-  uint32_t u32() { return uint32_t(u8()) | uint32_t(u8()) << 8 | uint32_t(u8()) << 16 | uint32_t(u8()) << 24; }
-  uint64_t u64() { return uint64_t(u32()) | uint64_t(u32()) << 32; }
-  uint32_t below(uint32_t n) { return u8() % n; }  // n <= 256
-  double unit() { return double(uint32_t(u8()) | uint32_t(u8()) << 8) / 65535.0; }
-
- private:
-  const uint8_t* data_;
-  size_t size_;
-  size_t pos_ = 0;
-  uint64_t state_;
-};
+using Bytes = ltmc::fuzz::InputBytes;
 
 // An integer setting: most often 0 (the default) or a value inside lo..hi, else an edge.
 int64_t integer_setting(Bytes& in, int64_t lo, int64_t hi) {

@@ -23,11 +23,11 @@
 #include "codec/common/key_frame_decoding.h"
 #include "codec/decoder/sequence_decoder.h"
 #include "codec/encoder/sequence_encoder.h"
-#include "codec/encoder/splitmix64.h"
 #include "format/chunk_reader.h"
 #include "format/container.h"
 #include "format/key_frame_chunk.h"
 #include "format/sequence_header.h"
+#include "input_bytes.h"
 
 namespace {
 
@@ -37,33 +37,7 @@ void check(bool condition) {
   if (!condition) __builtin_trap();
 }
 
-// Takes bytes from the input, then from splitmix64 once the input is used up.
-class Bytes {
- public:
-  Bytes(const uint8_t* data, size_t size) : data_(data), size_(size) {
-    uint64_t h = 0xCBF29CE484222325ull;  // FNV-1a of the whole input
-    for (size_t i = 0; i < size; ++i) h = (h ^ data[i]) * 0x100000001B3ull;
-    state_ = h;
-  }
-  uint8_t u8() {
-    if (pos_ < size_) return data_[pos_++];
-    return uint8_t(splitmix64_next(state_));
-  }
-  uint32_t below(uint32_t n) { return u8() % n; }  // n <= 256
-  // A coordinate in [-10, 10] with 16-bit resolution.
-  double coordinate() {
-    int v = int(u8()) | int(u8()) << 8;
-    return (double(v) / 65535.0) * 20.0 - 10.0;
-  }
-  // A small signed offset in [-s, s].
-  double offset(double s) { return (double(u8()) / 255.0 * 2.0 - 1.0) * s; }
-
- private:
-  const uint8_t* data_;
-  size_t size_;
-  size_t pos_ = 0;
-  uint64_t state_;
-};
+using Bytes = fuzz::InputBytes;
 
 double clamp10(double v) { return std::min(10.0, std::max(-10.0, v)); }
 

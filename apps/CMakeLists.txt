@@ -27,6 +27,14 @@ target_link_libraries(ltmc_bench_methods PUBLIC ltmc_app_common PRIVATE draco::d
 add_executable(ltmc-bench ltmc_bench.cpp)
 target_link_libraries(ltmc-bench PRIVATE ltmc_bench_methods CLI11::CLI11)
 
+# factorisation_bench: the key frame's system factored each way CHOLMOD and Eigen offer (issue 33,
+# tests/bench/factorisation.sh). A measurement tool, built only when asked for by name.
+if(LTMC_SOLVER STREQUAL "cholmod")
+  add_executable(factorisation_bench EXCLUDE_FROM_ALL bench/factorisation_bench.cpp)
+  target_include_directories(factorisation_bench PRIVATE bench ${CHOLMOD_INCLUDE_DIR})
+  target_link_libraries(factorisation_bench PRIVATE ltmc_codec_encoder ltmc_meshio ${CHOLMOD_LIBRARY} ${CMAKE_DL_LIBS})
+endif()
+
 # The example player: C, and only the public C API of the decoder library.
 add_executable(ltmc-play ltmc_play.c)
 target_link_libraries(ltmc-play PRIVATE ltmc)

@@ -122,7 +122,7 @@ class Encoder:
 
         Raises ValueError for an array of another shape (nothing pushed; the encoder takes the
         next frame). Raises ltmc.Error if the library refuses the frame (a value that is not
-        finite: the message names the frame), after which it takes no more frames and close()
+        finite or beyond ±1e18: the message names the frame), after which it takes no more frames and close()
         ends the file after the frames before; or if coding a GOP or writing failed.
         """
         self._require_open()
@@ -203,7 +203,8 @@ def encode(path, frames, faces, fps=30, target=None, uvs=None, uv_bits=0, **opti
     `target`, `uvs`, `uv_bits` and `options` as for Encoder. The bytes are those `ltmc-enc -` writes for the same
     float32 frames and options.
 
-    If a frame is bad (a shape other than the first frame's (V, 3), a value that is not finite),
+    If a frame is bad (a shape other than the first frame's (V, 3), a value that is not finite or
+    beyond ±1e18),
     the file ends properly after the frames before it and the error is raised (ValueError, or
     ltmc.Error naming the frame). If anything else goes wrong (the iterable itself raises, no
     frame at all), `path` is left as it was. Raises as Encoder does for bad options or faces.

@@ -122,8 +122,9 @@ class Encoder:
 
         Raises ValueError for an array of another shape (nothing pushed; the encoder takes the
         next frame). Raises ltmc.Error if the library refuses the frame (a value that is not
-        finite or beyond ±1e18: the message names the frame), after which it takes no more frames and close()
-        ends the file after the frames before; or if coding a GOP or writing failed.
+        finite or beyond ±1e18: the message names the frame), after which it takes no more
+        frames and close() ends the file after the frames before; or if coding a GOP or writing
+        failed.
         """
         self._require_open()
         xyz = np.ascontiguousarray(frame, dtype=np.float32)

@@ -141,6 +141,11 @@ if(NOT LTMC_SANITIZE)
   add_test(NAME decoder_memory_grows_with_vertices_not_frames
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/memory_test.sh $<TARGET_FILE_DIR:ltmc-enc>
                    ${LTMC_SAMPLE_ROOT}/pcow-excerpt)
+  # The same bound at production size: 169 k vertices made from ../shared/data (skipped without it).
+  add_test(NAME decoder_memory_within_1kib_per_vertex_at_169k
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/memory_large_test.sh $<TARGET_FILE_DIR:ltmc-enc>
+                   ${CMAKE_SOURCE_DIR}/../shared/data ${LTMC_SYSTEM_PYTHON3})
+  set_tests_properties(decoder_memory_within_1kib_per_vertex_at_169k PROPERTIES SKIP_RETURN_CODE 77)
 endif()
 
 # The layers' include rule: nothing in codec/common or codec/decoder includes from codec/encoder,

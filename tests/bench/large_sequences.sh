@@ -7,7 +7,7 @@
 # and then the marker $LTMC_LARGE/READY. Encode one with
 #   ltmc-enc DIR/frames.pc2 --rest DIR/rest.obj -o out.ltmc
 # Idempotent: a folder whose rest.obj exists and whose frames.pc2 has exactly 32 + 12·V·F bytes
-# is kept. Takes about half a minute (tests/bench/subdivide_cache.py, NumPy) and writes ~0.7 GB.
+# is kept. Takes about ten seconds (tests/bench/subdivide_cache.py, NumPy) and writes 0.56 GB.
 #
 # Usage: tests/bench/large_sequences.sh [--frames N]
 #   --frames N  only the first N frames (into elephant-gallop-x1-fN/ and -x2-fN/)

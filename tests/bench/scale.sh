@@ -55,7 +55,10 @@ for size in $sizes; do
   case $size in
     x0) dir=$("$unpack" elephant-gallop)/elephant-gallop; input=("$dir") ;;
     x1 | x2)
-      [ -n "$large" ] || large=$(bash "$repo/tests/bench/large_sequences.sh" | head -1 | xargs dirname)
+      if [ -z "$large" ]; then
+        bash "$repo/tests/bench/large_sequences.sh" > /dev/null
+        large=${LTMC_LARGE:-$HOME/.cache/ltmc-large}
+      fi
       input=("$large/elephant-gallop-$size/frames.pc2" --rest "$large/elephant-gallop-$size/rest.obj") ;;
     *) echo "scale.sh: unknown size $size (x0, x1 or x2)" >&2; exit 2 ;;
   esac

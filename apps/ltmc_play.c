@@ -1,8 +1,12 @@
-/* ltmc-play FILE [--raw] [--loops N] [--seek F]: the example player. It uses only the installed C
- * API (<ltmc/ltmc.h>): decodes every frame (from frame F with --seek, after reporting how long the
- * seek took), optionally writes them to stdout as float32 x y z (the same bytes as
- * `ltmc-dec --stream`), and reports the decoding rate on stderr. */
-#define _POSIX_C_SOURCE 200112L /* clock_gettime and getrusage under -std=c99 */
+/* ltmc-play FILE [--raw] [--loops N] [--seek F] [--threads N] [--pace]: the example player. It
+ * uses only the installed C API (<ltmc/ltmc.h>): decodes every frame (from frame F with --seek,
+ * after reporting how long the seek took), optionally writes them to stdout as float32 x y z (the
+ * same bytes as `ltmc-dec --stream`), and reports the decoding rate on stderr. --threads gives the
+ * decoder threads (ltmc_settings.threads). --pace plays at the file's frame rate, as a player
+ * shows frames: frame i is due 1/fps after frame i-1 was due, the player waits for it when it is
+ * early, and it reports the frames that came after their time and by how much (a late frame holds
+ * the one before it on screen, and the frames after it are due from when it came). */
+#define _POSIX_C_SOURCE 200112L /* clock_gettime, nanosleep and getrusage under -std=c99 */
 #include <ltmc/ltmc.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -21,6 +25,9 @@ int main(int argc, char **argv) {
   int raw = 0;
   long loops = 1;
   long seek_to = -1;
+  long threads = 0;
+  int pace = 0;
+  const char *usage_line = "usage: ltmc-play FILE [--raw] [--loops N] [--seek F] [--threads N] [--pace]\n";
   for (int i = 1; i < argc; ++i) {
     if (strcmp(argv[i], "--raw") == 0) {
       raw = 1;
@@ -28,19 +35,27 @@ int main(int argc, char **argv) {
       loops = strtol(argv[++i], NULL, 10);
     } else if (strcmp(argv[i], "--seek") == 0 && i + 1 < argc) {
       seek_to = strtol(argv[++i], NULL, 10);
+    } else if (strcmp(argv[i], "--threads") == 0 && i + 1 < argc) {
+      threads = strtol(argv[++i], NULL, 10);
+    } else if (strcmp(argv[i], "--pace") == 0) {
+      pace = 1;
     } else if (!path && argv[i][0] != '-') {
       path = argv[i];
     } else {
-      fprintf(stderr, "usage: ltmc-play FILE [--raw] [--loops N] [--seek F]\n");
+      fputs(usage_line, stderr);
       return 2;
     }
   }
-  if (!path || loops < 1 || seek_to < -1) {
-    fprintf(stderr, "usage: ltmc-play FILE [--raw] [--loops N]\n");
+  if (!path || loops < 1 || seek_to < -1 || threads < 0 || threads > (long)LTMC_MAX_THREADS) {
+    fputs(usage_line, stderr);
     return 2;
   }
+  ltmc_settings settings;
+  ltmc_default_settings(&settings);
+  settings.threads = (uint32_t)threads;
   ltmc_decoder *decoder = NULL;
-  int status = ltmc_decoder_open_file(path, &decoder);
+  const double open_start = seconds_now();
+  int status = ltmc_decoder_open_file_with(path, &settings, &decoder);
   ltmc_info info;
   if (status == LTMC_OK) status = ltmc_decoder_get_info(decoder, &info);
   if (status != LTMC_OK) {
@@ -62,9 +77,34 @@ int main(int argc, char **argv) {
   }
   unsigned long frames = 0;
   double start = seconds_now();
+  /* --pace: when frame 0 came, and the frames that came after their time. */
+  double first_frame_at = 0, worst_late = 0, total_late = 0;
+  unsigned long late_frames = 0, worst_frame = 0;
+  const double frame_time = info.fps > 0 ? 1.0 / info.fps : 0;
   for (long loop = 0; loop < loops && status >= 0; ++loop) {
     if (loop > 0) status = ltmc_decoder_seek(decoder, 0);
     while (status >= 0 && (status = ltmc_decoder_next_frame(decoder, xyz, capacity)) == LTMC_OK) {
+      if (pace) {
+        const double now = seconds_now();
+        if (frames == 0) {
+          first_frame_at = now;
+          fprintf(stderr, "first frame %.1f ms after open\n", 1e3 * (now - open_start));
+        }
+        const double due = first_frame_at + (double)frames * frame_time;
+        if (now > due) {
+          const double late = now - due;
+          ++late_frames;
+          total_late += late;
+          if (late > worst_late) worst_late = late, worst_frame = frames;
+          fprintf(stderr, "frame %lu late by %.1f ms\n", frames, 1e3 * late);
+          /* The player held the frame before it while it waited: the frames after it are due
+           * from when it came, so that one stall counts once. */
+          first_frame_at += late;
+        } else if (due > now) {
+          struct timespec wait = {(time_t)(due - now), (long)(1e9 * ((due - now) - (double)(time_t)(due - now)))};
+          nanosleep(&wait, NULL);
+        }
+      }
       ++frames;
       /* float32 little-endian on the hosts LTMC supports (x86-64, arm64). */
       if (raw && fwrite(xyz, sizeof(float) * 3, info.vertex_count, stdout) != info.vertex_count) {
@@ -84,6 +124,9 @@ int main(int argc, char **argv) {
             "%lu frames of %u vertices in %.3f s: %.1f frames per second (the file plays at %g); peak memory %.1f MiB\n",
             frames, info.vertex_count, elapsed, elapsed > 0 ? (double)frames / elapsed : 0.0, info.fps,
             (double)usage.ru_maxrss / 1024.0);
+    if (pace)
+      fprintf(stderr, "paced at %g fps: %lu of %lu frames late, %.1f ms late in all, the worst frame %lu by %.1f ms\n",
+              info.fps, late_frames, frames, 1e3 * total_late, worst_frame, 1e3 * worst_late);
   }
   free(xyz);
   ltmc_decoder_close(decoder);

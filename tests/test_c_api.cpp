@@ -259,7 +259,7 @@ TEST_CASE("C API: settings are checked: 0 is the default, reserved bytes and lim
 
   ltmc_settings settings;
   ltmc_default_settings(&settings);
-  settings.reserved[43] = 1;
+  settings.reserved[39] = 1;
   REQUIRE(ltmc_decoder_open_memory_with(bytes.data(), bytes.size(), &settings, &d) == LTMC_ERROR_INVALID_ARGUMENT);
   REQUIRE(std::string(ltmc_decoder_error_message(d)).find("reserved") != std::string::npos);
   ltmc_decoder_close(d);

@@ -1,7 +1,8 @@
-/* Decoders in many threads (issue 24): a player decodes several streams at once, one decoder per
- * thread. Four threads decode three files at once, again and again (so two of them share one file's
- * bytes in memory), and every frame must equal that of a serial decode done first. Only the public
- * C API. Built with -DLTMC_SANITIZE=thread, ThreadSanitizer reports any race and fails the run.
+/* Decoders in many threads: a player decodes several streams at once, one decoder per thread,
+ * and a decoder may take a second thread of its own (ltmc_settings.threads). Four threads decode
+ * three files at once, again and again (so two of them share one file's bytes in memory), and
+ * every frame must equal that of a serial decode done first. Only the public C API. Built with
+ * -DLTMC_SANITIZE=thread, ThreadSanitizer reports any race and fails the run.
  * Usage: test_decoder_threads A.ltmc B.ltmc C.ltmc */
 #include <ltmc/ltmc.h>
 #include <pthread.h>
@@ -74,9 +75,13 @@ static void *decode_in_thread(void *argument) {
   const SerialDecode *f = job->file;
   for (int round = 0; round < kRounds && !job->failure[0]; ++round) {
     ltmc_decoder *decoder = NULL;
-    /* half of the rounds from the shared buffer, half from the file; one in three also seeks */
-    int status = round % 2 ? ltmc_decoder_open_file(f->path, &decoder)
-                           : ltmc_decoder_open_memory(f->bytes, f->size, &decoder);
+    /* half of the rounds from the shared buffer, half from the file; one in three also seeks;
+     * rounds 2, 3 (and 6, 7...) give the decoder a second thread, which prepares each next GOP */
+    ltmc_settings settings;
+    ltmc_default_settings(&settings);
+    settings.threads = round % 4 >= 2 ? 2 : 0;
+    int status = round % 2 ? ltmc_decoder_open_file_with(f->path, &settings, &decoder)
+                           : ltmc_decoder_open_memory_with(f->bytes, f->size, &settings, &decoder);
     char why[400] = "";
     if (status != LTMC_OK) {
       snprintf(why, sizeof why, "open: %s", ltmc_decoder_error_message(decoder));

@@ -6,8 +6,9 @@ add_library(ltmc_codec_decoder STATIC
   chunk_input.cpp
   gop_decoder.cpp
   key_frame_index.cpp
+  key_frame_prefetch.cpp
   vertex_normals.cpp)
-target_link_libraries(ltmc_codec_decoder PUBLIC ltmc_codec_common)
+target_link_libraries(ltmc_codec_decoder PUBLIC ltmc_codec_common Threads::Threads)
 
 # The embeddable decoder: one library holding the C API (include/ltmc/ltmc.h) and the layers
 # under it, shared (libltmc.so, exporting only ltmc_* symbols) and static (libltmc.a).
@@ -30,7 +31,7 @@ foreach(kind ${LTMC_LIBRARY_KINDS})
   target_include_directories(${target}
     PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/codec/include> $<INSTALL_INTERFACE:include>
     PRIVATE ${PROJECT_SOURCE_DIR})
-  target_link_libraries(${target} PRIVATE draco::draco zstd::libzstd_shared ${LTMC_SOLVER_LIBRARIES})
+  target_link_libraries(${target} PRIVATE draco::draco zstd::libzstd_shared Threads::Threads ${LTMC_SOLVER_LIBRARIES})
   set_target_properties(${target} PROPERTIES OUTPUT_NAME ltmc)
 endforeach()
 target_compile_definitions(ltmc_static PUBLIC LTMC_STATIC)

@@ -7,13 +7,17 @@ namespace ltmc {
 
 bool GopDecoder::start(const format::SequenceHeader& header, const std::vector<uint32_t>& faces,
                        const std::vector<double>& key_positions, const std::vector<uint32_t>& skipped_faces,
-                       std::vector<uint32_t> anchors, std::string& error) {
+                       std::vector<uint32_t> anchors, std::string& error, ReconstructionSystem* prepared) {
   header_ = &header;
   faces_ = &faces;
-  std::vector<uint8_t> face_used(header.face_count, 1);
-  for (uint32_t j : skipped_faces) face_used[j] = 0;
   anchors_ = std::move(anchors);
-  if (!system_.build(key_positions, faces, face_used, anchors_)) return error = system_.error(), false;
+  if (prepared) {
+    system_ = std::move(*prepared);
+  } else {
+    std::vector<uint8_t> face_used(header.face_count, 1);
+    for (uint32_t j : skipped_faces) face_used[j] = 0;
+    if (!system_.build(key_positions, faces, face_used, anchors_)) return error = system_.error(), false;
+  }
   labels_.assign(header.face_count, 0);
   matrix_track_ = {};
   std::vector<int64_t> anchor_q;

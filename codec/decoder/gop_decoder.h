@@ -20,9 +20,11 @@ class GopDecoder {
  public:
   // A new GOP on its decoded key frame (3 per vertex, input order), with the faces its KEYF skips
   // and its anchors (ascending). `faces` are the sequence's, which must outlive the decoder.
+  // `prepared`, if given, is the system already built on this key frame (key_frame_prefetch.h),
+  // taken in place of building it again.
   bool start(const format::SequenceHeader& header, const std::vector<uint32_t>& faces,
              const std::vector<double>& key_positions, const std::vector<uint32_t>& skipped_faces,
-             std::vector<uint32_t> anchors, std::string& error);
+             std::vector<uint32_t> anchors, std::string& error, ReconstructionSystem* prepared = nullptr);
   // The GOP's residual modes, from its KEYF (1.2) or the RMOD after it (1.3), laid out as its KEYF
   // says (flag bits 5 and 6, since 1.7). Taken by value: the coefficients' residuals are freed as
   // soon as they are spent.

@@ -20,6 +20,7 @@ struct ltmc_decoder {
   std::string message;
   int sticky_status = LTMC_OK;
   bool push_mode = false;
+  uint32_t threads = 0;  // ltmc_settings.threads
 
   ~ltmc_decoder() {
     decoder.reset();
@@ -33,8 +34,9 @@ using ltmc::format::DecodeErrorKind;
 
 // Settings as the header promises them: 0 takes the default, reserved bytes must be zero, and no
 // limit may pass its LTMC_MAX_*_LIMIT. An empty message means the settings are good.
-std::string limits_from(const ltmc_settings* settings, ltmc::format::DecodeLimits& limits) {
+std::string limits_from(const ltmc_settings* settings, ltmc::format::DecodeLimits& limits, uint32_t& threads) {
   limits = {};
+  threads = 0;
   if (!settings) return {};
   for (uint8_t byte : settings->reserved)
     if (byte != 0) return "settings: a reserved byte is not zero";
@@ -48,6 +50,10 @@ std::string limits_from(const ltmc_settings* settings, ltmc::format::DecodeLimit
   if (settings->max_vertices) limits.max_vertices = settings->max_vertices;
   if (settings->max_faces) limits.max_faces = settings->max_faces;
   if (settings->max_frames) limits.max_frames = settings->max_frames;
+  if (settings->threads > LTMC_MAX_THREADS)
+    return "settings: threads " + std::to_string(settings->threads) + " is over the largest, " +
+           std::to_string(LTMC_MAX_THREADS);
+  threads = settings->threads;
   return {};
 }
 
@@ -109,6 +115,7 @@ int hand_out(std::unique_ptr<ltmc_decoder>& d, int status, ltmc_decoder** out) {
 }
 
 int finish_open(std::unique_ptr<ltmc_decoder>& d, ltmc_decoder** out) {
+  d->decoder->set_threads(d->threads);
   int status = d->decoder->open() ? LTMC_OK : fail_from_decoder(d.get());
   return hand_out(d, status, out);
 }
@@ -116,7 +123,7 @@ int finish_open(std::unique_ptr<ltmc_decoder>& d, ltmc_decoder** out) {
 // Creates the handle with checked settings; false (with d failed) when they are refused.
 bool start_handle(const ltmc_settings* settings, std::unique_ptr<ltmc_decoder>& d, ltmc::format::DecodeLimits& limits) {
   d = std::make_unique<ltmc_decoder>();
-  std::string problem = limits_from(settings, limits);
+  std::string problem = limits_from(settings, limits, d->threads);
   if (problem.empty()) return true;
   fail_with(d.get(), LTMC_ERROR_INVALID_ARGUMENT, problem);
   return false;

@@ -7,6 +7,7 @@
 #include "codec/decoder/chunk_input.h"
 #include "codec/decoder/gop_decoder.h"
 #include "codec/decoder/key_frame_index.h"
+#include "codec/decoder/key_frame_prefetch.h"
 #include "format/connectivity_chunk.h"
 #include "format/container.h"
 #include "format/intermediate_frame_chunk.h"
@@ -73,6 +74,19 @@ struct SequenceDecoder::State {
   format::IntermediateGopFrames gop_frames;
   format::Chunk gop_frames_chunk;  // the INTG's type and offset, for messages (not its payload)
   std::vector<double> positions;  // the frame being decoded, kept to reuse its memory
+  // With two threads or more (pull mode), the next GOP's start is prepared while this one plays.
+  // Declared after everything its threads read (the faces), so that it waits for them first.
+  // It starts once the GOP's own system is factored (its first intermediate frame), so that the
+  // two factorisations do not share the machine when the player waits for the first.
+  uint32_t threads = 1;
+  bool prefetch_unavailable = false;  // the input's key frames could not be found: do without
+  bool prefetch_due = false;          // the GOP's first intermediate frame is still to come
+  uint32_t gop_key_frame = 0;         // the frame index of the GOP's key frame
+  KeyFramePrefetch prefetch;
+  void prefetch_key_frame_after(uint32_t key_frame);
+  void after_intermediate_frame() {
+    if (prefetch_due) prefetch_due = false, prefetch_key_frame_after(gop_key_frame);
+  }
 
   format::DecodeErrorKind error_kind = format::DecodeErrorKind::kNone;
 
@@ -108,6 +122,7 @@ SequenceDecoder::SequenceDecoder(const format::DecodeLimits& limits)
 SequenceDecoder::~SequenceDecoder() = default;
 
 const format::SequenceHeader& SequenceDecoder::header() const { return state_->header; }
+void SequenceDecoder::set_threads(uint32_t threads) { state_->threads = threads; }
 const std::vector<uint32_t>& SequenceDecoder::faces() const { return state_->faces; }
 bool SequenceDecoder::faces_in_key_frame_order() const { return state_->faces_from_key_frame; }
 const format::TextureCoordinatesChunk* SequenceDecoder::texture_coordinates() const {
@@ -401,33 +416,69 @@ bool SequenceDecoder::State::decode_key_frame_chunk(const format::Chunk& chunk, 
   if (key.frame_index != next_index) return fail(where(chunk) + "frame index out of order");
   split_mode_coefficients = key.split_mode_coefficients;
   mode_layout = {key.mode_coefficients_depth_first, key.mode_values_by_mode};
-  if (key.has_vertex_map && !key.vertex_map_by_neighbours)
-    vertex_map = std::move(key.vertex_map);
-  else if (!key.has_vertex_map && vertex_map.empty())
-    return fail(where(chunk) + "the first key frame has no vertex map");
   std::vector<double> key_positions;
   // CONK: the first key frame also gives the faces, from the same Draco decode (which also forms
   // a map coded by neighbours).
   const bool gives_faces = stage == Stage::kFacesFromKeyFrame;
-  std::vector<uint32_t> key_faces;
-  if (!decode_key_frame(key.draco_mesh.data(), key.draco_mesh.size(), header.face_count,
-                        key.vertex_map_by_neighbours ? &key.vertex_map_code : nullptr, vertex_map,
-                        key.loose_positions, key_positions, message, &point_vertices,
-                        gives_faces ? &key_faces : nullptr))
-    return fail(where(chunk) + message);
-  if (gives_faces) {
+  std::unique_ptr<PreparedKeyFrame> prepared = prefetch.take(chunk.offset, chunk.payload);
+  if (prepared) {
+    vertex_map = std::move(prepared->vertex_map);
+    key_positions = std::move(prepared->key_positions);
+  } else if (gives_faces) {
+    if (key.has_vertex_map && !key.vertex_map_by_neighbours)
+      vertex_map = std::move(key.vertex_map);
+    else if (!key.has_vertex_map)
+      return fail(where(chunk) + "the first key frame has no vertex map");
+    std::vector<uint32_t> key_faces;
+    if (!decode_key_frame(key.draco_mesh.data(), key.draco_mesh.size(), header.face_count,
+                          key.vertex_map_by_neighbours ? &key.vertex_map_code : nullptr, vertex_map,
+                          key.loose_positions, key_positions, message, &point_vertices, &key_faces))
+      return fail(where(chunk) + message);
     if (!read_texture_coordinates_for_faces(key_faces)) return false;
     faces = std::move(key_faces);
-  }
-  if (!gop.start(header, faces, key_positions, key.skipped_faces, std::move(key.anchors), message))
+  } else if (!prepare_key_frame(key, header, faces, vertex_map, key_positions, nullptr, message)) {
     return fail(where(chunk) + message);
+  }
+  if (!gop.start(header, faces, key_positions, key.skipped_faces, std::move(key.anchors), message,
+                 prepared ? &prepared->system : nullptr))
+    return fail(where(chunk) + message);
+  prepared.reset();
   const bool modes_in_key_frame = key.modes.mode_count > 0;  // 1.2; from 1.3 an RMOD may come next
   if (modes_in_key_frame && !gop.start_residual_modes(std::move(key.modes), mode_layout, message))
     return fail(where(chunk) + message);
   stage = modes_in_key_frame ? Stage::kInGop : Stage::kModesMayFollow;
   intermediate_chunks = IntermediateChunks::kNoneYet;
   if (!to_float(key_positions, xyz)) return fail(where(chunk) + "a key-frame position leaves the float range");
+  gop_key_frame = key.frame_index;
+  prefetch_due = threads >= 2;
   return true;
+}
+
+// Reads the KEYF after `key_frame` and hands it to the prefetch. The reader goes there and comes
+// back: the chunk read is a copy, and the decoder goes on where it was. Any trouble here (no seek
+// index and a damaged file, say) only means no prefetch: the decoder meets it in its own time.
+void SequenceDecoder::State::prefetch_key_frame_after(uint32_t key_frame) {
+  format::ChunkReader* reader = input.reader();
+  if (threads < 2 || !reader || prefetch_unavailable || header.frame_count == 0) return;
+  const uint64_t resume_at = reader->offset();
+  KeyFrameIndex& index = key_frame_index;
+  if (index.empty() && !index.read_seek_index(*input.source(), header.frame_count, frames_start)) {
+    std::string message;
+    format::DecodeErrorKind kind = format::DecodeErrorKind::kNone;
+    if (!index.walk(*reader, frames_start, message, kind)) index = KeyFrameIndex{}, prefetch_unavailable = true;
+  }
+  size_t k = 0;
+  while (k < index.size() && index[k].frame <= key_frame) ++k;
+  format::Chunk chunk;
+  const bool read = k < index.size() && !prefetch.started_for(index[k].offset) &&
+                    (index.from_seek_index() ? index.read_key_frame(k, *input.source(), *reader, chunk)
+                                             : reader->seek(index[k].offset) && reader->next(chunk)) &&
+                    chunk.type == format::kKeyFrameChunk;
+  if (!reader->seek(resume_at)) {
+    fail("the input cannot seek back after reading ahead", format::DecodeErrorKind::kIo);
+    return;
+  }
+  if (read) prefetch.start(chunk.offset, std::move(chunk.payload), bounds(), limits, faces, vertex_map);
 }
 
 bool SequenceDecoder::State::decode_residual_modes_chunk(const format::Chunk& chunk) {
@@ -457,6 +508,7 @@ bool SequenceDecoder::State::decode_intermediate_chunk(const format::Chunk& chun
   if (frame.frame_index != next_index) return fail(where(chunk) + "frame index out of order");
   if (!gop.decode_intermediate(std::move(frame), positions, message)) return fail(where(chunk) + message);
   if (!to_float(positions, xyz)) return fail(where(chunk) + "the reconstruction leaves the float range");
+  after_intermediate_frame();
   return true;
 }
 
@@ -484,6 +536,7 @@ bool SequenceDecoder::State::decode_next_gop_frame(std::vector<float>& xyz) {
   std::string message;
   if (!gop.decode_intermediate(std::move(frame), positions, message)) return fail(where(gop_frames_chunk) + message);
   if (!to_float(positions, xyz)) return fail(where(gop_frames_chunk) + "the reconstruction leaves the float range");
+  after_intermediate_frame();
   return true;
 }
 

@@ -30,6 +30,10 @@ class SequenceDecoder {
   // False with error() on failure; in push mode also false, with error() empty, while those bytes
   // have not all arrived.
   bool open();
+  // Threads the decoder may take; 0 and 1 mean its caller's alone. With two, in pull mode, it
+  // prepares the next GOP's start (its key frame and the factorisation of its system) on a second
+  // thread while the current GOP is decoded. The frames are the same bits for any number.
+  void set_threads(uint32_t threads);
   bool header_ready() const;
 
   // Push mode: more bytes of the stream, and the end of the stream.

@@ -44,7 +44,8 @@ class ltmc_settings(ctypes.Structure):
         ("max_vertices", ctypes.c_uint32),
         ("max_faces", ctypes.c_uint32),
         ("max_frames", ctypes.c_uint32),
-        ("reserved", ctypes.c_uint8 * 44),
+        ("threads", ctypes.c_uint32),
+        ("reserved", ctypes.c_uint8 * 40),
     ]
 
 

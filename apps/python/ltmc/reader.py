@@ -12,7 +12,7 @@ import numpy as np
 from . import _native
 from .errors import END, ERROR_MALFORMED
 
-_LIMITS = ("max_memory_bytes", "max_vertices", "max_faces", "max_frames")
+_LIMITS = ("max_memory_bytes", "max_vertices", "max_faces", "max_frames", "threads")
 
 
 class Reader:
@@ -219,7 +219,8 @@ def open(source, **limits):  # noqa: A001 (ltmc.open, as the issue names it)
     `source` is a path (str, bytes or os.PathLike) or the file's bytes (bytes, bytearray or
     memoryview, kept until the reader is closed). `limits` may be any of max_memory_bytes,
     max_vertices, max_faces, max_frames (ltmc_settings; the library's defaults otherwise): files
-    needing more are refused. The header, the faces and (for a complete file) the frame count
+    needing more are refused; and threads (ltmc_settings.threads): with 2, the next GOP's start is
+    prepared on a second thread while the current GOP plays, the same frames bit for bit. The header, the faces and (for a complete file) the frame count
     are read at once. Raises ltmc.Error if the file cannot be read or is not a valid .ltmc file,
     TypeError for an unknown limit, OSError if libltmc cannot be loaded.
     """

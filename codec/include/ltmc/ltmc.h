@@ -91,6 +91,7 @@ typedef struct ltmc_info {
 #define LTMC_MAX_VERTICES_LIMIT (1u << 28)
 #define LTMC_MAX_FACES_LIMIT (1u << 28)
 #define LTMC_MAX_FRAMES_LIMIT 0xFFFFFFFFu
+#define LTMC_MAX_THREADS 256u
 
 /* Decoder limits. A field left at 0 takes its default; a value over its LTMC_MAX_*_LIMIT, or a
  * reserved byte that is not zero, makes open fail with LTMC_ERROR_INVALID_ARGUMENT. */
@@ -99,7 +100,13 @@ typedef struct ltmc_settings {
   uint32_t max_vertices;     /* default 2^24 */
   uint32_t max_faces;        /* default 2^25 */
   uint32_t max_frames;       /* default 2^24 */
-  uint8_t reserved[44];      /* must be zero */
+  /* Threads the decoder may take (at most LTMC_MAX_THREADS); 0 and 1: the caller's alone. With 2
+   * or more, a decoder opened on a file or memory prepares the next GOP's start (its key frame and
+   * the factorisation of its system, seconds on a large mesh) on a thread of its own while the
+   * current GOP plays, so that a GOP's first intermediate frame need not wait; it then holds up to
+   * two GOPs' systems. The frames are the same bits for any number. Push mode ignores it. */
+  uint32_t threads;
+  uint8_t reserved[40]; /* must be zero */
 } ltmc_settings;
 
 /* Fills `settings` with the defaults. */

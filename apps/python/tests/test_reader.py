@@ -208,6 +208,17 @@ def test_limits_refuse_larger_files_and_unknown_limits_raise_type_error(files):
         ltmc.open(files["gop10"], max_vertexes=10)
 
 
+def test_a_second_decoder_thread_gives_the_same_frames(files):
+    # threads=2 prepares each next GOP while the current one plays (ltmc_settings.threads).
+    with ltmc.open(files["gop10"]) as serial, ltmc.open(files["gop10"], threads=2) as threaded:
+        expected = serial.read_all()
+        assert np.array_equal(threaded.read_all(), expected)
+        assert np.array_equal(threaded.read(25), expected[25])
+        assert np.array_equal(threaded.read(3), expected[3])
+    with pytest.raises(ValueError, match="threads"):
+        ltmc.open(files["gop10"], threads=-1)
+
+
 def test_closed_reader_raises_value_error(files):
     with ltmc.open(files["gop10"]) as reader:
         pass

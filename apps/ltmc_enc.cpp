@@ -23,6 +23,54 @@
 
 namespace {
 
+// --memory-limit's bytes: a count with an optional K, M or G (powers of 1024; 0: no limit). False
+// if it is not one.
+bool parse_memory_size(const std::string& text, uint64_t& bytes) {
+  size_t used = 0;
+  double value = 0;
+  try {
+    value = std::stod(text, &used);
+  } catch (const std::exception&) {
+    return false;
+  }
+  std::string suffix = text.substr(used);
+  if (suffix.size() == 3 && (suffix[1] == 'i' || suffix[1] == 'I') && (suffix[2] == 'B' || suffix[2] == 'b'))
+    suffix.resize(1);  // KiB, MiB, GiB
+  else if (suffix.size() == 2 && (suffix[1] == 'B' || suffix[1] == 'b'))
+    suffix.resize(1);  // KB, MB, GB
+  double scale = 1;
+  if (suffix == "K" || suffix == "k")
+    scale = 1024.0;
+  else if (suffix == "M" || suffix == "m")
+    scale = 1024.0 * 1024;
+  else if (suffix == "G" || suffix == "g")
+    scale = 1024.0 * 1024 * 1024;
+  else if (!suffix.empty())
+    return false;
+  const double total = value * scale;
+  if (!(total >= 0 && total < 0x1p63)) return false;
+  bytes = uint64_t(total);
+  return true;
+}
+
+// The machine's available memory: /proc/meminfo's MemAvailable, else the free pages; 0 if unknown.
+uint64_t available_memory() {
+  if (std::FILE* meminfo = std::fopen("/proc/meminfo", "r")) {
+    char line[256];
+    unsigned long long kib = 0;
+    bool found = false;
+    while (!found && std::fgets(line, sizeof line, meminfo))
+      found = std::sscanf(line, "MemAvailable: %llu kB", &kib) == 1;
+    std::fclose(meminfo);
+    if (found) return uint64_t(kib) * 1024;
+  }
+#if defined(_SC_AVPHYS_PAGES) && defined(_SC_PAGESIZE)
+  const long pages = sysconf(_SC_AVPHYS_PAGES), page_size = sysconf(_SC_PAGESIZE);
+  if (pages > 0 && page_size > 0) return uint64_t(pages) * uint64_t(page_size);
+#endif
+  return 0;
+}
+
 // The file's size by part, on `out` (stderr when the file itself goes to stdout).
 void print_summary(std::FILE* out, const std::string& output, uint32_t frames, uint32_t vertex_count,
                    size_t face_count, const ltmc::PartSizes& sizes) {
@@ -367,6 +415,13 @@ int main(int argc, char** argv) {
                  "(12: 1/4095 of the unit square)")
       ->check(CLI::Range(1, 24))
       ->capture_default_str();
+  std::string memory_limit;
+  cli.add_option("--memory-limit", memory_limit,
+                 "the most memory the encode may take: bytes, or with K, M or G (powers of 1024), 0 for no limit "
+                 "(default: the machine's available memory). What the GOPs need is estimated before any is coded: "
+                 "fewer GOPs are then coded at once (the same bytes), or else shorter GOPs (one line on stderr says "
+                 "so), and an input that does not fit even so is refused with the need and the limit")
+      ->type_name("SIZE");
   cli.add_flag("-y,--overwrite", overwrite, "replace OUT if it exists");
   CLI11_PARSE(cli, argc, argv);
   if (output.empty() && !count_frames) {
@@ -393,6 +448,16 @@ int main(int argc, char** argv) {
     if (cli.get_option("--clusters")->count() == 0) options.clusters = 256;
   }
   options.threads = threads ? threads : std::max(1u, std::thread::hardware_concurrency());
+  if (!memory_limit.empty()) {
+    if (!parse_memory_size(memory_limit, options.memory_limit)) {
+      std::fprintf(stderr, "ltmc-enc: --memory-limit %s: give bytes, or a size like 512M or 8G (0: no limit)\n",
+                   memory_limit.c_str());
+      return 2;
+    }
+  } else {
+    options.memory_limit = available_memory();
+  }
+  options.notify = [](const std::string& note) { std::fprintf(stderr, "ltmc-enc: %s\n", note.c_str()); };
 
   try {
     if (realtime_option->count() > 0) {

@@ -147,6 +147,10 @@ if(NOT LTMC_SANITIZE)
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/memory_large_test.sh $<TARGET_FILE_DIR:ltmc-enc>
                    ${CMAKE_SOURCE_DIR}/../shared/data ${LTMC_SYSTEM_PYTHON3})
   set_tests_properties(decoder_memory_within_1kib_per_vertex_at_169k PROPERTIES SKIP_RETURN_CODE 77)
+  # The encoder's memory: at most 64 bytes more per vertex for each frame of a GOP (issue 33).
+  add_test(NAME encoder_memory_grows_at_most_64_bytes_per_vertex_and_frame
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/encoder_memory_test.sh $<TARGET_FILE_DIR:ltmc-enc>
+                   ${LTMC_SAMPLE_ROOT}/pcow-excerpt ${LTMC_SYSTEM_PYTHON3})
 endif()
 
 # The layers' include rule: nothing in codec/common or codec/decoder includes from codec/encoder,

@@ -115,4 +115,23 @@ check "an over-tight memory limit refuses the file" bash -c "! '$tools/ltmc-dec'
 printf 'not an ltmc file' > "$work/junk.ltmc"
 check "a file that is not .ltmc is rejected" bash -c "! '$tools/ltmc-dec' --stream '$work/junk.ltmc' >/dev/null 2>'$work/err' && grep -q magic '$work/err'"
 
+# --memory-limit: what the GOPs need is estimated before any is coded. The needs come from the
+# refusal's own line ("needs about X MiB even in GOPs of 1 frame (Y MiB at --gop N)"), so that
+# the checks do not depend on the estimate's constants.
+mkdir "$work/forty"
+for i in $(seq 1 40); do ln -s "$(cd "$sample" && pwd)/$i.obj" "$work/forty/$i.obj"; done
+check "an input that cannot fit the memory limit is refused in one line, non-zero, before any work" bash -c "! '$tools/ltmc-enc' '$work/forty' -o '$work/m.ltmc' --gop 40 --memory-limit 1M >/dev/null 2>'$work/err' && [ \$(wc -l < '$work/err') -eq 1 ] && grep -q 'needs about .* more than the memory limit of 1 MiB' '$work/err' && [ ! -e '$work/m.ltmc' ]"
+need_one=$(sed -n 's/.*needs about \([0-9]*\) MiB even in GOPs of 1 frame.*/\1/p' "$work/err")
+need_gop=$(sed -n 's/.*(\([0-9]*\) MiB at --gop 40).*/\1/p' "$work/err")
+check "  ... naming the need in GOPs of 1 frame and at the asked GOP" test -n "$need_one" -a -n "$need_gop"
+check "a limit between them shortens the GOPs, in one line on stderr" bash -c "'$tools/ltmc-enc' '$work/forty' -o '$work/m.ltmc' --gop 40 --memory-limit $(((need_one + need_gop) / 2))M >/dev/null 2>'$work/err' && [ \$(wc -l < '$work/err') -eq 1 ] && grep -q 'coding GOPs of [0-9]* frames instead' '$work/err'"
+check "  ... and the file has every frame" test "$("$tools/ltmc-dec" --stream "$work/m.ltmc" | wc -c)" -eq $((40 * vertices * 12))
+"$tools/ltmc-enc" "$work/forty" -o "$work/m1.ltmc" --gop 10 --threads 1 --memory-limit 0 >/dev/null
+"$tools/ltmc-enc" "$work/forty" -o "$work/m2.ltmc" --gop 10 --threads 2 --memory-limit 1M >/dev/null 2>"$work/err"
+need_gop=$(sed -n 's/.*(\([0-9]*\) MiB at --gop 10).*/\1/p' "$work/err")
+check "a limit for one GOP at a time codes one at a time, says so, and gives the same bytes" bash -c "'$tools/ltmc-enc' '$work/forty' -o '$work/m2.ltmc' --gop 10 --threads 2 --memory-limit $((need_gop + 1))M >/dev/null 2>'$work/err' && [ \$(wc -l < '$work/err') -eq 1 ] && grep -q 'coding 1 at a time' '$work/err' && cmp -s '$work/m1.ltmc' '$work/m2.ltmc'"
+for bad in "--memory-limit x" "--memory-limit 5T" "--memory-limit -1G"; do
+  check "$bad is one line and non-zero, and writes nothing" bash -c "! '$tools/ltmc-enc' '$work/frames' -o '$work/x.ltmc' $bad 2>'$work/err' && [ \$(wc -l < '$work/err') -eq 1 ] && [ ! -e '$work/x.ltmc' ]"
+done
+
 finish "command-line"

@@ -21,6 +21,7 @@ add_library(ltmc_codec_encoder STATIC
   sequence_writer.cpp
   sequence_start.cpp
   gop_placement.cpp
+  encoder_memory.cpp
   sequence_encoder.cpp
   realtime_pace.cpp
   live_encoder.cpp)

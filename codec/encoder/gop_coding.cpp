@@ -83,33 +83,19 @@ bool code_key_frame(const SequenceContext& sequence, uint32_t key, const std::ve
   return true;
 }
 
-// Step 2, the transforms (the paper's Eq. 4): for each intermediate frame m (frames[m + 1]), 9
-// floats per used face, its local frame there times its inverse one in the decoded key frame.
-// Frame by frame on the GOP's threads.
-std::vector<std::vector<float>> face_transforms(const SequenceContext& sequence, const KeyFrameState& state,
-                                                const std::vector<std::vector<double>>& frames) {
-  std::vector<std::vector<float>> transforms(frames.size() - 1);
-  parallel_for(transforms.size(), sequence.threads, [&](size_t m) {
-    const std::vector<double>& frame = frames[m + 1];
-    transforms[m].resize(state.used.size() * 9);
-    for (size_t u = 0; u < state.used.size(); ++u) {
-      const uint32_t* f = &sequence.faces[3 * size_t(state.used[u])];
-      const Eigen::Matrix3d q =
-          local_frame(&frame[3 * f[0]], &frame[3 * f[1]], &frame[3 * f[2]]) * state.frame_inverse[state.used[u]];
-      for (int i = 0; i < 9; ++i) transforms[m][9 * u + i] = float(q(i / 3, i % 3));
-    }
-  });
-  return transforms;
-}
-
-Trajectories face_trajectories(const EncoderOptions& options, const std::vector<std::vector<float>>& transforms,
-                               size_t used_faces, uint32_t threads) {
-  const size_t frames = transforms.size();
+// The used faces' trajectories over the GOP's intermediate frames (frames[1..]), projected on
+// their leading principal components, or whole if those would be as many.
+Trajectories face_trajectories(const SequenceContext& sequence, const KeyFrameState& state,
+                               const std::vector<std::vector<double>>& frames) {
+  const EncoderOptions& options = sequence.options;
+  const size_t intermediate_frames = frames.size() - 1, used_faces = state.used.size();
+  const uint32_t threads = sequence.threads;
+  auto transform_of = [&](size_t u, size_t m, float* out) { face_transform(sequence.faces, state, frames[m + 1], u, out); };
   Trajectories t;
-  t.dim = 9 * frames;
+  t.dim = 9 * intermediate_frames;
   if (options.trajectory_components > 0 && options.trajectory_components < t.dim) {
-    t.points = project_trajectories_on_principal_components(transforms, used_faces, options.trajectory_components,
-                                                            threads);
+    t.points = project_trajectories_on_principal_components(intermediate_frames, transform_of, used_faces,
+                                                            options.trajectory_components, threads);
     t.dim = options.trajectory_components;
     return t;
   }
@@ -117,7 +103,7 @@ Trajectories face_trajectories(const EncoderOptions& options, const std::vector<
   constexpr size_t kFacesPerRun = 1024;
   parallel_for((used_faces + kFacesPerRun - 1) / kFacesPerRun, threads, [&](size_t run) {
     for (size_t u = run * kFacesPerRun; u < std::min(used_faces, (run + 1) * kFacesPerRun); ++u)
-      for (size_t m = 0; m < frames; ++m) std::copy_n(&transforms[m][9 * u], 9, &t.points[u * t.dim + 9 * m]);
+      for (size_t m = 0; m < intermediate_frames; ++m) transform_of(u, m, &t.points[u * t.dim + 9 * m]);
   });
   return t;
 }
@@ -285,6 +271,26 @@ void serialize_intermediates(const SequenceContext& sequence, GopDraft& draft) {
 
 }  // namespace
 
+void face_transform(const std::vector<uint32_t>& faces, const KeyFrameState& state, const std::vector<double>& frame,
+                    size_t u, float* out) {
+  const uint32_t* f = &faces[3 * size_t(state.used[u])];
+  const Eigen::Matrix3d q =
+      local_frame(&frame[3 * f[0]], &frame[3 * f[1]], &frame[3 * f[2]]) * state.frame_inverse[state.used[u]];
+  for (int i = 0; i < 9; ++i) out[i] = float(q(i / 3, i % 3));
+}
+
+std::vector<float> face_transforms(const std::vector<uint32_t>& faces, const KeyFrameState& state,
+                                   const std::vector<double>& frame, uint32_t threads) {
+  const size_t used = state.used.size();
+  std::vector<float> transforms(used * 9);
+  constexpr size_t kFacesPerRun = 4096;
+  parallel_for((used + kFacesPerRun - 1) / kFacesPerRun, threads, [&](size_t run) {
+    for (size_t u = run * kFacesPerRun; u < std::min(used, (run + 1) * kFacesPerRun); ++u)
+      face_transform(faces, state, frame, u, &transforms[9 * u]);
+  });
+  return transforms;
+}
+
 ModeFitOptions mode_fit_options(const SequenceContext& sequence, size_t intermediate_frames, uint32_t wanted) {
   const EncoderOptions& options = sequence.options;
   const format::DecodeLimits limits;
@@ -326,7 +332,7 @@ bool code_modes(const SequenceContext& sequence, const QuantisedModes& modes, si
 }
 
 ErrorAccumulator measure_gop(const SequenceContext& sequence, const std::vector<std::vector<double>>& frames,
-                             const std::vector<double>& decoded_key, const std::vector<std::vector<double>>& residuals,
+                             const std::vector<double>& decoded_key, const ResidualTrajectories& residuals,
                              const QuantisedModes* modes, const format::ResidualModeFields& fields,
                              bool with_normals) {
   ErrorAccumulator errors(sequence.faces, with_normals);
@@ -337,15 +343,16 @@ ErrorAccumulator measure_gop(const SequenceContext& sequence, const std::vector<
   as_output(decoded);
   errors.add_frame(frames[0], decoded);
   ModeCoefficients coefficients;
-  std::vector<double> scaled_values, scratch;
+  std::vector<double> scaled_values, scratch, residual;
   if (modes) {
     coefficients.assign(modes->coefficients, modes->modes);
     const double scale = std::ldexp(sequence.anchor_step, fields.coefficient_step_shift - fields.mode_step_log2);
     for (int64_t value : modes->values) scaled_values.push_back(double(value) * scale);
   }
-  for (size_t m = 0; m < residuals.size(); ++m) {
+  for (size_t m = 0; m < residuals.frames(); ++m) {
     const std::vector<double>& target = frames[m + 1];
-    for (size_t i = 0; i < target.size(); ++i) decoded[i] = target[i] - residuals[m][i];
+    residuals.frame(m, residual);
+    for (size_t i = 0; i < target.size(); ++i) decoded[i] = target[i] - residual[i];
     if (modes) coefficients.add_to(&scaled_values[m * modes->modes * 3], decoded, scratch);
     as_output(decoded);
     errors.add_frame(target, decoded);
@@ -356,16 +363,14 @@ ErrorAccumulator measure_gop(const SequenceContext& sequence, const std::vector<
 bool prepare_gop(const SequenceContext& sequence, uint32_t key, const std::vector<std::vector<double>>& frames,
                  CodedKeyFrame* precoded, GopBasis& basis, std::string& error, bool with_trajectories) {
   if (!code_key_frame(sequence, key, frames[0], precoded, basis.state, basis.key_chunk, error)) return false;
-  basis.transforms = face_transforms(sequence, basis.state, frames);
   if (with_trajectories && sequence.options.labels_per_gop && frames.size() > 1)
-    basis.trajectories =
-        face_trajectories(sequence.options, basis.transforms, basis.state.used.size(), sequence.threads);
+    basis.trajectories = face_trajectories(sequence, basis.state, frames);
   return true;
 }
 
 bool code_gop_frames(const SequenceContext& sequence, uint32_t key, const std::vector<std::vector<double>>& frames,
                      const GopBasis& basis, bool reconstruct, GopDraft& draft, std::string& error,
-                     const GopDraft* labels_from) {
+                     const GopDraft* labels_from, GopBasis* release) {
   const EncoderOptions& options = sequence.options;
   const KeyFrameState& state = basis.state;
   AnchorCoder anchor_coder(state.anchors, sequence.anchor_step);
@@ -384,7 +389,9 @@ bool code_gop_frames(const SequenceContext& sequence, uint32_t key, const std::v
   } else {
     std::vector<float> centroids;
     for (uint32_t m = 0; m < intermediate_count; ++m)
-      draft.labellings.push_back(cluster_frame(options, basis.transforms[m], key + 1 + m, centroids, sequence.threads));
+      draft.labellings.push_back(cluster_frame(options,
+                                               face_transforms(sequence.faces, state, frames[m + 1], sequence.threads),
+                                               key + 1 + m, centroids, sequence.threads));
   }
   auto labelling_of = [&](uint32_t m) -> const Labelling& {
     return draft.labellings[draft.labellings.size() == 1 ? 0 : m];
@@ -403,8 +410,6 @@ bool code_gop_frames(const SequenceContext& sequence, uint32_t key, const std::v
   // changes them at the first frame only), its decoded matrices and its anchors' positions.
   ClusterMatrixCoder matrix_coder(options.matrix_step_log2, options.matrix_dead_zone);
   std::vector<uint32_t> labels(sequence.face_count, 0);
-  std::vector<std::vector<uint32_t>> label_states;  // the distinct labels the solves take
-  std::vector<uint32_t> label_state_of(intermediate_count, 0);
   std::vector<std::vector<Eigen::Matrix3d>> decoded_matrices(reconstruct ? intermediate_count : 0);
   std::vector<std::vector<double>> anchor_positions(intermediate_count);
   draft.intermediates.assign(intermediate_count, {});
@@ -417,10 +422,6 @@ bool code_gop_frames(const SequenceContext& sequence, uint32_t key, const std::v
     const Labelling& frame_labelling = labelling_of(m);
     intermediate.cluster_count = frame_labelling.clusters;
     code_label_changes(state.used, frame_labelling.labels, labels, intermediate);
-    if (reconstruct) {
-      if (label_states.empty() || intermediate.has_label_changes) label_states.push_back(labels);
-      label_state_of[m] = uint32_t(label_states.size() - 1);
-    }
     if (!matrix_coder.code(matrices[m], intermediate.matrix_residuals, reconstruct ? &decoded_matrices[m] : nullptr,
                            coding_error) ||
         !anchor_coder.code(frames[m + 1], intermediate.anchor_residuals, anchor_positions[m], coding_error)) {
@@ -428,26 +429,45 @@ bool code_gop_frames(const SequenceContext& sequence, uint32_t key, const std::v
       coded_frames = m;
     }
   }
+  if (release) {  // what the solves do not read
+    release->trajectories = Trajectories{};
+    release->state.frame = std::vector<Eigen::Matrix3d>();
+    release->state.frame_inverse = std::vector<Eigen::Matrix3d>();
+    draft.labellings.clear();
+    matrices.clear();
+  }
   // Step 6, the decoder's reconstruction of each frame, exactly as it will form it: what its
   // solve misses (original minus reconstruction), for the residual modes and for measuring the
   // errors. The frames are shared out in runs, each run solving on a copy of the system (a solve
-  // keeps scratch in it), and each frame's result is the same whichever copy solves it.
-  draft.residuals.assign(reconstruct ? intermediate_count : 0, {});
+  // keeps scratch in it; the first run on the system itself if it is `release`'s), and each
+  // frame's result is the same whichever copy solves it. A run's labels are the decoder's: the
+  // label changes sent, from all 0 at the key frame, up to its frame.
+  draft.residuals = reconstruct ? ResidualTrajectories(sequence.vertex_count, intermediate_count, state.anchors)
+                                : ResidualTrajectories();
   if (reconstruct && coded_frames > 0) {
     const uint32_t runs = std::min<uint32_t>(std::max<uint32_t>(sequence.threads, 1), coded_frames);
     std::vector<std::string> solve_errors(coded_frames);
+    std::vector<ReconstructionSystem> copies(release ? runs - 1 : runs, state.system);  // before any solve
     parallel_for(runs, runs, [&](size_t run) {
-      ReconstructionSystem system = state.system;
+      ReconstructionSystem& system = release ? (run == 0 ? release->state.system : copies[run - 1]) : copies[run];
       const uint32_t first = uint32_t(uint64_t(coded_frames) * run / runs);
       const uint32_t last = uint32_t(uint64_t(coded_frames) * (run + 1) / runs);
+      std::vector<uint32_t> run_labels(sequence.face_count, 0);
+      auto take_changes = [&](const format::IntermediateFrameChunk& intermediate) {
+        for (size_t i = 0; i < intermediate.changed_faces.size(); ++i)
+          run_labels[intermediate.changed_faces[i]] = intermediate.new_labels[i];
+      };
+      for (uint32_t m = 0; m < first; ++m) take_changes(draft.intermediates[m]);
+      std::vector<double> residual;
       for (uint32_t m = first; m < last; ++m) {
-        std::vector<double>& residual = draft.residuals[m];
-        if (!system.solve(label_states[label_state_of[m]], decoded_matrices[m], anchor_positions[m], residual)) {
+        take_changes(draft.intermediates[m]);
+        if (!system.solve(run_labels, decoded_matrices[m], anchor_positions[m], residual)) {
           solve_errors[m] = at_frame(key + 1 + m, system.error());
           return;
         }
         const std::vector<double>& target = frames[m + 1];
         for (size_t i = 0; i < residual.size(); ++i) residual[i] = target[i] - residual[i];
+        draft.residuals.set_frame(m, residual);
       }
     });
     for (const std::string& e : solve_errors)  // the earliest frame's failure, as frame by frame
@@ -459,13 +479,14 @@ bool code_gop_frames(const SequenceContext& sequence, uint32_t key, const std::v
 }
 
 std::vector<Labelling> carry_labels(const std::vector<Labelling>& from, const std::vector<uint32_t>& from_used,
-                                    const GopBasis& basis) {
+                                    const GopBasis& basis, const std::vector<uint32_t>& faces,
+                                    const std::vector<std::vector<double>>& frames, uint32_t threads) {
   const std::vector<uint32_t>& used = basis.state.used;
-  const std::vector<std::vector<float>>& transforms = basis.transforms;
+  const size_t intermediate_frames = frames.size() - 1;
   std::vector<Labelling> carried(from.size());
   for (size_t l = 0; l < from.size(); ++l) {
     // The frames this labelling covers: all of them, or frame l alone.
-    const size_t first_frame = from.size() == 1 ? 0 : l, end_frame = from.size() == 1 ? transforms.size() : l + 1;
+    const size_t first_frame = from.size() == 1 ? 0 : l, end_frame = from.size() == 1 ? intermediate_frames : l + 1;
     const uint32_t clusters = from[l].clusters;
     Labelling& out = carried[l];
     out.clusters = clusters;
@@ -474,31 +495,49 @@ std::vector<Labelling> carry_labels(const std::vector<Labelling>& from, const st
       while (v < from_used.size() && from_used[v] < used[u]) ++v;
       if (v < from_used.size() && from_used[v] == used[u]) out.labels[u] = from[l].labels[v];
     }
-    // Each cluster's mean transform per frame, over the faces that kept their label.
+    auto kept = [&](size_t u) { return out.labels[u] != UINT32_MAX && out.labels[u] < clusters; };
+    // Each cluster's mean transform per frame, over the faces that kept their label: frame by
+    // frame, each entry summed face after face.
     const size_t dim = 9 * (end_frame - first_frame);
     std::vector<double> mean(size_t(clusters) * dim, 0.0);
     std::vector<uint32_t> members(clusters, 0);
-    for (size_t u = 0; u < used.size(); ++u) {
-      if (out.labels[u] == UINT32_MAX || out.labels[u] >= clusters) continue;
-      ++members[out.labels[u]];
-      for (size_t m = first_frame; m < end_frame; ++m)
-        for (int i = 0; i < 9; ++i) mean[out.labels[u] * dim + 9 * (m - first_frame) + i] += transforms[m][9 * u + i];
+    std::vector<size_t> new_faces;  // the faces without a label kept
+    for (size_t u = 0; u < used.size(); ++u)
+      if (kept(u))
+        ++members[out.labels[u]];
+      else
+        new_faces.push_back(u);
+    for (size_t m = first_frame; m < end_frame; ++m) {
+      const std::vector<float> transforms = face_transforms(faces, basis.state, frames[m + 1], threads);
+      for (size_t u = 0; u < used.size(); ++u) {
+        if (!kept(u)) continue;
+        for (int i = 0; i < 9; ++i) mean[out.labels[u] * dim + 9 * (m - first_frame) + i] += transforms[9 * u + i];
+      }
     }
     for (uint32_t c = 0; c < clusters; ++c)
       for (size_t d = 0; d < dim && members[c] > 0; ++d) mean[c * dim + d] /= members[c];
-    for (size_t u = 0; u < used.size(); ++u) {
-      if (out.labels[u] != UINT32_MAX && out.labels[u] < clusters) continue;
-      double nearest = INFINITY;
-      out.labels[u] = 0;
-      for (uint32_t c = 0; c < clusters; ++c) {
-        if (members[c] == 0) continue;
-        double d2 = 0;
-        for (size_t m = first_frame; m < end_frame; ++m)
+    // The new faces' squared distances to each cluster's mean, summed frame by frame.
+    std::vector<double> distance2(new_faces.size() * clusters, 0.0);
+    for (size_t m = first_frame; m < end_frame && !new_faces.empty(); ++m)
+      for (size_t n = 0; n < new_faces.size(); ++n) {
+        float transform[9];
+        face_transform(faces, basis.state, frames[m + 1], new_faces[n], transform);
+        for (uint32_t c = 0; c < clusters; ++c) {
+          if (members[c] == 0) continue;
+          double& d2 = distance2[n * clusters + c];
           for (int i = 0; i < 9; ++i) {
-            const double d = double(transforms[m][9 * u + i]) - mean[c * dim + 9 * (m - first_frame) + i];
+            const double d = double(transform[i]) - mean[c * dim + 9 * (m - first_frame) + i];
             d2 += d * d;
           }
-        if (d2 < nearest) nearest = d2, out.labels[u] = c;
+        }
+      }
+    for (size_t n = 0; n < new_faces.size(); ++n) {
+      double nearest = INFINITY;
+      uint32_t& label = out.labels[new_faces[n]];
+      label = 0;
+      for (uint32_t c = 0; c < clusters; ++c) {
+        if (members[c] == 0) continue;
+        if (distance2[n * clusters + c] < nearest) nearest = distance2[n * clusters + c], label = c;
       }
     }
   }

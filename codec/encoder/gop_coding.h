@@ -45,14 +45,24 @@ struct Trajectories {
   size_t dim = 0;
 };
 
-// What a GOP's coding needs whatever its cluster count: its key frame (step 1), every face's
-// transforms (step 2), and with labels per GOP their trajectories, projected.
+// What a GOP's coding needs whatever its cluster count: its key frame (step 1) and with labels
+// per GOP the faces' trajectories (step 2), projected. The transforms themselves are formed from
+// the frames where they are read (face_transforms), not held: 9 floats per face and frame would
+// be three times the frames in double.
 struct GopBasis {
   KeyFrameState state;
   format::KeyFrameChunk key_chunk;
-  std::vector<std::vector<float>> transforms;
   Trajectories trajectories;
 };
+
+// Step 2, the transforms (the paper's Eq. 4) of one frame: 9 floats per used face of the key
+// frame `state`, row by row, its local frame in `frame` times its inverse one in the decoded key
+// frame. The same floats wherever and however often they are formed. On `threads` threads.
+std::vector<float> face_transforms(const std::vector<uint32_t>& faces, const KeyFrameState& state,
+                                   const std::vector<double>& frame, uint32_t threads);
+// One used face's (u, in state.used), into out[0..8].
+void face_transform(const std::vector<uint32_t>& faces, const KeyFrameState& state, const std::vector<double>& frame,
+                    size_t u, float* out);
 
 // A GOP coded at one setting up to its residual modes (steps 3 to 6).
 struct GopDraft {
@@ -62,7 +72,7 @@ struct GopDraft {
   std::vector<std::vector<uint8_t>> payloads;
   uint32_t intermediate_chunk_type = 0;
   std::vector<FrameRecord> records;
-  std::vector<std::vector<double>> residuals;  // per intermediate frame, when reconstructed
+  ResidualTrajectories residuals;  // when reconstructed: per intermediate frame, the anchors apart
 };
 
 // Steps 1 and 2, and the trajectories with labels per GOP. Without trajectories, its drafts must
@@ -74,10 +84,12 @@ bool prepare_gop(const SequenceContext& sequence, uint32_t key, const std::vecto
 // `reconstruct` what the decoder's solves miss in each frame. `labels_from`, if given, is a draft
 // of the same GOP whose labels are taken instead of clustering again (when its key frame used the
 // same faces): a key frame at another qp moves the transforms too little to change which faces
-// move alike.
+// move alike. `release`, if given, is `basis` itself, coded on once (the fixed settings): what the
+// solves do not read (its trajectories and local frames, the draft's labellings) is dropped
+// before them, and the first run of solves takes its system instead of a copy.
 bool code_gop_frames(const SequenceContext& sequence, uint32_t key, const std::vector<std::vector<double>>& frames,
                      const GopBasis& basis, bool reconstruct, GopDraft& draft, std::string& error,
-                     const GopDraft* labels_from = nullptr);
+                     const GopDraft* labels_from = nullptr, GopBasis* release = nullptr);
 
 // The labels of `from` (drafted on a key frame whose used faces were `from_used`), carried to the
 // used faces of `basis`, whose key frame is the same frame at another qp: a face used by both keeps
@@ -85,7 +97,8 @@ bool code_gop_frames(const SequenceContext& sequence, uint32_t key, const std::v
 // mean transform, over the frames the labelling covers, is nearest its own. A face `basis` skips
 // drops out. For a draft's labels_from.
 std::vector<Labelling> carry_labels(const std::vector<Labelling>& from, const std::vector<uint32_t>& from_used,
-                                    const GopBasis& basis);
+                                    const GopBasis& basis, const std::vector<uint32_t>& faces,
+                                    const std::vector<std::vector<double>>& frames, uint32_t threads);
 
 // Step 7, the residual modes: fitted to the GOP's residuals (what the decoder's solves miss) and
 // coded into its key frame. Anchors keep their sent positions. The modes only refine the frames,
@@ -101,7 +114,7 @@ bool code_modes(const SequenceContext& sequence, const QuantisedModes& modes, si
 // intermediate frame's reconstruction (the original minus `residuals`) plus its residual modes, if
 // coded, the sum formed as the decoder forms it, then rounded to float32.
 ErrorAccumulator measure_gop(const SequenceContext& sequence, const std::vector<std::vector<double>>& frames,
-                             const std::vector<double>& decoded_key, const std::vector<std::vector<double>>& residuals,
+                             const std::vector<double>& decoded_key, const ResidualTrajectories& residuals,
                              const QuantisedModes* modes, const format::ResidualModeFields& fields,
                              bool with_normals = true);
 

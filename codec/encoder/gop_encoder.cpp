@@ -16,16 +16,24 @@ bool encode_gop_as_set(const SequenceContext& sequence, uint32_t key, const std:
   auto basis = std::make_unique<GopBasis>();
   auto draft = std::make_unique<GopDraft>();
   if (!prepare_gop(sequence, key, frames, precoded, *basis, gop.error) ||
-      !code_gop_frames(sequence, key, frames, *basis, with_modes || sequence.measure_errors, *draft, gop.error))
+      !code_gop_frames(sequence, key, frames, *basis, with_modes || sequence.measure_errors, *draft, gop.error,
+                       nullptr, basis.get()))
     return false;
+  // What the solves needed and the modes do not: the key frame's factorisation.
+  basis->state.system = ReconstructionSystem{};
   QuantisedModes modes;
   format::ResidualModeFields fields;
   bool modes_coded = false;
   if (with_modes) {
     const ModeFitOptions fit = mode_fit_options(sequence, intermediate_count, sequence.options.residual_modes);
-    modes_coded = fit.modes > 0 &&
-                  fit_residual_modes(draft->residuals, sequence.coefficient_order, basis->key_chunk.anchors, fit, modes) &&
-                  code_modes(sequence, modes, intermediate_count, fields);
+    ResidualModeFit mode_fit;
+    if (fit.modes > 0 && mode_fit.fit(draft->residuals, fit)) {
+      mode_fit.prepare(fit);
+      // The quantisation reads the residuals no more: unless they are measured, they go first.
+      if (!sequence.measure_errors) draft->residuals = ResidualTrajectories{};
+      modes_coded = mode_fit.quantise(fit.modes, sequence.coefficient_order, fit, modes) &&
+                    code_modes(sequence, modes, intermediate_count, fields);
+    }
   }
   std::optional<ErrorAccumulator> errors;
   if (sequence.measure_errors)

@@ -68,8 +68,8 @@ Eigen::MatrixXd leading_eigenvectors(const Eigen::MatrixXd& c, Eigen::Index r, u
 using RowSegments = std::function<void(size_t row, size_t first, size_t count, float* out)>;
 
 // The projection for rows that `segment_of(row, first, count, out)` gives, `count` floats of a
-// row from column `first` at a time: a GOP's trajectories are read from its transforms in place
-// of a copy of them (9 per face and frame, as much as the transforms themselves).
+// row from column `first` at a time: a GOP's trajectories are formed from its frames where they
+// are read, in place of a copy of them (9 per face and frame).
 std::vector<float> project_rows(size_t n, size_t dim, size_t components, size_t max_sample_points, uint32_t threads,
                                 const RowSegments& segment_of) {
   const size_t r = std::min(components, dim);
@@ -133,16 +133,22 @@ std::vector<float> project_on_principal_components(const std::vector<float>& poi
                       });
 }
 
-std::vector<float> project_trajectories_on_principal_components(const std::vector<std::vector<float>>& transforms,
+std::vector<float> project_trajectories_on_principal_components(size_t frames, const TransformOf& transform_of,
                                                                  size_t points, size_t components, uint32_t threads,
                                                                  size_t max_sample_points) {
-  const size_t dim = 9 * transforms.size();
+  const size_t dim = 9 * frames;
   return project_rows(points, dim, components, max_sample_points, threads,
                       [&](size_t row, size_t first, size_t count, float* out) {
-                        // Column 9m + i of row u is transforms[m][9u + i].
+                        // Column 9m + i of row u is transform_of(u, m)[i].
+                        float transform[9];
                         for (size_t c = first, end = first + count; c < end;) {
                           const size_t m = c / 9, i = c % 9, take = std::min<size_t>(9 - i, end - c);
-                          std::copy_n(&transforms[m][9 * row + i], take, out);
+                          if (i == 0 && take == 9) {
+                            transform_of(row, m, out);
+                          } else {
+                            transform_of(row, m, transform);
+                            std::copy_n(transform + i, take, out);
+                          }
                           out += take;
                           c += take;
                         }

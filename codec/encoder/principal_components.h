@@ -5,6 +5,7 @@
 // at a small fraction of the cost.
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 namespace ltmc {
@@ -18,9 +19,13 @@ namespace ltmc {
 std::vector<float> project_on_principal_components(const std::vector<float>& points, size_t dim, size_t components,
                                                    size_t max_sample_points = 4096, uint32_t threads = 1);
 
-// The same for trajectories over a GOP: point u is transforms[0][9u .. 9u+8], transforms[1][9u ..],
-// ... (9 per frame), read in place rather than copied into rows first.
-std::vector<float> project_trajectories_on_principal_components(const std::vector<std::vector<float>>& transforms,
+// The same for trajectories over a GOP of `frames` frames: point u is the 9 floats that
+// `transform_of(u, 0, out)` gives, then those of `transform_of(u, 1, out)`, ... (9 per frame),
+// formed where they are read rather than held (the encoder forms a face's transform from the
+// frames again, which the projection reads twice: 9 floats per face and frame held would be three
+// times the frames themselves).
+using TransformOf = std::function<void(size_t point, size_t frame, float* out)>;
+std::vector<float> project_trajectories_on_principal_components(size_t frames, const TransformOf& transform_of,
                                                                  size_t points, size_t components, uint32_t threads,
                                                                  size_t max_sample_points = 4096);
 

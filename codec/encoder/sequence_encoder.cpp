@@ -7,6 +7,7 @@
 #include <thread>
 
 #include "codec/encoder/bounding_box.h"
+#include "codec/encoder/encoder_memory.h"
 #include "codec/encoder/gop_encoder.h"
 #include "codec/encoder/gop_placement.h"
 #include "codec/encoder/parallel_for.h"
@@ -92,15 +93,17 @@ bool find_cuts(const FrameReader& reader, uint32_t frame_count, const std::vecto
 // The threads not coding a GOP of their own are shared out inside the GOPs (SequenceContext::
 // threads): a GOP starting takes its share of the GOPs still to start, out of what the GOPs
 // being coded leave free, so that one GOP alone gets them all and no more than `threads` run.
+// At most `most_at_once` GOPs are coded at once (the memory limit's), each with its share of
+// the threads.
 bool encode_gops(const SequenceContext& context, const std::vector<uint32_t>& boundaries, FrameReader& reader,
-                 std::vector<double>& first_frame, CodedKeyFrame& first_key, uint32_t threads,
+                 std::vector<double>& first_frame, CodedKeyFrame& first_key, uint32_t threads, uint32_t most_at_once,
                  std::vector<std::vector<CodedGop>>& gops, std::string& error) {
   const uint32_t gop_count = uint32_t(boundaries.size() - 1);
   gops.assign(gop_count, {});  // a GOP missing a quality target may come back as several
   std::vector<std::string> errors(gop_count);
   std::vector<uint8_t> gop_ok(gop_count, 0);
   threads = std::max<uint32_t>(1, threads);
-  const uint32_t thread_count = std::min(threads, gop_count);
+  const uint32_t thread_count = std::min({threads, gop_count, std::max<uint32_t>(1, most_at_once)});
   std::mutex budget_mutex;
   uint32_t next_gop = 0, threads_in_use = 0;
   bool failed = false;
@@ -157,7 +160,7 @@ double default_anchor_step(const std::vector<double>& first_frame, int anchor_st
   return std::ldexp(std::max(BoundingBox::of(first_frame).diagonal(), 1e-9), -anchor_step_log2);
 }
 
-bool encode_sequence(const EncoderOptions& options, const std::vector<uint32_t>& input_faces, uint32_t vertex_count,
+bool encode_sequence(const EncoderOptions& asked, const std::vector<uint32_t>& input_faces, uint32_t vertex_count,
                      uint32_t frame_count, const FrameSource& source, std::vector<uint8_t>& out, PartSizes& sizes,
                      std::string& error, const ProgressCallback& progress, std::vector<FrameRecord>* frame_records,
                      std::vector<GopRecord>* gop_records) {
@@ -165,10 +168,22 @@ bool encode_sequence(const EncoderOptions& options, const std::vector<uint32_t>&
   SequenceWriter writer(sizes, frame_records);
   const uint32_t face_count = uint32_t(input_faces.size() / 3);
   if (frame_count == 0 || vertex_count == 0 || face_count == 0) return error = "nothing to encode", false;
-  if (!check_options(options, error)) return false;
+  if (!check_options(asked, error) ||
+      !memory_limit_allows_any_gop(asked, vertex_count, face_count, frame_count, gop_records != nullptr, error))
+    return false;
   FrameReader reader(source, vertex_count, progress);
   std::vector<double> first_frame;
   if (!reader.read(0, first_frame, error)) return false;
+  std::vector<uint32_t> cuts;
+  if (asked.key_frames_at_cuts &&
+      !find_cuts(reader, frame_count, input_faces, first_frame, asked.threads, cuts, error))
+    return false;
+  // Within the memory limit, from the GOPs the cuts give, before any is coded.
+  EncoderOptions options = asked;
+  uint32_t gops_at_once = std::max<uint32_t>(1, options.threads);
+  if (!fit_memory_limit(options, vertex_count, face_count, frame_count, cuts, gop_records != nullptr, gops_at_once,
+                        error))
+    return false;
 
   SequenceStart start;
   if (!start_sequence(options, input_faces, vertex_count, frame_count, first_frame, start, error)) return false;
@@ -189,13 +204,9 @@ bool encode_sequence(const EncoderOptions& options, const std::vector<uint32_t>&
       return false;
     texture_coordinates = format::serialize(chunk, start.faces);
   }
-  std::vector<uint32_t> cuts;
-  if (options.key_frames_at_cuts &&
-      !find_cuts(reader, frame_count, input_faces, first_frame, options.threads, cuts, error))
-    return false;
   std::vector<std::vector<CodedGop>> gops;
   if (!encode_gops(context, gop_boundaries(frame_count, options.gop_length, cuts), reader, first_frame,
-                   start.first_key, options.threads, gops, error))
+                   start.first_key, options.threads, gops_at_once, gops, error))
     return false;
   // GOP 0 may have chosen its key frame at another qp (a target's search), with the same faces
   // but, where the map does not tell them, other points to list: CONK is the chosen key frame's.

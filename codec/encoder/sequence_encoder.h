@@ -80,6 +80,13 @@ struct EncoderOptions {
   // GOPs encoded at once. Every GOP depends only on its own frames, so the bytes are the same for
   // any number of threads.
   uint32_t threads = 1;
+  // > 0: the most memory a whole-file encode (encode_sequence) may take, in bytes, by the estimate
+  // of encoder_memory.h made before any GOP is coded: fewer GOPs are coded at once, or else the
+  // GOPs are shortened, to fit; an input that does not fit even in GOPs of one frame is refused.
+  // 0: no limit.
+  uint64_t memory_limit = 0;
+  // Where such a change to fit the memory is said, in one line (none: silently).
+  std::function<void(const std::string& note)> notify;
 };
 
 // The key frames' Draco qp: the asked one, else by the labels. Labels per GOP: 11, a step of

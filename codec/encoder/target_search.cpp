@@ -237,7 +237,7 @@ class TargetSearch {
     // The first key frame fixed the file's faces: at another qp, it must come out of Draco with
     // the same ones (key_frame_trial).
     if (precoded) first_key_ = *precoded;
-    // The key frame, the transforms and the trajectories are the same at every level.
+    // The key frame and the trajectories are the same at every level.
     basis_ = std::make_shared<GopBasis>();
     if (!prepare_gop(in_.sequence, in_.key, in_.frames, precoded, *basis_, gop_.error)) return false;
     if (!search_levels()) return false;
@@ -372,7 +372,7 @@ class TargetSearch {
       return false;
     const ModeFitOptions fit_options = mode_fit_options(at_finest, in_.intermediate_count, options.residual_modes);
     if (in_.intermediate_count > 0 && fit_options.modes > 0 &&
-        !coding.fit.fit(coding.draft->residuals, basis.key_chunk.anchors, in_.sequence.vertex_count, fit_options))
+        !coding.fit.fit(coding.draft->residuals, fit_options))
       coding.fit = ResidualModeFit{};
     coding.fixed_bytes = key_chunk_bytes(basis) + intermediate_chunk_bytes(*coding.draft);
     if (!in_.measure_positions) {
@@ -466,7 +466,8 @@ class TargetSearch {
     GopDraft carried;
     const GopDraft* labels = best_draft_.get();
     if (key_basis->state.used != best_basis_->state.used) {
-      carried.labellings = carry_labels(best_draft_->labellings, best_basis_->state.used, *key_basis);
+      carried.labellings = carry_labels(best_draft_->labellings, best_basis_->state.used, *key_basis, in_.sequence.faces,
+                                       in_.frames, threads);
       labels = &carried;
     }
     return trial(best_.level, key_options, key_basis, threads, best_options_.mode_coefficient_step_log2, labels,

@@ -1,0 +1,118 @@
+#include "codec/encoder/encoder_memory.h"
+
+#include <algorithm>
+#include <cstdio>
+
+#include "codec/encoder/gop_placement.h"
+
+namespace ltmc {
+namespace {
+
+// Per vertex and frame of a GOP: its frames as read, and the residuals the modes are fitted to.
+constexpr uint64_t kFrameBytes = 24, kResidualBytes = 24;
+// Per face and intermediate frame: with labels per frame, each frame's labels and label changes;
+// with whole trajectories (no principal components), 9 floats.
+constexpr uint64_t kFrameLabelBytes = 12, kTrajectoryBytes = 36;
+// Per vertex of a GOP being coded, whatever its length: the key frame's factorisation, its faces'
+// local frames, the projected trajectories, Draco's coder, the modes' coefficients. Measured:
+// about 1.3 KiB at 42 k vertices and 1.6 at 677 k (the factorisation's fill grows a little
+// faster than the vertices); the estimate keeps a margin above.
+constexpr uint64_t kBytesPerVertex = 2048;
+// The process itself: code, libraries, the mesh's faces as read, thread stacks.
+constexpr uint64_t kFixedBytes = 64ull << 20;
+
+// The longest GOP and the GOP count of `frame_count` frames at `gop_length` with these cuts.
+void gop_shape(uint32_t frame_count, uint32_t gop_length, const std::vector<uint32_t>& cuts, uint32_t& longest,
+               uint32_t& count) {
+  const std::vector<uint32_t> boundaries = gop_boundaries(frame_count, gop_length, cuts);
+  longest = 0;
+  for (size_t g = 0; g + 1 < boundaries.size(); ++g) longest = std::max(longest, boundaries[g + 1] - boundaries[g]);
+  count = uint32_t(boundaries.size() - 1);
+}
+
+}  // namespace
+
+uint64_t estimated_encoder_memory(const EncoderOptions& options, uint32_t vertex_count, uint32_t face_count,
+                                  uint32_t longest_gop, uint32_t gops_at_once, bool measured) {
+  const uint64_t v = vertex_count, f = face_count, frames = std::max<uint32_t>(longest_gop, 1);
+  const uint64_t intermediate = frames - 1;
+  const bool with_target = options.target.measure != EncoderTarget::Measure::kNone;
+  uint64_t gop = kFrameBytes * v * frames + kBytesPerVertex * v;
+  if (options.residual_modes > 0 || measured || with_target) {
+    // A target's search holds the best setting's residuals beside those of the one (two, with
+    // threads) it tries, and a GOP it splits copies its frames into the halves.
+    const uint64_t held = with_target ? (options.threads > 1 ? 3 : 2) : 1;
+    gop += held * kResidualBytes * v * intermediate;
+    if (with_target) gop += kFrameBytes * v * frames;
+  }
+  if (!options.labels_per_gop) gop += kFrameLabelBytes * f * intermediate;
+  if (options.labels_per_gop &&
+      (options.trajectory_components == 0 || options.trajectory_components >= 9 * intermediate))
+    gop += kTrajectoryBytes * f * intermediate;
+  return kFixedBytes + gop * std::max<uint32_t>(gops_at_once, 1);
+}
+
+bool fit_memory_limit(EncoderOptions& options, uint32_t vertex_count, uint32_t face_count, uint32_t frame_count,
+                      const std::vector<uint32_t>& cuts, bool measured, uint32_t& gops_at_once, std::string& error) {
+  const uint64_t limit = options.memory_limit;
+  if (limit == 0) return true;
+  auto notify = [&](const std::string& note) {
+    if (options.notify) options.notify(note);
+  };
+  uint32_t longest = 0, count = 0;
+  gop_shape(frame_count, options.gop_length, cuts, longest, count);
+  const uint32_t threads_at_once = std::max<uint32_t>(1, std::min(gops_at_once, count));
+  auto need = [&](uint32_t at_once) {
+    return estimated_encoder_memory(options, vertex_count, face_count, longest, at_once, measured);
+  };
+  uint32_t at_once = threads_at_once;
+  while (at_once > 1 && need(at_once) > limit) --at_once;
+  gops_at_once = at_once;
+  if (need(at_once) <= limit) {
+    if (at_once < threads_at_once)
+      notify(std::to_string(threads_at_once) + " GOPs at once would need about " +
+             memory_size_text(need(threads_at_once)) + ", more than the memory limit of " + memory_size_text(limit) +
+             ": coding " + std::to_string(at_once) + " at a time (the same bytes)");
+    return true;
+  }
+  const uint32_t asked = options.gop_length, asked_longest = longest;
+  const uint64_t asked_need = need(1);
+  // The longest GOPs that fit, one at a time: GOP lengths from the asked one down.
+  for (uint32_t gop_length = std::min(asked, frame_count); gop_length >= 1; --gop_length) {
+    gop_shape(frame_count, gop_length, cuts, longest, count);
+    if (need(1) > limit) continue;
+    options.gop_length = gop_length;
+    notify("GOPs of up to " + std::to_string(asked_longest) + " frames (--gop " + std::to_string(asked) +
+           ") would need about " + memory_size_text(asked_need) + ", more than the memory limit of " +
+           memory_size_text(limit) + ": coding GOPs of " + std::to_string(gop_length) + " frames instead (--gop " +
+           std::to_string(gop_length) + ", about " + memory_size_text(need(1)) + ")");
+    return true;
+  }
+  return memory_limit_allows_any_gop(options, vertex_count, face_count, frame_count, measured, error);
+}
+
+bool memory_limit_allows_any_gop(const EncoderOptions& options, uint32_t vertex_count, uint32_t face_count,
+                                 uint32_t frame_count, bool measured, std::string& error) {
+  const uint64_t limit = options.memory_limit;
+  const uint64_t least = estimated_encoder_memory(options, vertex_count, face_count, 1, 1, measured);
+  if (limit == 0 || least <= limit) return true;
+  uint32_t longest = 0, count = 0;
+  gop_shape(frame_count, options.gop_length, {}, longest, count);
+  const uint64_t asked = estimated_encoder_memory(options, vertex_count, face_count, longest, 1, measured);
+  error = "encoding " + std::to_string(vertex_count) + " vertices and " + std::to_string(face_count) +
+          " faces needs about " + memory_size_text(least) + " even in GOPs of 1 frame (" + memory_size_text(asked) +
+          " at --gop " + std::to_string(options.gop_length) + "), more than the memory limit of " +
+          memory_size_text(limit);
+  return false;
+}
+
+std::string memory_size_text(uint64_t bytes) {
+  char text[32];
+  if (bytes >= (1ull << 30))
+    std::snprintf(text, sizeof text, "%.1f GiB", double(bytes) / double(1ull << 30));
+  else
+    std::snprintf(text, sizeof text, "%.0f MiB", double(bytes) / double(1ull << 20));
+  return text;
+}
+
+}  // namespace ltmc

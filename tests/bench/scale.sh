@@ -12,7 +12,11 @@
 #     `ltmc-bench INPUT --no-ltmc --draco-qp QPS` (Draco's library coding every frame on its own at
 #     -cl 7, as tests/bench/speed.sh runs it, decode a median of 5 runs in the process).
 # Speeds are medians over the rounds, with their range; ratios are taken within a round (both
-# sides ran in the same minute) before the median. The load average (1, 5, 15 min) is printed
+# sides ran in the same minute) before the median. Both timed decoders run with glibc's heap
+# trimming held off (MALLOC_TRIM_THRESHOLD_=1073741824 MALLOC_MMAP_THRESHOLD_=268435456, NOTES.md
+# §4: both at their best): without it Draco's library, which frees its large buffers after every
+# frame and faults them in again, decoded a 677 k frame 3× slower here (2.3 against 7.1 frames/s).
+# HEAP=default times both with glibc's defaults instead. The peak RSS figures never use it. The load average (1, 5, 15 min) is printed
 # before and after each timed step. Every timed step takes /tmp/ltmc-bench.lock (flock), as
 # speed.sh does, so that benchmarks on a shared machine do not overlap.
 #
@@ -20,8 +24,9 @@
 #   BUILD_DIR  a Release build with ltmc-enc, ltmc-play, ltmc-bench, ltmc-eval and frame_time_bench
 #              (cmake --build BUILD_DIR --target ltmc-enc ltmc-play ltmc-bench ltmc-eval frame_time_bench)
 #   OUT_DIR    the .ltmc files and each step's output [BUILD_DIR/bench-scale]
-# Environment: SIZES (of x0 x1 x2) [x0 x1 x2], ROUNDS [3], RUNS [3], QPS [7,10], LTMC_LARGE
-# (large_sequences.sh's folder), LTMC_UNPACK [../shared/data/unpack].
+# Environment: SIZES (of x0 x1 x2) [x0 x1 x2], ROUNDS [3], RUNS [3], QPS [7,10], HEAP [best],
+# LTMC_LARGE (large_sequences.sh's folder), LTMC_UNPACK [../shared/data/unpack], REPORT_ONLY=1
+# (only print the table again from the steps kept in OUT_DIR).
 # Time on 2 shared cores: x0 about 2 minutes, x1 about 8, x2 about 30 (its encode alone takes
 # minutes and ~5 GB of memory; Draco's rounds most of the rest). Needs bash, flock, /usr/bin/time
 # and python3.
@@ -47,11 +52,18 @@ command -v flock > /dev/null || { echo "scale.sh: flock is missing (util-linux)"
 mkdir -p "$out"
 load() { cut -d' ' -f1-3 /proc/loadavg | tr ' ' '/'; }
 locked() { flock /tmp/ltmc-bench.lock "$@"; }
+heap=()
+case ${HEAP:-best} in
+  best) heap=(MALLOC_TRIM_THRESHOLD_=1073741824 MALLOC_MMAP_THRESHOLD_=268435456) ;;
+  default) ;;
+  *) echo "scale.sh: HEAP is best or default, not $HEAP" >&2; exit 2 ;;
+esac
 
 echo "# tests/bench/scale.sh, $(date -u '+%Y-%m-%d %H:%M UTC'), commit $(git -C "$repo" describe --always --dirty 2>/dev/null || echo unknown)"
-echo "# $(nproc) cores, $(sed -n 's/^model name[[:space:]]*: //p' /proc/cpuinfo | head -1), $(uname -sr); $rounds rounds of $runs decodes"
+echo "# $(nproc) cores, $(sed -n 's/^model name[[:space:]]*: //p' /proc/cpuinfo | head -1), $(uname -sr); $rounds rounds of $runs decodes; heap ${HEAP:-best}"
 large=""
 for size in $sizes; do
+  [ "${REPORT_ONLY:-0}" = 1 ] && continue
   case $size in
     x0) dir=$("$unpack" elephant-gallop)/elephant-gallop; input=("$dir") ;;
     x1 | x2)
@@ -79,11 +91,11 @@ for size in $sizes; do
   echo "  $size: encoded, $(tail -2 "$steps" | tr '\n' ';')" >&2
   for round in $(seq 1 "$rounds"); do
     before=$(load)
-    line=$(locked "$tools/frame_time_bench" timeline "$file" --runs "$runs")
+    line=$(locked env "${heap[@]}" "$tools/frame_time_bench" timeline "$file" --runs "$runs")
     echo "timeline $before $(load) $(echo "$line" |
       sed -n 's/.*open to frame 1 \([0-9.]*\) ms, frames 2.. \([0-9.]*\) ms each.*/\1 \2/p')" >> "$steps"
     before=$(load)
-    locked "$tools/ltmc-bench" "${input[@]}" --no-ltmc --draco-qp "$qps" --json "$out/$size.draco.$round.json" \
+    locked env "${heap[@]}" "$tools/ltmc-bench" "${input[@]}" --no-ltmc --draco-qp "$qps" --json "$out/$size.draco.$round.json" \
       > "$out/$size.draco.$round.txt"
     echo "draco $before $(load) $out/$size.draco.$round.json" >> "$steps"
     echo "  $size round $round: $(tail -2 "$steps" | tr '\n' ';')" >&2
@@ -93,9 +105,10 @@ python3 - "$out" $sizes <<'PY'
 import json, statistics, sys
 out, sizes = sys.argv[1], sys.argv[2:]
 
-def med(values, f):
+def med(values, f, unit=""):
     m = statistics.median(values)
-    return (f % m) if len(values) == 1 else (f + " (" + f + "–" + f + ")") % (m, min(values), max(values))
+    text = (f % m) if len(values) == 1 else (f + " (" + f + "–" + f + ")") % (m, min(values), max(values))
+    return text + unit
 
 rows, loads = [], []
 for size in sizes:
@@ -119,10 +132,10 @@ for size in sizes:
     ref = 10 if 10 in draco_ms else qps[-1]
     rows.append([
         "%d k" % round(vertices / 1000),
-        med(ltmc_ms, "%.1f ms"),
+        med(ltmc_ms, "%.1f", " ms"),
         " / ".join(med(draco_ms[q], "%.1f") for q in qps) + " ms",
         med([d / l for d, l in zip(draco_ms[ref], ltmc_ms)], "%.2f×"),
-        med(first_s, "%.2f s"),
+        med(first_s, "%.2f", " s"),
         med([1e3 * f / d for f, d in zip(first_s, draco_ms[ref])], "%.0f"),
         "%.0f (%.0f MiB)" % (float(play[4]) * 1048576 / vertices, float(play[4])),
         "%.1f (%.2f GB)" % (enc_kib * 1024 / (vertices * frames), enc_kib * 1024 / 1e9),

@@ -1,13 +1,14 @@
 #!/usr/bin/env bash
 # Encoder memory grows by at most 64 bytes per vertex and frame of a GOP (issue 33): what a GOP
-# holds for each of its frames (the frames as read, 24 bytes per vertex; the residuals the modes
-# are fitted to, 24 more) and nothing per face and frame (the transforms, 9 floats per face, are
-# formed where they are read). The sample tiled 16 times over (46464 vertices) is encoded as one
-# GOP of 40 frames and of 20 (both with 40 residual modes and 32 trajectory components, whose
-# per-vertex costs do not grow with the frames); the difference of the two peaks, over the
-# vertices and the 20 frames between them, must stay within 64 bytes (measured: about 50;
-# before, about 200). The peak above a tiny encode (the sample's first 3 frames), per vertex and
-# frame of the 40, is printed beside it. Usage: encoder_memory_test.sh TOOLS_DIR SAMPLE_DIR PYTHON
+# holds for each of its frames (the frames as read, 24 bytes per vertex in double, 12 in float as
+# a point cache's are; the residuals the modes are fitted to, 24 more) and nothing per face and
+# frame (the transforms, 9 floats per face, are formed where they are read). The sample tiled 16
+# times over (46464 vertices, a point cache) is encoded as one GOP of 40 frames and of 20 (both
+# with 40 residual modes and 32 trajectory components, whose per-vertex costs do not grow with
+# the frames); the difference of the two peaks, over the vertices and the 20 frames between them,
+# must stay within 64 bytes (measured: 33, or 45 with the frames in double; 130 before issue 33).
+# The peak above a tiny encode (the sample's first 3 frames), per vertex and frame of the 40, is
+# printed beside it. Usage: encoder_memory_test.sh TOOLS_DIR SAMPLE_DIR PYTHON
 set -euo pipefail
 tools=$1
 sample=$(cd "$2" && pwd)

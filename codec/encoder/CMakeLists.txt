@@ -13,6 +13,7 @@ add_library(ltmc_codec_encoder STATIC
   residual_mode_fit.cpp
   error_measures.cpp
   cluster_matrices.cpp
+  gop_frames.cpp
   gop_coding.cpp
   gop_encoder.cpp
   target_search.cpp

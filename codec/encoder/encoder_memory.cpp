@@ -8,15 +8,17 @@
 namespace ltmc {
 namespace {
 
-// Per vertex and frame of a GOP: its frames as read, and the residuals the modes are fitted to.
-constexpr uint64_t kFrameBytes = 24, kResidualBytes = 24;
+// Per vertex and frame of a GOP: its frames as read (in double, or in float: gop_frames.h), and
+// the residuals the modes are fitted to.
+constexpr uint64_t kFrameBytes = 24, kFloatFrameBytes = 12, kResidualBytes = 24;
 // Per face and intermediate frame: with labels per frame, each frame's labels and label changes;
 // with whole trajectories (no principal components), 9 floats.
 constexpr uint64_t kFrameLabelBytes = 12, kTrajectoryBytes = 36;
 // Per vertex of a GOP being coded, whatever its length: the key frame's factorisation, its faces'
-// local frames, the projected trajectories, Draco's coder, the modes' coefficients. Measured:
-// about 1.3 KiB at 42 k vertices and 1.6 at 677 k (the factorisation's fill grows a little
-// faster than the vertices); the estimate keeps a margin above.
+// local frames, the projected trajectories, Draco's coder, the modes' coefficients. Measured at
+// one GOP of 48 frames beside the frames and residuals: 0.9 KiB at 169 k vertices, 1.0 at 677 k
+// (1.2 with 2 threads), 1.7 at 42 k (an OBJ input, parsed frame by frame); the estimate keeps a
+// margin above.
 constexpr uint64_t kBytesPerVertex = 2048;
 // The process itself: code, libraries, the mesh's faces as read, thread stacks.
 constexpr uint64_t kFixedBytes = 64ull << 20;
@@ -33,17 +35,18 @@ void gop_shape(uint32_t frame_count, uint32_t gop_length, const std::vector<uint
 }  // namespace
 
 uint64_t estimated_encoder_memory(const EncoderOptions& options, uint32_t vertex_count, uint32_t face_count,
-                                  uint32_t longest_gop, uint32_t gops_at_once, bool measured) {
+                                  uint32_t longest_gop, uint32_t gops_at_once, bool measured, bool float_frames) {
   const uint64_t v = vertex_count, f = face_count, frames = std::max<uint32_t>(longest_gop, 1);
   const uint64_t intermediate = frames - 1;
   const bool with_target = options.target.measure != EncoderTarget::Measure::kNone;
-  uint64_t gop = kFrameBytes * v * frames + kBytesPerVertex * v;
+  const uint64_t frame_bytes = float_frames ? kFloatFrameBytes : kFrameBytes;
+  uint64_t gop = frame_bytes * v * frames + kBytesPerVertex * v;
   if (options.residual_modes > 0 || measured || with_target) {
     // A target's search holds the best setting's residuals beside those of the one (two, with
     // threads) it tries, and a GOP it splits copies its frames into the halves.
     const uint64_t held = with_target ? (options.threads > 1 ? 3 : 2) : 1;
     gop += held * kResidualBytes * v * intermediate;
-    if (with_target) gop += kFrameBytes * v * frames;
+    if (with_target) gop += frame_bytes * v * frames;
   }
   if (!options.labels_per_gop) gop += kFrameLabelBytes * f * intermediate;
   if (options.labels_per_gop &&
@@ -53,7 +56,8 @@ uint64_t estimated_encoder_memory(const EncoderOptions& options, uint32_t vertex
 }
 
 bool fit_memory_limit(EncoderOptions& options, uint32_t vertex_count, uint32_t face_count, uint32_t frame_count,
-                      const std::vector<uint32_t>& cuts, bool measured, uint32_t& gops_at_once, std::string& error) {
+                      const std::vector<uint32_t>& cuts, bool measured, bool float_frames, uint32_t& gops_at_once,
+                      std::string& error) {
   const uint64_t limit = options.memory_limit;
   if (limit == 0) return true;
   auto notify = [&](const std::string& note) {
@@ -63,7 +67,7 @@ bool fit_memory_limit(EncoderOptions& options, uint32_t vertex_count, uint32_t f
   gop_shape(frame_count, options.gop_length, cuts, longest, count);
   const uint32_t threads_at_once = std::max<uint32_t>(1, std::min(gops_at_once, count));
   auto need = [&](uint32_t at_once) {
-    return estimated_encoder_memory(options, vertex_count, face_count, longest, at_once, measured);
+    return estimated_encoder_memory(options, vertex_count, face_count, longest, at_once, measured, float_frames);
   };
   uint32_t at_once = threads_at_once;
   while (at_once > 1 && need(at_once) > limit) --at_once;
@@ -94,11 +98,11 @@ bool fit_memory_limit(EncoderOptions& options, uint32_t vertex_count, uint32_t f
 bool memory_limit_allows_any_gop(const EncoderOptions& options, uint32_t vertex_count, uint32_t face_count,
                                  uint32_t frame_count, bool measured, std::string& error) {
   const uint64_t limit = options.memory_limit;
-  const uint64_t least = estimated_encoder_memory(options, vertex_count, face_count, 1, 1, measured);
+  const uint64_t least = estimated_encoder_memory(options, vertex_count, face_count, 1, 1, measured, false);
   if (limit == 0 || least <= limit) return true;
   uint32_t longest = 0, count = 0;
   gop_shape(frame_count, options.gop_length, {}, longest, count);
-  const uint64_t asked = estimated_encoder_memory(options, vertex_count, face_count, longest, 1, measured);
+  const uint64_t asked = estimated_encoder_memory(options, vertex_count, face_count, longest, 1, measured, false);
   error = "encoding " + std::to_string(vertex_count) + " vertices and " + std::to_string(face_count) +
           " faces needs about " + memory_size_text(least) + " even in GOPs of 1 frame (" + memory_size_text(asked) +
           " at --gop " + std::to_string(options.gop_length) + "), more than the memory limit of " +

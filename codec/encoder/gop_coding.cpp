@@ -85,12 +85,13 @@ bool code_key_frame(const SequenceContext& sequence, uint32_t key, const std::ve
 
 // The used faces' trajectories over the GOP's intermediate frames (frames[1..]), projected on
 // their leading principal components, or whole if those would be as many.
-Trajectories face_trajectories(const SequenceContext& sequence, const KeyFrameState& state,
-                               const std::vector<std::vector<double>>& frames) {
+Trajectories face_trajectories(const SequenceContext& sequence, const KeyFrameState& state, const GopFrames& frames) {
   const EncoderOptions& options = sequence.options;
   const size_t intermediate_frames = frames.size() - 1, used_faces = state.used.size();
   const uint32_t threads = sequence.threads;
-  auto transform_of = [&](size_t u, size_t m, float* out) { face_transform(sequence.faces, state, frames[m + 1], u, out); };
+  auto transform_of = [&](size_t u, size_t m, float* out) {
+    face_transform(sequence.faces, state, frames[m + 1], u, out);
+  };
   Trajectories t;
   t.dim = 9 * intermediate_frames;
   if (options.trajectory_components > 0 && options.trajectory_components < t.dim) {
@@ -271,16 +272,17 @@ void serialize_intermediates(const SequenceContext& sequence, GopDraft& draft) {
 
 }  // namespace
 
-void face_transform(const std::vector<uint32_t>& faces, const KeyFrameState& state, const std::vector<double>& frame,
-                    size_t u, float* out) {
+void face_transform(const std::vector<uint32_t>& faces, const KeyFrameState& state, const HeldFrame& frame, size_t u,
+                    float* out) {
   const uint32_t* f = &faces[3 * size_t(state.used[u])];
-  const Eigen::Matrix3d q =
-      local_frame(&frame[3 * f[0]], &frame[3 * f[1]], &frame[3 * f[2]]) * state.frame_inverse[state.used[u]];
+  double p[9];
+  for (int c = 0; c < 3; ++c) frame.vertex(f[c], p + 3 * c);
+  const Eigen::Matrix3d q = local_frame(p, p + 3, p + 6) * state.frame_inverse[state.used[u]];
   for (int i = 0; i < 9; ++i) out[i] = float(q(i / 3, i % 3));
 }
 
 std::vector<float> face_transforms(const std::vector<uint32_t>& faces, const KeyFrameState& state,
-                                   const std::vector<double>& frame, uint32_t threads) {
+                                   const HeldFrame& frame, uint32_t threads) {
   const size_t used = state.used.size();
   std::vector<float> transforms(used * 9);
   constexpr size_t kFacesPerRun = 4096;
@@ -331,17 +333,17 @@ bool code_modes(const SequenceContext& sequence, const QuantisedModes& modes, si
   return true;
 }
 
-ErrorAccumulator measure_gop(const SequenceContext& sequence, const std::vector<std::vector<double>>& frames,
+ErrorAccumulator measure_gop(const SequenceContext& sequence, const GopFrames& frames,
                              const std::vector<double>& decoded_key, const ResidualTrajectories& residuals,
-                             const QuantisedModes* modes, const format::ResidualModeFields& fields,
-                             bool with_normals) {
+                             const QuantisedModes* modes, const format::ResidualModeFields& fields, bool with_normals) {
   ErrorAccumulator errors(sequence.faces, with_normals);
   auto as_output = [](std::vector<double>& positions) {
     for (double& v : positions) v = double(float(v));
   };
   std::vector<double> decoded = decoded_key;
   as_output(decoded);
-  errors.add_frame(frames[0], decoded);
+  std::vector<double> frame;  // a frame held in float, in double
+  errors.add_frame(frames[0].positions(frame), decoded);
   ModeCoefficients coefficients;
   std::vector<double> scaled_values, scratch, residual;
   if (modes) {
@@ -350,7 +352,7 @@ ErrorAccumulator measure_gop(const SequenceContext& sequence, const std::vector<
     for (int64_t value : modes->values) scaled_values.push_back(double(value) * scale);
   }
   for (size_t m = 0; m < residuals.frames(); ++m) {
-    const std::vector<double>& target = frames[m + 1];
+    const std::vector<double>& target = frames[m + 1].positions(frame);
     residuals.frame(m, residual);
     for (size_t i = 0; i < target.size(); ++i) decoded[i] = target[i] - residual[i];
     if (modes) coefficients.add_to(&scaled_values[m * modes->modes * 3], decoded, scratch);
@@ -360,17 +362,19 @@ ErrorAccumulator measure_gop(const SequenceContext& sequence, const std::vector<
   return errors;
 }
 
-bool prepare_gop(const SequenceContext& sequence, uint32_t key, const std::vector<std::vector<double>>& frames,
-                 CodedKeyFrame* precoded, GopBasis& basis, std::string& error, bool with_trajectories) {
-  if (!code_key_frame(sequence, key, frames[0], precoded, basis.state, basis.key_chunk, error)) return false;
+bool prepare_gop(const SequenceContext& sequence, uint32_t key, const GopFrames& frames, CodedKeyFrame* precoded,
+                 GopBasis& basis, std::string& error, bool with_trajectories) {
+  std::vector<double> scratch;
+  if (!code_key_frame(sequence, key, frames[0].positions(scratch), precoded, basis.state, basis.key_chunk, error))
+    return false;
   if (with_trajectories && sequence.options.labels_per_gop && frames.size() > 1)
     basis.trajectories = face_trajectories(sequence, basis.state, frames);
   return true;
 }
 
-bool code_gop_frames(const SequenceContext& sequence, uint32_t key, const std::vector<std::vector<double>>& frames,
-                     const GopBasis& basis, bool reconstruct, GopDraft& draft, std::string& error,
-                     const GopDraft* labels_from, GopBasis* release) {
+bool code_gop_frames(const SequenceContext& sequence, uint32_t key, const GopFrames& frames, const GopBasis& basis,
+                     bool reconstruct, GopDraft& draft, std::string& error, const GopDraft* labels_from,
+                     GopBasis* release) {
   const EncoderOptions& options = sequence.options;
   const KeyFrameState& state = basis.state;
   AnchorCoder anchor_coder(state.anchors, sequence.anchor_step);
@@ -400,8 +404,9 @@ bool code_gop_frames(const SequenceContext& sequence, uint32_t key, const std::v
   std::vector<std::vector<Eigen::Matrix3d>> matrices(intermediate_count);
   parallel_for(intermediate_count, sequence.threads, [&](size_t m) {
     const Labelling& labelling = labelling_of(uint32_t(m));
+    std::vector<double> scratch;
     matrices[m] = fit_cluster_matrices(labelling.clusters, labelling.labels, state.used, sequence.faces, state.frame,
-                                       frames[m + 1]);
+                                       frames[m + 1].positions(scratch));
   });
 
   // The label changes, the matrices on the matrix step and the anchors, frame after frame: each
@@ -415,6 +420,7 @@ bool code_gop_frames(const SequenceContext& sequence, uint32_t key, const std::v
   draft.intermediates.assign(intermediate_count, {});
   uint32_t coded_frames = intermediate_count;  // the frames before the first that failed
   std::string coding_error;
+  std::vector<double> frame;  // a frame held in float, in double
   for (uint32_t m = 0; m < intermediate_count && coded_frames == intermediate_count; ++m) {
     const uint32_t t = key + 1 + m;
     format::IntermediateFrameChunk& intermediate = draft.intermediates[m];
@@ -424,7 +430,8 @@ bool code_gop_frames(const SequenceContext& sequence, uint32_t key, const std::v
     code_label_changes(state.used, frame_labelling.labels, labels, intermediate);
     if (!matrix_coder.code(matrices[m], intermediate.matrix_residuals, reconstruct ? &decoded_matrices[m] : nullptr,
                            coding_error) ||
-        !anchor_coder.code(frames[m + 1], intermediate.anchor_residuals, anchor_positions[m], coding_error)) {
+        !anchor_coder.code(frames[m + 1].positions(frame), intermediate.anchor_residuals, anchor_positions[m],
+                           coding_error)) {
       coding_error = at_frame(t, coding_error);
       coded_frames = m;
     }
@@ -458,14 +465,14 @@ bool code_gop_frames(const SequenceContext& sequence, uint32_t key, const std::v
           run_labels[intermediate.changed_faces[i]] = intermediate.new_labels[i];
       };
       for (uint32_t m = 0; m < first; ++m) take_changes(draft.intermediates[m]);
-      std::vector<double> residual;
+      std::vector<double> residual, scratch;
       for (uint32_t m = first; m < last; ++m) {
         take_changes(draft.intermediates[m]);
         if (!system.solve(run_labels, decoded_matrices[m], anchor_positions[m], residual)) {
           solve_errors[m] = at_frame(key + 1 + m, system.error());
           return;
         }
-        const std::vector<double>& target = frames[m + 1];
+        const std::vector<double>& target = frames[m + 1].positions(scratch);
         for (size_t i = 0; i < residual.size(); ++i) residual[i] = target[i] - residual[i];
         draft.residuals.set_frame(m, residual);
       }
@@ -479,8 +486,8 @@ bool code_gop_frames(const SequenceContext& sequence, uint32_t key, const std::v
 }
 
 std::vector<Labelling> carry_labels(const std::vector<Labelling>& from, const std::vector<uint32_t>& from_used,
-                                    const GopBasis& basis, const std::vector<uint32_t>& faces,
-                                    const std::vector<std::vector<double>>& frames, uint32_t threads) {
+                                    const GopBasis& basis, const std::vector<uint32_t>& faces, const GopFrames& frames,
+                                    uint32_t threads) {
   const std::vector<uint32_t>& used = basis.state.used;
   const size_t intermediate_frames = frames.size() - 1;
   std::vector<Labelling> carried(from.size());
@@ -565,9 +572,9 @@ uint64_t modes_chunk_bytes(uint32_t key, const format::ResidualModeFields& field
          format::kChunkOverhead;
 }
 
-void finish_gop(const SequenceContext& sequence, uint32_t key, const std::vector<std::vector<double>>& frames,
-                GopBasis& basis, GopDraft& draft, const format::ResidualModeFields& fields,
-                std::optional<ErrorAccumulator> errors, CodedGop& gop) {
+void finish_gop(const SequenceContext& sequence, uint32_t key, const GopFrames& frames, GopBasis& basis,
+                GopDraft& draft, const format::ResidualModeFields& fields, std::optional<ErrorAccumulator> errors,
+                CodedGop& gop) {
   const EncoderOptions& options = sequence.options;
   gop.key_chunk = std::move(basis.key_chunk);
   gop.key_point_vertices = basis.state.point_vertices;

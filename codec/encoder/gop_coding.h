@@ -59,10 +59,10 @@ struct GopBasis {
 // frame `state`, row by row, its local frame in `frame` times its inverse one in the decoded key
 // frame. The same floats wherever and however often they are formed. On `threads` threads.
 std::vector<float> face_transforms(const std::vector<uint32_t>& faces, const KeyFrameState& state,
-                                   const std::vector<double>& frame, uint32_t threads);
+                                   const HeldFrame& frame, uint32_t threads);
 // One used face's (u, in state.used), into out[0..8].
-void face_transform(const std::vector<uint32_t>& faces, const KeyFrameState& state, const std::vector<double>& frame,
-                    size_t u, float* out);
+void face_transform(const std::vector<uint32_t>& faces, const KeyFrameState& state, const HeldFrame& frame, size_t u,
+                    float* out);
 
 // A GOP coded at one setting up to its residual modes (steps 3 to 6).
 struct GopDraft {
@@ -77,8 +77,8 @@ struct GopDraft {
 
 // Steps 1 and 2, and the trajectories with labels per GOP. Without trajectories, its drafts must
 // take their labels from another's (code_gop_frames). False with `error` naming the frame.
-bool prepare_gop(const SequenceContext& sequence, uint32_t key, const std::vector<std::vector<double>>& frames,
-                 CodedKeyFrame* precoded, GopBasis& basis, std::string& error, bool with_trajectories = true);
+bool prepare_gop(const SequenceContext& sequence, uint32_t key, const GopFrames& frames, CodedKeyFrame* precoded,
+                 GopBasis& basis, std::string& error, bool with_trajectories = true);
 
 // Steps 3 to 6 at the sequence's options: the intermediate frames' chunks, serialised, and with
 // `reconstruct` what the decoder's solves miss in each frame. `labels_from`, if given, is a draft
@@ -87,9 +87,9 @@ bool prepare_gop(const SequenceContext& sequence, uint32_t key, const std::vecto
 // move alike. `release`, if given, is `basis` itself, coded on once (the fixed settings): what the
 // solves do not read (its trajectories and local frames, the draft's labellings) is dropped
 // before them, and the first run of solves takes its system instead of a copy.
-bool code_gop_frames(const SequenceContext& sequence, uint32_t key, const std::vector<std::vector<double>>& frames,
-                     const GopBasis& basis, bool reconstruct, GopDraft& draft, std::string& error,
-                     const GopDraft* labels_from = nullptr, GopBasis* release = nullptr);
+bool code_gop_frames(const SequenceContext& sequence, uint32_t key, const GopFrames& frames, const GopBasis& basis,
+                     bool reconstruct, GopDraft& draft, std::string& error, const GopDraft* labels_from = nullptr,
+                     GopBasis* release = nullptr);
 
 // The labels of `from` (drafted on a key frame whose used faces were `from_used`), carried to the
 // used faces of `basis`, whose key frame is the same frame at another qp: a face used by both keeps
@@ -97,8 +97,8 @@ bool code_gop_frames(const SequenceContext& sequence, uint32_t key, const std::v
 // mean transform, over the frames the labelling covers, is nearest its own. A face `basis` skips
 // drops out. For a draft's labels_from.
 std::vector<Labelling> carry_labels(const std::vector<Labelling>& from, const std::vector<uint32_t>& from_used,
-                                    const GopBasis& basis, const std::vector<uint32_t>& faces,
-                                    const std::vector<std::vector<double>>& frames, uint32_t threads);
+                                    const GopBasis& basis, const std::vector<uint32_t>& faces, const GopFrames& frames,
+                                    uint32_t threads);
 
 // Step 7, the residual modes: fitted to the GOP's residuals (what the decoder's solves miss) and
 // coded into its key frame. Anchors keep their sent positions. The modes only refine the frames,
@@ -113,7 +113,7 @@ bool code_modes(const SequenceContext& sequence, const QuantisedModes& modes, si
 // The errors of the GOP's frames as the decoder will output them: the decoded key frame, and each
 // intermediate frame's reconstruction (the original minus `residuals`) plus its residual modes, if
 // coded, the sum formed as the decoder forms it, then rounded to float32.
-ErrorAccumulator measure_gop(const SequenceContext& sequence, const std::vector<std::vector<double>>& frames,
+ErrorAccumulator measure_gop(const SequenceContext& sequence, const GopFrames& frames,
                              const std::vector<double>& decoded_key, const ResidualTrajectories& residuals,
                              const QuantisedModes* modes, const format::ResidualModeFields& fields,
                              bool with_normals = true);
@@ -132,8 +132,8 @@ constexpr bool kSplitModeCoefficients = true;
 uint64_t modes_chunk_bytes(uint32_t key, const format::ResidualModeFields& fields);
 
 // The GOP's chunks and record from a draft and its modes.
-void finish_gop(const SequenceContext& sequence, uint32_t key, const std::vector<std::vector<double>>& frames,
-                GopBasis& basis, GopDraft& draft, const format::ResidualModeFields& fields,
-                std::optional<ErrorAccumulator> errors, CodedGop& gop);
+void finish_gop(const SequenceContext& sequence, uint32_t key, const GopFrames& frames, GopBasis& basis,
+                GopDraft& draft, const format::ResidualModeFields& fields, std::optional<ErrorAccumulator> errors,
+                CodedGop& gop);
 
 }  // namespace ltmc

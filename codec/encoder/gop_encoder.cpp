@@ -9,15 +9,15 @@ namespace ltmc {
 namespace {
 
 // The fixed settings: the options as given.
-bool encode_gop_as_set(const SequenceContext& sequence, uint32_t key, const std::vector<std::vector<double>>& frames,
-                       CodedKeyFrame* precoded, CodedGop& gop) {
+bool encode_gop_as_set(const SequenceContext& sequence, uint32_t key, const GopFrames& frames, CodedKeyFrame* precoded,
+                       CodedGop& gop) {
   const size_t intermediate_count = frames.size() - 1;
   const bool with_modes = sequence.options.residual_modes > 0 && intermediate_count > 0;
   auto basis = std::make_unique<GopBasis>();
   auto draft = std::make_unique<GopDraft>();
   if (!prepare_gop(sequence, key, frames, precoded, *basis, gop.error) ||
-      !code_gop_frames(sequence, key, frames, *basis, with_modes || sequence.measure_errors, *draft, gop.error,
-                       nullptr, basis.get()))
+      !code_gop_frames(sequence, key, frames, *basis, with_modes || sequence.measure_errors, *draft, gop.error, nullptr,
+                       basis.get()))
     return false;
   // What the solves needed and the modes do not: the key frame's factorisation.
   basis->state.system = ReconstructionSystem{};
@@ -50,8 +50,8 @@ uint32_t most_clusters(const EncoderOptions& options) {
   return most_target_clusters();
 }
 
-bool encode_gop(const SequenceContext& sequence, uint32_t key, const std::vector<std::vector<double>>& frames,
-                CodedKeyFrame* precoded, CodedGop& gop, const SearchPlan& plan) {
+bool encode_gop(const SequenceContext& sequence, uint32_t key, const GopFrames& frames, CodedKeyFrame* precoded,
+                CodedGop& gop, const SearchPlan& plan) {
   if (sequence.options.target.measure != EncoderTarget::Measure::kNone)
     return encode_gop_for_target(sequence, key, frames, precoded, gop, plan);
   return encode_gop_as_set(sequence, key, frames, precoded, gop);

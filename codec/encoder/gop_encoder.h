@@ -9,6 +9,7 @@
 
 #include "codec/common/residual_modes.h"
 #include "codec/encoder/error_measures.h"
+#include "codec/encoder/gop_frames.h"
 #include "codec/encoder/key_frame_encoding.h"
 #include "codec/encoder/search_effort.h"
 #include "codec/encoder/sequence_encoder.h"
@@ -68,8 +69,8 @@ uint32_t most_clusters(const EncoderOptions& options);
 // is frames[0]'s key frame, already coded (and taken). With a target, it
 // tries settings until the GOP meets it, as hard as `plan` says. False with gop.error naming the
 // frame.
-bool encode_gop(const SequenceContext& sequence, uint32_t key, const std::vector<std::vector<double>>& frames,
-                CodedKeyFrame* precoded, CodedGop& gop, const SearchPlan& plan = {});
+bool encode_gop(const SequenceContext& sequence, uint32_t key, const GopFrames& frames, CodedKeyFrame* precoded,
+                CodedGop& gop, const SearchPlan& plan = {});
 
 // A quality target that a GOP misses even at its finest setting may be met by shorter GOPs, whose
 // clusters and modes follow fewer frames: the GOP is then split in two halves, each coded for the
@@ -82,7 +83,7 @@ constexpr double kUnspentSize = 0.9;
 
 // encode_gop, and with a quality target the split above: one CodedGop per piece, in frame order,
 // appended to `pieces`, each piece searched as `plan` says. False with the error in the last piece.
-bool encode_gop_pieces(const SequenceContext& sequence, uint32_t key, const std::vector<std::vector<double>>& frames,
-                       CodedKeyFrame* precoded, std::vector<CodedGop>& pieces, const SearchPlan& plan = {});
+bool encode_gop_pieces(const SequenceContext& sequence, uint32_t key, const GopFrames& frames, CodedKeyFrame* precoded,
+                       std::vector<CodedGop>& pieces, const SearchPlan& plan = {});
 
 }  // namespace ltmc

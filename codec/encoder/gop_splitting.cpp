@@ -8,8 +8,8 @@
 
 namespace ltmc {
 
-bool encode_gop_pieces(const SequenceContext& sequence, uint32_t key, const std::vector<std::vector<double>>& frames,
-                       CodedKeyFrame* precoded, std::vector<CodedGop>& pieces, const SearchPlan& plan) {
+bool encode_gop_pieces(const SequenceContext& sequence, uint32_t key, const GopFrames& frames, CodedKeyFrame* precoded,
+                       std::vector<CodedGop>& pieces, const SearchPlan& plan) {
   const EncoderTarget& target = sequence.options.target;
   const bool size_target = target.measure == EncoderTarget::Measure::kBpvf;
   const bool may_split = target.measure != EncoderTarget::Measure::kNone && frames.size() >= 2 * kShortestSplitGop;
@@ -28,8 +28,8 @@ bool encode_gop_pieces(const SequenceContext& sequence, uint32_t key, const std:
     return true;
   }
   const size_t half = frames.size() / 2;
-  const std::vector<std::vector<double>> first(frames.begin(), frames.begin() + half);
-  const std::vector<std::vector<double>> second(frames.begin() + half, frames.end());
+  const GopFrames first(frames.begin(), frames.begin() + half);  // the frames shared, not copied
+  const GopFrames second(frames.begin() + half, frames.end());
   // The halves at once, each on its share of the GOP's threads; the first one's failure is the
   // one reported, as when they are coded one after the other.
   std::vector<CodedGop> halves, second_halves;

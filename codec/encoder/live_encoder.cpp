@@ -54,7 +54,7 @@ struct LiveEncoder::State {
 
   // The frames held, not yet given to a GOP (main thread only): held[0] is frame held_key.
   uint32_t held_key = 0;
-  std::vector<std::vector<double>> held;
+  GopFrames held;
   uint32_t frames_added = 0;
   bool stopped = false;  // add_frame refuses frames
   std::vector<Clock::time_point> arrivals;  // with a pace: when each frame was added
@@ -63,7 +63,7 @@ struct LiveEncoder::State {
   struct Job {
     uint32_t gop;  // its place in the file
     uint32_t key;
-    std::vector<std::vector<double>> frames;
+    GopFrames frames;
     Clock::time_point last_arrival;  // with a pace: when its last frame was added
   };
   std::mutex mutex;
@@ -217,8 +217,7 @@ bool LiveEncoder::State::submit(uint32_t frames) {
   std::unique_lock<std::mutex> lock(mutex);
   changed.wait(lock, [&] { return gops_submitted - gops_sent < 2 * workers.size() || failed; });
   if (failed) return false;
-  std::vector<std::vector<double>> gop(std::make_move_iterator(held.begin()),
-                                       std::make_move_iterator(held.begin() + frames));
+  GopFrames gop(std::make_move_iterator(held.begin()), std::make_move_iterator(held.begin() + frames));
   held.erase(held.begin(), held.begin() + frames);
   const Clock::time_point last_arrival = pace ? arrivals[held_key + frames - 1] : Clock::time_point{};
   queue.push_back(Job{gops_submitted++, held_key, std::move(gop), last_arrival});
@@ -291,7 +290,7 @@ bool LiveEncoder::add_frame(std::vector<double> frame) {
     // before it, and the spacing starts again from it, the last frame held.
     const bool cut = s.previous_jumped && s.previous_displacement > kCutJump * displacement;
     if (s.options.key_frames_at_cuts && cut) {
-      std::vector<double> cut_frame = std::move(s.held.back());
+      HeldFrame cut_frame = std::move(s.held.back());
       s.held.pop_back();
       if (!s.submit_held()) return s.stopped = true, false;
       s.held.push_back(std::move(cut_frame));
@@ -300,7 +299,7 @@ bool LiveEncoder::add_frame(std::vector<double> frame) {
     s.previous_displacement = displacement;
   }
   s.previous = frame;
-  s.held.push_back(std::move(frame));
+  s.held.push_back(HeldFrame(std::move(frame)));
   ++s.frames_added;
   // Held frames are coded as late as max_delay allows: with max_delay at least 1.5 gop_length, a
   // short last GOP can still join the one before, as in a whole-file encode.

@@ -134,8 +134,8 @@ std::vector<float> project_on_principal_components(const std::vector<float>& poi
 }
 
 std::vector<float> project_trajectories_on_principal_components(size_t frames, const TransformOf& transform_of,
-                                                                 size_t points, size_t components, uint32_t threads,
-                                                                 size_t max_sample_points) {
+                                                                size_t points, size_t components, uint32_t threads,
+                                                                size_t max_sample_points) {
   const size_t dim = 9 * frames;
   return project_rows(points, dim, components, max_sample_points, threads,
                       [&](size_t row, size_t first, size_t count, float* out) {

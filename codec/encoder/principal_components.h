@@ -26,7 +26,7 @@ std::vector<float> project_on_principal_components(const std::vector<float>& poi
 // times the frames themselves).
 using TransformOf = std::function<void(size_t point, size_t frame, float* out)>;
 std::vector<float> project_trajectories_on_principal_components(size_t frames, const TransformOf& transform_of,
-                                                                 size_t points, size_t components, uint32_t threads,
-                                                                 size_t max_sample_points = 4096);
+                                                                size_t points, size_t components, uint32_t threads,
+                                                                size_t max_sample_points = 4096);
 
 }  // namespace ltmc

@@ -92,7 +92,6 @@ class ResidualModeFit {
   void prepare(const ModeFitOptions& options);
 
  private:
-
   // The residual trajectories, a row per vertex (fixed ones zero): the caller's, or owned_.
   const Eigen::MatrixXd* e_ = nullptr;
   std::shared_ptr<const ResidualTrajectories> owned_;

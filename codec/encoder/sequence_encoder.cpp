@@ -119,13 +119,16 @@ bool encode_gops(const SequenceContext& context, const std::vector<uint32_t>& bo
         threads_in_use += gop_threads;
       }
       const uint32_t key = boundaries[g], end = boundaries[g + 1];
-      std::vector<std::vector<double>> frames(end - key);
-      if (key == 0) frames[0] = std::move(first_frame);
+      GopFrames frames(end - key);
+      if (key == 0) frames[0] = HeldFrame(std::move(first_frame));
       // The GOP's frames read on its threads; the earliest frame's failure is the one reported.
       std::vector<std::string> read_errors(end - key);
       std::vector<uint8_t> read_ok(end - key, 1);
       parallel_for(end - key, gop_threads, [&](size_t m) {
-        if (key + m > 0) read_ok[m] = reader.read(key + uint32_t(m), frames[m], read_errors[m]);
+        if (key + m == 0) return;
+        std::vector<double> frame;
+        read_ok[m] = reader.read(key + uint32_t(m), frame, read_errors[m]);
+        if (read_ok[m]) frames[m] = HeldFrame(std::move(frame));
       });
       bool ok = true;
       for (size_t m = 0; m < read_ok.size() && ok; ++m)
@@ -175,14 +178,13 @@ bool encode_sequence(const EncoderOptions& asked, const std::vector<uint32_t>& i
   std::vector<double> first_frame;
   if (!reader.read(0, first_frame, error)) return false;
   std::vector<uint32_t> cuts;
-  if (asked.key_frames_at_cuts &&
-      !find_cuts(reader, frame_count, input_faces, first_frame, asked.threads, cuts, error))
+  if (asked.key_frames_at_cuts && !find_cuts(reader, frame_count, input_faces, first_frame, asked.threads, cuts, error))
     return false;
   // Within the memory limit, from the GOPs the cuts give, before any is coded.
   EncoderOptions options = asked;
   uint32_t gops_at_once = std::max<uint32_t>(1, options.threads);
-  if (!fit_memory_limit(options, vertex_count, face_count, frame_count, cuts, gop_records != nullptr, gops_at_once,
-                        error))
+  if (!fit_memory_limit(options, vertex_count, face_count, frame_count, cuts, gop_records != nullptr,
+                        HeldFrame(first_frame).narrow(), gops_at_once, error))
     return false;
 
   SequenceStart start;
@@ -205,8 +207,8 @@ bool encode_sequence(const EncoderOptions& asked, const std::vector<uint32_t>& i
     texture_coordinates = format::serialize(chunk, start.faces);
   }
   std::vector<std::vector<CodedGop>> gops;
-  if (!encode_gops(context, gop_boundaries(frame_count, options.gop_length, cuts), reader, first_frame,
-                   start.first_key, options.threads, gops_at_once, gops, error))
+  if (!encode_gops(context, gop_boundaries(frame_count, options.gop_length, cuts), reader, first_frame, start.first_key,
+                   options.threads, gops_at_once, gops, error))
     return false;
   // GOP 0 may have chosen its key frame at another qp (a target's search), with the same faces
   // but, where the map does not tell them, other points to list: CONK is the chosen key frame's.

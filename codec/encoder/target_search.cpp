@@ -92,7 +92,7 @@ SequenceContext with_options(const SequenceContext& sequence, const EncoderOptio
 struct SearchInput {
   const SequenceContext& sequence;
   uint32_t key;
-  const std::vector<std::vector<double>>& frames;
+  const GopFrames& frames;
   const EncoderTarget& target;
   bool size_target;
   // The candidates are measured for what the target needs (the chosen one for everything): the
@@ -371,8 +371,7 @@ class TargetSearch {
     if (!code_gop_frames(at_finest, in_.key, in_.frames, basis, true, *coding.draft, error, labels_from))
       return false;
     const ModeFitOptions fit_options = mode_fit_options(at_finest, in_.intermediate_count, options.residual_modes);
-    if (in_.intermediate_count > 0 && fit_options.modes > 0 &&
-        !coding.fit.fit(coding.draft->residuals, fit_options))
+    if (in_.intermediate_count > 0 && fit_options.modes > 0 && !coding.fit.fit(coding.draft->residuals, fit_options))
       coding.fit = ResidualModeFit{};
     coding.fixed_bytes = key_chunk_bytes(basis) + intermediate_chunk_bytes(*coding.draft);
     if (!in_.measure_positions) {
@@ -453,7 +452,8 @@ class TargetSearch {
     } else if (first_key_) {
       coded.emplace();
       std::string ignored;
-      if (!encode_key_frame(in_.frames[0], in_.sequence.key_faces, qp, *coded, ignored) ||
+      std::vector<double> scratch;
+      if (!encode_key_frame(in_.frames[0].positions(scratch), in_.sequence.key_faces, qp, *coded, ignored) ||
           coded->faces != first_key_->faces ||
           (!in_.sequence.connectivity_from_chosen_key && coded->point_vertices != first_key_->point_vertices))
         return std::nullopt;
@@ -466,8 +466,8 @@ class TargetSearch {
     GopDraft carried;
     const GopDraft* labels = best_draft_.get();
     if (key_basis->state.used != best_basis_->state.used) {
-      carried.labellings = carry_labels(best_draft_->labellings, best_basis_->state.used, *key_basis, in_.sequence.faces,
-                                       in_.frames, threads);
+      carried.labellings = carry_labels(best_draft_->labellings, best_basis_->state.used, *key_basis,
+                                        in_.sequence.faces, in_.frames, threads);
       labels = &carried;
     }
     return trial(best_.level, key_options, key_basis, threads, best_options_.mode_coefficient_step_log2, labels,
@@ -536,9 +536,8 @@ uint32_t most_target_clusters() {
   return most;
 }
 
-bool encode_gop_for_target(const SequenceContext& sequence, uint32_t key,
-                           const std::vector<std::vector<double>>& frames, CodedKeyFrame* precoded, CodedGop& gop,
-                           const SearchPlan& plan) {
+bool encode_gop_for_target(const SequenceContext& sequence, uint32_t key, const GopFrames& frames,
+                           CodedKeyFrame* precoded, CodedGop& gop, const SearchPlan& plan) {
   const EncoderTarget& target = sequence.options.target;
   const bool measure_normals = target.measure == EncoderTarget::Measure::kNormal;
   // A start asks for its key frame qp and anchors instead of the options' (where the qp search

@@ -14,9 +14,8 @@ namespace ltmc {
 // gop.target_figure say which, gop.target_choice what it chose. `plan` says how hard it searches
 // (search_effort.h); its start is taken only without `precoded` (a first key frame already coded at
 // the asked qp). False with gop.error naming the frame.
-bool encode_gop_for_target(const SequenceContext& sequence, uint32_t key,
-                           const std::vector<std::vector<double>>& frames, CodedKeyFrame* precoded, CodedGop& gop,
-                           const SearchPlan& plan = {});
+bool encode_gop_for_target(const SequenceContext& sequence, uint32_t key, const GopFrames& frames,
+                           CodedKeyFrame* precoded, CodedGop& gop, const SearchPlan& plan = {});
 
 // The most clusters a target's settings can choose.
 uint32_t most_target_clusters();

@@ -7,6 +7,7 @@
 #include "codec/common/local_frame.h"
 #include "codec/common/reconstruction.h"
 #include "codec/common/sparse_cholesky.h"
+#include "codec/common/vertex_order.h"
 #include "codec/encoder/anchors.h"
 #include "mesh_file.h"
 
@@ -198,4 +199,47 @@ TEST_CASE("the Eigen and CHOLMOD backends reconstruct the same frames within 1e-
   double worst = 0;
   for (size_t i = 0; i < results[0].size(); ++i) worst = std::max(worst, std::fabs(results[0][i] - results[1][i]));
   REQUIRE(worst < 1e-5 * mean_edge_length(target, faces));
+}
+
+TEST_CASE("a system factored in the faces' nested dissection order solves as one in the library's order",
+          "[codec]") {
+  app::MeshSequence sample = app::open_mesh_sequence(LTMC_SAMPLE_DIR);
+  std::vector<double> key = meshio::read_mesh(sample.files[0]).positions;
+  std::vector<double> target = meshio::read_mesh(sample.files[25]).positions;
+  const auto& faces = sample.faces;
+  const uint32_t n = uint32_t(key.size() / 3);
+  // Below the size that pays for it, no order: each system is ordered by the library.
+  REQUIRE(n < kNestedDissectionVertices);
+  REQUIRE(fill_reducing_vertex_order(faces, n).empty());
+#if !LTMC_SOLVER_IS_CHOLMOD
+  WARN("no CHOLMOD in this build: no nested dissection to check");
+#else
+  // The order itself, on the sample's faces: a permutation of all the vertices.
+  std::vector<uint32_t> order = cholmod_vertex_order(faces, n);
+  REQUIRE(order.size() == n);
+  std::vector<uint32_t> sorted = order;
+  std::sort(sorted.begin(), sorted.end());
+  for (uint32_t v = 0; v < n; ++v) REQUIRE(sorted[v] == v);
+  REQUIRE(cholmod_vertex_order(faces, n) == order);  // the same every time: it depends on the faces alone
+
+  std::vector<uint8_t> used(faces.size() / 3, 1);
+  std::vector<uint32_t> anchors = choose_anchors(key, faces, used, 8);
+  std::vector<double> anchor_positions;
+  for (uint32_t a : anchors)
+    for (int k = 0; k < 3; ++k) anchor_positions.push_back(target[3 * a + k]);
+  std::vector<Eigen::Matrix3d> q = exact_transforms(key, target, faces);
+  for (auto& m : q) m = (m * 8).array().round().matrix() / 8;
+  std::vector<double> results[3];
+  for (int way = 0; way < 3; ++way) {
+    ReconstructionSystem system(SolverBackend::kCholmod);
+    REQUIRE(system.build(key, faces, used, anchors));
+    if (way == 1) system.order_by(order);
+    if (way == 2) system.order_by(std::vector<uint32_t>(n, 0));  // not a permutation: ignored
+    REQUIRE(system.solve_per_face(q, anchor_positions, results[way]));
+  }
+  double worst = 0;
+  for (size_t i = 0; i < results[0].size(); ++i) worst = std::max(worst, std::fabs(results[0][i] - results[1][i]));
+  REQUIRE(worst < 1e-6 * mean_edge_length(target, faces));  // rounding of the solve alone
+  REQUIRE(results[2] == results[0]);
+#endif
 }

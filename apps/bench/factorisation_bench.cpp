@@ -56,6 +56,7 @@ class RecordingCholesky : public SparseCholesky {
     return ok;
   }
   const std::string& error() const override { return backend_->error(); }
+  void set_ordering(std::vector<uint32_t> row_order) override { backend_->set_ordering(std::move(row_order)); }
 
  private:
   std::unique_ptr<SparseCholesky> backend_;

@@ -7,6 +7,7 @@ add_library(ltmc_codec_common STATIC
   ldlt_factor.cpp
   sparse_cholesky.cpp
   sparse_cholesky_eigen.cpp
+  vertex_order.cpp
   reconstruction.cpp
   residual_modes.cpp
   draco_points.cpp
@@ -16,7 +17,7 @@ add_library(ltmc_codec_common STATIC
 target_include_directories(ltmc_codec_common PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(ltmc_codec_common PUBLIC ltmc_format Eigen3::Eigen PRIVATE draco::draco)
 if(LTMC_SOLVER STREQUAL "cholmod")
-  target_sources(ltmc_codec_common PRIVATE sparse_cholesky_cholmod.cpp)
+  target_sources(ltmc_codec_common PRIVATE sparse_cholesky_cholmod.cpp vertex_order_cholmod.cpp)
   target_include_directories(ltmc_codec_common PRIVATE ${CHOLMOD_INCLUDE_DIR})
   target_link_libraries(ltmc_codec_common PRIVATE ${CHOLMOD_LIBRARY})
   target_compile_definitions(ltmc_codec_common PRIVATE LTMC_USE_CHOLMOD=1)

@@ -145,14 +145,32 @@ bool ReconstructionSystem::build(const std::vector<double>& key, const std::vect
   grouped_labels_.clear();
   row_term_start_.clear();
   label_terms_.clear();
+  row_order_.clear();
   factored_ = false;
   return true;
+}
+
+void ReconstructionSystem::order_by(const std::vector<uint32_t>& vertex_order) {
+  row_order_.clear();
+  if (factored_ || vertex_order.size() != vertex_count_) return;
+  row_order_.reserve(free_count_);
+  std::vector<uint8_t> seen(vertex_count_, 0);
+  for (uint32_t v : vertex_order) {
+    if (v >= vertex_count_ || seen[v]) {
+      row_order_.clear();  // not a permutation: the library orders the system
+      return;
+    }
+    seen[v] = 1;
+    if (free_index_[v] >= 0) row_order_.push_back(uint32_t(free_index_[v]));
+  }
 }
 
 bool ReconstructionSystem::factor() {
   if (factored_) return true;
   std::unique_ptr<SparseCholesky> solver = make_sparse_cholesky(backend_);
   if (!solver) return fail("this build has no such solver backend");
+  if (!row_order_.empty()) solver->set_ordering(std::move(row_order_));
+  row_order_ = {};
   if (free_count_ > 0 && !solver->factor(std::move(lower_), factor_)) return fail(solver->error());
   lower_ = {};
   // The solve then reads and writes the rows in the positions themselves, vertex by vertex.

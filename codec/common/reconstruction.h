@@ -30,6 +30,11 @@ class ReconstructionSystem {
   // reads them, rather than holding a copy of the sequence's faces).
   bool build(const std::vector<double>& key_positions, const std::vector<uint32_t>& faces,
              const std::vector<uint8_t>& face_used, const std::vector<uint32_t>& anchors);
+  // Between build() and the factorisation: a fill-reducing order of all the vertices
+  // (fill_reducing_vertex_order), in which the system's free vertices are then factored instead of
+  // one the library chooses. An empty order, or one that is not a permutation, changes nothing.
+  void order_by(const std::vector<uint32_t>& vertex_order);
+  bool factored() const { return factored_; }
   // Factors the system built, once; false (with error()) when it is not numerically positive
   // definite. Callers that share the system between threads call it before they solve.
   bool factor();
@@ -82,6 +87,7 @@ class ReconstructionSystem {
   std::vector<uint32_t> anchors_;
   std::vector<MatrixEntry> anchor_coupling_;  // (free vertex, anchor slot, value): moves anchors to the rhs
   LowerTriangle lower_;                       // the system, until it is factored
+  std::vector<uint32_t> row_order_;           // build()'s vertex order as free rows, until then
   bool factored_ = false;
   LdltFactor factor_;
   SolverBackend backend_;

@@ -36,6 +36,10 @@ class SparseCholesky {
   // no longer reads it: the factorisation needs the most memory of all the decoder does.
   virtual bool factor(LowerTriangle a, LdltFactor& out) = 0;
   virtual const std::string& error() const = 0;
+  // The fill-reducing ordering for the next factor(): row_order[k] is the row eliminated k-th (a
+  // permutation of the n rows), in place of the library's own choice. Backends without a use for
+  // it (Eigen's) ignore it.
+  virtual void set_ordering(std::vector<uint32_t> row_order) { (void)row_order; }
 };
 
 enum class SolverBackend { kDefault, kCholmod, kEigen };

@@ -53,7 +53,14 @@ class CholmodCholesky : public SparseCholesky {
     matrix.packed = true;
     cholmod_sparse* a = &matrix;
     cholmod_factor*& f = state->factor;
-    f = cholmod_analyze(a, common);
+    if (row_order_.size() == n) {
+      common->nmethods = 1;
+      common->method[0].ordering = CHOLMOD_GIVEN;
+      f = cholmod_analyze_p(a, reinterpret_cast<int*>(row_order_.data()), nullptr, 0, common);
+    } else {
+      f = cholmod_analyze(a, common);
+    }
+    std::vector<uint32_t>().swap(row_order_);
     bool ok = f && cholmod_factorize(a, f, common) && common->status == CHOLMOD_OK && f->minor >= n;
     lower = {};
     // Make sure of the layout read below: simplicial, LDLᵀ, packed, columns in order.
@@ -71,6 +78,7 @@ class CholmodCholesky : public SparseCholesky {
   }
 
   const std::string& error() const override { return error_; }
+  void set_ordering(std::vector<uint32_t> row_order) override { row_order_ = std::move(row_order); }
 
  private:
   // Column j of a packed simplicial LDLᵀ holds D(j,j) first, then L's entries below the diagonal.
@@ -113,6 +121,7 @@ class CholmodCholesky : public SparseCholesky {
     return false;
   }
   std::string error_;
+  std::vector<uint32_t> row_order_;  // set_ordering's, for the next factor()
 };
 
 }  // namespace

@@ -7,6 +7,7 @@ add_library(ltmc_codec_decoder STATIC
   gop_decoder.cpp
   key_frame_index.cpp
   key_frame_prefetch.cpp
+  shared_vertex_order.cpp
   vertex_normals.cpp)
 target_link_libraries(ltmc_codec_decoder PUBLIC ltmc_codec_common Threads::Threads)
 

@@ -5,11 +5,13 @@
 
 namespace ltmc {
 
-bool GopDecoder::start(const format::SequenceHeader& header, const std::vector<uint32_t>& faces,
+bool GopDecoder::start(const format::SequenceHeader& header, const std::vector<uint32_t>& faces, uint32_t key_frame,
                        const std::vector<double>& key_positions, const std::vector<uint32_t>& skipped_faces,
                        std::vector<uint32_t> anchors, std::string& error, ReconstructionSystem* prepared) {
   header_ = &header;
   faces_ = &faces;
+  key_frame_ = key_frame;
+  if (!vertex_order_) vertex_order_ = std::make_shared<SharedVertexOrder>(faces, header.vertex_count);
   anchors_ = std::move(anchors);
   if (prepared) {
     system_ = std::move(*prepared);
@@ -77,6 +79,8 @@ bool GopDecoder::decode_intermediate(format::IntermediateFrameChunk frame, std::
     if (!std::isfinite(anchor_positions[i])) return error = "an anchor position is not finite", false;
   }
   anchor_track_.push(std::move(anchor_q));
+  // The GOP's first solve factors its system: after the file's first GOP, in the faces' order.
+  if (!system_.factored() && key_frame_ > 0) system_.order_by(vertex_order_->get());
   if (!system_.solve(labels_, clusters, anchor_positions, positions)) return error = system_.error(), false;
   if (mode_count_ > 0) {
     mode_coefficients_.add_to(&scaled_mode_values_[size_t(mode_frame_) * mode_count_ * 3], positions, system_.scratch());

@@ -4,12 +4,14 @@
 // positions, and its residual modes. Each call checks what the bytes say against the ranges the
 // spec allows and fails with a message (no frame or byte position: the sequence decoder adds it).
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "codec/common/frame_prediction.h"
 #include "codec/common/reconstruction.h"
 #include "codec/common/residual_modes.h"
+#include "codec/decoder/shared_vertex_order.h"
 #include "format/intermediate_frame_chunk.h"
 #include "format/residual_modes_chunk.h"
 #include "format/sequence_header.h"
@@ -20,9 +22,9 @@ class GopDecoder {
  public:
   // A new GOP on its decoded key frame (3 per vertex, input order), with the faces its KEYF skips
   // and its anchors (ascending). `faces` are the sequence's, which must outlive the decoder.
-  // `prepared`, if given, is the system already built on this key frame (key_frame_prefetch.h),
-  // taken in place of building it again.
-  bool start(const format::SequenceHeader& header, const std::vector<uint32_t>& faces,
+  // `key_frame` is its frame index. `prepared`, if given, is the system already built on this key
+  // frame and factored (key_frame_prefetch.h), taken in place of building it again.
+  bool start(const format::SequenceHeader& header, const std::vector<uint32_t>& faces, uint32_t key_frame,
              const std::vector<double>& key_positions, const std::vector<uint32_t>& skipped_faces,
              std::vector<uint32_t> anchors, std::string& error, ReconstructionSystem* prepared = nullptr);
   // The GOP's residual modes, from its KEYF (1.2) or the RMOD after it (1.3), laid out as its KEYF
@@ -36,6 +38,11 @@ class GopDecoder {
                            std::string& error);
 
   uint32_t anchor_count() const { return uint32_t(anchors_.size()); }
+  // The faces' fill-reducing vertex order, for the systems of every GOP but the file's first
+  // (whose wait at open it would lengthen: nested dissection costs more than it saves on one
+  // factorisation, codec/common/vertex_order.h). Made at the first start(), computed when a
+  // system first needs it.
+  std::shared_ptr<SharedVertexOrder> vertex_order() const { return vertex_order_; }
   // True while the GOP's residual modes cover frames not decoded yet: it may not end there.
   bool modes_pending() const { return mode_frame_ < mode_frames_; }
   // True when its residual modes cover no further intermediate frame.
@@ -50,6 +57,8 @@ class GopDecoder {
   const std::vector<uint32_t>* faces_ = nullptr;
   std::vector<uint32_t> anchors_;
   ReconstructionSystem system_;
+  std::shared_ptr<SharedVertexOrder> vertex_order_;
+  uint32_t key_frame_ = 0;
   std::vector<uint32_t> labels_;        // per face, as the INTFs' label changes leave them
   ConstantVelocityTrack matrix_track_;  // quantised cluster matrices, 9 per cluster
   ConstantVelocityTrack anchor_track_;

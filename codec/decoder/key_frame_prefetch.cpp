@@ -8,7 +8,8 @@ namespace ltmc {
 
 bool prepare_key_frame(format::KeyFrameChunk& key, const format::SequenceHeader& header,
                        const std::vector<uint32_t>& faces, std::vector<uint32_t>& vertex_map,
-                       std::vector<double>& key_positions, ReconstructionSystem* system, std::string& error) {
+                       std::vector<double>& key_positions, ReconstructionSystem* system, std::string& error,
+                       SharedVertexOrder* vertex_order) {
   if (key.has_vertex_map && !key.vertex_map_by_neighbours)
     vertex_map = std::move(key.vertex_map);
   else if (!key.has_vertex_map && vertex_map.empty())
@@ -20,7 +21,10 @@ bool prepare_key_frame(format::KeyFrameChunk& key, const format::SequenceHeader&
   if (!system) return true;
   std::vector<uint8_t> face_used(header.face_count, 1);
   for (uint32_t j : key.skipped_faces) face_used[j] = 0;
-  if (!system->build(key_positions, faces, face_used, key.anchors) || !system->factor())
+  if (!system->build(key_positions, faces, face_used, key.anchors)) return error = system->error(), false;
+  // Never the file's first GOP (GopDecoder::vertex_order says why).
+  if (vertex_order && key.frame_index > 0) system->order_by(vertex_order->get());
+  if (!system->factor())
     return error = system->error(), false;
   return true;
 }
@@ -36,7 +40,8 @@ void KeyFramePrefetch::retire_current() {
 
 void KeyFramePrefetch::start(uint64_t offset, std::vector<uint8_t> payload, const format::SequenceHeader& bounds,
                              const format::DecodeLimits& limits, const std::vector<uint32_t>& faces,
-                             const std::vector<uint32_t>& vertex_map) {
+                             const std::vector<uint32_t>& vertex_map,
+                             std::shared_ptr<SharedVertexOrder> vertex_order) {
   retire_current();
   // Threads left behind by seeks are joined once they have finished, so that they do not pile up.
   for (size_t i = 0; i < retired_.size();) {
@@ -53,7 +58,7 @@ void KeyFramePrefetch::start(uint64_t offset, std::vector<uint8_t> payload, cons
   Task* t = task.get();
   // The thread reads only its task, copies of the header and limits, and the decoder's faces,
   // which no one writes after open. The decoder reads the task only after joining the thread.
-  t->thread = std::thread([t, bounds, limits, &faces, map = vertex_map]() mutable {
+  t->thread = std::thread([t, bounds, limits, &faces, map = vertex_map, order = std::move(vertex_order)]() mutable {
     try {
       format::KeyFrameChunk key;
       std::string message;
@@ -61,7 +66,8 @@ void KeyFramePrefetch::start(uint64_t offset, std::vector<uint8_t> payload, cons
       auto result = std::make_unique<PreparedKeyFrame>();
       result->vertex_map = std::move(map);
       if (format::parse(t->payload, bounds, limits, key, message, &kind) &&
-          prepare_key_frame(key, bounds, faces, result->vertex_map, result->key_positions, &result->system, message)) {
+          prepare_key_frame(key, bounds, faces, result->vertex_map, result->key_positions, &result->system, message,
+                            order.get())) {
         t->result = std::move(result);
         t->ok = true;
       }

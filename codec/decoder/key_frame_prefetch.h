@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "codec/common/reconstruction.h"
+#include "codec/decoder/shared_vertex_order.h"
 #include "format/decode_error.h"
 #include "format/key_frame_chunk.h"
 #include "format/sequence_header.h"
@@ -31,7 +32,8 @@ struct PreparedKeyFrame {
 // and factored. False with `error` on any failure.
 bool prepare_key_frame(format::KeyFrameChunk& key, const format::SequenceHeader& header,
                        const std::vector<uint32_t>& faces, std::vector<uint32_t>& vertex_map,
-                       std::vector<double>& key_positions, ReconstructionSystem* system, std::string& error);
+                       std::vector<double>& key_positions, ReconstructionSystem* system, std::string& error,
+                       SharedVertexOrder* vertex_order = nullptr);
 
 class KeyFramePrefetch {
  public:
@@ -41,12 +43,13 @@ class KeyFramePrefetch {
   KeyFramePrefetch& operator=(const KeyFramePrefetch&) = delete;
 
   // Starts preparing the KEYF at byte `offset`, whose payload is `payload`, on a thread of its
-  // own. `faces` must outlive this object; the header, limits and vertex map are copied. A
+  // own. `faces` must outlive this object; the header, limits and vertex map are copied, and the
+  // vertex order (GopDecoder::vertex_order) is shared: computed here if no one has yet. A
   // preparation still running for another key frame (after a seek) is left to finish and its
   // result dropped.
   void start(uint64_t offset, std::vector<uint8_t> payload, const format::SequenceHeader& bounds,
              const format::DecodeLimits& limits, const std::vector<uint32_t>& faces,
-             const std::vector<uint32_t>& vertex_map);
+             const std::vector<uint32_t>& vertex_map, std::shared_ptr<SharedVertexOrder> vertex_order);
   // True if a preparation was started for the KEYF at `offset` (and not taken yet).
   bool started_for(uint64_t offset) const { return current_ && current_->offset == offset; }
   // The preparation of the KEYF at `offset` with exactly this payload, once it has finished (this

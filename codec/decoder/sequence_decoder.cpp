@@ -439,7 +439,7 @@ bool SequenceDecoder::State::decode_key_frame_chunk(const format::Chunk& chunk, 
   } else if (!prepare_key_frame(key, header, faces, vertex_map, key_positions, nullptr, message)) {
     return fail(where(chunk) + message);
   }
-  if (!gop.start(header, faces, key_positions, key.skipped_faces, std::move(key.anchors), message,
+  if (!gop.start(header, faces, key.frame_index, key_positions, key.skipped_faces, std::move(key.anchors), message,
                  prepared ? &prepared->system : nullptr))
     return fail(where(chunk) + message);
   prepared.reset();
@@ -478,7 +478,8 @@ void SequenceDecoder::State::prefetch_key_frame_after(uint32_t key_frame) {
     fail("the input cannot seek back after reading ahead", format::DecodeErrorKind::kIo);
     return;
   }
-  if (read) prefetch.start(chunk.offset, std::move(chunk.payload), bounds(), limits, faces, vertex_map);
+  if (read)
+    prefetch.start(chunk.offset, std::move(chunk.payload), bounds(), limits, faces, vertex_map, gop.vertex_order());
 }
 
 bool SequenceDecoder::State::decode_residual_modes_chunk(const format::Chunk& chunk) {

@@ -1,8 +1,10 @@
-/* ltmc-play FILE [--raw] [--loops N] [--seek F] [--threads N] [--pace]: the example player. It
+/* ltmc-play FILE [--raw] [--loops N] [--seek F] [--threads N] [--max-memory MIB] [--pace]: the
+ * example player. It
  * uses only the installed C API (<ltmc/ltmc.h>): decodes every frame (from frame F with --seek,
  * after reporting how long the seek took), optionally writes them to stdout as float32 x y z (the
  * same bytes as `ltmc-dec --stream`), and reports the decoding rate on stderr. --threads gives the
- * decoder threads (ltmc_settings.threads). --pace plays at the file's frame rate, as a player
+ * decoder threads (ltmc_settings.threads), --max-memory its memory limit (max_memory_bytes, in
+ * MiB; 0 for the default). --pace plays at the file's frame rate, as a player
  * shows frames: frame i is due 1/fps after frame i-1 was due, the player waits for it when it is
  * early, and it reports the frames that came after their time and by how much (a late frame holds
  * the one before it on screen, and the frames after it are due from when it came). */
@@ -25,9 +27,10 @@ int main(int argc, char **argv) {
   int raw = 0;
   long loops = 1;
   long seek_to = -1;
-  long threads = 0;
+  long threads = 0, max_memory_mib = 0;
   int pace = 0;
-  const char *usage_line = "usage: ltmc-play FILE [--raw] [--loops N] [--seek F] [--threads N] [--pace]\n";
+  const char *usage_line =
+      "usage: ltmc-play FILE [--raw] [--loops N] [--seek F] [--threads N] [--max-memory MIB] [--pace]\n";
   for (int i = 1; i < argc; ++i) {
     if (strcmp(argv[i], "--raw") == 0) {
       raw = 1;
@@ -37,6 +40,8 @@ int main(int argc, char **argv) {
       seek_to = strtol(argv[++i], NULL, 10);
     } else if (strcmp(argv[i], "--threads") == 0 && i + 1 < argc) {
       threads = strtol(argv[++i], NULL, 10);
+    } else if (strcmp(argv[i], "--max-memory") == 0 && i + 1 < argc) {
+      max_memory_mib = strtol(argv[++i], NULL, 10);
     } else if (strcmp(argv[i], "--pace") == 0) {
       pace = 1;
     } else if (!path && argv[i][0] != '-') {
@@ -46,13 +51,15 @@ int main(int argc, char **argv) {
       return 2;
     }
   }
-  if (!path || loops < 1 || seek_to < -1 || threads < 0 || threads > (long)LTMC_MAX_THREADS) {
+  if (!path || loops < 1 || seek_to < -1 || threads < 0 || threads > (long)LTMC_MAX_THREADS || max_memory_mib < 0 ||
+      max_memory_mib > (1L << 30)) {
     fputs(usage_line, stderr);
     return 2;
   }
   ltmc_settings settings;
   ltmc_default_settings(&settings);
   settings.threads = (uint32_t)threads;
+  if (max_memory_mib > 0) settings.max_memory_bytes = (uint64_t)max_memory_mib << 20;
   ltmc_decoder *decoder = NULL;
   const double open_start = seconds_now();
   int status = ltmc_decoder_open_file_with(path, &settings, &decoder);

@@ -460,6 +460,9 @@ bool SequenceDecoder::State::decode_key_frame_chunk(const format::Chunk& chunk, 
 void SequenceDecoder::State::prefetch_key_frame_after(uint32_t key_frame) {
   format::ChunkReader* reader = input.reader();
   if (threads < 2 || !reader || prefetch_unavailable || header.frame_count == 0) return;
+  // A second GOP's system is held only where twice the decoder's memory stays within the limit.
+  const uint64_t memory = format::estimated_decoder_memory(header.vertex_count, header.face_count, header.max_clusters);
+  if (memory > limits.max_memory_bytes / 2) return;
   const uint64_t resume_at = reader->offset();
   KeyFrameIndex& index = key_frame_index;
   if (index.empty() && !index.read_seek_index(*input.source(), header.frame_count, frames_start)) {

@@ -104,7 +104,8 @@ typedef struct ltmc_settings {
    * or more, a decoder opened on a file or memory prepares the next GOP's start (its key frame and
    * the factorisation of its system, seconds on a large mesh) on a thread of its own while the
    * current GOP plays, so that a GOP's first intermediate frame need not wait; it then holds up to
-   * two GOPs' systems. The frames are the same bits for any number. Push mode ignores it. */
+   * two GOPs' systems, and so does it only where twice the file's estimated decoder memory stays
+   * within max_memory_bytes. The frames are the same bits for any number. Push mode ignores it. */
   uint32_t threads;
   uint8_t reserved[40]; /* must be zero */
 } ltmc_settings;

@@ -6,7 +6,7 @@
 # times over (46464 vertices, a point cache) is encoded as one GOP of 40 frames and of 20 (both
 # with 40 residual modes and 32 trajectory components, whose per-vertex costs do not grow with
 # the frames); the difference of the two peaks, over the vertices and the 20 frames between them,
-# must stay within 64 bytes (measured: 33, or 45 with the frames in double; 130 before issue 33).
+# must stay within 64 bytes (measured: 27 to 33, 45 with the frames in double; 130 before issue 33).
 # The peak above a tiny encode (the sample's first 3 frames), per vertex and frame of the 40, is
 # printed beside it. Usage: encoder_memory_test.sh TOOLS_DIR SAMPLE_DIR PYTHON
 set -euo pipefail

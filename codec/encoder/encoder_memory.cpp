@@ -20,6 +20,10 @@ constexpr uint64_t kFrameLabelBytes = 12, kTrajectoryBytes = 36;
 // (1.2 with 2 threads), 1.7 at 42 k (an OBJ input, parsed frame by frame); the estimate keeps a
 // margin above.
 constexpr uint64_t kBytesPerVertex = 2048;
+// Per vertex and level trial coded at once (two with threads, else one), with a target: the
+// trial's modes fitted and its candidates' coefficients. Measured on elephant-gallop at
+// --target kg=0.5: 4.0 KiB with one thread, 7.8 with two.
+constexpr uint64_t kTargetTrialBytesPerVertex = 5120;
 // The process itself: code, libraries, the mesh's faces as read, thread stacks.
 constexpr uint64_t kFixedBytes = 64ull << 20;
 
@@ -43,10 +47,10 @@ uint64_t estimated_encoder_memory(const EncoderOptions& options, uint32_t vertex
   uint64_t gop = frame_bytes * v * frames + kBytesPerVertex * v;
   if (options.residual_modes > 0 || measured || with_target) {
     // A target's search holds the best setting's residuals beside those of the one (two, with
-    // threads) it tries, and a GOP it splits copies its frames into the halves.
-    const uint64_t held = with_target ? (options.threads > 1 ? 3 : 2) : 1;
-    gop += held * kResidualBytes * v * intermediate;
-    if (with_target) gop += frame_bytes * v * frames;
+    // threads) it tries.
+    const uint64_t trials = options.threads > 1 ? 2 : 1;
+    gop += (with_target ? 1 + trials : 1) * kResidualBytes * v * intermediate;
+    if (with_target && intermediate > 0) gop += trials * kTargetTrialBytesPerVertex * v;
   }
   if (!options.labels_per_gop) gop += kFrameLabelBytes * f * intermediate;
   if (options.labels_per_gop &&

@@ -149,6 +149,7 @@ class ModeStepSearch {
     const uint32_t chosen = hint ? choose_mode_count_near(in_.size_target, most, *hint, meets)
                                  : choose_mode_count(in_.size_target, most, meets);
     TargetCandidate& candidate = at(chosen);
+    restore(candidate, chosen);
     if (!in_.size_target) {
       code(candidate);
       judge(candidate);
@@ -168,9 +169,21 @@ class ModeStepSearch {
       measure(c);
       if (in_.size_target) code(c);
       judge(c);
+      // Kept without its coefficients and fields (a value per vertex and mode each, the most the
+      // search held): the chosen one forms them again (restore).
+      c.quantised = QuantisedModes{};
+      c.fields = format::ResidualModeFields{};
       tried_[r] = std::move(c);
     }
     return *tried_[r];
+  }
+
+  // The chosen candidate's coefficients (and with a size target its fields) as at(r) formed them:
+  // the fit quantises alike every time.
+  void restore(TargetCandidate& c, uint32_t r) {
+    if (c.modes == 0) return;
+    coding_.fit.quantise(r, in_.sequence.coefficient_order, fit_options_, c.quantised);
+    if (in_.size_target) code_modes(at_step_, c.quantised, in_.intermediate_count, c.fields);
   }
 
   // Its quality, from its quantised modes.
@@ -360,6 +373,10 @@ class TargetSearch {
       best_draft_ = std::move(trial.coding.draft);
       best_basis_ = trial.basis;
     }
+    // What the best does not keep goes now, not with the trial (a probe lives on in the search).
+    trial.coding = LevelCoding{};
+    trial.candidates.clear();
+    trial.basis.reset();
     return improved;
   }
 

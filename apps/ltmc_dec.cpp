@@ -72,6 +72,12 @@ int main(int argc, char** argv) {
   cli.add_option("--max-memory", max_memory_mib, "refuse files whose decoding needs more MiB than this")
       ->check(CLI::Range(uint64_t(1), uint64_t(1) << 40))
       ->capture_default_str();
+  uint32_t threads = 0;
+  cli.add_option("--threads", threads,
+                 "decoder threads: with 2, the next GOP's key frame and system are prepared while the current GOP "
+                 "is decoded (a file, not stdin); the frames are the same bits")
+      ->check(CLI::Range(0u, 256u))
+      ->capture_default_str();
   CLI11_PARSE(cli, argc, argv);
   if (!stream && output_dir.empty()) {
     std::fprintf(stderr, "ltmc-dec: give -o OUTDIR or --stream\n");
@@ -90,6 +96,7 @@ int main(int argc, char** argv) {
     ltmc::StdioSource source(file);
     limits.max_memory_bytes = max_memory_mib << 20;
     ltmc::SequenceDecoder decoder(source, limits);
+    decoder.set_threads(threads);
     if (stream && format_option->count() == 0) file_format = "raw";
     if (stream && file_format != "raw" && file_format != "pc2")
       throw std::runtime_error("--stream writes --format raw or pc2, not " + file_format);

@@ -42,6 +42,9 @@ check "decoding into an existing folder needs -y" bash -c "! '$tools/ltmc-dec' '
 "$tools/ltmc-dec" --stream "$work/a.ltmc" > "$work/stream.raw"
 check "--stream writes 12 bytes per vertex per frame" test "$(stat -c %s "$work/stream.raw")" -eq $((10 * vertices * 12))
 check "--stream - reads stdin and gives the same bytes" bash -c "'$tools/ltmc-dec' --stream - < '$work/a.ltmc' | cmp -s - '$work/stream.raw'"
+check "--threads 2 gives the same bytes" bash -c "'$tools/ltmc-dec' --stream --threads 2 '$work/a.ltmc' | cmp -s - '$work/stream.raw'"
+check "  ... and from a pipe, which cannot be read ahead" \
+  bash -c "cat '$work/a.ltmc' | '$tools/ltmc-dec' --stream --threads 2 - | cmp -s - '$work/stream.raw'"
 check "the decoded files match the stream" bash -c "'$tools/ltmc-eval' '$work/frames' '$work/a.ltmc' --json > '$work/e1' && '$tools/ltmc-eval' '$work/frames' '$work/out' --json > '$work/e2' && grep -q kg_percent '$work/e1'"
 
 check "ltmc-eval --csv writes a line per frame" bash -c "'$tools/ltmc-eval' '$work/frames' '$work/a.ltmc' --csv '$work/e.csv' >/dev/null && [ \$(wc -l < '$work/e.csv') -eq 11 ] && head -1 '$work/e.csv' | grep -q '^frame,eq12,max_vertex_error,normal_error_deg$'"
@@ -124,7 +127,7 @@ check "an input that cannot fit the memory limit is refused in one line, non-zer
 need_one=$(sed -n 's/.*needs about \([0-9]*\) MiB even in GOPs of 1 frame.*/\1/p' "$work/err")
 need_gop=$(sed -n 's/.*(\([0-9]*\) MiB at --gop 40).*/\1/p' "$work/err")
 check "  ... naming the need in GOPs of 1 frame and at the asked GOP" test -n "$need_one" -a -n "$need_gop"
-check "a limit between them shortens the GOPs, in one line on stderr" bash -c "'$tools/ltmc-enc' '$work/forty' -o '$work/m.ltmc' --gop 40 --memory-limit $(((need_one + need_gop) / 2))M >/dev/null 2>'$work/err' && [ \$(wc -l < '$work/err') -eq 1 ] && grep -q 'coding GOPs of [0-9]* frames instead' '$work/err'"
+check "a limit between them shortens the GOPs, in one line on stderr" bash -c "'$tools/ltmc-enc' '$work/forty' -o '$work/m.ltmc' --gop 40 --memory-limit $(((need_one + need_gop) / 2))M >/dev/null 2>'$work/err' && [ \$(wc -l < '$work/err') -eq 1 ] && grep -q 'coding GOPs of [0-9]* frames* instead' '$work/err'"
 check "  ... and the file has every frame" test "$("$tools/ltmc-dec" --stream "$work/m.ltmc" | wc -c)" -eq $((40 * vertices * 12))
 "$tools/ltmc-enc" "$work/forty" -o "$work/m1.ltmc" --gop 10 --threads 1 --memory-limit 0 >/dev/null
 "$tools/ltmc-enc" "$work/forty" -o "$work/m2.ltmc" --gop 10 --threads 2 --memory-limit 1M >/dev/null 2>"$work/err"

@@ -463,6 +463,11 @@ void SequenceDecoder::State::prefetch_key_frame_after(uint32_t key_frame) {
   // A second GOP's system is held only where twice the decoder's memory stays within the limit.
   const uint64_t memory = format::estimated_decoder_memory(header.vertex_count, header.face_count, header.max_clusters);
   if (memory > limits.max_memory_bytes / 2) return;
+  uint64_t input_size = 0;
+  if (!input.source()->size(input_size)) {  // a pipe: nothing can be read ahead
+    prefetch_unavailable = true;
+    return;
+  }
   const uint64_t resume_at = reader->offset();
   KeyFrameIndex& index = key_frame_index;
   if (index.empty() && !index.read_seek_index(*input.source(), header.frame_count, frames_start)) {

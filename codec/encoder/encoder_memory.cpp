@@ -15,15 +15,20 @@ constexpr uint64_t kFrameBytes = 24, kFloatFrameBytes = 12, kResidualBytes = 24;
 // with whole trajectories (no principal components), 9 floats.
 constexpr uint64_t kFrameLabelBytes = 12, kTrajectoryBytes = 36;
 // Per vertex of a GOP being coded, whatever its length: the key frame's factorisation, its faces'
-// local frames, the projected trajectories, Draco's coder, the modes' coefficients. Measured at
-// one GOP of 48 frames beside the frames and residuals: 0.9 KiB at 169 k vertices, 1.0 at 677 k
-// (1.2 with 2 threads), 1.7 at 42 k (an OBJ input, parsed frame by frame); the estimate keeps a
-// margin above.
-constexpr uint64_t kBytesPerVertex = 2048;
+// local frames, the projected trajectories, Draco's coder, the modes' coefficients; and per
+// thread beyond the first inside the GOP, a copy of the factorisation for its solves. Measured
+// with one thread at one GOP of 48 frames of elephant-gallop and its subdivisions, beside the
+// frames and residuals and the fixed part: 0.7 KiB per vertex from 42 k to 169 k vertices,
+// 1.1 KiB from 169 k to 677 k (the factorisation's fill grows faster than the vertices), and
+// 0.19 KiB more with two threads at 677 k; the estimate keeps a margin above.
+constexpr uint64_t kBytesPerVertex = 1280, kBytesPerVertexPerThread = 256;
 // Per vertex and level trial coded at once (two with threads, else one), with a target: the
 // trial's modes fitted and its candidates' coefficients. Measured on elephant-gallop at
 // --target kg=0.5: 4.0 KiB with one thread, 7.8 with two.
-constexpr uint64_t kTargetTrialBytesPerVertex = 5120;
+constexpr uint64_t kTargetTrialBytesPerVertex = 6144;
+// Per intermediate frame, whatever the mesh, with labels per GOP: the trajectories' sample for
+// their principal components (4096 faces, 9 doubles each per frame) and its products.
+constexpr uint64_t kSampleBytesPerFrame = 512 << 10;
 // The process itself: code, libraries, the mesh's faces as read, thread stacks.
 constexpr uint64_t kFixedBytes = 64ull << 20;
 
@@ -44,7 +49,8 @@ uint64_t estimated_encoder_memory(const EncoderOptions& options, uint32_t vertex
   const uint64_t intermediate = frames - 1;
   const bool with_target = options.target.measure != EncoderTarget::Measure::kNone;
   const uint64_t frame_bytes = float_frames ? kFloatFrameBytes : kFrameBytes;
-  uint64_t gop = frame_bytes * v * frames + kBytesPerVertex * v;
+  const uint64_t threads_per_gop = std::max<uint64_t>(1, options.threads / std::max<uint32_t>(gops_at_once, 1));
+  uint64_t gop = frame_bytes * v * frames + (kBytesPerVertex + kBytesPerVertexPerThread * (threads_per_gop - 1)) * v;
   if (options.residual_modes > 0 || measured || with_target) {
     // A target's search holds the best setting's residuals beside those of the one (two, with
     // threads) it tries.
@@ -56,6 +62,8 @@ uint64_t estimated_encoder_memory(const EncoderOptions& options, uint32_t vertex
   if (options.labels_per_gop &&
       (options.trajectory_components == 0 || options.trajectory_components >= 9 * intermediate))
     gop += kTrajectoryBytes * f * intermediate;
+  else if (options.labels_per_gop)
+    gop += kSampleBytesPerFrame * intermediate;
   return kFixedBytes + gop * std::max<uint32_t>(gops_at_once, 1);
 }
 
@@ -92,8 +100,9 @@ bool fit_memory_limit(EncoderOptions& options, uint32_t vertex_count, uint32_t f
     options.gop_length = gop_length;
     notify("GOPs of up to " + std::to_string(asked_longest) + " frames (--gop " + std::to_string(asked) +
            ") would need about " + memory_size_text(asked_need) + ", more than the memory limit of " +
-           memory_size_text(limit) + ": coding GOPs of " + std::to_string(gop_length) + " frames instead (--gop " +
-           std::to_string(gop_length) + ", about " + memory_size_text(need(1)) + ")");
+           memory_size_text(limit) + ": coding GOPs of " + std::to_string(gop_length) +
+           (gop_length == 1 ? " frame" : " frames") + " instead (--gop " + std::to_string(gop_length) + ", about " +
+           memory_size_text(need(1)) + ")");
     return true;
   }
   return memory_limit_allows_any_gop(options, vertex_count, face_count, frame_count, measured, error);

@@ -1,5 +1,6 @@
 // A decoder with a second thread (ltmc_settings.threads = 2) prepares each next GOP's start while
-// the current one plays (codec/decoder/key_frame_prefetch.h). It must change nothing but the time:
+// the current one plays (codec/decoder/key_frame_prefetch.h): its key frame, system, residual
+// modes and first labelling. It must change nothing but the time:
 // the same frames, bit for bit, after any seek, and on a damaged file the same frames before the
 // same failure, with the same status and message. Through the C API, as a player opens it.
 #include <catch2/catch.hpp>
@@ -143,6 +144,26 @@ TEST_CASE("Decoder threads: a damaged later key frame fails where and as it fail
     REQUIRE(serial.status < 0);
     REQUIRE(serial.frames.size() >= 1);
     require_same(serial, play(damaged, 2));
+  }
+  SECTION("the chunks after it, which are prepared with it, changed (decoded or refused, the same either way)") {
+    for (const char* name : {"pcow-5frames-gop3-k8-rmod-v1.3.ltmc", "pcow-5frames-gop3-k8-intg-v1.6.ltmc",
+                             "pcow-5frames-gop3-k8-depthfirst-v1.7.ltmc"}) {
+      const std::vector<uint8_t> file = vector_file(name);
+      for (uint32_t type : {ltmc::format::kResidualModesChunk, ltmc::format::kIntermediateGopChunk,
+                            ltmc::format::kIntermediateFrameChunk}) {
+        for (size_t start : {size_t(4), size_t(30)}) {
+          size_t seen = 0, changed = 0;
+          const std::vector<uint8_t> damaged = ltmc::test::rewrite_chunks(file, [&](size_t, ltmc::format::Chunk& c) {
+            if (c.type == ltmc::format::kKeyFrameChunk) ++seen;
+            if (c.type == type && seen == 2 && !changed++)
+              for (size_t i = start; i < c.payload.size() && i < start + 16; ++i) c.payload[i] ^= 0x33;
+            return true;
+          });
+          INFO(name << ", chunk " << ltmc::format::chunk_name(type) << " changed from byte " << start);
+          require_same(play(damaged, 0), play(damaged, 2));
+        }
+      }
+    }
   }
   SECTION("the file ends inside it") {
     std::vector<uint8_t> cut = bytes;

@@ -35,6 +35,11 @@ class ReconstructionSystem {
   // one the library chooses. An empty order, or one that is not a permutation, changes nothing.
   void order_by(const std::vector<uint32_t>& vertex_order);
   bool factored() const { return factored_; }
+  // Groups the faces' right-hand-side terms by these labels (one per face) now, as the first solve
+  // with them would: a decoder preparing a GOP on another thread does its first labelling's work.
+  void group_labels(const std::vector<uint32_t>& labels) {
+    if (labels != grouped_labels_) group_by_label(labels);
+  }
   // Factors the system built, once; false (with error()) when it is not numerically positive
   // definite. Callers that share the system between threads call it before they solve.
   bool factor();

@@ -32,23 +32,39 @@ bool GopDecoder::start(const format::SequenceHeader& header, const std::vector<u
 
 bool GopDecoder::start_residual_modes(format::ResidualModeFields modes, ModeLayout layout, std::string& error) {
   const bool depth_first = layout.coefficients_depth_first;
-  mode_count_ = modes.mode_count;
-  mode_frames_ = modes.mode_frames;
-  mode_frame_ = 0;
+  mode_count_ = mode_frames_ = mode_frame_ = 0;
   CoefficientOrder& order = depth_first ? depth_first_order_ : input_order_;
   if (order.earlier.start.empty())
     order = depth_first ? CoefficientOrder::depth_first(*faces_, header_->vertex_count)
                         : CoefficientOrder::input(*faces_, header_->vertex_count);
-  if (!mode_coefficients_.reconstruct(modes.coefficient_residuals, mode_count_, order))
+  PreparedModes prepared;
+  if (!prepare_residual_modes(std::move(modes), layout, header_->anchor_step, order, prepared, error)) return false;
+  adopt_residual_modes(std::move(prepared));
+  return true;
+}
+
+bool GopDecoder::prepare_residual_modes(format::ResidualModeFields modes, ModeLayout layout, double anchor_step,
+                                        const CoefficientOrder& order, PreparedModes& out, std::string& error) {
+  out.mode_count = modes.mode_count;
+  out.mode_frames = modes.mode_frames;
+  if (!out.coefficients.reconstruct(modes.coefficient_residuals, out.mode_count, order))
     return error = "a mode coefficient leaves the quantised range", false;
   std::vector<int32_t>().swap(modes.coefficient_residuals);
   std::vector<int64_t> values;
-  if (!reconstruct_mode_values(modes.mode_value_residuals, mode_count_, layout.values_by_mode, values))
+  if (!reconstruct_mode_values(modes.mode_value_residuals, out.mode_count, layout.values_by_mode, values))
     return error = "a mode value leaves the quantised range", false;
-  const double scale = std::ldexp(header_->anchor_step, modes.coefficient_step_shift - modes.mode_step_log2);
-  scaled_mode_values_.resize(values.size());
-  for (size_t i = 0; i < values.size(); ++i) scaled_mode_values_[i] = double(values[i]) * scale;
+  const double scale = std::ldexp(anchor_step, modes.coefficient_step_shift - modes.mode_step_log2);
+  out.scaled_values.resize(values.size());
+  for (size_t i = 0; i < values.size(); ++i) out.scaled_values[i] = double(values[i]) * scale;
   return true;
+}
+
+void GopDecoder::adopt_residual_modes(PreparedModes modes) {
+  mode_count_ = modes.mode_count;
+  mode_frames_ = modes.mode_frames;
+  mode_frame_ = 0;
+  mode_coefficients_ = std::move(modes.coefficients);
+  scaled_mode_values_ = std::move(modes.scaled_values);
 }
 
 bool GopDecoder::decode_intermediate(format::IntermediateFrameChunk frame, std::vector<double>& positions,

@@ -18,6 +18,14 @@
 
 namespace ltmc {
 
+// A GOP's residual modes ready to use, as start_residual_modes forms them from its fields.
+struct PreparedModes {
+  uint32_t mode_count = 0;
+  uint32_t mode_frames = 0;
+  ModeCoefficients coefficients;
+  std::vector<double> scaled_values;  // frame by frame, 3 per mode: value · coefficient step
+};
+
 class GopDecoder {
  public:
   // A new GOP on its decoded key frame (3 per vertex, input order), with the faces its KEYF skips
@@ -31,6 +39,17 @@ class GopDecoder {
   // says (flag bits 5 and 6, since 1.7). Taken by value: the coefficients' residuals are freed as
   // soon as they are spent.
   bool start_residual_modes(format::ResidualModeFields modes, ModeLayout layout, std::string& error);
+  // What start_residual_modes does, in two: forming the modes (any thread; `order` is the one
+  // the layout names, coefficient_order()), and taking them for the GOP.
+  static bool prepare_residual_modes(format::ResidualModeFields modes, ModeLayout layout, double anchor_step,
+                                     const CoefficientOrder& order, PreparedModes& out, std::string& error);
+  void adopt_residual_modes(PreparedModes modes);
+  // The coefficient order of that layout, once a GOP has built it (null before): it depends on the
+  // faces alone and is never written again, so another thread may read it.
+  const CoefficientOrder* coefficient_order(bool depth_first) const {
+    const CoefficientOrder& order = depth_first ? depth_first_order_ : input_order_;
+    return order.earlier.start.empty() ? nullptr : &order;
+  }
   // The next intermediate frame's positions (3 per vertex), from its parsed INTF. Taken by value:
   // its label changes (a GOP's first frame has one per face) are freed before the solve, whose
   // first factors the system.

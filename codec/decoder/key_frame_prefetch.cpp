@@ -3,6 +3,10 @@
 #include <cstring>
 
 #include "codec/common/key_frame_decoding.h"
+#include "format/container.h"
+#include "format/intermediate_frame_chunk.h"
+#include "format/intermediate_gop_chunk.h"
+#include "format/residual_modes_chunk.h"
 
 namespace ltmc {
 
@@ -38,10 +42,55 @@ void KeyFramePrefetch::retire_current() {
   if (current_) retired_.push_back(std::move(current_));
 }
 
-void KeyFramePrefetch::start(uint64_t offset, std::vector<uint8_t> payload, const format::SequenceHeader& bounds,
+namespace {
+
+// The GOP's residual modes from its RMOD, as the decoder would form them at that chunk; null if
+// anything is missing (the coefficient order not built yet) or fails.
+std::unique_ptr<PreparedModes> prepare_modes(const format::KeyFrameChunk& key, const std::vector<uint8_t>& payload,
+                                             const format::SequenceHeader& bounds, const format::DecodeLimits& limits,
+                                             const GopDecoder& gop, uint32_t& frame_index) {
+  format::ResidualModesChunk chunk;
+  chunk.split_coefficients = key.split_mode_coefficients;
+  std::string message;
+  format::DecodeErrorKind kind = format::DecodeErrorKind::kMalformed;
+  const CoefficientOrder* order = gop.coefficient_order(key.mode_coefficients_depth_first);
+  if (!order || !format::parse(payload, bounds, limits, chunk, message, &kind)) return nullptr;
+  auto modes = std::make_unique<PreparedModes>();
+  const ModeLayout layout{key.mode_coefficients_depth_first, key.mode_values_by_mode};
+  if (!GopDecoder::prepare_residual_modes(std::move(chunk.modes), layout, bounds.anchor_step, *order, *modes, message))
+    return nullptr;
+  frame_index = chunk.frame_index;
+  return modes;
+}
+
+// The labels after the GOP's first intermediate frame (one per face: a GOP's first frame sends
+// every face's), grouped into the system as its first solve would group them.
+void group_first_labels(const format::KeyFrameChunk& key, uint32_t type, const std::vector<uint8_t>& payload,
+                        const format::SequenceHeader& bounds, const format::DecodeLimits& limits,
+                        ReconstructionSystem& system) {
+  const uint32_t anchor_count = uint32_t(key.anchors.size());
+  format::IntermediateFrameChunk frame;
+  std::string message;
+  if (type == format::kIntermediateFrameChunk) {
+    if (!format::parse(payload, bounds, anchor_count, frame, message)) return;
+  } else {
+    format::IntermediateGopFrames frames;
+    format::DecodeErrorKind kind = format::DecodeErrorKind::kMalformed;
+    if (!frames.parse(payload, bounds, limits, anchor_count, message, &kind) || frames.frames_left() == 0) return;
+    frames.next(frame);
+  }
+  std::vector<uint32_t> labels(bounds.face_count, 0);
+  for (size_t i = 0; i < frame.changed_faces.size(); ++i) labels[frame.changed_faces[i]] = frame.new_labels[i];
+  for (uint32_t label : labels)
+    if (label >= frame.cluster_count) return;  // the decoder will refuse it, in its order
+  system.group_labels(labels);
+}
+
+}  // namespace
+
+void KeyFramePrefetch::start(GopStartChunks chunks, const format::SequenceHeader& bounds,
                              const format::DecodeLimits& limits, const std::vector<uint32_t>& faces,
-                             const std::vector<uint32_t>& vertex_map,
-                             std::shared_ptr<SharedVertexOrder> vertex_order) {
+                             const std::vector<uint32_t>& vertex_map, const GopDecoder& gop) {
   retire_current();
   // Threads left behind by seeks are joined once they have finished, so that they do not pile up.
   for (size_t i = 0; i < retired_.size();) {
@@ -53,12 +102,14 @@ void KeyFramePrefetch::start(uint64_t offset, std::vector<uint8_t> payload, cons
     }
   }
   auto task = std::make_unique<Task>();
-  task->offset = offset;
-  task->payload = std::move(payload);
+  task->offset = chunks.key_offset;
+  task->payload = std::move(chunks.key_payload);
   Task* t = task.get();
-  // The thread reads only its task, copies of the header and limits, and the decoder's faces,
-  // which no one writes after open. The decoder reads the task only after joining the thread.
-  t->thread = std::thread([t, bounds, limits, &faces, map = vertex_map, order = std::move(vertex_order)]() mutable {
+  // The thread reads only its task, copies of the header and limits, the decoder's faces, which no
+  // one writes after open, and the GOP decoder's coefficient orders, which are never written once
+  // built. The decoder reads the task only after joining the thread.
+  t->thread = std::thread([t, bounds, limits, &faces, &gop, map = vertex_map, order = gop.vertex_order(),
+                           rest = std::move(chunks)]() mutable {
     try {
       format::KeyFrameChunk key;
       std::string message;
@@ -68,6 +119,13 @@ void KeyFramePrefetch::start(uint64_t offset, std::vector<uint8_t> payload, cons
       if (format::parse(t->payload, bounds, limits, key, message, &kind) &&
           prepare_key_frame(key, bounds, faces, result->vertex_map, result->key_positions, &result->system, message,
                             order.get())) {
+        if (!rest.modes_payload.empty()) {
+          result->modes = prepare_modes(key, rest.modes_payload, bounds, limits, gop, result->modes_frame_index);
+          result->modes_offset = rest.modes_offset;
+          if (result->modes) result->modes_payload = std::move(rest.modes_payload);
+        }
+        if (!rest.first_frame_payload.empty())
+          group_first_labels(key, rest.first_frame_type, rest.first_frame_payload, bounds, limits, result->system);
         t->result = std::move(result);
         t->ok = true;
       }

@@ -83,6 +83,8 @@ struct SequenceDecoder::State {
   bool prefetch_due = false;          // the GOP's first intermediate frame is still to come
   uint32_t gop_key_frame = 0;         // the frame index of the GOP's key frame
   KeyFramePrefetch prefetch;
+  // The residual modes prepared with the GOP's key frame, for its RMOD (null when none).
+  std::unique_ptr<PreparedKeyFrame> prepared_modes;
   void prefetch_key_frame_after(uint32_t key_frame);
   void after_intermediate_frame() {
     if (prefetch_due) prefetch_due = false, prefetch_key_frame_after(gop_key_frame);
@@ -317,6 +319,7 @@ bool SequenceDecoder::seek(uint32_t frame) {
   s.stage = State::Stage::kKeyFrameDue;
   s.pending_frame.clear();
   s.gop.leave();  // the GOP left behind need not be complete
+  s.prepared_modes.reset();
   s.gop_frames.clear();
   std::vector<float> skipped;
   while (s.next_index < frame)
@@ -421,6 +424,7 @@ bool SequenceDecoder::State::decode_key_frame_chunk(const format::Chunk& chunk, 
   // a map coded by neighbours).
   const bool gives_faces = stage == Stage::kFacesFromKeyFrame;
   std::unique_ptr<PreparedKeyFrame> prepared = prefetch.take(chunk.offset, chunk.payload);
+  prepared_modes.reset();
   if (prepared) {
     vertex_map = std::move(prepared->vertex_map);
     key_positions = std::move(prepared->key_positions);
@@ -442,6 +446,7 @@ bool SequenceDecoder::State::decode_key_frame_chunk(const format::Chunk& chunk, 
   if (!gop.start(header, faces, key.frame_index, key_positions, key.skipped_faces, std::move(key.anchors), message,
                  prepared ? &prepared->system : nullptr))
     return fail(where(chunk) + message);
+  if (prepared && prepared->modes) prepared_modes = std::move(prepared);  // only its modes are left to take
   prepared.reset();
   const bool modes_in_key_frame = key.modes.mode_count > 0;  // 1.2; from 1.3 an RMOD may come next
   if (modes_in_key_frame && !gop.start_residual_modes(std::move(key.modes), mode_layout, message))
@@ -482,18 +487,42 @@ void SequenceDecoder::State::prefetch_key_frame_after(uint32_t key_frame) {
                     (index.from_seek_index() ? index.read_key_frame(k, *input.source(), *reader, chunk)
                                              : reader->seek(index[k].offset) && reader->next(chunk)) &&
                     chunk.type == format::kKeyFrameChunk;
+  GopStartChunks chunks;
+  if (read) {
+    chunks.key_offset = chunk.offset;
+    chunks.key_payload = std::move(chunk.payload);
+    // The chunks after it, as far as its first intermediate frame: its RMOD, and its INTF or INTG.
+    format::Chunk next;
+    bool more = reader->next(next);
+    if (more && next.type == format::kResidualModesChunk) {
+      chunks.modes_offset = next.offset;
+      chunks.modes_payload = std::move(next.payload);
+      more = reader->next(next);
+    }
+    if (more && (next.type == format::kIntermediateFrameChunk || next.type == format::kIntermediateGopChunk)) {
+      chunks.first_frame_type = next.type;
+      chunks.first_frame_payload = std::move(next.payload);
+    }
+  }
   if (!reader->seek(resume_at)) {
     fail("the input cannot seek back after reading ahead", format::DecodeErrorKind::kIo);
     return;
   }
-  if (read)
-    prefetch.start(chunk.offset, std::move(chunk.payload), bounds(), limits, faces, vertex_map, gop.vertex_order());
+  if (read) prefetch.start(std::move(chunks), bounds(), limits, faces, vertex_map, gop);
 }
 
 bool SequenceDecoder::State::decode_residual_modes_chunk(const format::Chunk& chunk) {
   if (stage != Stage::kModesMayFollow)
     return fail(where(chunk) + "residual modes that do not follow a key frame without them");
   stage = Stage::kInGop;
+  // Prepared with the key frame, from these same bytes: the parse succeeded there as it would here.
+  std::unique_ptr<PreparedKeyFrame> prepared = std::move(prepared_modes);
+  if (prepared && prepared->modes_offset == chunk.offset && prepared->modes_payload == chunk.payload) {
+    if (prepared->modes_frame_index + 1 != next_index) return fail(where(chunk) + "not the frame index of its key frame");
+    gop.adopt_residual_modes(std::move(*prepared->modes));
+    return true;
+  }
+  prepared.reset();
   format::ResidualModesChunk modes;
   modes.split_coefficients = split_mode_coefficients;
   std::string message;

@@ -43,7 +43,8 @@ std::vector<uint32_t> cholmod_vertex_order(const std::vector<uint32_t>& faces, u
   pattern.sorted = true;
   pattern.packed = true;
   std::vector<int> perm(n);
-  const bool ok = n > 0 && cholmod_metis(&pattern, nullptr, 0, true, perm.data(), &common) && common.status == CHOLMOD_OK;
+  const bool ok =
+      n > 0 && cholmod_metis(&pattern, nullptr, 0, true, perm.data(), &common) && common.status == CHOLMOD_OK;
   cholmod_finish(&common);
   if (!ok) return {};  // then each system is ordered by CHOLMOD's own choice
   return std::vector<uint32_t>(perm.begin(), perm.end());

@@ -19,8 +19,8 @@ bool prepare_key_frame(format::KeyFrameChunk& key, const format::SequenceHeader&
   else if (!key.has_vertex_map && vertex_map.empty())
     return error = "the first key frame has no vertex map", false;
   if (!decode_key_frame(key.draco_mesh.data(), key.draco_mesh.size(), header.face_count,
-                        key.vertex_map_by_neighbours ? &key.vertex_map_code : nullptr, vertex_map,
-                        key.loose_positions, key_positions, error))
+                        key.vertex_map_by_neighbours ? &key.vertex_map_code : nullptr, vertex_map, key.loose_positions,
+                        key_positions, error))
     return false;
   if (!system) return true;
   std::vector<uint8_t> face_used(header.face_count, 1);
@@ -28,8 +28,7 @@ bool prepare_key_frame(format::KeyFrameChunk& key, const format::SequenceHeader&
   if (!system->build(key_positions, faces, face_used, key.anchors)) return error = system->error(), false;
   // Never the file's first GOP (GopDecoder::vertex_order says why).
   if (vertex_order && key.frame_index > 0) system->order_by(vertex_order->get());
-  if (!system->factor())
-    return error = system->error(), false;
+  if (!system->factor()) return error = system->error(), false;
   return true;
 }
 
@@ -45,15 +44,15 @@ void KeyFramePrefetch::retire_current() {
 namespace {
 
 // The GOP's residual modes from its RMOD, as the decoder would form them at that chunk; null if
-// anything is missing (the coefficient order not built yet) or fails.
+// anything is missing (the layout's coefficient order not built yet) or fails.
 std::unique_ptr<PreparedModes> prepare_modes(const format::KeyFrameChunk& key, const std::vector<uint8_t>& payload,
                                              const format::SequenceHeader& bounds, const format::DecodeLimits& limits,
-                                             const GopDecoder& gop, uint32_t& frame_index) {
+                                             const CoefficientOrder* const orders[2], uint32_t& frame_index) {
   format::ResidualModesChunk chunk;
   chunk.split_coefficients = key.split_mode_coefficients;
   std::string message;
   format::DecodeErrorKind kind = format::DecodeErrorKind::kMalformed;
-  const CoefficientOrder* order = gop.coefficient_order(key.mode_coefficients_depth_first);
+  const CoefficientOrder* order = orders[key.mode_coefficients_depth_first ? 1 : 0];
   if (!order || !format::parse(payload, bounds, limits, chunk, message, &kind)) return nullptr;
   auto modes = std::make_unique<PreparedModes>();
   const ModeLayout layout{key.mode_coefficients_depth_first, key.mode_values_by_mode};
@@ -106,10 +105,13 @@ void KeyFramePrefetch::start(GopStartChunks chunks, const format::SequenceHeader
   task->payload = std::move(chunks.key_payload);
   Task* t = task.get();
   // The thread reads only its task, copies of the header and limits, the decoder's faces, which no
-  // one writes after open, and the GOP decoder's coefficient orders, which are never written once
-  // built. The decoder reads the task only after joining the thread.
-  t->thread = std::thread([t, bounds, limits, &faces, &gop, map = vertex_map, order = gop.vertex_order(),
-                           rest = std::move(chunks)]() mutable {
+  // one writes after open, and the coefficient orders built by now, which are never written again
+  // (taken here, on the decoder's thread: one it builds later is not looked at). The decoder reads
+  // the task only after joining the thread.
+  const CoefficientOrder* orders[2] = {gop.coefficient_order(false), gop.coefficient_order(true)};
+  t->thread = std::thread([t, bounds, limits, &faces, orders0 = orders[0], orders1 = orders[1], map = vertex_map,
+                           order = gop.vertex_order(), rest = std::move(chunks)]() mutable {
+    const CoefficientOrder* const coefficient_orders[2] = {orders0, orders1};
     try {
       format::KeyFrameChunk key;
       std::string message;
@@ -120,7 +122,8 @@ void KeyFramePrefetch::start(GopStartChunks chunks, const format::SequenceHeader
           prepare_key_frame(key, bounds, faces, result->vertex_map, result->key_positions, &result->system, message,
                             order.get())) {
         if (!rest.modes_payload.empty()) {
-          result->modes = prepare_modes(key, rest.modes_payload, bounds, limits, gop, result->modes_frame_index);
+          result->modes =
+              prepare_modes(key, rest.modes_payload, bounds, limits, coefficient_orders, result->modes_frame_index);
           result->modes_offset = rest.modes_offset;
           if (result->modes) result->modes_payload = std::move(rest.modes_payload);
         }

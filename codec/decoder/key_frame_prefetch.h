@@ -2,10 +2,10 @@
 // A decoder with a second thread prepares the next GOP's start while the current GOP plays: the
 // next key frame's Draco decode, its reconstruction system and the system's factorisation, which
 // is what makes a GOP's first intermediate frame wait (seconds at 677 k vertices); and, from the
-// chunks after the KEYF, the GOP's residual modes (RMOD) and its first labelling's grouping. The preparation
-// runs the same functions on the same bytes as the decoder would, so the frames are the same bits
-// with or without it. It is only ever a shortcut: anything that fails in it is left for the
-// decoder to do again in its own order, which then reports the failure as it always does.
+// chunks after the KEYF, the GOP's residual modes (RMOD) and its first labelling's grouping. The
+// preparation runs the same functions on the same bytes as the decoder would, so the frames are
+// the same bits with or without it. It is only ever a shortcut: anything that fails in it is left
+// for the decoder to do again in its own order, which then reports the failure as it always does.
 #include <atomic>
 #include <cstdint>
 #include <memory>
@@ -24,9 +24,9 @@ namespace ltmc {
 
 // What a KEYF gives a GOP's start, beyond what its own parse gives: everything that takes time.
 struct PreparedKeyFrame {
-  std::vector<uint32_t> vertex_map;    // in force after the key frame
-  std::vector<double> key_positions;   // 3 per vertex, the input's order
-  ReconstructionSystem system;         // built on them and factored; grouped by the first labels if read
+  std::vector<uint32_t> vertex_map;   // in force after the key frame
+  std::vector<double> key_positions;  // 3 per vertex, the input's order
+  ReconstructionSystem system;        // built on them and factored; grouped by the first labels if read
   // The RMOD after the KEYF, if it was read and its modes formed: for the decoder to take at that
   // chunk, if it is the same bytes.
   std::unique_ptr<PreparedModes> modes;
@@ -47,8 +47,8 @@ struct GopStartChunks {
 };
 
 // The work itself, which the decoder also does in line when nothing was prepared: from a parsed
-// KEYF (whose vertex map it takes) and the vertex map in force before it, its positions, and with `system` its system built
-// and factored. False with `error` on any failure.
+// KEYF (whose vertex map it takes) and the vertex map in force before it, its positions, and with
+// `system` its system built and factored. False with `error` on any failure.
 bool prepare_key_frame(format::KeyFrameChunk& key, const format::SequenceHeader& header,
                        const std::vector<uint32_t>& faces, std::vector<uint32_t>& vertex_map,
                        std::vector<double>& key_positions, ReconstructionSystem* system, std::string& error,
@@ -61,11 +61,11 @@ class KeyFramePrefetch {
   KeyFramePrefetch(const KeyFramePrefetch&) = delete;
   KeyFramePrefetch& operator=(const KeyFramePrefetch&) = delete;
 
-  // Starts preparing a GOP's start from its chunks, on a thread of its own. `faces` and the
-  // GopDecoder `gop` (whose coefficient orders it reads, once built) must outlive this object; the
-  // header, limits and vertex map are copied, and the vertex order (GopDecoder::vertex_order) is
-  // shared: computed here if no one has yet. A preparation still running for another key frame
-  // (after a seek) is left to finish and its result dropped.
+  // Starts preparing a GOP's start from its chunks, on a thread of its own. `faces`, and the
+  // coefficient orders that `gop` has built by now (never written again), must outlive this
+  // object; the header, limits and vertex map are copied, and the vertex order
+  // (GopDecoder::vertex_order) is shared: computed here if no one has yet. A preparation still
+  // running for another key frame (after a seek) is left to finish and its result dropped.
   void start(GopStartChunks chunks, const format::SequenceHeader& bounds, const format::DecodeLimits& limits,
              const std::vector<uint32_t>& faces, const std::vector<uint32_t>& vertex_map, const GopDecoder& gop);
   // True if a preparation was started for the KEYF at `offset` (and not taken yet).

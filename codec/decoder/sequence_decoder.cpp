@@ -518,7 +518,8 @@ bool SequenceDecoder::State::decode_residual_modes_chunk(const format::Chunk& ch
   // Prepared with the key frame, from these same bytes: the parse succeeded there as it would here.
   std::unique_ptr<PreparedKeyFrame> prepared = std::move(prepared_modes);
   if (prepared && prepared->modes_offset == chunk.offset && prepared->modes_payload == chunk.payload) {
-    if (prepared->modes_frame_index + 1 != next_index) return fail(where(chunk) + "not the frame index of its key frame");
+    if (prepared->modes_frame_index + 1 != next_index)
+      return fail(where(chunk) + "not the frame index of its key frame");
     gop.adopt_residual_modes(std::move(*prepared->modes));
     return true;
   }

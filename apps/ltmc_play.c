@@ -1,13 +1,12 @@
 /* ltmc-play FILE [--raw] [--loops N] [--seek F] [--threads N] [--max-memory MIB] [--pace]: the
- * example player. It
- * uses only the installed C API (<ltmc/ltmc.h>): decodes every frame (from frame F with --seek,
- * after reporting how long the seek took), optionally writes them to stdout as float32 x y z (the
- * same bytes as `ltmc-dec --stream`), and reports the decoding rate on stderr. --threads gives the
- * decoder threads (ltmc_settings.threads), --max-memory its memory limit (max_memory_bytes, in
- * MiB; 0 for the default). --pace plays at the file's frame rate, as a player
- * shows frames: frame i is due 1/fps after frame i-1 was due, the player waits for it when it is
- * early, and it reports the frames that came after their time and by how much (a late frame holds
- * the one before it on screen, and the frames after it are due from when it came). */
+ * example player. It uses only the installed C API (<ltmc/ltmc.h>): decodes every frame (from
+ * frame F with --seek, after reporting how long the seek took), optionally writes them to stdout
+ * as float32 x y z (the same bytes as `ltmc-dec --stream`), and reports the decoding rate on
+ * stderr. --threads gives the decoder threads (ltmc_settings.threads), --max-memory its memory
+ * limit (max_memory_bytes, in MiB; 0 for the default). --pace plays at the file's frame rate, as
+ * a player shows frames: frame i is due 1/fps after frame i-1 was due, the player waits for it
+ * when it is early, and it reports the frames that came after their time and by how much (a late
+ * frame holds the one before it on screen, and the frames after it are due from when it came). */
 #define _POSIX_C_SOURCE 200112L /* clock_gettime, nanosleep and getrusage under -std=c99 */
 #include <ltmc/ltmc.h>
 #include <stdio.h>

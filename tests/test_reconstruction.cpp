@@ -69,6 +69,32 @@ LowerTriangle lower_triangle_of(uint32_t n, const std::vector<MatrixEntry>& entr
   return a;
 }
 
+// A fit to solve: the sample's frame 25 from its frame 0, with 8 extra anchors held at the target,
+// and clustered-like targets (the exact transforms rounded coarsely, so the solve is a real fit).
+struct RoundedFit {
+  std::vector<double> key, target;
+  std::vector<uint32_t> faces;
+  std::vector<uint8_t> used;
+  std::vector<uint32_t> anchors;
+  std::vector<double> anchor_positions;
+  std::vector<Eigen::Matrix3d> q;
+};
+
+RoundedFit rounded_fit_of_the_sample() {
+  app::MeshSequence sample = app::open_mesh_sequence(LTMC_SAMPLE_DIR);
+  RoundedFit fit;
+  fit.key = meshio::read_mesh(sample.files[0]).positions;
+  fit.target = meshio::read_mesh(sample.files[25]).positions;
+  fit.faces = sample.faces;
+  fit.used.assign(fit.faces.size() / 3, 1);
+  fit.anchors = choose_anchors(fit.key, fit.faces, fit.used, 8);
+  for (uint32_t a : fit.anchors)
+    for (int k = 0; k < 3; ++k) fit.anchor_positions.push_back(fit.target[3 * a + k]);
+  fit.q = exact_transforms(fit.key, fit.target, fit.faces);
+  for (auto& m : fit.q) m = (m * 8).array().round().matrix() / 8;
+  return fit;
+}
+
 }  // namespace
 
 TEST_CASE("with exact per-face transforms the reconstruction reproduces the target frame", "[codec]") {
@@ -177,18 +203,8 @@ TEST_CASE("the Eigen and CHOLMOD backends reconstruct the same frames within 1e-
     WARN("no CHOLMOD in this build: nothing to compare Eigen's reconstruction with");
     return;
   }
-  app::MeshSequence sample = app::open_mesh_sequence(LTMC_SAMPLE_DIR);
-  std::vector<double> key = meshio::read_mesh(sample.files[0]).positions;
-  std::vector<double> target = meshio::read_mesh(sample.files[25]).positions;
-  const auto& faces = sample.faces;
-  std::vector<uint8_t> used(faces.size() / 3, 1);
-  std::vector<uint32_t> anchors = choose_anchors(key, faces, used, 8);
-  std::vector<double> anchor_positions;
-  for (uint32_t a : anchors)
-    for (int k = 0; k < 3; ++k) anchor_positions.push_back(target[3 * a + k]);
-  // Clustered-like targets: the exact transforms rounded coarsely, so the solve is a real fit.
-  std::vector<Eigen::Matrix3d> q = exact_transforms(key, target, faces);
-  for (auto& m : q) m = (m * 8).array().round().matrix() / 8;
+  const RoundedFit fit = rounded_fit_of_the_sample();
+  const auto& [key, target, faces, used, anchors, anchor_positions, q] = fit;
   std::vector<double> results[2];
   SolverBackend backends[2] = {SolverBackend::kEigen, SolverBackend::kCholmod};
   for (int b = 0; b < 2; ++b) {
@@ -203,10 +219,8 @@ TEST_CASE("the Eigen and CHOLMOD backends reconstruct the same frames within 1e-
 
 TEST_CASE("a system factored in the faces' nested dissection order solves as one in the library's order",
           "[codec]") {
-  app::MeshSequence sample = app::open_mesh_sequence(LTMC_SAMPLE_DIR);
-  std::vector<double> key = meshio::read_mesh(sample.files[0]).positions;
-  std::vector<double> target = meshio::read_mesh(sample.files[25]).positions;
-  const auto& faces = sample.faces;
+  const RoundedFit fit = rounded_fit_of_the_sample();
+  const auto& [key, target, faces, used, anchors, anchor_positions, q] = fit;
   const uint32_t n = uint32_t(key.size() / 3);
   // Below the size that pays for it, no order: each system is ordered by the library.
   REQUIRE(n < kNestedDissectionVertices);
@@ -222,13 +236,6 @@ TEST_CASE("a system factored in the faces' nested dissection order solves as one
   for (uint32_t v = 0; v < n; ++v) REQUIRE(sorted[v] == v);
   REQUIRE(cholmod_vertex_order(faces, n) == order);  // the same every time: it depends on the faces alone
 
-  std::vector<uint8_t> used(faces.size() / 3, 1);
-  std::vector<uint32_t> anchors = choose_anchors(key, faces, used, 8);
-  std::vector<double> anchor_positions;
-  for (uint32_t a : anchors)
-    for (int k = 0; k < 3; ++k) anchor_positions.push_back(target[3 * a + k]);
-  std::vector<Eigen::Matrix3d> q = exact_transforms(key, target, faces);
-  for (auto& m : q) m = (m * 8).array().round().matrix() / 8;
   std::vector<double> results[3];
   for (int way = 0; way < 3; ++way) {
     ReconstructionSystem system(SolverBackend::kCholmod);

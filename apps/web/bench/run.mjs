@@ -314,6 +314,9 @@ ${Object.keys(ltmc).map(row).join('\n')}
 
 The player draws on animation frames, so ?fps=max cannot pass their rate (at most 60 here). Paused, it still draws every
 animation frame: that column is what WebGL on SwiftShader (software, on these cores) allows with no decoding at all.
+
+A production-size sequence (169 k vertices) against draco3d, and the player playing it: [bench-large.md](bench-large.md)
+(\`apps/web/bench/sequence.mjs\`).
 `;
 console.log(markdown);
 fs.mkdirSync(path.dirname(outFile), { recursive: true });

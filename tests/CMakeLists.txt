@@ -14,6 +14,7 @@ add_executable(ltmc_tests
   test_meshio.cpp
   test_kmeans.cpp
   test_reconstruction.cpp
+  test_ldlt_factor.cpp
   test_codec.cpp
   test_mode_count_search.cpp
   test_vectors.cpp

@@ -333,8 +333,8 @@ Row run_codec(const KeyFrame& key, const std::vector<uint8_t>& face_used, const 
   row.ordering = backend == SolverBackend::kEigen ? "Eigen AMD" : "CHOLMOD default";
   row.factor_seconds = row.first_factor_seconds = run.factor_seconds;  // once: the decoder's whole factor()
   const LdltFactor& f = *run.factor;
-  row.lnz = double(f.column_start[f.n]) + f.n;
-  row.factor_megabytes = 12.0 * row.lnz / 1e6;
+  row.lnz = double(f.panel_value_start.back()) + f.n;
+  row.factor_megabytes = (8.0 * row.lnz + 4.0 * f.panel_row_start.back() + 12.0 * f.panel_first_column.size()) / 1e6;
   std::vector<double> b, scratch;
   std::vector<double> solve_times;
   for (int r = 0; r < repeats; ++r) {

@@ -193,12 +193,14 @@ int breakdown(const std::string& input, const std::string& rest, int repeats, ui
   std::vector<double> positions;
   if (!system.solve(labels, matrices, anchor_positions, positions)) throw std::runtime_error(system.error());
 
-  const double nnz = double(f.column_start[f.n]);
-  const double factor_bytes = nnz * (8 + 4) + 4.0 * (f.n + 1) + 8.0 * f.n + 4.0 * f.n;  // L, starts, D, P
-  std::printf("key frame: %s: %zu vertices, %zu faces, %zu anchors; factor: n %u, nnz(L) %.0f (%.1f MB), factored "
-              "in %.2f s; %u clusters, %u modes, %d repeats\n",
-              input.c_str(), vertex_count, face_count, anchors.size(), f.n, nnz, factor_bytes / 1e6, factor_seconds,
-              clusters, modes, repeats);
+  const double nnz = double(f.panel_value_start.back());
+  const double panel_rows = double(f.panel_row_start.back()), panels = double(f.panel_first_column.size());
+  const double factor_bytes = nnz * 8 + panel_rows * 4 + 12.0 * panels + 8.0 * f.n + 4.0 * f.n;  // L, panels, D, P
+  std::printf("key frame: %s: %zu vertices, %zu faces, %zu anchors; factor: n %u, nnz(L) %.0f in %.0f panels "
+              "(%.1f columns each) with %.0f rows below them (%.1f MB), factored in %.2f s; %u clusters, %u modes, "
+              "%d repeats\n",
+              input.c_str(), vertex_count, face_count, anchors.size(), f.n, nnz, panels - 1, f.n / (panels - 1),
+              panel_rows, factor_bytes / 1e6, factor_seconds, clusters, modes, repeats);
 
   const double frame = median_seconds(repeats, [&] {
     if (!system.solve(labels, matrices, anchor_positions, positions)) throw std::runtime_error(system.error());
@@ -235,17 +237,17 @@ int breakdown(const std::string& input, const std::string& rest, int repeats, ui
   // The physical limit: the factor's arrays read once, with four sums so that the adds do not bound it.
   const uint32_t* rows = f.rows();
   const double* values = f.values();
-  const size_t count = f.column_start[f.n];
+  const size_t count = f.panel_value_start.back(), row_count = f.panel_row_start.back();
   const double read_factor = median_seconds(repeats, [&] {
     double s0 = 0, s1 = 0, s2 = 0, s3 = 0;
     uint64_t r0 = 0, r1 = 0;
     size_t p = 0;
-    for (; p + 4 <= count; p += 4) {
-      s0 += values[p], s1 += values[p + 1], s2 += values[p + 2], s3 += values[p + 3];
-      r0 += rows[p] + rows[p + 1], r1 += rows[p + 2] + rows[p + 3];
-    }
-    for (; p < count; ++p) s0 += values[p], r0 += rows[p];
-    for (uint32_t j = 0; j <= f.n; ++j) r1 += f.column_start[j];
+    for (; p + 4 <= count; p += 4) s0 += values[p], s1 += values[p + 1], s2 += values[p + 2], s3 += values[p + 3];
+    for (; p < count; ++p) s0 += values[p];
+    for (p = 0; p + 2 <= row_count; p += 2) r0 += rows[p], r1 += rows[p + 1];
+    for (; p < row_count; ++p) r0 += rows[p];
+    for (size_t q = 0; q < f.panel_first_column.size(); ++q)
+      r1 += f.panel_first_column[q] + f.panel_value_start[q] + f.panel_row_start[q];
     for (uint32_t j = 0; j < f.n; ++j) s1 += f.diagonal[j] + f.permutation[j];
     sink = s0 + s1 + s2 + s3 + double(r0 + r1);
   });

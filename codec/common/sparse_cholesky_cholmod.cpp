@@ -83,7 +83,8 @@ class CholmodCholesky : public SparseCholesky {
  private:
   // Column j of a packed simplicial LDLᵀ holds D(j,j) first, then L's entries below the diagonal.
   // D is taken out, and L's entries are moved down over the gaps it leaves, in place: the row
-  // indices and values are then LdltFactor's layout, read where CHOLMOD put them.
+  // indices and values are then LdltFactor's column layout, read where CHOLMOD put them, and
+  // grouped into its panels there.
   static void adopt(const std::shared_ptr<CholmodState>& state, uint32_t n, LdltFactor& out) {
     const cholmod_factor& f = *state->factor;
     const int* p = static_cast<const int*>(f.p);
@@ -102,9 +103,10 @@ class CholmodCholesky : public SparseCholesky {
       for (int k = p[j] + 1; k < p[j + 1]; ++k, ++kept) i[kept] = i[k], x[kept] = x[k];
     }
     out.column_start[n] = kept;
-    out.library_rows = reinterpret_cast<const uint32_t*>(i);  // non-negative ints, read as their unsigned type
+    out.library_rows = reinterpret_cast<uint32_t*>(i);  // non-negative ints, read as their unsigned type
     out.library_values = x;
     out.library_storage = state;
+    out.group_into_panels();
   }
   static void free_unread_arrays(cholmod_factor& f, cholmod_common* common) {
     const size_t n = f.n;

@@ -43,9 +43,11 @@ class EigenCholesky : public SparseCholesky {
     const auto& l = ldlt->matrixL().nestedExpression();  // unit lower, diagonal not stored
     out.column_start.assign(l.outerIndexPtr(), l.outerIndexPtr() + n + 1);
     if (l.isCompressed() && below_diagonal_only(l)) {
-      // Read in place, as with CHOLMOD: a copy beside Eigen's would double the peak.
-      out.library_rows = reinterpret_cast<const uint32_t*>(l.innerIndexPtr());  // non-negative ints
-      out.library_values = l.valuePtr();
+      // Read in place, as with CHOLMOD: a copy beside Eigen's would double the peak. The
+      // decomposition is this factor's alone, so its arrays may be regrouped into panels; Eigen
+      // hands them out only as const.
+      out.library_rows = reinterpret_cast<uint32_t*>(const_cast<int*>(l.innerIndexPtr()));  // non-negative ints
+      out.library_values = const_cast<double*>(l.valuePtr());
       out.library_storage = ldlt;
     } else {
       out.column_start.assign(1, 0);
@@ -60,6 +62,7 @@ class EigenCholesky : public SparseCholesky {
         out.column_start.push_back(uint32_t(out.row_index.size()));
       }
     }
+    out.group_into_panels();
     for (double d : out.diagonal)
       if (!(d > 0)) return fail("the reconstruction system is not positive definite");
     return true;

@@ -4,6 +4,8 @@
 #include <cstdint>
 #include <cstring>
 
+#include "codec/common/avx2_clones.h"
+
 namespace ltmc {
 
 void LdltFactor::group_into_panels() {
@@ -51,7 +53,7 @@ void LdltFactor::group_into_panels() {
 namespace {
 
 // A row of the work vector: x, y, z and a pad. GCC's and Clang's vector type, so that a row's
-// multiply or subtract is one instruction where the target has 256-bit vectors (AVX) and two SSE2
+// multiply or subtract is one instruction where the target has 256-bit vectors (AVX2) and two SSE2
 // ones otherwise: the same IEEE operations, rounded the same, so the same bits either way.
 typedef double Row4 __attribute__((vector_size(32)));
 
@@ -126,15 +128,8 @@ LTMC_ALWAYS_INLINE void prefetch_down(uintptr_t& next, const T* begin, const T* 
   }
 static_assert(LdltFactor::kMaxPanelWidth == 8, "the panel switch has a case per width");
 
-// Built twice on x86-64, for AVX and for the baseline, and chosen when the library loads: AVX
-// takes a third off the forward solve. Elsewhere (WebAssembly) once.
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__EMSCRIPTEN__)
-#define LTMC_SOLVE_TARGETS __attribute__((target_clones("avx", "default")))
-#else
-#define LTMC_SOLVE_TARGETS
-#endif
-
-LTMC_SOLVE_TARGETS void solve_in_panels(const LdltFactor& f, double* y) {
+// Built for AVX2 too (avx2_clones.h): it takes a third off the forward solve.
+LTMC_AVX2_CLONES void solve_in_panels(const LdltFactor& f, double* y) {
   const uint32_t* rows = f.rows();
   const double* values = f.values();
   const uint32_t* first_column = f.panel_first_column.data();
@@ -160,7 +155,7 @@ LTMC_SOLVE_TARGETS void solve_in_panels(const LdltFactor& f, double* y) {
 
 }  // namespace
 
-// Rows of the work vector are padded to four doubles: a row is then one AVX vector or two aligned
+// Rows of the work vector are padded to four doubles: a row is then one AVX2 vector or two aligned
 // SSE2 pairs, and its offset is a plain shift of the row number.
 void LdltFactor::solve3(double* b, std::vector<double>& scratch) const {
   // y's rows of 4 on 64-byte boundaries, so that no row straddles a cache line: with the vector's

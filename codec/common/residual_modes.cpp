@@ -6,6 +6,7 @@
 #include <limits>
 #include <type_traits>
 
+#include "codec/common/avx2_clones.h"
 #include "codec/common/frame_prediction.h"
 
 namespace ltmc {
@@ -129,27 +130,16 @@ inline void mode_pass(const T* c, size_t n, double bx, double by, double bz, dou
 }
 
 // The pass is most of the decoder's time on a GOP with modes, so it is also built for AVX2 (four
-// lanes instead of SSE2's two) and picked at run time where the processor has it. Without FMA:
-// every product and sum is rounded as in the scalar code, so the frames are bit for bit the same.
-// Not under GCC's ThreadSanitizer: it instruments the clones' resolver, which the dynamic loader
-// runs while it relocates libltmc (an IRELATIVE relocation), before the sanitizer has started, and
-// its __tsan_func_entry then reads a thread state that does not exist yet: every program linking
-// the library crashed while it loaded.
-#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && defined(__gnu_linux__) && \
-    !defined(__SANITIZE_THREAD__)
-#define LTMC_MODE_PASS_CLONES __attribute__((target_clones("avx2", "default")))
-#else
-#define LTMC_MODE_PASS_CLONES
-#endif
-LTMC_MODE_PASS_CLONES void mode_pass_of(const int16_t* c, size_t n, double bx, double by, double bz, double* dx,
+// lanes instead of SSE2's two; avx2_clones.h).
+LTMC_AVX2_CLONES void mode_pass_of(const int16_t* c, size_t n, double bx, double by, double bz, double* dx,
                                         double* dy, double* dz) {
   mode_pass(c, n, bx, by, bz, dx, dy, dz);
 }
-LTMC_MODE_PASS_CLONES void mode_pass_of(const int32_t* c, size_t n, double bx, double by, double bz, double* dx,
+LTMC_AVX2_CLONES void mode_pass_of(const int32_t* c, size_t n, double bx, double by, double bz, double* dx,
                                         double* dy, double* dz) {
   mode_pass(c, n, bx, by, bz, dx, dy, dz);
 }
-LTMC_MODE_PASS_CLONES void mode_pass_of(const double* c, size_t n, double bx, double by, double bz, double* dx,
+LTMC_AVX2_CLONES void mode_pass_of(const double* c, size_t n, double bx, double by, double bz, double* dx,
                                         double* dy, double* dz) {
   mode_pass(c, n, bx, by, bz, dx, dy, dz);
 }

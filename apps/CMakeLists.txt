@@ -30,12 +30,12 @@ target_link_libraries(ltmc-bench PRIVATE ltmc_bench_methods CLI11::CLI11)
 # factorisation_bench: the key frame's system factored each way CHOLMOD and Eigen offer (issue 33,
 # tests/bench/factorisation.sh). A measurement tool, built only when asked for by name.
 if(LTMC_SOLVER STREQUAL "cholmod")
-  add_executable(factorisation_bench EXCLUDE_FROM_ALL bench/factorisation_bench.cpp)
+  add_executable(factorisation_bench EXCLUDE_FROM_ALL bench/factorisation_bench.cpp bench/recording_cholesky.cpp)
   target_include_directories(factorisation_bench PRIVATE bench ${CHOLMOD_INCLUDE_DIR})
   target_link_libraries(factorisation_bench PRIVATE ltmc_codec_encoder ltmc_meshio ${CHOLMOD_LIBRARY} ${CMAKE_DL_LIBS})
   # frame_time_bench: where a frame's decode time goes, and the wait for a GOP's first
   # intermediate frame (issue 33, tests/bench/scale.sh). Also built only when asked for by name.
-  add_executable(frame_time_bench EXCLUDE_FROM_ALL bench/frame_time_bench.cpp)
+  add_executable(frame_time_bench EXCLUDE_FROM_ALL bench/frame_time_bench.cpp bench/recording_cholesky.cpp)
   target_include_directories(frame_time_bench PRIVATE bench)
   target_link_libraries(frame_time_bench PRIVATE ltmc_codec_decoder ltmc_codec_encoder ltmc_meshio)
 endif()

@@ -29,53 +29,13 @@
 #include "frame_list.h"
 #include "mesh_file.h"
 #include "point_cache.h"
+#include "recording_cholesky.h"
 #include "run_timer.h"
 
 namespace ltmc {
 namespace {
 
-// What the codec's own factorisation did with the system it was handed.
-struct CodecRun {
-  LowerTriangle system;             // a copy, taken before the backend frees its own
-  double factor_seconds = 0;        // the backend's factor(): ordering, factorisation, layout
-  const LdltFactor* factor = nullptr;  // the ReconstructionSystem's, renumbered to vertices after
-  bool capture_only = false;        // take the matrix and factor nothing (its factor() then fails)
-};
-CodecRun* recording = nullptr;
-
-// Wraps the codec's backend and records the matrix it is given and the time it takes.
-class RecordingCholesky : public SparseCholesky {
- public:
-  explicit RecordingCholesky(std::unique_ptr<SparseCholesky> backend) : backend_(std::move(backend)) {}
-  bool factor(LowerTriangle a, LdltFactor& out) override {
-    if (recording) recording->system = a;
-    if (recording && recording->capture_only) return false;
-    bench::Stopwatch clock;
-    const bool ok = backend_->factor(std::move(a), out);
-    if (recording) recording->factor_seconds = clock.seconds(), recording->factor = &out;
-    return ok;
-  }
-  const std::string& error() const override { return backend_->error(); }
-  void set_ordering(std::vector<uint32_t> row_order) override { backend_->set_ordering(std::move(row_order)); }
-
- private:
-  std::unique_ptr<SparseCholesky> backend_;
-};
-
-}  // namespace
-
-// The system is private to ReconstructionSystem, which hands it to make_sparse_cholesky's backend
-// and to nothing else. This program defines that factory itself, so that the linker leaves
-// sparse_cholesky.cpp's out of the static library (a second definition would fail the link, not
-// pass silently): the matrix measured below is then the decoder's, assembled by the codec's code,
-// with none of its maths repeated here.
-std::unique_ptr<SparseCholesky> make_sparse_cholesky(SolverBackend backend) {
-  if (backend == SolverBackend::kEigen) return std::make_unique<RecordingCholesky>(make_eigen_cholesky());
-  return std::make_unique<RecordingCholesky>(make_cholmod_cholesky());
-}
-
-namespace {
-
+using bench::FactorRecording;
 using bench::median;
 using bench::Stopwatch;
 
@@ -321,12 +281,12 @@ void run_eigen(const Eigen::SparseMatrix<double>& a, const Columns& columns, int
 // The codec's own path, as the decoder runs it: ReconstructionSystem::build, then factor() through
 // the backend, then LdltFactor::solve3 (x y z side by side) on each frame.
 Row run_codec(const KeyFrame& key, const std::vector<uint8_t>& face_used, const std::vector<uint32_t>& anchors,
-              SolverBackend backend, int repeats, CodecRun& run) {
+              SolverBackend backend, int repeats, FactorRecording& run) {
   ReconstructionSystem system(backend);
   if (!system.build(key.positions, key.faces, face_used, anchors)) throw std::runtime_error(system.error());
-  recording = &run;
+  bench::factor_recording = &run;
   const bool ok = system.factor();
-  recording = nullptr;
+  bench::factor_recording = nullptr;
   if (!ok) throw std::runtime_error(system.error());
   Row row;
   row.what = backend == SolverBackend::kEigen ? "codec today: Eigen LDL^T" : "codec today: CHOLMOD simpl. LDL^T";
@@ -391,7 +351,8 @@ int run(int argc, char** argv) {
               repeats, repeats);
 
   std::vector<Row> rows;
-  CodecRun codec;
+  FactorRecording codec;
+  codec.keep_system = true;  // the matrix, read below
   Row today;
   if (!supernodal_only) today = run_codec(key, face_used, anchors, SolverBackend::kCholmod, repeats, codec);
   else {
@@ -399,9 +360,9 @@ int run(int argc, char** argv) {
     ReconstructionSystem system(SolverBackend::kCholmod);
     if (!system.build(key.positions, key.faces, face_used, anchors)) throw std::runtime_error(system.error());
     codec.capture_only = true;
-    recording = &codec;
+    bench::factor_recording = &codec;
     system.factor();
-    recording = nullptr;
+    bench::factor_recording = nullptr;
   }
   LowerTriangle& a = codec.system;
   std::printf("system: n = %u, nnz(A) lower = %zu\n", a.n, a.row.size());
@@ -457,7 +418,7 @@ int run(int argc, char** argv) {
   }
   if (supernodal_only) return 0;
 
-  CodecRun eigen_codec;
+  FactorRecording eigen_codec;
   print_row(run_codec(key, face_used, anchors, SolverBackend::kEigen, repeats, eigen_codec));
   eigen_codec = {};
   // Eigen's own copy of the full pattern's lower triangle, as its backend makes.

@@ -34,38 +34,11 @@
 #include "frame_list.h"
 #include "mesh_file.h"
 #include "point_cache.h"
+#include "recording_cholesky.h"
 #include "run_timer.h"
 
 namespace ltmc {
 namespace {
-const LdltFactor* recorded_factor = nullptr;  // the last factor the codec's backend computed
-
-// Passes the codec's backend through and keeps a pointer to the factor it computes, so that
-// solve3 can be timed on exactly the decoder's factor.
-class RecordingCholesky : public SparseCholesky {
- public:
-  explicit RecordingCholesky(std::unique_ptr<SparseCholesky> backend) : backend_(std::move(backend)) {}
-  bool factor(LowerTriangle a, LdltFactor& out) override {
-    const bool ok = backend_->factor(std::move(a), out);
-    recorded_factor = &out;
-    return ok;
-  }
-  const std::string& error() const override { return backend_->error(); }
-  void set_ordering(std::vector<uint32_t> row_order) override { backend_->set_ordering(std::move(row_order)); }
-
- private:
-  std::unique_ptr<SparseCholesky> backend_;
-};
-}  // namespace
-
-// As in factorisation_bench: this definition replaces sparse_cholesky.cpp's in the link.
-std::unique_ptr<SparseCholesky> make_sparse_cholesky(SolverBackend backend) {
-  if (backend == SolverBackend::kEigen) return std::make_unique<RecordingCholesky>(make_eigen_cholesky());
-  return std::make_unique<RecordingCholesky>(make_cholmod_cholesky());
-}
-
-namespace {
-
 using bench::median;
 using bench::Stopwatch;
 
@@ -186,10 +159,14 @@ int breakdown(const std::string& input, const std::string& rest, int repeats, ui
 
   ReconstructionSystem system(SolverBackend::kCholmod);
   if (!system.build(key.positions, key.faces, face_used, anchors)) throw std::runtime_error(system.error());
+  bench::FactorRecording recording;
+  bench::factor_recording = &recording;
   Stopwatch factor_clock;
-  if (!system.factor()) throw std::runtime_error(system.error());
+  const bool factored = system.factor();
   const double factor_seconds = factor_clock.seconds();
-  const LdltFactor& f = *recorded_factor;
+  bench::factor_recording = nullptr;
+  if (!factored) throw std::runtime_error(system.error());
+  const LdltFactor& f = *recording.factor;
   std::vector<double> positions;
   if (!system.solve(labels, matrices, anchor_positions, positions)) throw std::runtime_error(system.error());
 

@@ -73,18 +73,29 @@ def write_obj(path, positions, edges, faces):
     os.replace(temporary, path)
 
 
-def main():
-    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+def frame_names(folder, frames=0):
+    """The .obj frames of a folder in natural order, only the first `frames` of them if above 0."""
+    names = sorted((n for n in os.listdir(folder) if n.lower().endswith(".obj")), key=natural_key)
+    if frames > 0:
+        names = names[:frames]
+    if not names:
+        raise ValueError(f"{folder}: no .obj frames")
+    return names
+
+
+def argument_parser(doc, output):
+    """The arguments both subdivision scripts take: the input folder, where to write, --frames N."""
+    parser = argparse.ArgumentParser(description=doc.split("\n")[0])
     parser.add_argument("input")
-    parser.add_argument("output")
+    parser.add_argument(output)
     parser.add_argument("--frames", type=int, default=0)
-    args = parser.parse_args()
+    return parser
+
+
+def main():
+    args = argument_parser(__doc__, "output").parse_args()
     try:
-        names = sorted((n for n in os.listdir(args.input) if n.lower().endswith(".obj")), key=natural_key)
-        if args.frames > 0:
-            names = names[: args.frames]
-        if not names:
-            raise ValueError(f"{args.input}: no .obj frames")
+        names = frame_names(args.input, args.frames)
         os.makedirs(args.output, exist_ok=False)
         first_faces = None
         for t, name in enumerate(names):

@@ -5,8 +5,10 @@ The same scheme and vertex numbering as subdivide.py: each triangle (a, b, c) be
 (a, ab, ca), (ab, b, bc), (ca, bc, c), (ab, bc, ca); the new vertices follow the old ones,
 numbered by the first use of their edge in the face order (edges ab, bc, ca of each face in
 turn), so one level here gives the vertices and faces subdivide.py gives, and two levels the
-same as subdivide.py run twice. Vectorised with NumPy: elephant-gallop (42 k vertices, 48
-frames) to 169 k and 677 k takes well under a minute.
+same as subdivide.py run twice. The arguments, the frame list and the first frame's OBJ are read
+by subdivide.py's own functions (imported from beside this script); the later frames' positions
+and the subdivision are vectorised with NumPy: elephant-gallop (42 k vertices, 48 frames) to
+169 k and 677 k takes well under a minute.
 
 Usage: subdivide_cache.py IN_FOLDER OUT_PREFIX [--levels N] [--frames N] [--only K]
   IN_FOLDER   OBJ frames (v and f lines), taken in natural order (2.obj before 10.obj)
@@ -17,40 +19,13 @@ Each output folder gets rest.obj (frame 0's positions, float32 exactly, and the 
 frames.pc2 (32-byte header, then frames x vertices x 3 float32, little-endian). Both are written
 under a .partial name and renamed, so a folder holding both files is complete.
 """
-import argparse
 import os
-import re
 import struct
 import sys
 
 import numpy as np
 
-
-def natural_key(name):
-    return [int(part) if part.isdigit() else part for part in re.split(r"(\d+)", name)]
-
-
-def read_obj(path):
-    """Positions (V, 3) float64 and triangles (F, 3) int64, 0-based; polygons as fans."""
-    positions, faces = [], []
-    with open(path, "rb") as f:
-        data = f.read()
-    vertex_lines = []
-    for number, line in enumerate(data.split(b"\n"), 1):
-        if line.startswith(b"v "):
-            vertex_lines.append(line[2:])
-        elif line.startswith(b"f "):
-            corners = []
-            for w in line.split()[1:]:
-                index = int(w.split(b"/")[0])
-                corners.append(index - 1 if index > 0 else len(vertex_lines) + index)
-            if len(corners) < 3:
-                raise ValueError(f"{path}: line {number}: a face needs 3 corners")
-            faces.extend((corners[0], corners[i], corners[i + 1]) for i in range(1, len(corners) - 1))
-    positions = np.array(b" ".join(vertex_lines).split(), dtype=np.float64)
-    if positions.size != 3 * len(vertex_lines):
-        raise ValueError(f"{path}: a v line without exactly 3 coordinates")
-    return positions.reshape(-1, 3), np.array(faces, dtype=np.int64).reshape(-1, 3)
+from subdivide import argument_parser, frame_names, read_obj
 
 
 def read_positions(path, vertex_count):
@@ -96,22 +71,17 @@ def pc2_header(vertex_count, frame_count):
 
 
 def main():
-    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    parser.add_argument("input")
-    parser.add_argument("prefix")
+    parser = argument_parser(__doc__, "prefix")
     parser.add_argument("--levels", type=int, default=2)
-    parser.add_argument("--frames", type=int, default=0)
     parser.add_argument("--only", type=int, default=0)
     args = parser.parse_args()
     try:
-        names = sorted((n for n in os.listdir(args.input) if n.lower().endswith(".obj")), key=natural_key)
-        if args.frames > 0:
-            names = names[: args.frames]
-        if not names:
-            raise ValueError(f"{args.input}: no .obj frames")
+        names = frame_names(args.input, args.frames)
         if args.levels < 1:
             raise ValueError("--levels must be at least 1")
         positions, faces = read_obj(os.path.join(args.input, names[0]))
+        positions = np.array(positions, dtype=np.float64).reshape(-1, 3)
+        faces = np.array(faces, dtype=np.int64).reshape(-1, 3)
         levels = []  # per level: (vertex_count, faces, edges)
         vertex_count = positions.shape[0]
         for _ in range(args.levels):

@@ -247,7 +247,7 @@ int breakdown(const std::string& input, const std::string& rest, int repeats, ui
   print_part("residual modes' sum (int16 coefficients)", mode_sum, mode_bytes);
   print_part("copy out to float", copy_out, 8.0 * 3 * vertex_count);
   print_part("total of the above", frame + mode_sum + copy_out, 0);
-  print_part("reading the factor's arrays once (L, D, P, column starts)", read_factor, factor_bytes);
+  print_part("reading the factor's arrays once (L, D, P, panel offsets)", read_factor, factor_bytes);
   print_part("reading a plain array of the same bytes once", read_plain, factor_bytes);
   std::printf("solve3's work vector: %.1f MB (rows of 4 doubles, scattered into and gathered from)\n", work_vector_bytes / 1e6);
   return 0;

@@ -21,6 +21,7 @@ import path from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { launchBrowser } from '../test/browser.mjs';
 import { startServer } from '../test/static_server.mjs';
+import { fmt, fmtStat, run, stat } from './bench_common.mjs';
 
 const here = path.dirname(fileURLToPath(import.meta.url));
 const repo = path.resolve(here, '../../..');
@@ -40,15 +41,6 @@ const PLAY_SECONDS = 5;   // of play measured per player page
 const work = fs.mkdtempSync(path.join(os.tmpdir(), 'ltmc-web-bench-'));
 process.on('exit', () => fs.rmSync(work, { recursive: true, force: true }));  // also after a failure
 const log = (line) => console.error(`[bench] ${line}`);
-const run = (file, argv, env = {}) =>
-  execFileSync(file, argv, { encoding: 'utf8', maxBuffer: 1 << 26, env: { ...process.env, ...env } });
-const stat = (xs) => {
-  const s = [...xs].sort((a, b) => a - b), m = s.length >> 1;
-  return { median: s.length % 2 ? s[m] : (s[m - 1] + s[m]) / 2, min: s[0], max: s.at(-1) };
-};
-const fmt = (x, digits = 1) =>
-  Number.isFinite(x) ? x.toLocaleString('en-US', { minimumFractionDigits: digits, maximumFractionDigits: digits }) : '–';
-const fmtStat = (s, digits = 1) => `${fmt(s.median, digits)} (${fmt(s.min, digits)}–${fmt(s.max, digits)})`;
 const ratio = (a, b) => `${fmt(a / b, 2)}×`;
 const loadBefore = run('uptime', []).trim();
 

@@ -28,13 +28,13 @@
 //     tests/bench/scale.sh runs them, for the native figures beside the browser's.
 // Nothing here takes tests/bench's lock: on a shared machine run it under
 // `flock /tmp/ltmc-bench.lock node ...`, so that it does not overlap another benchmark.
-import { execFileSync } from 'node:child_process';
 import fs from 'node:fs';
 import os from 'node:os';
 import path from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { launchBrowser } from '../test/browser.mjs';
 import { startServer } from '../test/static_server.mjs';
+import { fmt, fmtStat, run, stat } from './bench_common.mjs';
 
 const here = path.dirname(fileURLToPath(import.meta.url));
 const repo = path.resolve(here, '../../..');
@@ -57,15 +57,6 @@ const draco3d = path.join(here, '../node_modules/draco3d');
 const work = fs.mkdtempSync(path.join(os.tmpdir(), 'ltmc-web-sequence-'));
 process.on('exit', () => fs.rmSync(work, { recursive: true, force: true }));  // also after a failure
 const log = (line) => console.error(`[sequence] ${line}`);
-const run = (file, argv, env = {}) =>
-  execFileSync(file, argv, { encoding: 'utf8', maxBuffer: 1 << 26, env: { ...process.env, ...env } });
-const stat = (xs) => {
-  const s = [...xs].sort((a, b) => a - b), m = s.length >> 1;
-  return { median: s.length % 2 ? s[m] : (s[m - 1] + s[m]) / 2, min: s[0], max: s.at(-1) };
-};
-const fmt = (x, digits = 1) =>
-  Number.isFinite(x) ? x.toLocaleString('en-US', { minimumFractionDigits: digits, maximumFractionDigits: digits }) : '–';
-const fmtStat = (s, digits = 1) => `${fmt(s.median, digits)} (${fmt(s.min, digits)}–${fmt(s.max, digits)})`;
 const loadBefore = run('uptime', []).trim();
 
 // ---- the original frames (PC2) and faces (the rest OBJ's, polygons as fans) ----

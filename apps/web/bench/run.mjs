@@ -47,7 +47,7 @@ const loadBefore = run('uptime', []).trim();
 // ---- inputs: the sequences, LTMC at the encoder's defaults, Draco frame by frame ----
 const dataDir = run(path.join(repo, '../shared/data/unpack'), ['crane', 'elephant-gallop']).trim();
 const craneDir = path.join(dataDir, 'crane');
-const files = { '/bench.html': path.join(here, 'page.html') };  // URL path -> file, for the server
+const files = { '/bench.html': path.join(here, 'page.html'), '/bench/draco_frame.js': path.join(here, 'draco_frame.js') };  // URL path -> file, for the server
 for (const name of ['draco_decoder_nodejs.js', 'draco_decoder.wasm']) files[`/draco3d/${name}`] = path.join(draco3d, name);
 const ltmc = {};
 for (const name of ['crane', 'elephant-gallop']) {
@@ -121,6 +121,7 @@ try {
   log(`decoding in Chromium, ${runs} runs of each decoder`);
   const page = await openPage('/bench.html');
   await page.addScriptTag({ url: '/draco3d/draco_decoder_nodejs.js' });  // a classic script: DracoDecoderModule
+  await page.addScriptTag({ url: '/bench/draco_frame.js' });  // dracoFrameReader
   decode = await page.evaluate(async ({ runs, url, draco }) => {
     const { LtmcDecoder } = await import('/ltmc.js');
     // Wrapped: the module is promise-like (as DRACOLoader notes).
@@ -138,29 +139,7 @@ try {
       let offset = 0;
       sets[name] = sizes.map((size) => new Int8Array(all, (offset += size) - size, size));
     }
-    // As DRACOLoader's worker: a decoder per buffer, positions and indices copied out of the heap.
-    function dracoFrame(array) {
-      const dd = new d3.Decoder();
-      try {
-        if (dd.GetEncodedGeometryType(array) !== d3.TRIANGULAR_MESH) throw new Error('not a mesh');
-        const mesh = new d3.Mesh();
-        const status = dd.DecodeArrayToMesh(array, array.byteLength, mesh);
-        if (!status.ok() || mesh.ptr === 0) throw new Error(`draco: ${status.error_msg()}`);
-        const attribute = dd.GetAttribute(mesh, dd.GetAttributeId(mesh, d3.POSITION));
-        const values = mesh.num_points() * attribute.num_components(), indices = mesh.num_faces() * 3;
-        let ptr = d3._malloc(values * 4);
-        dd.GetAttributeDataArrayForAllPoints(mesh, attribute, d3.DT_FLOAT32, values * 4, ptr);
-        const positions = new Float32Array(d3.HEAPF32.buffer, ptr, values).slice();
-        d3._free(ptr);
-        dd.GetTrianglesUInt32Array(mesh, indices * 4, (ptr = d3._malloc(indices * 4)));
-        const index = new Uint32Array(d3.HEAPF32.buffer, ptr, indices).slice();
-        d3._free(ptr);
-        d3.destroy(mesh);
-        return { positions, index };
-      } finally {
-        d3.destroy(dd);
-      }
-    }
+    const dracoFrame = dracoFrameReader(d3);
     const passes = { ltmc: async () => {
       await decoder.seek(0);
       for (let f = 0; f < frameCount; ++f) if (!(await decoder.nextFrame(xyz))) throw new Error(`LTMC ended at ${f}`);

@@ -118,6 +118,7 @@ if (nativeDir) {
 
 // ---- the browser ----
 const files = { '/bench.html': path.join(here, 'page.html'), '/bench/sequence_worker.js': path.join(here, 'sequence_worker.js'),
+  '/bench/draco_frame.js': path.join(here, 'draco_frame.js'),
                 '/f/sequence.ltmc': path.resolve(ltmcFile), '/f/draco.bin': dracoBin };
 for (const f of ['draco_decoder_nodejs.js', 'draco_decoder.wasm']) files[`/draco3d/${f}`] = path.join(draco3d, f);
 const server = await startServer(path.resolve(webDir), files);

@@ -8,7 +8,7 @@
 // Out: { ltmc: [per run: { openMs, frameMs: [ms per frame], firstIntermediateMs }], draco: [per run:
 // [ms per frame]], cold: the first (untimed) LTMC run, info, gopStarts, boxes: { ltmc, draco } of
 // checkFrames, counts, heap: bytes of each module's heap at the end } or { error }.
-importScripts('/draco3d/draco_decoder_nodejs.js');  // defines DracoDecoderModule
+importScripts('/draco3d/draco_decoder_nodejs.js', '/bench/draco_frame.js');  // DracoDecoderModule, dracoFrameReader
 
 self.onmessage = async ({ data }) => {
   try {
@@ -27,29 +27,7 @@ async function measure({ ltmc: file, draco: all, sizes, runs, checkFrames }) {
   let offset = 0;
   const frames = sizes.map((size) => new Int8Array(all, (offset += size) - size, size));
 
-  // As DRACOLoader's worker: a decoder per buffer, positions and indices copied out of the heap.
-  function dracoFrame(array) {
-    const dd = new d3.Decoder();
-    try {
-      if (dd.GetEncodedGeometryType(array) !== d3.TRIANGULAR_MESH) throw new Error('not a mesh');
-      const mesh = new d3.Mesh();
-      const status = dd.DecodeArrayToMesh(array, array.byteLength, mesh);
-      if (!status.ok() || mesh.ptr === 0) throw new Error(`draco: ${status.error_msg()}`);
-      const attribute = dd.GetAttribute(mesh, dd.GetAttributeId(mesh, d3.POSITION));
-      const values = mesh.num_points() * attribute.num_components(), indices = mesh.num_faces() * 3;
-      let ptr = d3._malloc(values * 4);
-      dd.GetAttributeDataArrayForAllPoints(mesh, attribute, d3.DT_FLOAT32, values * 4, ptr);
-      const positions = new Float32Array(d3.HEAPF32.buffer, ptr, values).slice();
-      d3._free(ptr);
-      dd.GetTrianglesUInt32Array(mesh, indices * 4, (ptr = d3._malloc(indices * 4)));
-      const index = new Uint32Array(d3.HEAPF32.buffer, ptr, indices).slice();
-      d3._free(ptr);
-      d3.destroy(mesh);
-      return { positions, index };
-    } finally {
-      d3.destroy(dd);
-    }
-  }
+  const dracoFrame = dracoFrameReader(d3);
   const box = (p) => [0, 1, 2].flatMap((k) => {
     let low = Infinity, high = -Infinity;
     for (let i = k; i < p.length; i += 3) low = Math.min(low, p[i]), (high = Math.max(high, p[i]));

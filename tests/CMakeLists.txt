@@ -43,6 +43,16 @@ target_compile_definitions(ltmc_tests PRIVATE LTMC_SAMPLE_DIR="${LTMC_SAMPLE_ROO
                                               LTMC_SOLVER_IS_CHOLMOD=$<STREQUAL:${LTMC_SOLVER},cholmod>)
 catch_discover_tests(ltmc_tests)
 
+# Test data for topology that changes at key frames: segment_sequence cuts a fixed-connectivity
+# sequence into segments, each simplified by meshoptimizer (Debian's libmeshoptimizer-dev) on its
+# first frame (tests/tools/segment_sequence.cpp).
+find_package(meshoptimizer CONFIG REQUIRED)
+add_executable(segment_sequence tools/segment_sequence.cpp)
+target_link_libraries(segment_sequence PRIVATE ltmc_meshio meshoptimizer::meshoptimizer CLI11::CLI11)
+add_test(NAME segment_sequence_keeps_one_connectivity_per_segment_and_the_same_bytes
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/segment_sequence_test.sh $<TARGET_FILE:segment_sequence>
+                 ${LTMC_SAMPLE_ROOT}/pcow-excerpt)
+
 # Decoders in many threads (issue 24): four threads over three files give a serial decode's frames.
 # Only libltmc's C API, so `cmake --build B --target test_decoder_threads` builds it alone; with
 # -DLTMC_SANITIZE=thread, ThreadSanitizer fails it on a race (.ci/tsan).

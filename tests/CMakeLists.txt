@@ -49,6 +49,10 @@ catch_discover_tests(ltmc_tests)
 find_package(meshoptimizer CONFIG REQUIRED)
 add_executable(segment_sequence tools/segment_sequence.cpp)
 target_link_libraries(segment_sequence PRIVATE ltmc_meshio meshoptimizer::meshoptimizer CLI11::CLI11)
+# key_frame_bytes: where an .ltmc file's bytes go, each KEYF split into its fields, for
+# tests/bench/per_frame_baseline.sh. A measurement tool, built only when asked for by name.
+add_executable(key_frame_bytes EXCLUDE_FROM_ALL tools/key_frame_bytes.cpp)
+target_link_libraries(key_frame_bytes PRIVATE ltmc_codec_common)
 add_test(NAME segment_sequence_keeps_one_connectivity_per_segment_and_the_same_bytes
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/segment_sequence_test.sh $<TARGET_FILE:segment_sequence>
                  ${LTMC_SAMPLE_ROOT}/pcow-excerpt)

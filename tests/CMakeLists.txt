@@ -43,20 +43,6 @@ target_compile_definitions(ltmc_tests PRIVATE LTMC_SAMPLE_DIR="${LTMC_SAMPLE_ROO
                                               LTMC_SOLVER_IS_CHOLMOD=$<STREQUAL:${LTMC_SOLVER},cholmod>)
 catch_discover_tests(ltmc_tests)
 
-# Test data for topology that changes at key frames: segment_sequence cuts a fixed-connectivity
-# sequence into segments, each simplified by meshoptimizer (Debian's libmeshoptimizer-dev) on its
-# first frame (tests/tools/segment_sequence.cpp).
-find_package(meshoptimizer CONFIG REQUIRED)
-add_executable(segment_sequence tools/segment_sequence.cpp)
-target_link_libraries(segment_sequence PRIVATE ltmc_meshio meshoptimizer::meshoptimizer CLI11::CLI11)
-# key_frame_bytes: where an .ltmc file's bytes go, each KEYF split into its fields, for
-# tests/bench/per_frame_baseline.sh. A measurement tool, built only when asked for by name.
-add_executable(key_frame_bytes EXCLUDE_FROM_ALL tools/key_frame_bytes.cpp)
-target_link_libraries(key_frame_bytes PRIVATE ltmc_codec_common)
-add_test(NAME segment_sequence_keeps_one_connectivity_per_segment_and_the_same_bytes
-         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/segment_sequence_test.sh $<TARGET_FILE:segment_sequence>
-                 ${LTMC_SAMPLE_ROOT}/pcow-excerpt)
-
 # Decoders in many threads (issue 24): four threads over three files give a serial decode's frames.
 # Only libltmc's C API, so `cmake --build B --target test_decoder_threads` builds it alone; with
 # -DLTMC_SANITIZE=thread, ThreadSanitizer fails it on a race (.ci/tsan).
@@ -126,6 +112,20 @@ endif()
 add_test(NAME uv_contract
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/uv/uv_contract.sh $<TARGET_FILE_DIR:ltmc-enc>
                  ${LTMC_SAMPLE_ROOT}/pcow-excerpt ${LTMC_SYSTEM_PYTHON3})
+
+# Test data for topology that changes at key frames: segment_sequence cuts a fixed-connectivity
+# sequence into segments, each simplified by meshoptimizer (Debian's libmeshoptimizer-dev) on its
+# first frame (tests/tools/segment_sequence.cpp); checked on the sample, plain and textured.
+find_package(meshoptimizer CONFIG REQUIRED)
+add_executable(segment_sequence tools/segment_sequence.cpp)
+target_link_libraries(segment_sequence PRIVATE ltmc_meshio meshoptimizer::meshoptimizer CLI11::CLI11)
+add_test(NAME segment_sequence_keeps_one_connectivity_per_segment_and_the_same_bytes
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/segment_sequence_test.sh $<TARGET_FILE:segment_sequence>
+                 ${LTMC_SAMPLE_ROOT}/pcow-excerpt ${LTMC_SYSTEM_PYTHON3})
+# key_frame_bytes: where an .ltmc file's bytes go, each KEYF split into its fields, for
+# tests/bench/per_frame_baseline.sh. A measurement tool, built only when asked for by name.
+add_executable(key_frame_bytes EXCLUDE_FROM_ALL tools/key_frame_bytes.cpp)
+target_link_libraries(key_frame_bytes PRIVATE ltmc_codec_common)
 
 # The Python module (apps/python), through pytest against ltmc-dec and ltmc-enc. Not in sanitizer
 # builds: ctypes dlopens libltmc into a Python without the ASan runtime.

@@ -2,10 +2,13 @@
 # segment_sequence on the sample (ctest segment_sequence_keeps_one_connectivity_per_segment_and_the_same_bytes):
 # three segments of 10 frames; within a segment every frame has the same vertex count and the same
 # f lines, the segments keep about the fraction of faces asked for, a second run writes the same
-# bytes, and bad input gets one line on stderr and a non-zero exit.
-# usage: segment_sequence_test.sh SEGMENT_SEQUENCE SAMPLE_DIR
+# bytes, and bad input gets one line on stderr and a non-zero exit. On the sample made textured
+# with a seam (tests/uv/make_textured.py), every corner of the output keeps a (position, texture
+# coordinate) pair of the input frame's, and the seam survives simplification.
+# usage: segment_sequence_test.sh SEGMENT_SEQUENCE SAMPLE_DIR [PYTHON3]
 set -euo pipefail
-tool=$1 sample=$2
+tool=$1 sample=$2 python=${3:-python3}
+here=$(cd "$(dirname "$0")" && pwd)
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 
@@ -42,5 +45,27 @@ for bad in "--segments 5:1" "--segments 0:1,0:0.5" "--segments 0:2" "--segments 
   [ "$(wc -l < "$work/err.txt")" -eq 1 ] || { echo "FAIL: $bad: not one line of error"; cat "$work/err.txt"; exit 1; }
 done
 if "$tool" "$work/missing" "$work/c" 2> "$work/err.txt"; then echo "FAIL: a missing input was accepted"; exit 1; fi
+"$python" "$here/../uv/make_textured.py" "$sample" "$work/textured" --frames 6 > /dev/null
+"$tool" "$work/textured" "$work/t" --segments 0:1,2:0.5,4:0.2 > /dev/null
+"$python" - "$work/textured" "$work/t" <<'PY'
+import sys
+def corners(path):
+    v, t, pairs = [], [], set()
+    for line in open(path):
+        w = line.split()
+        if w and w[0] == "v": v.append(tuple(w[1:4]))
+        elif w and w[0] == "vt": t.append(tuple(float(x) for x in w[1:3]))
+        elif w and w[0] == "f":
+            for c in w[1:]:
+                a, b = c.split("/")[:2]
+                pairs.add((tuple(float(x) for x in v[int(a) - 1]), t[int(b) - 1]))
+    return pairs, len(v), len(t)
+for number in range(6):
+    pairs_in = corners("%s/%d.obj" % (sys.argv[1], number + 1))[0]
+    pairs_out, vertices, entries = corners("%s/frame_%04d.obj" % (sys.argv[2], number))
+    if not pairs_out <= pairs_in: sys.exit("FAIL: frame %d has corners the input has not" % number)
+    if number == 0 and pairs_out != pairs_in: sys.exit("FAIL: the full segment lost corners")
+    if entries <= vertices: sys.exit("FAIL: frame %d lost its seam (%d entries, %d vertices)" % (number, entries, vertices))
+PY
 cat "$work/summary.txt"
 echo "segment_sequence: all checks passed"

@@ -46,9 +46,11 @@ class _Stop(Exception):
     pass
 
 
-def faces_and_vertices(path):
-    """The faces (§3.2 / §3.2b) and V, from the Python decoder, decoding only up to the first
-    frame (CONK's faces need the first key frame)."""
+def segment_layout(path):
+    """[(first frame, V, faces)] per segment, from the Python decoder: for a file of one topology
+    (SEQH's `segmented` clear) decoding only up to the first frame (CONK's faces need the first
+    key frame); for a segmented file (1.8, §3.2c) the whole file, each segment's faces being known
+    at its first KEYF. None when the decoder rejects the file before any frame's faces."""
     with open(path, "rb") as f:
         data = f.read()
 
@@ -59,17 +61,47 @@ def faces_and_vertices(path):
         d.run()
     except (_Stop, ltmc_decode.LtmcError):
         pass
-    return d.faces, (d.seq.V if d.seq else None)
+    if d.seq is None:
+        return None
+    if d.seq.segmented:
+        d = ltmc_decode.Decoder(data, lambda b: None)
+        try:
+            d.run()
+        except ltmc_decode.LtmcError:
+            pass
+    return [(s["frame"], s["V"], s["faces"]) for s in d.segments]
 
 
-def mean_edge(frames, faces):
-    """§4: mean length of the faces' edges, three per face, over all frames."""
+def split_frames(stream, layout):
+    """The float32 stream as one (n, V, 3) array per segment (the last one takes every frame
+    left), and whether bytes are left that are not a whole frame."""
+    out, pos = [], 0
+    for i, (first, V, _) in enumerate(layout):
+        fb = 12 * V
+        n = (len(stream) - pos) // fb
+        if i + 1 < len(layout):
+            n = min(n, layout[i + 1][0] - first)
+        out.append(np.frombuffer(stream[pos:pos + n * fb], "<f4").reshape(n, V, 3))
+        pos += n * fb
+        if i + 1 < len(layout) and n < layout[i + 1][0] - first:
+            break
+    return out, pos != len(stream)
+
+
+def edge_sum(frames, faces):
+    """§4: the lengths of the faces' edges, three per face, summed over the frames, and their count."""
     total, n = 0.0, 0
     for X in frames:
         X = X.astype(np.float64)
         for a, b in ((0, 1), (1, 2), (2, 0)):
             total += np.linalg.norm(X[faces[:, a]] - X[faces[:, b]], axis=1).sum()
             n += faces.shape[0]
+    return total, n
+
+
+def mean_edge(frames, faces):
+    """§4: mean length of the faces' edges, three per face, over all frames."""
+    total, n = edge_sum(frames, faces)
     return total / n
 
 
@@ -88,15 +120,17 @@ def compare(dec, path, expect=None):
     name = os.path.basename(path)
     rc_ref, ref, err_ref, t_ref = run([dec, "--stream", path])
     rc_py, py, err_py, t_py = run([sys.executable, os.path.join(HERE, "ltmc_decode.py"), path])
-    faces, V = faces_and_vertices(path)
-    if V is None:
+    layout = segment_layout(path)
+    if layout is None:
         ok = rc_ref != 0 and rc_py != 0 and not ref and not py
         return ok, f"{name}: both reject before any frame" if ok else \
             f"{name}: MISMATCH ref rc={rc_ref} py rc={rc_py} ({err_py})"
-    fb = 12 * V
-    nref, npy = len(ref) // fb, len(py) // fb
+    # Since 1.8 a segmented file's frames have their segment's V (§3.2c): split by the layout.
+    R_segs, ref_partial = split_frames(ref, layout)
+    P_segs, py_partial = split_frames(py, layout)
+    nref, npy = sum(x.shape[0] for x in R_segs), sum(x.shape[0] for x in P_segs)
     problems = []
-    if len(ref) % fb or len(py) % fb:
+    if ref_partial or py_partial:
         problems.append("a partial frame")
     if (rc_ref == 0) != (rc_py == 0):
         problems.append(f"ref rc={rc_ref} py rc={rc_py}" + (f" ({err_py})" if rc_py else
@@ -104,22 +138,32 @@ def compare(dec, path, expect=None):
     if nref != npy:
         problems.append(f"frames ref {nref} py {npy}")
     n = min(nref, npy)
-    R = np.frombuffer(ref[:n * fb], "<f4").reshape(n, V, 3)
-    P = np.frombuffer(py[:n * fb], "<f4").reshape(n, V, 3)
-    ulps = 0.0
-    if n and faces is not None:
-        L = mean_edge(R, faces)
-        absdiff = np.abs(R.astype(np.float64) - P.astype(np.float64))
-        diff = absdiff.max() / L
-        where = np.unravel_index(np.argmax(absdiff), R.shape)
-        ulps = (absdiff / np.spacing(np.abs(R))).max()
+    pairs, left = [], n        # per segment: reference and Python frames of the first n, faces
+    for (first, V, faces), R, P in zip(layout, R_segs, P_segs):
+        k = min(left, R.shape[0], P.shape[0])
+        if k:
+            pairs.append((first, R[:k], P[:k], faces))
+        left -= k
+    have_faces = all(f is not None for _, _, _, f in pairs)
+    ulps, diff, beyond, where = 0.0, 0.0, False, None
+    if n and have_faces:
+        total = count = 0
+        for _, R, _, faces in pairs:
+            t, c = edge_sum(R, faces)
+            total, count = total + t, count + c
+        L = total / count
+        for first, R, P, _ in pairs:
+            absdiff = np.abs(R.astype(np.float64) - P.astype(np.float64))
+            d = absdiff.max() / L
+            if not np.isfinite(d) or d > diff or where is None:
+                w = np.unravel_index(np.argmax(absdiff), R.shape)
+                diff, where = d, (first + w[0], w[1], w[2])
+            ulps = max(ulps, (absdiff / np.spacing(np.abs(R))).max())
+            # §4: each coordinate within 1e-5 mean edges, or one binary32 ulp where that is larger
+            bound = np.maximum(TOL * L, np.spacing(np.abs(R)).astype(np.float64))
+            beyond |= bool((absdiff > bound).any())
     else:
-        L, diff, where = float("nan"), 0.0, None
-    # §4: each coordinate within 1e-5 mean edges, or one binary32 ulp where that is larger
-    beyond = False
-    if n and faces is not None:
-        bound = np.maximum(TOL * L, np.spacing(np.abs(R)).astype(np.float64))
-        beyond = bool((absdiff > bound).any())
+        L = float("nan")
     if not np.isfinite(diff) or beyond:
         problems.append(f"largest difference {diff:.3g} mean edges at frame {where[0]} "
                         f"vertex {where[1]} coordinate {where[2]}")
@@ -134,7 +178,9 @@ def compare(dec, path, expect=None):
     status = "ok" if not problems else "MISMATCH: " + "; ".join(problems)
     rej = f", both reject after {n} frames ({err_py})" if rc_ref and rc_py else ""
     bits = " bit-identical" if ref == py else ""
-    return not problems, (f"{name}: {n} frames, V={V}, mean edge {L:.6g}, largest difference "
+    Vs = [V for _, V, _ in layout]
+    vdesc = f"V={Vs[0]}" if len(Vs) == 1 else f"{len(Vs)} segments, V={','.join(map(str, Vs))}"
+    return not problems, (f"{name}: {n} frames, {vdesc}, mean edge {L:.6g}, largest difference "
                           f"{diff:.3g} mean edges ({ulps:.3g} binary32 ulp){bits}{rej}{extra}; ref {t_ref:.2f} s, "
                           f"python {t_py:.2f} s: {status}")
 

@@ -1,11 +1,14 @@
 #!/usr/bin/python3
-"""An independent LTMC decoder, written from spec/ltmc-format.md (version 1.5) alone.
+"""An independent LTMC decoder, written from spec/ltmc-format.md (version 1.5, then 1.6-1.8's new
+text) alone.
 
     /usr/bin/python3 spec/reference/ltmc_decode.py IN.ltmc > OUT.raw
     /usr/bin/python3 spec/reference/ltmc_decode.py - < IN.ltmc > OUT.raw
+    /usr/bin/python3 spec/reference/ltmc_decode.py --check-sidx IN.ltmc
 
 writes what `ltmc-dec --stream IN.ltmc` writes: for every frame, V x y z triples of float32
-little-endian (§4 "Output"), frames back to back, no header.  On a file that breaks a
+little-endian (§4 "Output"), frames back to back, no header; in a segmented file (1.8, §3.2c)
+each frame has its own segment's V vertices, so the frames differ in size.  On a file that breaks a
 must-reject rule it prints one line on stderr, exits with status 1, and has written only the
 frames completed before the offending chunk (§4 "Conformance", R10).
 
@@ -19,6 +22,7 @@ and chunk order, §3.1-§3.6 one parser per chunk, §3.3 the key frame and the p
 §3.4 intermediate frames, §3.3/§3.3a residual modes, §4 output.
 """
 
+import copy
 import math
 import os
 import shutil
@@ -316,9 +320,12 @@ class SequenceHeader:
         if len(payload) != 36:
             fail("R11", f"SEQH payload of {len(payload)} bytes, not 36")
         (self.V, self.F, self.frame_count, self.fps, self.gop_length, self.max_clusters,
-         self.key_qp, self.s, reserved, self.h) = struct.unpack("<IIIfIIBBHd", payload)
-        if reserved:
-            fail("R3", "SEQH reserved field is not zero")
+         self.key_qp, self.s, flags, self.h) = struct.unpack("<IIIfIIBBHd", payload)
+        # §3.1, since 1.8: the u16 that was reserved is flags, bit 0 `segmented`, bits 1-15 reserved
+        if flags & ~1:
+            fail("R11", f"SEQH reserved flag bits set (flags 0x{flags:04x})")
+        self.segmented = bool(flags & 1)
+        self.first_frame = 0        # the first frame of the segment these V, F, h belong to
         for name, v, lim in (("vertex_count", self.V, limits.V), ("face_count", self.F, limits.F),
                              ("frame_count", self.frame_count, limits.frames),
                              ("max_clusters", self.max_clusters, limits.clusters)):
@@ -335,6 +342,32 @@ class SequenceHeader:
         self.memory = 1024 * self.V + 256 * self.F + 256 * self.max_clusters
         if self.memory > limits.memory:
             fail("R17", f"decoding needs about {self.memory >> 20} MiB, above the limit")
+
+    def segment(self, payload, next_frame, limits):
+        """§3.2c SEGM (since 1.8): a copy of this header with the new segment's V, F and h; the
+        file's fields (frame_count, max_clusters, s, ...) stay. Checks R22's fields (the payload
+        size, the reserved field, the frame_index, V and F against §5's limits and the memory
+        estimate with the file's max_clusters, the anchor step) before anything is allocated."""
+        if len(payload) != 24:
+            fail("R22", f"SEGM payload of {len(payload)} bytes, not 24")
+        frame_index, V, F, reserved, h = struct.unpack("<IIIId", payload)
+        if reserved:
+            fail("R22", "SEGM reserved field is not zero (R3)")
+        if frame_index != next_frame:
+            fail("R22", f"SEGM frame_index {frame_index} is not the next frame {next_frame}")
+        if frame_index >= self.frame_bound:
+            fail("R22", f"SEGM frame_index {frame_index} not below frame_count")
+        for name, v, lim in (("vertex_count", V, limits.V), ("face_count", F, limits.F)):
+            if v == 0 or v > lim:
+                fail("R22", f"SEGM {name} {v} is 0 or above the limit {lim} (R17)")
+        memory = 1024 * V + 256 * F + 256 * self.max_clusters
+        if memory > limits.memory:
+            fail("R22", f"the segment needs about {memory >> 20} MiB, above the limit (R17)")
+        if not (math.isfinite(h) and h > 0):
+            fail("R22", "SEGM anchor step is not a finite positive number")
+        seg = copy.copy(self)
+        seg.V, seg.F, seg.h, seg.memory, seg.first_frame = V, F, h, memory, frame_index
+        return seg
 
 
 # ----------------------------------------------------------------------------------------------
@@ -954,7 +987,10 @@ class KeyFrame:
                 fail("R13", "vertex map entry above the Draco mesh's point count")
             vmap = m.astype(np.int64)
         else:
-            if dec.vmap is None:
+            if dec.vmap is None:   # the file's first KEYF, or (since 1.8) a segment's (R13, R22)
+                if dec.seq.first_frame:
+                    fail("R22", f"the first KEYF of the segment at frame {dec.seq.first_frame} has "
+                         "no vertex map (R13)")
                 fail("R13", "the first KEYF has no vertex map")
             vmap = dec.vmap
         loose_count = rd.varint()
@@ -1000,7 +1036,7 @@ class Decoder:
         self.data = data
         self.out = out              # called with each frame's bytes (V x 3 float32)
         self.limits = limits
-        self.seq = None
+        self.seq = None             # SEQH, or since 1.8 SEQH with the segment's V, F, h (§3.1)
         self.faces = None           # (F, 3) input vertex indices, §3.2 / §3.2b
         self.conk = None            # listed points, until the first KEYF completes the faces
         self.texc = None            # TEXC's payload (§3.2a), until the faces are known
@@ -1010,6 +1046,13 @@ class Decoder:
         self.next_frame = 0
         self.frames_out = 0
         self.gop = None
+        # Since 1.8, per segment: its first frame, V, F, faces and texture coordinates (the
+        # one-topology file has one); and the offsets of the KEYF and SEGM chunks, and the
+        # last sidx payload, for check_seek_index().
+        self.segments = []
+        self.keyf_offsets = []      # (frame_index, offset)
+        self.segm_offsets = []      # offset of each SEGM
+        self.sidx = None
 
     # -- §3 chunks --------------------------------------------------------------------------
     def chunks(self):
@@ -1042,39 +1085,81 @@ class Decoder:
         major, minor = struct.unpack_from("<HH", data, 8)
         if major != 1:
             fail("R5", f"major version {major}, this decoder implements 1")
-        state = "SEQH"          # what the next critical chunk must be
+        # What the next critical chunk must be: SEQH; CONN (TEXC, then CONN or CONK); KEYF1 (the
+        # file's first KEYF); BODY (GOPs); since 1.8, after a SEGM: SEGCONN (the segment's TEXC,
+        # then its CONN or CONK) and SEGKEYF (the segment's first KEYF).
+        state = "SEQH"
         after_keyf = False      # the previous critical chunk was a KEYF (RMOD may follow)
         for name, payload, off in self.chunks():
             critical = "A" <= name[0] <= "Z"
             if not critical:
                 # R9: no ancillary chunk before CONN/CONK, nor between CONK and the first KEYF
-                if state in ("SEQH", "CONN") or (state == "KEYF1" and self.conk is not None):
+                # (of the file, or since 1.8 of a segment: R22 says at once, as R9). Between a
+                # SEGM and its connectivity, and between CONN and its KEYF, they are skipped.
+                if state in ("SEQH", "CONN") or (state in ("KEYF1", "SEGKEYF") and self.conk is not None):
                     fail("R9", f"ancillary chunk {name!r} at offset {off} before the connectivity is complete")
+                if name == "sidx":
+                    self.sidx = (payload, off)
                 continue        # R8: skip an unknown ancillary chunk (sidx is ignored, §3.5)
+            # §3.2c, R22: after a SEGM come its TEXC (optional) and its CONN or CONK, then its
+            # first KEYF, nothing else (a TEXC elsewhere is R20's, below)
+            if state == "SEGCONN" and name not in ("TEXC", "CONN", "CONK"):
+                fail("R22", f"{name} at offset {off}: a SEGM not followed by a TEXC, CONN or CONK")
+            if state == "SEGKEYF" and name not in ("KEYF", "TEXC"):
+                fail("R22", f"{name} at offset {off}: the segment's connectivity is not followed by "
+                     "its first KEYF")
             if name == "TEXC":
-                if state != "CONN" or self.texc is not None:
-                    fail("R20", f"TEXC at offset {off} not between SEQH and the connectivity, or again")
+                if state not in ("CONN", "SEGCONN"):
+                    fail("R20", f"TEXC at offset {off} not between SEQH or a SEGM and the connectivity")
+                if self.texc is not None:
+                    if state == "SEGCONN":
+                        fail("R22", f"TEXC at offset {off}: a SEGM followed by two TEXCs (R20)")
+                    fail("R20", f"TEXC at offset {off} again")
                 self.texc = payload
                 continue
             if name == "SEQH":
                 if state != "SEQH":
                     fail("R9", "SEQH again")
                 self.seq = SequenceHeader(payload, self.limits)
+                self.segments.append({"frame": 0, "V": self.seq.V, "F": self.seq.F,
+                                      "faces": None, "uvs": None})
                 state = "CONN"
             elif name in ("CONN", "CONK"):
-                if state != "CONN":
-                    fail("R9", f"{name} out of order")
+                if state not in ("CONN", "SEGCONN"):
+                    fail("R9", f"{name} at offset {off} out of order (the connectivity again)")
                 if name == "CONN":
                     self.faces = parse_conn(payload, self.seq)
                     self.read_texc()
                 else:
                     self.conk = parse_conk(payload, self.seq)
-                state = "KEYF1"
+                state = "KEYF1" if state == "CONN" else "SEGKEYF"
+            elif name == "SEGM":
+                # §3.2c (since 1.8): a new segment; R22
+                if self.seq is None:
+                    fail("R9", f"the first chunk is {name}, not SEQH")
+                if not self.seq.segmented:
+                    fail("R22", f"SEGM at offset {off} in a file whose SEQH has `segmented` clear")
+                if state in ("CONN", "KEYF1"):
+                    fail("R22", f"SEGM at offset {off} before the file's first KEYF")
+                self.end_gop("SEGM", "R22")
+                self.seq = self.seq.segment(payload, self.next_frame, self.limits)
+                # From here on the decoder knows nothing of the segment before.
+                self.faces = self.conk = self.texc = self.uvs = self.vmap = self.gop = None
+                self.orders = {}
+                self.segments.append({"frame": self.next_frame, "V": self.seq.V, "F": self.seq.F,
+                                      "faces": None, "uvs": None})
+                self.segm_offsets.append(off)
+                state = "SEGCONN"
             elif name == "KEYF":
-                if state not in ("KEYF1", "BODY"):
+                if state not in ("KEYF1", "BODY", "SEGKEYF"):
                     fail("R9", f"KEYF at offset {off} out of order")
+                if state == "SEGKEYF" and len(payload) >= 4 and \
+                        struct.unpack_from("<I", payload)[0] != self.seq.first_frame:
+                    fail("R22", f"KEYF at offset {off}: the segment's first KEYF is not of its "
+                         f"SEGM's frame_index {self.seq.first_frame}")
                 self.end_gop("KEYF")
                 self.key_frame(payload)
+                self.keyf_offsets.append((self.next_frame - 1, off))
                 state = "BODY"
                 after_keyf = True
                 continue
@@ -1105,13 +1190,16 @@ class Decoder:
             after_keyf = False
 
     def read_texc(self):
+        """Once the segment's faces are known (at CONN, or at the first KEYF after CONK)."""
+        self.segments[-1]["faces"] = self.faces
         if self.texc is not None:
             self.uvs = parse_texc(self.texc, np.asarray(self.faces), self.seq)
+            self.segments[-1]["uvs"] = self.uvs
 
-    def end_gop(self, what):
+    def end_gop(self, what, rule="R13"):
         g = self.gop
         if g is not None and g["modes"] is not None and g["m"] < g["modes"].L:
-            fail("R13", f"{what} arrives while the GOP's residual modes still cover "
+            fail(rule, f"{what} arrives while the GOP's residual modes still cover "
                  f"{g['modes'].L - g['m']} frames")
 
     # -- §3.3 -------------------------------------------------------------------------------
@@ -1350,16 +1438,81 @@ def _llround(x):
     return (t + np.where(up, np.sign(x), 0.0)).astype(np.int64)
 
 
+def check_seek_index(dec):
+    """§3.5, for a decoded file: reads its sidx as a reader that uses it must (R16, with the
+    segment list of a segmented file since 1.8), then checks that each entry names the KEYF of its
+    frame and each listed segment its SEGM. The front-to-back decoding ignores the sidx (§3.5
+    allows it); this is for `--check-sidx`. Raises LtmcError on an R16 violation; returns the
+    list of entries that name other chunks (which R16 does not reject: a seeking reader then walks
+    the chunk headers), empty when the index is right, or None without a sidx."""
+    if dec.sidx is None:
+        return None
+    payload, _ = dec.sidx
+    frame_count = dec.seq.frame_count or dec.frames_out   # §2.2: FEND's in an open-ended file
+    rd = Reader(payload, "sidx", "R16")
+    n = rd.varint()
+    if n > frame_count:
+        fail("R16", f"sidx: {n} entries, above frame_count {frame_count}")
+    entries, f, o = [], 0, 0
+    for i in range(n):
+        df, do = rd.varint(), rd.varint()
+        if i and (df == 0 or do == 0):
+            fail("R16", f"sidx entry {i} does not increase in both fields")
+        f, o = f + df, o + do
+        if f >= frame_count:
+            fail("R16", f"sidx entry {i}: frame {f} at or past frame_count {frame_count}")
+        entries.append((f, o))
+    segments = []
+    if dec.seq.segmented:       # since 1.8: m, then per segment after the first two varints
+        m = rd.varint()
+        if m >= n:
+            fail("R16", f"sidx segment list: m = {m} segments, not below n = {n} entries")
+        place = -1
+        for j in range(m):
+            gap, size = rd.varint(), rd.varint()
+            prev = place
+            place = place + 1 + gap
+            if place == 0 or place >= n or place <= prev:
+                fail("R16", f"sidx segment {j + 1}: first entry {place} at 0, at or after n = {n}, "
+                     "or not above the previous segment's")
+            segm = entries[place][1] - size
+            if segm <= entries[place - 1][1]:
+                fail("R16", f"sidx segment {j + 1}: SEGM offset {segm} at or before the previous "
+                     f"entry's KEYF at {entries[place - 1][1]}")
+            segments.append((place, segm))
+    rd.done()
+    wrong = []
+    keyfs = dict((o, f) for f, o in dec.keyf_offsets)
+    for i, (f, o) in enumerate(entries):
+        if keyfs.get(o) != f:
+            wrong.append(f"entry {i} (frame {f}, offset {o}) is not the KEYF of frame {f}")
+    if len(entries) != len(dec.keyf_offsets):
+        wrong.append(f"{len(entries)} entries for {len(dec.keyf_offsets)} KEYFs")
+    if dec.seq.segmented:
+        firsts = [s["frame"] for s in dec.segments[1:]]
+        if len(segments) != len(firsts):
+            wrong.append(f"{len(segments)} segments listed, {len(firsts)} SEGMs in the file")
+        for j, (place, segm) in enumerate(segments):
+            if j < len(firsts) and (entries[place][0] != firsts[j] or segm != dec.segm_offsets[j]):
+                wrong.append(f"segment {j + 1}: entry {place} (frame {entries[place][0]}), SEGM at "
+                             f"{segm}; the file's SEGM is at {dec.segm_offsets[j]}, frame {firsts[j]}")
+    return wrong
+
+
 def main(argv):
     prog = "ltmc_decode.py"
-    corner_uvs = len(argv) == 3 and argv[1] == "--corner-uvs"
-    if corner_uvs:
-        argv = argv[:1] + argv[2:]
-    if len(argv) != 2 or argv[1] in ("-h", "--help"):
+    opts = [a for a in argv[1:] if a in ("--corner-uvs", "--check-sidx")]
+    argv = [argv[0]] + [a for a in argv[1:] if a not in opts]
+    corner_uvs, check_sidx = "--corner-uvs" in opts, "--check-sidx" in opts
+    if len(argv) != 2 or argv[1] in ("-h", "--help") or (corner_uvs and check_sidx):
         sys.stderr.write(f"usage: {prog} IN.ltmc|- > OUT.raw  (float32 x y z per vertex, frames "
-                         "back to back, as ltmc-dec --stream)\n"
+                         "back to back, as ltmc-dec --stream; in a segmented file each frame has "
+                         "its segment's V)\n"
                          f"       {prog} --corner-uvs IN.ltmc > OUT.txt  (per corner of the faces, in "
-                         "their order: u v as %.9g, from TEXC; nothing without it)\n")
+                         "their order: u v as %.9g, from TEXC; nothing without it; in a segmented "
+                         "file, per segment after a line '# segment S frame F')\n"
+                         f"       {prog} --check-sidx IN.ltmc  (decodes, then checks the seek index "
+                         "(R16, §3.5) against the chunks; one line on stderr)\n")
         return 2
     try:
         if argv[1] == "-":
@@ -1376,11 +1529,30 @@ def main(argv):
         out.write(b)
         out.flush()
     try:
-        d = Decoder(data, write if not corner_uvs else (lambda b: None))
+        d = Decoder(data, write if not (corner_uvs or check_sidx) else (lambda b: None))
         d.run()
-        if corner_uvs and d.uvs is not None:
-            uv, corners = d.uvs
-            out.write("".join("%.9g %.9g\n" % (float(uv[e, 0]), float(uv[e, 1])) for e in corners).encode())
+        if corner_uvs and not d.seq.segmented:
+            if d.uvs is not None:
+                uv, corners = d.uvs
+                out.write("".join("%.9g %.9g\n" % (float(uv[e, 0]), float(uv[e, 1])) for e in corners).encode())
+        elif corner_uvs:
+            for i, sgm in enumerate(d.segments):
+                out.write(f"# segment {i} frame {sgm['frame']}\n".encode())
+                if sgm["uvs"] is not None:
+                    uv, corners = sgm["uvs"]
+                    out.write("".join("%.9g %.9g\n" % (float(uv[e, 0]), float(uv[e, 1]))
+                                      for e in corners).encode())
+        if check_sidx:
+            wrong = check_seek_index(d)
+            if wrong is None:
+                sys.stderr.write(f"{prog}: {argv[1]}: no sidx\n")
+            elif wrong:
+                sys.stderr.write(f"{prog}: error: {argv[1]}: sidx: " + "; ".join(wrong) + "\n")
+                return 1
+            else:
+                sys.stderr.write(f"{prog}: {argv[1]}: sidx ok: one entry per KEYF"
+                                 + (f", {len(d.segments) - 1} segments listed" if d.seq.segmented else "")
+                                 + "\n")
     except LtmcError as e:
         sys.stderr.write(f"{prog}: error: {argv[1]}: {e}\n")
         return 1

@@ -46,6 +46,46 @@ MeshSequence open_mesh_sequence(const std::string& input, const std::string& res
   return sequence;
 }
 
+void find_segments(MeshSequence& sequence, bool uvs, uint32_t first, uint32_t last) {
+  sequence.segments.clear();
+  auto mesh_at = [&](uint32_t index) {
+    MeshSequence::Segment mesh;
+    mesh.first_frame = mesh.anchor_frame = index;
+    if (index == 0 || sequence.cache) {  // read when the sequence was opened
+      mesh.vertex_count = sequence.vertex_count;
+      mesh.faces = sequence.faces;
+      if (uvs) mesh.corner_uvs = sequence.corner_uvs;
+      return mesh;
+    }
+    meshio::MeshData data = meshio::read_mesh(sequence.files.at(index));
+    if (data.face_count() == 0)
+      throw std::runtime_error(sequence.files[index] + " (frame " + std::to_string(index) + "): the mesh has no faces");
+    mesh.vertex_count = uint32_t(data.vertex_count());
+    mesh.faces = std::move(data.faces);
+    if (uvs) mesh.corner_uvs = std::move(data.corner_uvs);
+    return mesh;
+  };
+  // "first" (texture_coordinates_checked off): the segment's first frame's coordinates stand for
+  // all its frames'.
+  auto same_mesh = [&](const MeshSequence::Segment& a, const MeshSequence::Segment& b) {
+    return a.vertex_count == b.vertex_count && a.faces == b.faces &&
+           (!sequence.texture_coordinates_checked || a.corner_uvs == b.corner_uvs);
+  };
+  sequence.segments.push_back(mesh_at(first));
+  if (sequence.cache) return;
+  // A segment that began before `first`: its anchor frame is the earliest with its mesh.
+  if (first > 0 && same_mesh(mesh_at(first - 1), sequence.segments[0]))
+    for (uint32_t index = 0; index < first; ++index)
+      if (same_mesh(mesh_at(index), sequence.segments[0])) {
+        sequence.segments[0].anchor_frame = index;
+        break;
+      }
+  for (uint32_t index = first + 1; index <= last && index < sequence.frame_count; ++index) {
+    MeshSequence::Segment mesh = mesh_at(index);
+    if (!same_mesh(mesh, sequence.segments.back())) sequence.segments.push_back(std::move(mesh));
+  }
+}
+
 FrameSource mesh_frame_source(const MeshSequence& sequence) {
   // Frame files are read independently, so threads may read them at once; the point cache is one
   // open file, read one frame at a time.
@@ -62,18 +102,26 @@ FrameSource mesh_frame_source(const MeshSequence& sequence) {
       }
     }
     const std::string& file = sequence.files.at(index);
+    // The frame's segment, if the segments were found: its mesh is the one to match.
+    size_t s = sequence.segments.size();
+    while (s > 0 && sequence.segments[s - 1].first_frame > index) --s;
+    const bool in_segment = s > 0;
+    const uint32_t vertex_count = in_segment ? sequence.segments[s - 1].vertex_count : sequence.vertex_count;
+    const std::vector<uint32_t>& faces = in_segment ? sequence.segments[s - 1].faces : sequence.faces;
+    const std::vector<double>& corner_uvs = in_segment ? sequence.segments[s - 1].corner_uvs : sequence.corner_uvs;
+    const char* first = in_segment ? "its segment's first frame" : "the first frame";
     try {
       meshio::MeshData mesh = meshio::read_mesh(file);
-      if (mesh.vertex_count() != sequence.vertex_count) {
-        error = file + ": " + std::to_string(mesh.vertex_count()) + " vertices where the first frame has " +
-                std::to_string(sequence.vertex_count);
+      if (mesh.vertex_count() != vertex_count) {
+        error = file + ": " + std::to_string(mesh.vertex_count()) + " vertices where " + first + " has " +
+                std::to_string(vertex_count);
         return false;
       }
-      if (mesh.faces != sequence.faces) {
-        error = file + ": its faces differ from the first frame's";
+      if (mesh.faces != faces) {
+        error = file + ": its faces differ from " + first + "'s";
         return false;
       }
-      if (sequence.texture_coordinates_checked && !mesh.corner_uvs.empty() && mesh.corner_uvs != sequence.corner_uvs) {
+      if (sequence.texture_coordinates_checked && !mesh.corner_uvs.empty() && mesh.corner_uvs != corner_uvs) {
         error = file + " (frame " + std::to_string(index) + "): its texture coordinates differ from the first frame's" +
                 " (ltmc-enc --uv first takes the first frame's)";
         return false;

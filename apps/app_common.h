@@ -27,13 +27,31 @@ struct MeshSequence {
   // none. With texture_coordinates_checked, every later frame that has any must carry the same.
   std::vector<double> corner_uvs;
   bool texture_coordinates_checked = true;
+  // A folder of frames whose topology changes (find_segments): runs of frames over one mesh, the
+  // first one's being `faces`, `vertex_count` and `corner_uvs` above. Empty until found.
+  struct Segment {
+    uint32_t first_frame = 0;
+    uint32_t vertex_count = 0;
+    std::vector<uint32_t> faces;
+    std::vector<double> corner_uvs;
+    // The earliest frame of the input with this mesh, whose geometry gives a piece's anchor step
+    // (every piece of a segment finds the same one).
+    uint32_t anchor_frame = 0;
+  };
+  std::vector<Segment> segments;
 };
 
 // Lists the frames (folder or printf pattern) and reads the first, or opens a .pc2/.mdd with the
 // faces of `rest_mesh` (required for point caches, which store none). Throws std::runtime_error.
 MeshSequence open_mesh_sequence(const std::string& input, const std::string& rest_mesh = {});
+// Reads the frame files first..last of the sequence and starts a segment wherever the vertex
+// count, the faces or (with texture_coordinates_checked) the texture coordinates differ from the
+// frame before's; with `uvs` false the texture coordinates are left out. The first segment is
+// frame first's, whose anchor frame is found from frame 0 on, and whose start is given as `first`.
+// A point cache is one segment. Throws std::runtime_error naming the file at fault.
+void find_segments(MeshSequence& sequence, bool uvs, uint32_t first, uint32_t last);
 // A FrameSource over the files that checks each frame against the first one's connectivity (and
-// texture coordinates, unless the sequence says not to).
+// texture coordinates, unless the sequence says not to), or its segment's once they are found.
 FrameSource mesh_frame_source(const MeshSequence& sequence);
 
 // Frames first..last (inclusive, 0-based) of a sequence: what ltmc-enc --frames A:B encodes.

@@ -65,6 +65,10 @@ int main(int argc, char** argv) {
                                        "or pc2 with --stream")
                             ->check(CLI::IsMember({"obj", "ply", "raw", "pc2"}));
   auto* stream_flag = cli.add_flag("--stream", stream, "write raw float32 frames to stdout as they are decoded");
+  bool segments = false;
+  cli.add_flag("--segments", segments,
+               "with --stream --format raw, also a file whose topology changes: each frame with its segment's vertex "
+               "count, back to back (ltmc-info --json lists the segments)");
   cli.add_flag("-y,--overwrite", overwrite, "replace OUTDIR if it exists");
   stream_flag->excludes(out_option);
   ltmc::format::DecodeLimits limits;
@@ -112,7 +116,23 @@ int main(int argc, char** argv) {
       throw std::runtime_error(name + ": open-ended (a live stream): its frame count comes at its end, but a point "
                                       "cache's header needs it first" +
                                (stream ? std::string(" (use --format raw)") : std::string()));
+    // One vertex count for the whole file: a raw stream and a point cache have no place for another.
+    if (segments && (!stream || file_format != "raw")) throw std::runtime_error("--segments is for --stream --format raw");
+    const bool one_vertex_count = (stream && !segments) || point_cache;
+    const std::string one_topology_only =
+        std::string(stream ? "--stream" : "a point cache") +
+        " needs one vertex count for the whole file; decode it to frame files with -o DIR --format obj";
+    uint32_t change = 0;
+    if (one_vertex_count && decoder.first_topology_change(change))
+      throw std::runtime_error(name + ": the topology changes at frame " + std::to_string(change) + ", and " +
+                               one_topology_only);
     std::vector<float> xyz;
+    // From a pipe the change is met when it comes: the frames before it are out, and the run fails.
+    auto check_one_topology = [&] {
+      if (one_vertex_count && decoder.segment() > 0)
+        throw std::runtime_error(name + ": the topology changes at frame " + std::to_string(decoder.frames_decoded() - 1) +
+                                 ", and " + one_topology_only);
+    };
 
     if (stream) {
       std::vector<uint8_t> buffer;
@@ -125,6 +145,7 @@ int main(int argc, char** argv) {
         auto status = decoder.next_frame(xyz);
         if (status == ltmc::SequenceDecoder::Status::kEnd) break;
         if (status == ltmc::SequenceDecoder::Status::kError) throw std::runtime_error(name + ": " + decoder.error());
+        check_one_topology();
         write_little_endian(xyz, buffer);
         if (std::fwrite(buffer.data(), 1, buffer.size(), stdout) != buffer.size() || std::fflush(stdout) != 0)
           throw std::runtime_error("stdout: write error");
@@ -141,6 +162,7 @@ int main(int argc, char** argv) {
           auto status = decoder.next_frame(xyz);
           if (status == ltmc::SequenceDecoder::Status::kEnd) break;
           if (status == ltmc::SequenceDecoder::Status::kError) throw std::runtime_error(name + ": " + decoder.error());
+          check_one_topology();
           writer.write_frame(xyz.data());
         }
         writer.finish();
@@ -151,9 +173,14 @@ int main(int argc, char** argv) {
       std::filesystem::create_directories(pending.temporary_path());
       // Texture coordinates (1.5) go into every frame file: OBJ takes them per corner; PLY per
       // vertex, so a file with seams (a vertex with two coordinates) writes PLY frames without them.
+      // Each segment (1.8) has its own faces and coordinates, taken at its first frame.
       std::optional<ltmc::meshio::TextureCoordinates> uvs;
       std::vector<float> uv_per_vertex;
-      if (const ltmc::format::TextureCoordinatesChunk* chunk = decoder.texture_coordinates()) {
+      auto take_texture_coordinates = [&] {
+        uvs.reset();
+        uv_per_vertex.clear();
+        const ltmc::format::TextureCoordinatesChunk* chunk = decoder.texture_coordinates();
+        if (!chunk) return;
         uvs.emplace();
         for (uint32_t e = 0; e < chunk->entry_count(); ++e) uvs->uv.insert(uvs->uv.end(), {chunk->u(e), chunk->v(e)});
         uvs->corners = chunk->corners;
@@ -166,11 +193,13 @@ int main(int argc, char** argv) {
                        name.c_str());
           uv_per_vertex.clear();
         }
-      }
+      };
+      uint32_t segment = UINT32_MAX;
       while (true) {
         auto status = decoder.next_frame(xyz);
         if (status == ltmc::SequenceDecoder::Status::kEnd) break;
         if (status == ltmc::SequenceDecoder::Status::kError) throw std::runtime_error(name + ": " + decoder.error());
+        if (decoder.segment() != segment) segment = decoder.segment(), take_texture_coordinates();
         uint32_t index = decoder.frames_decoded() - 1;
         std::string path = (std::filesystem::path(pending.temporary_path()) / frame_name(index, count, file_format)).string();
         if (file_format == "obj")

@@ -14,6 +14,7 @@
 #include <thread>
 
 #include "app_common.h"
+#include "codec/encoder/segment_encoding.h"
 #include "codec/encoder/sequence_encoder.h"
 #include "decoded_error.h"
 #include "encode_report.h"
@@ -73,14 +74,27 @@ uint64_t available_memory() {
 
 // The file's size by part, on `out` (stderr when the file itself goes to stdout).
 void print_summary(std::FILE* out, const std::string& output, uint32_t frames, uint32_t vertex_count,
-                   size_t face_count, const ltmc::PartSizes& sizes) {
-  const double vertex_frames = double(vertex_count) * frames;
+                   size_t face_count, const ltmc::PartSizes& sizes,
+                   const std::vector<ltmc::SegmentInput>& segments = {}) {
+  double vertex_frames = double(vertex_count) * frames;
   auto line = [&](const char* name, uint64_t bytes_of_part) {
     std::fprintf(out, "  %-13s %10llu bytes  %7.3f bpvf\n", name, static_cast<unsigned long long>(bytes_of_part),
                  8.0 * double(bytes_of_part) / vertex_frames);
   };
-  std::fprintf(out, "%s: %u frames, %u vertices, %zu faces\n", output == "-" ? "stdout" : output.c_str(), frames,
-               vertex_count, face_count);
+  if (segments.size() > 1) {  // bpvf over each segment's vertices
+    vertex_frames = 0;
+    uint32_t fewest = UINT32_MAX, most = 0;
+    for (const ltmc::SegmentInput& segment : segments) {
+      vertex_frames += double(segment.vertex_count) * segment.frame_count;
+      fewest = std::min(fewest, segment.vertex_count);
+      most = std::max(most, segment.vertex_count);
+    }
+    std::fprintf(out, "%s: %u frames in %zu segments, %u to %u vertices\n", output == "-" ? "stdout" : output.c_str(),
+                 frames, segments.size(), fewest, most);
+  } else {
+    std::fprintf(out, "%s: %u frames, %u vertices, %zu faces\n", output == "-" ? "stdout" : output.c_str(), frames,
+                 vertex_count, face_count);
+  }
   line("key frames", sizes.key_frames);
   line("connectivity", sizes.connectivity);
   line("labels", sizes.labels);
@@ -489,13 +503,39 @@ int main(int argc, char** argv) {
     const ltmc::app::FrameRange range = piece_only ? ltmc::app::parse_frame_range(frame_range, sequence.frame_count)
                                                    : ltmc::app::FrameRange{0, sequence.frame_count - 1};
     const uint32_t frames = range.count();
+    // Where the topology changes, a segment starts (format 1.8); a sequence of one mesh is one.
+    ltmc::app::find_segments(sequence, uv_policy != "none", range.first, range.last);
     ltmc::FrameSource whole = ltmc::app::mesh_frame_source(sequence);
-    if (piece_only) {  // every piece quantises anchors alike, so their sequence headers match
-      std::vector<double> first_frame;
-      std::string error;
-      if (!whole(0, first_frame, error)) throw std::runtime_error(error);
-      options.anchor_step = ltmc::default_anchor_step(first_frame, options.anchor_step_log2);
+    // The segments within the range, their frames counted from its first. A piece takes its
+    // segments' anchor steps from their first frames in the whole input, so that the pieces of a
+    // segment have the same sequence header and join without a segment at each join.
+    std::vector<ltmc::SegmentInput> segments;
+    for (size_t s = 0; s < sequence.segments.size(); ++s) {
+      const ltmc::app::MeshSequence::Segment& in = sequence.segments[s];
+      const uint32_t end = s + 1 < sequence.segments.size() ? sequence.segments[s + 1].first_frame : range.last + 1;
+      const uint32_t first = in.first_frame, last = end - 1;
+      ltmc::SegmentInput segment;
+      segment.first_frame = first - range.first;
+      segment.frame_count = last - first + 1;
+      segment.vertex_count = in.vertex_count;
+      segment.faces = in.faces;
+      if (!in.corner_uvs.empty()) segment.texture_coordinates = std::make_shared<const std::vector<double>>(in.corner_uvs);
+      if (piece_only) {
+        std::vector<double> first_frame;
+        std::string error;
+        if (sequence.cache || in.anchor_frame == range.first) {
+          if (!whole(in.anchor_frame, first_frame, error)) throw std::runtime_error(error);
+        } else {  // a frame before the piece: its mesh is this segment's, as find_segments found
+          first_frame = ltmc::meshio::read_mesh(sequence.files.at(in.anchor_frame)).positions;
+        }
+        segment.anchor_step = ltmc::default_anchor_step(first_frame, options.anchor_step_log2);
+      }
+      segments.push_back(std::move(segment));
     }
+    if (segments.size() > 1 && !report.empty())
+      throw std::runtime_error("--report: the input's topology changes at frame " +
+                               std::to_string(segments[1].first_frame + range.first) +
+                               ", and the report measures a sequence of one topology; encode its segments apart");
     ltmc::FrameSource piece = [&](uint32_t t, std::vector<double>& xyz, std::string& e) {
       return whole(range.first + t, xyz, e);
     };
@@ -512,8 +552,7 @@ int main(int argc, char** argv) {
     std::vector<ltmc::FrameRecord> records;
     std::vector<ltmc::GopRecord> gops;  // measured only for the report or a target
     const auto started = std::chrono::steady_clock::now();
-    bool ok = ltmc::encode_sequence(options, sequence.faces, sequence.vertex_count, frames, piece, bytes, sizes, error,
-                                    progress, &records,
+    bool ok = ltmc::encode_segments(options, segments, piece, bytes, sizes, error, progress, &records,
                                     report.empty() && target.empty() ? nullptr : &gops);
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
     if (show_progress) std::fprintf(stderr, "\n");
@@ -550,7 +589,7 @@ int main(int argc, char** argv) {
       throw;
     }
     print_summary(output == "-" ? stderr : stdout, output, frames, sequence.vertex_count, sequence.faces.size() / 3,
-                  sizes);
+                  sizes, segments);
     return 0;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "ltmc-enc: %s\n", e.what());

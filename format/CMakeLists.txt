@@ -12,6 +12,7 @@ add_library(ltmc_format STATIC
   intermediate_frame_chunk.cpp
   intermediate_gop_chunk.cpp
   seek_index_chunk.cpp
+  segment_chunk.cpp
   texture_coordinates_chunk.cpp
   chunk_assembler.cpp)
 target_include_directories(ltmc_format PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)

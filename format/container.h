@@ -12,13 +12,13 @@ namespace ltmc::format {
 
 constexpr uint8_t kMagic[8] = {0x89, 'L', 'T', 'M', 'C', '\r', '\n', 0x1A};
 constexpr uint16_t kVersionMajor = 1;
-// 1.7: mode coefficients in a depth-first order; 1.6: split mode coefficients, the vertex map by neighbours, a GOP's intermediate frames in one
+// 1.8: segments, a topology that changes at key frames (SEGM); 1.7: mode coefficients in a depth-first order; 1.6: split mode coefficients, the vertex map by neighbours, a GOP's intermediate frames in one
 // chunk (INTG); 1.5: texture coordinates (TEXC); 1.4: open-ended files, map deltas (spec §7)
-constexpr uint16_t kVersionMinor = 7;
-// The minor version a writer puts in a file. Every GOP's residual modes are written in 1.7's
-// order, and the header goes out before the first GOP is coded (a live encoder), so every file
-// is a 1.7 file; a file joined by ltmc-cat too, since a 1.7 decoder reads the older pieces' chunks.
-constexpr uint16_t kWrittenMinorVersion = 7;
+constexpr uint16_t kVersionMinor = 8;
+// The minor version a writer puts in a file. The header goes out before the encoder knows whether
+// the topology will change (a live encoder), so every file is a 1.8 file; a file joined by
+// ltmc-cat too, since a 1.8 decoder reads the older pieces' chunks.
+constexpr uint16_t kWrittenMinorVersion = 8;
 // Where the minor version lies in the file header.
 constexpr size_t kMinorVersionOffset = 10;
 constexpr size_t kFileHeaderSize = 12;

@@ -23,7 +23,7 @@ std::vector<uint8_t> serialize(const SequenceHeader& h) {
   w.u32(h.max_clusters);
   w.u8(h.key_frame_qp);
   w.u8(h.matrix_step_log2);
-  w.u16(0);  // reserved
+  w.u16(h.segmented ? 1 : 0);  // flags
   w.f64(h.anchor_step);
   return w.take();
 }
@@ -56,10 +56,11 @@ bool parse(const std::vector<uint8_t>& payload, const DecodeLimits& limits, Sequ
   h.max_clusters = r.u32();
   h.key_frame_qp = r.u8();
   h.matrix_step_log2 = r.u8();
-  uint16_t reserved = r.u16();
+  const uint16_t flags = r.u16();
   h.anchor_step = r.f64();
   if (!r.ok() || !r.at_end()) return malformed("sequence header has the wrong size");
-  if (reserved != 0) return malformed("sequence header: reserved field is not zero");
+  if (flags & ~1u) return malformed("sequence header: a reserved flag bit is set");
+  h.segmented = (flags & 1) != 0;
   const struct {
     const char* name;
     uint32_t value, limit;

@@ -34,6 +34,9 @@ struct SequenceHeader {
   uint8_t key_frame_qp = 0;      // Draco position quantisation bits (informative)
   uint8_t matrix_step_log2 = 0;  // matrix entries are integers times 2^-matrix_step_log2
   double anchor_step = 0;        // anchor coordinates are integers times anchor_step
+  // Flags bit 0 (since 1.8): the topology may change, at SEGM chunks (spec §3.2c). Then
+  // vertex_count, face_count and anchor_step are the first segment's.
+  bool segmented = false;
 };
 
 // `header` as the chunks after it are checked against: an open-ended file's frame count, not

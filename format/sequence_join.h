@@ -1,5 +1,5 @@
 #pragma once
-// Joining .ltmc files of one mesh into one, chunk by chunk, without re-encoding: the pieces that
+// Joining .ltmc files into one, chunk by chunk, without re-encoding: the pieces that
 // `ltmc-enc --frames A:B` writes become the whole sequence again (ltmc-cat).
 #include <cstddef>
 #include <cstdint>
@@ -23,20 +23,25 @@ struct JoinSummary {
   uint32_t frame_count = 0;
   uint32_t key_frames = 0;
   uint32_t vertex_maps_left_out = 0;  // key-frame vertex maps equal to the one already in force
+  uint32_t segments = 0;              // 1 for a file of one topology
 };
 
 // Writes to `out` one .ltmc file holding the frames of `pieces`, in order, one after another.
-// Every piece must be a whole file whose sequence header equals the first piece's in all fields
-// but frame_count, and whose faces are the first piece's. The joined file keeps the first piece's
-// SEQH (with the summed frame count) and CONN (or CONK); each KEYF and INTF is copied with its frame index
-// moved on by the frames before it and a new CRC; the seek index is written anew, then FEND.
+// Every piece must be a whole file of the first piece's frame rate and matrix step. Where a
+// piece's mesh (its vertex count, faces, texture coordinates or anchor step) is the one in force,
+// the joined file goes on with it; where it differs, the joined file starts a segment (format
+// 1.8, spec §3.2c): a SEGM, then the piece's TEXC and CONN or CONK as they were. Pieces that are
+// segmented themselves bring their segments. The joined file keeps the first piece's SEQH (with
+// the summed frame count, the largest cluster count, and the segmented flag where it has a
+// segment), TEXC and CONN (or CONK); each KEYF and INTF is copied with its frame index moved on by
+// the frames before it and a new CRC; the seek index is written anew, then FEND.
 // A GOP boundary falls at every join (spec §2 allows a key frame at any frame). A piece's first
 // key frame must carry a vertex map; where it equals the map already in force, it is left out,
 // as the encoder itself does. Unknown ancillary chunks and old seek indexes are dropped, since
 // their contents cannot be renumbered.
 //
 // Decoding the result gives exactly the frames of decoding the pieces one after another: each
-// KEYF resets all decoder state but the vertex map. Safe on untrusted input: each piece's chunks
+// KEYF resets all decoder state but the vertex map, and each SEGM that too. Safe on untrusted input: each piece's chunks
 // and fields are checked as a decoder would (CRCs, order, frame indices, counts, limits; not the
 // Draco meshes or the reconstructions). False with `error` naming the piece at fault; `out` is
 // then unspecified.
@@ -45,8 +50,8 @@ struct JoinSummary {
 // which gives them from that KEYF (the codec's Draco decode; this layer has none). The joined file
 // keeps the first piece's CONN or CONK.
 //
-// Texture coordinates (TEXC, format 1.5): every piece must give each corner the same coordinates
-// as the first piece (or none, like it); the joined file keeps the first piece's TEXC.
+// Texture coordinates (TEXC, format 1.5) are part of the mesh: a piece whose corners take other
+// coordinates than the segment in force's (or has them where it has none) starts a segment.
 //
 // A vertex map coded by neighbours (format 1.6) needs the Draco faces too: with
 // `key_frames.vertex_map`, it is formed and left out where it equals the map in force, as a map of

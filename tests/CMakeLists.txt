@@ -25,6 +25,7 @@ add_executable(ltmc_tests
   test_encoder_properties.cpp
   test_point_cache.cpp
   test_sequence_join.cpp
+  test_segments.cpp
   test_error_heatmap.cpp
   test_residual_modes.cpp
   test_residual_modes_chunk.cpp

@@ -109,7 +109,29 @@ check "a frame with other vertices names the file" bash -c "! '$tools/ltmc-enc' 
 mkdir "$work/faces"
 cp "$sample/1.obj" "$work/faces/"
 awk '/^f/ && !done {print "f " $2 " " $4 " " $3; done=1; next} {print}' "$sample/2.obj" > "$work/faces/2.obj"
-check "a frame whose faces differ names the file" bash -c "! '$tools/ltmc-enc' '$work/faces' -o '$work/f.ltmc' 2>'$work/err' && grep -q '2.obj: its faces differ' '$work/err' && [ ! -e '$work/f.ltmc' ]"
+check "a frame whose faces differ starts a segment there" bash -c "'$tools/ltmc-enc' '$work/faces' -o '$work/f.ltmc' >/dev/null && '$tools/ltmc-info' '$work/f.ltmc' | grep -q '2 segments'"
+# The same triangles (each as its corners from the lowest, turned, not flipped) in two OBJ files.
+same_triangles() {
+  /usr/bin/python3 - "$1" "$2" <<'PY'
+import sys
+def triangles(path):
+    out = []
+    for line in open(path):
+        if line.startswith("f "):
+            c = [int(t.split("/")[0]) for t in line.split()[1:]]
+            k = c.index(min(c))
+            out.append(tuple(c[k:] + c[:k]))
+    return sorted(out)
+sys.exit(0 if triangles(sys.argv[1]) == triangles(sys.argv[2]) else 1)
+PY
+}
+check "  ... which ltmc-dec writes with each frame's faces" bash -c "'$tools/ltmc-dec' '$work/f.ltmc' -o '$work/f-obj'" && \
+  check "  ... (frame 0's faces and frame 1's)" same_triangles "$work/f-obj/frame_0000.obj" "$work/faces/1.obj" && \
+  check "  ... (frame 1's)" same_triangles "$work/f-obj/frame_0001.obj" "$work/faces/2.obj"
+check "  ... and --stream refuses in one line naming the frame and --format obj" bash -c "! '$tools/ltmc-dec' '$work/f.ltmc' --stream 2>'$work/err' >/dev/null && [ \$(wc -l < '$work/err') -eq 1 ] && grep -q 'changes at frame 1.*--format obj' '$work/err'"
+check "  ... also from a pipe, after the frames before it" bash -c "! cat '$work/f.ltmc' | '$tools/ltmc-dec' - --stream 2>'$work/err' >'$work/f.raw' && grep -q 'changes at frame 1' '$work/err' && [ \$(stat -c %s '$work/f.raw') -eq \$((2904 * 12)) ]"
+check "  ... and a point cache likewise" bash -c "! '$tools/ltmc-dec' '$work/f.ltmc' -o '$work/f.pc2' 2>'$work/err' && grep -q 'changes at frame 1' '$work/err' && [ ! -e '$work/f.pc2' ]"
+check "  ... and --stream --segments writes each frame with its segment's vertices" bash -c "'$tools/ltmc-dec' '$work/f.ltmc' --stream --segments > '$work/f.raw' && [ \$(stat -c %s '$work/f.raw') -eq \$((2 * 2904 * 12)) ]"
 mkdir "$work/empty"
 check "an empty folder is one line and non-zero" bash -c "! '$tools/ltmc-enc' '$work/empty' -o '$work/e.ltmc' 2>'$work/err' && [ \$(wc -l < '$work/err') -eq 1 ] && [ ! -e '$work/e.ltmc' ]"
 printf 'v 0 0 0\nv 1 0 0\nv 0 1 0\nv nan 0 0\nf 1 2 3\n' > "$work/bad/3.obj"

@@ -49,13 +49,19 @@ refused() {  # refused PATTERN FILES...: ltmc-cat must fail with PATTERN in its 
 mkdir "$work/own"
 for i in 26 27 28; do cp "$sample/$i.obj" "$work/own/"; done
 "$tools/ltmc-enc" "$work/own" -o "$work/own.ltmc" "${fast[@]}" >/dev/null
-check "a piece encoded without --frames is refused (its anchor step)" refused "own.ltmc: .*anchor step" "$work/a.ltmc" "$work/own.ltmc"
+# A piece of its own anchor step, or of another mesh, starts a segment (format 1.8).
+joined_as_pieces() {  # joined_as_pieces A B: ltmc-cat A B decodes to A's frames then B's, in 2 segments
+  "$tools/ltmc-cat" "$1" "$2" -o "$work/seg.ltmc" >/dev/null && "$tools/ltmc-info" "$work/seg.ltmc" | grep -q '2 segments' &&
+    cmp -s <("$tools/ltmc-dec" --stream --segments "$work/seg.ltmc") \
+      <("$tools/ltmc-dec" --stream "$1"; "$tools/ltmc-dec" --stream "$2") && rm "$work/seg.ltmc"
+}
+check "a piece encoded without --frames starts a segment (its own anchor step)" joined_as_pieces "$work/a.ltmc" "$work/own.ltmc"
 mkdir "$work/other"
 for i in 26 27 28; do
   awk '/^f/ && !done {print "f " $2 " " $4 " " $3; done=1; next} {print}' "$sample/$i.obj" > "$work/other/$i.obj"
 done
 "$tools/ltmc-enc" "$work/other" -o "$work/other.ltmc" "${fast[@]}" >/dev/null
-check "a file of another mesh is refused" refused "other.ltmc: not the same" "$work/a.ltmc" "$work/other.ltmc"
+check "a file of another mesh starts a segment" joined_as_pieces "$work/a.ltmc" "$work/other.ltmc"
 head -c $(($(stat -c %s "$work/b.ltmc") / 2)) "$work/b.ltmc" > "$work/cut.ltmc"
 check "a cut file is refused" refused "cut.ltmc: " "$work/a.ltmc" "$work/cut.ltmc"
 printf 'not an ltmc file' > "$work/junk.ltmc"

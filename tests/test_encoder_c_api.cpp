@@ -396,7 +396,7 @@ TEST_CASE("encoder C API: set_uvs before the first frame gives the file texture 
   ltmc_info info;
   REQUIRE(ltmc_decoder_get_info(d, &info) == LTMC_OK);
   REQUIRE(info.uv_count > 0);
-  REQUIRE(info.version_minor == 7);  // every file written is 1.7
+  REQUIRE(info.version_minor == 8);  // every file written is 1.8
   std::vector<uint32_t> faces(3 * size_t(info.face_count)), corners(faces.size());
   std::vector<float> table(2 * size_t(info.uv_count));
   REQUIRE(ltmc_decoder_get_faces(d, faces.data(), faces.size()) == LTMC_OK);

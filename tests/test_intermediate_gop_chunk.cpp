@@ -239,7 +239,7 @@ TEST_CASE("the encoder sends each GOP's intermediate frames in one INTG after it
                                                    kResidualModesChunk, kIntermediateGopChunk, kKeyFrameChunk,
                                                    kResidualModesChunk, kIntermediateGopChunk, kSeekIndexChunk,
                                                    kFinalChunk});
-  REQUIRE(uint16_t(bytes[10] | bytes[11] << 8) == 7);  // every file written is 1.7
+  REQUIRE(uint16_t(bytes[10] | bytes[11] << 8) == 8);  // every file written is 1.8
   // A file without an intermediate frame holds no INTG.
   EncoderOptions one_frame_gops = sample_options();
   one_frame_gops.gop_length = 1;

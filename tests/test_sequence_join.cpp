@@ -167,22 +167,32 @@ TEST_CASE("joining three pieces, one of them a single frame, renumbers every fra
   REQUIRE(frames[1 + 4] == a[4]);
 }
 
-TEST_CASE("join: a piece with its own anchor step is refused, naming it and the field", "[join]") {
+// Joined pieces decode to their frames one after another (each piece's frames as its own file's).
+void require_frames_of_pieces(const std::vector<uint8_t>& joined, const std::vector<std::vector<uint8_t>>& pieces) {
+  std::vector<std::vector<float>> expected;
+  for (const std::vector<uint8_t>& piece : pieces)
+    for (std::vector<float>& frame : decode_all(piece)) expected.push_back(std::move(frame));
+  REQUIRE(decode_all(joined) == expected);
+}
+
+TEST_CASE("join: a piece with its own anchor step starts a segment (format 1.8)", "[join]") {
   std::vector<uint8_t> own = encode_piece(kSplit, kFrames - 1, true), joined;
   format::JoinSummary summary;
   std::string error;
-  REQUIRE_FALSE(join({piece_a(), own}, joined, summary, error));
-  REQUIRE(error.rfind("b.ltmc: not the same sequence as a.ltmc (anchor step ", 0) == 0);
+  REQUIRE(join({piece_a(), own}, joined, summary, error));
+  CHECK(summary.segments == 2);
+  require_frames_of_pieces(joined, {piece_a(), own});
 }
 
-TEST_CASE("join: a piece of another mesh is refused, naming it", "[join]") {
+TEST_CASE("join: a piece of another mesh starts a segment (format 1.8)", "[join]") {
   std::vector<uint8_t> joined;
   format::JoinSummary summary;
   std::string error;
   SECTION("faces in another order (the input's, CONN, after a.ltmc's from its key frame, CONK)") {
     std::vector<uint8_t> other = encode_piece(kSplit, kFrames - 1, false, true);
-    REQUIRE_FALSE(join({piece_a(), other}, joined, summary, error));
-    REQUIRE(error == "b.ltmc: not the same mesh as a.ltmc: the faces differ");
+    REQUIRE(join({piece_a(), other}, joined, summary, error));
+    CHECK(summary.segments == 2);
+    require_frames_of_pieces(joined, {piece_a(), other});
   }
   SECTION("other faces") {
     std::vector<uint8_t> first = encode_piece(0, kSplit - 1, false, true);
@@ -194,10 +204,11 @@ TEST_CASE("join: a piece of another mesh is refused, naming it", "[join]") {
       std::swap(faces[0], faces[1]);  // the first face turned over
       payload = format::serialize_connectivity(faces);
     });
-    REQUIRE_FALSE(join({first, other}, joined, summary, error));
-    REQUIRE(error == "b.ltmc: not the same mesh as a.ltmc: the faces differ");
+    REQUIRE(join({first, other, first}, joined, summary, error));
+    CHECK(summary.segments == 3);
+    require_frames_of_pieces(joined, {first, other, first});
   }
-  SECTION("another sequence header") {
+  SECTION("more clusters: the joined file takes the larger bound") {
     std::vector<uint8_t> other = rewrite_chunks(piece_b(), [](uint32_t type, std::vector<uint8_t>& payload) {
       if (type != format::kSequenceHeaderChunk) return;
       format::SequenceHeader header;
@@ -206,8 +217,21 @@ TEST_CASE("join: a piece of another mesh is refused, naming it", "[join]") {
       header.max_clusters += 1;
       payload = format::serialize(header);
     });
+    REQUIRE(join({piece_a(), other}, joined, summary, error));
+    CHECK(summary.segments == 1);
+    require_frames_of_pieces(joined, {piece_a(), other});
+  }
+  SECTION("another frame rate is refused, naming it") {
+    std::vector<uint8_t> other = rewrite_chunks(piece_b(), [](uint32_t type, std::vector<uint8_t>& payload) {
+      if (type != format::kSequenceHeaderChunk) return;
+      format::SequenceHeader header;
+      std::string e;
+      REQUIRE(format::parse(payload, {}, header, e));
+      header.frames_per_second = 25;
+      payload = format::serialize(header);
+    });
     REQUIRE_FALSE(join({piece_a(), other}, joined, summary, error));
-    REQUIRE(error == "b.ltmc: not the same sequence as a.ltmc (clusters 9, not 8)");
+    REQUIRE(error == "b.ltmc: not the same sequence as a.ltmc (frame rate 25, not 30)");
   }
 }
 

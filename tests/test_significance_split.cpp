@@ -81,7 +81,7 @@ TEST_CASE("the encoder writes a 1.7 file whose key frames with modes name the sp
   options.gop_length = 3;
   options.clusters = 8;
   const std::vector<uint8_t> bytes = test::encode_sample(options, 6);
-  REQUIRE(uint16_t(bytes[10] | bytes[11] << 8) == 7);  // every file written is 1.7
+  REQUIRE(uint16_t(bytes[10] | bytes[11] << 8) == 8);  // every file written is 1.8
   size_t key_frames = 0;
   for (const format::Chunk& chunk : test::chunks_of(bytes)) {
     if (chunk.type != format::kKeyFrameChunk) continue;

@@ -87,13 +87,13 @@ TEST_CASE("R13: a neighbour symbol past its candidates, an escape off the points
   }
 }
 
-TEST_CASE("the encoder codes the map by neighbours where smaller, as a 1.7 file whose frames are the deltas' ones",
+TEST_CASE("the encoder codes the map by neighbours where smaller, as a 1.8 file whose frames are the deltas' ones",
           "[vertex_map]") {
   EncoderOptions options;
   options.gop_length = 3;
   const std::vector<uint8_t> bytes = test::encode_sample(options, 6);
   std::string error;
-  REQUIRE(uint16_t(bytes[format::kMinorVersionOffset] | bytes[format::kMinorVersionOffset + 1] << 8) == 7);
+  REQUIRE(uint16_t(bytes[format::kMinorVersionOffset] | bytes[format::kMinorVersionOffset + 1] << 8) == 8);
   // The same file with its maps as 1.4 deltas, as a 1.4 file: smaller by neighbours, same frames.
   size_t maps_by_neighbours = 0;
   std::vector<format::Chunk> chunks = test::chunks_of(bytes);

@@ -19,25 +19,37 @@ class KeyFrameIndex {
     uint32_t frame;
     uint64_t offset;
     enum class Map : uint8_t { kUnknown, kYes, kNo } vertex_map;
+    uint32_t segment = 0;  // the segment the key frame is in (format 1.8), 0 in a file of one topology
   };
 
   bool empty() const { return entries_.empty(); }
   size_t size() const { return entries_.size(); }
   Entry& operator[](size_t k) { return entries_[k]; }
   bool from_seek_index() const { return from_seek_index_; }
+  // Segments (format 1.8): segment 0 starts at the file's SEQH, each later one at its SEGM.
+  size_t segment_count() const { return segments_.size(); }
+  uint64_t segment_offset(uint32_t segment) const { return segments_[segment].offset; }
+  uint32_t segment_first_entry(uint32_t segment) const { return segments_[segment].first_entry; }
 
   // Takes the key frames from the seek index, if the file (of frame_count frames, its first chunk
-  // after the connectivity at frames_start) ends in a sound one. False, and nothing taken, if not.
-  bool read_seek_index(ByteSource& source, uint32_t frame_count, uint64_t frames_start);
-  // Walks the chunks from frames_start, noting each key frame. False with `error` and its kind if
-  // the chunks cannot be read or the key frames are out of order or start without a vertex map.
+  // after the connectivity at frames_start; `segmented` as its SEQH says) ends in a sound one.
+  // False, and nothing taken, if not.
+  bool read_seek_index(ByteSource& source, uint32_t frame_count, uint64_t frames_start, bool segmented);
+  // Walks the chunks from frames_start, noting each key frame and segment. False with `error` and
+  // its kind if the chunks cannot be read or the key frames are out of order or start without a
+  // vertex map.
   bool walk(format::ChunkReader& reader, uint64_t frames_start, std::string& error, format::DecodeErrorKind& kind);
   // Reads the KEYF of entry k (from the seek index) into `chunk`; false if it is not the KEYF of
   // that frame, which means that the seek index does not describe the file.
   bool read_key_frame(size_t k, ByteSource& source, format::ChunkReader& reader, format::Chunk& chunk);
 
  private:
+  struct Segment {
+    uint64_t offset;
+    uint32_t first_entry;
+  };
   std::vector<Entry> entries_;
+  std::vector<Segment> segments_;
   bool from_seek_index_ = false;
 };
 

@@ -37,6 +37,12 @@ KeyFramePrefetch::~KeyFramePrefetch() {
   for (auto& task : retired_) task->thread.join();
 }
 
+void KeyFramePrefetch::drop_all() {
+  retire_current();
+  for (auto& task : retired_) task->thread.join();
+  retired_.clear();
+}
+
 void KeyFramePrefetch::retire_current() {
   if (current_) retired_.push_back(std::move(current_));
 }

@@ -73,6 +73,9 @@ class KeyFramePrefetch {
   // The preparation of the KEYF at `offset` with exactly this payload, once it has finished (this
   // waits for it); null if none was started for it, or it failed.
   std::unique_ptr<PreparedKeyFrame> take(uint64_t offset, const std::vector<uint8_t>& payload);
+  // Waits for every preparation still running and drops them all: before the faces or the GOP
+  // decoder they read change (a new segment, format 1.8).
+  void drop_all();
 
  private:
   struct Task {

@@ -14,6 +14,7 @@
 #include "format/intermediate_gop_chunk.h"
 #include "format/key_frame_chunk.h"
 #include "format/residual_modes_chunk.h"
+#include "format/segment_chunk.h"
 #include "format/texture_coordinates_chunk.h"
 
 namespace ltmc {
@@ -26,7 +27,7 @@ struct SequenceDecoder::State {
   // first (ChunkInput), in push mode by the assembler.
   enum class Stage : uint8_t {
     kSequenceHeader,     // SEQH must come
-    kConnectivity,       // CONN or CONK must come, or before them TEXC (1.5)
+    kConnectivity,       // CONN or CONK must come, or before them TEXC (1.5); also after a SEGM (1.8)
     kFacesFromKeyFrame,  // after CONK: the first KEYF must come at once, and gives the faces
     kKeyFrameDue,        // the faces are known, and a KEYF must come before any INTF
     kModesMayFollow,     // right after a KEYF without residual modes: its RMOD may come (1.3)
@@ -61,7 +62,16 @@ struct SequenceDecoder::State {
   bool faces_from_key_frame = false;
   std::vector<uint32_t> point_vertices;  // CONK's, for the first KEYF
   std::vector<float> pending_frame;
-  uint64_t frames_start = 0;         // offset of the first chunk after CONN or CONK
+  uint64_t frames_start = 0;         // offset of the first chunk after the first CONN or CONK
+  // Segments (format 1.8): the one whose mesh is in force, counted from 0, and its first frame.
+  // header's vertex and face counts and anchor step are its own (SEGM's).
+  uint32_t segment = 0;
+  uint32_t segment_first_frame = 0;
+  bool segment_key_frame_due = false;  // a SEGM was read, and its first KEYF has not come yet
+  // Forgets the mesh in force and everything formed from it, before another segment's.
+  void forget_segment();
+  Status read_segment_chunk(const format::Chunk& chunk);
+  bool load_segment(uint32_t segment_number, uint32_t first_frame);
   KeyFrameIndex key_frame_index;     // for seek(), built on the first one
   std::vector<uint32_t> vertex_map;  // the latest key frame's that carried one
   bool split_mode_coefficients = false;  // the latest key frame's flag bit 3, for its RMOD's layout
@@ -133,6 +143,8 @@ const format::TextureCoordinatesChunk* SequenceDecoder::texture_coordinates() co
 uint32_t SequenceDecoder::frames_decoded() const {
   return state_->next_index - (state_->pending_frame.empty() ? 0 : 1);
 }
+bool SequenceDecoder::segmented() const { return state_->header.segmented; }
+uint32_t SequenceDecoder::segment() const { return state_->segment; }
 uint16_t SequenceDecoder::minor_version() const { return state_->input.minor_version(); }
 const std::string& SequenceDecoder::error() const { return state_->error; }
 format::DecodeErrorKind SequenceDecoder::error_kind() const { return state_->error_kind; }
@@ -205,9 +217,11 @@ SequenceDecoder::Status SequenceDecoder::State::read_connectivity(const format::
     faces = std::move(parsed);
     stage = Stage::kKeyFrameDue;
   } else {
-    return fail("the second chunk is not the connectivity"), Status::kError;
+    return fail(segment == 0 ? "the second chunk is not the connectivity"
+                             : where(chunk) + "a segment's chunk is followed by no connectivity"),
+           Status::kError;
   }
-  frames_start = chunk.offset + format::kChunkOverhead + chunk.payload.size();
+  if (segment == 0) frames_start = chunk.offset + format::kChunkOverhead + chunk.payload.size();
   return Status::kNeedData;
 }
 
@@ -241,6 +255,7 @@ SequenceDecoder::Status SequenceDecoder::State::handle_chunk(const format::Chunk
     return Status::kFrame;
   }
   if (chunk.type == format::kFinalChunk) return read_final_chunk(chunk);
+  if (chunk.type == format::kSegmentChunk) return read_segment_chunk(chunk);
   if (chunk.type == format::kSequenceHeaderChunk || chunk.type == format::kConnectivityChunk ||
       chunk.type == format::kKeyFrameConnectivityChunk)
     return fail(where(chunk) + "the chunk appears a second time"), Status::kError;
@@ -253,7 +268,48 @@ SequenceDecoder::Status SequenceDecoder::State::handle_chunk(const format::Chunk
   return Status::kNeedData;  // an unknown ancillary chunk: skipped
 }
 
+void SequenceDecoder::State::forget_segment() {
+  prefetch.drop_all();  // its threads read the faces and the GOP decoder's orders
+  prepared_modes.reset();
+  gop = GopDecoder();
+  gop_frames.clear();
+  intermediate_chunks = IntermediateChunks::kNoneYet;
+  faces.clear();
+  point_vertices.clear();
+  faces_from_key_frame = false;
+  vertex_map.clear();
+  has_texture_coordinates = texture_seen = false;
+  texture_coordinates = {};
+  texture_payload.clear();
+}
+
+// SEGM (1.8, R22): the mesh changes. Everything formed from the one before is forgotten, and the
+// segment's TEXC, connectivity and first KEYF come next, as after SEQH.
+SequenceDecoder::Status SequenceDecoder::State::read_segment_chunk(const format::Chunk& chunk) {
+  if (!header.segmented)
+    return fail(where(chunk) + "a segment in a file whose sequence header says its topology does not change"),
+           Status::kError;
+  if (stage != Stage::kInGop && stage != Stage::kModesMayFollow)
+    return fail(where(chunk) + "a segment before the first key frame"), Status::kError;
+  if (gop.modes_pending())
+    return fail(where(chunk) + "the GOP ends before the frames its residual modes cover"), Status::kError;
+  format::SegmentChunk start;
+  std::string message;
+  format::DecodeErrorKind kind = format::DecodeErrorKind::kMalformed;
+  if (!format::parse(chunk.payload, bounds(), limits, start, message, &kind))
+    return fail(where(chunk) + message, kind), Status::kError;
+  if (start.frame_index != next_index) return fail(where(chunk) + "frame index out of order"), Status::kError;
+  forget_segment();
+  header = format::segment_header(header, start);
+  ++segment;
+  segment_first_frame = start.frame_index;
+  segment_key_frame_due = true;
+  stage = Stage::kConnectivity;
+  return Status::kNeedData;
+}
+
 SequenceDecoder::Status SequenceDecoder::State::read_final_chunk(const format::Chunk& chunk) {
+  if (segment_key_frame_due) return fail(where(chunk) + "a segment without a key frame"), Status::kError;
   if (gop.modes_pending())
     return fail(where(chunk) + "the GOP ends before the frames its residual modes cover"), Status::kError;
   uint32_t count = 0;
@@ -274,6 +330,29 @@ bool SequenceDecoder::State::build_key_frame_index() {
   return key_frame_index.walk(*input.reader(), frames_start, message, kind) || fail(message, kind);
 }
 
+bool SequenceDecoder::first_topology_change(uint32_t& frame) {
+  State& s = *state_;
+  format::ChunkReader* reader = s.input.reader();
+  uint64_t size = 0;
+  if (!reader || (!header_ready() && !open()) || !s.header.segmented || !s.input.source()->size(size)) return false;
+  KeyFrameIndex& index = s.key_frame_index;
+  if (index.empty() &&
+      !index.read_seek_index(*s.input.source(), s.header.frame_count, s.frames_start, s.header.segmented)) {
+    const uint64_t resume_at = reader->offset();
+    std::string message;
+    format::DecodeErrorKind kind = format::DecodeErrorKind::kNone;
+    const bool walked = index.walk(*reader, s.frames_start, message, kind);
+    if (!reader->seek(resume_at)) return s.fail("the input cannot seek back", format::DecodeErrorKind::kIo);
+    if (!walked) {
+      index = KeyFrameIndex{};  // the damage is met where the decoder reaches it
+      return false;
+    }
+  }
+  if (index.segment_count() < 2) return false;
+  frame = index[index.segment_first_entry(1)].frame;
+  return true;
+}
+
 bool SequenceDecoder::seek(uint32_t frame) {
   State& s = *state_;
   format::ChunkReader* reader = s.input.reader();
@@ -284,11 +363,25 @@ bool SequenceDecoder::seek(uint32_t frame) {
                   format::DecodeErrorKind::kTruncated);
   if (frame >= s.header.frame_count) return s.fail("seek past the last frame", format::DecodeErrorKind::kLimit);
   KeyFrameIndex& index = s.key_frame_index;
-  if (index.empty() && !index.read_seek_index(*s.input.source(), s.header.frame_count, s.frames_start) &&
+  if (index.empty() &&
+      !index.read_seek_index(*s.input.source(), s.header.frame_count, s.frames_start, s.header.segmented) &&
       !s.build_key_frame_index())
     return false;
   size_t k = 0;
   while (k + 1 < index.size() && index[k + 1].frame <= frame) ++k;
+  // Key frame k's segment's mesh (1.8), if another's is in force.
+  const uint32_t segment = index[k].segment;
+  const uint32_t segment_start = index.segment_first_entry(segment);
+  if (segment != s.segment || !header_ready()) {
+    if (!s.load_segment(segment, index[segment_start].frame)) {
+      if (s.stage == State::Stage::kFailed) return false;
+      if (!index.from_seek_index())
+        return s.fail("no segment starts at byte " + std::to_string(index.segment_offset(segment)));
+      // The seek index does not describe this file: walk its chunks instead, and start again.
+      if (!s.build_key_frame_index()) return false;
+      return seek(frame);
+    }
+  }
   // The vertex map in force at key frame k comes from the latest key frame up to k that has one.
   format::Chunk chunk;
   size_t with_map = k;
@@ -306,7 +399,7 @@ bool SequenceDecoder::seek(uint32_t frame) {
         return s.fail("cannot read the key frame at byte " + std::to_string(entry.offset), format::DecodeErrorKind::kIo);
       if (entry.vertex_map == KeyFrameIndex::Entry::Map::kYes) break;
     }
-    if (with_map == 0) return s.fail("the file has no usable first key frame");
+    if (with_map == segment_start) return s.fail("the file has no usable first key frame");
     --with_map;
   }
   format::KeyFrameChunk key;
@@ -317,6 +410,7 @@ bool SequenceDecoder::seek(uint32_t frame) {
   if (!reader->seek(index[k].offset)) return s.fail("the input cannot seek", format::DecodeErrorKind::kIo);
   s.next_index = index[k].frame;
   s.stage = State::Stage::kKeyFrameDue;
+  s.segment_key_frame_due = false;
   s.pending_frame.clear();
   s.gop.leave();  // the GOP left behind need not be complete
   s.prepared_modes.reset();
@@ -324,6 +418,36 @@ bool SequenceDecoder::seek(uint32_t frame) {
   std::vector<float> skipped;
   while (s.next_index < frame)
     if (next_frame(skipped) != Status::kFrame) return s.fail(s.error.empty() ? "seek: the GOP ends early" : s.error);
+  return true;
+}
+
+// Reads segment `segment_number`'s mesh (its SEQH or SEGM, TEXC, connectivity, and with CONK its
+// first KEYF), for a seek into it. False if the chunk there is not that segment's start (a seek
+// index that does not describe the file), or with the decoder failed on damage.
+bool SequenceDecoder::State::load_segment(uint32_t segment_number, uint32_t first_frame) {
+  format::Chunk chunk;
+  if (!input.reader()->seek(key_frame_index.segment_offset(segment_number)))
+    return fail("the input cannot seek", format::DecodeErrorKind::kIo);
+  forget_segment();
+  pending_frame.clear();
+  const uint32_t frame_count = header.frame_count;  // once known, it stays
+  if (segment_number == 0) {  // the file's own start: SEQH again
+    stage = Stage::kSequenceHeader;
+    segment = 0;
+    next_index = 0;
+  } else {
+    if (next_chunk(chunk) != ChunkInput::Next::kChunk || chunk.type != format::kSegmentChunk) return false;
+    stage = Stage::kInGop;
+    segment = segment_number - 1;
+    next_index = first_frame;
+    if (read_segment_chunk(chunk) == Status::kError) return false;
+  }
+  while (faces.empty())
+    if (next_chunk(chunk) != ChunkInput::Next::kChunk || handle_chunk(chunk, pending_frame) == Status::kError)
+      return stage == Stage::kFailed || fail("cannot read the start of segment " + std::to_string(segment_number),
+                                             format::DecodeErrorKind::kMalformed),
+             false;
+  header.frame_count = frame_count;
   return true;
 }
 
@@ -417,6 +541,9 @@ bool SequenceDecoder::State::decode_key_frame_chunk(const format::Chunk& chunk, 
   format::DecodeErrorKind kind = format::DecodeErrorKind::kMalformed;
   if (!format::parse(chunk.payload, bounds(), limits, key, message, &kind)) return fail(where(chunk) + message, kind);
   if (key.frame_index != next_index) return fail(where(chunk) + "frame index out of order");
+  if (segment_key_frame_due && !key.has_vertex_map)
+    return fail(where(chunk) + "the first key frame of a segment has no vertex map");
+  segment_key_frame_due = false;
   split_mode_coefficients = key.split_mode_coefficients;
   mode_layout = {key.mode_coefficients_depth_first, key.mode_values_by_mode};
   std::vector<double> key_positions;
@@ -475,7 +602,7 @@ void SequenceDecoder::State::prefetch_key_frame_after(uint32_t key_frame) {
   }
   const uint64_t resume_at = reader->offset();
   KeyFrameIndex& index = key_frame_index;
-  if (index.empty() && !index.read_seek_index(*input.source(), header.frame_count, frames_start)) {
+  if (index.empty() && !index.read_seek_index(*input.source(), header.frame_count, frames_start, header.segmented)) {
     std::string message;
     format::DecodeErrorKind kind = format::DecodeErrorKind::kNone;
     if (!index.walk(*reader, frames_start, message, kind)) index = KeyFrameIndex{}, prefetch_unavailable = true;
@@ -483,7 +610,8 @@ void SequenceDecoder::State::prefetch_key_frame_after(uint32_t key_frame) {
   size_t k = 0;
   while (k < index.size() && index[k].frame <= key_frame) ++k;
   format::Chunk chunk;
-  const bool read = k < index.size() && !prefetch.started_for(index[k].offset) &&
+  // A key frame of another segment (1.8) is of another mesh: it is decoded in its own time.
+  const bool read = k < index.size() && index[k].segment == segment && !prefetch.started_for(index[k].offset) &&
                     (index.from_seek_index() ? index.read_key_frame(k, *input.source(), *reader, chunk)
                                              : reader->seek(index[k].offset) && reader->next(chunk)) &&
                     chunk.type == format::kKeyFrameChunk;

@@ -56,6 +56,15 @@ class SequenceDecoder {
   // bit-identical to a sequential decode. It decodes from the key frame of frame's GOP.
   bool seek(uint32_t frame);
 
+  // Segments (format 1.8): whether the file's topology may change (SEQH's flag), and the segment
+  // of the frame next_frame() last gave, counted from 0 (the first frame of a segment comes with
+  // its number moved on). header()'s counts, faces() and texture_coordinates() are that segment's.
+  bool segmented() const;
+  uint32_t segment() const;
+  // The first frame of the file's second segment: where its topology first changes. False if it
+  // has one segment, or if that cannot be known before the frames arrive (a pipe, push mode).
+  bool first_topology_change(uint32_t& frame);
+
   uint32_t frames_decoded() const;
   uint16_t minor_version() const;  // of the file, once its header is read
   const std::string& error() const;

@@ -24,9 +24,10 @@ add_library(ltmc_codec_encoder STATIC
   gop_placement.cpp
   encoder_memory.cpp
   sequence_encoder.cpp
+  segment_encoding.cpp
   realtime_pace.cpp
   live_encoder.cpp)
-target_link_libraries(ltmc_codec_encoder PUBLIC ltmc_codec_common Threads::Threads PRIVATE draco::draco)
+target_link_libraries(ltmc_codec_encoder PUBLIC ltmc_codec_common ltmc_join Threads::Threads PRIVATE draco::draco)
 
 # The encoder's C API (include/ltmc/ltmc_encoder.h) over the live encoder, for the tools in this
 # build: ltmc-enc's live input goes through it, so everything that tests `ltmc-enc -` tests it.
@@ -36,7 +37,7 @@ target_link_libraries(ltmc_encoder_c_api PUBLIC ltmc_codec_encoder)
 
 # libltmc_enc, the encoder library that tools embed (libltmc stays the decoder alone): the C API
 # and the layers under it, shared (exporting only ltmc_encoder_* symbols) and static.
-set(LTMC_ENC_LIBRARY_SOURCES ltmc_encoder_api.cpp $<TARGET_OBJECTS:ltmc_bitstream> $<TARGET_OBJECTS:ltmc_format>
+set(LTMC_ENC_LIBRARY_SOURCES ltmc_encoder_api.cpp $<TARGET_OBJECTS:ltmc_bitstream> $<TARGET_OBJECTS:ltmc_format> $<TARGET_OBJECTS:ltmc_join>
                              $<TARGET_OBJECTS:ltmc_codec_common> $<TARGET_OBJECTS:ltmc_codec_encoder>)
 foreach(kind SHARED STATIC)
   if(kind STREQUAL SHARED)

@@ -118,7 +118,7 @@ def run(cmd):
 def compare(dec, path, expect=None):
     """Returns (ok, line)."""
     name = os.path.basename(path)
-    rc_ref, ref, err_ref, t_ref = run([dec, "--stream", path])
+    rc_ref, ref, err_ref, t_ref = run([dec, "--stream", "--segments", path])
     rc_py, py, err_py, t_py = run([sys.executable, os.path.join(HERE, "ltmc_decode.py"), path])
     layout = segment_layout(path)
     if layout is None:

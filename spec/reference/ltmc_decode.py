@@ -1093,11 +1093,13 @@ class Decoder:
         for name, payload, off in self.chunks():
             critical = "A" <= name[0] <= "Z"
             if not critical:
-                # R9: no ancillary chunk before CONN/CONK, nor between CONK and the first KEYF
-                # (of the file, or since 1.8 of a segment: R22 says at once, as R9). Between a
-                # SEGM and its connectivity, and between CONN and its KEYF, they are skipped.
+                # R9: no ancillary chunk before CONN/CONK, nor between CONK and the first KEYF;
+                # since 1.8 likewise in each later segment (§2, R22): none between its SEGM and
+                # its connectivity, nor between its CONK and its KEYF. After CONN, they are skipped.
                 if state in ("SEQH", "CONN") or (state in ("KEYF1", "SEGKEYF") and self.conk is not None):
                     fail("R9", f"ancillary chunk {name!r} at offset {off} before the connectivity is complete")
+                if state == "SEGCONN":
+                    fail("R22", f"ancillary chunk {name!r} at offset {off} between a SEGM and its connectivity")
                 if name == "sidx":
                     self.sidx = (payload, off)
                 continue        # R8: skip an unknown ancillary chunk (sidx is ignored, §3.5)

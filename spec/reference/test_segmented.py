@@ -308,12 +308,15 @@ def test_damaged(data, label):
         cut = chunks[:last_keyf + 2] + [(chunks[segm][0], struct.pack("<I", kf + 1) + chunks[segm][1][4:])]
         expect_reject(f"{label}-segm-while-modes-cover", B(cut + chunks[segm + 1:]), "R22", kf + 1,
                       "residual modes")
-    # ancillary chunks: allowed between SEGM and the connectivity and after CONN; not after CONK
+    # ancillary chunks: allowed after a segment's CONN; not between SEGM and its connectivity, nor
+    # after its CONK (§2)
     anc = ("tEST", b"hello")
-    expect_same(f"{label}-ancillary-after-segm", B(chunks[:segm + 1] + [anc] + chunks[segm + 1:]), good)
+    segm_frame = struct.unpack_from("<I", chunks[segm][1])[0]
+    expect_reject(f"{label}-ancillary-after-segm", B(chunks[:segm + 1] + [anc] + chunks[segm + 1:]), "R22",
+                  segm_frame)
     if names[segm + 1] == "TEXC":
-        expect_same(f"{label}-ancillary-after-segment-texc",
-                    B(chunks[:segm + 2] + [anc] + chunks[segm + 2:]), good)
+        expect_reject(f"{label}-ancillary-after-segment-texc",
+                      B(chunks[:segm + 2] + [anc] + chunks[segm + 2:]), "R22", segm_frame)
     segms = [i for i, n in enumerate(names) if n == "SEGM"]
     conns = [i for i, n in enumerate(names) if n == "CONN" and i > segm and any(j < i for j in segms)]
     conks = [i for i, n in enumerate(names) if n == "CONK" and i > segm]

@@ -12,8 +12,8 @@ fast=(--gop 4 --clusters 8)
 "$python" "$here/make_textured.py" "$sample" "$work/tex" --frames 8 >/dev/null
 "$python" "$here/make_textured.py" "$sample" "$work/flat" --frames 8 --no-seam >/dev/null
 check "encode the textured sample" "$tools/ltmc-enc" "$work/tex" -o "$work/tex.ltmc" "${fast[@]}"
-check "  ... a 1.7 file whose ltmc-info counts the texture coordinates" \
-  bash -c "'$tools/ltmc-info' '$work/tex.ltmc' | grep -q 'version 1.7' && '$tools/ltmc-info' '$work/tex.ltmc' | grep -q 'texture coordinates: [0-9]* pairs at 12 bits'"
+check "  ... a 1.8 file whose ltmc-info counts the texture coordinates" \
+  bash -c "'$tools/ltmc-info' '$work/tex.ltmc' | grep -q 'version 1.8' && '$tools/ltmc-info' '$work/tex.ltmc' | grep -q 'texture coordinates: [0-9]* pairs at 12 bits'"
 check "  ... and --json too" bash -c "'$tools/ltmc-info' '$work/tex.ltmc' --json | grep -q '\"uv_count\": [1-9]'"
 check "decode to OBJ with vt and f v/vt" "$tools/ltmc-dec" "$work/tex.ltmc" -o "$work/obj"
 check "  ... within half a step: 0.5 texels of a 4096² texture" \
@@ -34,17 +34,21 @@ for i in $(seq 1 8); do cp "$sample/$i.obj" "$work/plain/"; done
 check "--uv none gives the bytes of the input without texture coordinates, with no TEXC chunk" bash -c \
   "'$tools/ltmc-enc' '$work/plain' -o '$work/plain.ltmc' ${fast[*]} >/dev/null && '$tools/ltmc-enc' '$work/tex' -o '$work/none.ltmc' ${fast[*]} --uv none >/dev/null && cmp -s '$work/plain.ltmc' '$work/none.ltmc' && ! '$tools/ltmc-info' '$work/plain.ltmc' | grep -q 'TEXC'"
 
-# Joins: the same coordinates join; other ones, or none, are refused.
+# Joins: the same coordinates go on in one segment; other ones, or none, start a segment (1.8).
 check "join two textured pieces" bash -c \
   "'$tools/ltmc-enc' '$work/tex' -o '$work/a.ltmc' --frames 0:3 ${fast[*]} >/dev/null && '$tools/ltmc-enc' '$work/tex' -o '$work/b.ltmc' --frames 4:7 ${fast[*]} >/dev/null && '$tools/ltmc-cat' '$work/a.ltmc' '$work/b.ltmc' -o '$work/ab.ltmc' >/dev/null"
 check "  ... whose frames keep the texture coordinates" bash -c \
   "'$tools/ltmc-dec' '$work/ab.ltmc' -o '$work/abobj' >/dev/null && '$python' '$here/uv_error.py' '$work/tex/1.obj' '$work/abobj/frame_0000.obj' --max-texels 0.5 >/dev/null"
 "$tools/ltmc-enc" "$work/plain" -o "$work/c.ltmc" --frames 4:7 "${fast[@]}" >/dev/null
-check "joining a piece without texture coordinates is refused with one line" bash -c \
-  "! '$tools/ltmc-cat' '$work/a.ltmc' '$work/c.ltmc' -o '$work/ac.ltmc' 2>'$work/err' && one_line() { [ \$(wc -l < \$1) -eq 1 ]; } && one_line '$work/err' && grep -q 'no texture coordinates' '$work/err' && [ ! -e '$work/ac.ltmc' ]"
+check "joining a piece without texture coordinates starts a segment" bash -c \
+  "'$tools/ltmc-cat' '$work/a.ltmc' '$work/c.ltmc' -o '$work/ac.ltmc' >/dev/null && '$tools/ltmc-info' '$work/ac.ltmc' | grep -q '2 segments'"
+check "  ... whose frames have none, after the first piece's with theirs" bash -c \
+  "'$tools/ltmc-dec' '$work/ac.ltmc' -o '$work/acobj' >/dev/null && grep -q '^vt ' '$work/acobj/frame_0003.obj' && ! grep -q '^vt ' '$work/acobj/frame_0004.obj'"
 "$tools/ltmc-enc" "$work/tex" -o "$work/d.ltmc" --frames 4:7 "${fast[@]}" --uv-bits 10 >/dev/null
-check "joining a piece with other texture coordinates is refused" bash -c \
-  "! '$tools/ltmc-cat' '$work/a.ltmc' '$work/d.ltmc' -o '$work/ad.ltmc' 2>'$work/err' && grep -q 'texture coordinates differ' '$work/err' && [ ! -e '$work/ad.ltmc' ]"
+check "joining a piece with other texture coordinates starts a segment" bash -c \
+  "'$tools/ltmc-cat' '$work/a.ltmc' '$work/d.ltmc' -o '$work/ad.ltmc' >/dev/null && '$tools/ltmc-info' '$work/ad.ltmc' | grep -q '2 segments'"
+check "  ... whose frames keep the piece's own" bash -c \
+  "'$tools/ltmc-dec' '$work/ad.ltmc' -o '$work/adobj' >/dev/null && '$python' '$here/uv_error.py' '$work/tex/5.obj' '$work/adobj/frame_0004.obj' --max-texels 2 >/dev/null"
 
 # Bad texture coordinates: one line, a non-zero exit, no file.
 refused() {  # refused FOLDER WORDS...: ltmc-enc fails with one line holding WORDS, and writes nothing
@@ -58,7 +62,11 @@ check "a NaN texture coordinate is refused, naming the file" refused "$work/nan"
 cp -r "$work/tex" "$work/past" && echo "f 1/99999 2/1 3/1" >> "$work/past/1.obj"
 check "a vt index past the vt lines is refused" refused "$work/past" "past the .* texture coordinates"
 cp -r "$work/tex" "$work/differ" && sed -i 's/^vt [^ ]* /vt 0.123 /' "$work/differ/5.obj"
-check "a frame whose texture coordinates differ is refused, naming the frame" refused "$work/differ" "5.obj (frame 4): its texture coordinates differ"
+# 5.obj alone has other coordinates: frames 0-3, 4, and 5-7 (those of 1.obj again) are segments.
+check "a frame whose texture coordinates differ starts a segment there" bash -c \
+  "'$tools/ltmc-enc' '$work/differ' -o '$work/differ.ltmc' ${fast[*]} >/dev/null && '$tools/ltmc-info' '$work/differ.ltmc' --json | grep -q '\"segments\": \[{\"first_frame\": 0, \"frames\": 4, .*{\"first_frame\": 4, \"frames\": 1, .*{\"first_frame\": 5, \"frames\": 3,'"
+check "  ... whose frames have their own coordinates" bash -c \
+  "'$tools/ltmc-dec' '$work/differ.ltmc' -o '$work/differobj' >/dev/null && '$python' '$here/uv_error.py' '$work/differ/5.obj' '$work/differobj/frame_0004.obj' --max-texels 0.5 >/dev/null && '$python' '$here/uv_error.py' '$work/differ/4.obj' '$work/differobj/frame_0003.obj' --max-texels 0.5 >/dev/null"
 check "  ... unless --uv first" "$tools/ltmc-enc" "$work/differ" -o "$work/first.ltmc" "${fast[@]}" --uv first
 check "  ... which keeps the first frame's" bash -c "'$tools/ltmc-dec' --stream '$work/first.ltmc' >/dev/null && '$tools/ltmc-info' '$work/first.ltmc' --json | cmp -s <('$tools/ltmc-info' '$work/tex.ltmc' --json | sed 's/tex.ltmc/first.ltmc/') -"
 check "live input (-) takes the rest mesh's texture coordinates" bash -c \

@@ -237,7 +237,7 @@ def test_uvs_are_sent_once_and_read_back_within_half_a_step(sample, tmp_path):
     plain = ltmc.encode(tmp_path / "plain.ltmc", sample["frames"][:6], faces, gop=3)
     assert plain.parts["uv_bytes"] == 0
     with ltmc.open(tmp_path / "uv.ltmc") as reader:
-        assert reader.info["version_minor"] == 7   # every file written is 1.7
+        assert reader.info["version_minor"] == 8   # every file written is 1.8
         decoded = reader.uvs[reader.uv_indices]            # (M, 3, 2) in the file's face order
         file_faces = reader.faces
     # Match the file's faces (another order, another first corner) to the input's.

@@ -47,7 +47,7 @@ def test_info_holds_the_files_header(files):
     with ltmc.open(files["gop10"]) as reader:
         info = reader.info
     assert info["vertex_count"] == 2904 and info["frame_count"] == 40 and info["gop_length"] == 10
-    assert (info["version_major"], info["version_minor"]) == (1, 7)
+    assert (info["version_major"], info["version_minor"]) == (1, 8)
     assert info["face_order"] == "key_frame" and info["face_count"] == reader.faces.shape[0]
 
 

@@ -57,7 +57,12 @@ void find_segments(MeshSequence& sequence, bool uvs, uint32_t first, uint32_t la
       if (uvs) mesh.corner_uvs = sequence.corner_uvs;
       return mesh;
     }
-    meshio::MeshData data = meshio::read_mesh(sequence.files.at(index));
+    meshio::MeshData data;
+    try {
+      data = meshio::read_mesh(sequence.files.at(index));
+    } catch (const std::exception& e) {  // the file is named; the frame too, as a segment may start there
+      throw std::runtime_error(std::string(e.what()) + " (frame " + std::to_string(index) + ")");
+    }
     if (data.face_count() == 0)
       throw std::runtime_error(sequence.files[index] + " (frame " + std::to_string(index) + "): the mesh has no faces");
     mesh.vertex_count = uint32_t(data.vertex_count());

@@ -387,6 +387,13 @@ int main(int argc, char** argv) {
                "key frames only every --gop frames, not also where the input cuts to another pose");
   cli.add_flag("--keep-face-order", options.keep_face_order,
                "keep the input's face order (a coded face list) instead of the first key frame's, which costs nothing");
+  std::string vertex_order = "input";
+  cli.add_option("--vertex-order", vertex_order,
+                 "input: the decoder gives the input's vertex order; key-frame: each segment's vertices in its first "
+                 "key frame's order, which saves the vertex map, for content whose vertex order carries nothing (a "
+                 "remesh with a new mesh every frame)")
+      ->check(CLI::IsMember({"input", "key-frame"}))
+      ->capture_default_str();
   auto* fps_option = cli.add_option("--fps", options.frames_per_second, "frame rate recorded in the file (an MDD's own by default)")
       ->check(CLI::Range(0.001, 1e6))
       ->capture_default_str();
@@ -454,6 +461,7 @@ int main(int argc, char** argv) {
   }
   options.labels_per_gop = labels == "gop";
   options.key_frames_at_cuts = !no_cuts;
+  options.key_frame_vertex_order = vertex_order == "key-frame";
   if (mode == "paper") {
     const uint32_t modes = options.residual_modes;
     ltmc::use_paper_setting(options);

@@ -123,6 +123,9 @@ target_link_libraries(segment_sequence PRIVATE ltmc_meshio meshoptimizer::meshop
 add_test(NAME segment_sequence_keeps_one_connectivity_per_segment_and_the_same_bytes
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/segment_sequence_test.sh $<TARGET_FILE:segment_sequence>
                  ${LTMC_SAMPLE_ROOT}/pcow-excerpt ${LTMC_SYSTEM_PYTHON3})
+add_test(NAME segments_contract
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/segments_contract.sh $<TARGET_FILE_DIR:ltmc-enc>
+                 $<TARGET_FILE:segment_sequence> ${LTMC_SAMPLE_ROOT}/pcow-excerpt)
 # key_frame_bytes: where an .ltmc file's bytes go, each KEYF split into its fields, for
 # tests/bench/per_frame_baseline.sh. A measurement tool, built only when asked for by name.
 add_executable(key_frame_bytes EXCLUDE_FROM_ALL tools/key_frame_bytes.cpp)
@@ -185,4 +188,8 @@ if(LTMC_BLENDER AND LTMC_SOLVER STREQUAL "eigen" AND NOT LTMC_SANITIZE)
   add_test(NAME blender_addon_exports_and_plays
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/blender/run.sh ${CMAKE_SOURCE_DIR} $<TARGET_FILE_DIR:ltmc-enc>
                    ${LTMC_SAMPLE_ROOT}/pcow-excerpt ${CMAKE_BINARY_DIR} ${LTMC_SYSTEM_PYTHON3})
+  # A new topology every frame (Blender's voxel Remesh), as one-frame segments.
+  add_test(NAME remeshed_frames_as_segments_within_half_a_step
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/blender/remesh_test.sh ${CMAKE_SOURCE_DIR}
+                   $<TARGET_FILE_DIR:ltmc-enc> ${LTMC_SAMPLE_ROOT}/pcow-excerpt ${LTMC_SYSTEM_PYTHON3})
 endif()

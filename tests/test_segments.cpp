@@ -4,6 +4,7 @@
 // encoded as a file of its own: the same frames, bit for bit, with each segment's faces, by a
 // sequential decode and by seeks in any order; and the must-reject rules of R22.
 #include <algorithm>
+#include <array>
 #include <numeric>
 
 #include "chunk_edit.h"
@@ -351,6 +352,38 @@ TEST_CASE("R22: a SEGM out of place or with bad fields is rejected, after the fr
     const test::DecodeOutcome o = outcome_of(bytes);
     CHECK(o.frames == 13);
     CHECK_FALSE(o.ended);
+  }
+}
+
+}  // namespace ltmc
+
+namespace ltmc {
+
+TEST_CASE("key-frame vertex order: each key frame is the same points as in the input's order, in fewer bytes",
+          "[segments]") {
+  const SegmentedSample sample;
+  const std::vector<uint8_t> input_order = encode(sample, sample.inputs());
+  EncoderOptions options = fast_options();
+  options.key_frame_vertex_order = true;
+  std::vector<uint8_t> key_order;
+  PartSizes sizes;
+  std::string error;
+  REQUIRE(encode_segments(options, sample.inputs(), sample.source(), key_order, sizes, error));
+  CHECK(key_order.size() < input_order.size());
+  const std::vector<DecodedFrame> a = decode_with_faces(input_order), b = decode_with_faces(key_order);
+  REQUIRE(a.size() == b.size());
+  // The key frames of the sample's GOPs of 3 (and of each segment's start): Draco's points, which
+  // the vertex order does not change, only their numbering.
+  for (uint32_t frame : {0u, 3u, 5u, 8u, 10u, 13u}) {
+    INFO("frame " << frame);
+    auto points = [](const std::vector<float>& xyz) {
+      std::vector<std::array<float, 3>> p(xyz.size() / 3);
+      for (size_t i = 0; i < p.size(); ++i) p[i] = {xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2]};
+      std::sort(p.begin(), p.end());
+      return p;
+    };
+    CHECK(points(a[frame].xyz) == points(b[frame].xyz));
+    CHECK(a[frame].faces.size() == b[frame].faces.size());
   }
 }
 

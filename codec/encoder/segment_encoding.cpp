@@ -1,9 +1,32 @@
 #include "codec/encoder/segment_encoding.h"
 
+#include <algorithm>
+#include <numeric>
+
 #include "codec/common/key_frame_decoding.h"
+#include "codec/encoder/key_frame_encoding.h"
 #include "format/sequence_join.h"
 
 namespace ltmc {
+namespace {
+
+// The segment's vertices in its first frame's Draco point order (EncoderOptions::
+// key_frame_vertex_order): `order[k]` is the input vertex that becomes vertex k. Loose vertices
+// (the map's zeros) go last, and vertices on one point keep their input order.
+bool key_frame_order(const EncoderOptions& options, const SegmentInput& segment, const FrameSource& source,
+                     std::vector<uint32_t>& order, std::string& error) {
+  std::vector<double> first;
+  if (!source(segment.first_frame, first, error)) return false;
+  CodedKeyFrame coded;
+  if (!encode_key_frame(first, segment.faces, key_frame_qp_of(options), coded, error)) return false;
+  order.resize(segment.vertex_count);
+  std::iota(order.begin(), order.end(), 0u);
+  auto point = [&](uint32_t v) { return coded.vertex_map[v] == 0 ? UINT32_MAX : coded.vertex_map[v]; };
+  std::stable_sort(order.begin(), order.end(), [&](uint32_t a, uint32_t b) { return point(a) < point(b); });
+  return true;
+}
+
+}  // namespace
 
 bool encode_segments(const EncoderOptions& options, const std::vector<SegmentInput>& segments, const FrameSource& source,
                      std::vector<uint8_t>& out, PartSizes& sizes, std::string& error, const ProgressCallback& progress,
@@ -22,8 +45,23 @@ bool encode_segments(const EncoderOptions& options, const std::vector<SegmentInp
     EncoderOptions segment_options = options;
     segment_options.texture_coordinates = segment.texture_coordinates;
     if (segment.anchor_step > 0) segment_options.anchor_step = segment.anchor_step;
+    // The segment's vertex order: the input's, or its key frame's.
+    std::vector<uint32_t> order, faces = segment.faces;
+    if (options.key_frame_vertex_order) {
+      if (!key_frame_order(options, segment, source, order, error)) return false;
+      std::vector<uint32_t> new_index(order.size());
+      for (uint32_t k = 0; k < order.size(); ++k) new_index[order[k]] = k;
+      for (uint32_t& corner : faces) corner = new_index[corner];
+    }
     const FrameSource segment_source = [&](uint32_t t, std::vector<double>& xyz, std::string& e) {
-      return source(segment.first_frame + t, xyz, e);
+      if (order.empty()) return source(segment.first_frame + t, xyz, e);
+      std::vector<double> input;
+      if (!source(segment.first_frame + t, input, e)) return false;
+      if (input.size() != 3 * order.size()) return e = "frame " + std::to_string(segment.first_frame + t) + ": the wrong vertex count", false;
+      xyz.resize(input.size());
+      for (size_t k = 0; k < order.size(); ++k)
+        for (int c = 0; c < 3; ++c) xyz[3 * k + c] = input[3 * size_t(order[k]) + c];
+      return true;
     };
     const ProgressCallback segment_progress = [&](uint32_t done) {
       if (progress) progress(segment.first_frame + done);
@@ -31,7 +69,7 @@ bool encode_segments(const EncoderOptions& options, const std::vector<SegmentInp
     PartSizes segment_sizes;
     std::vector<FrameRecord> segment_frames;
     std::vector<GopRecord> segment_gops;
-    if (!encode_sequence(segment_options, segment.faces, segment.vertex_count, segment.frame_count, segment_source,
+    if (!encode_sequence(segment_options, faces, segment.vertex_count, segment.frame_count, segment_source,
                          files[s], segment_sizes, error, segment_progress, frame_records ? &segment_frames : nullptr,
                          gop_records ? &segment_gops : nullptr))
       return false;

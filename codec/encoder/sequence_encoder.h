@@ -67,6 +67,12 @@ struct EncoderOptions {
   // come out in the first key frame's Draco order (CONK), the same triangles, for the few bytes of
   // CONK's listed points (crane: 2); vertex order is kept either way.
   bool keep_face_order = false;
+  // True (encode_segments only): each segment's vertices are renumbered in its first key frame's
+  // Draco point order, so that its vertex map is the identity and costs a few bytes; the decoder
+  // then gives them in that order, not the input's. For content whose vertex order carries
+  // nothing, a remeshed simulation with a new mesh every frame: there the map is most of what a
+  // frame costs beyond its Draco mesh.
+  bool key_frame_vertex_order = false;
   // Texture coordinates (format 1.5): 2 values (u, v) per corner of the input's faces, sent once
   // in a TEXC chunk; null or empty for none (the file then has no TEXC, as without this field).
   // Each axis is quantised to 2^texture_coordinate_bits − 1 steps over its range.

@@ -21,6 +21,7 @@
 #include "format/key_frame_chunk.h"
 #include "format/residual_modes_chunk.h"
 #include "format/seek_index_chunk.h"
+#include "format/segment_chunk.h"
 #include "format/sequence_header.h"
 #ifdef LTMC_FUZZ_STRUCTURE_MUTATOR
 #include "fuzz/structure_mutator.h"
@@ -210,6 +211,20 @@ void read_all(const uint8_t* data, size_t size) {
         }
         break;
       }
+      case format::kSegmentChunk: {  // 1.8: read against the header as bounds; the next chunks take its counts
+        if (!have_header) break;
+        format::SegmentChunk segment;
+        if (format::parse(chunk.payload, format::chunk_bounds(header, limits), limits, segment, error)) {
+          check(segment.vertex_count > 0 && segment.vertex_count <= limits.max_vertices);
+          check(segment.face_count > 0 && segment.face_count <= limits.max_faces);
+          check(std::isfinite(segment.anchor_step) && segment.anchor_step > 0);
+          check(format::serialize(segment) == chunk.payload);  // one encoding, as SEQH's
+          header = format::segment_header(header, segment);
+        } else {
+          check(!error.empty());
+        }
+        break;
+      }
       case format::kFinalChunk: {
         uint32_t frame_count = 0;
         bool parsed = format::parse_final(chunk.payload, frame_count);
@@ -220,11 +235,18 @@ void read_all(const uint8_t* data, size_t size) {
       case format::kSeekIndexChunk: {
         if (!have_header) break;
         std::vector<format::SeekEntry> entries;
-        if (format::parse_seek_index(chunk.payload, header.frame_count, entries, error)) {
+        std::vector<format::SeekSegment> segments;  // 1.8: listed after the entries in a segmented file
+        if (format::parse_seek_index(chunk.payload, header.frame_count, entries, error,
+                                     header.segmented ? &segments : nullptr)) {
           check(entries.size() <= header.frame_count);
           for (size_t i = 0; i < entries.size(); ++i) {
             check(entries[i].frame_index < header.frame_count);
             if (i > 0) check(entries[i].frame_index > entries[i - 1].frame_index && entries[i].offset > entries[i - 1].offset);
+          }
+          for (size_t i = 0; i < segments.size(); ++i) {
+            const uint32_t e = segments[i].first_entry;
+            check(e > 0 && e < entries.size() && (i == 0 || e > segments[i - 1].first_entry));
+            check(segments[i].offset > entries[e - 1].offset && segments[i].offset < entries[e].offset);
           }
         } else {
           check(!error.empty());

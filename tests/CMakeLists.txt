@@ -106,6 +106,12 @@ if(NOT LTMC_SANITIZE)  # Python's speed is the same there, and ltmc-dec is check
   add_test(NAME second_decoder_agrees_with_ltmc_dec
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/second_decoder.sh $<TARGET_FILE_DIR:ltmc-enc>
                    ${LTMC_SAMPLE_ROOT}/pcow-excerpt ${LTMC_SYSTEM_PYTHON3} ${ltmc_not_reference})
+  # Segments (1.8) in the second decoder: two minutes, so against the reference build alone.
+  if(LTMC_SOLVER STREQUAL "cholmod")
+    add_test(NAME segments_second_decoder_agrees_with_ltmc_dec
+             COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/segments_second_decoder.sh $<TARGET_FILE_DIR:ltmc-enc>
+                     ${LTMC_SYSTEM_PYTHON3})
+  endif()
 endif()
 
 # Texture coordinates (format 1.5) through the tools: OBJ and PLY out, ltmc-info, ltmc-cat, bad

@@ -7,7 +7,7 @@
 #     the bytes at the key frames' qp against draco_encoder -cl 10 (LTMC's key frame setting)
 #     coding each frame alone, in the input's vertex order and in the key frames'
 #     (--vertex-order key-frame), with the largest coordinate error in quantisation steps.
-#  3. Seeks into the three-segment file (ltmc-play --seek, every 5th frame; the slowest and the
+#  3. Seeks into the three-segment file (ltmc-play --seek, to every frame; the slowest and the
 #     median), and its decoding rate (ltmc-play, median of 5) against the three files apart, and
 #     against crane's first 60 frames as one topology, in ns per vertex and frame.
 # Usage: tests/bench/segments.sh BUILD_DIR [WORK_DIR]   (needs blender, draco_encoder, /usr/bin/python3)
@@ -62,10 +62,10 @@ done
 
 echo "== 3. seeks and decoding rate (load $(cut -d' ' -f1-3 /proc/loadavg))"
 seeks=()
-for ((f = 0; f < 60; f += 5)); do
+for ((f = 0; f < 60; f++)); do
   seeks+=("$("$tools/ltmc-play" "$work/seg3.ltmc" --seek $f 2>&1 >/dev/null | sed -n 's/^seek to frame [0-9]*: \([0-9.]*\) ms$/\1/p')")
 done
-printf '%s\n' "${seeks[@]}" | sort -g | awk '{ v[NR] = $1 } END { printf "seek, every 5th frame: median %.1f ms, slowest %.1f ms\n", v[int((NR + 1) / 2)], v[NR] }'
+printf '%s\n' "${seeks[@]}" | sort -g | awk '{ v[NR] = $1 } END { printf "seek to each of the 60 frames: median %.1f ms, slowest %.1f ms\n", v[int((NR + 1) / 2)], v[NR] }'
 rm -rf "$work/one"; mkdir "$work/one"
 for ((f = 0; f < 60; f++)); do cp "$(printf '%s/mesh_%04d.obj' "$crane" $f)" "$work/one/"; done
 "$tools/ltmc-enc" "$work/one" -o "$work/one.ltmc" -y > /dev/null

@@ -58,7 +58,7 @@ format::DecodeLimits fuzz_limits() {
 void check_header(const format::SequenceHeader& h, const format::DecodeLimits& limits) {
   check(h.vertex_count > 0 && h.vertex_count <= limits.max_vertices);
   check(h.face_count > 0 && h.face_count <= limits.max_faces);
-  check(h.frame_count > 0 && h.frame_count <= limits.max_frames);
+  check(h.frame_count <= limits.max_frames);  // 0: open-ended (1.4)
   check(h.max_clusters > 0 && h.max_clusters <= limits.max_clusters);
   check(std::isfinite(h.frames_per_second) && h.frames_per_second > 0);
   check(std::isfinite(h.anchor_step) && h.anchor_step > 0);

@@ -115,7 +115,8 @@ Outcome decode_pull(const uint8_t* data, size_t size, uint64_t seed) {
   Status status;
   while ((status = decoder.next_frame(xyz)) == Status::kFrame) {
     outcome.frames.push_back(hash_frame(xyz));
-    check(outcome.frames.size() <= header.frame_count);
+    // An open-ended file (1.4) whose end has not been read has a count of 0: not known yet.
+    check(header.frame_count == 0 || outcome.frames.size() <= header.frame_count);
     check(decoder.frames_decoded() == outcome.frames.size());
     check(xyz.size() == size_t(header.vertex_count) * 3);
     for (float v : xyz) check(std::isfinite(v));  // spec R14: a non-finite reconstruction is rejected
@@ -150,7 +151,7 @@ Outcome decode_push(const uint8_t* data, size_t size, uint64_t seed) {
     Status status = decoder.next_frame(xyz);
     if (status == Status::kFrame) {
       outcome.frames.push_back(hash_frame(xyz));
-      check(outcome.frames.size() <= decoder.header().frame_count);
+      check(decoder.header().frame_count == 0 || outcome.frames.size() <= decoder.header().frame_count);
       continue;
     }
     if (status == Status::kNeedData) {

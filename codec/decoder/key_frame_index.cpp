@@ -61,6 +61,18 @@ bool KeyFrameIndex::walk(format::ChunkReader& reader, uint64_t frames_start, std
   return true;
 }
 
+bool KeyFrameIndex::segment_start_is_segment(uint32_t segment, ByteSource& source) {
+  const Segment& start = segments_[segment];
+  uint8_t head[12];
+  uint64_t size = 0;
+  if (!source.size(size) || start.offset + sizeof head > size || !source.seek(start.offset) ||
+      source.read(head, sizeof head) != sizeof head)
+    return false;
+  ByteReader fields(head, sizeof head);
+  const uint32_t type = fields.u32(), length = fields.u32(), frame = fields.u32();
+  return type == format::kSegmentChunk && length == 24 && frame == entries_[start.first_entry].frame;
+}
+
 bool KeyFrameIndex::read_key_frame(size_t k, ByteSource& source, format::ChunkReader& reader, format::Chunk& chunk) {
   Entry& entry = entries_[k];
   // The chunk's header first: a stale or hostile index must not make the reader allocate for a

@@ -39,6 +39,10 @@ class KeyFrameIndex {
   // its kind if the chunks cannot be read or the key frames are out of order or start without a
   // vertex map.
   bool walk(format::ChunkReader& reader, uint64_t frames_start, std::string& error, format::DecodeErrorKind& kind);
+  // Whether a SEGM of the segment's first frame starts where the index says segment `segment`
+  // (after the first) starts: read before the chunk itself, so that a stale or hostile index
+  // makes the reader neither fail nor allocate for a length that is not a SEGM's.
+  bool segment_start_is_segment(uint32_t segment, ByteSource& source);
   // Reads the KEYF of entry k (from the seek index) into `chunk`; false if it is not the KEYF of
   // that frame, which means that the seek index does not describe the file.
   bool read_key_frame(size_t k, ByteSource& source, format::ChunkReader& reader, format::Chunk& chunk);

@@ -426,6 +426,10 @@ bool SequenceDecoder::seek(uint32_t frame) {
 // index that does not describe the file), or with the decoder failed on damage.
 bool SequenceDecoder::State::load_segment(uint32_t segment_number, uint32_t first_frame) {
   format::Chunk chunk;
+  // A segment's start as the seek index gives it is checked first (the caller then walks).
+  if (segment_number > 0 && key_frame_index.from_seek_index() &&
+      !key_frame_index.segment_start_is_segment(segment_number, *input.source()))
+    return false;
   if (!input.reader()->seek(key_frame_index.segment_offset(segment_number)))
     return fail("the input cannot seek", format::DecodeErrorKind::kIo);
   forget_segment();

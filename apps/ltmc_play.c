@@ -6,7 +6,11 @@
  * limit (max_memory_bytes, in MiB; 0 for the default). --pace plays at the file's frame rate, as
  * a player shows frames: frame i is due 1/fps after frame i-1 was due, the player waits for it
  * when it is early, and it reports the frames that came after their time and by how much (a late
- * frame holds the one before it on screen, and the frames after it are due from when it came). */
+ * frame holds the one before it on screen, and the frames after it are due from when it came).
+ * A file whose topology changes (format 1.8 segments) plays too: the player opts in
+ * (accept_topology_changes), and at each LTMC_NEW_TOPOLOGY takes the new mesh's counts and faces
+ * and grows its buffer; --raw then writes each frame with its own vertex count (the bytes of
+ * `ltmc-dec --stream --segments`). */
 #define _POSIX_C_SOURCE 200112L /* clock_gettime, nanosleep and getrusage under -std=c99 */
 #include <ltmc/ltmc.h>
 #include <stdio.h>
@@ -19,6 +23,25 @@ static double seconds_now(void) {
   struct timespec t;
   clock_gettime(CLOCK_MONOTONIC, &t);
   return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
+
+/* LTMC_NEW_TOPOLOGY: the next frame is of another mesh. Its counts into *info, its faces into
+ * *faces, each buffer grown to fit; LTMC_OK, or a negative status. */
+static int take_new_mesh(ltmc_decoder *decoder, ltmc_info *info, float **xyz, size_t *capacity, uint32_t **faces,
+                         size_t *face_capacity) {
+  int status = ltmc_decoder_get_info(decoder, info);
+  if (status != LTMC_OK) return status;
+  if (3 * (size_t)info->vertex_count > *capacity) {
+    float *grown = realloc(*xyz, sizeof(float) * 3 * (size_t)info->vertex_count);
+    if (!grown) return LTMC_ERROR_OUT_OF_MEMORY;
+    *xyz = grown, *capacity = 3 * (size_t)info->vertex_count;
+  }
+  if (3 * (size_t)info->face_count > *face_capacity) {
+    uint32_t *grown = realloc(*faces, sizeof(uint32_t) * 3 * (size_t)info->face_count);
+    if (!grown) return LTMC_ERROR_OUT_OF_MEMORY;
+    *faces = grown, *face_capacity = 3 * (size_t)info->face_count;
+  }
+  return ltmc_decoder_get_faces(decoder, *faces, *face_capacity);
 }
 
 int main(int argc, char **argv) {
@@ -58,6 +81,7 @@ int main(int argc, char **argv) {
   ltmc_settings settings;
   ltmc_default_settings(&settings);
   settings.threads = (uint32_t)threads;
+  settings.accept_topology_changes = 1;
   if (max_memory_mib > 0) settings.max_memory_bytes = (uint64_t)max_memory_mib << 20;
   ltmc_decoder *decoder = NULL;
   const double open_start = seconds_now();
@@ -69,14 +93,20 @@ int main(int argc, char **argv) {
     ltmc_decoder_close(decoder);
     return 1;
   }
-  const size_t capacity = 3 * (size_t)info.vertex_count;
+  /* The mesh in force: a renderer would upload its faces once, and again at each new topology. */
+  size_t capacity = 3 * (size_t)info.vertex_count, face_capacity = 3 * (size_t)info.face_count;
   float *xyz = malloc(sizeof(float) * capacity);
-  if (!xyz) {
+  uint32_t *faces = malloc(sizeof(uint32_t) * face_capacity);
+  if (!xyz || !faces) {
     fprintf(stderr, "ltmc-play: out of memory\n");
+    free(xyz);
+    free(faces);
     ltmc_decoder_close(decoder);
     return 1;
   }
-  if (seek_to >= 0) {
+  status = ltmc_decoder_get_faces(decoder, faces, face_capacity);
+  uint32_t fewest_vertices = info.vertex_count, most_vertices = info.vertex_count;
+  if (seek_to >= 0 && status == LTMC_OK) {
     const double seek_start = seconds_now();
     status = ltmc_decoder_seek(decoder, (uint32_t)seek_to);
     if (status == LTMC_OK) fprintf(stderr, "seek to frame %ld: %.3f ms\n", seek_to, 1e3 * (seconds_now() - seek_start));
@@ -89,7 +119,13 @@ int main(int argc, char **argv) {
   const double frame_time = info.fps > 0 ? 1.0 / info.fps : 0;
   for (long loop = 0; loop < loops && status >= 0; ++loop) {
     if (loop > 0) status = ltmc_decoder_seek(decoder, 0);
-    while (status >= 0 && (status = ltmc_decoder_next_frame(decoder, xyz, capacity)) == LTMC_OK) {
+    while (status >= 0 && (status = ltmc_decoder_next_frame(decoder, xyz, capacity)) >= 0 && status != LTMC_END) {
+      if (status == LTMC_NEW_TOPOLOGY) {
+        status = take_new_mesh(decoder, &info, &xyz, &capacity, &faces, &face_capacity);
+        if (status == LTMC_OK && info.vertex_count < fewest_vertices) fewest_vertices = info.vertex_count;
+        if (status == LTMC_OK && info.vertex_count > most_vertices) most_vertices = info.vertex_count;
+        continue;
+      }
       if (pace) {
         const double now = seconds_now();
         if (frames == 0) {
@@ -121,20 +157,26 @@ int main(int argc, char **argv) {
     if (status == LTMC_END) status = LTMC_OK;
   }
   double elapsed = seconds_now() - start;
+  char vertices[64];
+  if (fewest_vertices == most_vertices)
+    snprintf(vertices, sizeof vertices, "%u vertices", most_vertices);
+  else
+    snprintf(vertices, sizeof vertices, "%u to %u vertices", fewest_vertices, most_vertices);
   if (status < 0) {
     fprintf(stderr, "ltmc-play: %s: %s: %s\n", path, ltmc_status_string(status), ltmc_decoder_error_message(decoder));
   } else {
     struct rusage usage;
     getrusage(RUSAGE_SELF, &usage); /* ru_maxrss: peak resident set, in KiB on Linux */
     fprintf(stderr,
-            "%lu frames of %u vertices in %.3f s: %.1f frames per second (the file plays at %g); peak memory %.1f MiB\n",
-            frames, info.vertex_count, elapsed, elapsed > 0 ? (double)frames / elapsed : 0.0, info.fps,
+            "%lu frames of %s in %.3f s: %.1f frames per second (the file plays at %g); peak memory %.1f MiB\n",
+            frames, vertices, elapsed, elapsed > 0 ? (double)frames / elapsed : 0.0, info.fps,
             (double)usage.ru_maxrss / 1024.0);
     if (pace)
       fprintf(stderr, "paced at %g fps: %lu of %lu frames late, %.1f ms late in all, the worst frame %lu by %.1f ms\n",
               info.fps, late_frames, frames, 1e3 * total_late, worst_frame, 1e3 * worst_late);
   }
   free(xyz);
+  free(faces);
   ltmc_decoder_close(decoder);
   return status < 0 ? 1 : 0;
 }

@@ -20,6 +20,7 @@ add_executable(ltmc_tests
   test_vectors.cpp
   test_bad_input.cpp
   test_c_api.cpp
+  test_c_api_segments.cpp
   test_decoder_prefetch.cpp
   test_encoder_c_api.cpp
   test_encoder_properties.cpp

@@ -172,7 +172,7 @@ TEST_CASE("C API: bad input gives the documented negative statuses", "[c-api]") 
 
   for (int s : {LTMC_OK, LTMC_END, LTMC_NEED_DATA, LTMC_ERROR_INVALID_ARGUMENT, LTMC_ERROR_IO, LTMC_ERROR_NOT_LTMC,
                 LTMC_ERROR_VERSION, LTMC_ERROR_TRUNCATED, LTMC_ERROR_DAMAGED, LTMC_ERROR_LIMIT, LTMC_ERROR_MALFORMED,
-                LTMC_ERROR_OUT_OF_MEMORY, LTMC_ERROR_STATE})
+                LTMC_ERROR_OUT_OF_MEMORY, LTMC_ERROR_STATE, LTMC_NEW_TOPOLOGY, LTMC_ERROR_TOPOLOGY_CHANGES})
     REQUIRE(std::string(ltmc_status_string(s)) != "unknown status");
 }
 
@@ -201,7 +201,7 @@ TEST_CASE("C API: separate decoders work in separate threads at the same time", 
 }
 
 TEST_CASE("C API: the version macros and ltmc_version agree", "[c-api]") {
-  REQUIRE(LTMC_API_VERSION == 2);
+  REQUIRE(LTMC_API_VERSION == 3);
   REQUIRE(ltmc_version() == (uint32_t(LTMC_VERSION_MAJOR) << 16 | uint32_t(LTMC_VERSION_MINOR) << 8 |
                              uint32_t(LTMC_VERSION_PATCH)));
 }
@@ -259,7 +259,7 @@ TEST_CASE("C API: settings are checked: 0 is the default, reserved bytes and lim
 
   ltmc_settings settings;
   ltmc_default_settings(&settings);
-  settings.reserved[39] = 1;
+  settings.reserved[sizeof settings.reserved - 1] = 1;
   REQUIRE(ltmc_decoder_open_memory_with(bytes.data(), bytes.size(), &settings, &d) == LTMC_ERROR_INVALID_ARGUMENT);
   REQUIRE(std::string(ltmc_decoder_error_message(d)).find("reserved") != std::string::npos);
   ltmc_decoder_close(d);

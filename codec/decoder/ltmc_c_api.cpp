@@ -21,6 +21,15 @@ struct ltmc_decoder {
   int sticky_status = LTMC_OK;
   bool push_mode = false;
   uint32_t threads = 0;  // ltmc_settings.threads
+  // Segments (format 1.8). A frame is handed out only if it is of the announced segment, the one
+  // whose mesh the player was last told of: 0 at open, then each that LTMC_NEW_TOPOLOGY announced.
+  bool accept_topology_changes = false;
+  uint32_t announced_segment = 0;
+  bool frame_held = false;  // `frame` is the announced segment's first frame, decoded before the announcement
+  // The file's segments, listed at open (pull mode) or once the header is in (push mode); empty
+  // when they cannot be known.
+  bool segments_listed = false;
+  std::vector<ltmc::SequenceDecoder::Segment> segments;
 
   ~ltmc_decoder() {
     decoder.reset();
@@ -34,9 +43,11 @@ using ltmc::format::DecodeErrorKind;
 
 // Settings as the header promises them: 0 takes the default, reserved bytes must be zero, and no
 // limit may pass its LTMC_MAX_*_LIMIT. An empty message means the settings are good.
-std::string limits_from(const ltmc_settings* settings, ltmc::format::DecodeLimits& limits, uint32_t& threads) {
+std::string limits_from(const ltmc_settings* settings, ltmc::format::DecodeLimits& limits, uint32_t& threads,
+                        bool& accept_topology_changes) {
   limits = {};
   threads = 0;
+  accept_topology_changes = false;
   if (!settings) return {};
   for (uint8_t byte : settings->reserved)
     if (byte != 0) return "settings: a reserved byte is not zero";
@@ -54,6 +65,10 @@ std::string limits_from(const ltmc_settings* settings, ltmc::format::DecodeLimit
     return "settings: threads " + std::to_string(settings->threads) + " is over the largest, " +
            std::to_string(LTMC_MAX_THREADS);
   threads = settings->threads;
+  if (settings->accept_topology_changes > 1)
+    return "settings: accept_topology_changes " + std::to_string(settings->accept_topology_changes) +
+           " is neither 0 nor 1";
+  accept_topology_changes = settings->accept_topology_changes == 1;
   return {};
 }
 
@@ -114,16 +129,37 @@ int hand_out(std::unique_ptr<ltmc_decoder>& d, int status, ltmc_decoder** out) {
   return status;
 }
 
+const char* const kOneTopology = "; this player takes one topology (set ltmc_settings.accept_topology_changes)";
+
+// The file's segments, listed once the header is in (read at open in pull mode, so that a seekable
+// input's list costs no time while the frames play).
+const std::vector<ltmc::SequenceDecoder::Segment>& listed_segments(ltmc_decoder* d) {
+  if (!d->segments_listed) {
+    d->segments_listed = true;
+    d->decoder->list_segments(d->segments);
+  }
+  return d->segments;
+}
+
+// A player that takes one topology is refused, at open, a file whose topology is known to change.
 int finish_open(std::unique_ptr<ltmc_decoder>& d, ltmc_decoder** out) {
   d->decoder->set_threads(d->threads);
-  int status = d->decoder->open() ? LTMC_OK : fail_from_decoder(d.get());
-  return hand_out(d, status, out);
+  if (!d->decoder->open()) return hand_out(d, fail_from_decoder(d.get()), out);
+  uint32_t change = 0;
+  if (!d->accept_topology_changes && d->decoder->first_topology_change(change))
+    return hand_out(d,
+                    fail_with(d.get(), LTMC_ERROR_TOPOLOGY_CHANGES,
+                              "the file's topology changes at frame " + std::to_string(change) + kOneTopology),
+                    out);
+  listed_segments(d.get());
+  if (!d->decoder->error().empty()) return hand_out(d, fail_from_decoder(d.get()), out);  // could not seek back
+  return hand_out(d, LTMC_OK, out);
 }
 
 // Creates the handle with checked settings; false (with d failed) when they are refused.
 bool start_handle(const ltmc_settings* settings, std::unique_ptr<ltmc_decoder>& d, ltmc::format::DecodeLimits& limits) {
   d = std::make_unique<ltmc_decoder>();
-  std::string problem = limits_from(settings, limits, d->threads);
+  std::string problem = limits_from(settings, limits, d->threads, d->accept_topology_changes);
   if (problem.empty()) return true;
   fail_with(d.get(), LTMC_ERROR_INVALID_ARGUMENT, problem);
   return false;
@@ -143,6 +179,24 @@ int ensure_header(ltmc_decoder* d) {
   if (d->decoder->open()) return LTMC_OK;
   if (!d->decoder->error().empty()) return fail_from_decoder(d);
   return LTMC_NEED_DATA;
+}
+
+// The mesh in force, for get_info, get_faces and get_uvs: LTMC_OK once it is known. In push mode
+// a segment's start that next_frame has begun to read is not yet announced: the mesh of the frames
+// before it is gone, and the new one is given once next_frame has announced it.
+int ensure_mesh(ltmc_decoder* d) {
+  const int status = ensure_header(d);
+  if (status != LTMC_OK) return status;
+  return d->push_mode && d->decoder->segment() != d->announced_segment ? LTMC_NEED_DATA : LTMC_OK;
+}
+
+// The frame about to be returned is of another segment than the announced one: announced (and,
+// when it is decoded already, held for the next call), or refused to a player of one topology.
+int announce_segment(ltmc_decoder* d, bool frame_decoded, const std::string& frame_is) {
+  if (!d->accept_topology_changes) return fail_with(d, LTMC_ERROR_TOPOLOGY_CHANGES, frame_is + kOneTopology);
+  d->announced_segment = d->decoder->segment();
+  d->frame_held = frame_decoded;
+  return LTMC_NEW_TOPOLOGY;
 }
 
 }  // namespace
@@ -237,7 +291,7 @@ int ltmc_decoder_push_end(ltmc_decoder* d) {
 int ltmc_decoder_get_info(ltmc_decoder* d, ltmc_info* info) {
   if (!d || !info) return LTMC_ERROR_INVALID_ARGUMENT;
   return guarded(d, [&] {
-    int status = ensure_header(d);
+    int status = ensure_mesh(d);
     if (status != LTMC_OK) return status;
     const auto& h = d->decoder->header();
     std::memset(info, 0, sizeof *info);
@@ -251,6 +305,32 @@ int ltmc_decoder_get_info(ltmc_decoder* d, ltmc_info* info) {
     info->face_order = d->decoder->faces_in_key_frame_order() ? LTMC_FACE_ORDER_KEY_FRAME : LTMC_FACE_ORDER_INPUT;
     const ltmc::format::TextureCoordinatesChunk* uvs = d->decoder->texture_coordinates();
     info->uv_count = uvs ? uvs->entry_count() : 0;
+    info->segment = d->decoder->segment();
+    info->segment_count = uint32_t(listed_segments(d).size());
+    info->segmented = h.segmented ? 1 : 0;
+    return LTMC_OK;
+  });
+}
+
+int ltmc_decoder_get_segment(ltmc_decoder* d, uint32_t segment, ltmc_segment* out) {
+  if (!d || !out) return LTMC_ERROR_INVALID_ARGUMENT;
+  return guarded(d, [&] {
+    const int status = ensure_header(d);
+    if (status != LTMC_OK) return status;
+    const auto& segments = listed_segments(d);
+    if (segment >= segments.size()) {
+      d->message = "get_segment: segment " + std::to_string(segment) + " is not below the segment count, " +
+                   std::to_string(segments.size());
+      return LTMC_ERROR_INVALID_ARGUMENT;
+    }
+    // A segment's frames run to the next one's first frame, the last one's to the file's count.
+    const uint32_t frame_count = d->decoder->header().frame_count;
+    const uint32_t end = segment + 1 < segments.size() ? segments[segment + 1].first_frame : frame_count;
+    std::memset(out, 0, sizeof *out);
+    out->first_frame = segments[segment].first_frame;
+    out->frame_count = end > out->first_frame ? end - out->first_frame : 0;
+    out->vertex_count = segments[segment].vertex_count;
+    out->face_count = segments[segment].face_count;
     return LTMC_OK;
   });
 }
@@ -258,7 +338,7 @@ int ltmc_decoder_get_info(ltmc_decoder* d, ltmc_info* info) {
 int ltmc_decoder_get_faces(ltmc_decoder* d, uint32_t* indices, size_t capacity) {
   if (!d || !indices) return LTMC_ERROR_INVALID_ARGUMENT;
   return guarded(d, [&] {
-    int status = ensure_header(d);
+    int status = ensure_mesh(d);
     if (status != LTMC_OK) return status;
     const auto& faces = d->decoder->faces();
     if (capacity < faces.size()) return too_small(d, "get_faces", faces.size(), capacity);
@@ -271,11 +351,12 @@ int ltmc_decoder_get_faces(ltmc_decoder* d, uint32_t* indices, size_t capacity) 
 // that ends the call. A file without them is not an error of the file: the call asks for what it
 // does not carry, and the decoder stays usable.
 static int texture_coordinates(ltmc_decoder* d, const char* call, const ltmc::format::TextureCoordinatesChunk*& uvs) {
-  const int status = ensure_header(d);
+  const int status = ensure_mesh(d);
   if (status != LTMC_OK) return status;
   uvs = d->decoder->texture_coordinates();
   if (uvs) return LTMC_OK;
-  d->message = std::string(call) + ": the file has no texture coordinates";
+  d->message = std::string(call) + (d->decoder->segmented() ? ": the segment has no texture coordinates"
+                                                            : ": the file has no texture coordinates");
   return LTMC_ERROR_STATE;
 }
 
@@ -315,10 +396,26 @@ int ltmc_decoder_next_frame(ltmc_decoder* d, float* xyz, size_t capacity) {
     // the decoder where it was.
     int status = ensure_header(d);
     if (status != LTMC_OK) return status;
+    // A seek into another segment, or (push mode) a segment's start read before its first frame
+    // came: announced before the frame is decoded.
+    const uint32_t frame_index = d->decoder->frames_decoded();
+    if (d->decoder->segment() != d->announced_segment)
+      return announce_segment(d, false,
+                              d->push_mode ? "the file's topology changes at frame " + std::to_string(frame_index)
+                                           : "frame " + std::to_string(frame_index) +
+                                                 " has another topology than the frames before the seek");
     const size_t needed = size_t(d->decoder->header().vertex_count) * 3;
     if (capacity < needed) return too_small(d, "next_frame", needed, capacity);
+    if (d->frame_held) {
+      d->frame_held = false;
+      std::memcpy(xyz, d->frame.data(), d->frame.size() * sizeof(float));
+      return LTMC_OK;
+    }
     switch (d->decoder->next_frame(d->frame)) {
       case ltmc::SequenceDecoder::Status::kFrame:
+        // The first frame of another segment: its mesh is announced before the frame is given.
+        if (d->decoder->segment() != d->announced_segment)
+          return announce_segment(d, true, "the file's topology changes at frame " + std::to_string(frame_index));
         std::memcpy(xyz, d->frame.data(), d->frame.size() * sizeof(float));
         return LTMC_OK;
       case ltmc::SequenceDecoder::Status::kEnd:
@@ -337,7 +434,11 @@ int ltmc_decoder_seek(ltmc_decoder* d, uint32_t frame) {
   if (d->sticky_status < 0) return d->sticky_status;
   if (d->push_mode) return LTMC_ERROR_STATE;
   if (frame >= d->decoder->header().frame_count) return LTMC_ERROR_INVALID_ARGUMENT;
-  return guarded(d, [&] { return d->decoder->seek(frame) ? LTMC_OK : fail_from_decoder(d); });
+  return guarded(d, [&] {
+    if (!d->decoder->seek(frame)) return fail_from_decoder(d);
+    d->frame_held = false;  // the frame it held is not the next one
+    return LTMC_OK;
+  });
 }
 
 const char* ltmc_decoder_error_message(const ltmc_decoder* d) { return d ? d->message.c_str() : ""; }
@@ -361,6 +462,8 @@ const char* ltmc_status_string(int status) {
       return "end of the frames";
     case LTMC_NEED_DATA:
       return "more data needed";
+    case LTMC_NEW_TOPOLOGY:
+      return "the next frame has another topology";
     case LTMC_ERROR_INVALID_ARGUMENT:
       return "invalid argument";
     case LTMC_ERROR_IO:
@@ -383,6 +486,8 @@ const char* ltmc_status_string(int status) {
       return "call not valid in this state";
     case LTMC_ERROR_ENCODING:
       return "a group of frames could not be encoded";
+    case LTMC_ERROR_TOPOLOGY_CHANGES:
+      return "the file's topology changes";
   }
   return "unknown status";
 }

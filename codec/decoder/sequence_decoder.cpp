@@ -3,6 +3,7 @@
 #include <cmath>
 #include <limits>
 
+#include "bitstream/byte_reader.h"
 #include "codec/common/key_frame_decoding.h"
 #include "codec/decoder/chunk_input.h"
 #include "codec/decoder/gop_decoder.h"
@@ -43,6 +44,7 @@ struct SequenceDecoder::State {
   // is known: when the file is opened, from the FEND that ends a seekable input, or else when FEND
   // arrives.
   format::SequenceHeader header;
+  format::SequenceHeader file_header;  // SEQH as read: segment 0's counts, when another's are in force
   // What each chunk is checked against: an unknown frame count taken as the limit's.
   format::SequenceHeader bounds() const { return format::chunk_bounds(header, limits); }
   bool learn_frame_count_from_end(uint64_t resume_at);
@@ -73,6 +75,8 @@ struct SequenceDecoder::State {
   Status read_segment_chunk(const format::Chunk& chunk);
   bool load_segment(uint32_t segment_number, uint32_t first_frame);
   KeyFrameIndex key_frame_index;     // for seek(), built on the first one
+  // The index built for a look ahead (first_topology_change, list_segments), the reader put back.
+  bool key_frame_index_in_place();
   std::vector<uint32_t> vertex_map;  // the latest key frame's that carried one
   bool split_mode_coefficients = false;  // the latest key frame's flag bit 3, for its RMOD's layout
   ModeLayout mode_layout;                 // and bits 5 and 6 (1.7), for the order of its modes
@@ -160,6 +164,7 @@ SequenceDecoder::Status SequenceDecoder::State::read_sequence_header(const forma
   std::string message;
   format::DecodeErrorKind kind = format::DecodeErrorKind::kMalformed;
   if (!format::parse(chunk.payload, limits, header, message, &kind)) return fail(message, kind), Status::kError;
+  file_header = header;
   if (header.frame_count == 0 && input.reader() &&
       !learn_frame_count_from_end(chunk.offset + format::kChunkOverhead + chunk.payload.size()))
     return Status::kError;
@@ -330,27 +335,73 @@ bool SequenceDecoder::State::build_key_frame_index() {
   return key_frame_index.walk(*input.reader(), frames_start, message, kind) || fail(message, kind);
 }
 
-bool SequenceDecoder::first_topology_change(uint32_t& frame) {
-  State& s = *state_;
-  format::ChunkReader* reader = s.input.reader();
+// From the seek index, or else one walk over the chunks; then the reader goes back where it was, as
+// the seek index's reading leaves the source elsewhere. False with the index empty if neither
+// describes the file: the damage is met where the decoder reaches it.
+bool SequenceDecoder::State::key_frame_index_in_place() {
+  format::ChunkReader* reader = input.reader();
   uint64_t size = 0;
-  if (!reader || (!header_ready() && !open()) || !s.header.segmented || !s.input.source()->size(size)) return false;
-  KeyFrameIndex& index = s.key_frame_index;
-  if (index.empty() &&
-      !index.read_seek_index(*s.input.source(), s.header.frame_count, s.frames_start, s.header.segmented)) {
-    const uint64_t resume_at = reader->offset();
+  if (!reader || !input.source()->size(size)) return false;
+  const uint64_t resume_at = reader->offset();
+  KeyFrameIndex& index = key_frame_index;
+  bool found =
+      !index.empty() || index.read_seek_index(*input.source(), header.frame_count, frames_start, header.segmented);
+  if (!found) {
     std::string message;
     format::DecodeErrorKind kind = format::DecodeErrorKind::kNone;
-    const bool walked = index.walk(*reader, s.frames_start, message, kind);
-    if (!reader->seek(resume_at)) return s.fail("the input cannot seek back", format::DecodeErrorKind::kIo);
-    if (!walked) {
-      index = KeyFrameIndex{};  // the damage is met where the decoder reaches it
-      return false;
-    }
+    found = index.walk(*reader, frames_start, message, kind);
+    if (!found) index = KeyFrameIndex{};
   }
+  if (!reader->seek(resume_at)) return fail("the input cannot seek back", format::DecodeErrorKind::kIo);
+  return found;
+}
+
+bool SequenceDecoder::first_topology_change(uint32_t& frame) {
+  State& s = *state_;
+  if (!s.input.reader() || (!header_ready() && !open()) || !s.header.segmented || !s.key_frame_index_in_place())
+    return false;
+  KeyFrameIndex& index = s.key_frame_index;
   if (index.segment_count() < 2) return false;
   frame = index[index.segment_first_entry(1)].frame;
   return true;
+}
+
+bool SequenceDecoder::list_segments(std::vector<Segment>& segments) {
+  State& s = *state_;
+  segments.clear();
+  if (!header_ready() && !open()) return false;
+  segments.push_back({0, s.file_header.vertex_count, s.file_header.face_count});
+  if (!s.header.segmented) return true;
+  if (!s.key_frame_index_in_place()) return segments.clear(), false;
+  KeyFrameIndex& index = s.key_frame_index;
+  format::ChunkReader& reader = *s.input.reader();
+  const uint64_t resume_at = reader.offset();
+  format::Chunk chunk;
+  format::SegmentChunk start;
+  std::string message;
+  // A SEGM's chunk header, before the reader allocates for a length that a stale or hostile seek
+  // index may point it to.
+  auto segment_chunk_at = [&](uint64_t offset) {
+    uint8_t head[8];
+    if (!s.input.source()->seek(offset) || s.input.source()->read(head, sizeof head) != sizeof head) return false;
+    ByteReader fields(head, sizeof head);
+    constexpr uint32_t kSegmentPayloadSize = 24;  // its fields, §3.2c
+    return fields.u32() == format::kSegmentChunk && fields.u32() == kSegmentPayloadSize;
+  };
+  for (uint32_t k = 1; k < index.segment_count(); ++k) {
+    // Each SEGM read whole, CRC and fields checked: a seek index that does not describe the file
+    // lists none.
+    const uint32_t first_frame = index[index.segment_first_entry(k)].frame;
+    if (!segment_chunk_at(index.segment_offset(k)) || !reader.seek(index.segment_offset(k)) || !reader.next(chunk) ||
+        !format::parse(chunk.payload, s.bounds(), s.limits, start, message) || start.frame_index != first_frame) {
+      segments.clear();
+      break;
+    }
+    segments.push_back({first_frame, start.vertex_count, start.face_count});
+  }
+  if (!reader.seek(resume_at))
+    return segments.clear(), s.fail("the input cannot seek back", format::DecodeErrorKind::kIo);
+  return !segments.empty();
 }
 
 bool SequenceDecoder::seek(uint32_t frame) {

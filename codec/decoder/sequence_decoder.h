@@ -63,7 +63,20 @@ class SequenceDecoder {
   uint32_t segment() const;
   // The first frame of the file's second segment: where its topology first changes. False if it
   // has one segment, or if that cannot be known before the frames arrive (a pipe, push mode).
+  // The decoder goes on where it was.
   bool first_topology_change(uint32_t& frame);
+  // One segment: its first frame and its mesh's counts. Its frames run to the next one's first
+  // frame, the last one's to the file's frame count.
+  struct Segment {
+    uint32_t first_frame;
+    uint32_t vertex_count;
+    uint32_t face_count;
+  };
+  // The file's segments in order, from its seek index or a walk over its chunks, and each SEGM;
+  // one for a file of one topology. False, `segments` empty, for a file whose topology may change
+  // if they cannot be known before the frames arrive (a pipe, push mode) or its chunks do not say
+  // (damage, which the decoder then meets where it reaches it). The decoder goes on where it was.
+  bool list_segments(std::vector<Segment>& segments);
 
   uint32_t frames_decoded() const;
   uint16_t minor_version() const;  // of the file, once its header is read

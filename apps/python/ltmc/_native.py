@@ -34,7 +34,20 @@ class ltmc_info(ctypes.Structure):
         ("version_minor", ctypes.c_uint32),
         ("face_order", ctypes.c_uint32),
         ("uv_count", ctypes.c_uint32),
-        ("reserved", ctypes.c_uint8 * 28),
+        ("segment", ctypes.c_uint32),
+        ("segment_count", ctypes.c_uint32),
+        ("segmented", ctypes.c_uint32),
+        ("reserved", ctypes.c_uint8 * 16),
+    ]
+
+
+class ltmc_segment(ctypes.Structure):
+    _fields_ = [
+        ("first_frame", ctypes.c_uint32),
+        ("frame_count", ctypes.c_uint32),
+        ("vertex_count", ctypes.c_uint32),
+        ("face_count", ctypes.c_uint32),
+        ("reserved", ctypes.c_uint8 * 16),
     ]
 
 
@@ -45,7 +58,8 @@ class ltmc_settings(ctypes.Structure):
         ("max_faces", ctypes.c_uint32),
         ("max_frames", ctypes.c_uint32),
         ("threads", ctypes.c_uint32),
-        ("reserved", ctypes.c_uint8 * 40),
+        ("accept_topology_changes", ctypes.c_uint32),
+        ("reserved", ctypes.c_uint8 * 36),
     ]
 
 

@@ -9,7 +9,7 @@ import pytest
 
 from ltmc import _native
 
-DECODER_STRUCTS = [_native.ltmc_info, _native.ltmc_settings]
+DECODER_STRUCTS = [_native.ltmc_info, _native.ltmc_segment, _native.ltmc_settings]
 ENCODER_STRUCTS = [_native.ltmc_encoder_settings, _native.ltmc_encoder_stats, _native.ltmc_encoder_gop]
 
 

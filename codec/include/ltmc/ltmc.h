@@ -5,6 +5,13 @@
  * Every function is safe on untrusted input: damaged or hostile bytes give a negative status,
  * never a crash, an abort or an out-of-bounds access. There is no global state; separate
  * decoders may be used from separate threads at the same time (one decoder, one thread).
+ *
+ * Topology changes (format 1.8): a file may hold segments, runs of frames over one mesh each,
+ * whose vertex counts, faces and texture coordinates differ. A player that takes them sets
+ * ltmc_settings.accept_topology_changes; next_frame then returns LTMC_NEW_TOPOLOGY before the
+ * first frame of another segment, and get_info, get_faces, get_uvs and get_uv_indices give that
+ * segment's mesh. A player that does not is refused such a file with LTMC_ERROR_TOPOLOGY_CHANGES,
+ * and is never given a frame of another mesh than the one it was told of.
  */
 #ifndef LTMC_LTMC_H
 #define LTMC_LTMC_H
@@ -33,14 +40,17 @@ extern "C" {
 #define LTMC_API
 #endif
 
-/* The library's version. LTMC_API_VERSION is the ABI's: it goes up when a function's signature or
+/* The library's version. LTMC_API_VERSION is the API's: it goes up when a function's signature or
  * meaning changes, a function is removed, or a struct's layout or size changes. Adding a function,
  * giving a reserved field a meaning (zero keeps the old behaviour) or adding a status code does not
- * bump it. Version 2 gave get_faces and next_frame their buffers' capacities. */
+ * bump it. Version 2 gave get_faces and next_frame their buffers' capacities. Version 3 made open
+ * refuse a file whose topology changes unless the player opts in (ltmc_settings.
+ * accept_topology_changes), and added segments; its structs keep version 2's sizes and layouts,
+ * so a player built for version 2 runs unchanged, as one that does not opt in. */
 #define LTMC_VERSION_MAJOR 0
 #define LTMC_VERSION_MINOR 2
 #define LTMC_VERSION_PATCH 0
-#define LTMC_API_VERSION 2
+#define LTMC_API_VERSION 3
 
 /* (LTMC_VERSION_MAJOR << 16) | (LTMC_VERSION_MINOR << 8) | LTMC_VERSION_PATCH of the library
  * linked at run time, which may differ from the header compiled against. */
@@ -50,6 +60,8 @@ LTMC_API uint32_t ltmc_version(void);
 #define LTMC_OK 0
 #define LTMC_END 1                    /* next_frame: no frame left */
 #define LTMC_NEED_DATA 2              /* push mode: feed more bytes (not an error) */
+#define LTMC_NEW_TOPOLOGY 3           /* next_frame, with accept_topology_changes: the next frame is of
+                                         another segment's mesh, which get_info and get_faces now give */
 #define LTMC_ERROR_INVALID_ARGUMENT (-1)
 #define LTMC_ERROR_IO (-2)            /* the file could not be opened or read, or cannot seek */
 #define LTMC_ERROR_NOT_LTMC (-3)      /* empty input or a wrong magic number */
@@ -61,6 +73,7 @@ LTMC_API uint32_t ltmc_version(void);
 #define LTMC_ERROR_OUT_OF_MEMORY (-9)
 #define LTMC_ERROR_STATE (-10)        /* the call does not fit the decoder's (or encoder's) mode or state */
 #define LTMC_ERROR_ENCODING (-11)     /* the encoder (ltmc_encoder.h) could not code a group of frames */
+#define LTMC_ERROR_TOPOLOGY_CHANGES (-12) /* the file's topology changes, and the player takes one */
 
 typedef struct ltmc_decoder ltmc_decoder;
 
@@ -70,6 +83,10 @@ typedef struct ltmc_decoder ltmc_decoder;
 #define LTMC_FACE_ORDER_INPUT 0     /* the input's face order (the file carries a face list, CONN) */
 #define LTMC_FACE_ORDER_KEY_FRAME 1 /* the first key frame's Draco mesh's order (CONK, the default) */
 
+/* vertex_count, face_count, face_order and uv_count are those of the mesh in force: the segment of
+ * the frame next_frame last returned (segment 0 before the first), or, once next_frame has returned
+ * LTMC_NEW_TOPOLOGY or seek has returned, the segment of the frame next_frame returns next. A file
+ * of one topology is one segment. */
 typedef struct ltmc_info {
   uint32_t vertex_count;
   uint32_t face_count;
@@ -81,10 +98,26 @@ typedef struct ltmc_info {
   uint32_t version_major;    /* of the file's format */
   uint32_t version_minor;
   uint32_t face_order;       /* LTMC_FACE_ORDER_INPUT or LTMC_FACE_ORDER_KEY_FRAME */
-  uint32_t uv_count;         /* texture coordinate pairs (u, v) the file carries (format 1.5),
-                                for ltmc_decoder_get_uvs; 0: the file has none */
-  uint8_t reserved[28];      /* zero; room to grow without breaking the layout */
+  uint32_t uv_count;         /* texture coordinate pairs (u, v) the mesh carries (format 1.5),
+                                for ltmc_decoder_get_uvs; 0: it has none */
+  uint32_t segment;          /* the segment (format 1.8) of the mesh in force, counted from 0 */
+  uint32_t segment_count;    /* the file's segments, for ltmc_decoder_get_segment: 1 for a file of
+                                one topology; 0 while not known, for a file whose topology may
+                                change read in push mode or from a pipe, or whose chunks do not say */
+  uint32_t segmented;        /* 1 if the file's sequence header says its topology may change at key
+                                frames, 0 if it has one topology throughout */
+  uint8_t reserved[16];      /* zero; room to grow without breaking the layout */
 } ltmc_info;
+
+/* A segment (format 1.8): a run of frames over one mesh. */
+typedef struct ltmc_segment {
+  uint32_t first_frame;
+  uint32_t frame_count;      /* 0 while not known: the last segment of an open-ended file (format
+                                1.4) whose end has not been read (ltmc_info.frame_count 0) */
+  uint32_t vertex_count;
+  uint32_t face_count;
+  uint8_t reserved[16];      /* zero */
+} ltmc_segment;
 
 /* The largest limits a decoder accepts in ltmc_settings (larger counts could not be addressed on
  * 32-bit hosts such as WebAssembly). */
@@ -107,7 +140,14 @@ typedef struct ltmc_settings {
    * two GOPs' systems, and so does it only where twice the file's estimated decoder memory stays
    * within max_memory_bytes. The frames are the same bits for any number. Push mode ignores it. */
   uint32_t threads;
-  uint8_t reserved[40]; /* must be zero */
+  /* 1: the player takes files whose topology changes (format 1.8 segments), and next_frame returns
+   * LTMC_NEW_TOPOLOGY before each frame of another segment than the one last announced. 0 (the
+   * default, and every player built for API version 2): open on a file or memory whose topology
+   * changes fails with LTMC_ERROR_TOPOLOGY_CHANGES, naming the frame where it first does; where
+   * that cannot be known at open (push mode, a pipe, chunks that do not say), next_frame fails so
+   * when it meets that frame, after the frames before. Any other value is refused. */
+  uint32_t accept_topology_changes;
+  uint8_t reserved[36]; /* must be zero */
 } ltmc_settings;
 
 /* Fills `settings` with the defaults. */
@@ -137,12 +177,13 @@ LTMC_API int ltmc_decoder_push_end(ltmc_decoder *decoder);
 
 LTMC_API int ltmc_decoder_get_info(ltmc_decoder *decoder, ltmc_info *info);
 
-/* Writes the 3 × face_count vertex indices (0-based) of the triangles, in the order info.face_order
- * names, into `indices`, which holds `capacity` elements. LTMC_ERROR_INVALID_ARGUMENT, and nothing
- * written, if capacity < 3 × face_count; the decoder stays usable. */
+/* Writes the 3 × face_count vertex indices (0-based) of the triangles of the mesh in force (see
+ * ltmc_info), in the order info.face_order names, into `indices`, which holds `capacity` elements.
+ * LTMC_ERROR_INVALID_ARGUMENT, and nothing written, if capacity < 3 × face_count; the decoder stays
+ * usable. */
 LTMC_API int ltmc_decoder_get_faces(ltmc_decoder *decoder, uint32_t *indices, size_t capacity);
 
-/* Texture coordinates (format 1.5), the same for every frame. get_uvs writes the 2 × uv_count
+/* Texture coordinates (format 1.5) of the mesh in force, the same for each of its frames. get_uvs writes the 2 × uv_count
  * floats of the table (u v per entry) into `uv`, which holds `capacity` elements; get_uv_indices
  * writes 3 × face_count table entries, one per corner of the triangles of get_faces, in the same
  * order (corner k of triangle j at 3j + k). A vertex on a seam has corners on different entries.
@@ -153,14 +194,31 @@ LTMC_API int ltmc_decoder_get_uv_indices(ltmc_decoder *decoder, uint32_t *indice
 
 /* Decodes the next frame into `xyz`, which holds `capacity` floats: 3 × vertex_count are written
  * (x y z per vertex, the input's vertex order). LTMC_OK, LTMC_END after the last frame,
- * LTMC_NEED_DATA (push mode), or an error; after an error the decoder stays failed. If capacity <
- * 3 × vertex_count: LTMC_ERROR_INVALID_ARGUMENT, nothing written, nothing decoded, and the decoder
- * stays usable (the next call with a large enough buffer returns the same frame). */
+ * LTMC_NEED_DATA (push mode), LTMC_NEW_TOPOLOGY (below), or an error; after an error the decoder
+ * stays failed. If capacity < 3 × vertex_count: LTMC_ERROR_INVALID_ARGUMENT, nothing written,
+ * nothing decoded, and the decoder stays usable (the next call with a large enough buffer returns
+ * the same frame).
+ *
+ * Segments: a frame comes with LTMC_OK only if it is of the segment last announced, segment 0 at
+ * open. With accept_topology_changes, before a frame of another segment (the first frame of each
+ * later segment, as a sequential decode meets it; the frame after a seek into a segment other
+ * than the announced one) next_frame returns LTMC_NEW_TOPOLOGY, writes nothing, and announces
+ * that segment; get_info, get_faces and get_uvs give its mesh, and the next call returns the
+ * frame, with the capacity checked against its vertex count. Without it, the call fails with
+ * LTMC_ERROR_TOPOLOGY_CHANGES naming the frame. */
 LTMC_API int ltmc_decoder_next_frame(ltmc_decoder *decoder, float *xyz, size_t capacity);
 
 /* File and memory decoders only: the next next_frame returns frame `frame`, bit-identical to a
- * sequential decode. LTMC_ERROR_INVALID_ARGUMENT past the last frame (the decoder stays usable). */
+ * sequential decode; LTMC_NEW_TOPOLOGY comes first if the frame is of another segment than the one
+ * last announced (the mesh in force is the frame's segment's from here on).
+ * LTMC_ERROR_INVALID_ARGUMENT past the last frame (the decoder stays usable). */
 LTMC_API int ltmc_decoder_seek(ltmc_decoder *decoder, uint32_t frame);
+
+/* Segment `segment` (below ltmc_info.segment_count) of the file into *out: its first frame, its
+ * frame count and its mesh's counts, the reserved bytes zeroed. LTMC_ERROR_INVALID_ARGUMENT, with
+ * nothing written and the decoder usable, if segment >= segment_count (also while the segments are
+ * not known, segment_count 0); LTMC_NEED_DATA in push mode until the header has arrived. */
+LTMC_API int ltmc_decoder_get_segment(ltmc_decoder *decoder, uint32_t segment, ltmc_segment *out);
 /* One line describing the last error (with the byte offset and frame where known), or "". The
  * text stays valid until the next call on the decoder. */
 LTMC_API const char *ltmc_decoder_error_message(const ltmc_decoder *decoder);

@@ -156,6 +156,7 @@ _DECODER_FUNCTIONS = {
     "ltmc_decoder_open_memory_with": (
         ctypes.c_int, [ctypes.c_void_p, ctypes.c_size_t, ctypes.POINTER(ltmc_settings), _handle_out]),
     "ltmc_decoder_get_info": (ctypes.c_int, [ctypes.c_void_p, ctypes.POINTER(ltmc_info)]),
+    "ltmc_decoder_get_segment": (ctypes.c_int, [ctypes.c_void_p, ctypes.c_uint32, ctypes.POINTER(ltmc_segment)]),
     "ltmc_decoder_get_faces": (ctypes.c_int, [ctypes.c_void_p, _u32_p, ctypes.c_size_t]),
     "ltmc_decoder_get_uvs": (ctypes.c_int, [ctypes.c_void_p, _float_p, ctypes.c_size_t]),
     "ltmc_decoder_get_uv_indices": (ctypes.c_int, [ctypes.c_void_p, _u32_p, ctypes.c_size_t]),
@@ -227,6 +228,10 @@ def _load(name, functions):
             library = ctypes.CDLL(path)
         except OSError as e:
             tried.append("%s (%s)" % (path, e))
+            continue
+        missing = [function for function in functions if not hasattr(library, function)]
+        if missing:  # an older library
+            tried.append("%s (has no %s)" % (path, ", ".join(missing)))
             continue
         for function, (restype, argtypes) in functions.items():
             f = getattr(library, function)

@@ -104,3 +104,36 @@ def files(tools, sample_dir, tmp_path_factory):
     made["long"] = str(folder / "long.ltmc")
     tools.run("ltmc-cat", *([made["gop10"]] * 5), "-o", made["long"])
     return made
+
+
+@pytest.fixture(scope="session")
+def segmented(tools, sample_dir, tmp_path_factory):
+    """A file whose topology changes (format 1.8), joined by ltmc-cat from three files of other
+    meshes: frames 1-4 of the sample textured with a seam (tests/uv/make_textured.py), frames 5-7
+    as they are (no texture coordinates), and frames 8-9 with a vertex and a face more (2905
+    vertices); all at --gop 2. Its segments start at frames 0, 4 and 7. Returns the path, and
+    `obj`: ltmc-dec's OBJ frames of it (each with its segment's faces and texture coordinates)."""
+    import sys
+    folder = tmp_path_factory.mktemp("segmented")
+    make_textured = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "..", "tests", "uv",
+                                 "make_textured.py")
+    textured, plain, grown = (folder / name for name in ("textured", "plain", "grown"))
+    subprocess.run([sys.executable, make_textured, sample_dir, str(textured), "--frames", "4"], check=True,
+                   capture_output=True)
+    plain.mkdir()
+    grown.mkdir()
+    for i in (5, 6, 7):
+        with open(os.path.join(sample_dir, "%d.obj" % i)) as f, open(plain / ("%d.obj" % i), "w") as out:
+            out.write(f.read())
+    for i in (8, 9):
+        with open(os.path.join(sample_dir, "%d.obj" % i)) as f, open(grown / ("%d.obj" % i), "w") as out:
+            out.write(f.read() + "v 0.1 0.2 0.3\nf 1 2 2905\n")
+    pieces = []
+    for piece in (textured, plain, grown):
+        pieces.append(str(piece) + ".ltmc")
+        tools.run("ltmc-enc", piece, "-o", pieces[-1], "--gop", "2", "--clusters", "8")
+    path = str(folder / "segmented.ltmc")
+    tools.run("ltmc-cat", *pieces, "-o", path)
+    obj = str(folder / "obj")
+    tools.run("ltmc-dec", path, "-o", obj)
+    return {"path": path, "obj": obj}

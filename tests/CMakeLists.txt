@@ -45,7 +45,7 @@ target_compile_definitions(ltmc_tests PRIVATE LTMC_SAMPLE_DIR="${LTMC_SAMPLE_ROO
                                               LTMC_SOLVER_IS_CHOLMOD=$<STREQUAL:${LTMC_SOLVER},cholmod>)
 catch_discover_tests(ltmc_tests)
 
-# Decoders in many threads (issue 24): four threads over three files give a serial decode's frames.
+# Decoders in many threads (issue 24): a thread per file and one more give a serial decode's frames.
 # Only libltmc's C API, so `cmake --build B --target test_decoder_threads` builds it alone; with
 # -DLTMC_SANITIZE=thread, ThreadSanitizer fails it on a race (.ci/tsan).
 add_executable(test_decoder_threads test_decoder_threads.c)
@@ -53,12 +53,19 @@ target_link_libraries(test_decoder_threads PRIVATE ltmc Threads::Threads)
 if(LTMC_SANITIZE)  # the sanitizer runtimes that libltmc needs are C++ ones
   set_target_properties(test_decoder_threads PROPERTIES LINKER_LANGUAGE CXX)
 endif()
-add_test(NAME decoders_in_four_threads_give_the_serial_frames
+# The fourth file's topology changes (format 1.8): two vectors of other meshes joined by ltmc-cat.
+add_test(NAME decoder_threads_segmented_file
+         COMMAND ltmc-cat ${CMAKE_CURRENT_SOURCE_DIR}/vectors/pcow-5frames-gop3-k8-uv-seam-v1.5.ltmc
+                 ${CMAKE_CURRENT_SOURCE_DIR}/vectors/pcow-5frames-gop3-k8-depthfirst-v1.7.ltmc
+                 -o ${CMAKE_CURRENT_BINARY_DIR}/decoder-threads-segmented.ltmc -y)
+set_tests_properties(decoder_threads_segmented_file PROPERTIES FIXTURES_SETUP decoder_threads_segmented)
+add_test(NAME decoders_in_threads_give_the_serial_frames
          COMMAND test_decoder_threads ${CMAKE_CURRENT_SOURCE_DIR}/vectors/pcow-5frames-gop3-k8-rmod-v1.3.ltmc
                  ${CMAKE_CURRENT_SOURCE_DIR}/vectors/pcow-5frames-live-gop3-k8-v1.4.ltmc
-                 ${CMAKE_CURRENT_SOURCE_DIR}/vectors/awkward-6frames-gop3-k4.ltmc)
-set_tests_properties(decoders_in_four_threads_give_the_serial_frames PROPERTIES
-                     ENVIRONMENT "TSAN_OPTIONS=halt_on_error=1:exitcode=66")
+                 ${CMAKE_CURRENT_SOURCE_DIR}/vectors/awkward-6frames-gop3-k4.ltmc
+                 ${CMAKE_CURRENT_BINARY_DIR}/decoder-threads-segmented.ltmc)
+set_tests_properties(decoders_in_threads_give_the_serial_frames PROPERTIES
+                     ENVIRONMENT "TSAN_OPTIONS=halt_on_error=1:exitcode=66" FIXTURES_REQUIRED decoder_threads_segmented)
 
 # The encoder's threads: the same bytes on 1 and 3 threads; small, so it also runs under TSan.
 add_test(NAME encoder_threads_give_the_same_bytes

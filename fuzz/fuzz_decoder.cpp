@@ -8,7 +8,9 @@
 // kEnd comes after exactly frame_count frames, and the decoder stays finished or failed. Then the
 // same stream in push mode, pushed in pseudo-random pieces (the seed's top bit set: the first
 // next_frame() comes before the first push()), must give bit-identical frames and the same outcome; and when the stream decodes to its end, seek() to a frame chosen by the seed must
-// give that frame bit-identically.
+// give that frame bit-identically; and a list of the segments (list_segments, first_topology_change,
+// from a seek index or a walk that the input may make lie) must be in order and leave the decoder
+// where it was, its first frame that of the sequential decode.
 // libFuzzer builds mutate the stream as chunks and zstd blocks (structure_mutator.h).
 #include <algorithm>
 #include <cmath>
@@ -191,12 +193,36 @@ void check_seek(const uint8_t* data, size_t size, uint64_t seed, const Outcome& 
   check(hash_frame(xyz) == sequential.frames[frame]);  // bit-identical to a sequential decode
 }
 
+void check_segment_list(const uint8_t* data, size_t size, const Outcome& sequential) {
+  MemorySource source(data, size);
+  SequenceDecoder decoder(source, fuzz_limits());
+  std::vector<SequenceDecoder::Segment> segments;
+  if (decoder.list_segments(segments)) {
+    check(!segments.empty() && segments[0].first_frame == 0);
+    for (size_t i = 0; i < segments.size(); ++i) {
+      check(segments[i].vertex_count > 0 && segments[i].face_count > 0);
+      check(i == 0 || segments[i].first_frame > segments[i - 1].first_frame);
+      check(segments[i].first_frame < decoder.header().frame_count);
+    }
+  } else {
+    check(segments.empty());
+  }
+  uint32_t change = 0;
+  if (decoder.first_topology_change(change)) check(change > 0 && change < decoder.header().frame_count);
+  std::vector<float> xyz;
+  check(decoder.next_frame(xyz) == Status::kFrame);
+  check(hash_frame(xyz) == sequential.frames[0]);
+}
+
 void decode_all(const uint8_t* data, size_t size, uint64_t seed) {
   const Outcome pull = decode_pull(data, size, seed);
   const Outcome push = decode_push(data, size, seed);
   check(push.status == pull.status);
   check(push.frames == pull.frames);
-  if (pull.status == Status::kEnd && !pull.frames.empty()) check_seek(data, size, seed, pull);
+  if (pull.status == Status::kEnd && !pull.frames.empty()) {
+    check_seek(data, size, seed, pull);
+    check_segment_list(data, size, pull);
+  }
 }
 
 }  // namespace

@@ -621,3 +621,49 @@ TEST_CASE("C API segments: a file whose sequence header allows segments but that
     ltmc_decoder_close(d);
   }
 }
+
+TEST_CASE("C API segments: a seek index whose segments are not where it says gives way to a walk over the chunks",
+          "[c-api][segments][seek]") {
+  const SegmentedFile& file = segmented_file();
+  const std::vector<MeshFrame> expected = decoded_by_the_cpp_decoder(file.bytes);
+  // Each segment's SEGM said to start 8 bytes on, inside the chunk: still in order (R16), with a
+  // sound CRC, but not a SEGM there.
+  bool edited = false;
+  const std::vector<uint8_t> bytes = ltmc::test::rewrite_chunks(file.bytes, [&](size_t, ltmc::format::Chunk& chunk) {
+    if (chunk.type != ltmc::format::kSeekIndexChunk) return true;
+    std::vector<ltmc::format::SeekEntry> entries;
+    std::vector<ltmc::format::SeekSegment> segments;
+    std::string error;
+    REQUIRE(ltmc::format::parse_seek_index(chunk.payload, file.frame_count(), entries, error, &segments));
+    REQUIRE(segments.size() == 3);
+    for (ltmc::format::SeekSegment& segment : segments) segment.offset += 8;
+    chunk.payload = ltmc::format::serialize_seek_index(entries, &segments);
+    edited = true;
+    return true;
+  });
+  REQUIRE(edited);
+  const ltmc_settings settings = opting_in();
+  ltmc_decoder* d = nullptr;
+  REQUIRE(ltmc_decoder_open_memory_with(bytes.data(), bytes.size(), &settings, &d) == LTMC_OK);
+  ltmc_info info;
+  REQUIRE(ltmc_decoder_get_info(d, &info) == LTMC_OK);
+  REQUIRE(info.segment_count == 4);
+  for (uint32_t s = 0; s < 4; ++s) {
+    ltmc_segment segment;
+    REQUIRE(ltmc_decoder_get_segment(d, s, &segment) == LTMC_OK);
+    CHECK(segment.first_frame == file.segments[s].first_frame);
+    CHECK(segment.vertex_count == file.segments[s].vertices.size());
+  }
+  std::vector<float> xyz(3 * size_t(file.sequence.vertex_count));
+  for (uint32_t frame : {8u, 5u, 0u, 9u, 4u}) {
+    INFO("seek to " << frame);
+    REQUIRE(ltmc_decoder_seek(d, frame) == LTMC_OK);
+    int status = ltmc_decoder_next_frame(d, xyz.data(), xyz.size());
+    if (status == LTMC_NEW_TOPOLOGY) status = ltmc_decoder_next_frame(d, xyz.data(), xyz.size());
+    INFO(ltmc_decoder_error_message(d));
+    REQUIRE(status == LTMC_OK);
+    CHECK(std::vector<float>(xyz.begin(), xyz.begin() + expected[frame].xyz.size()) == expected[frame].xyz);
+    require_mesh_of(mesh_in_force(d), expected[frame]);
+  }
+  ltmc_decoder_close(d);
+}

@@ -3,7 +3,6 @@
 #include <cmath>
 #include <limits>
 
-#include "bitstream/byte_reader.h"
 #include "codec/common/key_frame_decoding.h"
 #include "codec/decoder/chunk_input.h"
 #include "codec/decoder/gop_decoder.h"
@@ -75,8 +74,10 @@ struct SequenceDecoder::State {
   Status read_segment_chunk(const format::Chunk& chunk);
   bool load_segment(uint32_t segment_number, uint32_t first_frame);
   KeyFrameIndex key_frame_index;     // for seek(), built on the first one
-  // The index built for a look ahead (first_topology_change, list_segments), the reader put back.
-  bool key_frame_index_in_place();
+  // The index built for a look ahead (first_topology_change, list_segments), the reader put back;
+  // by a walk over the chunks alone if `walk` is set.
+  bool key_frame_index_in_place(bool walk = false);
+  bool segments_from_index(std::vector<Segment>& segments);
   std::vector<uint32_t> vertex_map;  // the latest key frame's that carried one
   bool split_mode_coefficients = false;  // the latest key frame's flag bit 3, for its RMOD's layout
   ModeLayout mode_layout;                 // and bits 5 and 6 (1.7), for the order of its modes
@@ -338,14 +339,15 @@ bool SequenceDecoder::State::build_key_frame_index() {
 // From the seek index, or else one walk over the chunks; then the reader goes back where it was, as
 // the seek index's reading leaves the source elsewhere. False with the index empty if neither
 // describes the file: the damage is met where the decoder reaches it.
-bool SequenceDecoder::State::key_frame_index_in_place() {
+bool SequenceDecoder::State::key_frame_index_in_place(bool walk) {
   format::ChunkReader* reader = input.reader();
   uint64_t size = 0;
   if (!reader || !input.source()->size(size)) return false;
   const uint64_t resume_at = reader->offset();
   KeyFrameIndex& index = key_frame_index;
-  bool found =
-      !index.empty() || index.read_seek_index(*input.source(), header.frame_count, frames_start, header.segmented);
+  if (walk) index = KeyFrameIndex{};
+  bool found = !index.empty() ||
+               (!walk && index.read_seek_index(*input.source(), header.frame_count, frames_start, header.segmented));
   if (!found) {
     std::string message;
     format::DecodeErrorKind kind = format::DecodeErrorKind::kNone;
@@ -370,38 +372,38 @@ bool SequenceDecoder::list_segments(std::vector<Segment>& segments) {
   State& s = *state_;
   segments.clear();
   if (!header_ready() && !open()) return false;
-  segments.push_back({0, s.file_header.vertex_count, s.file_header.face_count});
-  if (!s.header.segmented) return true;
-  if (!s.key_frame_index_in_place()) return segments.clear(), false;
-  KeyFrameIndex& index = s.key_frame_index;
-  format::ChunkReader& reader = *s.input.reader();
+  if (!s.header.segmented) {
+    segments.push_back({0, s.file_header.vertex_count, s.file_header.face_count});
+    return true;
+  }
+  // A seek index whose segments are not where it says: a walk over the chunks instead.
+  const bool listed =
+      s.key_frame_index_in_place() &&
+      (s.segments_from_index(segments) ||
+       (s.key_frame_index.from_seek_index() && s.key_frame_index_in_place(true) && s.segments_from_index(segments)));
+  return listed || (segments.clear(), false);
+}
+
+// The segments the key frame index gives, each one's SEGM read whole (its header first, then its
+// CRC and fields checked); false if one is not where the index says. The reader goes back where
+// it was.
+bool SequenceDecoder::State::segments_from_index(std::vector<Segment>& segments) {
+  segments.assign(1, {0, file_header.vertex_count, file_header.face_count});
+  KeyFrameIndex& index = key_frame_index;
+  format::ChunkReader& reader = *input.reader();
   const uint64_t resume_at = reader.offset();
   format::Chunk chunk;
   format::SegmentChunk start;
   std::string message;
-  // A SEGM's chunk header, before the reader allocates for a length that a stale or hostile seek
-  // index may point it to.
-  auto segment_chunk_at = [&](uint64_t offset) {
-    uint8_t head[8];
-    if (!s.input.source()->seek(offset) || s.input.source()->read(head, sizeof head) != sizeof head) return false;
-    ByteReader fields(head, sizeof head);
-    constexpr uint32_t kSegmentPayloadSize = 24;  // its fields, §3.2c
-    return fields.u32() == format::kSegmentChunk && fields.u32() == kSegmentPayloadSize;
-  };
-  for (uint32_t k = 1; k < index.segment_count(); ++k) {
-    // Each SEGM read whole, CRC and fields checked: a seek index that does not describe the file
-    // lists none.
+  bool found = true;
+  for (uint32_t k = 1; k < index.segment_count() && found; ++k) {
     const uint32_t first_frame = index[index.segment_first_entry(k)].frame;
-    if (!segment_chunk_at(index.segment_offset(k)) || !reader.seek(index.segment_offset(k)) || !reader.next(chunk) ||
-        !format::parse(chunk.payload, s.bounds(), s.limits, start, message) || start.frame_index != first_frame) {
-      segments.clear();
-      break;
-    }
-    segments.push_back({first_frame, start.vertex_count, start.face_count});
+    found = index.segment_start_is_segment(k, *input.source()) && reader.seek(index.segment_offset(k)) &&
+            reader.next(chunk) && format::parse(chunk.payload, bounds(), limits, start, message);
+    if (found) segments.push_back({first_frame, start.vertex_count, start.face_count});
   }
-  if (!reader.seek(resume_at))
-    return segments.clear(), s.fail("the input cannot seek back", format::DecodeErrorKind::kIo);
-  return !segments.empty();
+  if (!reader.seek(resume_at)) return fail("the input cannot seek back", format::DecodeErrorKind::kIo);
+  return found;
 }
 
 bool SequenceDecoder::seek(uint32_t frame) {

@@ -86,7 +86,9 @@ typedef struct ltmc_decoder ltmc_decoder;
 /* vertex_count, face_count, face_order and uv_count are those of the mesh in force: the segment of
  * the frame next_frame last returned (segment 0 before the first), or, once next_frame has returned
  * LTMC_NEW_TOPOLOGY or seek has returned, the segment of the frame next_frame returns next. A file
- * of one topology is one segment. */
+ * of one topology is one segment. In push mode, once the decoder has begun to read the next
+ * segment's start and until next_frame announces it, get_info, get_faces and get_uvs return
+ * LTMC_NEED_DATA: no call gives a mesh before its announcement. */
 typedef struct ltmc_info {
   uint32_t vertex_count;
   uint32_t face_count;
@@ -183,12 +185,13 @@ LTMC_API int ltmc_decoder_get_info(ltmc_decoder *decoder, ltmc_info *info);
  * usable. */
 LTMC_API int ltmc_decoder_get_faces(ltmc_decoder *decoder, uint32_t *indices, size_t capacity);
 
-/* Texture coordinates (format 1.5) of the mesh in force, the same for each of its frames. get_uvs writes the 2 × uv_count
- * floats of the table (u v per entry) into `uv`, which holds `capacity` elements; get_uv_indices
- * writes 3 × face_count table entries, one per corner of the triangles of get_faces, in the same
- * order (corner k of triangle j at 3j + k). A vertex on a seam has corners on different entries.
- * LTMC_ERROR_INVALID_ARGUMENT, and nothing written, if the capacity is too small; LTMC_ERROR_STATE
- * if the file has no texture coordinates (uv_count 0). The decoder stays usable either way. */
+/* Texture coordinates (format 1.5) of the mesh in force, the same for each of its frames. get_uvs
+ * writes the 2 × uv_count floats of the table (u v per entry) into `uv`, which holds `capacity`
+ * elements; get_uv_indices writes 3 × face_count table entries, one per corner of the triangles of
+ * get_faces, in the same order (corner k of triangle j at 3j + k). A vertex on a seam has corners
+ * on different entries. LTMC_ERROR_INVALID_ARGUMENT, and nothing written, if the capacity is too
+ * small; LTMC_ERROR_STATE if the mesh has no texture coordinates (uv_count 0). The decoder stays
+ * usable either way. */
 LTMC_API int ltmc_decoder_get_uvs(ltmc_decoder *decoder, float *uv, size_t capacity);
 LTMC_API int ltmc_decoder_get_uv_indices(ltmc_decoder *decoder, uint32_t *indices, size_t capacity);
 
@@ -219,6 +222,7 @@ LTMC_API int ltmc_decoder_seek(ltmc_decoder *decoder, uint32_t frame);
  * nothing written and the decoder usable, if segment >= segment_count (also while the segments are
  * not known, segment_count 0); LTMC_NEED_DATA in push mode until the header has arrived. */
 LTMC_API int ltmc_decoder_get_segment(ltmc_decoder *decoder, uint32_t segment, ltmc_segment *out);
+
 /* One line describing the last error (with the byte offset and frame where known), or "". The
  * text stays valid until the next call on the decoder. */
 LTMC_API const char *ltmc_decoder_error_message(const ltmc_decoder *decoder);

@@ -97,7 +97,7 @@ bool ReconstructionSystem::build(const std::vector<double>& key, const std::vect
     lower_.row.resize(lower_.column_start.back());
     std::fill(seen.begin(), seen.end(), UINT32_MAX);
     for (uint32_t c = 0; c < free_count_; ++c) {
-      uint32_t* column = &lower_.row[lower_.column_start[c]];
+      uint32_t* column = lower_.row.data() + lower_.column_start[c];  // no rows at all: no [] on an empty vector
       uint32_t filled = 0;
       for_each_row_of(c, [&](uint32_t r) { column[filled++] = r; });
       std::sort(column, column + filled);

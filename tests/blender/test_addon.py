@@ -1,6 +1,6 @@
 """The Blender add-on as a user runs it, in Blender itself (run by tests/blender/run.sh):
   blender -b --factory-startup --python-exit-code 1 -P test_addon.py -- ADDON.zip LTMC_DEC SAMPLE.ltmc WORK \
-      TEXTURED.obj TEXTURED.ltmc VECTOR.ltmc VECTOR.uv.raw
+      TEXTURED.obj TEXTURED.ltmc VECTOR.ltmc VECTOR.uv.raw SEGMENTED.ltmc
 It installs the add-on from its zip, exports objects animated here (a keyframed Wave modifier, an
 armature) and checks the file's frames, decoded by ltmc-dec, against Blender's evaluated vertices in
 world coordinates turned to the file's axes (forward -Z, up Y by default: file x y z = world x z -y);
@@ -26,7 +26,7 @@ import bpy
 import numpy as np
 
 (zip_path, ltmc_dec, sample_ltmc, work, textured_obj, textured_ltmc, vector_ltmc,
- vector_uv_raw) = sys.argv[sys.argv.index("--") + 1:]
+ vector_uv_raw, segmented_ltmc) = sys.argv[sys.argv.index("--") + 1:]
 failures = []
 
 
@@ -446,6 +446,12 @@ data[8:12] = b"\xff\xff\xff\xff"
 open(damaged, "wb").write(bytes(data))
 message = refusal(bpy.ops.import_scene.ltmc, filepath=damaged)
 check(message is not None and "LTMC import" in message, "a damaged file is refused with a message (%s)" % (message or "").strip())
+
+# A file whose topology changes (format 1.8: the sample, then the textured sample) is refused at
+# import, naming the frame, since one mesh data block plays it.
+message = refusal(bpy.ops.import_scene.ltmc, filepath=segmented_ltmc)
+check(message is not None and "topology changes at frame 40" in message,
+      "a file whose topology changes is refused, naming the frame (%s)" % (message or "").strip())
 
 # --- Import of texture coordinates: the sample made textured (a projection and a seam). ---
 scene = fresh_scene()

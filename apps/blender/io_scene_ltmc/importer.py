@@ -63,7 +63,9 @@ def import_ltmc(context, filepath, match_scene=True, axis_forward=axes.DEFAULT_F
     file_to_blender = axes.file_to_blender(axis_forward, axis_up)
     scene = context.scene
     forget_file(filepath)  # imported again: the file may have changed since
-    reader = ltmc.open(filepath)
+    # One mesh data block plays the file: a file whose topology changes is refused here, naming
+    # the frame, rather than failing at that frame on the timeline.
+    reader = ltmc.open(filepath, accept_topology_changes=False)
     try:
         faces = reader.faces
         first = reader.read(0)
@@ -127,7 +129,7 @@ def _reader_for(obj):
         return cached
     if cached:
         cached[1].close()
-    reader = ltmc.open(path)
+    reader = ltmc.open(path, accept_topology_changes=False)
     cached = (path, reader, np.empty((reader.vertex_count, 3), dtype=np.float32))
     _readers[obj.name] = cached
     return cached

@@ -76,7 +76,7 @@ TEST_CASE("significance split rejects a mask of another length, padding bits and
   REQUIRE(error.find("out of range") != std::string::npos);
 }
 
-TEST_CASE("the encoder writes a 1.7 file whose key frames with modes name the split layout", "[codec][modes]") {
+TEST_CASE("the encoder writes a 1.8 file whose key frames with modes name the split layout", "[codec][modes]") {
   EncoderOptions options;
   options.gop_length = 3;
   options.clusters = 8;

@@ -235,7 +235,7 @@ grid_uvs = loop_uvs(grid_mesh)[grid_loops].reshape(-1, 3, 2)
 evaluated.to_mesh_clear()
 wave_path = export_and_check(grid, "wave")
 info = file_info(wave_path)
-check(info.get("uv_count", 0) > 0 and info["version"] == "1.7",  # every file written is 1.7
+check(info.get("uv_count", 0) > 0 and info["version"] == "1.8",  # every file written is 1.8
       "wave: the file carries the grid's UVs (format %s, %d UVs)" % (info["version"], info.get("uv_count", 0)))
 scene = fresh_scene()
 check(bpy.ops.import_scene.ltmc(filepath=wave_path) == {"FINISHED"}, "wave: imports")
@@ -253,8 +253,8 @@ small.data.uv_layers.remove(small.data.uv_layers[0])
 check(small.data.uv_layers.active is None, "a grid whose UV map is removed has none")
 bpy.ops.export_scene.ltmc(filepath=no_map_path, frame_start=1, frame_end=8)
 info = file_info(no_uvs_path)
-check(info.get("uv_count", 0) == 0 and info["version"] == "1.7",
-      "uvs=False: a 1.7 file without UVs (%s)" % info["version"])
+check(info.get("uv_count", 0) == 0 and info["version"] == "1.8",
+      "uvs=False: a 1.8 file without UVs (%s)" % info["version"])
 check(open(no_uvs_path, "rb").read() == open(no_map_path, "rb").read(),
       "a mesh without a UV map gives the same bytes as uvs=False")
 

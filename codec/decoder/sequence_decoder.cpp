@@ -64,10 +64,9 @@ struct SequenceDecoder::State {
   std::vector<uint32_t> point_vertices;  // CONK's, for the first KEYF
   std::vector<float> pending_frame;
   uint64_t frames_start = 0;         // offset of the first chunk after the first CONN or CONK
-  // Segments (format 1.8): the one whose mesh is in force, counted from 0, and its first frame.
-  // header's vertex and face counts and anchor step are its own (SEGM's).
+  // Segments (format 1.8): the one whose mesh is in force, counted from 0. header's vertex and
+  // face counts and anchor step are its own (SEGM's).
   uint32_t segment = 0;
-  uint32_t segment_first_frame = 0;
   bool segment_key_frame_due = false;  // a SEGM was read, and its first KEYF has not come yet
   // Forgets the mesh in force and everything formed from it, before another segment's.
   void forget_segment();
@@ -308,7 +307,6 @@ SequenceDecoder::Status SequenceDecoder::State::read_segment_chunk(const format:
   forget_segment();
   header = format::segment_header(header, start);
   ++segment;
-  segment_first_frame = start.frame_index;
   segment_key_frame_due = true;
   stage = Stage::kConnectivity;
   return Status::kNeedData;

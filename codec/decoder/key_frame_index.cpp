@@ -61,13 +61,22 @@ bool KeyFrameIndex::walk(format::ChunkReader& reader, uint64_t frames_start, std
   return true;
 }
 
+namespace {
+
+// The first `N` bytes of the chunk at `offset` (its type, length and what follows), read before
+// the chunk itself, and the source's size; false if they are not all there.
+template <size_t N>
+bool read_chunk_head(ByteSource& source, uint64_t offset, uint8_t (&head)[N], uint64_t& size) {
+  return source.size(size) && offset + N <= size && source.seek(offset) && source.read(head, N) == N;
+}
+
+}  // namespace
+
 bool KeyFrameIndex::segment_start_is_segment(uint32_t segment, ByteSource& source) {
   const Segment& start = segments_[segment];
   uint8_t head[12];
   uint64_t size = 0;
-  if (!source.size(size) || start.offset + sizeof head > size || !source.seek(start.offset) ||
-      source.read(head, sizeof head) != sizeof head)
-    return false;
+  if (!read_chunk_head(source, start.offset, head, size)) return false;
   ByteReader fields(head, sizeof head);
   const uint32_t type = fields.u32(), length = fields.u32(), frame = fields.u32();
   return type == format::kSegmentChunk && length == 24 && frame == entries_[start.first_entry].frame;
@@ -79,9 +88,7 @@ bool KeyFrameIndex::read_key_frame(size_t k, ByteSource& source, format::ChunkRe
   // length that is not a KEYF's.
   uint8_t head[8];
   uint64_t size = 0;
-  if (!source.size(size) || entry.offset + sizeof head > size || !source.seek(entry.offset) ||
-      source.read(head, sizeof head) != sizeof head)
-    return false;
+  if (!read_chunk_head(source, entry.offset, head, size)) return false;
   ByteReader fields(head, sizeof head);
   const uint32_t type = fields.u32(), length = fields.u32();
   if (type != format::kKeyFrameChunk || length < 5 || size - entry.offset < format::kChunkOverhead ||

@@ -655,13 +655,12 @@ void SequenceDecoder::State::prefetch_key_frame_after(uint32_t key_frame) {
     prefetch_unavailable = true;
     return;
   }
+  if (!key_frame_index_in_place()) {  // neither the seek index nor a walk describes the file
+    prefetch_unavailable = true;
+    if (stage == Stage::kFailed) return;
+  }
   const uint64_t resume_at = reader->offset();
   KeyFrameIndex& index = key_frame_index;
-  if (index.empty() && !index.read_seek_index(*input.source(), header.frame_count, frames_start, header.segmented)) {
-    std::string message;
-    format::DecodeErrorKind kind = format::DecodeErrorKind::kNone;
-    if (!index.walk(*reader, frames_start, message, kind)) index = KeyFrameIndex{}, prefetch_unavailable = true;
-  }
   size_t k = 0;
   while (k < index.size() && index[k].frame <= key_frame) ++k;
   format::Chunk chunk;
